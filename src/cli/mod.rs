@@ -1,0 +1,263 @@
+//! The command line: argument parsing, the validated plan, progress bars,
+//! files. This is the outer layer; it alone touches files and the terminal.
+
+mod modes;
+mod sweep;
+
+use crate::error::Error;
+use crate::params::Config;
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// Radial mobility of a car tire, m/(N s), from a 2D ring and a 3D
+/// orthotropic plate model, by modal expansion.
+///
+/// Frequencies are in Hz, lengths in m, angles in degrees, mobilities in
+/// m/(N s), levels in dB re 1 m/(N s).
+#[derive(Debug, Parser)]
+#[command(name = "tiresweep", version, about, long_about = None, allow_negative_numbers = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Frequency sweep of the mobility: CSV per model and a magnitude/phase
+    /// plot with the infinite-plate level.
+    Sweep(SweepArgs),
+    /// Natural frequencies (Hz) and modal loss factors of both models, and a
+    /// picture of the first mode shapes.
+    Modes(ModesArgs),
+    /// Prints the default parameter file (the reference tire), units in
+    /// comments.
+    Params,
+}
+
+/// Which model to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelChoice {
+    /// The 2D ring on an elastic foundation.
+    Ring,
+    /// The 3D orthotropic plate under tension on a Winkler foundation.
+    Plate,
+    /// Both.
+    Both,
+}
+
+impl ModelChoice {
+    fn ring(self) -> bool {
+        self != ModelChoice::Plate
+    }
+    fn plate(self) -> bool {
+        self != ModelChoice::Ring
+    }
+}
+
+/// Options shared by every command that builds a model.
+#[derive(Debug, Args)]
+struct ModelArgs {
+    /// Parameter file (TOML); see `tiresweep params`. Default: the reference
+    /// tire.
+    #[arg(long, value_name = "FILE")]
+    params: Option<PathBuf>,
+    /// First frequency, Hz.
+    #[arg(long, value_name = "HZ")]
+    fmin: Option<f64>,
+    /// Last frequency, Hz.
+    #[arg(long, value_name = "HZ")]
+    fmax: Option<f64>,
+    /// Number of frequency points.
+    #[arg(long)]
+    bins: Option<usize>,
+    /// Logarithmic frequency spacing (needs --fmin > 0).
+    #[arg(long)]
+    log: bool,
+    /// Plate: highest circumferential order m (m = 0..M).
+    #[arg(long, value_name = "M")]
+    m_max: Option<usize>,
+    /// Plate: highest transverse order n (n = 1..N).
+    #[arg(long, value_name = "N")]
+    n_max: Option<usize>,
+    /// Ring: highest circumferential wavenumber (n = 0..N).
+    #[arg(long, value_name = "N")]
+    ring_n_max: Option<usize>,
+    /// Plate circumferential basis: full (cos + sin, default) or cos (the
+    /// source's).
+    #[arg(long, value_enum)]
+    basis: Option<crate::model::plate::Basis>,
+    /// Ring pressure form: prestress (the source's, default) or follower.
+    #[arg(long, value_enum)]
+    pressure: Option<crate::model::ring::PressureForm>,
+    /// Plate force position around the circumference x0, m.
+    #[arg(long, value_name = "M")]
+    drive_x: Option<f64>,
+    /// Plate force position across the tread y0, m (default l_y/2).
+    #[arg(long, value_name = "M")]
+    drive_y: Option<f64>,
+    /// Plate response position x, m (default: the drive's).
+    #[arg(long, value_name = "M")]
+    resp_x: Option<f64>,
+    /// Plate response position y, m (default: the drive's).
+    #[arg(long, value_name = "M")]
+    resp_y: Option<f64>,
+    /// Ring force angle θ*, degrees (default 270).
+    #[arg(long, value_name = "DEG")]
+    drive_theta: Option<f64>,
+    /// Ring response angle θ, degrees (default: the drive's).
+    #[arg(long, value_name = "DEG")]
+    resp_theta: Option<f64>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "tiresweep-out")]
+    out: PathBuf,
+    /// No progress bars, no summary on stderr.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+#[derive(Debug, Args)]
+struct SweepArgs {
+    /// Which model to sweep.
+    #[arg(long, value_enum, default_value = "both")]
+    model: ModelChoice,
+    #[command(flatten)]
+    common: ModelArgs,
+}
+
+#[derive(Debug, Args)]
+struct ModesArgs {
+    #[command(flatten)]
+    common: ModelArgs,
+}
+
+/// A validated configuration with the output options: what the commands
+/// see instead of raw flags.
+pub struct Plan {
+    /// Model, grid, truncation and points, validated.
+    pub config: Config,
+    /// Output directory.
+    pub out: PathBuf,
+    /// Quiet: no progress, no summary.
+    pub quiet: bool,
+    /// The parameter file's path, for metadata.
+    pub params_source: String,
+}
+
+impl ModelArgs {
+    fn plan(&self) -> Result<Plan> {
+        let (mut config, params_source) = match &self.params {
+            Some(path) => (load_config(path)?, path.display().to_string()),
+            None => (Config::default(), "built-in reference tire".to_string()),
+        };
+        let s = &mut config.sweep;
+        s.fmin_hz = self.fmin.unwrap_or(s.fmin_hz);
+        s.fmax_hz = self.fmax.unwrap_or(s.fmax_hz);
+        s.bins = self.bins.unwrap_or(s.bins);
+        s.log |= self.log;
+        let t = &mut config.truncation;
+        t.plate_m_max = self.m_max.unwrap_or(t.plate_m_max);
+        t.plate_n_max = self.n_max.unwrap_or(t.plate_n_max);
+        t.ring_n_max = self.ring_n_max.unwrap_or(t.ring_n_max);
+        t.basis = self.basis.unwrap_or(t.basis);
+        t.pressure = self.pressure.unwrap_or(t.pressure);
+        let p = &mut config.points;
+        p.plate_drive_x_m = self.drive_x.unwrap_or(p.plate_drive_x_m);
+        p.plate_drive_y_m = self.drive_y.or(p.plate_drive_y_m);
+        p.plate_resp_x_m = self.resp_x.or(p.plate_resp_x_m);
+        p.plate_resp_y_m = self.resp_y.or(p.plate_resp_y_m);
+        p.ring_drive_deg = self.drive_theta.unwrap_or(p.ring_drive_deg);
+        p.ring_resp_deg = self.resp_theta.or(p.ring_resp_deg);
+        config
+            .validate()
+            .map_err(|e| with_source(e, &params_source))?;
+        Ok(Plan {
+            config,
+            out: self.out.clone(),
+            quiet: self.quiet,
+            params_source,
+        })
+    }
+}
+
+fn with_source(e: Error, source: &str) -> anyhow::Error {
+    anyhow::Error::new(e).context(format!(
+        "invalid input (parameters from {source}, overridden by options)"
+    ))
+}
+
+/// Reads and parses a parameter file; errors name the file, line and key.
+pub fn load_config(path: &Path) -> Result<Config> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read parameter file {}", path.display()))?;
+    Config::from_toml(&text).map_err(|e| {
+        anyhow::anyhow!(
+            "parameter file {}: {}",
+            path.display(),
+            e.to_string().trim_end()
+        )
+    })
+}
+
+/// Bytes this machine lets one allocation plan take: half the memory
+/// available now (8 GiB where that cannot be read).
+pub fn memory_limit_bytes() -> u128 {
+    let avail_kib = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
+        s.lines()
+            .find(|l| l.starts_with("MemAvailable:"))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .and_then(|v| v.parse::<u128>().ok())
+    });
+    avail_kib.map(|k| k * 1024 / 2).unwrap_or(8 << 30)
+}
+
+/// Refuses a plan whose allocation exceeds [`memory_limit_bytes`].
+pub fn check_memory(what: &str, needed_bytes: Option<u128>, hint: &str) -> Result<()> {
+    let limit = memory_limit_bytes();
+    let needed = needed_bytes.unwrap_or(u128::MAX);
+    if needed > limit {
+        return Err(Error::TooLarge {
+            what: what.into(),
+            needed_bytes: needed,
+            limit_bytes: limit,
+            hint: hint.into(),
+        }
+        .into());
+    }
+    Ok(())
+}
+
+/// A progress bar on stderr, hidden when quiet or when stderr is not a
+/// terminal.
+pub fn progress_bar(len: u64, msg: &str, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} bins ({eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(msg.to_string());
+    bar
+}
+
+/// Parses `args` and runs the command.
+pub fn run<I, T>(args: I) -> Result<()>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = Cli::parse_from(args);
+    match cli.command {
+        Command::Sweep(a) => sweep::run(a.model, &a.common.plan()?),
+        Command::Modes(a) => modes::run(&a.common.plan()?),
+        Command::Params => {
+            print!("{}", crate::params::default_toml());
+            Ok(())
+        }
+    }
+}

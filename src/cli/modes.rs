@@ -1,0 +1,123 @@
+//! `tiresweep modes`: natural frequencies and modal loss factors of both
+//! models, as a table on stdout and a CSV, and a picture of the first mode
+//! shapes.
+
+use super::Plan;
+use crate::io::{csv, Staged};
+use crate::model::{freq_and_loss, plate, ring};
+use crate::plot;
+use anyhow::Result;
+use std::fmt::Write;
+
+/// Mode rows of both models below the plan's `fmax`: every ring branch and
+/// every plate (m, n) within the truncation, each sorted by frequency.
+pub fn mode_rows(plan: &Plan) -> Vec<csv::ModeRow> {
+    let c = &plan.config;
+    let fmax = c.sweep.fmax_hz;
+    let mut rows = Vec::new();
+    let mut ring_rows = Vec::new();
+    for n in 0..=c.truncation.ring_n_max {
+        for mode in ring::eigenpairs(&c.ring, c.truncation.pressure, n) {
+            let (f, eta) = freq_and_loss(mode.eigenvalue);
+            if f <= fmax {
+                ring_rows.push(csv::ModeRow {
+                    model: "ring",
+                    circ_order: n,
+                    trans_order: 0,
+                    branch: mode.branch.name(),
+                    freq_hz: f,
+                    loss_factor: eta,
+                });
+            }
+        }
+    }
+    ring_rows.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
+    rows.extend(ring_rows);
+    for m in plate::modes_below(&c.plate, c.plate_truncation(), fmax) {
+        let (f, eta) = freq_and_loss(m.eigenvalue);
+        rows.push(csv::ModeRow {
+            model: "plate",
+            circ_order: m.m,
+            trans_order: m.n,
+            branch: "-",
+            freq_hz: f,
+            loss_factor: eta,
+        });
+    }
+    rows
+}
+
+pub(super) fn run(plan: &Plan) -> Result<()> {
+    let c = &plan.config;
+    let rows = mode_rows(plan);
+    let mut table = String::new();
+    let _ = writeln!(
+        table,
+        "{:<6} {:>10} {:>11} {:<12} {:>12} {:>11}",
+        "model", "circ_order", "trans_order", "branch", "freq (Hz)", "loss factor"
+    );
+    for r in &rows {
+        let _ = writeln!(
+            table,
+            "{:<6} {:>10} {:>11} {:<12} {:>12.2} {:>11.4}",
+            r.model, r.circ_order, r.trans_order, r.branch, r.freq_hz, r.loss_factor
+        );
+    }
+    let meta = vec![
+        ("tiresweep".to_string(), format!("{} modes", env!("CARGO_PKG_VERSION"))),
+        ("units".to_string(), "freq_hz in Hz (undamped natural frequency sqrt(Re Lambda)/2pi); loss_factor = Im Lambda / Re Lambda, 1".to_string()),
+        ("ring".to_string(), format!("pressure form {}, n = 0..{}", c.truncation.pressure.name(), c.truncation.ring_n_max)),
+        ("plate".to_string(), format!("m = 0..{}, n = 1..{}; branch '-' (one branch per (m, n))", c.truncation.plate_m_max, c.truncation.plate_n_max)),
+        ("fmax_hz".to_string(), c.sweep.fmax_hz.to_string()),
+        ("params_source".to_string(), plan.params_source.clone()),
+    ];
+
+    let ring_shapes: Vec<plot::RingShape> = (1..=6)
+        .map(|n| {
+            let mode = ring::eigenpairs(&c.ring, c.truncation.pressure, n)[0];
+            // Rotate the complex vector so that W is real, then take real parts.
+            let phase = mode.vector[0].conj() / mode.vector[0].norm();
+            let (w, v) = ((mode.vector[0] * phase).re, (mode.vector[1] * phase).re);
+            let (f, _) = freq_and_loss(mode.eigenvalue);
+            plot::RingShape {
+                title: format!("ring n = {n}, {f:.0} Hz"),
+                n,
+                w,
+                v,
+            }
+        })
+        .collect();
+    let plate_shapes: Vec<plot::PlateShape> =
+        plate::modes_below(&c.plate, c.plate_truncation(), c.sweep.fmax_hz.max(1000.0))
+            .into_iter()
+            .take(6)
+            .map(|m| {
+                let (f, _) = freq_and_loss(m.eigenvalue);
+                plot::PlateShape {
+                    title: format!("plate (m, n) = ({}, {}), {f:.0} Hz", m.m, m.n),
+                    km: c.plate.k_m(m.m),
+                    kn: c.plate.k_n(m.n),
+                }
+            })
+            .collect();
+
+    let mut out = Staged::new(&plan.out)?;
+    out.write("modes.csv", csv::modes(&meta, &rows).as_bytes())?;
+    let png = out.temp_path("modes.png");
+    plot::mode_shapes(
+        &png,
+        &ring_shapes,
+        c.ring.a_m,
+        &plate_shapes,
+        c.plate.lx_m,
+        c.plate.ly_m,
+    )?;
+    let written = out.commit()?;
+    print!("{table}");
+    if !plan.quiet {
+        for w in written {
+            eprintln!("wrote {}", w.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,17 @@
+//! tiresweep: radial mobility of a car tire from a 2D ring and a 3D
+//! orthotropic plate model, by modal expansion, on the CPU (f64 reference)
+//! and the GPU.
+//!
+//! Data flows one way: parameters ([`params`]) → model ([`model`]) → modal
+//! set ([`modal`]) → backend ([`sweep`]) → response → writers ([`io`],
+//! [`plot`]).
+
+pub mod cli;
+pub mod error;
+pub mod grid;
+pub mod io;
+pub mod modal;
+pub mod model;
+pub mod params;
+pub mod plot;
+pub mod sweep;

@@ -1,0 +1,312 @@
+//! The parameter file: TOML, unknown keys refused, every key optional (a
+//! missing key keeps the reference tire's value of physics.md §4).
+//!
+//! This module parses and validates text; reading the file is the command
+//! line's job.
+
+use crate::error::{self, Result};
+use crate::grid::{FreqGrid, Spacing};
+use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
+use crate::model::ring::{PressureForm, RingParams, RingPoints};
+use serde::{Deserialize, Serialize};
+
+/// The whole parameter file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    /// Ring model.
+    pub ring: RingParams,
+    /// Plate model.
+    pub plate: PlateParams,
+    /// Frequency sweep.
+    pub sweep: SweepConfig,
+    /// Truncation and model options.
+    pub truncation: TruncationConfig,
+    /// Drive and response points.
+    pub points: PointsConfig,
+}
+
+/// `[sweep]`: the frequency grid.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SweepConfig {
+    /// First frequency, Hz.
+    pub fmin_hz: f64,
+    /// Last frequency, Hz.
+    pub fmax_hz: f64,
+    /// Number of frequency points.
+    pub bins: usize,
+    /// Logarithmic spacing (needs `fmin_hz > 0`).
+    pub log: bool,
+}
+
+/// `[truncation]`: how many modes, and which model variants.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TruncationConfig {
+    /// Plate: highest circumferential order m.
+    pub plate_m_max: usize,
+    /// Plate: highest transverse order n.
+    pub plate_n_max: usize,
+    /// Ring: highest circumferential wavenumber n.
+    pub ring_n_max: usize,
+    /// Plate circumferential basis: "full" or "cos".
+    pub basis: Basis,
+    /// Ring pressure form: "prestress" or "follower".
+    pub pressure: PressureForm,
+}
+
+/// `[points]`: where the force acts and where the response is read.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PointsConfig {
+    /// Plate force, circumferential coordinate, m.
+    pub plate_drive_x_m: f64,
+    /// Plate force, transverse coordinate, m (default: belt centre l_y/2).
+    pub plate_drive_y_m: Option<f64>,
+    /// Plate response, circumferential coordinate, m (default: drive).
+    pub plate_resp_x_m: Option<f64>,
+    /// Plate response, transverse coordinate, m (default: drive).
+    pub plate_resp_y_m: Option<f64>,
+    /// Ring force angle θ*, degrees.
+    pub ring_drive_deg: f64,
+    /// Ring response angle θ, degrees (default: drive).
+    pub ring_resp_deg: Option<f64>,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            ring: RingParams::reference(),
+            plate: PlateParams::reference(),
+            sweep: SweepConfig::default(),
+            truncation: TruncationConfig::default(),
+            points: PointsConfig::default(),
+        }
+    }
+}
+
+impl Default for SweepConfig {
+    fn default() -> Self {
+        Self {
+            fmin_hz: 0.0,
+            fmax_hz: 2000.0,
+            bins: 2001,
+            log: false,
+        }
+    }
+}
+
+impl Default for TruncationConfig {
+    fn default() -> Self {
+        Self {
+            plate_m_max: 1000,
+            plate_n_max: 40,
+            ring_n_max: 100,
+            basis: Basis::Full,
+            pressure: PressureForm::Prestress,
+        }
+    }
+}
+
+impl Default for PointsConfig {
+    fn default() -> Self {
+        Self {
+            plate_drive_x_m: 0.0,
+            plate_drive_y_m: None,
+            plate_resp_x_m: None,
+            plate_resp_y_m: None,
+            ring_drive_deg: 270.0,
+            ring_resp_deg: None,
+        }
+    }
+}
+
+impl Default for RingParams {
+    fn default() -> Self {
+        Self::reference()
+    }
+}
+
+impl Default for PlateParams {
+    fn default() -> Self {
+        Self::reference()
+    }
+}
+
+impl Config {
+    /// Parses a parameter file's text. The error carries toml's line and
+    /// column.
+    pub fn from_toml(text: &str) -> std::result::Result<Self, toml::de::Error> {
+        toml::from_str(text)
+    }
+
+    /// Checks every parameter; the error names the first bad one.
+    pub fn validate(&self) -> Result<()> {
+        self.ring.validate()?;
+        self.plate.validate()?;
+        self.grid()?;
+        if self.truncation.plate_n_max == 0 {
+            return Err(error::invalid(
+                "truncation.plate_n_max",
+                0,
+                "must be at least 1",
+            ));
+        }
+        let (drive, resp) = self.plate_points();
+        crate::model::plate::check_point(&self.plate, drive, "points.plate_drive")?;
+        crate::model::plate::check_point(&self.plate, resp, "points.plate_resp")?;
+        error::finite("points.ring_drive_deg", self.points.ring_drive_deg)?;
+        if let Some(v) = self.points.ring_resp_deg {
+            error::finite("points.ring_resp_deg", v)?;
+        }
+        Ok(())
+    }
+
+    /// The frequency grid.
+    pub fn grid(&self) -> Result<FreqGrid> {
+        let s = &self.sweep;
+        FreqGrid::new(
+            s.fmin_hz,
+            s.fmax_hz,
+            s.bins,
+            if s.log { Spacing::Log } else { Spacing::Linear },
+        )
+    }
+
+    /// The plate truncation.
+    pub fn plate_truncation(&self) -> Truncation {
+        Truncation {
+            m_max: self.truncation.plate_m_max,
+            n_max: self.truncation.plate_n_max,
+        }
+    }
+
+    /// Plate drive and response points, defaults filled in.
+    pub fn plate_points(&self) -> (PlatePoint, PlatePoint) {
+        let p = &self.points;
+        let drive = PlatePoint {
+            x_m: p.plate_drive_x_m,
+            y_m: p.plate_drive_y_m.unwrap_or(0.5 * self.plate.ly_m),
+        };
+        let resp = PlatePoint {
+            x_m: p.plate_resp_x_m.unwrap_or(drive.x_m),
+            y_m: p.plate_resp_y_m.unwrap_or(drive.y_m),
+        };
+        (drive, resp)
+    }
+
+    /// Ring drive and response angles, rad.
+    pub fn ring_points(&self) -> RingPoints {
+        let drive = self.points.ring_drive_deg;
+        RingPoints {
+            drive_rad: drive.to_radians(),
+            resp_rad: self.points.ring_resp_deg.unwrap_or(drive).to_radians(),
+        }
+    }
+}
+
+/// The default parameter file, the reference tire, with units in comments.
+pub fn default_toml() -> String {
+    let c = Config::default();
+    let (r, p, s, t) = (c.ring, c.plate, c.sweep, c.truncation);
+    format!(
+        r#"# tiresweep parameter file: the reference tire (155/70R13 at 2 bar,
+# illustrative values). Every key is optional; a missing key keeps the value
+# shown here. Unknown keys are refused. SI units throughout.
+
+[ring]                        # 2D ring on an elastic foundation, per unit belt area
+a_m = {}                   # mean belt radius, m
+b_m = {}                   # effective belt width, m
+rho_h_kg_m2 = {}            # mass per unit area, kg/m^2
+d_nm = {}                   # bending stiffness D, N m
+k_n_m = {}              # membrane stiffness K, N/m
+p0_pa = {}              # inflation pressure, Pa
+kr_n_m3 = {}           # radial sidewall stiffness, N/m^3
+ktheta_n_m3 = {}        # tangential sidewall stiffness, N/m^3
+eta_d = {}                  # loss factor of D, 1
+eta_k = {}                 # loss factor of K, 1
+eta_p0 = {}                   # loss factor of p0, 1
+eta_kr = {}                 # loss factor of k_r, 1
+eta_ktheta = {}             # loss factor of k_theta, 1
+
+[plate]                       # orthotropic plate under tension on a Winkler foundation
+lx_m = {}    # circumference (periodic), m
+ly_m = {}                  # width across the tread, m
+rho_h_kg_m2 = {}            # mass per unit area, kg/m^2
+tx_n_m = {}             # circumferential tension T_x, N/m
+ty_n_m = {}              # transverse tension T_y, N/m
+bx_nm = {}                 # circumferential bending stiffness B_x, N m
+by_nm = {}                   # transverse bending stiffness B_y, N m
+bxy_nm = {}                  # cross stiffness B_xy (2 B_xy on the mixed term), N m
+s_n_m3 = {}           # foundation stiffness s, N/m^3
+eta_tx = {}                # loss factor of T_x, 1
+eta_ty = {}                # loss factor of T_y, 1
+eta_bx = {}                # loss factor of B_x, 1
+eta_by = {}                # loss factor of B_y, 1
+eta_bxy = {}               # loss factor of B_xy, 1
+eta_s = {}                 # loss factor of s, 1
+
+[sweep]
+fmin_hz = {:?}                 # first frequency, Hz (0 allowed on a linear grid)
+fmax_hz = {:?}              # last frequency, Hz
+bins = {}                   # number of frequency points
+log = {}                   # logarithmic spacing (needs fmin_hz > 0)
+
+[truncation]
+plate_m_max = {}             # plate: circumferential orders m = 0..plate_m_max
+plate_n_max = {}               # plate: transverse orders n = 1..plate_n_max
+ring_n_max = {}               # ring: wavenumbers n = 0..ring_n_max
+basis = "{}"                # plate basis: "full" (cos + sin) or "cos" (the source's)
+pressure = "{}"        # ring pressure form: "prestress" (the source's) or "follower"
+
+[points]
+plate_drive_x_m = 0.0         # plate force, circumferential position, m
+# plate_drive_y_m = 0.095     # plate force, transverse position, m (default: l_y/2)
+# plate_resp_x_m = 0.0        # plate response, circumferential position, m (default: the drive's)
+# plate_resp_y_m = 0.095      # plate response, transverse position, m (default: the drive's)
+ring_drive_deg = 270.0        # ring force angle theta*, degrees
+# ring_resp_deg = 270.0       # ring response angle theta, degrees (default: the drive's)
+"#,
+        r.a_m,
+        r.b_m,
+        r.rho_h_kg_m2,
+        r.d_nm,
+        r.k_n_m,
+        r.p0_pa,
+        r.kr_n_m3,
+        r.ktheta_n_m3,
+        r.eta_d,
+        r.eta_k,
+        r.eta_p0,
+        r.eta_kr,
+        r.eta_ktheta,
+        p.lx_m,
+        p.ly_m,
+        p.rho_h_kg_m2,
+        p.tx_n_m,
+        p.ty_n_m,
+        p.bx_nm,
+        p.by_nm,
+        p.bxy_nm,
+        p.s_n_m3,
+        p.eta_tx,
+        p.eta_ty,
+        p.eta_bx,
+        p.eta_by,
+        p.eta_bxy,
+        p.eta_s,
+        s.fmin_hz,
+        s.fmax_hz,
+        s.bins,
+        s.log,
+        t.plate_m_max,
+        t.plate_n_max,
+        t.ring_n_max,
+        match t.basis {
+            Basis::Full => "full",
+            Basis::Cos => "cos",
+        },
+        t.pressure.name(),
+    )
+}

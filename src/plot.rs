@@ -1,0 +1,335 @@
+//! Pictures (plotters, PNG), drawn with an embedded DejaVu font so that they
+//! work on a machine without system fonts. Axes always carry units.
+
+use anyhow::{anyhow, Result};
+use num_complex::Complex64;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+static FONTS: Once = Once::new();
+
+/// Registers the embedded font under the family name `sans-serif`, once.
+pub fn register_fonts() {
+    FONTS.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Italic,
+            dejavu::sans::oblique(),
+        );
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Oblique,
+            dejavu::sans::oblique(),
+        );
+    });
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("plot: {e:?}")
+}
+
+/// Line colours, one per series.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+];
+
+/// One curve of a frequency-response plot.
+pub struct Series<'a> {
+    /// Legend text.
+    pub label: String,
+    /// Frequencies, Hz.
+    pub freqs_hz: &'a [f64],
+    /// Mobility, m/(N s).
+    pub y: &'a [Complex64],
+}
+
+/// A horizontal or frequency-dependent reference level, magnitude only.
+pub struct Reference<'a> {
+    /// Legend text.
+    pub label: String,
+    /// `(freq_hz, |Y| in m/(N s))` points.
+    pub points: &'a [(f64, f64)],
+}
+
+fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in vals.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 {
+        return (lo - 1.0, hi + 1.0);
+    }
+    (lo, hi)
+}
+
+/// Magnitude (dB re 1 m/(N s)) and phase (degrees) against frequency (Hz),
+/// every series, with reference levels on the magnitude panel.
+pub fn frf(path: &Path, title: &str, series: &[Series], refs: &[Reference]) -> Result<()> {
+    register_fonts();
+    let root = BitMapBackend::new(path, (1200, 900)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, ("sans-serif", 26)).map_err(err)?;
+    let (top, bottom) = root.split_vertically(560);
+    let (f_lo, f_hi) = range(series.iter().flat_map(|s| s.freqs_hz.iter().copied()));
+    let db = |y: Complex64| 20.0 * y.norm().log10();
+    let (db_lo, db_hi) = range(
+        series
+            .iter()
+            .flat_map(|s| s.y.iter().map(|y| db(*y)))
+            .chain(
+                refs.iter()
+                    .flat_map(|r| r.points.iter().map(|p| 20.0 * p.1.log10())),
+            ),
+    );
+    let (db_lo, db_hi) = (db_lo.max(db_hi - 80.0) - 2.0, db_hi + 3.0);
+    {
+        let mut chart = ChartBuilder::on(&top)
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(80)
+            .build_cartesian_2d(f_lo..f_hi, db_lo..db_hi)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("frequency (Hz)")
+            .y_desc("|Y| (dB re 1 m/(N s))")
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18))
+            .draw()
+            .map_err(err)?;
+        for (i, s) in series.iter().enumerate() {
+            let c = PALETTE[i % PALETTE.len()];
+            chart
+                .draw_series(LineSeries::new(
+                    s.freqs_hz
+                        .iter()
+                        .zip(s.y)
+                        .filter(|(_, y)| y.norm() > 0.0)
+                        .map(|(f, y)| (*f, db(*y))),
+                    c.stroke_width(2),
+                ))
+                .map_err(err)?
+                .label(s.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+        }
+        for (i, r) in refs.iter().enumerate() {
+            let c = PALETTE[(series.len() + i) % PALETTE.len()];
+            chart
+                .draw_series(DashedLineSeries::new(
+                    r.points.iter().map(|p| (p.0, 20.0 * p.1.log10())),
+                    8,
+                    5,
+                    c.stroke_width(2),
+                ))
+                .map_err(err)?
+                .label(r.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(err)?;
+    }
+    let mut chart = ChartBuilder::on(&bottom)
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(f_lo..f_hi, -180.0..180.0)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("frequency (Hz)")
+        .y_desc("phase of Y (degrees)")
+        .y_labels(9)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .draw()
+        .map_err(err)?;
+    for (i, s) in series.iter().enumerate() {
+        let c = PALETTE[i % PALETTE.len()];
+        chart
+            .draw_series(LineSeries::new(
+                s.freqs_hz
+                    .iter()
+                    .zip(s.y)
+                    .filter(|(_, y)| y.norm() > 0.0)
+                    .map(|(f, y)| (*f, y.im.atan2(y.re).to_degrees())),
+                c.stroke_width(1),
+            ))
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// A ring mode shape for the picture: wavenumber n, radial and tangential
+/// amplitudes.
+pub struct RingShape {
+    /// Title of the panel.
+    pub title: String,
+    /// Wavenumber n.
+    pub n: usize,
+    /// Radial amplitude W (real, normalised).
+    pub w: f64,
+    /// Tangential amplitude V (real, same normalisation).
+    pub v: f64,
+}
+
+/// A plate mode shape for the picture.
+pub struct PlateShape {
+    /// Title of the panel.
+    pub title: String,
+    /// Circumferential wavenumber k_m, rad/m.
+    pub km: f64,
+    /// Transverse wavenumber k_n, rad/m.
+    pub kn: f64,
+}
+
+/// A diverging colour for `t ∈ [−1, 1]` (blue, white, red).
+pub fn diverging(t: f64) -> RGBColor {
+    let t = t.clamp(-1.0, 1.0);
+    let (r, g, b) = if t >= 0.0 {
+        (1.0, 1.0 - t, 1.0 - t)
+    } else {
+        (1.0 + t, 1.0 + t, 1.0)
+    };
+    RGBColor((r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8)
+}
+
+fn ring_panel(area: &DrawingArea<BitMapBackend, Shift>, s: &RingShape, a_m: f64) -> Result<()> {
+    let lim = 1.45 * a_m;
+    let mut chart = ChartBuilder::on(area)
+        .caption(&s.title, ("sans-serif", 16))
+        .margin(8)
+        .build_cartesian_2d(-lim..lim, -lim..lim)
+        .map_err(err)?;
+    let n_pts = 361;
+    let circle: Vec<(f64, f64)> = (0..n_pts)
+        .map(|i| {
+            let t = 2.0 * std::f64::consts::PI * i as f64 / (n_pts - 1) as f64;
+            (a_m * t.cos(), a_m * t.sin())
+        })
+        .collect();
+    chart
+        .draw_series(LineSeries::new(
+            circle,
+            RGBColor(160, 160, 160).stroke_width(1),
+        ))
+        .map_err(err)?;
+    let amp = s.w.abs().max(s.v.abs()).max(1e-30);
+    let scale = 0.3 * a_m / amp;
+    let nf = s.n as f64;
+    let shape: Vec<(f64, f64)> = (0..n_pts)
+        .map(|i| {
+            let t = 2.0 * std::f64::consts::PI * i as f64 / (n_pts - 1) as f64;
+            let r = a_m + scale * s.w * (nf * t).cos();
+            let th = t + scale * s.v * (nf * t).sin() / a_m;
+            (r * th.cos(), r * th.sin())
+        })
+        .collect();
+    chart
+        .draw_series(LineSeries::new(shape, PALETTE[0].stroke_width(3)))
+        .map_err(err)?;
+    Ok(())
+}
+
+fn plate_panel(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    s: &PlateShape,
+    lx_m: f64,
+    ly_m: f64,
+) -> Result<()> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(&s.title, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(45)
+        .build_cartesian_2d(0.0..lx_m, 0.0..ly_m)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .x_labels(4)
+        .y_labels(3)
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 13))
+        .draw()
+        .map_err(err)?;
+    let (nx, ny) = (160, 24);
+    let (dx, dy) = (lx_m / nx as f64, ly_m / ny as f64);
+    chart
+        .draw_series((0..nx).flat_map(|i| {
+            (0..ny).map(move |j| {
+                let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dy);
+                let v = (s.km * x).cos() * (s.kn * y).sin();
+                Rectangle::new(
+                    [
+                        (i as f64 * dx, j as f64 * dy),
+                        ((i + 1) as f64 * dx, (j + 1) as f64 * dy),
+                    ],
+                    diverging(v).filled(),
+                )
+            })
+        }))
+        .map_err(err)?;
+    Ok(())
+}
+
+/// The first ring and plate mode shapes: one row of ring panels, then plate
+/// panels below (the analogue of the source's Figure 3).
+pub fn mode_shapes(
+    path: &Path,
+    ring: &[RingShape],
+    a_m: f64,
+    plate: &[PlateShape],
+    lx_m: f64,
+    ly_m: f64,
+) -> Result<()> {
+    register_fonts();
+    let root = BitMapBackend::new(path, (1500, 1000)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(
+            "Mode shapes: ring (radial + tangential, deformed) and plate (cos k_m x sin k_n y)",
+            ("sans-serif", 22),
+        )
+        .map_err(err)?;
+    let (top, bottom) = root.split_vertically(320);
+    let cols = ring.len().max(1);
+    for (area, s) in top.split_evenly((1, cols)).iter().zip(ring) {
+        ring_panel(area, s, a_m)?;
+    }
+    let rows = plate.len().div_ceil(2).max(1);
+    for (area, s) in bottom.split_evenly((rows, 2)).iter().zip(plate) {
+        plate_panel(area, s, lx_m, ly_m)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}

@@ -1,0 +1,26 @@
+//! Backends that evaluate a [`ModalSet`] on a frequency grid.
+//!
+//! Every backend computes `Y(ω_i) = iω_i Σ_r R_r / (Λ_r − ω_i²)` for every
+//! bin i and nothing else; the models have already reduced themselves to a
+//! modal set.
+
+pub mod cpu;
+
+use crate::modal::ModalSet;
+use num_complex::Complex64;
+
+/// Something that evaluates modal sets.
+pub trait Backend {
+    /// A one-line description for file metadata and stderr
+    /// (`cpu-f64 (rayon, 2 threads)`, or the GPU adapter).
+    fn describe(&self) -> String;
+
+    /// `Y(ω)` in m/(N s) for every `omegas_rad_s`. `progress` is called with
+    /// the number of bins finished since its last call.
+    fn evaluate(
+        &mut self,
+        set: &ModalSet,
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> crate::error::Result<Vec<Complex64>>;
+}
