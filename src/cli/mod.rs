@@ -65,10 +65,10 @@ struct ModelArgs {
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
     /// First frequency, Hz.
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     fmin: Option<f64>,
     /// Last frequency, Hz.
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     fmax: Option<f64>,
     /// Number of frequency points.
     #[arg(long)]
@@ -93,22 +93,22 @@ struct ModelArgs {
     #[arg(long, value_enum)]
     pressure: Option<crate::model::ring::PressureForm>,
     /// Plate force position around the circumference x0, m.
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     drive_x: Option<f64>,
     /// Plate force position across the tread y0, m (default l_y/2).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     drive_y: Option<f64>,
     /// Plate response position x, m (default: the drive's).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     resp_x: Option<f64>,
     /// Plate response position y, m (default: the drive's).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     resp_y: Option<f64>,
     /// Ring force angle θ*, degrees (default 270).
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     drive_theta: Option<f64>,
     /// Ring response angle θ, degrees (default: the drive's).
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     resp_theta: Option<f64>,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "tiresweep-out")]
@@ -193,10 +193,19 @@ pub fn load_config(path: &Path) -> Result<Config> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read parameter file {}", path.display()))?;
     Config::from_toml(&text).map_err(|e| {
+        let at = e
+            .span()
+            .map(|s| {
+                let before = &text[..s.start.min(text.len())];
+                let line = before.matches('\n').count() + 1;
+                let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                format!(", line {line}, column {col}")
+            })
+            .unwrap_or_default();
         anyhow::anyhow!(
-            "parameter file {}: {}",
+            "parameter file {}{at}: {}",
             path.display(),
-            e.to_string().trim_end()
+            e.message().trim_end().replace('\n', " ")
         )
     })
 }

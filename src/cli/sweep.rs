@@ -163,6 +163,8 @@ pub(super) fn run(model: ModelChoice, plan: &Plan) -> Result<()> {
     if model.plate() {
         problems.push(plate_problem(plan)?);
     }
+    // Fail on an unwritable output path before any work.
+    let mut out = Staged::new(&plan.out)?;
     let mut backend = CpuBackend;
     let backend_desc = backend.describe();
     if !plan.quiet {
@@ -185,7 +187,6 @@ pub(super) fn run(model: ModelChoice, plan: &Plan) -> Result<()> {
         results.push(y);
     }
 
-    let mut out = Staged::new(&plan.out)?;
     for (p, y) in problems.iter().zip(&results) {
         let mut meta = vec![
             kv("tiresweep", format!("{} sweep", env!("CARGO_PKG_VERSION"))),

@@ -29,7 +29,7 @@ use std::f64::consts::PI;
 /// Plate parameters, SI units, each stiffness-like term with its own loss
 /// factor.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct PlateParams {
     /// Circumference (periodic length), m.
     pub lx_m: f64,

@@ -37,7 +37,7 @@ type C = Complex64;
 /// Ring parameters, per unit area of belt, SI units, each stiffness-like
 /// term with its own loss factor.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct RingParams {
     /// Mean radius of the belt, m.
     pub a_m: f64,

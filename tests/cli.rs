@@ -1,0 +1,249 @@
+//! The command line, run as a user runs it.
+
+use std::path::Path;
+use std::process::{Command, Output};
+use tiresweep::io::csv::parse_sweep;
+use tiresweep::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
+use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
+
+fn tiresweep(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args(args)
+        .output()
+        .expect("run tiresweep")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn sweep_writes_csvs_and_plot_that_match_the_formulas() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = tiresweep(&[
+        "sweep",
+        "--out",
+        out.to_str().unwrap(),
+        "--bins",
+        "401",
+        "--m-max",
+        "150",
+        "--n-max",
+        "9",
+        "--ring-n-max",
+        "60",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["ring.csv", "plate.csv", "mobility.png"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let png = std::fs::read(out.join("mobility.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+
+    let p = PlateParams::reference();
+    let c = PlatePoint {
+        x_m: 0.0,
+        y_m: p.ly_m / 2.0,
+    };
+    let t = Truncation {
+        m_max: 150,
+        n_max: 9,
+    };
+    let text = std::fs::read_to_string(out.join("plate.csv")).unwrap();
+    assert!(
+        text.contains("# units:") && text.contains("m/(N s)") && text.contains("dB re 1 m/(N s)")
+    );
+    assert!(text.lines().any(|l| l == "freq_hz,re,im,mag_db,phase_deg"));
+    let rows = parse_sweep(&text).unwrap();
+    assert_eq!(rows.len(), 401);
+    let mut worst: f64 = 0.0;
+    for (f, y) in &rows[1..] {
+        let expect =
+            plate::mobility_direct(&p, t, Basis::Full, c, c, 2.0 * std::f64::consts::PI * f);
+        worst = worst.max((y - expect).norm() / expect.norm());
+    }
+    assert!(worst < 1e-9, "plate CSV vs physics.md formula: {worst}");
+
+    let r = RingParams::reference();
+    let pts = RingPoints {
+        drive_rad: 1.5 * std::f64::consts::PI,
+        resp_rad: 1.5 * std::f64::consts::PI,
+    };
+    let rows = parse_sweep(&std::fs::read_to_string(out.join("ring.csv")).unwrap()).unwrap();
+    let mut worst: f64 = 0.0;
+    for (f, y) in &rows[1..] {
+        let expect = ring::mobility_direct(
+            &r,
+            PressureForm::Prestress,
+            60,
+            pts,
+            2.0 * std::f64::consts::PI * f,
+        );
+        worst = worst.max((y - expect).norm() / expect.norm());
+    }
+    assert!(worst < 1e-9, "ring CSV vs direct 2x2 inverse: {worst}");
+}
+
+#[test]
+fn modes_lists_the_seven_flexural_ring_modes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("m");
+    let o = tiresweep(&["modes", "--out", out.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("modes.png").is_file());
+    let text = std::fs::read_to_string(out.join("modes.csv")).unwrap();
+    assert!(text
+        .lines()
+        .any(|l| l == "model,circ_order,trans_order,branch,freq_hz,loss_factor"));
+    let flex: Vec<(usize, f64)> = text
+        .lines()
+        .filter(|l| l.starts_with("ring,") && l.contains(",flexural,"))
+        .map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            (v[1].parse().unwrap(), v[4].parse().unwrap())
+        })
+        .collect();
+    for n in 1..=7 {
+        let f = flex
+            .iter()
+            .find(|(k, _)| *k == n)
+            .map(|x| x.1)
+            .expect("mode listed");
+        assert!((140.0..=355.0).contains(&f), "n = {n}: {f} Hz");
+    }
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("flexural") && stdout.contains("breathing") && stdout.contains("plate")
+    );
+}
+
+#[test]
+fn params_prints_a_file_that_sweep_accepts() {
+    let o = tiresweep(&["params"]);
+    assert!(o.status.success());
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tire.toml");
+    std::fs::write(&file, &o.stdout).unwrap();
+    let out = dir.path().join("o");
+    let o = tiresweep(&[
+        "sweep",
+        "--params",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--bins",
+        "11",
+        "--model",
+        "ring",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("ring.csv").is_file() && !out.join("plate.csv").exists());
+}
+
+fn assert_refused(args: &[&str], needle: &str, out: &Path) {
+    let o = tiresweep(args);
+    let e = stderr(&o);
+    assert!(!o.status.success(), "{args:?} should fail");
+    assert!(
+        e.contains(needle),
+        "{args:?}: stderr {e:?} should name {needle:?}"
+    );
+    assert_eq!(e.trim().lines().count(), 1, "one clear message: {e:?}");
+    if out.exists() {
+        assert_eq!(
+            std::fs::read_dir(out).unwrap().count(),
+            0,
+            "{args:?} left files in {}",
+            out.display()
+        );
+    }
+}
+
+#[test]
+fn bad_input_is_refused_cleanly_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("never");
+    let o = out.to_str().unwrap();
+    let file = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let unknown = file("unknown.toml", "[plate]\nbx_nm = 10.0\nfoo = 1\n");
+    assert_refused(&["sweep", "--params", &unknown, "--out", o], "foo", &out);
+    assert_refused(&["sweep", "--params", &unknown, "--out", o], "line 3", &out);
+    let malformed = file("malformed.toml", "[plate\nbx_nm = \n");
+    assert_refused(
+        &["sweep", "--params", &malformed, "--out", o],
+        "malformed.toml",
+        &out,
+    );
+    let negative = file("negative.toml", "[ring]\nd_nm = -27.6\n");
+    assert_refused(
+        &["sweep", "--params", &negative, "--out", o],
+        "ring.d_nm",
+        &out,
+    );
+    assert_refused(
+        &["sweep", "--params", "/nonexistent/tire.toml", "--out", o],
+        "/nonexistent/tire.toml",
+        &out,
+    );
+    assert_refused(&["sweep", "--fmax", "NaN", "--out", o], "fmax", &out);
+    assert_refused(&["sweep", "--fmin", "-5", "--out", o], "fmin", &out);
+    assert_refused(
+        &["sweep", "--fmin", "500", "--fmax", "100", "--out", o],
+        "fmax",
+        &out,
+    );
+    assert_refused(
+        &["sweep", "--fmin", "100", "--fmax", "100", "--out", o],
+        "fmax",
+        &out,
+    );
+    assert_refused(&["sweep", "--bins", "0", "--out", o], "bins", &out);
+    assert_refused(&["sweep", "--log", "--out", o], "fmin", &out);
+    assert_refused(
+        &["sweep", "--drive-y", "0.5", "--out", o],
+        "plate_drive.y_m",
+        &out,
+    );
+    assert_refused(
+        &[
+            "sweep",
+            "--m-max",
+            "100000000000",
+            "--n-max",
+            "100000",
+            "--out",
+            o,
+        ],
+        "--m-max",
+        &out,
+    );
+    assert_refused(
+        &[
+            "sweep",
+            "--ring-n-max",
+            "18446744073709551615",
+            "--model",
+            "ring",
+            "--out",
+            o,
+        ],
+        "--ring-n-max",
+        &out,
+    );
+    assert!(!out.exists(), "nothing may be created on bad input");
+    // Unwritable output: a path below a regular file.
+    let blocker = file("blocker", "x");
+    let below = format!("{blocker}/out");
+    assert_refused(
+        &["sweep", "--bins", "5", "--out", &below],
+        "blocker",
+        Path::new(&below),
+    );
+}

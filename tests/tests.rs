@@ -1,0 +1,10 @@
+//! One integration-test binary (link times with wgpu are long).
+
+mod common;
+
+mod cli;
+mod cpu;
+mod infinite;
+mod params;
+mod plate;
+mod ring;
