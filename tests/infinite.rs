@@ -81,7 +81,8 @@ fn large_damped_plate_approaches_the_infinite_plate() {
     // term: waves reflected from the edges come back attenuated by
     // exp(−η k l / 4) ≈ 1e-3 at 1 kHz, and the truncation (k up to about
     // 1900 rad/m, twenty times the bending wavenumber) leaves a tail below
-    // 0.5 %. Tolerance: 2 % of |Y_∞| on the real and the imaginary part.
+    // 0.5 %. Tolerance: 0.5 % of |Y_∞| on the real and the imaginary part
+    // (measured: at most 0.18 %).
     let mut p = PlateParams::reference();
     (p.lx_m, p.ly_m) = (6.0, 3.0);
     (p.eta_bx, p.eta_by, p.eta_bxy, p.eta_tx, p.eta_ty, p.eta_s) = (0.1, 0.1, 0.1, 0.1, 0.1, 0.1);
