@@ -15,3 +15,4 @@ pub mod model;
 pub mod params;
 pub mod plot;
 pub mod sweep;
+pub mod verify;

@@ -4,6 +4,7 @@ mod common;
 
 mod cli;
 mod cpu;
+mod gpu;
 mod infinite;
 mod params;
 mod plate;

@@ -5,6 +5,7 @@
 //! modal set.
 
 pub mod cpu;
+pub mod gpu;
 
 use crate::modal::ModalSet;
 use num_complex::Complex64;

@@ -1,0 +1,44 @@
+// naive_sum.wgsl: the baseline, one invocation per bin looping over every
+// mode, plain f32 summation. Used by the benchmark as the reference
+// throughput and by a test that shows why the engine splits the mode range
+// (a driver may stop long loops silently). Not used for results.
+//
+// CPU twin: src/sweep/gpu/twin/naive_sum.rs (same bindings, same result).
+// Keep `Params` in sync with src/sweep/gpu/layout.rs.
+//
+//   out[b] = Σ_r R̂_r / (Λ̂_r − ŵ_b²)
+
+struct Params {
+    n_modes: u32,
+    n_bins: u32,
+    modes_per_chunk: u32,
+    n_chunks: u32,
+    guard: f32,
+    accumulate: u32,
+    pad0: u32,
+    pad1: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> modes: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> modes_lo: array<f32>;
+@group(0) @binding(3) var<storage, read> omega2: array<vec2<f32>>;
+@group(0) @binding(4) var<storage, read_write> out: array<vec2<f32>>;
+
+@compute @workgroup_size(256)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let bin = gid.x;
+    if (bin >= params.n_bins) {
+        return;
+    }
+    let w2 = omega2[bin];
+    var s = vec2<f32>(0.0, 0.0);
+    for (var r = 0u; r < params.n_modes; r++) {
+        let m = modes[r];
+        let dr = (m.x - w2.x) + (modes_lo[r] - w2.y);
+        let di = m.y;
+        let inv = 1.0 / (dr * dr + di * di);
+        s += vec2<f32>((m.z * dr + m.w * di) * inv, (m.w * dr - m.z * di) * inv);
+    }
+    out[bin] = s;
+}

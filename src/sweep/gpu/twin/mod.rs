@@ -1,0 +1,114 @@
+//! CPU twins of the shaders: one file per shader, same name, same
+//! bindings, same result, as plain sequential loops (the twin mirrors what a
+//! kernel computes, not how its invocations share the work).
+//!
+//! [`evaluate_f32`] and [`evaluate_f64`] drive the twins through the same
+//! packing ([`super::pack`]) and the same batch plan ([`super::plan`]) as
+//! the GPU, so packing, indexing and batching are tested without a GPU.
+
+pub mod modal_sum;
+pub mod modal_sum_f64;
+pub mod naive_sum;
+pub mod reduce;
+pub mod reduce_f64;
+
+use super::layout::Params;
+use super::pack::{self, Scale};
+use super::plan::{Limits, Plan, Sizes};
+use crate::error::Result;
+use crate::modal::ModalSet;
+use num_complex::Complex64;
+
+/// Buffer element sizes of the f32 kernels.
+pub const SIZES_F32: Sizes = Sizes {
+    mode: 16,
+    partial: 8,
+    acc: 16,
+};
+/// Buffer element sizes of the f64 kernels.
+pub const SIZES_F64: Sizes = Sizes {
+    mode: 32,
+    partial: 16,
+    acc: 16,
+};
+
+/// Neumaier's compensated step, written as the shaders write it
+/// (`guard` = 1).
+#[inline]
+pub fn neumaier(s: &mut [f32; 2], c: &mut [f32; 2], t: [f32; 2]) {
+    for k in 0..2 {
+        let sum = s[k] + t[k];
+        c[k] += if s[k].abs() >= t[k].abs() {
+            (s[k] - sum) + t[k]
+        } else {
+            (t[k] - sum) + s[k]
+        };
+        s[k] = sum;
+    }
+}
+
+/// The f32 engine, run on the twins: `Y(ω)` for every bin.
+pub fn evaluate_f32(
+    set: &ModalSet,
+    omegas: &[f64],
+    modes_per_chunk: u64,
+    limits: Limits,
+) -> Result<Vec<Complex64>> {
+    let scale = Scale::new(set, omegas);
+    let plan = Plan::new(set.len(), omegas.len(), modes_per_chunk, limits, SIZES_F32);
+    let mut out = Vec::with_capacity(omegas.len());
+    for bins in &plan.bin_batches {
+        let omega2 = pack::omega2_f32(&omegas[bins.clone()], &scale);
+        let mut acc = vec![[0.0f32; 4]; bins.len()];
+        for (i, modes) in plan.mode_batches.iter().enumerate() {
+            let (hi, lo) = pack::modes_f32(set, modes.clone(), &scale)?;
+            let params = Params {
+                n_modes: modes.len() as u32,
+                n_bins: bins.len() as u32,
+                modes_per_chunk: plan.modes_per_chunk as u32,
+                n_chunks: plan.chunks(modes.len()) as u32,
+                guard: 1.0,
+                accumulate: (i > 0) as u32,
+                ..Params::default()
+            };
+            let mut partials = vec![[0.0f32; 2]; params.n_chunks as usize * bins.len()];
+            modal_sum::main(&params, &hi, &lo, &omega2, &mut partials);
+            reduce::main(&params, &partials, &mut acc);
+        }
+        out.extend(pack::unpack_f32(&acc, &omegas[bins.clone()], &scale));
+    }
+    Ok(out)
+}
+
+/// The f64 engine, run on the twins.
+pub fn evaluate_f64(
+    set: &ModalSet,
+    omegas: &[f64],
+    modes_per_chunk: u64,
+    limits: Limits,
+) -> Vec<Complex64> {
+    let scale = Scale::new(set, omegas);
+    let plan = Plan::new(set.len(), omegas.len(), modes_per_chunk, limits, SIZES_F64);
+    let mut out = Vec::with_capacity(omegas.len());
+    for bins in &plan.bin_batches {
+        let omega2 = pack::omega2_f64(&omegas[bins.clone()], &scale);
+        let mut acc = vec![[0.0f64; 2]; bins.len()];
+        for (i, modes) in plan.mode_batches.iter().enumerate() {
+            let m = pack::modes_f64(set, modes.clone(), &scale);
+            let params = Params {
+                n_modes: modes.len() as u32,
+                n_bins: bins.len() as u32,
+                modes_per_chunk: plan.modes_per_chunk as u32,
+                n_chunks: plan.chunks(modes.len()) as u32,
+                guard: 1.0,
+                accumulate: (i > 0) as u32,
+                ..Params::default()
+            };
+            let mut partials = vec![[0.0f64; 2]; params.n_chunks as usize * bins.len()];
+            modal_sum_f64::main(&params, &m, &omega2, &mut partials);
+            reduce_f64::main(&params, &partials, &mut acc);
+        }
+        out.extend(pack::unpack_f64(&acc, &omegas[bins.clone()], &scale));
+    }
+    out
+}
