@@ -76,5 +76,97 @@ fn bench_cpu(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_cpu);
+fn bench_gpu(c: &mut Criterion) {
+    use tiresweep::sweep::gpu::{GpuContext, Options, Precision};
+    let mut ctx = match GpuContext::new() {
+        Ok(ctx) => ctx,
+        Err(e) => {
+            println!("gpu benchmarks skipped: {e}");
+            return;
+        }
+    };
+    println!(
+        "gpu adapter: {} (timestamps: {}, f64: {})",
+        ctx.describe(),
+        ctx.has_timestamps(),
+        ctx.has_f64()
+    );
+    let mut g = c.benchmark_group("gpu");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(5))
+        .warm_up_time(Duration::from_secs(1));
+    for (m_max, n_max, bins) in SIZES {
+        let (set, omegas) = problem(m_max, n_max, bins);
+        let pairs = set.len() as f64 * bins as f64;
+        g.throughput(Throughput::Elements(pairs as u64));
+        let id = format!("{}modes_x_{}bins", set.len(), bins);
+        for (label, precision) in [("f32", Precision::F32), ("f64", Precision::F64)] {
+            if precision == Precision::F64 && !ctx.has_f64() {
+                continue;
+            }
+            let opts = Options {
+                precision,
+                ..Options::default()
+            };
+            g.bench_with_input(
+                BenchmarkId::new(format!("plate_{label}_dispatch_readback"), &id),
+                &(),
+                |b, _| {
+                    b.iter_custom(|iters| {
+                        let t0 = std::time::Instant::now();
+                        let mut inv = 0;
+                        for _ in 0..iters {
+                            let (y, t) = ctx.evaluate(&set, &omegas, opts, &|_| {}).unwrap();
+                            inv = t.invocations;
+                            std::hint::black_box(y);
+                        }
+                        let el = t0.elapsed();
+                        report(
+                            &format!("gpu {label} {id} dispatch+readback ({inv} invocations)"),
+                            pairs,
+                            el.as_secs_f64() / iters as f64,
+                        );
+                        el
+                    })
+                },
+            );
+            if ctx.has_timestamps() {
+                let opts = Options {
+                    timestamps: true,
+                    ..opts
+                };
+                let (_, t) = ctx.evaluate(&set, &omegas, opts, &|_| {}).unwrap();
+                if let Some(k) = t.kernel_s {
+                    report(
+                        &format!("gpu {label} {id} dispatch alone (timestamps)"),
+                        pairs,
+                        k,
+                    );
+                }
+            }
+        }
+        g.bench_with_input(
+            BenchmarkId::new("plate_f32_naive_one_invocation_per_bin", &id),
+            &(),
+            |b, _| {
+                b.iter_custom(|iters| {
+                    let t0 = std::time::Instant::now();
+                    for _ in 0..iters {
+                        std::hint::black_box(ctx.evaluate_naive(&set, &omegas).unwrap());
+                    }
+                    let el = t0.elapsed();
+                    report(
+                        &format!("gpu naive baseline {id} (wrong past the loop cap on lavapipe)"),
+                        pairs,
+                        el.as_secs_f64() / iters as f64,
+                    );
+                    el
+                })
+            },
+        );
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_cpu, bench_gpu);
 criterion_main!(benches);

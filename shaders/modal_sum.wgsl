@@ -1,5 +1,5 @@
 // modal_sum.wgsl: f32 partial modal sums, one chunk of modes per workgroup
-// row, one frequency bin per invocation.
+// row, four frequency bins per invocation.
 //
 // CPU twin: src/sweep/gpu/twin/modal_sum.rs (same bindings, same result).
 // Keep `Params` in sync with src/sweep/gpu/layout.rs (checked by a test
@@ -10,9 +10,11 @@
 //
 //   partials[k * n_bins + b] = Σ_{r in chunk k} R̂_r / (Λ̂_r − ŵ_b²)
 //
-// summed with Neumaier's compensated summation. Dispatch: x = bins / 256,
-// y = chunks. Every loop runs at most modes_per_chunk / 256 times (outer)
-// and 256 times (inner), far below any driver's iteration cap.
+// summed in blocks of 32 terms whose sums join a Neumaier-compensated
+// total. Each invocation evaluates 4 bins (bin0 + k * 256), which reuses
+// every mode load four times. Dispatch: x = bins / 1024, y = chunks. The
+// loops run modes_per_chunk / 32 and 32 times, far below any driver's
+// iteration cap.
 
 struct Params {
     n_modes: u32,
@@ -38,50 +40,78 @@ struct Params {
 @group(0) @binding(4) var<storage, read_write> partials: array<vec2<f32>>;
 
 const WG: u32 = 256u;
+// Bins per invocation: bins wid.x * 1024 + k * 256 + lid.x, k = 0..3.
+const BPI: u32 = 4u;
+// Terms added plainly before their block sum joins the compensated total.
+const BLOCK: u32 = 32u;
 
-var<workgroup> tile: array<vec4<f32>, WG>;
-var<workgroup> tile_lo: array<f32, WG>;
+fn term(m: vec4<f32>, lo: f32, w2: vec2<f32>) -> vec2<f32> {
+    let dr = (m.x - w2.x) + (lo - w2.y);
+    let di = m.y;
+    let inv = 1.0 / (dr * dr + di * di);
+    return vec2<f32>((m.z * dr + m.w * di) * inv, (m.w * dr - m.z * di) * inv);
+}
+
+// Neumaier: s + b, with the lost low part kept in c.
+fn neumaier(s: ptr<function, vec2<f32>>, c: ptr<function, vec2<f32>>, b: vec2<f32>, g: f32) {
+    let sum = *s + b;
+    let big = abs(*s) >= abs(b);
+    *c += select((b - sum * g) + *s, (*s - sum * g) + b, big);
+    *s = sum;
+}
+
+fn load_w2(bin: u32) -> vec2<f32> {
+    if (bin < params.n_bins) {
+        return omega2[bin];
+    }
+    return vec2<f32>(0.0, 0.0);
+}
+
+fn store(chunk: u32, bin: u32, v: vec2<f32>) {
+    if (bin < params.n_bins) {
+        partials[chunk * params.n_bins + bin] = v;
+    }
+}
 
 @compute @workgroup_size(256)
 fn main(
     @builtin(local_invocation_id) lid: vec3<u32>,
     @builtin(workgroup_id) wid: vec3<u32>,
 ) {
-    let bin = wid.x * WG + lid.x;
+    let bin0 = wid.x * WG * BPI + lid.x;
     let chunk = wid.y;
     let start = chunk * params.modes_per_chunk;
     let end = min(start + params.modes_per_chunk, params.n_modes);
     let g = params.guard;
-    var w2 = vec2<f32>(0.0, 0.0);
-    if (bin < params.n_bins) {
-        w2 = omega2[bin];
-    }
-    var s = vec2<f32>(0.0, 0.0);
-    var c = vec2<f32>(0.0, 0.0);
-    for (var base = start; base < end; base += WG) {
-        let r = base + lid.x;
-        if (r < end) {
-            tile[lid.x] = modes[r];
-            tile_lo[lid.x] = modes_lo[r];
+    let w0 = load_w2(bin0);
+    let w1 = load_w2(bin0 + WG);
+    let w2 = load_w2(bin0 + 2u * WG);
+    let w3 = load_w2(bin0 + 3u * WG);
+    var s0 = vec2<f32>(0.0); var c0 = vec2<f32>(0.0);
+    var s1 = vec2<f32>(0.0); var c1 = vec2<f32>(0.0);
+    var s2 = vec2<f32>(0.0); var c2 = vec2<f32>(0.0);
+    var s3 = vec2<f32>(0.0); var c3 = vec2<f32>(0.0);
+    for (var base = start; base < end; base += BLOCK) {
+        let stop = min(base + BLOCK, end);
+        var b0 = vec2<f32>(0.0);
+        var b1 = vec2<f32>(0.0);
+        var b2 = vec2<f32>(0.0);
+        var b3 = vec2<f32>(0.0);
+        for (var r = base; r < stop; r++) {
+            let m = modes[r];
+            let lo = modes_lo[r];
+            b0 += term(m, lo, w0);
+            b1 += term(m, lo, w1);
+            b2 += term(m, lo, w2);
+            b3 += term(m, lo, w3);
         }
-        workgroupBarrier();
-        let count = min(WG, end - base);
-        for (var j = 0u; j < count; j++) {
-            let m = tile[j];
-            let dr = (m.x - w2.x) + (tile_lo[j] - w2.y);
-            let di = m.y;
-            let inv = 1.0 / (dr * dr + di * di);
-            let t = vec2<f32>((m.z * dr + m.w * di) * inv, (m.w * dr - m.z * di) * inv);
-            // Neumaier: t_sum = s + t, with the lost low part kept in c.
-            let sum = s + t;
-            let big = abs(s) >= abs(t);
-            let lost = select((t - sum * g) + s, (s - sum * g) + t, big);
-            c += lost;
-            s = sum;
-        }
-        workgroupBarrier();
+        neumaier(&s0, &c0, b0, g);
+        neumaier(&s1, &c1, b1, g);
+        neumaier(&s2, &c2, b2, g);
+        neumaier(&s3, &c3, b3, g);
     }
-    if (bin < params.n_bins) {
-        partials[chunk * params.n_bins + bin] = s + c;
-    }
+    store(chunk, bin0, s0 + c0);
+    store(chunk, bin0 + WG, s1 + c1);
+    store(chunk, bin0 + 2u * WG, s2 + c2);
+    store(chunk, bin0 + 3u * WG, s3 + c3);
 }

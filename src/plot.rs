@@ -333,3 +333,80 @@ pub fn mode_shapes(
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// One error curve against frequency.
+pub struct ErrorCurve<'a> {
+    /// Legend text.
+    pub label: String,
+    /// Frequencies, Hz.
+    pub freqs_hz: &'a [f64],
+    /// Errors, dimensionless.
+    pub values: &'a [f64],
+}
+
+/// Errors against frequency on a logarithmic axis, with the tolerance as a
+/// dashed line.
+pub fn errors(path: &Path, title: &str, curves: &[ErrorCurve], tolerance: f64) -> Result<()> {
+    register_fonts();
+    let root = BitMapBackend::new(path, (1200, 700)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (f_lo, f_hi) = range(curves.iter().flat_map(|c| c.freqs_hz.iter().copied()));
+    let floor = 1e-18;
+    let (lo, hi) = range(
+        curves
+            .iter()
+            .flat_map(|c| c.values.iter().copied().filter(|v| *v > floor))
+            .chain([tolerance]),
+    );
+    let (lo, hi) = (lo.max(floor) / 3.0, hi * 3.0);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(90)
+        .build_cartesian_2d(f_lo..f_hi, (lo..hi).log_scale())
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("frequency (Hz)")
+        .y_desc("error (1)")
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .draw()
+        .map_err(err)?;
+    for (i, c) in curves.iter().enumerate() {
+        let col = PALETTE[i % PALETTE.len()];
+        chart
+            .draw_series(LineSeries::new(
+                c.freqs_hz
+                    .iter()
+                    .zip(c.values)
+                    .map(|(f, v)| (*f, v.max(lo))),
+                col.stroke_width(1),
+            ))
+            .map_err(err)?
+            .label(c.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+    }
+    chart
+        .draw_series(DashedLineSeries::new(
+            [(f_lo, tolerance), (f_hi, tolerance)],
+            8,
+            5,
+            BLACK.stroke_width(2),
+        ))
+        .map_err(err)?
+        .label(format!("tolerance {tolerance:e} (condition-normalised)"))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}

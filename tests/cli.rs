@@ -247,3 +247,151 @@ fn bad_input_is_refused_cleanly_and_writes_nothing() {
         Path::new(&below),
     );
 }
+
+fn gpu_available() -> bool {
+    let ok = tiresweep::sweep::gpu::GpuContext::new().is_ok();
+    if !ok {
+        assert!(
+            !tiresweep::sweep::gpu::gpu_required(),
+            "TIRESWEEP_REQUIRE_GPU=1 but no adapter"
+        );
+        eprintln!("SKIPPED: no GPU adapter");
+    }
+    ok
+}
+
+#[test]
+fn verify_reports_errors_within_tolerance_and_writes_its_files() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("v");
+    let o = tiresweep(&[
+        "verify",
+        "--out",
+        out.to_str().unwrap(),
+        "--bins",
+        "512",
+        "--m-max",
+        "999",
+        "--n-max",
+        "20",
+        "--quiet",
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}\n{stdout}", stderr(&o));
+    assert!(
+        stdout.contains("condition-normalised error") && stdout.contains("pairs/s"),
+        "{stdout}"
+    );
+    for f in ["verify.csv", "verify.png", "verify.txt"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // A tolerance nobody can meet fails, naming it.
+    let o = tiresweep(&[
+        "verify",
+        "--out",
+        out.to_str().unwrap(),
+        "--bins",
+        "64",
+        "--m-max",
+        "99",
+        "--n-max",
+        "5",
+        "--tol-cond",
+        "1e-30",
+        "-q",
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("condition-normalised error"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn sweep_on_the_gpu_matches_the_cpu_csv() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let run = |backend: &str, precision: &str| {
+        let out = dir.path().join(format!("{backend}-{precision}"));
+        let o = tiresweep(&[
+            "sweep",
+            "--backend",
+            backend,
+            "--precision",
+            precision,
+            "--out",
+            out.to_str().unwrap(),
+            "--bins",
+            "300",
+            "--m-max",
+            "300",
+            "--n-max",
+            "15",
+            "-q",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(out.join("plate.csv")).unwrap();
+        let backend_line = text
+            .lines()
+            .find(|l| l.starts_with("# backend:"))
+            .unwrap()
+            .to_string();
+        (parse_sweep(&text).unwrap(), backend_line)
+    };
+    let (cpu, cpu_line) = run("cpu", "f32");
+    let (gpu, gpu_line) = run("gpu", "f32");
+    let (gpu64, _) = run("gpu", "f64");
+    assert!(cpu_line.contains("cpu-f64"), "{cpu_line}");
+    assert!(gpu_line.contains("gpu-f32 on "), "{gpu_line}");
+    for ((a, b), c) in cpu.iter().zip(&gpu).zip(&gpu64) {
+        assert_eq!(a.0, b.0);
+        if a.0 > 0.0 {
+            assert!(
+                (a.1 - b.1).norm() < 1e-5 * a.1.norm(),
+                "{} Hz: {} vs {}",
+                a.0,
+                a.1,
+                b.1
+            );
+            assert!(
+                (a.1 - c.1).norm() < 1e-12 * a.1.norm(),
+                "{} Hz: {} vs {}",
+                a.0,
+                a.1,
+                c.1
+            );
+        }
+    }
+}
+
+#[test]
+fn gpu_backend_without_adapter_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("none");
+    let o = Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args([
+            "sweep",
+            "--backend",
+            "gpu",
+            "--out",
+            out.to_str().unwrap(),
+            "--bins",
+            "8",
+        ])
+        .env("WGPU_ADAPTER_NAME", "no-such-adapter-anywhere")
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("--backend gpu") && e.contains("no-such-adapter-anywhere"),
+        "{e}"
+    );
+    assert!(!out.exists());
+}

@@ -251,6 +251,48 @@ fn gpu_matches_reference_beyond_65536_modes() {
 }
 
 #[test]
+fn reference_plate_with_a_million_pairs_meets_the_f32_tolerances() {
+    with_gpu(
+        "reference_plate_with_a_million_pairs_meets_the_f32_tolerances",
+        |ctx| {
+            // The acceptance problem: reference tire plate, point mobility at the
+            // belt centre, (m_max, n_max) = (24999, 40) = 1e6 pairs, 4096 bins
+            // over 0..2000 Hz.
+            let p = PlateParams::reference();
+            let c = PlatePoint {
+                x_m: 0.0,
+                y_m: p.ly_m / 2.0,
+            };
+            let set = plate::modal_set(
+                &p,
+                Truncation {
+                    m_max: 24_999,
+                    n_max: 40,
+                },
+                Basis::Full,
+                c,
+                c,
+            );
+            assert_eq!(set.len(), 1_000_000);
+            let w: Vec<f64> = (0..4096)
+                .map(|i| omega(2000.0 * i as f64 / 4095.0))
+                .collect();
+            let reference = cpu::evaluate(&set, &w, &|_| {});
+            let (y, t) = ctx.evaluate(&set, &w, Options::default(), &|_| {}).unwrap();
+            let s = bin_errors(&set, &w, &y, &reference).stats();
+            eprintln!(
+                "reference plate 1e6 x 4096 on {}: {s:?}, {:.3} s, {} invocations",
+                ctx.describe(),
+                t.wall_s,
+                t.invocations
+            );
+            assert!(s.max_cond <= 5e-6, "{s:?}");
+            assert!(s.rms_rel <= 1e-5, "{s:?}");
+        },
+    );
+}
+
+#[test]
 fn gpu_matches_reference_beyond_65535_workgroups_of_bins() {
     with_gpu(
         "gpu_matches_reference_beyond_65535_workgroups_of_bins",

@@ -260,3 +260,19 @@ fn centre_point_does_not_see_even_transverse_orders() {
     let f2 = p.cut_on_rad_s(2) / (2.0 * PI);
     assert!((350.0..450.0).contains(&f2), "n = 2 cut-on {f2} Hz");
 }
+
+#[test]
+fn reduced_trig_is_exact_at_nodes_and_agrees_elsewhere() {
+    use tiresweep::model::{cos_pi, sin_pi};
+    for k in -50..50 {
+        assert_eq!(sin_pi(k as f64), 0.0);
+        assert_eq!(cos_pi(k as f64 + 0.5), 0.0);
+        assert_eq!(cos_pi(k as f64).abs(), 1.0);
+    }
+    let mut r = rng(9);
+    for _ in 0..10_000 {
+        let t: f64 = r.gen_range(-100.0..100.0);
+        assert!((sin_pi(t) - (PI * t).sin()).abs() < 1e-13, "{t}");
+        assert!((cos_pi(t) - (PI * t).cos()).abs() < 1e-13, "{t}");
+    }
+}

@@ -1,8 +1,12 @@
 //! The command line: argument parsing, the validated plan, progress bars,
 //! files. This is the outer layer; it alone touches files and the terminal.
 
+mod backend;
 mod modes;
 mod sweep;
+mod verify;
+
+pub use backend::{BackendChoice, BackendPlan};
 
 use crate::error::Error;
 use crate::params::Config;
@@ -35,6 +39,10 @@ enum Command {
     /// Prints the default parameter file (the reference tire), units in
     /// comments.
     Params,
+    /// Runs the f64 CPU reference and the GPU on the same problems (plate and
+    /// ring) and reports their errors and speeds; exits non-zero when a
+    /// tolerance is exceeded.
+    Verify(verify::VerifyArgs),
 }
 
 /// Which model to run.
@@ -58,7 +66,7 @@ impl ModelChoice {
 }
 
 /// Options shared by every command that builds a model.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 struct ModelArgs {
     /// Parameter file (TOML); see `tiresweep params`. Default: the reference
     /// tire.
@@ -116,6 +124,14 @@ struct ModelArgs {
     /// No progress bars, no summary on stderr.
     #[arg(long, short)]
     quiet: bool,
+    /// Where the modal sums run: auto (a hardware GPU adapter when one
+    /// exists, else the CPU), cpu (f64 reference) or gpu (any adapter,
+    /// software ones included; an error when there is none).
+    #[arg(long, value_enum, default_value = "auto")]
+    backend: BackendChoice,
+    /// GPU arithmetic: f32 (compensated) or f64 (needs SHADER_F64).
+    #[arg(long, value_enum, default_value = "f32")]
+    precision: crate::sweep::gpu::Precision,
 }
 
 #[derive(Debug, Args)]
@@ -144,6 +160,8 @@ pub struct Plan {
     pub quiet: bool,
     /// The parameter file's path, for metadata.
     pub params_source: String,
+    /// Backend choice.
+    pub backend: BackendPlan,
 }
 
 impl ModelArgs {
@@ -178,6 +196,10 @@ impl ModelArgs {
             out: self.out.clone(),
             quiet: self.quiet,
             params_source,
+            backend: BackendPlan {
+                choice: self.backend,
+                precision: self.precision,
+            },
         })
     }
 }
@@ -264,6 +286,7 @@ where
     match cli.command {
         Command::Sweep(a) => sweep::run(a.model, &a.common.plan()?),
         Command::Modes(a) => modes::run(&a.common.plan()?),
+        Command::Verify(a) => verify::run(a),
         Command::Params => {
             print!("{}", crate::params::default_toml());
             Ok(())

@@ -6,7 +6,7 @@ use crate::io::{csv, Staged};
 use crate::modal::ModalSet;
 use crate::model::{infinite, plate, ring};
 use crate::plot;
-use crate::sweep::{cpu::CpuBackend, Backend};
+use crate::sweep::Backend;
 use anyhow::Result;
 use num_complex::Complex64;
 use std::time::Instant;
@@ -165,14 +165,11 @@ pub(super) fn run(model: ModelChoice, plan: &Plan) -> Result<()> {
     }
     // Fail on an unwritable output path before any work.
     let mut out = Staged::new(&plan.out)?;
-    let mut backend = CpuBackend;
+    let mut backend = plan.backend.open(plan.quiet)?;
     let backend_desc = backend.describe();
-    if !plan.quiet {
-        eprintln!("backend: {backend_desc}");
-    }
     let mut results = Vec::new();
     for p in &problems {
-        let (y, secs) = evaluate(&mut backend, p, &omegas, plan.quiet)?;
+        let (y, secs) = evaluate(backend.as_mut(), p, &omegas, plan.quiet)?;
         if !plan.quiet {
             let pairs = p.set.len() as f64 * omegas.len() as f64;
             eprintln!(

@@ -26,3 +26,32 @@ pub fn freq_and_loss(lambda: Complex64) -> (f64, f64) {
     };
     (f, eta)
 }
+
+/// `sin(π t)` with the argument reduced exactly first, so that integer `t`
+/// gives exactly 0 and large `t` loses no phase (a node of a mode shape
+/// stays a node).
+pub fn sin_pi(t: f64) -> f64 {
+    use std::f64::consts::PI;
+    // r ∈ [−1, 1], exact.
+    let r = t - 2.0 * (t / 2.0).round();
+    let a = r.abs();
+    // sin(π a) = sin(π (1 − a)); 1 − a is exact for a ∈ [1/2, 1].
+    let s = if a > 0.5 {
+        (PI * (1.0 - a)).sin()
+    } else {
+        (PI * a).sin()
+    };
+    s.copysign(r)
+}
+
+/// `cos(π t)` with the argument reduced exactly first (see [`sin_pi`]).
+pub fn cos_pi(t: f64) -> f64 {
+    use std::f64::consts::PI;
+    let a = (t - 2.0 * (t / 2.0).round()).abs();
+    if a < 0.25 {
+        (PI * a).cos()
+    } else {
+        // cos(π a) = sin(π (1/2 − a)); 1/2 − a is exact for a ∈ [1/4, 1].
+        (PI * (0.5 - a)).sin()
+    }
+}

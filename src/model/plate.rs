@@ -19,7 +19,7 @@
 //! (cos + sin, rotation invariant) basis or `c_m = cos(k_m x) cos(k_m x0)`
 //! in the source's cosine-only basis.
 
-use super::damped;
+use super::{cos_pi, damped, sin_pi};
 use crate::error::{self, Result};
 use crate::modal::ModalSet;
 use num_complex::Complex64;
@@ -207,11 +207,12 @@ fn circ_factors(
 ) -> Vec<f64> {
     (0..=m_max)
         .map(|m| {
-            let km = p.k_m(m);
+            // cos(k_m x) = cos(π · 2m x / l_x), reduced exactly.
+            let mf = 2.0 * m as f64;
             let eps = if m == 0 { 1.0 } else { 2.0 };
             let c = match basis {
-                Basis::Full => (km * (resp.x_m - drive.x_m)).cos(),
-                Basis::Cos => (km * resp.x_m).cos() * (km * drive.x_m).cos(),
+                Basis::Full => cos_pi(mf * ((resp.x_m - drive.x_m) / p.lx_m)),
+                Basis::Cos => cos_pi(mf * (resp.x_m / p.lx_m)) * cos_pi(mf * (drive.x_m / p.lx_m)),
             };
             eps * c
         })
@@ -223,8 +224,10 @@ fn circ_factors(
 fn trans_factors(p: &PlateParams, n_max: usize, drive: PlatePoint, resp: PlatePoint) -> Vec<f64> {
     (1..=n_max)
         .map(|n| {
-            let kn = p.k_n(n);
-            (kn * resp.y_m).sin() * (kn * drive.y_m).sin()
+            // sin(k_n y) = sin(π · n y / l_y), reduced exactly: the nodes of
+            // the even orders at the belt centre are exact zeros.
+            let nf = n as f64;
+            sin_pi(nf * (resp.y_m / p.ly_m)) * sin_pi(nf * (drive.y_m / p.ly_m))
         })
         .collect()
 }

@@ -1,7 +1,7 @@
 //! The wgpu context: adapter, device, queue, pipelines and buffers, created
 //! once and reused across dispatches and calls.
 
-use super::layout::{shader, Params, WORKGROUP};
+use super::layout::{shader, Params, BINS_PER_INVOCATION, WORKGROUP};
 use super::pack::{self, Scale};
 use super::plan::{Limits, Plan};
 use super::twin::{SIZES_F32, SIZES_F64};
@@ -33,6 +33,10 @@ pub struct Timing {
     pub invocations: u64,
 }
 
+/// Modes per chunk by default: 2048 keeps at least 1e5 invocations in
+/// flight for 1024 bins × 1e6 modes (4 bins per invocation, 489 chunks).
+pub const DEFAULT_MODES_PER_CHUNK: u64 = 2048;
+
 /// Options of one evaluation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
@@ -51,7 +55,7 @@ impl Default for Options {
     fn default() -> Self {
         Self {
             precision: Precision::F32,
-            modes_per_chunk: 4096,
+            modes_per_chunk: DEFAULT_MODES_PER_CHUNK,
             max_binding: None,
             timestamps: false,
         }
@@ -495,6 +499,8 @@ impl GpuContext {
                 );
             }
             let groups_x = (bins.len() as u64).div_ceil(WORKGROUP as u64) as u32;
+            let sum_groups_x =
+                (bins.len() as u64).div_ceil(WORKGROUP as u64 * BINS_PER_INVOCATION as u64) as u32;
             for (i, m) in plan.mode_batches.iter().enumerate() {
                 let params = Params {
                     n_modes: m.len() as u32,
@@ -505,7 +511,7 @@ impl GpuContext {
                     accumulate: (i > 0) as u32,
                     ..Params::default()
                 };
-                invocations += groups_x as u64 * WORKGROUP as u64 * params.n_chunks as u64;
+                invocations += sum_groups_x as u64 * WORKGROUP as u64 * params.n_chunks as u64;
                 self.queue
                     .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
                 let mut enc = self.device.create_command_encoder(&Default::default());
@@ -527,7 +533,7 @@ impl GpuContext {
                     });
                     pass.set_pipeline(&sum_pipe);
                     pass.set_bind_group(0, &sum_groups[i], &[]);
-                    pass.dispatch_workgroups(groups_x, params.n_chunks, 1);
+                    pass.dispatch_workgroups(sum_groups_x, params.n_chunks, 1);
                     pass.set_pipeline(&reduce_pipe);
                     pass.set_bind_group(0, &reduce_group, &[]);
                     pass.dispatch_workgroups(groups_x, 1, 1);

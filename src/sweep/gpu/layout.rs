@@ -36,6 +36,10 @@ const _: () = assert!(std::mem::size_of::<Params>() == 32);
 /// Invocations per workgroup of every kernel (`@workgroup_size(256)`).
 pub const WORKGROUP: u32 = 256;
 
+/// Bins one invocation of `modal_sum.wgsl` evaluates (`BPI` there): bins
+/// `1024 w + 256 k + l` for workgroup w, k = 0..3, local index l.
+pub const BINS_PER_INVOCATION: u32 = 4;
+
 /// Every shader of the engine: `(name, WGSL source)`. The name is the file
 /// stem in `shaders/` and the module name of its CPU twin.
 pub const SHADERS: [(&str, &str); 5] = [

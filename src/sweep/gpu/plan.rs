@@ -2,14 +2,15 @@
 //! device's limits: at most `max_binding` bytes per storage binding, at most
 //! `max_groups` workgroups per dimension, and short loops in every kernel.
 //!
-//! * A **chunk** is `modes_per_chunk` modes summed by one invocation (one
-//!   workgroup row of 256 bins). Its loops run `modes_per_chunk / 256` and
-//!   256 times.
+//! * A **chunk** is `modes_per_chunk` modes summed by one invocation for
+//!   its four bins (one workgroup row covers 1024 bins). Its loops run at
+//!   most `modes_per_chunk` times.
 //! * A **mode batch** is one storage buffer of modes, at most
 //!   `max_binding` bytes and at most `max_groups` (and 65,535) chunks, so
 //!   that the reduction loop over chunks stays short too.
-//! * A **bin batch** is at most `max_groups × 256` bins whose accumulators
-//!   and partial sums each fit one binding.
+//! * A **bin batch** is at most `max_groups × 256` bins (the reduction
+//!   runs one bin per invocation) whose accumulators and partial sums each
+//!   fit one binding.
 //!
 //! The same plan drives the GPU and the CPU twins, so the twins exercise
 //! the batching logic on machines without a GPU.
@@ -60,7 +61,7 @@ impl Plan {
         sizes: Sizes,
     ) -> Self {
         let wg = super::layout::WORKGROUP as u64;
-        let mpc = modes_per_chunk.clamp(1, wg * MAX_LOOP);
+        let mpc = modes_per_chunk.clamp(1, MAX_LOOP);
         let max_chunks = limits.max_groups.min(MAX_LOOP);
         let modes_per_batch =
             ((limits.max_binding / sizes.mode).min(max_chunks * mpc) / mpc * mpc).max(mpc);
@@ -95,7 +96,7 @@ impl Plan {
     /// `n_bins` and every mode batch.
     pub fn invocations(&self, n_bins: usize) -> u64 {
         let wg = super::layout::WORKGROUP as u64;
-        let groups_x = (n_bins as u64).div_ceil(wg);
+        let groups_x = (n_bins as u64).div_ceil(wg * super::layout::BINS_PER_INVOCATION as u64);
         self.mode_batches
             .iter()
             .map(|m| groups_x * wg * self.chunks(m.len()))
