@@ -25,7 +25,7 @@ struct Params {
     // compensation terms are zero and fold them away.
     guard: f32,
     accumulate: u32,
-    pad0: u32,
+    group_base: u32,
     pad1: u32,
 }
 

@@ -13,7 +13,7 @@ struct Params {
     n_chunks: u32,
     guard: f32,
     accumulate: u32,
-    pad0: u32,
+    group_base: u32,
     pad1: u32,
 }
 

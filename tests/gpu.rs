@@ -17,7 +17,7 @@ use tiresweep::verify::bin_errors;
 
 /// One context for the whole test binary; `None` (with a visible message)
 /// when no adapter exists and `TIRESWEEP_REQUIRE_GPU` is not 1.
-fn with_gpu(test: &str, f: impl FnOnce(&mut GpuContext)) {
+pub fn with_gpu(test: &str, f: impl FnOnce(&mut GpuContext)) {
     static CTX: OnceLock<Mutex<Option<GpuContext>>> = OnceLock::new();
     let ctx = CTX.get_or_init(|| {
         Mutex::new(match GpuContext::new() {
@@ -95,7 +95,7 @@ fn params_layout_matches_naga_in_every_shader() {
         ("n_chunks", offset_of!(Params, n_chunks)),
         ("guard", offset_of!(Params, guard)),
         ("accumulate", offset_of!(Params, accumulate)),
-        ("pad0", offset_of!(Params, pad0)),
+        ("group_base", offset_of!(Params, group_base)),
         ("pad1", offset_of!(Params, pad1)),
     ];
     for (name, src) in SHADERS {

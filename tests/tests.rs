@@ -6,6 +6,7 @@ mod cli;
 mod cpu;
 mod gpu;
 mod infinite;
+mod map;
 mod params;
 mod plate;
 mod ring;

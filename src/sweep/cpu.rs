@@ -41,6 +41,80 @@ impl Backend for CpuBackend {
     ) -> crate::error::Result<Vec<Complex64>> {
         Ok(evaluate(set, omegas_rad_s, progress))
     }
+
+    fn group_sums(
+        &mut self,
+        set: &ModalSet,
+        offsets: &[usize],
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> crate::error::Result<Vec<Complex64>> {
+        Ok(group_sums(set, offsets, omegas_rad_s, progress))
+    }
+}
+
+/// `S_g(ω) = Σ_{r in group g} R_r / (Λ_r − ω²)` (no `iω`) for groups
+/// `offsets[g]..offsets[g + 1]`, every bin, f64; output `[bin * n_groups + g]`.
+/// Parallel over bins; each group summed with the vectorised tile kernel.
+pub fn group_sums(
+    set: &ModalSet,
+    offsets: &[usize],
+    omegas_rad_s: &[f64],
+    progress: &(dyn Fn(u64) + Sync),
+) -> Vec<Complex64> {
+    let n_groups = offsets.len().saturating_sub(1);
+    let mut out = vec![Complex64::new(0.0, 0.0); omegas_rad_s.len() * n_groups];
+    if n_groups == 0 {
+        return out;
+    }
+    let wide = has_avx512();
+    out.par_chunks_mut(n_groups)
+        .zip(omegas_rad_s.par_iter())
+        .for_each(|(row, &w)| {
+            #[cfg(target_arch = "x86_64")]
+            if wide {
+                // SAFETY: the features were detected at run time.
+                unsafe { groups_avx512(set, offsets, w * w, row) };
+            } else {
+                groups(set, offsets, w * w, row);
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            {
+                let _ = wide;
+                groups(set, offsets, w * w, row);
+            }
+            progress(1);
+        });
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx2,fma")]
+unsafe fn groups_avx512(set: &ModalSet, offsets: &[usize], w2: f64, row: &mut [Complex64]) {
+    groups(set, offsets, w2, row)
+}
+
+#[inline(always)]
+fn groups(set: &ModalSet, offsets: &[usize], w2: f64, row: &mut [Complex64]) {
+    for (g, y) in row.iter_mut().enumerate() {
+        let (a, b) = (offsets[g], offsets[g + 1]);
+        let mut sum = (0.0, 0.0);
+        let mut s = a;
+        while s < b {
+            let e = (s + TILE_MODES).min(b);
+            let (re, im) = tile_sum(
+                &set.pole_re[s..e],
+                &set.pole_im[s..e],
+                &set.res_re[s..e],
+                &set.res_im[s..e],
+                w2,
+            );
+            sum.0 += re;
+            sum.1 += im;
+            s = e;
+        }
+        *y = Complex64::new(sum.0, sum.1);
+    }
 }
 
 fn has_avx512() -> bool {

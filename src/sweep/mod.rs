@@ -24,4 +24,15 @@ pub trait Backend {
         omegas_rad_s: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> crate::error::Result<Vec<Complex64>>;
+
+    /// Grouped sums `S_g(ω) = Σ_{r in group g} R_r / (Λ_r − ω²)`, without the
+    /// factor `iω`, for groups `offsets[g]..offsets[g + 1]` of `set`; output
+    /// `[bin * n_groups + g]`. Maps and truncation studies are built on it.
+    fn group_sums(
+        &mut self,
+        set: &ModalSet,
+        offsets: &[usize],
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> crate::error::Result<Vec<Complex64>>;
 }

@@ -3,7 +3,7 @@
 
 use super::layout::{shader, Params, BINS_PER_INVOCATION, WORKGROUP};
 use super::pack::{self, Scale};
-use super::plan::{Limits, Plan};
+use super::plan::{GroupPlan, Limits, Plan};
 use super::twin::{SIZES_F32, SIZES_F64};
 use crate::error::{Error, Result};
 use crate::modal::ModalSet;
@@ -81,6 +81,7 @@ pub struct GpuContext {
     f32: Pipelines,
     f64: Option<Pipelines>,
     naive: wgpu::ComputePipeline,
+    group: wgpu::ComputePipeline,
     timestamps: Option<(wgpu::QuerySet, f64)>,
     params: wgpu::Buffer,
     buffers: std::collections::HashMap<&'static str, Cached>,
@@ -173,6 +174,7 @@ impl GpuContext {
             reduce: pipeline("reduce"),
         };
         let naive = pipeline("naive_sum");
+        let group = pipeline("group_sum");
         let f64 = features
             .contains(wgpu::Features::SHADER_F64)
             .then(|| Pipelines {
@@ -204,6 +206,7 @@ impl GpuContext {
             f32,
             f64,
             naive,
+            group,
             timestamps,
             params,
             buffers: Default::default(),
@@ -649,5 +652,125 @@ impl GpuContext {
                 invocations,
             },
         ))
+    }
+
+    /// Grouped sums `Σ_{r in group g} R_r / (Λ_r − ω²)` (no `iω`) on the GPU
+    /// (`group_sum.wgsl`, f32); groups `offsets[g]..offsets[g + 1]`, output
+    /// `[bin * n_groups + g]` in f64.
+    pub fn group_sums(
+        &mut self,
+        set: &ModalSet,
+        offsets: &[usize],
+        omegas: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<Complex64>> {
+        let n_groups = offsets.len().saturating_sub(1);
+        let mut out = vec![Complex64::new(0.0, 0.0); omegas.len() * n_groups];
+        if n_groups == 0 || omegas.is_empty() {
+            return Ok(out);
+        }
+        let scale = Scale::new(set, omegas);
+        let plan = GroupPlan::new(offsets, omegas.len(), self.plan_limits(None), SIZES_F32);
+        let storage = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_DST
+            | wgpu::BufferUsages::COPY_SRC;
+        let max_bins = plan.bin_batches.iter().map(|b| b.len()).max().unwrap_or(0) as u64;
+        let max_batch = plan.batches.iter().map(|b| b.len()).max().unwrap_or(0) as u64;
+        let omega_buf = self.buffer("omega2", max_bins * 8, storage);
+        let out_buf = self.buffer("group_out", max_bins * max_batch * 8, storage);
+        // Every batch's offsets, one after another, each with its closing
+        // entry; group_base points at a batch's first entry.
+        let mut all_offsets = Vec::new();
+        let mut bases = Vec::new();
+        let mut groups = Vec::new();
+        for k in 0..plan.batches.len() {
+            bases.push(all_offsets.len() as u32);
+            all_offsets.extend(plan.batch_offsets(k));
+            let (hi, lo) = pack::modes_f32(set, plan.batch_modes(k), &scale)?;
+            groups.push(self.mode_buffer(k, bytemuck::cast_slice(&hi), bytemuck::cast_slice(&lo)));
+        }
+        let offsets_buf = self.buffer("offsets", all_offsets.len() as u64 * 4, storage);
+        self.queue
+            .write_buffer(&offsets_buf, 0, bytemuck::cast_slice(&all_offsets));
+        let layout = self.group.get_bind_group_layout(0);
+        let bind_groups: Vec<wgpu::BindGroup> = groups
+            .iter()
+            .map(|(main, lo)| {
+                self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("group_sum"),
+                    layout: &layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: self.params.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: main.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: lo.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 3,
+                            resource: omega_buf.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 4,
+                            resource: offsets_buf.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 5,
+                            resource: out_buf.as_entire_binding(),
+                        },
+                    ],
+                })
+            })
+            .collect();
+        let pipeline = self.group.clone();
+        for bins in &plan.bin_batches {
+            let w = &omegas[bins.clone()];
+            self.queue.write_buffer(
+                &omega_buf,
+                0,
+                bytemuck::cast_slice(&pack::omega2_f32(w, &scale)),
+            );
+            let groups_x =
+                (bins.len() as u64).div_ceil(WORKGROUP as u64 * BINS_PER_INVOCATION as u64) as u32;
+            for k in 0..plan.batches.len() {
+                let n_in_batch = plan.batches[k].len();
+                let params = Params {
+                    n_modes: plan.batch_modes(k).len() as u32,
+                    n_bins: bins.len() as u32,
+                    n_chunks: n_in_batch as u32,
+                    guard: 1.0,
+                    group_base: bases[k],
+                    ..Params::default()
+                };
+                self.queue
+                    .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+                let mut enc = self.device.create_command_encoder(&Default::default());
+                {
+                    let mut pass = enc.begin_compute_pass(&Default::default());
+                    pass.set_pipeline(&pipeline);
+                    pass.set_bind_group(0, &bind_groups[k], &[]);
+                    pass.dispatch_workgroups(groups_x, n_in_batch as u32, 1);
+                }
+                self.queue.submit([enc.finish()]);
+                let raw = self.read_back(&out_buf, (n_in_batch * bins.len()) as u64 * 8)?;
+                super::twin::scatter_group_sums(
+                    &plan,
+                    k,
+                    bins.clone(),
+                    bytemuck::cast_slice(&raw),
+                    n_groups,
+                    &scale,
+                    &mut out,
+                );
+            }
+            progress(bins.len() as u64);
+        }
+        Ok(out)
     }
 }

@@ -25,8 +25,8 @@ pub struct Params {
     pub guard: f32,
     /// Reduce: add onto the accumulator (1) or start it afresh (0).
     pub accumulate: u32,
-    /// Padding to 32 bytes.
-    pub pad0: u32,
+    /// `group_sum.wgsl`: index of the first group of this dispatch.
+    pub group_base: u32,
     /// Padding to 32 bytes.
     pub pad1: u32,
 }
@@ -42,7 +42,7 @@ pub const BINS_PER_INVOCATION: u32 = 4;
 
 /// Every shader of the engine: `(name, WGSL source)`. The name is the file
 /// stem in `shaders/` and the module name of its CPU twin.
-pub const SHADERS: [(&str, &str); 5] = [
+pub const SHADERS: [(&str, &str); 6] = [
     ("modal_sum", include_str!("../../../shaders/modal_sum.wgsl")),
     ("reduce", include_str!("../../../shaders/reduce.wgsl")),
     (
@@ -54,6 +54,7 @@ pub const SHADERS: [(&str, &str); 5] = [
         include_str!("../../../shaders/reduce_f64.wgsl"),
     ),
     ("naive_sum", include_str!("../../../shaders/naive_sum.wgsl")),
+    ("group_sum", include_str!("../../../shaders/group_sum.wgsl")),
 ];
 
 /// The WGSL source of shader `name`.

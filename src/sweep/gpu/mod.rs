@@ -75,6 +75,21 @@ impl Backend for GpuBackend {
         self.last = t;
         Ok(y)
     }
+
+    fn group_sums(
+        &mut self,
+        set: &ModalSet,
+        offsets: &[usize],
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<Complex64>> {
+        if self.opts.precision == Precision::F64 {
+            return Err(crate::error::Error::Gpu(
+                "maps and truncation studies run in f32 on the GPU; use --precision f32, or --backend cpu for f64".into(),
+            ));
+        }
+        self.ctx.group_sums(set, offsets, omegas_rad_s, progress)
+    }
 }
 
 /// Whether tests that need an adapter must fail without one

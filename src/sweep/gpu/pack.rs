@@ -98,6 +98,11 @@ pub fn unpack_f32(acc: &[[f32; 4]], omegas_rad_s: &[f64], scale: &Scale) -> Vec<
         .collect()
 }
 
+/// The unscaled sum `(R0 / ω0²) Ŝ` of one f32 group sum, without `iω`.
+pub fn sum_f32(s: [f32; 2], scale: &Scale) -> Complex64 {
+    Complex64::new(s[0] as f64, s[1] as f64) * (scale.res0 / scale.omega0_sq)
+}
+
 /// Modes `range` for the f64 kernels, same scaling: `(Re Λ̂, Im Λ̂, Re R̂, Im R̂)`.
 pub fn modes_f64(set: &ModalSet, range: std::ops::Range<usize>, scale: &Scale) -> Vec<[f64; 4]> {
     range

@@ -103,3 +103,84 @@ impl Plan {
             .sum()
     }
 }
+
+/// Longest group `group_sum.wgsl` sums in one invocation; longer groups are
+/// cut into pieces whose sums the host adds.
+pub const MAX_GROUP_LEN: usize = 4096;
+
+/// The cut of a grouped sum (`group_sum.wgsl`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GroupPlan {
+    /// Pieces `(start, end, parent group)`, each at most [`MAX_GROUP_LEN`]
+    /// modes.
+    pub pieces: Vec<(usize, usize, usize)>,
+    /// Ranges of pieces, one per group batch: their modes fit one binding
+    /// and their count one dispatch dimension.
+    pub batches: Vec<Range<usize>>,
+    /// Bin ranges.
+    pub bin_batches: Vec<Range<usize>>,
+}
+
+impl GroupPlan {
+    /// Cuts groups `offsets[g]..offsets[g + 1]` over `n_bins` bins.
+    pub fn new(offsets: &[usize], n_bins: usize, limits: Limits, sizes: Sizes) -> Self {
+        let mut pieces = Vec::new();
+        for (g, w) in offsets.windows(2).enumerate() {
+            let mut s = w[0];
+            loop {
+                let e = (s + MAX_GROUP_LEN).min(w[1]);
+                pieces.push((s, e, g));
+                if e >= w[1] {
+                    break;
+                }
+                s = e;
+            }
+        }
+        let max_modes = (limits.max_binding / sizes.mode) as usize;
+        let max_count = limits.max_groups.min(MAX_LOOP) as usize;
+        let mut batches = Vec::new();
+        let mut a = 0;
+        while a < pieces.len() {
+            let base = pieces[a].0;
+            let mut b = a + 1;
+            while b < pieces.len() && b - a < max_count && pieces[b].1 - base <= max_modes {
+                b += 1;
+            }
+            batches.push(a..b);
+            a = b;
+        }
+        let max_batch = batches.iter().map(|r| r.len()).max().unwrap_or(1) as u64;
+        let wg = super::layout::WORKGROUP as u64;
+        let bins_per_batch = (limits.max_groups * wg)
+            .min(limits.max_binding / 8)
+            .min(limits.max_binding / (sizes.partial * max_batch))
+            .max(1) as usize;
+        let bin_batches = (0..n_bins.div_ceil(bins_per_batch))
+            .map(|i| i * bins_per_batch..((i + 1) * bins_per_batch).min(n_bins))
+            .collect();
+        Self {
+            pieces,
+            batches,
+            bin_batches,
+        }
+    }
+
+    /// Offsets of the pieces of batch `k`, relative to its first mode, with
+    /// the closing entry: what `group_sum.wgsl` reads.
+    pub fn batch_offsets(&self, k: usize) -> Vec<u32> {
+        let r = self.batches[k].clone();
+        let base = self.pieces[r.start].0;
+        let mut v: Vec<u32> = self.pieces[r.clone()]
+            .iter()
+            .map(|p| (p.0 - base) as u32)
+            .collect();
+        v.push((self.pieces[r.end - 1].1 - base) as u32);
+        v
+    }
+
+    /// Mode range of batch `k`.
+    pub fn batch_modes(&self, k: usize) -> Range<usize> {
+        let r = self.batches[k].clone();
+        self.pieces[r.start].0..self.pieces[r.end - 1].1
+    }
+}

@@ -6,6 +6,7 @@
 //! packing ([`super::pack`]) and the same batch plan ([`super::plan`]) as
 //! the GPU, so packing, indexing and batching are tested without a GPU.
 
+pub mod group_sum;
 pub mod modal_sum;
 pub mod modal_sum_f64;
 pub mod naive_sum;
@@ -14,7 +15,7 @@ pub mod reduce_f64;
 
 use super::layout::Params;
 use super::pack::{self, Scale};
-use super::plan::{Limits, Plan, Sizes};
+use super::plan::{GroupPlan, Limits, Plan, Sizes};
 use crate::error::Result;
 use crate::modal::ModalSet;
 use num_complex::Complex64;
@@ -111,4 +112,56 @@ pub fn evaluate_f64(
         out.extend(pack::unpack_f64(&acc, &omegas[bins.clone()], &scale));
     }
     out
+}
+
+/// Grouped sums `Σ_{r in group g} R_r / (Λ_r − ω²)` (no `iω`), run on the
+/// twin of `group_sum.wgsl` with the GPU's packing and plan; output
+/// `[bin * n_groups + g]`.
+pub fn group_sums_f32(
+    set: &ModalSet,
+    offsets: &[usize],
+    omegas: &[f64],
+    limits: Limits,
+) -> Result<Vec<Complex64>> {
+    let scale = Scale::new(set, omegas);
+    let plan = GroupPlan::new(offsets, omegas.len(), limits, SIZES_F32);
+    let n_groups = offsets.len() - 1;
+    let mut out = vec![Complex64::new(0.0, 0.0); omegas.len() * n_groups];
+    for bins in &plan.bin_batches {
+        let omega2 = pack::omega2_f32(&omegas[bins.clone()], &scale);
+        for k in 0..plan.batches.len() {
+            let (hi, lo) = pack::modes_f32(set, plan.batch_modes(k), &scale)?;
+            let offs = plan.batch_offsets(k);
+            let params = Params {
+                n_modes: hi.len() as u32,
+                n_bins: bins.len() as u32,
+                n_chunks: plan.batches[k].len() as u32,
+                guard: 1.0,
+                ..Params::default()
+            };
+            let mut sums = vec![[0.0f32; 2]; plan.batches[k].len() * bins.len()];
+            group_sum::main(&params, &hi, &lo, &omega2, &offs, &mut sums);
+            scatter_group_sums(&plan, k, bins.clone(), &sums, n_groups, &scale, &mut out);
+        }
+    }
+    Ok(out)
+}
+
+/// Adds the f32 sums of group batch `k` over `bins` into `out`
+/// (`[bin * n_groups + parent]`), unscaled, in f64.
+pub fn scatter_group_sums(
+    plan: &GroupPlan,
+    k: usize,
+    bins: std::ops::Range<usize>,
+    sums: &[[f32; 2]],
+    n_groups: usize,
+    scale: &Scale,
+    out: &mut [Complex64],
+) {
+    let n_bins = bins.len();
+    for (i, piece) in plan.pieces[plan.batches[k].clone()].iter().enumerate() {
+        for (j, bin) in bins.clone().enumerate() {
+            out[bin * n_groups + piece.2] += pack::sum_f32(sums[i * n_bins + j], scale);
+        }
+    }
 }

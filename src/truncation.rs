@@ -1,0 +1,181 @@
+//! Truncation studies: the plate's mobility for a grid of truncations
+//! (M_i, N_j) in one pass over the modes.
+//!
+//! With `T_mn(ω) = R_mn / (Λ_mn − ω²)`, the truncated mobility is
+//! `Y_{M,N}(ω) = iω Σ_{n ≤ N} Σ_{m ≤ M} T_mn`. The modes of the largest
+//! truncation are summed once, in groups (n, M_{i−1} < m ≤ M_i); prefix sums
+//! over i and over n then give every (M_i, N_j) at once. The cost is that of
+//! one sweep of the largest truncation, not of one sweep per truncation.
+
+use crate::error::{self, Result};
+use crate::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
+use crate::sweep::Backend;
+use num_complex::Complex64;
+
+/// A grid of truncations.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Grid {
+    /// Circumferential truncations M_i, increasing, distinct.
+    pub ms: Vec<usize>,
+    /// Transverse truncations N_j ≥ 1, increasing, distinct.
+    pub ns: Vec<usize>,
+}
+
+impl Grid {
+    /// A validated grid (sorted and deduplicated).
+    pub fn new(mut ms: Vec<usize>, mut ns: Vec<usize>) -> Result<Self> {
+        ms.sort_unstable();
+        ms.dedup();
+        ns.sort_unstable();
+        ns.dedup();
+        if ms.is_empty() {
+            return Err(error::invalid(
+                "m_list",
+                "[]",
+                "needs at least one circumferential truncation M",
+            ));
+        }
+        if ns.is_empty() || ns[0] == 0 {
+            return Err(error::invalid(
+                "n_list",
+                format!("{ns:?}"),
+                "needs transverse truncations N >= 1",
+            ));
+        }
+        Ok(Self { ms, ns })
+    }
+
+    /// The largest truncation.
+    pub fn largest(&self) -> Truncation {
+        Truncation {
+            m_max: *self.ms.last().unwrap(),
+            n_max: *self.ns.last().unwrap(),
+        }
+    }
+}
+
+/// Mobilities of every truncation: `y[(i * ns.len() + j) * bins + b]` for
+/// `(M_i, N_j)` and bin b, m/(N s).
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The grid.
+    pub grid: Grid,
+    /// Number of bins.
+    pub bins: usize,
+    /// Mobilities, truncation-major.
+    pub y: Vec<Complex64>,
+}
+
+impl Study {
+    /// Mobility of truncation `(M_i, N_j)`, every bin.
+    pub fn get(&self, i: usize, j: usize) -> &[Complex64] {
+        let k = i * self.grid.ns.len() + j;
+        &self.y[k * self.bins..(k + 1) * self.bins]
+    }
+}
+
+/// Runs the study on `backend` in one pass over the largest truncation's
+/// modes.
+pub fn study(
+    backend: &mut dyn Backend,
+    p: &PlateParams,
+    grid: &Grid,
+    basis: Basis,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    omegas: &[f64],
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Study> {
+    let big = grid.largest();
+    // n-major modal set: index (n − 1)(M + 1) + m.
+    let set = plate::modal_set(p, big, basis, drive, resp);
+    let row = big.m_max + 1;
+    let mut offsets = vec![0];
+    // Groups (n, M_{i−1} < m ≤ M_i); the last M_i is M, so group (n, 0)
+    // starts where (n − 1, last) ends.
+    for n in 0..big.n_max {
+        for &m in &grid.ms {
+            offsets.push(n * row + m + 1);
+        }
+    }
+    let n_seg = grid.ms.len();
+    let sums = backend.group_sums(&set, &offsets, omegas, progress)?;
+    let n_groups = offsets.len() - 1;
+    let bins = omegas.len();
+    let (ni, nj) = (grid.ms.len(), grid.ns.len());
+    let mut y = vec![Complex64::new(0.0, 0.0); ni * nj * bins];
+    for (b, &w) in omegas.iter().enumerate() {
+        let s = &sums[b * n_groups..(b + 1) * n_groups];
+        // acc[i] = Σ_{n' ≤ n} Σ_{i' ≤ i} S_{n', i'}, advanced n by n.
+        let mut acc = vec![Complex64::new(0.0, 0.0); ni];
+        let mut j = 0;
+        for n in 1..=big.n_max {
+            let mut run = Complex64::new(0.0, 0.0);
+            for (i, a) in acc.iter_mut().enumerate() {
+                run += s[(n - 1) * n_seg + i];
+                *a += run;
+            }
+            if j < nj && grid.ns[j] == n {
+                for (i, a) in acc.iter().enumerate() {
+                    y[(i * nj + j) * bins + b] = Complex64::new(0.0, w) * a;
+                }
+                j += 1;
+            }
+        }
+    }
+    Ok(Study {
+        grid: grid.clone(),
+        bins,
+        y,
+    })
+}
+
+/// Error of one truncation against a reference, in dB.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DbError {
+    /// Largest |ΔL| over the band, dB.
+    pub max_db: f64,
+    /// Rms ΔL over the band, dB.
+    pub rms_db: f64,
+    /// Rms ΔL per octave band (NaN where a band holds no bin), dB.
+    pub octave_rms_db: Vec<f64>,
+}
+
+/// Nominal octave-band centre frequencies, Hz.
+pub const OCTAVES_HZ: [f64; 8] = [31.5, 63.0, 125.0, 250.0, 500.0, 1000.0, 2000.0, 4000.0];
+
+/// Level difference `20 log10 |y| − 20 log10 |y_ref|` over the bins with
+/// `f > 0`, summarised overall and per octave band (`fc/√2 ≤ f < fc √2`).
+pub fn db_error(freqs_hz: &[f64], y: &[Complex64], y_ref: &[Complex64]) -> DbError {
+    let d: Vec<(f64, f64)> = freqs_hz
+        .iter()
+        .zip(y.iter().zip(y_ref))
+        .filter(|(f, _)| **f > 0.0)
+        .map(|(f, (a, b))| (*f, 20.0 * (a.norm() / b.norm()).log10()))
+        .collect();
+    let rms = |v: &[f64]| {
+        if v.is_empty() {
+            f64::NAN
+        } else {
+            (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+        }
+    };
+    let all: Vec<f64> = d.iter().map(|x| x.1).collect();
+    let octave_rms_db = OCTAVES_HZ
+        .iter()
+        .map(|fc| {
+            let (lo, hi) = (fc / 2f64.sqrt(), fc * 2f64.sqrt());
+            let v: Vec<f64> = d
+                .iter()
+                .filter(|x| x.0 >= lo && x.0 < hi)
+                .map(|x| x.1)
+                .collect();
+            rms(&v)
+        })
+        .collect();
+    DbError {
+        max_db: all.iter().fold(0.0, |m, x| m.max(x.abs())),
+        rms_db: rms(&all),
+        octave_rms_db,
+    }
+}
