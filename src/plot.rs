@@ -410,3 +410,241 @@ pub fn errors(path: &Path, title: &str, curves: &[ErrorCurve], tolerance: f64) -
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// A heatmap: `values[row][col]`, rows along y (bottom to top), columns
+/// along x, with a colour bar.
+pub struct Heatmap<'a> {
+    /// Title.
+    pub title: String,
+    /// x axis label, with unit.
+    pub x_label: String,
+    /// y axis label, with unit.
+    pub y_label: String,
+    /// Colour bar label, with unit.
+    pub z_label: String,
+    /// x range covered by the columns.
+    pub x_range: (f64, f64),
+    /// y range covered by the rows.
+    pub y_range: (f64, f64),
+    /// Cell values; NaN cells are left white.
+    pub values: &'a [Vec<f64>],
+    /// Colour range; `None`: the finite data range.
+    pub z_range: Option<(f64, f64)>,
+    /// Horizontal marker lines `(y, label)`.
+    pub hlines: Vec<(f64, String)>,
+    /// Logarithmic x and y axes (for grids of truncations).
+    pub log_axes: bool,
+}
+
+fn viridis(t: f64) -> RGBColor {
+    use plotters::style::colors::colormaps::ViridisRGB;
+    ViridisRGB::get_color(t.clamp(0.0, 1.0) as f32)
+}
+
+fn draw_cells<DB: DrawingBackend, X, Y>(
+    chart: &mut ChartContext<DB, Cartesian2d<X, Y>>,
+    h: &Heatmap,
+    edges_x: &[f64],
+    edges_y: &[f64],
+    z: (f64, f64),
+) -> Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let span = (z.1 - z.0).max(1e-300);
+    chart
+        .draw_series(h.values.iter().enumerate().flat_map(|(r, row)| {
+            row.iter()
+                .enumerate()
+                .filter(|(_, v)| v.is_finite())
+                .map(move |(c, v)| {
+                    Rectangle::new(
+                        [(edges_x[c], edges_y[r]), (edges_x[c + 1], edges_y[r + 1])],
+                        viridis((v - z.0) / span).filled(),
+                    )
+                })
+        }))
+        .map_err(err)?;
+    Ok(())
+}
+
+fn edges(range: (f64, f64), n: usize, log: bool) -> Vec<f64> {
+    (0..=n)
+        .map(|i| {
+            let t = i as f64 / n.max(1) as f64;
+            if log {
+                range.0 * (range.1 / range.0).powf(t)
+            } else {
+                range.0 + t * (range.1 - range.0)
+            }
+        })
+        .collect()
+}
+
+/// Draws a heatmap with a colour bar.
+pub fn heatmap(path: &Path, h: &Heatmap) -> Result<()> {
+    register_fonts();
+    let root = BitMapBackend::new(path, (1200, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (main, bar) = root.split_horizontally(1060);
+    let rows = h.values.len().max(1);
+    let cols = h.values.first().map_or(1, |r| r.len()).max(1);
+    let z = h
+        .z_range
+        .unwrap_or_else(|| range(h.values.iter().flatten().copied()));
+    let ex = edges(h.x_range, cols, h.log_axes);
+    let ey = edges(h.y_range, rows, h.log_axes);
+    let mut builder = ChartBuilder::on(&main);
+    builder
+        .caption(&h.title, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(80);
+    if h.log_axes {
+        let mut chart = builder
+            .build_cartesian_2d(
+                (h.x_range.0..h.x_range.1).log_scale(),
+                (h.y_range.0..h.y_range.1).log_scale(),
+            )
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(h.x_label.as_str())
+            .y_desc(h.y_label.as_str())
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 17))
+            .draw()
+            .map_err(err)?;
+        draw_cells(&mut chart, h, &ex, &ey, z)?;
+    } else {
+        let mut chart = builder
+            .build_cartesian_2d(h.x_range.0..h.x_range.1, h.y_range.0..h.y_range.1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(h.x_label.as_str())
+            .y_desc(h.y_label.as_str())
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 17))
+            .draw()
+            .map_err(err)?;
+        draw_cells(&mut chart, h, &ex, &ey, z)?;
+        for (y, label) in &h.hlines {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(h.x_range.0, *y), (h.x_range.1, *y)],
+                    10,
+                    6,
+                    WHITE.stroke_width(2),
+                ))
+                .map_err(err)?;
+            let x_text = h.x_range.0 + 0.6 * (h.x_range.1 - h.x_range.0);
+            let y_text = *y + 0.035 * (h.y_range.1 - h.y_range.0);
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    label.clone(),
+                    (x_text, y_text),
+                    ("sans-serif", 16).into_font().color(&WHITE),
+                )))
+                .map_err(err)?;
+        }
+    }
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(50)
+        .margin_bottom(65)
+        .margin_right(10)
+        .y_label_area_size(0)
+        .right_y_label_area_size(70)
+        .build_cartesian_2d(0.0..1.0, z.0..z.1)
+        .map_err(err)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(h.z_label.as_str())
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
+    let n = 200;
+    cb.draw_series((0..n).map(|i| {
+        let (a, b) = (
+            z.0 + (z.1 - z.0) * i as f64 / n as f64,
+            z.0 + (z.1 - z.0) * (i + 1) as f64 / n as f64,
+        );
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            viridis((i as f64 + 0.5) / n as f64).filled(),
+        )
+    }))
+    .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Curves `(x, y)` on log-log axes (truncation convergence).
+pub fn loglog(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[(String, Vec<(f64, f64)>)],
+) -> Result<()> {
+    register_fonts();
+    let root = BitMapBackend::new(path, (1100, 750)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let pts = || {
+        curves
+            .iter()
+            .flat_map(|c| c.1.iter())
+            .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.1.is_finite())
+    };
+    let (x0, x1) = range(pts().map(|p| p.0));
+    let (y0, y1) = range(pts().map(|p| p.1));
+    let (x0, x1) = (x0.max(1e-300) / 1.2, x1 * 1.2);
+    let (y0, y1) = (y0.max(1e-300) / 2.0, y1 * 2.0);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(90)
+        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .draw()
+        .map_err(err)?;
+    for (i, (label, c)) in curves.iter().enumerate() {
+        let col = Palette99::pick(i).to_rgba();
+        let v: Vec<(f64, f64)> = c
+            .iter()
+            .copied()
+            .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.1.is_finite())
+            .collect();
+        chart
+            .draw_series(LineSeries::new(v.clone(), col.stroke_width(2)))
+            .map_err(err)?
+            .label(label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+        chart
+            .draw_series(v.iter().map(|p| Circle::new(*p, 3, col.filled())))
+            .map_err(err)?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}

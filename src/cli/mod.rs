@@ -2,8 +2,10 @@
 //! files. This is the outer layer; it alone touches files and the terminal.
 
 mod backend;
+mod map;
 mod modes;
 mod sweep;
+mod truncation;
 mod verify;
 
 pub use backend::{BackendChoice, BackendPlan};
@@ -43,6 +45,15 @@ enum Command {
     /// ring) and reports their errors and speeds; exits non-zero when a
     /// tolerance is exceeded.
     Verify(verify::VerifyArgs),
+    /// Maps of the mobility: along the circumference for every frequency
+    /// (`line`, with the wavenumber-frequency transform) or over the tread at
+    /// chosen frequencies (`surface`).
+    #[command(subcommand)]
+    Map(map::MapCommand),
+    /// The plate's mobility for a grid of truncations (M, N) in one pass over
+    /// the modes: level errors against the largest (CSV, per octave band),
+    /// a convergence plot and a heatmap.
+    Truncation(truncation::TruncationArgs),
 }
 
 /// Which model to run.
@@ -287,6 +298,8 @@ where
         Command::Sweep(a) => sweep::run(a.model, &a.common.plan()?),
         Command::Modes(a) => modes::run(&a.common.plan()?),
         Command::Verify(a) => verify::run(a),
+        Command::Map(m) => map::run(m),
+        Command::Truncation(a) => truncation::run(a),
         Command::Params => {
             print!("{}", crate::params::default_toml());
             Ok(())

@@ -25,6 +25,10 @@ const LANES: usize = 16;
 pub struct CpuBackend;
 
 impl Backend for CpuBackend {
+    fn is_cpu(&self) -> bool {
+        true
+    }
+
     fn describe(&self) -> String {
         format!(
             "cpu-f64 (rayon, {} threads, {})",

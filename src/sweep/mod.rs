@@ -16,6 +16,12 @@ pub trait Backend {
     /// (`cpu-f64 (rayon, 2 threads)`, or the GPU adapter).
     fn describe(&self) -> String;
 
+    /// True for the f64 CPU backend, which has faster structured paths of
+    /// its own for some maps.
+    fn is_cpu(&self) -> bool {
+        false
+    }
+
     /// `Y(ω)` in m/(N s) for every `omegas_rad_s`. `progress` is called with
     /// the number of bins finished since its last call.
     fn evaluate(

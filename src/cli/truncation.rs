@@ -1,0 +1,230 @@
+//! `tiresweep truncation`: the plate's mobility for a grid of truncations
+//! (M, N) in one pass over the modes, and its error against the largest.
+
+use super::{check_memory, progress_bar, ModelArgs};
+use crate::error;
+use crate::io::{csv, Staged};
+use crate::plot;
+use crate::truncation::{self, Grid, OCTAVES_HZ};
+use anyhow::Result;
+use clap::Args;
+use std::fmt::Write as _;
+
+/// A list `a,b,c` or a logarithmic grid `START:STOP:COUNT`.
+fn parse_orders(name: &str, text: &str) -> Result<Vec<usize>> {
+    let bad = |why: &str| anyhow::Error::new(error::invalid(name, text, why));
+    if let Some((a, rest)) = text.split_once(':') {
+        let (b, n) = rest
+            .split_once(':')
+            .ok_or_else(|| bad("expected START:STOP:COUNT"))?;
+        let (a, b, n): (f64, f64, usize) = (
+            a.trim()
+                .parse()
+                .map_err(|_| bad("START must be an integer"))?,
+            b.trim()
+                .parse()
+                .map_err(|_| bad("STOP must be an integer"))?,
+            n.trim()
+                .parse()
+                .map_err(|_| bad("COUNT must be an integer"))?,
+        );
+        if !(a >= 0.0 && b >= a && n >= 1) {
+            return Err(bad("needs 0 <= START <= STOP and COUNT >= 1"));
+        }
+        let lo = a.max(1.0);
+        let mut v: Vec<usize> = (0..n)
+            .map(|i| {
+                if n == 1 {
+                    b
+                } else {
+                    lo * (b / lo).powf(i as f64 / (n - 1) as f64)
+                }
+            })
+            .map(|x| x.round() as usize)
+            .collect();
+        if a == 0.0 {
+            v[0] = 0;
+        }
+        Ok(v)
+    } else {
+        text.split(',')
+            .map(|s| {
+                s.trim()
+                    .parse::<usize>()
+                    .map_err(|_| bad("expected non-negative integers separated by commas"))
+            })
+            .collect()
+    }
+}
+
+/// Options of `tiresweep truncation`.
+#[derive(Debug, Args)]
+pub(super) struct TruncationArgs {
+    #[command(flatten)]
+    common: ModelArgs,
+    /// Circumferential truncations M: a list `10,20,50` or a logarithmic
+    /// grid `START:STOP:COUNT`.
+    #[arg(long, default_value = "10:4000:20")]
+    m: String,
+    /// Transverse truncations N: a list or `START:STOP:COUNT`.
+    #[arg(long, default_value = "1:200:10")]
+    n: String,
+}
+
+pub(super) fn run(a: TruncationArgs) -> Result<()> {
+    let plan = a.common.plan()?;
+    let c = &plan.config;
+    let grid = Grid::new(parse_orders("m", &a.m)?, parse_orders("n", &a.n)?)?;
+    let big = grid.largest();
+    check_memory(
+        &format!(
+            "plate modal set of the largest truncation (M, N) = ({}, {})",
+            big.m_max, big.n_max
+        ),
+        big.n_pairs().map(|n| n as u128 * 32),
+        "--m or --n",
+    )?;
+    let n_trunc = (grid.ms.len() * grid.ns.len()) as u128;
+    let bins = c.sweep.bins as u128;
+    check_memory(
+        "the truncation study's sums and mobilities",
+        (big.n_max as u128 * grid.ms.len() as u128 + n_trunc).checked_mul(bins * 16),
+        "--m, --n or --bins",
+    )?;
+    let g = c.grid()?;
+    let freqs = g.freqs_hz();
+    let omegas = g.omegas_rad_s();
+    let (drive, resp) = c.plate_points();
+    let mut out = Staged::new(&plan.out)?;
+    let mut backend = plan.backend.open(plan.quiet)?;
+    let backend_desc = backend.describe();
+    let bar = progress_bar(omegas.len() as u64, "truncation", plan.quiet);
+    let t0 = std::time::Instant::now();
+    let study = truncation::study(
+        backend.as_mut(),
+        &c.plate,
+        &grid,
+        c.truncation.basis,
+        drive,
+        resp,
+        &omegas,
+        &|n| bar.inc(n),
+    )?;
+    let secs = t0.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    if !plan.quiet {
+        eprintln!(
+            "{} truncations from one pass over {} modes x {} bins in {:.3} s",
+            n_trunc,
+            big.n_pairs().unwrap_or(0),
+            omegas.len(),
+            secs
+        );
+    }
+    let (ni, nj) = (grid.ms.len(), grid.ns.len());
+    let reference = study.get(ni - 1, nj - 1).to_vec();
+    let meta = vec![
+        ("tiresweep".to_string(), format!("{} truncation", env!("CARGO_PKG_VERSION"))),
+        ("quantity".to_string(), "level error of the truncated plate mobility against the largest truncation".to_string()),
+        ("units".to_string(), "m_max, n_max: orders (m = 0..m_max, n = 1..n_max); *_db: dB (difference of 20 log10 |Y|, Y in m/(N s)); octave columns: rms over the octave band of that centre frequency in Hz, empty where no bin falls in it".to_string()),
+        ("reference".to_string(), format!("(m_max, n_max) = ({}, {})", big.m_max, big.n_max)),
+        ("drive".to_string(), format!("x0 = {} m, y0 = {} m", drive.x_m, drive.y_m)),
+        ("response".to_string(), format!("x = {} m, y = {} m", resp.x_m, resp.y_m)),
+        ("grid".to_string(), format!("{} bins, {} to {} Hz", g.bins, g.fmin_hz, g.fmax_hz)),
+        ("backend".to_string(), backend_desc.clone()),
+        ("params_source".to_string(), plan.params_source.clone()),
+    ];
+    let mut text = csv::metadata(&meta);
+    text.push_str("m_max,n_max,n_pairs,max_db_err,rms_db_err");
+    for fc in OCTAVES_HZ {
+        let _ = write!(text, ",octave_{fc}hz_rms_db");
+    }
+    text.push('\n');
+    let mut rms = vec![vec![f64::NAN; ni]; nj];
+    for (i, &m) in grid.ms.iter().enumerate() {
+        for (j, &n) in grid.ns.iter().enumerate() {
+            let e = truncation::db_error(&freqs, study.get(i, j), &reference);
+            rms[j][i] = e.rms_db;
+            let _ = write!(
+                text,
+                "{},{},{},{},{}",
+                m,
+                n,
+                (m + 1) * n,
+                e.max_db,
+                e.rms_db
+            );
+            for o in &e.octave_rms_db {
+                if o.is_finite() {
+                    let _ = write!(text, ",{o}");
+                } else {
+                    text.push(',');
+                }
+            }
+            text.push('\n');
+        }
+    }
+    out.write("truncation.csv", text.as_bytes())?;
+    let curves: Vec<(String, Vec<(f64, f64)>)> = grid
+        .ns
+        .iter()
+        .enumerate()
+        .map(|(j, &n)| {
+            (
+                format!("N = {n}"),
+                grid.ms
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &m)| ((m + 1) as f64, rms[j][i]))
+                    .collect(),
+            )
+        })
+        .collect();
+    let png = out.temp_path("truncation-convergence.png");
+    plot::loglog(
+        &png,
+        &format!(
+            "Truncation error against (M, N) = ({}, {})",
+            big.m_max, big.n_max
+        ),
+        "M + 1, circumferential orders kept",
+        "rms level error over the band (dB)",
+        &curves,
+    )?;
+    let heat: Vec<Vec<f64>> = rms
+        .iter()
+        .map(|r| {
+            r.iter()
+                .map(|v| if *v > 0.0 { v.log10() } else { f64::NAN })
+                .collect()
+        })
+        .collect();
+    let png = out.temp_path("truncation-heatmap.png");
+    let m_lo = (grid.ms[0] + 1) as f64;
+    let m_hi = (big.m_max + 1) as f64;
+    plot::heatmap(
+        &png,
+        &plot::Heatmap {
+            title: "rms level error of each truncation (log10 dB)".into(),
+            x_label: "M + 1, circumferential orders kept".into(),
+            y_label: "N, transverse orders kept".into(),
+            z_label: "log10 of rms error (dB)".into(),
+            x_range: (m_lo, m_hi.max(m_lo * 1.01)),
+            y_range: (
+                grid.ns[0] as f64,
+                (big.n_max as f64).max(grid.ns[0] as f64 * 1.01),
+            ),
+            values: &heat,
+            z_range: None,
+            hlines: vec![],
+            log_axes: true,
+        },
+    )?;
+    let written = out.commit()?;
+    if !plan.quiet {
+        for w in written {
+            eprintln!("wrote {}", w.display());
+        }
+    }
+    Ok(())
+}
