@@ -168,5 +168,160 @@ fn bench_gpu(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_cpu, bench_gpu);
+/// Surface map at (Nx, Ny, M, N, bins) = (1024, 64, 1000, 50, 512): the
+/// separable evaluation against the naive point-by-point one. The naive one
+/// would take minutes for all 65,536 points, so it is timed on 64 points
+/// and scaled by the point count (its cost is the same at every point).
+fn bench_map(c: &mut Criterion) {
+    use tiresweep::map::{self, LineSynth};
+    let (nx, ny, m_max, n_max, bins) = (1024usize, 64usize, 1000usize, 50usize, 512usize);
+    let p = PlateParams::reference();
+    let t = Truncation { m_max, n_max };
+    let drive = PlatePoint {
+        x_m: 0.0,
+        y_m: 0.25 * p.ly_m,
+    };
+    let omegas = FreqGrid::new(1.0, 2000.0, bins, Spacing::Linear)
+        .unwrap()
+        .omegas_rad_s();
+    let synth = LineSynth::new(nx).unwrap();
+    let ys: Vec<f64> = (0..ny)
+        .map(|l| p.ly_m * l as f64 / (ny - 1) as f64)
+        .collect();
+    let xs = synth.positions(p.lx_m);
+    let mut g = c.benchmark_group("map");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(10))
+        .warm_up_time(Duration::from_secs(1));
+    let mut structured_s = f64::NAN;
+    g.bench_function("surface_structured_1024x64_M1000_N50_512bins", |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                for &w in &omegas {
+                    std::hint::black_box(map::surface(&p, t, Basis::Full, drive, &synth, &ys, w));
+                }
+            }
+            let el = t0.elapsed();
+            structured_s = el.as_secs_f64() / iters as f64;
+            report(
+                "map surface structured (pairs = points x modes x bins)",
+                (nx * ny * (m_max + 1) * n_max * bins) as f64,
+                structured_s,
+            );
+            el
+        })
+    });
+    let sample_points = 64;
+    let mut naive_s = f64::NAN;
+    g.bench_function("surface_naive_64_points_of_65536", |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                for k in 0..sample_points {
+                    let pt = PlatePoint {
+                        x_m: xs[(k * 97) % nx],
+                        y_m: ys[(k * 13) % ny],
+                    };
+                    let set = plate::modal_set(&p, t, Basis::Full, drive, pt);
+                    std::hint::black_box(cpu::evaluate(&set, &omegas, &|_| {}));
+                }
+            }
+            let el = t0.elapsed();
+            naive_s = el.as_secs_f64() / iters as f64 * (nx * ny) as f64 / sample_points as f64;
+            report(
+                "map surface naive, scaled to all points",
+                (nx * ny * (m_max + 1) * n_max * bins) as f64,
+                naive_s,
+            );
+            el
+        })
+    });
+    g.finish();
+    println!(
+        "map surface (1024, 64, 1000, 50, 512): structured {structured_s:.2} s, naive {naive_s:.1} s (scaled from {sample_points} points), ratio {:.0}x, peak RSS {:.1} MiB",
+        naive_s / structured_s,
+        peak_rss_bytes() as f64 / (1 << 20) as f64
+    );
+}
+
+/// A 20 × 10 grid of truncations, one pass against 200 separate sweeps.
+fn bench_truncation(c: &mut Criterion) {
+    use tiresweep::sweep::cpu::CpuBackend;
+    use tiresweep::truncation::{self, Grid};
+    let p = PlateParams::reference();
+    let centre = PlatePoint {
+        x_m: 0.0,
+        y_m: p.ly_m / 2.0,
+    };
+    let omegas = FreqGrid::new(0.0, 2000.0, 128, Spacing::Linear)
+        .unwrap()
+        .omegas_rad_s();
+    let grid = Grid::new(
+        (1..=20).map(|i| 200 * i).collect(),
+        (1..=10).map(|j| 20 * j).collect(),
+    )
+    .unwrap();
+    let mut g = c.benchmark_group("truncation");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(5))
+        .warm_up_time(Duration::from_secs(1));
+    let mut one = f64::NAN;
+    g.bench_function("one_pass_20x10_grid_M4000_N200_128bins", |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                std::hint::black_box(
+                    truncation::study(
+                        &mut CpuBackend,
+                        &p,
+                        &grid,
+                        Basis::Full,
+                        centre,
+                        centre,
+                        &omegas,
+                        &|_| {},
+                    )
+                    .unwrap(),
+                );
+            }
+            let el = t0.elapsed();
+            one = el.as_secs_f64() / iters as f64;
+            el
+        })
+    });
+    let mut separate = f64::NAN;
+    g.bench_function("separate_sweeps_200_truncations_128bins", |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                for &m in &grid.ms {
+                    for &n in &grid.ns {
+                        let set = plate::modal_set(
+                            &p,
+                            Truncation { m_max: m, n_max: n },
+                            Basis::Full,
+                            centre,
+                            centre,
+                        );
+                        std::hint::black_box(cpu::evaluate(&set, &omegas, &|_| {}));
+                    }
+                }
+            }
+            let el = t0.elapsed();
+            separate = el.as_secs_f64() / iters as f64;
+            el
+        })
+    });
+    g.finish();
+    println!(
+        "truncation 20x10 grid (M = 200..4000, N = 20..200, 128 bins): one pass {:.3} s, 200 sweeps {:.3} s, ratio {:.1}x, peak RSS {:.1} MiB",
+        one,
+        separate,
+        separate / one,
+        peak_rss_bytes() as f64 / (1 << 20) as f64
+    );
+}
+
+criterion_group!(benches, bench_cpu, bench_gpu, bench_map, bench_truncation);
 criterion_main!(benches);

@@ -3,7 +3,8 @@
 use std::path::Path;
 use std::process::{Command, Output};
 use tiresweep::io::csv::parse_sweep;
-use tiresweep::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
+use tiresweep::model::plate::PlatePoint;
+use tiresweep::model::plate::{self, Basis, PlateParams, Truncation};
 use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
 
 fn tiresweep(args: &[&str]) -> Output {
@@ -392,6 +393,213 @@ fn gpu_backend_without_adapter_is_a_clear_error() {
     assert!(
         e.contains("--backend gpu") && e.contains("no-such-adapter-anywhere"),
         "{e}"
+    );
+    assert!(!out.exists());
+}
+
+fn read_npy_c64(path: &Path) -> (Vec<u64>, Vec<num_complex::Complex64>) {
+    let bytes = std::fs::read(path).unwrap();
+    let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
+    let shape = npy.shape().to_vec();
+    (shape, npy.into_vec::<num_complex::Complex64>().unwrap())
+}
+
+fn read_npy_f64(path: &Path) -> Vec<f64> {
+    let bytes = std::fs::read(path).unwrap();
+    npyz::NpyFile::new(&bytes[..])
+        .unwrap()
+        .into_vec::<f64>()
+        .unwrap()
+}
+
+#[test]
+fn map_line_writes_npy_that_matches_point_sums() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ml");
+    let o = tiresweep(&[
+        "map",
+        "line",
+        "--out",
+        out.to_str().unwrap(),
+        "--nx",
+        "48",
+        "--bins",
+        "40",
+        "--m-max",
+        "60",
+        "--n-max",
+        "7",
+        "--drive-y",
+        "0.0475",
+        "--y",
+        "0.0475",
+        "--backend",
+        "cpu",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "map-line-plate.png",
+        "map-line-plate-dispersion.png",
+        "map-line-plate.txt",
+        "map-line-plate-k.npy",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let (shape, y) = read_npy_c64(&out.join("map-line-plate.npy"));
+    assert_eq!(shape, vec![40, 48]);
+    let f = read_npy_f64(&out.join("map-line-plate-freq_hz.npy"));
+    let x = read_npy_f64(&out.join("map-line-plate-x_m.npy"));
+    assert_eq!((f.len(), x.len()), (40, 48));
+    let p = PlateParams::reference();
+    let t = Truncation {
+        m_max: 60,
+        n_max: 7,
+    };
+    let drive = PlatePoint {
+        x_m: 0.0,
+        y_m: 0.0475,
+    };
+    let scale = y.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    for b in [1, 17, 39] {
+        for j in [0, 5, 30] {
+            let naive = plate::modal_set(
+                &p,
+                t,
+                Basis::Full,
+                drive,
+                PlatePoint {
+                    x_m: x[j],
+                    y_m: 0.0475,
+                },
+            )
+            .mobility(2.0 * std::f64::consts::PI * f[b]);
+            assert!(
+                (y[b * 48 + j] - naive).norm() < 1e-10 * scale,
+                "bin {b}, point {j}"
+            );
+        }
+    }
+}
+
+#[test]
+fn map_surface_and_truncation_write_their_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ms");
+    let o = tiresweep(&[
+        "map",
+        "surface",
+        "--out",
+        out.to_str().unwrap(),
+        "--nx",
+        "32",
+        "--ny",
+        "9",
+        "--freqs",
+        "150,400.5",
+        "--m-max",
+        "40",
+        "--n-max",
+        "9",
+        "--backend",
+        "cpu",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (shape, _) = read_npy_c64(&out.join("map-surface.npy"));
+    assert_eq!(shape, vec![2, 9, 32]);
+    assert!(
+        out.join("map-surface-150hz.png").is_file()
+            && out.join("map-surface-400p5hz.png").is_file()
+    );
+    let out = dir.path().join("tr");
+    let o = tiresweep(&[
+        "truncation",
+        "--out",
+        out.to_str().unwrap(),
+        "--m",
+        "10,50,200",
+        "--n",
+        "1:20:4",
+        "--bins",
+        "64",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("truncation.csv")).unwrap();
+    let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(rows[0].starts_with("m_max,n_max,n_pairs,max_db_err,rms_db_err,octave_31.5hz_rms_db"));
+    assert_eq!(rows.len(), 1 + 3 * 4);
+    // The reference truncation has zero error.
+    assert!(
+        rows.last().unwrap().starts_with("200,20,4020,0,0"),
+        "{}",
+        rows.last().unwrap()
+    );
+    assert!(
+        out.join("truncation-convergence.png").is_file()
+            && out.join("truncation-heatmap.png").is_file()
+    );
+}
+
+#[test]
+fn bad_grids_are_refused_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("never");
+    let o = out.to_str().unwrap();
+    assert_refused(&["map", "line", "--nx", "0", "--out", o], "nx", &out);
+    assert_refused(&["map", "line", "--y", "0.5", "--out", o], "y", &out);
+    assert_refused(&["map", "line", "--y", "-0.01", "--out", o], "y", &out);
+    assert_refused(
+        &[
+            "map",
+            "line",
+            "--m-max",
+            "100000000000",
+            "--n-max",
+            "100000",
+            "--out",
+            o,
+        ],
+        "--m-max",
+        &out,
+    );
+    assert_refused(&["map", "surface", "--ny", "1", "--out", o], "ny", &out);
+    assert_refused(&["map", "surface", "--nx", "0", "--out", o], "nx", &out);
+    assert_refused(
+        &["map", "surface", "--freqs", "-5", "--out", o],
+        "freqs",
+        &out,
+    );
+    assert_refused(
+        &[
+            "map",
+            "surface",
+            "--nx",
+            "4000000000",
+            "--ny",
+            "4000000000",
+            "--out",
+            o,
+        ],
+        "--nx",
+        &out,
+    );
+    assert_refused(&["truncation", "--m", "10,x", "--out", o], "m", &out);
+    assert_refused(&["truncation", "--n", "0,5", "--out", o], "n_list", &out);
+    assert_refused(&["truncation", "--n", "5:1:3", "--out", o], "n", &out);
+    assert_refused(
+        &[
+            "truncation",
+            "--m",
+            "1000000000000",
+            "--n",
+            "1000000",
+            "--out",
+            o,
+        ],
+        "--m",
+        &out,
     );
     assert!(!out.exists());
 }

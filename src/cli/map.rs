@@ -150,7 +150,14 @@ fn line(a: LineArgs) -> Result<()> {
     let plan = a.common.plan()?;
     let c = &plan.config;
     let nx = a.nx;
-    let synth = LineSynth::new(nx).map_err(anyhow::Error::new)?;
+    if nx == 0 {
+        return Err(error::invalid("nx", 0, "must be at least 1 grid point").into());
+    }
+    check_memory(
+        "the FFT plans and one line",
+        (nx as u128).checked_mul(96),
+        "--nx",
+    )?;
     let grid = c.grid()?;
     let freqs = grid.freqs_hz();
     let omegas = grid.omegas_rad_s();
@@ -216,6 +223,7 @@ fn line(a: LineArgs) -> Result<()> {
         Some(per_bin * chunk as u128),
         "--nx",
     )?;
+    let synth = LineSynth::new(nx).map_err(anyhow::Error::new)?;
 
     let mut out = Staged::new(&plan.out)?;
     let mut backend = plan.backend.open(plan.quiet)?;
@@ -443,7 +451,9 @@ fn surface(a: SurfaceArgs) -> Result<()> {
             error::invalid("ny", a.ny, "must be at least 2 points across the tread").into(),
         );
     }
-    let synth = LineSynth::new(a.nx).map_err(anyhow::Error::new)?;
+    if a.nx == 0 {
+        return Err(error::invalid("nx", 0, "must be at least 1 grid point").into());
+    }
     let t = c.plate_truncation();
     check_memory(
         &format!(
@@ -458,6 +468,7 @@ fn surface(a: SurfaceArgs) -> Result<()> {
         (a.nx as u128).checked_mul((t.n_max + a.ny) as u128 * 16),
         "--nx, --ny or --n-max",
     )?;
+    let synth = LineSynth::new(a.nx).map_err(anyhow::Error::new)?;
     let (drive, _) = c.plate_points();
     let ys: Vec<f64> = (0..a.ny)
         .map(|l| c.plate.ly_m * l as f64 / (a.ny - 1) as f64)
