@@ -3,7 +3,7 @@
 // per transverse order and range of circumferential orders).
 //
 // CPU twin: src/sweep/gpu/twin/group_sum.rs (same bindings, same result).
-// Keep `Params` in sync with src/sweep/gpu/layout.rs.
+// Prepended by src/sweep/gpu/layout.rs: shared/params.wgsl, shared/term_f32.wgsl.
 //
 //   out[g * n_bins + b] = Σ_{r = offsets[G] .. offsets[G + 1]} R̂_r / (Λ̂_r − ŵ_b²),
 //   G = group_base + g,
@@ -13,18 +13,6 @@
 // y = groups of this dispatch (n_chunks). The host keeps every group at
 // most 4096 modes long, so no loop runs longer than that.
 
-struct Params {
-    n_modes: u32,
-    n_bins: u32,
-    modes_per_chunk: u32,
-    n_chunks: u32,
-    guard: f32,
-    accumulate: u32,
-    group_base: u32,
-    pad1: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> modes: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> modes_lo: array<f32>;
 @group(0) @binding(3) var<storage, read> omega2: array<vec2<f32>>;
@@ -35,20 +23,6 @@ struct Params {
 
 const WG: u32 = 256u;
 const BLOCK: u32 = 32u;
-
-fn term(m: vec4<f32>, lo: f32, w2: vec2<f32>) -> vec2<f32> {
-    let dr = (m.x - w2.x) + (lo - w2.y);
-    let di = m.y;
-    let inv = 1.0 / (dr * dr + di * di);
-    return vec2<f32>((m.z * dr + m.w * di) * inv, (m.w * dr - m.z * di) * inv);
-}
-
-fn neumaier(s: ptr<function, vec2<f32>>, c: ptr<function, vec2<f32>>, b: vec2<f32>, g: f32) {
-    let sum = *s + b;
-    let big = abs(*s) >= abs(b);
-    *c += select((b - sum * g) + *s, (*s - sum * g) + b, big);
-    *s = sum;
-}
 
 fn load_w2(bin: u32) -> vec2<f32> {
     if (bin < params.n_bins) {

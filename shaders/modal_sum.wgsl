@@ -2,8 +2,7 @@
 // row, four frequency bins per invocation.
 //
 // CPU twin: src/sweep/gpu/twin/modal_sum.rs (same bindings, same result).
-// Keep `Params` in sync with src/sweep/gpu/layout.rs (checked by a test
-// against naga's layout).
+// Prepended by src/sweep/gpu/layout.rs: shared/params.wgsl, shared/term_f32.wgsl.
 //
 // For bin b and chunk k, with d = Λ̂ − ŵ² computed from split (hi, lo)
 // values so that it keeps its own f32 precision next to a resonance:
@@ -16,20 +15,6 @@
 // loops run modes_per_chunk / 32 and 32 times, far below any driver's
 // iteration cap.
 
-struct Params {
-    n_modes: u32,
-    n_bins: u32,
-    modes_per_chunk: u32,
-    n_chunks: u32,
-    // Always 1.0; read from memory so that the compiler cannot prove the
-    // compensation terms are zero and fold them away.
-    guard: f32,
-    accumulate: u32,
-    group_base: u32,
-    pad1: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
 // (Re Λ̂ hi, Im Λ̂, Re R̂, Im R̂) per mode.
 @group(0) @binding(1) var<storage, read> modes: array<vec4<f32>>;
 // Re Λ̂ lo per mode: Re Λ̂ = hi + lo.
@@ -44,21 +29,6 @@ const WG: u32 = 256u;
 const BPI: u32 = 4u;
 // Terms added plainly before their block sum joins the compensated total.
 const BLOCK: u32 = 32u;
-
-fn term(m: vec4<f32>, lo: f32, w2: vec2<f32>) -> vec2<f32> {
-    let dr = (m.x - w2.x) + (lo - w2.y);
-    let di = m.y;
-    let inv = 1.0 / (dr * dr + di * di);
-    return vec2<f32>((m.z * dr + m.w * di) * inv, (m.w * dr - m.z * di) * inv);
-}
-
-// Neumaier: s + b, with the lost low part kept in c.
-fn neumaier(s: ptr<function, vec2<f32>>, c: ptr<function, vec2<f32>>, b: vec2<f32>, g: f32) {
-    let sum = *s + b;
-    let big = abs(*s) >= abs(b);
-    *c += select((b - sum * g) + *s, (*s - sum * g) + b, big);
-    *s = sum;
-}
 
 fn load_w2(bin: u32) -> vec2<f32> {
     if (bin < params.n_bins) {

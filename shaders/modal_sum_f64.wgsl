@@ -3,25 +3,13 @@
 // f64 (no f64 transcendental functions, which some drivers get wrong).
 //
 // CPU twin: src/sweep/gpu/twin/modal_sum_f64.rs (same bindings, same result).
-// Keep `Params` in sync with src/sweep/gpu/layout.rs.
+// Prepended by src/sweep/gpu/layout.rs: shared/params.wgsl.
 //
 //   partials[k * n_bins + b] = Σ_{r in chunk k} R_r / (Λ_r − ω_b²)
 //
 // Dispatch: x = bins / 1024 (4 bins per invocation), y = chunks. The loop
 // runs modes_per_chunk times.
 
-struct Params {
-    n_modes: u32,
-    n_bins: u32,
-    modes_per_chunk: u32,
-    n_chunks: u32,
-    guard: f32,
-    accumulate: u32,
-    group_base: u32,
-    pad1: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
 // (Re Λ, Im Λ, Re R, Im R) per mode, scaled as the f32 path.
 @group(0) @binding(1) var<storage, read> modes: array<vec4<f64>>;
 // ω² per bin, scaled.

@@ -4,22 +4,10 @@
 // (a driver may stop long loops silently). Not used for results.
 //
 // CPU twin: src/sweep/gpu/twin/naive_sum.rs (same bindings, same result).
-// Keep `Params` in sync with src/sweep/gpu/layout.rs.
+// Prepended by src/sweep/gpu/layout.rs: shared/params.wgsl, shared/term_f32.wgsl.
 //
 //   out[b] = Σ_r R̂_r / (Λ̂_r − ŵ_b²)
 
-struct Params {
-    n_modes: u32,
-    n_bins: u32,
-    modes_per_chunk: u32,
-    n_chunks: u32,
-    guard: f32,
-    accumulate: u32,
-    group_base: u32,
-    pad1: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> modes: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> modes_lo: array<f32>;
 @group(0) @binding(3) var<storage, read> omega2: array<vec2<f32>>;
@@ -34,11 +22,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let w2 = omega2[bin];
     var s = vec2<f32>(0.0, 0.0);
     for (var r = 0u; r < params.n_modes; r++) {
-        let m = modes[r];
-        let dr = (m.x - w2.x) + (modes_lo[r] - w2.y);
-        let di = m.y;
-        let inv = 1.0 / (dr * dr + di * di);
-        s += vec2<f32>((m.z * dr + m.w * di) * inv, (m.w * dr - m.z * di) * inv);
+        s += term(modes[r], modes_lo[r], w2);
     }
     out[bin] = s;
 }

@@ -2,7 +2,7 @@
 // compensated accumulator per bin.
 //
 // CPU twin: src/sweep/gpu/twin/reduce.rs (same bindings, same result).
-// Keep `Params` in sync with src/sweep/gpu/layout.rs.
+// Prepended by src/sweep/gpu/layout.rs: shared/params.wgsl, shared/term_f32.wgsl.
 //
 //   acc[b] = (s, c) with s + c = (accumulate ? acc[b] : 0) + Σ_k partials[k * n_bins + b]
 //
@@ -11,18 +11,6 @@
 // loss. Dispatch: x = bins / 256. The loop runs n_chunks times, which the
 // host keeps at most 65,535.
 
-struct Params {
-    n_modes: u32,
-    n_bins: u32,
-    modes_per_chunk: u32,
-    n_chunks: u32,
-    guard: f32,
-    accumulate: u32,
-    group_base: u32,
-    pad1: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> partials: array<vec2<f32>>;
 // (s.re, s.im, c.re, c.im) per bin.
 @group(0) @binding(2) var<storage, read_write> acc: array<vec4<f32>>;
@@ -42,11 +30,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         c = a.zw;
     }
     for (var k = 0u; k < params.n_chunks; k++) {
-        let t = partials[k * params.n_bins + bin];
-        let sum = s + t;
-        let big = abs(s) >= abs(t);
-        c += select((t - sum * g) + s, (s - sum * g) + t, big);
-        s = sum;
+        neumaier(&s, &c, partials[k * params.n_bins + bin], g);
     }
     acc[bin] = vec4<f32>(s, c);
 }

@@ -2,22 +2,10 @@
 // accumulator per bin (the f64 counterpart of reduce.wgsl).
 //
 // CPU twin: src/sweep/gpu/twin/reduce_f64.rs (same bindings, same result).
-// Keep `Params` in sync with src/sweep/gpu/layout.rs.
+// Prepended by src/sweep/gpu/layout.rs: shared/params.wgsl.
 //
 //   acc[b] = (accumulate ? acc[b] : 0) + Σ_k partials[k * n_bins + b]
 
-struct Params {
-    n_modes: u32,
-    n_bins: u32,
-    modes_per_chunk: u32,
-    n_chunks: u32,
-    guard: f32,
-    accumulate: u32,
-    group_base: u32,
-    pad1: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> partials: array<vec2<f64>>;
 @group(0) @binding(2) var<storage, read_write> acc: array<vec2<f64>>;
 

@@ -9,7 +9,7 @@ use tiresweep::modal::ModalSet;
 use tiresweep::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
 use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
 use tiresweep::sweep::cpu;
-use tiresweep::sweep::gpu::layout::{Params, SHADERS};
+use tiresweep::sweep::gpu::layout::{shader, Params, SHADERS, SHARED};
 use tiresweep::sweep::gpu::plan::{Limits, Plan};
 use tiresweep::sweep::gpu::twin::{self, SIZES_F32};
 use tiresweep::sweep::gpu::{gpu_required, GpuContext, Options, Precision};
@@ -59,7 +59,14 @@ fn every_shader_validates_with_naga_and_is_loaded() {
         if path.extension().and_then(|e| e.to_str()) != Some("wgsl") {
             continue;
         }
-        let src = std::fs::read_to_string(&path).unwrap();
+        let own = std::fs::read_to_string(&path).unwrap();
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_string();
+        assert!(
+            SHADERS.iter().any(|(n, s, _)| *n == stem && *s == own),
+            "{stem}.wgsl is not in layout::SHADERS"
+        );
+        // The shader as the engine loads it: shared parts first.
+        let src = shader(&stem);
         let module = naga::front::wgsl::parse_str(&src)
             .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&src)));
         naga::valid::Validator::new(
@@ -68,21 +75,22 @@ fn every_shader_validates_with_naga_and_is_loaded() {
         )
         .validate(&module)
         .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
-        let stem = path.file_stem().unwrap().to_str().unwrap().to_string();
-        assert!(
-            SHADERS.iter().any(|(n, s)| *n == stem && *s == src),
-            "{stem}.wgsl is not in layout::SHADERS"
-        );
         // Its CPU twin exists, says so, and the shader names it.
         let twin = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join(format!("src/sweep/gpu/twin/{stem}.rs"));
         let twin_src = std::fs::read_to_string(&twin)
             .unwrap_or_else(|_| panic!("no CPU twin {}", twin.display()));
         assert!(twin_src.contains(&format!("shaders/{stem}.wgsl")));
-        assert!(src.contains(&format!("src/sweep/gpu/twin/{stem}.rs")));
+        assert!(own.contains(&format!("src/sweep/gpu/twin/{stem}.rs")));
         found.push(stem);
     }
     assert_eq!(found.len(), SHADERS.len());
+    // The shared parts validate as part of every shader above; each is on disk.
+    for (name, text) in SHARED {
+        let on_disk =
+            std::fs::read_to_string(shader_dir().join(format!("shared/{name}.wgsl"))).unwrap();
+        assert_eq!(on_disk, text);
+    }
 }
 
 #[test]
@@ -98,8 +106,8 @@ fn params_layout_matches_naga_in_every_shader() {
         ("group_base", offset_of!(Params, group_base)),
         ("pad1", offset_of!(Params, pad1)),
     ];
-    for (name, src) in SHADERS {
-        let module = naga::front::wgsl::parse_str(src).unwrap();
+    for (name, _, _) in SHADERS {
+        let module = naga::front::wgsl::parse_str(&shader(name)).unwrap();
         let (_, ty) = module
             .types
             .iter()

@@ -12,7 +12,7 @@ use anyhow::{Context, Result};
 use clap::{Args, Subcommand, ValueEnum};
 use num_complex::Complex64;
 use std::fmt::Write as _;
-use std::io::{BufWriter, Write};
+use std::io::BufWriter;
 
 #[derive(Debug, Subcommand)]
 pub(super) enum MapCommand {
@@ -423,18 +423,7 @@ fn line(a: LineArgs) -> Result<()> {
             log_axes: false,
         },
     )?;
-    finish(out, plan.quiet)
-}
-
-fn finish(out: Staged, quiet: bool) -> Result<()> {
-    let written = out.commit()?;
-    if !quiet {
-        for w in written {
-            eprintln!("wrote {}", w.display());
-        }
-    }
-    let _ = std::io::stderr().flush();
-    Ok(())
+    super::commit(out, plan.quiet)
 }
 
 fn surface(a: SurfaceArgs) -> Result<()> {
@@ -556,7 +545,7 @@ fn surface(a: SurfaceArgs) -> Result<()> {
     );
     let _ = writeln!(meta, "pictures: {}", pngs.join(", "));
     out.write("map-surface.txt", meta.as_bytes())?;
-    finish(out, plan.quiet)
+    super::commit(out, plan.quiet)
 }
 
 fn fmt_hz(f: f64) -> String {

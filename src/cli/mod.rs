@@ -271,6 +271,18 @@ pub fn check_memory(what: &str, needed_bytes: Option<u128>, hint: &str) -> Resul
     Ok(())
 }
 
+/// Renames every staged file into place and lists them on stderr unless
+/// quiet.
+pub fn commit(out: crate::io::Staged, quiet: bool) -> Result<()> {
+    let written = out.commit()?;
+    if !quiet {
+        for w in written {
+            eprintln!("wrote {}", w.display());
+        }
+    }
+    Ok(())
+}
+
 /// A progress bar on stderr, hidden when quiet or when stderr is not a
 /// terminal.
 pub fn progress_bar(len: u64, msg: &str, quiet: bool) -> ProgressBar {

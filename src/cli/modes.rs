@@ -112,12 +112,7 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
         c.plate.lx_m,
         c.plate.ly_m,
     )?;
-    let written = out.commit()?;
+    super::commit(out, plan.quiet)?;
     print!("{table}");
-    if !plan.quiet {
-        for w in written {
-            eprintln!("wrote {}", w.display());
-        }
-    }
     Ok(())
 }

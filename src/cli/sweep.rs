@@ -230,11 +230,6 @@ pub(super) fn run(model: ModelChoice, plan: &Plan) -> Result<()> {
     ];
     let png = out.temp_path("mobility.png");
     plot::frf(&png, "Radial point mobility of the tire", &series, &refs)?;
-    let written = out.commit()?;
-    if !plan.quiet {
-        for w in written {
-            eprintln!("wrote {}", w.display());
-        }
-    }
+    super::commit(out, plan.quiet)?;
     Ok(())
 }

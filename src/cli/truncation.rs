@@ -220,11 +220,6 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
             log_axes: true,
         },
     )?;
-    let written = out.commit()?;
-    if !plan.quiet {
-        for w in written {
-            eprintln!("wrote {}", w.display());
-        }
-    }
+    super::commit(out, plan.quiet)?;
     Ok(())
 }

@@ -174,12 +174,7 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
         &curves,
         tol_cond,
     )?;
-    let written = out.commit()?;
-    if !plan.quiet {
-        for w in written {
-            eprintln!("wrote {}", w.display());
-        }
-    }
+    super::commit(out, plan.quiet)?;
 
     let mut failed = Vec::new();
     for o in &outcomes {

@@ -158,7 +158,7 @@ impl GpuContext {
         let pipeline = |name: &'static str| -> wgpu::ComputePipeline {
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(name),
-                source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(shader(name))),
+                source: wgpu::ShaderSource::Wgsl(Cow::Owned(shader(name))),
             });
             device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some(name),
@@ -256,6 +256,28 @@ impl GpuContext {
             max_binding: max_binding.map_or(device_max, |m| m.min(device_max)),
             max_groups: self.limits.max_compute_workgroups_per_dimension as u64,
         }
+    }
+
+    /// A bind group for `pipeline`'s group 0: binding i is `buffers[i]`.
+    fn bind(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        label: &str,
+        buffers: &[&wgpu::Buffer],
+    ) -> wgpu::BindGroup {
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource: b.as_entire_binding(),
+            })
+            .collect();
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(label),
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &entries,
+        })
     }
 
     fn buffer(&mut self, name: &'static str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
@@ -426,64 +448,22 @@ impl GpuContext {
         let sum_groups: Vec<wgpu::BindGroup> = mode_bufs
             .iter()
             .map(|(main, lo)| {
-                let mut entries = vec![
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: self.params.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: main.as_entire_binding(),
-                    },
-                ];
                 if f64_mode {
-                    entries.push(wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: omega_buf.as_entire_binding(),
-                    });
-                    entries.push(wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: partials.as_entire_binding(),
-                    });
+                    self.bind(
+                        &sum_pipe,
+                        "modal_sum_f64",
+                        &[&self.params, main, &omega_buf, &partials],
+                    )
                 } else {
-                    entries.push(wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: lo.as_entire_binding(),
-                    });
-                    entries.push(wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: omega_buf.as_entire_binding(),
-                    });
-                    entries.push(wgpu::BindGroupEntry {
-                        binding: 4,
-                        resource: partials.as_entire_binding(),
-                    });
+                    self.bind(
+                        &sum_pipe,
+                        "modal_sum",
+                        &[&self.params, main, lo, &omega_buf, &partials],
+                    )
                 }
-                self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("modal_sum"),
-                    layout: &sum_pipe.get_bind_group_layout(0),
-                    entries: &entries,
-                })
             })
             .collect();
-        let reduce_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("reduce"),
-            layout: &reduce_pipe.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: self.params.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: partials.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: acc.as_entire_binding(),
-                },
-            ],
-        });
+        let reduce_group = self.bind(&reduce_pipe, "reduce", &[&self.params, &partials, &acc]);
 
         let mut out = Vec::with_capacity(omegas.len());
         for bins in &plan.bin_batches {
@@ -504,16 +484,8 @@ impl GpuContext {
             let groups_x = (bins.len() as u64).div_ceil(WORKGROUP as u64) as u32;
             let sum_groups_x =
                 (bins.len() as u64).div_ceil(WORKGROUP as u64 * BINS_PER_INVOCATION as u64) as u32;
-            for (i, m) in plan.mode_batches.iter().enumerate() {
-                let params = Params {
-                    n_modes: m.len() as u32,
-                    n_bins: bins.len() as u32,
-                    modes_per_chunk: plan.modes_per_chunk as u32,
-                    n_chunks: plan.chunks(m.len()) as u32,
-                    guard: 1.0,
-                    accumulate: (i > 0) as u32,
-                    ..Params::default()
-                };
+            for i in 0..plan.mode_batches.len() {
+                let params = plan.params(i, bins.len());
                 invocations += sum_groups_x as u64 * WORKGROUP as u64 * params.n_chunks as u64;
                 self.queue
                     .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
@@ -587,32 +559,11 @@ impl GpuContext {
         let n = omegas.len().min(max_bins) as u64;
         let omega_buf = self.buffer("omega2", n * 8, storage);
         let out_buf = self.buffer("naive_out", n * 8, storage);
-        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("naive_sum"),
-            layout: &self.naive.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: self.params.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: main.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: lo_buf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: omega_buf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: out_buf.as_entire_binding(),
-                },
-            ],
-        });
+        let group = self.bind(
+            &self.naive,
+            "naive_sum",
+            &[&self.params, &main, &lo_buf, &omega_buf, &out_buf],
+        );
         let mut out = Vec::with_capacity(omegas.len());
         let mut invocations = 0;
         for w in omegas.chunks(max_bins) {
@@ -692,43 +643,17 @@ impl GpuContext {
         let offsets_buf = self.buffer("offsets", all_offsets.len() as u64 * 4, storage);
         self.queue
             .write_buffer(&offsets_buf, 0, bytemuck::cast_slice(&all_offsets));
-        let layout = self.group.get_bind_group_layout(0);
+        let pipeline = self.group.clone();
         let bind_groups: Vec<wgpu::BindGroup> = groups
             .iter()
             .map(|(main, lo)| {
-                self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("group_sum"),
-                    layout: &layout,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 0,
-                            resource: self.params.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: main.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 2,
-                            resource: lo.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 3,
-                            resource: omega_buf.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 4,
-                            resource: offsets_buf.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 5,
-                            resource: out_buf.as_entire_binding(),
-                        },
-                    ],
-                })
+                self.bind(
+                    &pipeline,
+                    "group_sum",
+                    &[&self.params, main, lo, &omega_buf, &offsets_buf, &out_buf],
+                )
             })
             .collect();
-        let pipeline = self.group.clone();
         for bins in &plan.bin_batches {
             let w = &omegas[bins.clone()];
             self.queue.write_buffer(
@@ -740,14 +665,7 @@ impl GpuContext {
                 (bins.len() as u64).div_ceil(WORKGROUP as u64 * BINS_PER_INVOCATION as u64) as u32;
             for k in 0..plan.batches.len() {
                 let n_in_batch = plan.batches[k].len();
-                let params = Params {
-                    n_modes: plan.batch_modes(k).len() as u32,
-                    n_bins: bins.len() as u32,
-                    n_chunks: n_in_batch as u32,
-                    guard: 1.0,
-                    group_base: bases[k],
-                    ..Params::default()
-                };
+                let params = plan.params(k, bins.len(), bases[k]);
                 self.queue
                     .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
                 let mut enc = self.device.create_command_encoder(&Default::default());

@@ -40,28 +40,69 @@ pub const WORKGROUP: u32 = 256;
 /// `1024 w + 256 k + l` for workgroup w, k = 0..3, local index l.
 pub const BINS_PER_INVOCATION: u32 = 4;
 
-/// Every shader of the engine: `(name, WGSL source)`. The name is the file
-/// stem in `shaders/` and the module name of its CPU twin.
-pub const SHADERS: [(&str, &str); 6] = [
-    ("modal_sum", include_str!("../../../shaders/modal_sum.wgsl")),
-    ("reduce", include_str!("../../../shaders/reduce.wgsl")),
+/// Shared WGSL prepended to shaders: `shaders/shared/*.wgsl`.
+pub const SHARED: [(&str, &str); 2] = [
+    (
+        "params",
+        include_str!("../../../shaders/shared/params.wgsl"),
+    ),
+    (
+        "term_f32",
+        include_str!("../../../shaders/shared/term_f32.wgsl"),
+    ),
+];
+
+/// Every shader of the engine: `(name, own WGSL, shared parts prepended)`.
+/// The name is the file stem in `shaders/` and the module name of its CPU
+/// twin.
+pub const SHADERS: [(&str, &str, &[&str]); 6] = [
+    (
+        "modal_sum",
+        include_str!("../../../shaders/modal_sum.wgsl"),
+        &["params", "term_f32"],
+    ),
+    (
+        "reduce",
+        include_str!("../../../shaders/reduce.wgsl"),
+        &["params", "term_f32"],
+    ),
     (
         "modal_sum_f64",
         include_str!("../../../shaders/modal_sum_f64.wgsl"),
+        &["params"],
     ),
     (
         "reduce_f64",
         include_str!("../../../shaders/reduce_f64.wgsl"),
+        &["params"],
     ),
-    ("naive_sum", include_str!("../../../shaders/naive_sum.wgsl")),
-    ("group_sum", include_str!("../../../shaders/group_sum.wgsl")),
+    (
+        "naive_sum",
+        include_str!("../../../shaders/naive_sum.wgsl"),
+        &["params", "term_f32"],
+    ),
+    (
+        "group_sum",
+        include_str!("../../../shaders/group_sum.wgsl"),
+        &["params", "term_f32"],
+    ),
 ];
 
-/// The WGSL source of shader `name`.
-pub fn shader(name: &str) -> &'static str {
-    SHADERS
+/// The complete WGSL of shader `name`: its shared parts, then its own text.
+pub fn shader(name: &str) -> String {
+    let (_, own, parts) = SHADERS
         .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, s)| *s)
-        .expect("known shader")
+        .find(|(n, _, _)| *n == name)
+        .expect("known shader");
+    let mut src = String::new();
+    for part in *parts {
+        let (_, text) = SHARED
+            .iter()
+            .find(|(n, _)| n == part)
+            .expect("known shared part");
+        src.push_str(text);
+        src.push('\n');
+    }
+    src.push_str(own);
+    src
 }

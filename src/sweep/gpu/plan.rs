@@ -15,6 +15,7 @@
 //! The same plan drives the GPU and the CPU twins, so the twins exercise
 //! the batching logic on machines without a GPU.
 
+use super::layout::Params;
 use std::ops::Range;
 
 /// The longest loop any kernel may run; drivers may stop longer ones.
@@ -84,6 +85,21 @@ impl Plan {
                 cut(n_modes, modes_per_batch)
             },
             bin_batches: cut(n_bins, bins_per_batch),
+        }
+    }
+
+    /// The kernel parameters of mode batch `batch` over a bin batch of
+    /// `n_bins` (the reduction accumulates after the first mode batch).
+    pub fn params(&self, batch: usize, n_bins: usize) -> Params {
+        let n = self.mode_batches[batch].len();
+        Params {
+            n_modes: n as u32,
+            n_bins: n_bins as u32,
+            modes_per_chunk: self.modes_per_chunk as u32,
+            n_chunks: self.chunks(n) as u32,
+            guard: 1.0,
+            accumulate: (batch > 0) as u32,
+            ..Params::default()
         }
     }
 
@@ -176,6 +192,19 @@ impl GroupPlan {
             .collect();
         v.push((self.pieces[r.end - 1].1 - base) as u32);
         v
+    }
+
+    /// The kernel parameters of group batch `k` over `n_bins`, its offsets
+    /// starting at entry `group_base` of the offsets buffer.
+    pub fn params(&self, k: usize, n_bins: usize, group_base: u32) -> Params {
+        Params {
+            n_modes: self.batch_modes(k).len() as u32,
+            n_bins: n_bins as u32,
+            n_chunks: self.batches[k].len() as u32,
+            guard: 1.0,
+            group_base,
+            ..Params::default()
+        }
     }
 
     /// Mode range of batch `k`.

@@ -13,7 +13,6 @@ pub mod naive_sum;
 pub mod reduce;
 pub mod reduce_f64;
 
-use super::layout::Params;
 use super::pack::{self, Scale};
 use super::plan::{GroupPlan, Limits, Plan, Sizes};
 use crate::error::Result;
@@ -48,6 +47,31 @@ pub fn neumaier(s: &mut [f32; 2], c: &mut [f32; 2], t: [f32; 2]) {
     }
 }
 
+/// `Σ_{r in range} R̂_r / (Λ̂_r − ŵ²)` in f32, plainly summed in blocks of
+/// [`modal_sum::BLOCK`] whose sums join a Neumaier total, as
+/// `modal_sum.wgsl` and `group_sum.wgsl` do for one bin.
+pub fn blocked_sum(
+    modes: &[[f32; 4]],
+    modes_lo: &[f32],
+    range: std::ops::Range<usize>,
+    w2: [f32; 2],
+) -> [f32; 2] {
+    let (mut s, mut c) = ([0.0f32; 2], [0.0f32; 2]);
+    for base in range.clone().step_by(modal_sum::BLOCK) {
+        let mut b = [0.0f32; 2];
+        for r in base..(base + modal_sum::BLOCK).min(range.end) {
+            let m = modes[r];
+            let dr = (m[0] - w2[0]) + (modes_lo[r] - w2[1]);
+            let di = m[1];
+            let inv = 1.0 / (dr * dr + di * di);
+            b[0] += (m[2] * dr + m[3] * di) * inv;
+            b[1] += (m[3] * dr - m[2] * di) * inv;
+        }
+        neumaier(&mut s, &mut c, b);
+    }
+    [s[0] + c[0], s[1] + c[1]]
+}
+
 /// The f32 engine, run on the twins: `Y(ω)` for every bin.
 pub fn evaluate_f32(
     set: &ModalSet,
@@ -63,15 +87,7 @@ pub fn evaluate_f32(
         let mut acc = vec![[0.0f32; 4]; bins.len()];
         for (i, modes) in plan.mode_batches.iter().enumerate() {
             let (hi, lo) = pack::modes_f32(set, modes.clone(), &scale)?;
-            let params = Params {
-                n_modes: modes.len() as u32,
-                n_bins: bins.len() as u32,
-                modes_per_chunk: plan.modes_per_chunk as u32,
-                n_chunks: plan.chunks(modes.len()) as u32,
-                guard: 1.0,
-                accumulate: (i > 0) as u32,
-                ..Params::default()
-            };
+            let params = plan.params(i, bins.len());
             let mut partials = vec![[0.0f32; 2]; params.n_chunks as usize * bins.len()];
             modal_sum::main(&params, &hi, &lo, &omega2, &mut partials);
             reduce::main(&params, &partials, &mut acc);
@@ -96,15 +112,7 @@ pub fn evaluate_f64(
         let mut acc = vec![[0.0f64; 2]; bins.len()];
         for (i, modes) in plan.mode_batches.iter().enumerate() {
             let m = pack::modes_f64(set, modes.clone(), &scale);
-            let params = Params {
-                n_modes: modes.len() as u32,
-                n_bins: bins.len() as u32,
-                modes_per_chunk: plan.modes_per_chunk as u32,
-                n_chunks: plan.chunks(modes.len()) as u32,
-                guard: 1.0,
-                accumulate: (i > 0) as u32,
-                ..Params::default()
-            };
+            let params = plan.params(i, bins.len());
             let mut partials = vec![[0.0f64; 2]; params.n_chunks as usize * bins.len()];
             modal_sum_f64::main(&params, &m, &omega2, &mut partials);
             reduce_f64::main(&params, &partials, &mut acc);
@@ -132,13 +140,7 @@ pub fn group_sums_f32(
         for k in 0..plan.batches.len() {
             let (hi, lo) = pack::modes_f32(set, plan.batch_modes(k), &scale)?;
             let offs = plan.batch_offsets(k);
-            let params = Params {
-                n_modes: hi.len() as u32,
-                n_bins: bins.len() as u32,
-                n_chunks: plan.batches[k].len() as u32,
-                guard: 1.0,
-                ..Params::default()
-            };
+            let params = plan.params(k, bins.len(), 0);
             let mut sums = vec![[0.0f32; 2]; plan.batches[k].len() * bins.len()];
             group_sum::main(&params, &hi, &lo, &omega2, &offs, &mut sums);
             scatter_group_sums(&plan, k, bins.clone(), &sums, n_groups, &scale, &mut out);
