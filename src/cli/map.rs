@@ -178,14 +178,7 @@ fn line(a: LineArgs) -> Result<()> {
                     .into());
                 }
                 let t = c.plate_truncation();
-                check_memory(
-                    &format!(
-                        "plate modal set with (m_max, n_max) = ({}, {})",
-                        t.m_max, t.n_max
-                    ),
-                    t.n_pairs().map(|n| n as u128 * 32),
-                    "--m-max or --n-max",
-                )?;
+                super::check_plate_memory(t, "--m-max or --n-max")?;
                 (
                     map::plate_series(&c.plate, t, c.truncation.basis, drive, y),
                     "map-line-plate",
@@ -444,14 +437,7 @@ fn surface(a: SurfaceArgs) -> Result<()> {
         return Err(error::invalid("nx", 0, "must be at least 1 grid point").into());
     }
     let t = c.plate_truncation();
-    check_memory(
-        &format!(
-            "plate modal set with (m_max, n_max) = ({}, {})",
-            t.m_max, t.n_max
-        ),
-        t.n_pairs().map(|n| n as u128 * 32),
-        "--m-max or --n-max",
-    )?;
+    super::check_plate_memory(t, "--m-max or --n-max")?;
     check_memory(
         "one surface (n_max FFT rows and the grid)",
         (a.nx as u128).checked_mul((t.n_max + a.ny) as u128 * 16),

@@ -271,6 +271,20 @@ pub fn check_memory(what: &str, needed_bytes: Option<u128>, hint: &str) -> Resul
     Ok(())
 }
 
+/// Refuses a plate truncation whose modal set would not fit in memory;
+/// `hint` names the options to reduce.
+pub fn check_plate_memory(t: crate::model::plate::Truncation, hint: &str) -> Result<()> {
+    check_memory(
+        &format!(
+            "plate modal set with (m_max, n_max) = ({}, {})",
+            t.m_max, t.n_max
+        ),
+        t.n_pairs()
+            .map(|n| n as u128 * crate::modal::ModalSet::BYTES_PER_MODE as u128),
+        hint,
+    )
+}
+
 /// Renames every staged file into place and lists them on stderr unless
 /// quiet.
 pub fn commit(out: crate::io::Staged, quiet: bool) -> Result<()> {

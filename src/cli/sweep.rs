@@ -30,14 +30,8 @@ fn kv(k: &str, v: impl ToString) -> (String, String) {
 pub fn plate_problem(plan: &Plan) -> Result<Problem> {
     let c = &plan.config;
     let trunc = c.plate_truncation();
-    check_memory(
-        &format!(
-            "plate modal set with (m_max, n_max) = ({}, {})",
-            trunc.m_max, trunc.n_max
-        ),
-        trunc
-            .n_pairs()
-            .map(|n| n as u128 * ModalSet::BYTES_PER_MODE as u128),
+    super::check_plate_memory(
+        trunc,
         "--m-max or --n-max (truncation.plate_m_max, truncation.plate_n_max)",
     )?;
     let (drive, resp) = c.plate_points();

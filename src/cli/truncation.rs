@@ -76,14 +76,7 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
     let c = &plan.config;
     let grid = Grid::new(parse_orders("m", &a.m)?, parse_orders("n", &a.n)?)?;
     let big = grid.largest();
-    check_memory(
-        &format!(
-            "plate modal set of the largest truncation (M, N) = ({}, {})",
-            big.m_max, big.n_max
-        ),
-        big.n_pairs().map(|n| n as u128 * 32),
-        "--m or --n",
-    )?;
+    super::check_plate_memory(big, "--m or --n")?;
     let n_trunc = (grid.ms.len() * grid.ns.len()) as u128;
     let bins = c.sweep.bins as u128;
     check_memory(
