@@ -104,11 +104,22 @@ impl ModalSet {
     /// m/(N s). An error divided by this is the condition-normalised error:
     /// it measures arithmetic, not the cancellation near an anti-resonance.
     pub fn abs_term_sum(&self, omega_rad_s: f64) -> f64 {
-        let w2 = Complex64::new(omega_rad_s * omega_rad_s, 0.0);
-        let sum: f64 = (0..self.len())
-            .map(|r| self.residue(r).norm() / (self.pole(r) - w2).norm())
-            .sum();
-        omega_rad_s.abs() * sum
+        let w2 = omega_rad_s * omega_rad_s;
+        // |R| / |Λ − ω²| = sqrt(|R|² / |Λ − ω²|²): one root and one division
+        // per term, in a loop the compiler vectorises.
+        let mut lanes = [0.0f64; 8];
+        for (k, (((pr, pi), rr), ri)) in self
+            .pole_re
+            .iter()
+            .zip(&self.pole_im)
+            .zip(&self.res_re)
+            .zip(&self.res_im)
+            .enumerate()
+        {
+            let dr = pr - w2;
+            lanes[k % 8] += ((rr * rr + ri * ri) / (dr * dr + pi * pi)).sqrt();
+        }
+        omega_rad_s.abs() * lanes.iter().sum::<f64>()
     }
 
     /// Bytes one term takes in this representation.

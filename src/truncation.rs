@@ -76,6 +76,7 @@ impl Study {
 
 /// Runs the study on `backend` in one pass over the largest truncation's
 /// modes.
+#[allow(clippy::too_many_arguments)]
 pub fn study(
     backend: &mut dyn Backend,
     p: &PlateParams,

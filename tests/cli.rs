@@ -611,13 +611,42 @@ fn gpu_surface_and_line_maps_match_the_cpu_ones() {
     }
     let dir = tempfile::tempdir().unwrap();
     for (cmd, file, extra) in [
-        ("surface", "map-surface.npy", vec!["--nx", "64", "--ny", "11", "--freqs", "120,410,1333"]),
-        ("line", "map-line-plate.npy", vec!["--nx", "96", "--bins", "50", "--drive-y", "0.0475", "--y", "0.07"]),
+        (
+            "surface",
+            "map-surface.npy",
+            vec!["--nx", "64", "--ny", "11", "--freqs", "120,410,1333"],
+        ),
+        (
+            "line",
+            "map-line-plate.npy",
+            vec![
+                "--nx",
+                "96",
+                "--bins",
+                "50",
+                "--drive-y",
+                "0.0475",
+                "--y",
+                "0.07",
+            ],
+        ),
     ] {
         let mut maps = Vec::new();
         for backend in ["cpu", "gpu"] {
             let out = dir.path().join(format!("{cmd}-{backend}"));
-            let mut args = vec!["map", cmd, "--backend", backend, "--out", out.to_str().unwrap(), "--m-max", "300", "--n-max", "20", "-q"];
+            let mut args = vec![
+                "map",
+                cmd,
+                "--backend",
+                backend,
+                "--out",
+                out.to_str().unwrap(),
+                "--m-max",
+                "300",
+                "--n-max",
+                "20",
+                "-q",
+            ];
             args.extend(extra.iter().copied());
             let o = tiresweep(&args);
             assert!(o.status.success(), "{}", stderr(&o));
@@ -625,7 +654,13 @@ fn gpu_surface_and_line_maps_match_the_cpu_ones() {
         }
         assert_eq!(maps[0].0, maps[1].0);
         let scale = maps[0].1.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        let worst = maps[0].1.iter().zip(&maps[1].1).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max) / scale;
+        let worst = maps[0]
+            .1
+            .iter()
+            .zip(&maps[1].1)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max)
+            / scale;
         assert!(worst < 5e-6, "{cmd}: gpu vs cpu {worst}");
     }
 }

@@ -122,12 +122,12 @@ pub fn evaluate(
     Ok((y, secs))
 }
 
+/// `(freq_hz, |Y| in m/(N s))` points.
+pub type Curve = Vec<(f64, f64)>;
+
 /// The infinite-plate reference curves for the plot: the undamped
 /// §2.1 mobility above ω_s, and the pure-bending level.
-pub fn infinite_plate_refs(
-    p: &plate::PlateParams,
-    freqs: &[f64],
-) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+pub fn infinite_plate_refs(p: &plate::PlateParams, freqs: &[f64]) -> (Curve, Curve) {
     let n = freqs.len();
     let step = (n / 400).max(1);
     let tension: Vec<(f64, f64)> = freqs

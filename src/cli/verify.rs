@@ -178,13 +178,13 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
 
     let mut failed = Vec::new();
     for o in &outcomes {
-        if !(o.stats.max_cond <= tol_cond) {
+        if o.stats.max_cond.is_nan() || o.stats.max_cond > tol_cond {
             failed.push(format!(
                 "{} max condition-normalised error {:.3e} > {tol_cond:e}",
                 o.model, o.stats.max_cond
             ));
         }
-        if !(o.stats.rms_rel <= tol_rms) {
+        if o.stats.rms_rel.is_nan() || o.stats.rms_rel > tol_rms {
             failed.push(format!(
                 "{} rms relative error {:.3e} > {tol_rms:e}",
                 o.model, o.stats.rms_rel
