@@ -4,13 +4,11 @@
 // (a driver may stop long loops silently). Not used for results.
 //
 // CPU twin: src/sweep/gpu/twin/naive_sum.rs (same bindings, same result).
-// Prepended by src/sweep/gpu/layout.rs: shared/params.wgsl, shared/term_f32.wgsl.
+// Prepended by src/sweep/gpu/layout.rs: shared/params.wgsl, shared/term_f32.wgsl,
+// shared/modes_f32.wgsl (bindings 1 to 3).
 //
 //   out[b] = Σ_r R̂_r / (Λ̂_r − ŵ_b²)
 
-@group(0) @binding(1) var<storage, read> modes: array<vec4<f32>>;
-@group(0) @binding(2) var<storage, read> modes_lo: array<f32>;
-@group(0) @binding(3) var<storage, read> omega2: array<vec2<f32>>;
 @group(0) @binding(4) var<storage, read_write> out: array<vec2<f32>>;
 
 @compute @workgroup_size(256)

@@ -41,7 +41,7 @@ pub const WORKGROUP: u32 = 256;
 pub const BINS_PER_INVOCATION: u32 = 4;
 
 /// Shared WGSL prepended to shaders: `shaders/shared/*.wgsl`.
-pub const SHARED: [(&str, &str); 2] = [
+pub const SHARED: [(&str, &str); 3] = [
     (
         "params",
         include_str!("../../../shaders/shared/params.wgsl"),
@@ -49,6 +49,10 @@ pub const SHARED: [(&str, &str); 2] = [
     (
         "term_f32",
         include_str!("../../../shaders/shared/term_f32.wgsl"),
+    ),
+    (
+        "modes_f32",
+        include_str!("../../../shaders/shared/modes_f32.wgsl"),
     ),
 ];
 
@@ -59,7 +63,7 @@ pub const SHADERS: [(&str, &str, &[&str]); 6] = [
     (
         "modal_sum",
         include_str!("../../../shaders/modal_sum.wgsl"),
-        &["params", "term_f32"],
+        &["params", "term_f32", "modes_f32"],
     ),
     (
         "reduce",
@@ -79,12 +83,12 @@ pub const SHADERS: [(&str, &str, &[&str]); 6] = [
     (
         "naive_sum",
         include_str!("../../../shaders/naive_sum.wgsl"),
-        &["params", "term_f32"],
+        &["params", "term_f32", "modes_f32"],
     ),
     (
         "group_sum",
         include_str!("../../../shaders/group_sum.wgsl"),
-        &["params", "term_f32"],
+        &["params", "term_f32", "modes_f32"],
     ),
 ];
 
