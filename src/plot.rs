@@ -584,13 +584,25 @@ pub fn heatmap(path: &Path, h: &Heatmap) -> Result<()> {
     Ok(())
 }
 
-/// Curves `(x, y)` on log-log axes (truncation convergence).
+/// One curve of a log-log plot.
+pub struct LogCurve {
+    /// Legend text.
+    pub label: String,
+    /// `(x, y)` points; those not positive and finite are skipped.
+    pub points: Vec<(f64, f64)>,
+    /// Colour index (curves of one family share it).
+    pub color: usize,
+    /// Dashed, without markers.
+    pub dashed: bool,
+}
+
+/// Curves on log-log axes (truncation convergence).
 pub fn loglog(
     path: &Path,
     title: &str,
     x_label: &str,
     y_label: &str,
-    curves: &[(String, Vec<(f64, f64)>)],
+    curves: &[LogCurve],
 ) -> Result<()> {
     register_fonts();
     let root = BitMapBackend::new(path, (1100, 750)).into_drawing_area();
@@ -598,7 +610,7 @@ pub fn loglog(
     let pts = || {
         curves
             .iter()
-            .flat_map(|c| c.1.iter())
+            .flat_map(|c| c.points.iter())
             .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.1.is_finite())
     };
     let (x0, x1) = range(pts().map(|p| p.0));
@@ -621,28 +633,41 @@ pub fn loglog(
         .axis_desc_style(("sans-serif", 17))
         .draw()
         .map_err(err)?;
-    for (i, (label, c)) in curves.iter().enumerate() {
-        let col = Palette99::pick(i).to_rgba();
+    for c in curves {
+        let col = Palette99::pick(c.color).to_rgba();
         let v: Vec<(f64, f64)> = c
+            .points
             .iter()
             .copied()
             .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.1.is_finite())
             .collect();
-        chart
-            .draw_series(LineSeries::new(v.clone(), col.stroke_width(2)))
-            .map_err(err)?
-            .label(label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
-        chart
-            .draw_series(v.iter().map(|p| Circle::new(*p, 3, col.filled())))
-            .map_err(err)?;
+        if c.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(v, 7, 4, col.stroke_width(2)))
+                .map_err(err)?
+                .label(c.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 8, y)], col.stroke_width(2))
+                });
+        } else {
+            chart
+                .draw_series(LineSeries::new(v.clone(), col.stroke_width(2)))
+                .map_err(err)?
+                .label(c.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
+                });
+            chart
+                .draw_series(v.iter().map(|p| Circle::new(*p, 3, col.filled())))
+                .map_err(err)?;
+        }
     }
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(SeriesLabelPosition::LowerLeft)
         .draw()
         .map_err(err)?;
     root.present().map_err(err)?;

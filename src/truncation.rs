@@ -64,6 +64,9 @@ pub struct Study {
     pub bins: usize,
     /// Mobilities, truncation-major.
     pub y: Vec<Complex64>,
+    /// Static flexibility `Σ R/Λ` of each truncation, `[i * ns.len() + j]`,
+    /// m/N: what its modes give at ω = 0 before the factor iω.
+    pub statics: Vec<Complex64>,
 }
 
 impl Study {
@@ -72,6 +75,44 @@ impl Study {
         let k = i * self.grid.ns.len() + j;
         &self.y[k * self.bins..(k + 1) * self.bins]
     }
+
+    /// Truncation `(M_i, N_j)` with the static residual of the modes it
+    /// leaves out of the largest truncation,
+    /// `Y + iω Σ_{left out} R/Λ`: the modes beyond the truncation, far
+    /// above ω, act as a frequency-independent flexibility.
+    pub fn residual_corrected(&self, i: usize, j: usize, omegas: &[f64]) -> Vec<Complex64> {
+        let nj = self.grid.ns.len();
+        let tail = self.statics[self.statics.len() - 1] - self.statics[i * nj + j];
+        self.get(i, j)
+            .iter()
+            .zip(omegas)
+            .map(|(y, &w)| y + Complex64::new(0.0, w) * tail)
+            .collect()
+    }
+}
+
+/// Every truncation's `Σ_{n ≤ N_j} Σ_{m ≤ M_i}` of one bin's group sums
+/// `s[(n − 1) * ms.len() + i]`, `[i * ns.len() + j]`.
+fn prefix_sums(grid: &Grid, n_max: usize, s: &[Complex64]) -> Vec<Complex64> {
+    let (ni, nj) = (grid.ms.len(), grid.ns.len());
+    let mut out = vec![Complex64::new(0.0, 0.0); ni * nj];
+    // acc[i] = Σ_{n' ≤ n} Σ_{i' ≤ i} S_{n', i'}, advanced n by n.
+    let mut acc = vec![Complex64::new(0.0, 0.0); ni];
+    let mut j = 0;
+    for n in 1..=n_max {
+        let mut run = Complex64::new(0.0, 0.0);
+        for (i, a) in acc.iter_mut().enumerate() {
+            run += s[(n - 1) * ni + i];
+            *a += run;
+        }
+        if j < nj && grid.ns[j] == n {
+            for (i, a) in acc.iter().enumerate() {
+                out[i * nj + j] = *a;
+            }
+            j += 1;
+        }
+    }
+    out
 }
 
 /// Runs the study on `backend` in one pass over the largest truncation's
@@ -99,35 +140,27 @@ pub fn study(
             offsets.push(n * row + m + 1);
         }
     }
-    let n_seg = grid.ms.len();
     let sums = backend.group_sums(&set, &offsets, omegas, progress)?;
     let n_groups = offsets.len() - 1;
     let bins = omegas.len();
     let (ni, nj) = (grid.ms.len(), grid.ns.len());
     let mut y = vec![Complex64::new(0.0, 0.0); ni * nj * bins];
     for (b, &w) in omegas.iter().enumerate() {
-        let s = &sums[b * n_groups..(b + 1) * n_groups];
-        // acc[i] = Σ_{n' ≤ n} Σ_{i' ≤ i} S_{n', i'}, advanced n by n.
-        let mut acc = vec![Complex64::new(0.0, 0.0); ni];
-        let mut j = 0;
-        for n in 1..=big.n_max {
-            let mut run = Complex64::new(0.0, 0.0);
-            for (i, a) in acc.iter_mut().enumerate() {
-                run += s[(n - 1) * n_seg + i];
-                *a += run;
-            }
-            if j < nj && grid.ns[j] == n {
-                for (i, a) in acc.iter().enumerate() {
-                    y[(i * nj + j) * bins + b] = Complex64::new(0.0, w) * a;
-                }
-                j += 1;
-            }
+        let per = prefix_sums(grid, big.n_max, &sums[b * n_groups..(b + 1) * n_groups]);
+        for (k, v) in per.iter().enumerate() {
+            y[k * bins + b] = Complex64::new(0.0, w) * v;
         }
     }
+    let statics = prefix_sums(
+        grid,
+        big.n_max,
+        &backend.group_sums(&set, &offsets, &[0.0], &|_| {})?,
+    );
     Ok(Study {
         grid: grid.clone(),
         bins,
         y,
+        statics,
     })
 }
 

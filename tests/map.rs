@@ -395,3 +395,74 @@ fn gpu_group_sums_and_maps_match_the_cpu() {
         let _ = gpu.describe();
     });
 }
+
+#[test]
+fn static_residual_adds_the_left_out_flexibility() {
+    let p = PlateParams::reference();
+    let drive = PlatePoint {
+        x_m: 0.0,
+        y_m: 0.25 * p.ly_m,
+    };
+    let resp = PlatePoint {
+        x_m: 0.2,
+        y_m: 0.4 * p.ly_m,
+    };
+    let grid = Grid::new(vec![5, 40, 300], vec![2, 9, 30]).unwrap();
+    let omegas: Vec<f64> = (0..40).map(|i| omega(10.0 + 50.0 * i as f64)).collect();
+    let s = truncation::study(
+        &mut CpuBackend,
+        &p,
+        &grid,
+        Basis::Full,
+        drive,
+        resp,
+        &omegas,
+        &|_| {},
+    )
+    .unwrap();
+    let big = plate::modal_set(
+        &p,
+        Truncation {
+            m_max: 300,
+            n_max: 30,
+        },
+        Basis::Full,
+        drive,
+        resp,
+    );
+    for (i, &m) in grid.ms.iter().enumerate() {
+        for (j, &n) in grid.ns.iter().enumerate() {
+            // Σ R/Λ over the reference's modes with m' > M or n' > N, by index.
+            let mut tail = Complex64::new(0.0, 0.0);
+            for r in 0..big.len() {
+                let (nn, mm) = (r / 301 + 1, r % 301);
+                if mm > m || nn > n {
+                    tail += big.residue(r) / big.pole(r);
+                }
+            }
+            let set = plate::modal_set(
+                &p,
+                Truncation { m_max: m, n_max: n },
+                Basis::Full,
+                drive,
+                resp,
+            );
+            let direct = cpu::evaluate(&set, &omegas, &|_| {});
+            for ((a, d), &w) in s
+                .residual_corrected(i, j, &omegas)
+                .iter()
+                .zip(&direct)
+                .zip(&omegas)
+            {
+                let expect = d + Complex64::new(0.0, w) * tail;
+                assert!(
+                    (a - expect).norm() <= 1e-10 * big.abs_term_sum(w),
+                    "(M, N) = ({m}, {n}): {a} vs {expect}"
+                );
+            }
+        }
+    }
+    // The reference needs no residual.
+    let last = s.residual_corrected(2, 2, &omegas);
+    assert_eq!(&last[..], s.get(2, 2));
+}

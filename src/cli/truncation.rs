@@ -119,7 +119,7 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
     let meta = vec![
         ("tiresweep".to_string(), format!("{} truncation", env!("CARGO_PKG_VERSION"))),
         ("quantity".to_string(), "level error of the truncated plate mobility against the largest truncation".to_string()),
-        ("units".to_string(), "m_max, n_max: orders (m = 0..m_max, n = 1..n_max); *_db: dB (difference of 20 log10 |Y|, Y in m/(N s)); octave columns: rms over the octave band of that centre frequency in Hz, empty where no bin falls in it".to_string()),
+        ("units".to_string(), "m_max, n_max: orders (m = 0..m_max, n = 1..n_max); *_db: dB (difference of 20 log10 |Y|, Y in m/(N s)); octave columns: rms over the octave band of that centre frequency in Hz, empty where no bin falls in it; *_residual: the same truncation plus the static residual i omega sum R/Lambda of the modes it leaves out of the reference".to_string()),
         ("reference".to_string(), format!("(m_max, n_max) = ({}, {})", big.m_max, big.n_max)),
         ("drive".to_string(), format!("x0 = {} m, y0 = {} m", drive.x_m, drive.y_m)),
         ("response".to_string(), format!("x = {} m, y = {} m", resp.x_m, resp.y_m)),
@@ -132,8 +132,9 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
     for fc in OCTAVES_HZ {
         let _ = write!(text, ",octave_{fc}hz_rms_db");
     }
-    text.push('\n');
+    text.push_str(",max_db_err_residual,rms_db_err_residual\n");
     let mut rms = vec![vec![f64::NAN; ni]; nj];
+    let mut rms_res = vec![vec![f64::NAN; ni]; nj];
     for (i, &m) in grid.ms.iter().enumerate() {
         for (j, &n) in grid.ns.iter().enumerate() {
             let e = truncation::db_error(&freqs, study.get(i, j), &reference);
@@ -154,25 +155,35 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
                     text.push(',');
                 }
             }
-            text.push('\n');
+            let r =
+                truncation::db_error(&freqs, &study.residual_corrected(i, j, &omegas), &reference);
+            rms_res[j][i] = r.rms_db;
+            let _ = writeln!(text, ",{},{}", r.max_db, r.rms_db);
         }
     }
     out.write("truncation.csv", text.as_bytes())?;
-    let curves: Vec<(String, Vec<(f64, f64)>)> = grid
-        .ns
-        .iter()
-        .enumerate()
-        .map(|(j, &n)| {
-            (
-                format!("N = {n}"),
-                grid.ms
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &m)| ((m + 1) as f64, rms[j][i]))
-                    .collect(),
-            )
-        })
-        .collect();
+    let mut curves = Vec::new();
+    for (j, &n) in grid.ns.iter().enumerate() {
+        let pts = |v: &[Vec<f64>]| {
+            grid.ms
+                .iter()
+                .enumerate()
+                .map(|(i, &m)| ((m + 1) as f64, v[j][i]))
+                .collect()
+        };
+        curves.push(plot::LogCurve {
+            label: format!("N = {n}"),
+            points: pts(&rms),
+            color: j,
+            dashed: false,
+        });
+        curves.push(plot::LogCurve {
+            label: format!("N = {n}, static residual"),
+            points: pts(&rms_res),
+            color: j,
+            dashed: true,
+        });
+    }
     let png = out.temp_path("truncation-convergence.png");
     plot::loglog(
         &png,
@@ -181,7 +192,7 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
             big.m_max, big.n_max
         ),
         "M + 1, circumferential orders kept",
-        "rms level error over the band (dB)",
+        "rms level error over the band (dB); dashed: with the static residual",
         &curves,
     )?;
     let heat: Vec<Vec<f64>> = rms
