@@ -455,27 +455,38 @@ fn surface(a: SurfaceArgs) -> Result<()> {
     let shape = [a.freqs.len() as u64, a.ny as u64, a.nx as u64];
     let mut npy = NpyOut::<Complex64>::create(&mut out, "map-surface.npy", &shape)?;
     let bar = progress_bar(a.freqs.len() as u64, "map surface", plan.quiet);
-    // On the CPU: the separable evaluation. On the GPU: one line per row
-    // through the grouped modal sums.
-    let rows_series: Vec<CircSeries> = if backend.is_cpu() {
-        Vec::new()
-    } else {
-        ys.iter()
-            .map(|&y| map::plate_series(&c.plate, t, c.truncation.basis, drive, y))
-            .collect()
-    };
+    // On the CPU: the separable evaluation, frequency by frequency. On the
+    // GPU: one line per row through the grouped modal sums, each row's
+    // modal set uploaded once for every frequency (the grids of all the
+    // chosen frequencies are held in memory).
+    let omegas: Vec<f64> = a
+        .freqs
+        .iter()
+        .map(|f| 2.0 * std::f64::consts::PI * f)
+        .collect();
+    let mut gpu_grids: Vec<Vec<Complex64>> = Vec::new();
+    if !backend.is_cpu() {
+        check_memory(
+            "the surfaces of every chosen frequency",
+            (a.freqs.len() as u128).checked_mul(a.nx as u128 * a.ny as u128 * 16),
+            "--freqs, --nx or --ny",
+        )?;
+        gpu_grids = vec![Vec::with_capacity(a.nx * a.ny); omegas.len()];
+        for &y in &ys {
+            let row = map::plate_series(&c.plate, t, c.truncation.basis, drive, y);
+            let g = row.orders();
+            let sums = backend.group_sums(&row.set, &row.offsets, &omegas, &|_| {})?;
+            for (b, &w) in omegas.iter().enumerate() {
+                gpu_grids[b].extend(synth.line(&row, &sums[b * g..(b + 1) * g], w));
+            }
+        }
+    }
     let mut pngs = Vec::new();
-    for &f in &a.freqs {
-        let w = 2.0 * std::f64::consts::PI * f;
+    for (b, (&f, &w)) in a.freqs.iter().zip(&omegas).enumerate() {
         let grid: Vec<Complex64> = if backend.is_cpu() {
             map::surface(&c.plate, t, c.truncation.basis, drive, &synth, &ys, w)
         } else {
-            let mut v = Vec::with_capacity(a.nx * a.ny);
-            for s in &rows_series {
-                let sums = backend.group_sums(&s.set, &s.offsets, &[w], &|_| {})?;
-                v.extend(synth.line(s, &sums, w));
-            }
-            v
+            std::mem::take(&mut gpu_grids[b])
         };
         npy.push_all(&grid)?;
         let values: Vec<Vec<f64>> = grid
