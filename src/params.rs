@@ -10,8 +10,8 @@ use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{PressureForm, RingParams, RingPoints};
 use serde::{Deserialize, Serialize};
 
-/// The whole parameter file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The whole parameter file; its default is the reference tire.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
     /// Ring model.
@@ -72,18 +72,6 @@ pub struct PointsConfig {
     pub ring_drive_deg: f64,
     /// Ring response angle θ, degrees (default: drive).
     pub ring_resp_deg: Option<f64>,
-}
-
-impl Default for Config {
-    fn default() -> Self {
-        Self {
-            ring: RingParams::reference(),
-            plate: PlateParams::reference(),
-            sweep: SweepConfig::default(),
-            truncation: TruncationConfig::default(),
-            points: PointsConfig::default(),
-        }
-    }
 }
 
 impl Default for SweepConfig {

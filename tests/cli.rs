@@ -121,6 +121,48 @@ fn modes_lists_the_seven_flexural_ring_modes() {
 }
 
 #[test]
+fn modes_fmax_bounds_the_list_and_unused_options_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows = |fmax: Option<&str>, name: &str| -> Vec<String> {
+        let out = dir.path().join(name);
+        let mut args = vec!["modes", "--out", out.to_str().unwrap(), "--quiet"];
+        if let Some(f) = fmax {
+            args.extend(["--fmax", f]);
+        }
+        let o = tiresweep(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read_to_string(out.join("modes.csv"))
+            .unwrap()
+            .lines()
+            .filter(|l| l.starts_with("ring,") || l.starts_with("plate,"))
+            .map(str::to_string)
+            .collect()
+    };
+    let freq = |l: &String| l.split(',').nth(4).unwrap().parse::<f64>().unwrap();
+    let all = rows(None, "all");
+    let low = rows(Some("300"), "low");
+    // The bounded list is exactly the full list's rows at or below 300 Hz.
+    let expect: Vec<String> = all.iter().filter(|l| freq(l) <= 300.0).cloned().collect();
+    assert!(!low.is_empty() && low.len() < all.len());
+    assert_eq!(low, expect);
+    // Natural frequencies are CPU eigenvalues: `modes` takes no backend,
+    // grid or point options rather than ignoring them.
+    for bad in [
+        ["--backend", "gpu"],
+        ["--bins", "10"],
+        ["--drive-x", "0.1"],
+    ] {
+        let out = dir.path().join("bad");
+        let mut args = vec!["modes", "--out", out.to_str().unwrap(), "--quiet"];
+        args.extend(bad);
+        let o = tiresweep(&args);
+        assert!(!o.status.success(), "modes accepted {bad:?}");
+        assert!(stderr(&o).contains(bad[0]), "{}", stderr(&o));
+        assert!(!out.exists());
+    }
+}
+
+#[test]
 fn params_prints_a_file_that_sweep_accepts() {
     let o = tiresweep(&["params"]);
     assert!(o.status.success());

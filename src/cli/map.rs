@@ -3,7 +3,9 @@
 //! the tread at chosen frequencies. Arrays go to `.npy` files, written bin
 //! by bin so that memory stays bounded whatever the map's size.
 
-use super::{check_memory, progress_bar, ModelArgs, Plan};
+use super::{
+    check_memory, progress_bar, BackendArgs, DriveArgs, GridArgs, ModelArgs, Plan, RespArgs,
+};
 use crate::error;
 use crate::io::Staged;
 use crate::map::{self, CircSeries, LineSynth};
@@ -38,6 +40,12 @@ pub(super) enum MapModel {
 pub(super) struct LineArgs {
     #[command(flatten)]
     common: ModelArgs,
+    #[command(flatten)]
+    grid: GridArgs,
+    #[command(flatten)]
+    drive: DriveArgs,
+    #[command(flatten)]
+    backend: BackendArgs,
     /// Model.
     #[arg(long, value_enum, default_value = "plate")]
     model: MapModel,
@@ -53,6 +61,10 @@ pub(super) struct LineArgs {
 pub(super) struct SurfaceArgs {
     #[command(flatten)]
     common: ModelArgs,
+    #[command(flatten)]
+    drive: DriveArgs,
+    #[command(flatten)]
+    backend: BackendArgs,
     /// Frequencies, Hz, comma separated.
     #[arg(long, value_delimiter = ',', default_values_t = [150.0, 250.0, 400.0, 880.0, 1500.0], allow_negative_numbers = true)]
     freqs: Vec<f64>,
@@ -147,7 +159,9 @@ fn db(v: &Complex64) -> f64 {
 }
 
 fn line(a: LineArgs) -> Result<()> {
-    let plan = a.common.plan()?;
+    let plan = a
+        .common
+        .plan(&a.grid, &a.drive, &RespArgs::default(), a.backend.plan())?;
     let c = &plan.config;
     let nx = a.nx;
     if nx == 0 {
@@ -420,7 +434,12 @@ fn line(a: LineArgs) -> Result<()> {
 }
 
 fn surface(a: SurfaceArgs) -> Result<()> {
-    let plan: Plan = a.common.plan()?;
+    let plan: Plan = a.common.plan(
+        &GridArgs::default(),
+        &a.drive,
+        &RespArgs::default(),
+        a.backend.plan(),
+    )?;
     let c = &plan.config;
     if a.freqs.is_empty() {
         return Err(error::invalid("freqs", "[]", "needs at least one frequency").into());

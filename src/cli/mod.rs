@@ -76,25 +76,14 @@ impl ModelChoice {
     }
 }
 
-/// Options shared by every command that builds a model.
+/// Options shared by every command that builds a model: parameters,
+/// truncation, output.
 #[derive(Debug, Clone, Args)]
 struct ModelArgs {
     /// Parameter file (TOML); see `tiresweep params`. Default: the reference
     /// tire.
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
-    /// First frequency, Hz.
-    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
-    fmin: Option<f64>,
-    /// Last frequency, Hz.
-    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
-    fmax: Option<f64>,
-    /// Number of frequency points.
-    #[arg(long)]
-    bins: Option<usize>,
-    /// Logarithmic frequency spacing (needs --fmin > 0).
-    #[arg(long)]
-    log: bool,
     /// Plate: highest circumferential order m (m = 0..M).
     #[arg(long, value_name = "M")]
     m_max: Option<usize>,
@@ -111,30 +100,62 @@ struct ModelArgs {
     /// Ring pressure form: prestress (the source's, default) or follower.
     #[arg(long, value_enum)]
     pressure: Option<crate::model::ring::PressureForm>,
-    /// Plate force position around the circumference x0, m.
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
-    drive_x: Option<f64>,
-    /// Plate force position across the tread y0, m (default l_y/2).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
-    drive_y: Option<f64>,
-    /// Plate response position x, m (default: the drive's).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
-    resp_x: Option<f64>,
-    /// Plate response position y, m (default: the drive's).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
-    resp_y: Option<f64>,
-    /// Ring force angle θ*, degrees (default 270).
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
-    drive_theta: Option<f64>,
-    /// Ring response angle θ, degrees (default: the drive's).
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
-    resp_theta: Option<f64>,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "tiresweep-out")]
     out: PathBuf,
     /// No progress bars, no summary on stderr.
     #[arg(long, short)]
     quiet: bool,
+}
+
+/// The frequency grid.
+#[derive(Debug, Clone, Default, Args)]
+struct GridArgs {
+    /// First frequency, Hz.
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    fmin: Option<f64>,
+    /// Last frequency, Hz.
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    fmax: Option<f64>,
+    /// Number of frequency points.
+    #[arg(long)]
+    bins: Option<usize>,
+    /// Logarithmic frequency spacing (needs --fmin > 0).
+    #[arg(long)]
+    log: bool,
+}
+
+/// Where the force acts.
+#[derive(Debug, Clone, Default, Args)]
+struct DriveArgs {
+    /// Plate force position around the circumference x0, m.
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    drive_x: Option<f64>,
+    /// Plate force position across the tread y0, m (default l_y/2).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    drive_y: Option<f64>,
+    /// Ring force angle θ*, degrees (default 270).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    drive_theta: Option<f64>,
+}
+
+/// Where the response is taken (one point; maps take a grid instead).
+#[derive(Debug, Clone, Default, Args)]
+struct RespArgs {
+    /// Plate response position x, m (default: the drive's).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    resp_x: Option<f64>,
+    /// Plate response position y, m (default: the drive's).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    resp_y: Option<f64>,
+    /// Ring response angle θ, degrees (default: the drive's).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    resp_theta: Option<f64>,
+}
+
+/// Where the modal sums run.
+#[derive(Debug, Clone, Args)]
+struct BackendArgs {
     /// Where the modal sums run: auto (a hardware GPU adapter when one
     /// exists, else the CPU), cpu (f64 reference) or gpu (any adapter,
     /// software ones included; an error when there is none).
@@ -145,19 +166,55 @@ struct ModelArgs {
     precision: crate::sweep::gpu::Precision,
 }
 
+impl BackendArgs {
+    fn plan(&self) -> BackendPlan {
+        BackendPlan {
+            choice: self.backend,
+            precision: self.precision,
+        }
+    }
+}
+
+/// Every option of a command that sweeps one point pair: model, grid,
+/// drive and response points, backend.
+#[derive(Debug, Clone, Args)]
+struct PointSweepArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    grid: GridArgs,
+    #[command(flatten)]
+    drive: DriveArgs,
+    #[command(flatten)]
+    resp: RespArgs,
+    #[command(flatten)]
+    backend: BackendArgs,
+}
+
+impl PointSweepArgs {
+    fn plan(&self) -> Result<Plan> {
+        self.model
+            .plan(&self.grid, &self.drive, &self.resp, self.backend.plan())
+    }
+}
+
 #[derive(Debug, Args)]
 struct SweepArgs {
     /// Which model to sweep.
     #[arg(long, value_enum, default_value = "both")]
     model: ModelChoice,
     #[command(flatten)]
-    common: ModelArgs,
+    common: PointSweepArgs,
 }
 
 #[derive(Debug, Args)]
 struct ModesArgs {
     #[command(flatten)]
     common: ModelArgs,
+    /// Modes up to this natural frequency, Hz (default: the sweep's fmax,
+    /// 2000 Hz for the reference tire).
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    fmax: Option<f64>,
 }
 
 /// A validated configuration with the output options: what the commands
@@ -176,16 +233,24 @@ pub struct Plan {
 }
 
 impl ModelArgs {
-    fn plan(&self) -> Result<Plan> {
+    /// The validated plan: the parameter file (or the reference tire),
+    /// overridden by the options given.
+    fn plan(
+        &self,
+        grid: &GridArgs,
+        drive: &DriveArgs,
+        resp: &RespArgs,
+        backend: BackendPlan,
+    ) -> Result<Plan> {
         let (mut config, params_source) = match &self.params {
             Some(path) => (load_config(path)?, path.display().to_string()),
             None => (Config::default(), "built-in reference tire".to_string()),
         };
         let s = &mut config.sweep;
-        s.fmin_hz = self.fmin.unwrap_or(s.fmin_hz);
-        s.fmax_hz = self.fmax.unwrap_or(s.fmax_hz);
-        s.bins = self.bins.unwrap_or(s.bins);
-        s.log |= self.log;
+        s.fmin_hz = grid.fmin.unwrap_or(s.fmin_hz);
+        s.fmax_hz = grid.fmax.unwrap_or(s.fmax_hz);
+        s.bins = grid.bins.unwrap_or(s.bins);
+        s.log |= grid.log;
         let t = &mut config.truncation;
         t.plate_m_max = self.m_max.unwrap_or(t.plate_m_max);
         t.plate_n_max = self.n_max.unwrap_or(t.plate_n_max);
@@ -193,12 +258,12 @@ impl ModelArgs {
         t.basis = self.basis.unwrap_or(t.basis);
         t.pressure = self.pressure.unwrap_or(t.pressure);
         let p = &mut config.points;
-        p.plate_drive_x_m = self.drive_x.unwrap_or(p.plate_drive_x_m);
-        p.plate_drive_y_m = self.drive_y.or(p.plate_drive_y_m);
-        p.plate_resp_x_m = self.resp_x.or(p.plate_resp_x_m);
-        p.plate_resp_y_m = self.resp_y.or(p.plate_resp_y_m);
-        p.ring_drive_deg = self.drive_theta.unwrap_or(p.ring_drive_deg);
-        p.ring_resp_deg = self.resp_theta.or(p.ring_resp_deg);
+        p.plate_drive_x_m = drive.drive_x.unwrap_or(p.plate_drive_x_m);
+        p.plate_drive_y_m = drive.drive_y.or(p.plate_drive_y_m);
+        p.ring_drive_deg = drive.drive_theta.unwrap_or(p.ring_drive_deg);
+        p.plate_resp_x_m = resp.resp_x.or(p.plate_resp_x_m);
+        p.plate_resp_y_m = resp.resp_y.or(p.plate_resp_y_m);
+        p.ring_resp_deg = resp.resp_theta.or(p.ring_resp_deg);
         config
             .validate()
             .map_err(|e| with_source(e, &params_source))?;
@@ -207,10 +272,7 @@ impl ModelArgs {
             out: self.out.clone(),
             quiet: self.quiet,
             params_source,
-            backend: BackendPlan {
-                choice: self.backend,
-                precision: self.precision,
-            },
+            backend,
         })
     }
 }
@@ -322,7 +384,21 @@ where
     let cli = Cli::parse_from(args);
     match cli.command {
         Command::Sweep(a) => sweep::run(a.model, &a.common.plan()?),
-        Command::Modes(a) => modes::run(&a.common.plan()?),
+        Command::Modes(a) => {
+            let grid = GridArgs {
+                fmax: a.fmax,
+                ..GridArgs::default()
+            };
+            // Natural frequencies are eigenvalues, computed on the CPU in f64.
+            let backend = BackendPlan {
+                choice: BackendChoice::Cpu,
+                precision: crate::sweep::gpu::Precision::F64,
+            };
+            let plan =
+                a.common
+                    .plan(&grid, &DriveArgs::default(), &RespArgs::default(), backend)?;
+            modes::run(&plan)
+        }
         Command::Verify(a) => verify::run(a),
         Command::Map(m) => map::run(m),
         Command::Truncation(a) => truncation::run(a),

@@ -1,7 +1,7 @@
 //! `tiresweep truncation`: the plate's mobility for a grid of truncations
 //! (M, N) in one pass over the modes, and its error against the largest.
 
-use super::{check_memory, progress_bar, ModelArgs};
+use super::{check_memory, progress_bar, PointSweepArgs};
 use crate::error;
 use crate::io::{csv, Staged};
 use crate::plot;
@@ -61,7 +61,7 @@ fn parse_orders(name: &str, text: &str) -> Result<Vec<usize>> {
 #[derive(Debug, Args)]
 pub(super) struct TruncationArgs {
     #[command(flatten)]
-    common: ModelArgs,
+    common: PointSweepArgs,
     /// Circumferential truncations M: a list `10,20,50` or a logarithmic
     /// grid `START:STOP:COUNT`.
     #[arg(long, default_value = "10:4000:20")]

@@ -2,7 +2,7 @@
 //! problems, with per-bin errors, speeds, a CSV and a plot.
 
 use super::sweep::{evaluate, plate_problem, ring_problem, Problem};
-use super::{ModelArgs, ModelChoice};
+use super::{ModelChoice, PointSweepArgs};
 use crate::io::{csv, Staged};
 use crate::plot;
 use crate::sweep::cpu::CpuBackend;
@@ -18,7 +18,7 @@ use std::fmt::Write;
 #[derive(Debug, Args)]
 pub struct VerifyArgs {
     #[command(flatten)]
-    common: ModelArgs,
+    common: PointSweepArgs,
     /// Which model(s) to verify.
     #[arg(long, value_enum, default_value = "both")]
     model: ModelChoice,
@@ -44,10 +44,11 @@ struct Outcome {
 
 pub(super) fn run(args: VerifyArgs) -> Result<()> {
     let mut common = args.common.clone();
-    common.bins = common.bins.or(Some(4096));
-    common.m_max = common.m_max.or(Some(2499));
-    common.n_max = common.n_max.or(Some(40));
-    common.ring_n_max = common.ring_n_max.or(Some(1000));
+    common.grid.bins = common.grid.bins.or(Some(4096));
+    let m = &mut common.model;
+    m.m_max = m.m_max.or(Some(2499));
+    m.n_max = m.n_max.or(Some(40));
+    m.ring_n_max = m.ring_n_max.or(Some(1000));
     let plan = common.plan()?;
     let (tol_cond, tol_rms) = match plan.backend.precision {
         Precision::F32 => (

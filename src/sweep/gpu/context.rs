@@ -484,7 +484,7 @@ impl GpuContext {
             let groups_x = (bins.len() as u64).div_ceil(WORKGROUP as u64) as u32;
             let sum_groups_x =
                 (bins.len() as u64).div_ceil(WORKGROUP as u64 * BINS_PER_INVOCATION as u64) as u32;
-            for i in 0..plan.mode_batches.len() {
+            for (i, sum_group) in sum_groups.iter().enumerate() {
                 let params = plan.params(i, bins.len());
                 invocations += sum_groups_x as u64 * WORKGROUP as u64 * params.n_chunks as u64;
                 self.queue
@@ -507,7 +507,7 @@ impl GpuContext {
                         timestamp_writes: ts,
                     });
                     pass.set_pipeline(&sum_pipe);
-                    pass.set_bind_group(0, &sum_groups[i], &[]);
+                    pass.set_bind_group(0, sum_group, &[]);
                     pass.dispatch_workgroups(sum_groups_x, params.n_chunks, 1);
                     pass.set_pipeline(&reduce_pipe);
                     pass.set_bind_group(0, &reduce_group, &[]);

@@ -79,6 +79,8 @@ impl Plan {
         };
         Self {
             modes_per_chunk: mpc,
+            // One empty batch, so that an empty set still writes zeros.
+            #[allow(clippy::single_range_in_vec_init)]
             mode_batches: if n_modes == 0 {
                 vec![0..0]
             } else {
