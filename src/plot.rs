@@ -457,11 +457,13 @@ where
         .draw_series(h.values.iter().enumerate().flat_map(|(r, row)| {
             row.iter()
                 .enumerate()
-                .filter(|(_, v)| v.is_finite())
+                // A zero mobility (−∞ dB, at a node such as the tread
+                // edges) takes the lowest colour; only NaN is left blank.
+                .filter(|(_, v)| !v.is_nan())
                 .map(move |(c, v)| {
                     Rectangle::new(
                         [(edges_x[c], edges_y[r]), (edges_x[c + 1], edges_y[r + 1])],
-                        viridis((v - z.0) / span).filled(),
+                        viridis((v.clamp(z.0, z.1) - z.0) / span).filled(),
                     )
                 })
         }))
