@@ -131,18 +131,32 @@ fn bench_gpu(c: &mut Criterion) {
                 },
             );
             if ctx.has_timestamps() {
+                // Dispatch alone: the GPU's own timestamps around the
+                // kernels, summed over the iterations.
                 let opts = Options {
                     timestamps: true,
                     ..opts
                 };
-                let (_, t) = ctx.evaluate(&set, &omegas, opts, &|_| {}).unwrap();
-                if let Some(k) = t.kernel_s {
-                    report(
-                        &format!("gpu {label} {id} dispatch alone (timestamps)"),
-                        pairs,
-                        k,
-                    );
-                }
+                g.bench_with_input(
+                    BenchmarkId::new(format!("plate_{label}_dispatch_alone"), &id),
+                    &(),
+                    |b, _| {
+                        b.iter_custom(|iters| {
+                            let mut kernel_s = 0.0;
+                            for _ in 0..iters {
+                                let (y, t) = ctx.evaluate(&set, &omegas, opts, &|_| {}).unwrap();
+                                kernel_s += t.kernel_s.unwrap_or(f64::NAN);
+                                std::hint::black_box(y);
+                            }
+                            report(
+                                &format!("gpu {label} {id} dispatch alone (timestamps)"),
+                                pairs,
+                                kernel_s / iters as f64,
+                            );
+                            Duration::from_secs_f64(kernel_s.max(0.0))
+                        })
+                    },
+                );
             }
         }
         g.bench_with_input(
@@ -238,6 +252,9 @@ fn bench_map(c: &mut Criterion) {
         })
     });
     g.finish();
+    if !(structured_s.is_finite() && naive_s.is_finite()) {
+        return;
+    }
     println!(
         "map surface (1024, 64, 1000, 50, 512): structured {structured_s:.2} s, naive {naive_s:.1} s (scaled from {sample_points} points), ratio {:.0}x, peak RSS {:.1} MiB",
         naive_s / structured_s,
@@ -314,6 +331,9 @@ fn bench_truncation(c: &mut Criterion) {
         })
     });
     g.finish();
+    if !(one.is_finite() && separate.is_finite()) {
+        return;
+    }
     println!(
         "truncation 20x10 grid (M = 200..4000, N = 20..200, 128 bins): one pass {:.3} s, 200 sweeps {:.3} s, ratio {:.1}x, peak RSS {:.1} MiB",
         one,

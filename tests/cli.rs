@@ -147,11 +147,7 @@ fn modes_fmax_bounds_the_list_and_unused_options_are_refused() {
     assert_eq!(low, expect);
     // Natural frequencies are CPU eigenvalues: `modes` takes no backend,
     // grid or point options rather than ignoring them.
-    for bad in [
-        ["--backend", "gpu"],
-        ["--bins", "10"],
-        ["--drive-x", "0.1"],
-    ] {
+    for bad in [["--backend", "gpu"], ["--bins", "10"], ["--drive-x", "0.1"]] {
         let out = dir.path().join("bad");
         let mut args = vec!["modes", "--out", out.to_str().unwrap(), "--quiet"];
         args.extend(bad);

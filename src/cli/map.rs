@@ -154,6 +154,26 @@ impl Image {
     }
 }
 
+impl MapModel {
+    fn title(self) -> &'static str {
+        match self {
+            MapModel::Plate => "Plate",
+            MapModel::Ring => "Ring",
+        }
+    }
+}
+
+/// The largest finite value of an image (its level in dB), the top of its
+/// colour window.
+fn finite_max(values: &[Vec<f64>]) -> f64 {
+    values
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 fn db(v: &Complex64) -> f64 {
     20.0 * v.norm().log10()
 }
@@ -358,24 +378,14 @@ fn line(a: LineArgs) -> Result<()> {
     out.write(&format!("{name}.txt"), meta.as_bytes())?;
 
     let (f0, f1) = (freqs[0], *freqs.last().unwrap());
-    let zmax = img_y
-        .values
-        .iter()
-        .flatten()
-        .copied()
-        .filter(|v| v.is_finite())
-        .fold(f64::NEG_INFINITY, f64::max);
+    let zmax = finite_max(&img_y.values);
     let png = out.temp_path(&format!("{name}.png"));
     plot::heatmap(
         &png,
         &plot::Heatmap {
             title: format!(
                 "{} mobility along the circumference, {} points",
-                if a.model == MapModel::Plate {
-                    "Plate"
-                } else {
-                    "Ring"
-                },
+                a.model.title(),
                 nx
             ),
             x_label: pos_label.into(),
@@ -400,24 +410,14 @@ fn line(a: LineArgs) -> Result<()> {
             hlines.push((fc, format!("n = {n} cut-on {fc:.0} Hz")));
         }
     }
-    let zk = img_k
-        .values
-        .iter()
-        .flatten()
-        .copied()
-        .filter(|v| v.is_finite())
-        .fold(f64::NEG_INFINITY, f64::max);
+    let zk = finite_max(&img_k.values);
     let png = out.temp_path(&format!("{name}-dispersion.png"));
     plot::heatmap(
         &png,
         &plot::Heatmap {
             title: format!(
                 "Wavenumber-frequency transform ({})",
-                if a.model == MapModel::Plate {
-                    "plate"
-                } else {
-                    "ring"
-                }
+                a.model.title().to_lowercase()
             ),
             x_label: k_label.into(),
             y_label: "frequency (Hz)".into(),
@@ -512,12 +512,7 @@ fn surface(a: SurfaceArgs) -> Result<()> {
             .chunks(a.nx)
             .map(|r| r.iter().map(db).collect())
             .collect();
-        let zmax = values
-            .iter()
-            .flatten()
-            .copied()
-            .filter(|v| v.is_finite())
-            .fold(f64::NEG_INFINITY, f64::max);
+        let zmax = finite_max(&values);
         let name = format!("map-surface-{}hz.png", fmt_hz(f));
         let png = out.temp_path(&name);
         plot::heatmap(
