@@ -156,6 +156,21 @@ fn modes_fmax_bounds_the_list_and_unused_options_are_refused() {
         assert!(stderr(&o).contains(bad[0]), "{}", stderr(&o));
         assert!(!out.exists());
     }
+    // `verify` always compares the GPU with the f64 CPU reference, and a
+    // surface map takes a grid of responses, not a frequency grid.
+    for args in [
+        &["verify", "--backend", "cpu"][..],
+        &["map", "surface", "--bins", "10"][..],
+        &["map", "line", "--resp-x", "0.1"][..],
+    ] {
+        let out = dir.path().join("bad");
+        let mut all = args.to_vec();
+        all.extend(["--out", out.to_str().unwrap(), "--quiet"]);
+        let o = tiresweep(&all);
+        assert!(!o.status.success(), "accepted {args:?}");
+        assert!(stderr(&o).contains(args[args.len() - 2]), "{}", stderr(&o));
+        assert!(!out.exists());
+    }
 }
 
 #[test]
