@@ -393,16 +393,31 @@ fn gpu_equals_its_cpu_twin_closely() {
     });
 }
 
+/// The driver fact the chunked design exists for, checked both ways with
+/// the deliberately unchunked kernel (one invocation per bin looping over
+/// every mode): right below lavapipe's loop cap of about 65,536 iterations,
+/// wrong above it. So the test with more than 65,536 modes above can fail,
+/// and would fail an unchunked kernel. Hardware drivers have no such cap:
+/// there only the first half is asserted.
 #[test]
-#[ignore = "demonstration: the unchunked kernel loses modes past the driver's loop cap on lavapipe"]
-fn naive_unchunked_kernel_fails_beyond_the_loop_cap() {
-    with_gpu("naive_unchunked_kernel_fails_beyond_the_loop_cap", |ctx| {
-        let set = random_set(81, 100_000);
+fn unchunked_kernel_is_right_below_the_loop_cap_and_wrong_above_it_on_lavapipe() {
+    with_gpu("unchunked_kernel_loop_cap", |ctx| {
         let w = omegas(64, 3000.0);
-        let reference = cpu::evaluate(&set, &w, &|_| {});
-        let (y, _) = ctx.evaluate_naive(&set, &w).unwrap();
-        let s = bin_errors(&set, &w, &y, &reference).stats();
-        eprintln!("naive kernel, 100k modes on {}: {s:?}", ctx.describe());
-        assert!(s.max_cond > 1e-3, "the naive kernel was right: {s:?}");
+        let mut run = |n_modes: usize| {
+            let set = random_set(81, n_modes);
+            let reference = cpu::evaluate(&set, &w, &|_| {});
+            let (y, _) = ctx.evaluate_naive(&set, &w).unwrap();
+            bin_errors(&set, &w, &y, &reference).stats()
+        };
+        let below = run(60_000);
+        let above = run(100_000);
+        eprintln!(
+            "unchunked kernel on {}: 60k modes {below:?}; 100k modes {above:?}",
+            ctx.describe()
+        );
+        assert!(below.max_cond < 1e-5, "below the cap: {below:?}");
+        if ctx.is_software() {
+            assert!(above.max_cond > 1e-3, "no loop cap seen: {above:?}");
+        }
     });
 }
