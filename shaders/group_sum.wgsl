@@ -31,6 +31,12 @@ fn main(
     @builtin(workgroup_id) wid: vec3<u32>,
 ) {
     let bin0 = wid.x * WG * 4u + lid.x;
+    // Lanes whose four bins all lie past the grid have nothing to do: with
+    // few bins (one frequency, a handful of map frequencies) this is most
+    // of the workgroup. No barrier follows, so the early return is safe.
+    if (bin0 >= params.n_bins) {
+        return;
+    }
     let grp = params.group_base + wid.y;
     let s = blocked_sum4(offsets[grp], offsets[grp + 1u], bin0);
     store(wid.y, bin0, s.s0);

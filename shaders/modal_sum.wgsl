@@ -34,6 +34,12 @@ fn main(
     @builtin(workgroup_id) wid: vec3<u32>,
 ) {
     let bin0 = wid.x * WG * BPI + lid.x;
+    // Lanes whose four bins all lie past the grid have nothing to do: with
+    // few bins (one frequency, a handful of map frequencies) this is most
+    // of the workgroup. No barrier follows, so the early return is safe.
+    if (bin0 >= params.n_bins) {
+        return;
+    }
     let chunk = wid.y;
     let start = chunk * params.modes_per_chunk;
     let end = min(start + params.modes_per_chunk, params.n_modes);

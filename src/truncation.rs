@@ -9,7 +9,7 @@
 
 use crate::error::{self, Result};
 use crate::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
-use crate::sweep::Backend;
+use crate::sweep::{cpu::CpuBackend, Backend};
 use num_complex::Complex64;
 
 /// A grid of truncations.
@@ -151,10 +151,13 @@ pub fn study(
             y[k * bins + b] = Complex64::new(0.0, w) * v;
         }
     }
+    // The static terms Σ R/Λ of every group: one frequency, so O(modes)
+    // work, always in f64 on the CPU (on a GPU a single bin would leave
+    // nearly every lane idle).
     let statics = prefix_sums(
         grid,
         big.n_max,
-        &backend.group_sums(&set, &offsets, &[0.0], &|_| {})?,
+        &CpuBackend.group_sums(&set, &offsets, &[0.0], &|_| {})?,
     );
     Ok(Study {
         grid: grid.clone(),

@@ -300,6 +300,49 @@ fn reference_plate_with_a_million_pairs_meets_the_f32_tolerances() {
     );
 }
 
+/// Bin counts at the edges of the kernels' layout (four bins per lane, 256
+/// lanes, 1024 bins per workgroup): lanes whose bins all lie past the grid
+/// return early, and the others must still write every bin they own.
+#[test]
+fn gpu_matches_reference_at_layout_edge_bin_counts() {
+    with_gpu("gpu_matches_reference_at_layout_edge_bin_counts", |ctx| {
+        let set = random_set(53, 5000);
+        for n in [1, 2, 255, 256, 257, 1023, 1024, 1025] {
+            let w = omegas(n, 3000.0);
+            check_gpu(
+                ctx,
+                &format!("{n} bins"),
+                &set,
+                &w,
+                Options::default(),
+                5e-6,
+            );
+            if ctx.has_f64() {
+                let f64_opts = Options {
+                    precision: Precision::F64,
+                    ..Options::default()
+                };
+                check_gpu(ctx, &format!("{n} bins f64"), &set, &w, f64_opts, 1e-12);
+            }
+            // Group sums: 7 uneven groups.
+            let offsets = [0, 1, 40, 41, 900, 2000, 4999, 5000];
+            let reference = cpu::group_sums(&set, &offsets, &w, &|_| {});
+            let got = ctx.group_sums(&set, &offsets, &w, &|_| {}).unwrap();
+            assert_eq!(got.len(), reference.len());
+            let n_groups = offsets.len() - 1;
+            for (g, pair) in offsets.windows(2).enumerate() {
+                let part = set.slice(pair[0]..pair[1]);
+                for (b, &wb) in w.iter().enumerate() {
+                    // Output is bin-major; the scale Σ|R|/|Λ − ω²| has no ω.
+                    let (x, y) = (got[b * n_groups + g], reference[b * n_groups + g]);
+                    let e = (x - y).norm() / (part.abs_term_sum(wb) / wb);
+                    assert!(e < 5e-6, "{n} bins, group {g}, bin {b}: {x} vs {y} ({e:e})");
+                }
+            }
+        }
+    });
+}
+
 #[test]
 fn gpu_matches_reference_beyond_65535_workgroups_of_bins() {
     with_gpu(
