@@ -145,7 +145,7 @@ fn bench_gpu(c: &mut Criterion) {
                             let mut kernel_s = 0.0;
                             for _ in 0..iters {
                                 let (y, t) = ctx.evaluate(&set, &omegas, opts, &|_| {}).unwrap();
-                                kernel_s += t.kernel_s.unwrap_or(f64::NAN);
+                                kernel_s += t.kernel_s.expect("timestamps were requested");
                                 std::hint::black_box(y);
                             }
                             report(
@@ -153,7 +153,7 @@ fn bench_gpu(c: &mut Criterion) {
                                 pairs,
                                 kernel_s / iters as f64,
                             );
-                            Duration::from_secs_f64(kernel_s.max(0.0))
+                            Duration::from_secs_f64(kernel_s)
                         })
                     },
                 );

@@ -9,7 +9,7 @@
 
 use crate::error::{self, Result};
 use crate::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
-use crate::sweep::{cpu::CpuBackend, Backend};
+use crate::sweep::{cpu, Backend};
 use num_complex::Complex64;
 
 /// A grid of truncations.
@@ -157,7 +157,7 @@ pub fn study(
     let statics = prefix_sums(
         grid,
         big.n_max,
-        &CpuBackend.group_sums(&set, &offsets, &[0.0], &|_| {})?,
+        &cpu::group_sums(&set, &offsets, &[0.0], &|_| {}),
     );
     Ok(Study {
         grid: grid.clone(),

@@ -175,10 +175,10 @@ impl BackendArgs {
     }
 }
 
-/// Every option of a command that sweeps one point pair: model, grid,
-/// drive and response points, backend.
+/// The problem of a command that evaluates one force point and one
+/// response point: model, grid, drive and response.
 #[derive(Debug, Clone, Args)]
-struct PointSweepArgs {
+struct PointArgs {
     #[command(flatten)]
     model: ModelArgs,
     #[command(flatten)]
@@ -187,14 +187,27 @@ struct PointSweepArgs {
     drive: DriveArgs,
     #[command(flatten)]
     resp: RespArgs,
+}
+
+impl PointArgs {
+    fn plan(&self, backend: BackendPlan) -> Result<Plan> {
+        self.model
+            .plan(&self.grid, &self.drive, &self.resp, backend)
+    }
+}
+
+/// A point problem and the backend that evaluates it.
+#[derive(Debug, Clone, Args)]
+struct PointSweepArgs {
+    #[command(flatten)]
+    point: PointArgs,
     #[command(flatten)]
     backend: BackendArgs,
 }
 
 impl PointSweepArgs {
     fn plan(&self) -> Result<Plan> {
-        self.model
-            .plan(&self.grid, &self.drive, &self.resp, self.backend.plan())
+        self.point.plan(self.backend.plan())
     }
 }
 

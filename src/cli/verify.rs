@@ -2,7 +2,7 @@
 //! problems, with per-bin errors, speeds, a CSV and a plot.
 
 use super::sweep::{evaluate, plate_problem, ring_problem, Problem};
-use super::{BackendChoice, BackendPlan, DriveArgs, GridArgs, ModelArgs, ModelChoice, RespArgs};
+use super::{BackendChoice, BackendPlan, ModelChoice, PointArgs};
 use crate::io::{csv, Staged};
 use crate::plot;
 use crate::sweep::cpu::CpuBackend;
@@ -18,13 +18,7 @@ use std::fmt::Write;
 #[derive(Debug, Args)]
 pub struct VerifyArgs {
     #[command(flatten)]
-    common: ModelArgs,
-    #[command(flatten)]
-    grid: GridArgs,
-    #[command(flatten)]
-    drive: DriveArgs,
-    #[command(flatten)]
-    resp: RespArgs,
+    common: PointArgs,
     /// GPU arithmetic: f32 (compensated) or f64 (needs SHADER_F64). The
     /// reference is always the f64 CPU backend; the GPU is any adapter
     /// (`WGPU_BACKEND`, `WGPU_ADAPTER_NAME` choose), software ones included.
@@ -54,17 +48,16 @@ struct Outcome {
 }
 
 pub(super) fn run(args: VerifyArgs) -> Result<()> {
-    let mut model = args.common.clone();
-    model.m_max = model.m_max.or(Some(2499));
-    model.n_max = model.n_max.or(Some(40));
-    model.ring_n_max = model.ring_n_max.or(Some(1000));
-    let mut grid = args.grid.clone();
-    grid.bins = grid.bins.or(Some(4096));
-    let backend = BackendPlan {
+    let mut point = args.common.clone();
+    let m = &mut point.model;
+    m.m_max = m.m_max.or(Some(2499));
+    m.n_max = m.n_max.or(Some(40));
+    m.ring_n_max = m.ring_n_max.or(Some(1000));
+    point.grid.bins = point.grid.bins.or(Some(4096));
+    let plan = point.plan(BackendPlan {
         choice: BackendChoice::Gpu,
         precision: args.precision,
-    };
-    let plan = model.plan(&grid, &args.drive, &args.resp, backend)?;
+    })?;
     let (tol_cond, tol_rms) = match plan.backend.precision {
         Precision::F32 => (
             args.tol_cond.unwrap_or(5e-6),
