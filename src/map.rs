@@ -1,6 +1,6 @@
 //! Maps of the mobility over the tire: along the circumference (line maps)
 //! and over the tread (surfaces), exploiting the structure of the modal
-//! sum (physics.md §2).
+//! sum (docs/model.md §2).
 //!
 //! Along the circumference both models are cosine series in the
 //! circumferential order m (plate) or n (ring):

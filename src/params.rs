@@ -1,5 +1,5 @@
 //! The parameter file: TOML, unknown keys refused, every key optional (a
-//! missing key keeps the reference tire's value of physics.md §4).
+//! missing key keeps the reference tire's value of docs/model.md §4).
 //!
 //! This module parses and validates text; reading the file is the command
 //! line's job.

@@ -1,6 +1,6 @@
 //! Error statistics of one backend against the f64 reference.
 //!
-//! Two measures per bin (physics.md §5):
+//! Two measures per bin (docs/model.md §5):
 //!
 //! * the relative error `|Y − Y_ref| / |Y_ref|`, which near an
 //!   anti-resonance measures the cancellation of the sum rather than the

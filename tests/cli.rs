@@ -65,7 +65,7 @@ fn sweep_writes_csvs_and_plot_that_match_the_formulas() {
             plate::mobility_direct(&p, t, Basis::Full, c, c, 2.0 * std::f64::consts::PI * f);
         worst = worst.max((y - expect).norm() / expect.norm());
     }
-    assert!(worst < 1e-9, "plate CSV vs physics.md formula: {worst}");
+    assert!(worst < 1e-9, "plate CSV vs docs/model.md formula: {worst}");
 
     let r = RingParams::reference();
     let pts = RingPoints {

@@ -169,7 +169,7 @@ fn cos_basis_equals_full_basis_on_x_zero() {
 
 #[test]
 fn cpu_backend_matches_the_written_double_sum() {
-    // physics.md §2 evaluated term by term (both members of each pair
+    // docs/model.md §2 evaluated term by term (both members of each pair
     // written out) against the modal set through the vectorised backend.
     let mut r = rng(5);
     for basis in [Basis::Full, Basis::Cos] {
@@ -256,7 +256,7 @@ fn centre_point_does_not_see_even_transverse_orders() {
             assert!(r.norm() < 1e-14, "n = {n}, m = {m}: residue {r}");
         }
     }
-    // Cut-on of n = 2 is near 400 Hz for the reference tire (physics.md §4).
+    // Cut-on of n = 2 is near 400 Hz for the reference tire (docs/model.md §4).
     let f2 = p.cut_on_rad_s(2) / (2.0 * PI);
     assert!((350.0..450.0).contains(&f2), "n = 2 cut-on {f2} Hz");
 }

@@ -12,7 +12,7 @@ fn forms() -> [PressureForm; 2] {
     [PressureForm::Prestress, PressureForm::Follower]
 }
 
-/// The residual of physics.md §3's equations of motion (prestress form)
+/// The residual of docs/model.md §3's equations of motion (prestress form)
 /// for `u_3 = W cos nθ`, `u_θ = V sin nθ`, static (ω = 0), at angle θ:
 /// derivatives taken as `d^k/dθ^k cos(nθ) = n^k cos(nθ + kπ/2)`.
 fn operator(p: &RingParams, n: usize, w: f64, v: f64, theta: f64) -> (C, C) {

@@ -4,6 +4,7 @@ mod common;
 
 mod cli;
 mod cpu;
+mod exact;
 mod gpu;
 mod infinite;
 mod map;

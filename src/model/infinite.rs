@@ -1,5 +1,5 @@
 //! The infinite orthotropic plate, the high-frequency limit of the finite
-//! plate (physics.md §2.1).
+//! plate (docs/model.md §2.1).
 //!
 //! Point mobility, from the wavenumber integral
 //! `Y = (iω / 4π²) ∫∫ d²k / (S(k) − ρh ω²)` in polar coordinates, with
@@ -11,7 +11,7 @@
 //! Y = (iω / 8π²) ∫_0^{2π} [Log(−u₋) − Log(−u₊)] / Q  dφ
 //! ```
 //!
-//! which, undamped and above `ω_s = sqrt(s/ρh)`, is physics.md's
+//! which, undamped and above `ω_s = sqrt(s/ρh)`, is docs/model.md's
 //! `Re Y = (ω/8π) ∫ dφ/Q`, `Im Y = (ω/8π²) ∫ ln[(Q+T)/(Q−T)]/Q dφ`. With
 //! loss factors (complex F, T, s) the same expression holds exactly, with
 //! principal logarithms: the damped infinite plate, which a damped finite
@@ -73,7 +73,7 @@ pub fn bending_closed_form(p: &PlateParams) -> f64 {
         / (4.0 * PI * p.rho_h_kg_m2.sqrt() * (p.bx_nm * p.by_nm).powf(0.25))
 }
 
-/// Undamped point mobility with tension and foundation, physics.md §2.1,
+/// Undamped point mobility with tension and foundation, docs/model.md §2.1,
 /// m/(N s). `None` at or below `ω_s = sqrt(s / ρh)`, where no wave
 /// propagates.
 pub fn mobility_undamped(p: &PlateParams, omega_rad_s: f64) -> Option<Complex64> {

@@ -1,6 +1,6 @@
 //! Orthotropic thin plate under tension on a Winkler foundation, periodic in
 //! the circumferential direction `x ∈ [0, l_x)` and simply supported at
-//! `y = 0` and `y = l_y` (physics.md §2).
+//! `y = 0` and `y = l_y` (docs/model.md §2).
 //!
 //! Mode (m, n), `k_m = 2π m / l_x`, `k_n = π n / l_y`:
 //!
@@ -64,7 +64,7 @@ pub struct PlateParams {
 }
 
 impl PlateParams {
-    /// The reference tire of physics.md §4.
+    /// The reference tire of docs/model.md §4.
     pub fn reference() -> Self {
         Self {
             lx_m: 2.0 * PI * 0.265,
@@ -135,7 +135,7 @@ impl PlateParams {
         self.stiffness(self.k_m(m), self.k_n(n)) / self.rho_h_kg_m2
     }
 
-    /// Cut-on angular frequency of transverse order n (physics.md §2.2),
+    /// Cut-on angular frequency of transverse order n (docs/model.md §2.2),
     /// undamped, rad/s.
     pub fn cut_on_rad_s(&self, n: usize) -> f64 {
         let kn = self.k_n(n);
@@ -221,7 +221,12 @@ fn circ_factors(
 
 /// The transverse factor `sin(k_n y) sin(k_n y0)` for every n in `1..=n_max`
 /// (index 0 is n = 1).
-fn trans_factors(p: &PlateParams, n_max: usize, drive: PlatePoint, resp: PlatePoint) -> Vec<f64> {
+pub(crate) fn trans_factors(
+    p: &PlateParams,
+    n_max: usize,
+    drive: PlatePoint,
+    resp: PlatePoint,
+) -> Vec<f64> {
     (1..=n_max)
         .map(|n| {
             // sin(k_n y) = sin(π · n y / l_y), reduced exactly: the nodes of
@@ -257,7 +262,7 @@ pub fn modal_set(
     set
 }
 
-/// The mobility written as physics.md writes it, a double sum evaluated
+/// The mobility written as docs/model.md writes it, a double sum evaluated
 /// term by term at one angular frequency. An oracle for tests; the engine
 /// goes through [`modal_set`].
 pub fn mobility_direct(

@@ -1,4 +1,4 @@
-//! Thin ring on an elastic foundation with inflation pressure (physics.md §3).
+//! Thin ring on an elastic foundation with inflation pressure (docs/model.md §3).
 //!
 //! Per circumferential wavenumber n, `w = W cos nθ`, `v = V sin nθ`, the
 //! equations reduce to `(S_n − ω² ρh I) [W, V]ᵀ = Q` with, in the source's
@@ -68,7 +68,7 @@ pub struct RingParams {
 }
 
 impl RingParams {
-    /// The reference tire of physics.md §4.
+    /// The reference tire of docs/model.md §4.
     pub fn reference() -> Self {
         Self {
             a_m: 0.265,
@@ -338,7 +338,7 @@ pub fn mobility_direct(
     C::new(0.0, omega_rad_s / area) * sum
 }
 
-/// Inextensional (K → ∞) flexural eigenvalue of physics.md §3, undamped,
+/// Inextensional (K → ∞) flexural eigenvalue of docs/model.md §3, undamped,
 /// rad²/s².
 pub fn inextensional_eigenvalue(p: &RingParams, form: PressureForm, n: usize) -> f64 {
     let a = p.a_m;

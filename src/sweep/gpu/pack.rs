@@ -7,7 +7,7 @@
 //! from the f32 range limits. `Re Λ̂` and `ŵ²` travel as unevaluated sums
 //! `hi + lo` of two f32, so that the kernel forms `Re(Λ̂ − ŵ²)` with f32
 //! precision relative to itself even next to a resonance, where the two
-//! nearly cancel (physics.md §5).
+//! nearly cancel (docs/model.md §5).
 
 use crate::error::{Error, Result};
 use crate::modal::ModalSet;

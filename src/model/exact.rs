@@ -1,0 +1,500 @@
+//! Exact sums over the circumferential order (docs/model.md §6): both models
+//! summed in closed form over every circumferential order, no truncation.
+//!
+//! The one identity needed: for a period `L`, `k_m = 2π m / L`,
+//! `0 ≤ ξ < L` and complex `u` off the lattice `{k_m²}`,
+//!
+//! ```text
+//! g(u, ξ) = Σ_{m∈Z} e^{i k_m ξ} / (k_m² − u)
+//!         = (i L / 2κ) (e^{iκξ} + e^{iκ(L−ξ)}) / (1 − e^{iκL}),   κ = √u, Im κ > 0,
+//! ```
+//!
+//! the infinite line's Green's function plus its periodic images summed as a
+//! geometric series. Every exponential is bounded by 1 in modulus, so the
+//! form is stable for strongly evanescent orders (large `Im κ`); the
+//! denominator is `−expm1(iκL)`, accurate for small `|κL|`.
+//!
+//! A series `Σ_{m∈Z} e^{i k_m ξ} N(k_m²) / D(k_m²)` with polynomials
+//! `deg N < deg D = d`, `D(u) = lead Π_j (u − u_j)`, is by partial fractions
+//!
+//! ```text
+//! Σ_j N(u_j) g(u_j, ξ) / (lead Π_{k≠j} (u_j − u_k)) = (N g)[u_1, …, u_d] / lead,
+//! ```
+//!
+//! the divided difference of `F(u) = N(u) g(u, ξ)` over the roots. Where two
+//! (or three) roots nearly coincide, the divided difference is evaluated in
+//! its confluent (derivative) form, so close roots lose no precision.
+//!
+//! **Plate**, order n: `ρh (Λ_mn − ω²) = P_n(k_m²)` with
+//! `P_n(u) = B̃x u² + (T̃x + 2 B̃xy k_n²) u + (T̃y k_n² + B̃y k_n⁴ + s̃ − ρh ω²)`;
+//! `ε_m cos(k_m ξ)` over m ≥ 0 is the sum over m ∈ Z, so
+//! `Y = (2iω / (l_x l_y)) Σ_n sin(k_n y) sin(k_n y0) S_n(x − x0)` with
+//! `S_n(ξ) = Σ_{m∈Z} e^{i k_m ξ} / P_n(k_m²)`. The cosine basis is the
+//! average of `S_n(x − x0)` and `S_n(x + x0)`. `B̃x = 0` makes `P_n` linear
+//! (one root).
+//!
+//! **Ring**: `G_n = (S22 − ρhω²) / det(S_n − ρhω² I)` is rational in `u = n²`
+//! (numerator linear, determinant cubic, expanded here with the cancelling
+//! terms removed analytically), and
+//! `Y = (iω / 2πab) Σ_{n∈Z} G_n e^{in(θ−θ*)}` with `L = 2π`.
+//!
+//! Roots: the quadratic in its cancellation-free form (`q = −(b + s)/2`,
+//! `u_1 = q/a`, `u_2 = c/q`, and `a (u_1 − u_2) = −s`); the cubic by
+//! Cardano's formula followed by Newton steps on the undeflated polynomial
+//! (tested against cubics with known roots). Without damping the lattice
+//! points are poles: a root on one is reported as an undamped resonance, never
+//! as a silent NaN.
+
+use super::damped;
+use super::plate::{Basis, PlateParams, PlatePoint};
+use super::ring::{PressureForm, RingParams, RingPoints};
+use crate::error::{self, Result};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+const ZERO: C = C::new(0.0, 0.0);
+const ONE: C = C::new(1.0, 0.0);
+const I: C = C::new(0.0, 1.0);
+
+/// Two roots closer than this fraction of the scale on which `g` varies are
+/// treated as confluent: the neglected term of the derivative form is then
+/// about `1e-10` of the sum, and the direct difference would lose no more
+/// than `ε / 1e-5 ≈ 2e-11`.
+const CONFLUENT: f64 = 1e-5;
+
+/// `g(u, ξ)` and its first two derivatives in u.
+#[derive(Debug, Clone, Copy)]
+pub struct Green {
+    /// `g`.
+    pub g: C,
+    /// `∂g/∂u`.
+    pub dg: C,
+    /// `∂²g/∂u²`.
+    pub d2g: C,
+}
+
+/// The lattice point `k_m²` of period `period` nearest to `u`, and that
+/// order m.
+fn nearest_lattice(u: C, period: f64) -> (u64, f64) {
+    let k = u.re.max(0.0).sqrt();
+    let m = (k * period / (2.0 * PI)).round();
+    let km = 2.0 * PI * m / period;
+    (m as u64, km * km)
+}
+
+/// `e^{z} − 1`, accurate for small `|z|`.
+fn expm1(z: C) -> C {
+    let (x, y) = (z.re, z.im);
+    let s = (0.5 * y).sin();
+    C::new(x.exp_m1() * y.cos() - 2.0 * s * s, x.exp() * y.sin())
+}
+
+/// `g(u, ξ)` with its u-derivatives, `ξ` reduced modulo the period first.
+/// `None` where `u` lies on a lattice point (an undamped resonance), to
+/// working precision.
+pub fn green(u: C, xi: f64, period: f64) -> Option<Green> {
+    let l = period;
+    let mut xi = xi.rem_euclid(l);
+    if xi >= l {
+        xi = 0.0;
+    }
+    let mut kappa = u.sqrt();
+    if kappa.im < 0.0 || (kappa.im == 0.0 && kappa.re < 0.0) {
+        kappa = -kappa;
+    }
+    let e1 = (I * kappa * xi).exp();
+    let e2 = (I * kappa * (l - xi)).exp();
+    let q = (I * kappa * l).exp();
+    let d = -expm1(I * kappa * l);
+    // 1 − e^{iκL} vanishes on the lattice. Within 1e-10 of a lattice point
+    // (relative to κL) the sum is dominated by one undamped pole whose
+    // position f64 rounding alone moves by more than the distance: that is a
+    // resonance on the bin, not a number.
+    if kappa.norm() == 0.0 || d.norm() <= 1e-10 * (kappa.norm() * l + 1.0) {
+        return None;
+    }
+    let n0 = e1 + e2;
+    let n1 = I * (e1 * xi + e2 * (l - xi));
+    let n2 = -(e1 * (xi * xi) + e2 * ((l - xi) * (l - xi)));
+    let d1 = -I * l * q;
+    let d2 = q * (l * l);
+    let h0 = n0 / d;
+    let h1 = (n1 - h0 * d1) / d;
+    let h2 = (n2 - h1 * d1 * 2.0 - h0 * d2) / d;
+    let c = I * (0.5 * l);
+    let g0 = c * h0 / kappa;
+    let g1 = c * (h1 / kappa - h0 / (kappa * kappa));
+    let g2 = c * (h2 / kappa - h1 * 2.0 / (kappa * kappa) + h0 * 2.0 / (kappa * kappa * kappa));
+    Some(Green {
+        g: g0,
+        dg: g1 / (2.0 * kappa),
+        d2g: (g2 - g1 / kappa) / (4.0 * kappa * kappa),
+    })
+}
+
+/// The scale over which `g(·, ξ)` changes by order one near `u`: the
+/// smaller of the distance to the nearest lattice point and
+/// `|u| / (1 + |κ| L)`.
+fn green_scale(u: C, period: f64) -> f64 {
+    let (_, lat) = nearest_lattice(u, period);
+    let by_size = u.norm() / (1.0 + u.norm().sqrt() * period);
+    (u - lat).norm().min(by_size)
+}
+
+/// `F(u) = N(u) g(u, ξ)` and its derivatives, with `N` given by ascending
+/// coefficients (degree at most 1).
+fn f_values(num: &[C], gr: Green, u: C) -> [C; 3] {
+    let (n0, n1) = match num {
+        [a] => (*a, ZERO),
+        [a, b] => (*a + *b * u, *b),
+        _ => unreachable!("numerators here are of degree 0 or 1"),
+    };
+    [
+        n0 * gr.g,
+        n1 * gr.g + n0 * gr.dg,
+        n1 * gr.dg * 2.0 + n0 * gr.d2g,
+    ]
+}
+
+/// Why an exact sum could not be formed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ExactFailure {
+    /// A root lies on a lattice point: an undamped resonance of this
+    /// circumferential order.
+    Resonance {
+        /// The circumferential order m (plate) or n (ring).
+        order: u64,
+    },
+    /// The polynomial degenerates (every coefficient zero).
+    Degenerate,
+}
+
+/// `Σ_{m∈Z} e^{i k_m ξ} N(k_m²) / D(k_m²)` for a denominator `D` of degree
+/// one to three with the given roots and a numerator of lower degree (both
+/// by ascending coefficients).
+///
+/// A lattice point that is a root of `D` to working precision (checked on
+/// `D` itself, so a double root such as a rigid-body mode is caught however
+/// its computed roots split) is an undamped resonance.
+pub fn rational_lattice_sum(
+    num: &[C],
+    den: &[C],
+    roots: &[C],
+    xi: f64,
+    period: f64,
+) -> std::result::Result<C, ExactFailure> {
+    let lead = *den.last().ok_or(ExactFailure::Degenerate)?;
+    for &r in roots {
+        let (order, v) = nearest_lattice(r, period);
+        let (mut val, mut size, mut pow) = (ZERO, 0.0, 1.0);
+        for c in den {
+            val += c * pow;
+            size += c.norm() * pow;
+            pow *= v;
+        }
+        if val.norm() <= 64.0 * f64::EPSILON * size {
+            return Err(ExactFailure::Resonance { order });
+        }
+    }
+    let eval = |u: C| -> std::result::Result<[C; 3], ExactFailure> {
+        green(u, xi, period)
+            .map(|gr| f_values(num, gr, u))
+            .ok_or(ExactFailure::Resonance {
+                order: nearest_lattice(u, period).0,
+            })
+    };
+    let close = |a: C, b: C| -> bool {
+        let mid = (a + b) * 0.5;
+        (a - b).norm() <= CONFLUENT * green_scale(mid, period)
+    };
+    // First divided difference F[a, b].
+    let dd2 = |a: C, b: C| -> std::result::Result<C, ExactFailure> {
+        if close(a, b) {
+            Ok(eval((a + b) * 0.5)?[1])
+        } else {
+            Ok((eval(a)?[0] - eval(b)?[0]) / (a - b))
+        }
+    };
+    let sum = match *roots {
+        [u1] => eval(u1)?[0],
+        [u1, u2] => dd2(u1, u2)?,
+        [u1, u2, u3] => {
+            let (c12, c13, c23) = (close(u1, u2), close(u1, u3), close(u2, u3));
+            if (c12 && c13) || (c12 && c23) || (c13 && c23) {
+                // All three together: F[a, b, c] ≈ F''(mean) / 2.
+                eval((u1 + u2 + u3) / 3.0)?[2] * 0.5
+            } else {
+                // Order so that any close pair comes first and the third root
+                // is far from both: F[a, b, c] = (F[a, b] − F[b, c]) / (a − c).
+                let (a, b, c) = if c13 {
+                    (u1, u3, u2)
+                } else if c23 {
+                    (u2, u3, u1)
+                } else {
+                    (u1, u2, u3)
+                };
+                (dd2(a, b)? - dd2(b, c)?) / (a - c)
+            }
+        }
+        _ => return Err(ExactFailure::Degenerate),
+    };
+    Ok(sum / lead)
+}
+
+/// The roots of `a u² + b u + c` (one root where `a = 0`), in the
+/// cancellation-free form.
+pub fn quadratic_roots(a: C, b: C, c: C) -> std::result::Result<Vec<C>, ExactFailure> {
+    if a == ZERO {
+        if b == ZERO {
+            return Err(ExactFailure::Degenerate);
+        }
+        return Ok(vec![-c / b]);
+    }
+    let mut s = (b * b - a * c * 4.0).sqrt();
+    if (b.conj() * s).re < 0.0 {
+        s = -s;
+    }
+    let q = -(b + s) * 0.5;
+    if q == ZERO {
+        // b = 0 and c = 0: a double root at 0.
+        return Ok(vec![ZERO, ZERO]);
+    }
+    Ok(vec![q / a, c / q])
+}
+
+/// The three roots of `c3 u³ + c2 u² + c1 u + c0` (`c3 ≠ 0`): Cardano's
+/// formula, then Newton steps on the original polynomial.
+pub fn cubic_roots(c3: C, c2: C, c1: C, c0: C) -> [C; 3] {
+    let (b, c, d) = (c2 / c3, c1 / c3, c0 / c3);
+    // Depressed cubic t³ + p t + q, u = t − b/3.
+    let p = c - b * b / 3.0;
+    let q = b * b * b * (2.0 / 27.0) - b * c / 3.0 + d;
+    let disc = (q * q * 0.25 + p * p * p / 27.0).sqrt();
+    // Take the larger of −q/2 ± √disc for the cube root (no cancellation).
+    let w = {
+        let a = -q * 0.5 + disc;
+        let b2 = -q * 0.5 - disc;
+        if a.norm() >= b2.norm() {
+            a
+        } else {
+            b2
+        }
+    };
+    let omega = C::new(-0.5, 3f64.sqrt() / 2.0);
+    let s = w.powf(1.0 / 3.0);
+    let mut roots = [ZERO; 3];
+    let mut rot = ONE;
+    for r in roots.iter_mut() {
+        let sk = s * rot;
+        let t = if sk == ZERO {
+            ZERO
+        } else {
+            sk - p / (sk * 3.0)
+        };
+        *r = t - b / 3.0;
+        rot *= omega;
+    }
+    let poly = |u: C| ((u + b) * u + c) * u + d;
+    let dpoly = |u: C| (u * 3.0 + b * 2.0) * u + c;
+    for r in roots.iter_mut() {
+        for _ in 0..3 {
+            let dp = dpoly(*r);
+            if dp == ZERO {
+                break;
+            }
+            let step = poly(*r) / dp;
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                break;
+            }
+            *r -= step;
+            if step.norm() <= f64::EPSILON * r.norm() {
+                break;
+            }
+        }
+    }
+    roots
+}
+
+fn resonance_error(model: &str, order: &str, o: u64, omega_rad_s: f64) -> error::Error {
+    error::invalid(
+        &format!("{model} exact sum"),
+        format!("{:.6} Hz", omega_rad_s / (2.0 * PI)),
+        &format!(
+            "an undamped resonance of circumferential order {order} = {o} lies on this frequency bin; \
+             the mobility is infinite there (give the model some damping or move the bin)"
+        ),
+    )
+}
+
+fn degenerate_error(model: &str) -> error::Error {
+    error::invalid(
+        &format!("{model} exact sum"),
+        "degenerate",
+        "the circumferential polynomial has no terms (every stiffness of the order is zero)",
+    )
+}
+
+/// The plate's `S_n(ξ) = Σ_{m∈Z} e^{i k_m ξ} / P_n(k_m²)`, m²/N.
+fn plate_order_sum(
+    p: &PlateParams,
+    n: usize,
+    omega_rad_s: f64,
+    xi: f64,
+) -> std::result::Result<C, ExactFailure> {
+    let kn = p.k_n(n);
+    let kn2 = kn * kn;
+    let bx = damped(p.bx_nm, p.eta_bx);
+    let b1 = damped(p.tx_n_m, p.eta_tx) + damped(p.bxy_nm, p.eta_bxy) * (2.0 * kn2);
+    let b0 = damped(p.ty_n_m, p.eta_ty) * kn2
+        + damped(p.by_nm, p.eta_by) * (kn2 * kn2)
+        + damped(p.s_n_m3, p.eta_s)
+        - p.rho_h_kg_m2 * omega_rad_s * omega_rad_s;
+    let roots = quadratic_roots(bx, b1, b0)?;
+    let den: &[C] = if bx == ZERO { &[b0, b1] } else { &[b0, b1, bx] };
+    rational_lattice_sum(&[ONE], den, &roots, xi, p.lx_m)
+}
+
+/// `(2 / l_x l_y) Σ_n sin(k_n y) sin(k_n y0) S_n`, the plate's mobility
+/// divided by iω (m/N), exact in m, transverse orders `1..=n_max`. Orders
+/// whose transverse factor vanishes exactly (nodes) cost nothing.
+fn plate_flexibility(
+    p: &PlateParams,
+    n_max: usize,
+    basis: Basis,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    omega_rad_s: f64,
+) -> Result<C> {
+    let trans = super::plate::trans_factors(p, n_max, drive, resp);
+    let xis: &[f64] = match basis {
+        Basis::Full => &[resp.x_m - drive.x_m],
+        Basis::Cos => &[resp.x_m - drive.x_m, resp.x_m + drive.x_m],
+    };
+    let weight = 1.0 / xis.len() as f64;
+    let mut sum = ZERO;
+    for (i, &t) in trans.iter().enumerate() {
+        if t == 0.0 {
+            continue;
+        }
+        for &xi in xis {
+            let s = plate_order_sum(p, i + 1, omega_rad_s, xi).map_err(|e| match e {
+                ExactFailure::Resonance { order } => resonance_error(
+                    "plate",
+                    &format!("m (transverse order n = {})", i + 1),
+                    order,
+                    omega_rad_s,
+                ),
+                ExactFailure::Degenerate => degenerate_error("plate"),
+            })?;
+            sum += s * (t * weight);
+        }
+    }
+    Ok(sum * (2.0 / (p.lx_m * p.ly_m)))
+}
+
+/// The plate's transfer mobility at one angular frequency, exact in m, with
+/// transverse orders `n = 1..=n_max`, m/(N s).
+pub fn plate_mobility(
+    p: &PlateParams,
+    n_max: usize,
+    basis: Basis,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    omega_rad_s: f64,
+) -> Result<C> {
+    Ok(I * omega_rad_s * plate_flexibility(p, n_max, basis, drive, resp, omega_rad_s)?)
+}
+
+/// The plate's static flexibility `lim_{ω→0} Y / (iω)`, exact in m, m/N:
+/// the exact counterpart of a truncation's `Σ_r R_r / Λ_r`.
+pub fn plate_static(
+    p: &PlateParams,
+    n_max: usize,
+    basis: Basis,
+    drive: PlatePoint,
+    resp: PlatePoint,
+) -> Result<C> {
+    plate_flexibility(p, n_max, basis, drive, resp, 0.0)
+}
+
+/// The ring's `G(u) = N(u) / Det(u)` at one angular frequency: numerator
+/// (ascending), leading coefficient and the cubic's coefficients, each
+/// expanded with the cancelling terms removed analytically.
+fn ring_rational(p: &RingParams, form: PressureForm, omega_rad_s: f64) -> ([C; 2], [C; 4]) {
+    let a = p.a_m;
+    let d = damped(p.d_nm, p.eta_d) / a.powi(4);
+    let k = damped(p.k_n_m, p.eta_k) / (a * a);
+    let pr = damped(p.p0_pa, p.eta_p0) / a;
+    let kr = damped(p.kr_n_m3, p.eta_kr);
+    let kt = damped(p.ktheta_n_m3, p.eta_ktheta);
+    let mu = p.rho_h_kg_m2 * omega_rad_s * omega_rad_s;
+    match form {
+        PressureForm::Prestress => {
+            // S11 = d u² + p u + (k + p + kr), S22 = (d + k + p) u + (p + kt),
+            // S12² = u (d u + k + 2p)².
+            let c2 = pr + kt - mu;
+            let c1 = k + pr + kr - mu;
+            let e = d + k + pr;
+            let num = [c2, e];
+            let cub = [
+                c1 * c2,
+                pr * c2 + d * (k + pr) - k * pr * 2.0 - pr * pr * 3.0 + (kr - mu) * e,
+                d * (kt - mu - k * 2.0 - pr * 2.0) + pr * (k + pr),
+                d * (k + pr),
+            ];
+            (num, cub)
+        }
+        PressureForm::Follower => {
+            // S11 = d u² + p u + (k − p + kr), S22 = (d + k) u + kt,
+            // S12² = u (d u + k)².
+            let c2 = kt - mu;
+            let c1 = k - pr + kr - mu;
+            let e = d + k;
+            let num = [c2, e];
+            let cub = [
+                c1 * c2,
+                pr * c2 + k * d - pr * d - pr * k + (kr - mu) * e,
+                d * (kt - mu) + pr * d + pr * k - d * k * 2.0,
+                d * k,
+            ];
+            (num, cub)
+        }
+    }
+}
+
+/// The ring's radial mobility divided by iω (m/N), exact in n.
+fn ring_flexibility(
+    p: &RingParams,
+    form: PressureForm,
+    pts: RingPoints,
+    omega_rad_s: f64,
+) -> Result<C> {
+    let (num, den) = ring_rational(p, form, omega_rad_s);
+    let roots = cubic_roots(den[3], den[2], den[1], den[0]);
+    let xi = pts.resp_rad - pts.drive_rad;
+    let s = rational_lattice_sum(&num, &den, &roots, xi, 2.0 * PI).map_err(|e| match e {
+        ExactFailure::Resonance { order } => resonance_error("ring", "n", order, omega_rad_s),
+        ExactFailure::Degenerate => degenerate_error("ring"),
+    })?;
+    Ok(s / (2.0 * PI * p.a_m * p.b_m))
+}
+
+/// The ring's radial mobility at one angular frequency, exact in n (every
+/// circumferential wavenumber), m/(N s).
+pub fn ring_mobility(
+    p: &RingParams,
+    form: PressureForm,
+    pts: RingPoints,
+    omega_rad_s: f64,
+) -> Result<C> {
+    Ok(I * omega_rad_s * ring_flexibility(p, form, pts, omega_rad_s)?)
+}
+
+/// The ring's static flexibility `lim_{ω→0} Y / (iω)`, exact in n, m/N. A
+/// ring without foundation has rigid-body modes and no static flexibility:
+/// that is reported as a resonance at 0 Hz.
+pub fn ring_static(p: &RingParams, form: PressureForm, pts: RingPoints) -> Result<C> {
+    ring_flexibility(p, form, pts, 0.0)
+}
