@@ -15,6 +15,7 @@ pub mod modal;
 pub mod model;
 pub mod params;
 pub mod plot;
+pub mod problem;
 pub mod sweep;
 pub mod truncation;
 pub mod verify;

@@ -29,8 +29,10 @@ use crate::error::{self, Result};
 use crate::modal::ModalSet;
 use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{self, PressureForm, RingParams};
-use crate::model::{cos_pi, sin_pi};
+use crate::model::{cos_pi, exact, sin_pi};
+use crate::sweep::Backend;
 use num_complex::Complex64;
+use rayon::prelude::*;
 use rustfft::{Fft, FftPlanner};
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -70,7 +72,7 @@ pub fn plate_series(
     drive: PlatePoint,
     y_resp: f64,
 ) -> CircSeries {
-    let scale = 2.0 / (p.rho_h_kg_m2 * p.lx_m * p.ly_m);
+    let scale = crate::model::plate::residue_scale(p);
     let sn: Vec<f64> = (1..=trunc.n_max)
         .map(|n| sin_pi(n as f64 * (y_resp / p.ly_m)) * sin_pi(n as f64 * (drive.y_m / p.ly_m)))
         .collect();
@@ -101,13 +103,13 @@ pub fn plate_series(
 /// The ring over θ, force at `drive_rad`: two terms per n with
 /// `R' = v_0² / (2π a b ρh)`.
 pub fn ring_series(p: &RingParams, form: PressureForm, n_max: usize, drive_rad: f64) -> CircSeries {
-    let area = 2.0 * PI * p.a_m * p.b_m;
+    let scale = ring::residue_scale(p);
     let mut set = ModalSet::with_capacity(2 * (n_max + 1));
     let mut offsets = vec![0];
     for n in 0..=n_max {
         for mode in ring::eigenpairs(p, form, n) {
             let w = mode.vector[0];
-            set.push(mode.eigenvalue, w * w / (area * p.rho_h_kg_m2));
+            set.push(mode.eigenvalue, w * w * scale);
         }
         offsets.push(set.len());
     }
@@ -116,6 +118,123 @@ pub fn ring_series(p: &RingParams, form: PressureForm, n_max: usize, drive_rad: 
         x0: drive_rad,
         set,
         offsets,
+    }
+}
+
+/// Adds order m's coefficient `c` of a cosine series in `k_m (x − x0)` to
+/// the DFT array `d` (length `N_x`), `t0 = x0 / L`:
+/// `ε_m cos(k_m (x − x0)) = e^{i k_m (x − x0)} + e^{−i k_m (x − x0)}`, so `c`
+/// goes at `+m` with phase `e^{−i k_m x0}` and at `−m` with its conjugate
+/// (both mod `N_x`: orders at or past `N_x / 2` alias, as they must).
+fn place(d: &mut [C], m: usize, c: C, t0: f64) {
+    let nx = d.len();
+    if m == 0 {
+        d[0] += c;
+        return;
+    }
+    let t = 2.0 * m as f64 * t0;
+    let phase = C::new(cos_pi(t), -sin_pi(t));
+    d[m % nx] += c * phase;
+    d[(nx - m % nx) % nx] += c * phase.conj();
+}
+
+/// What a line map is computed from: a cosine series (its group sums on a
+/// backend, then one FFT per bin) or the closed form, exact in the
+/// circumferential order (on the CPU, in f64).
+#[derive(Debug, Clone)]
+pub enum LineModel {
+    /// A truncated series.
+    Series(CircSeries),
+    /// The plate, exact in m, along the circumference at `y_m`.
+    ExactPlate {
+        /// Parameters.
+        params: PlateParams,
+        /// Transverse orders `1..=n_max`.
+        n_max: usize,
+        /// Basis.
+        basis: Basis,
+        /// Force point.
+        drive: PlatePoint,
+        /// Transverse position of the line, m.
+        y_m: f64,
+    },
+    /// The ring, exact in n, over θ.
+    ExactRing {
+        /// Parameters.
+        params: RingParams,
+        /// Pressure form.
+        form: PressureForm,
+        /// Force angle, rad.
+        drive_rad: f64,
+    },
+}
+
+impl LineModel {
+    /// The period: `l_x` in m, or 2π rad for the ring.
+    pub fn period(&self) -> f64 {
+        match self {
+            LineModel::Series(s) => s.period,
+            LineModel::ExactPlate { params, .. } => params.lx_m,
+            LineModel::ExactRing { .. } => 2.0 * PI,
+        }
+    }
+
+    /// Group sums held per bin (0 for a closed form).
+    pub fn orders(&self) -> usize {
+        match self {
+            LineModel::Series(s) => s.orders(),
+            _ => 0,
+        }
+    }
+
+    /// Words for metadata: the orders and terms, or "exact".
+    pub fn describe(&self) -> String {
+        match self {
+            LineModel::Series(s) => format!("{} orders ({} terms)", s.orders(), s.set.len()),
+            LineModel::ExactPlate { n_max, .. } => {
+                format!("exact in m (closed form), n = 1..{n_max}")
+            }
+            LineModel::ExactRing { .. } => "exact in n (closed form)".into(),
+        }
+    }
+
+    /// The lines `Y(x_j)` of every bin of `omegas`, m/(N s).
+    pub fn lines(
+        &self,
+        backend: &mut dyn Backend,
+        synth: &LineSynth,
+        omegas: &[f64],
+    ) -> Result<Vec<Vec<C>>> {
+        let xs = synth.positions(self.period());
+        match self {
+            LineModel::Series(series) => {
+                let g = series.orders();
+                let sums = backend.group_sums(&series.set, &series.offsets, omegas, &|_| {})?;
+                Ok(omegas
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &w)| synth.line(series, &sums[i * g..(i + 1) * g], w))
+                    .collect())
+            }
+            LineModel::ExactPlate {
+                params,
+                n_max,
+                basis,
+                drive,
+                y_m,
+            } => omegas
+                .par_iter()
+                .map(|&w| exact::plate_line(params, *n_max, *basis, *drive, *y_m, &xs, w))
+                .collect(),
+            LineModel::ExactRing {
+                params,
+                form,
+                drive_rad,
+            } => omegas
+                .par_iter()
+                .map(|&w| exact::ring_line(params, *form, *drive_rad, &xs, w))
+                .collect(),
+        }
     }
 }
 
@@ -154,15 +273,7 @@ impl LineSynth {
         let nx = self.nx;
         let mut d = vec![C::new(0.0, 0.0); nx];
         for (m, c) in sums.iter().enumerate() {
-            if m == 0 {
-                d[0] += c;
-                continue;
-            }
-            // ε_m cos(k_m (x − x0)) = e^{i k_m (x − x0)} + e^{−i k_m (x − x0)}.
-            let t = 2.0 * m as f64 * (series.x0 / series.period);
-            let phase = C::new(cos_pi(t), -sin_pi(t));
-            d[m % nx] += c * phase;
-            d[(nx - m % nx) % nx] += c * phase.conj();
+            place(&mut d, m, *c, series.x0 / series.period);
         }
         self.inverse.process(&mut d);
         let f = C::new(0.0, omega_rad_s);
@@ -206,7 +317,7 @@ pub fn surface(
 ) -> Vec<C> {
     let nx = synth.nx;
     let w2 = omega_rad_s * omega_rad_s;
-    let scale = 2.0 / (p.rho_h_kg_m2 * p.lx_m * p.ly_m);
+    let scale = crate::model::plate::residue_scale(p);
     let x0 = match basis {
         Basis::Full => drive.x_m,
         Basis::Cos => 0.0,
@@ -223,25 +334,54 @@ pub fn surface(
                     Basis::Cos => cos_pi(2.0 * m as f64 * (drive.x_m / p.lx_m)),
                 };
                 let a = sy0 * cx / (p.eigenvalue(m, n) - w2);
-                if m == 0 {
-                    d[0] += a;
-                    continue;
-                }
-                let t = 2.0 * m as f64 * (x0 / p.lx_m);
-                let phase = C::new(cos_pi(t), -sin_pi(t));
-                d[m % nx] += a * phase;
-                d[(nx - m % nx) % nx] += a * phase.conj();
+                place(&mut d, m, a, x0 / p.lx_m);
             }
             synth.inverse.process(&mut d);
+            f.push((n, d));
         }
-        f.push(d);
     }
-    // Y(x_j, y_l) = iω Σ_n F_n(x_j) sin(k_n y_l).
+    combine_rows(p, &f, ys, nx, omega_rad_s)
+}
+
+/// The plate's mobility over `xs × ys` at one angular frequency, exact in m
+/// (docs/model.md §6), row-major `[l * N_x + j]`, m/(N s).
+pub fn surface_exact(
+    p: &PlateParams,
+    n_max: usize,
+    basis: Basis,
+    drive: PlatePoint,
+    xs: &[f64],
+    ys: &[f64],
+    omega_rad_s: f64,
+) -> Result<Vec<C>> {
+    let mut f = Vec::new();
+    exact::plate_order_lines(
+        p,
+        n_max,
+        basis,
+        drive,
+        xs,
+        omega_rad_s,
+        &|_| true,
+        &mut |n, line| f.push((n, line.to_vec())),
+    )?;
+    Ok(combine_rows(p, &f, ys, xs.len(), omega_rad_s))
+}
+
+/// `Y(x_j, y_l) = iω Σ_n F_n(x_j) sin(k_n y_l)` from the per-order lines
+/// `(n, F_n)`, row-major `[l * N_x + j]`.
+fn combine_rows(
+    p: &PlateParams,
+    f: &[(usize, Vec<C>)],
+    ys: &[f64],
+    nx: usize,
+    omega_rad_s: f64,
+) -> Vec<C> {
     let mut out = vec![C::new(0.0, 0.0); ys.len() * nx];
     for (l, &y) in ys.iter().enumerate() {
         let row = &mut out[l * nx..(l + 1) * nx];
-        for (i, fi) in f.iter().enumerate() {
-            let s = sin_pi((i + 1) as f64 * (y / p.ly_m));
+        for (n, fi) in f {
+            let s = sin_pi(*n as f64 * (y / p.ly_m));
             if s == 0.0 {
                 continue;
             }

@@ -17,6 +17,12 @@
 
 use num_complex::Complex64;
 
+/// Level in dB re 1 m/(N s) of a mobility in m/(N s): `20 log10 |Y|`
+/// (−∞ for an exact zero, at a node or at 0 Hz).
+pub fn level_db(y: Complex64) -> f64 {
+    20.0 * y.norm().log10()
+}
+
 /// Complex poles `Λ_r` (rad²/s²) and residues `R_r` (1/kg), stored as
 /// structure of arrays.
 #[derive(Debug, Clone, Default, PartialEq)]

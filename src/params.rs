@@ -8,6 +8,7 @@ use crate::error::{self, Result};
 use crate::grid::{FreqGrid, Spacing};
 use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{PressureForm, RingParams, RingPoints};
+use crate::problem::{Model, Order, PlateProblem, RingProblem};
 use serde::{Deserialize, Serialize};
 
 /// The whole parameter file; its default is the reference tire.
@@ -44,12 +45,14 @@ pub struct SweepConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TruncationConfig {
-    /// Plate: highest circumferential order m.
-    pub plate_m_max: usize,
+    /// Plate: highest circumferential order m, or `"inf"` (every order,
+    /// summed in closed form).
+    pub plate_m_max: Order,
     /// Plate: highest transverse order n.
     pub plate_n_max: usize,
-    /// Ring: highest circumferential wavenumber n.
-    pub ring_n_max: usize,
+    /// Ring: highest circumferential wavenumber n, or `"inf"` (every
+    /// wavenumber, summed in closed form).
+    pub ring_n_max: Order,
     /// Plate circumferential basis: "full" or "cos".
     pub basis: Basis,
     /// Ring pressure form: "prestress" or "follower".
@@ -88,9 +91,9 @@ impl Default for SweepConfig {
 impl Default for TruncationConfig {
     fn default() -> Self {
         Self {
-            plate_m_max: 1000,
+            plate_m_max: Order::Finite(1000),
             plate_n_max: 40,
-            ring_n_max: 100,
+            ring_n_max: Order::Finite(100),
             basis: Basis::Full,
             pressure: PressureForm::Prestress,
         }
@@ -162,12 +165,36 @@ impl Config {
         )
     }
 
-    /// The plate truncation.
-    pub fn plate_truncation(&self) -> Truncation {
+    /// The plate truncation; an exact m-sum gives `exact_m_max` orders here
+    /// (for the listings that need a finite count).
+    pub fn plate_truncation_or(&self, exact_m_max: usize) -> Truncation {
         Truncation {
-            m_max: self.truncation.plate_m_max,
+            m_max: self.truncation.plate_m_max.finite_or(exact_m_max),
             n_max: self.truncation.plate_n_max,
         }
+    }
+
+    /// The plate problem at the configured points.
+    pub fn plate_model(&self) -> Model {
+        let (drive, resp) = self.plate_points();
+        Model::Plate(PlateProblem {
+            params: self.plate,
+            m_max: self.truncation.plate_m_max,
+            n_max: self.truncation.plate_n_max,
+            basis: self.truncation.basis,
+            drive,
+            resp,
+        })
+    }
+
+    /// The ring problem at the configured points.
+    pub fn ring_model(&self) -> Model {
+        Model::Ring(RingProblem {
+            params: self.ring,
+            form: self.truncation.pressure,
+            n_max: self.truncation.ring_n_max,
+            points: self.ring_points(),
+        })
     }
 
     /// Plate drive and response points, defaults filled in.
@@ -191,6 +218,14 @@ impl Config {
             drive_rad: drive.to_radians(),
             resp_rad: self.points.ring_resp_deg.unwrap_or(drive).to_radians(),
         }
+    }
+}
+
+/// An order as TOML writes it: a number, or the string `"inf"`.
+fn toml_order(o: Order) -> String {
+    match o {
+        Order::Finite(m) => m.to_string(),
+        Order::Exact => "\"inf\"".into(),
     }
 }
 
@@ -242,9 +277,9 @@ bins = {}                   # number of frequency points
 log = {}                   # logarithmic spacing (needs fmin_hz > 0)
 
 [truncation]
-plate_m_max = {}             # plate: circumferential orders m = 0..plate_m_max
+plate_m_max = {}             # plate: circumferential orders m = 0..plate_m_max ("inf": every m, closed form)
 plate_n_max = {}               # plate: transverse orders n = 1..plate_n_max
-ring_n_max = {}               # ring: wavenumbers n = 0..ring_n_max
+ring_n_max = {}               # ring: wavenumbers n = 0..ring_n_max ("inf": every n, closed form)
 basis = "{}"                # plate basis: "full" (cos + sin) or "cos" (the source's)
 pressure = "{}"        # ring pressure form: "prestress" (the source's) or "follower"
 
@@ -288,9 +323,9 @@ ring_drive_deg = 270.0        # ring force angle theta*, degrees
         s.fmax_hz,
         s.bins,
         s.log,
-        t.plate_m_max,
+        toml_order(t.plate_m_max),
         t.plate_n_max,
-        t.ring_n_max,
+        toml_order(t.ring_n_max),
         match t.basis {
             Basis::Full => "full",
             Basis::Cos => "cos",

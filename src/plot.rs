@@ -675,3 +675,63 @@ pub fn loglog(
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// A decimated image of at most `rows × cols` cells (values already in the
+/// plotted unit), filled row by row as a map streams past: bin `b` of
+/// `bins` lands in row `b · rows / bins`, the first bin of each row wins.
+pub struct Decimated {
+    rows: usize,
+    cols: usize,
+    bins: usize,
+    /// Cell values, NaN where no bin landed.
+    pub values: Vec<Vec<f64>>,
+}
+
+impl Decimated {
+    /// An image for `bins` rows of `width` values, at most `max_cells`
+    /// (rows, columns).
+    pub fn new(bins: usize, width: usize, max_cells: (usize, usize)) -> Self {
+        let rows = bins.min(max_cells.0).max(1);
+        let cols = width.min(max_cells.1).max(1);
+        Self {
+            rows,
+            cols,
+            bins,
+            values: vec![vec![f64::NAN; cols]; rows],
+        }
+    }
+
+    /// Offers bin `b`'s row `v`.
+    pub fn offer(&mut self, b: usize, v: &[f64]) {
+        let bins = self.bins.max(1);
+        let r = b * self.rows / bins;
+        if v.is_empty() || r >= self.rows || (b > 0 && (b - 1) * self.rows / bins == r) {
+            return;
+        }
+        let w = v.len();
+        for c in 0..self.cols {
+            self.values[r][c] = v[c * w / self.cols];
+        }
+    }
+
+    /// The largest finite value (the top of a colour window).
+    pub fn finite_max(&self) -> f64 {
+        finite_max(&self.values)
+    }
+}
+
+/// The largest finite value of an image; 0 when none is finite (an image
+/// of zeros: −∞ dB everywhere).
+pub fn finite_max(values: &[Vec<f64>]) -> f64 {
+    let m = values
+        .iter()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
+    if m.is_finite() {
+        m
+    } else {
+        0.0
+    }
+}

@@ -8,6 +8,7 @@
 //! one sweep of the largest truncation, not of one sweep per truncation.
 
 use crate::error::{self, Result};
+use crate::model::exact;
 use crate::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
 use crate::sweep::{cpu, Backend};
 use num_complex::Complex64;
@@ -77,12 +78,18 @@ impl Study {
     }
 
     /// Truncation `(M_i, N_j)` with the static residual of the modes it
-    /// leaves out of the largest truncation,
-    /// `Y + iω Σ_{left out} R/Λ`: the modes beyond the truncation, far
+    /// leaves out, `Y + iω (F_exact − Σ_{kept} R/Λ)` with `F_exact` the exact
+    /// static flexibility: the modes beyond the truncation, if they lie far
     /// above ω, act as a frequency-independent flexibility.
-    pub fn residual_corrected(&self, i: usize, j: usize, omegas: &[f64]) -> Vec<Complex64> {
+    pub fn residual_corrected(
+        &self,
+        i: usize,
+        j: usize,
+        exact_static: Complex64,
+        omegas: &[f64],
+    ) -> Vec<Complex64> {
         let nj = self.grid.ns.len();
-        let tail = self.statics[self.statics.len() - 1] - self.statics[i * nj + j];
+        let tail = exact_static - self.statics[i * nj + j];
         self.get(i, j)
             .iter()
             .zip(omegas)
@@ -214,5 +221,66 @@ pub fn db_error(freqs_hz: &[f64], y: &[Complex64], y_ref: &[Complex64]) -> DbErr
         max_db: all.iter().fold(0.0, |m, x| m.max(x.abs())),
         rms_db: rms(&all),
         octave_rms_db,
+    }
+}
+
+/// The reference of a truncation study: the plate's mobility exact in m
+/// (closed form, docs/model.md §6) with transverse orders `1..=n_max`.
+#[derive(Debug, Clone)]
+pub struct ExactReference {
+    /// Transverse orders of the reference.
+    pub n_max: usize,
+    /// Mobility per bin, m/(N s).
+    pub y: Vec<Complex64>,
+    /// Static flexibility `lim Y / (iω)`, exact in m with the same orders,
+    /// m/N.
+    pub statics: Complex64,
+    /// Estimated rms level error of the reference itself, dB: a third of
+    /// its change over the last doubling of `n_max` (the tail in n falls like
+    /// `1/N²`, so the error after a doubling is a third of the change).
+    pub est_rms_db: f64,
+}
+
+/// Builds the exact reference, doubling the transverse orders from
+/// `n_start` until its estimated error is at most `target_db(y)` (a function
+/// of the reference, so that it can be a fraction of the smallest error a
+/// study measures against it) or `n_cap` is reached; each doubling adds only
+/// the new orders.
+#[allow(clippy::too_many_arguments)]
+pub fn exact_reference(
+    p: &PlateParams,
+    basis: Basis,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    freqs_hz: &[f64],
+    omegas: &[f64],
+    n_start: usize,
+    n_cap: usize,
+    target_db: &dyn Fn(&[Complex64]) -> f64,
+) -> Result<ExactReference> {
+    let add = |y: &mut Vec<Complex64>, lo: usize, hi: usize| -> Result<()> {
+        let part = cpu::map_bins(omegas, &|_| {}, |w| {
+            exact::plate_mobility_orders(p, lo..=hi, basis, drive, resp, w)
+        })?;
+        y.iter_mut().zip(part).for_each(|(a, b)| *a += b);
+        Ok(())
+    };
+    let mut n = n_start.max(1);
+    let mut y = vec![Complex64::new(0.0, 0.0); omegas.len()];
+    add(&mut y, 1, n)?;
+    loop {
+        let prev = y.clone();
+        add(&mut y, n + 1, 2 * n)?;
+        n *= 2;
+        let est = db_error(freqs_hz, &prev, &y).rms_db / 3.0;
+        if est <= target_db(&y) || n >= n_cap {
+            let statics = exact::plate_static(p, n, basis, drive, resp)?;
+            return Ok(ExactReference {
+                n_max: n,
+                y,
+                statics,
+                est_rms_db: est,
+            });
+        }
     }
 }

@@ -48,7 +48,7 @@ pub fn bin_errors(
         .zip(y.par_iter().zip(y_ref.par_iter()))
         .map(|(&w, (a, b))| {
             let d = (a - b).norm();
-            let rel = if d == 0.0 { 0.0 } else { d / b.norm() };
+            let rel = relative(*a, *b);
             let scale = set.abs_term_sum(w);
             let cond = if d == 0.0 { 0.0 } else { d / scale };
             (rel, cond)
@@ -60,13 +60,34 @@ pub fn bin_errors(
 impl BinErrors {
     /// The summary.
     pub fn stats(&self) -> ErrorStats {
-        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt();
-        let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+        let (max_rel, rms_rel) = max_rms(&self.rel);
+        let (max_cond, rms_cond) = max_rms(&self.cond);
         ErrorStats {
-            max_rel: max(&self.rel),
-            rms_rel: rms(&self.rel),
-            max_cond: max(&self.cond),
-            rms_cond: rms(&self.cond),
+            max_rel,
+            rms_rel,
+            max_cond,
+            rms_cond,
         }
     }
+}
+
+/// `|a − b| / |b|`, 0 where `a = b` (both zero at a node included).
+pub fn relative(a: Complex64, b: Complex64) -> f64 {
+    let d = (a - b).norm();
+    if d == 0.0 {
+        0.0
+    } else {
+        d / b.norm()
+    }
+}
+
+/// Largest value and root mean square of `v`; NaN when any value is NaN
+/// (an error that is not a number is never reported as small).
+pub fn max_rms(v: &[f64]) -> (f64, f64) {
+    if v.iter().any(|x| x.is_nan()) {
+        return (f64::NAN, f64::NAN);
+    }
+    let max = v.iter().copied().fold(0.0, f64::max);
+    let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt();
+    (max, rms)
 }

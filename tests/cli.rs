@@ -583,12 +583,15 @@ fn map_surface_and_truncation_write_their_files() {
     let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
     assert!(rows[0].starts_with("m_max,n_max,n_pairs,max_db_err,rms_db_err,octave_31.5hz_rms_db"));
     assert_eq!(rows.len(), 1 + 3 * 4);
-    // The reference truncation has zero error.
-    assert!(
-        rows.last().unwrap().starts_with("200,20,4020,0,0"),
-        "{}",
-        rows.last().unwrap()
-    );
+    // Against the exact answer the largest truncation has an error of its
+    // own, the smallest of the table.
+    let rms: Vec<f64> = rows[1..]
+        .iter()
+        .map(|r| r.split(',').nth(4).unwrap().parse().unwrap())
+        .collect();
+    let last = *rms.last().unwrap();
+    assert!(rows.last().unwrap().starts_with("200,20,4020,"));
+    assert!(last > 0.0 && rms.iter().all(|&e| e >= last), "{rms:?}");
     assert!(
         out.join("truncation-convergence.png").is_file()
             && out.join("truncation-heatmap.png").is_file()

@@ -514,3 +514,220 @@ fn static_flexibility_is_the_limit_of_the_mobility() {
     let st: C = (0..set.len()).map(|k| set.residue(k) / set.pole(k)).sum();
     assert!(rel(rs, st) < 1e-9, "{rs} vs {st}");
 }
+
+fn run_cli(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args(args)
+        .output()
+        .expect("run tiresweep")
+}
+
+#[test]
+fn sweep_with_inf_writes_exact_csvs_that_match_brute_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = run_cli(&[
+        "sweep",
+        "--m-max",
+        "inf",
+        "--n-max",
+        "9",
+        "--ring-n-max",
+        "inf",
+        "--bins",
+        "41",
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let plate_csv = std::fs::read_to_string(out.join("plate.csv")).unwrap();
+    assert!(plate_csv.contains("exact in m"), "{plate_csv:.600}");
+    let ring_csv = std::fs::read_to_string(out.join("ring.csv")).unwrap();
+    assert!(ring_csv.contains("exact in n"));
+    let p = PlateParams::reference();
+    let pt = centre(&p);
+    let rows = tiresweep::io::csv::parse_sweep(&plate_csv).unwrap();
+    let omegas: Vec<f64> = rows.iter().map(|r| omega(r.0)).collect();
+    let brute = plate_brute(&p, 100_000, 9, Basis::Full, pt, pt, &omegas);
+    for ((_, y), b) in rows.iter().zip(&brute).skip(1) {
+        assert!(rel(*y, *b) < 1e-9, "{y} vs {b}");
+    }
+    let r = RingParams::reference();
+    let pts = RingPoints {
+        drive_rad: 1.5 * PI,
+        resp_rad: 1.5 * PI,
+    };
+    let rows = tiresweep::io::csv::parse_sweep(&ring_csv).unwrap();
+    let brute = cpu::evaluate(
+        &ring::modal_set(&r, PressureForm::Prestress, 100_000, pts),
+        &omegas,
+        &|_| {},
+    );
+    for ((_, y), b) in rows.iter().zip(&brute).skip(1) {
+        assert!(rel(*y, *b) < 1e-9, "{y} vs {b}");
+    }
+    // The exact sums run on the CPU: an explicit GPU is refused, not ignored.
+    let o = run_cli(&[
+        "sweep",
+        "--m-max",
+        "inf",
+        "--backend",
+        "gpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("CPU in f64 only"));
+    let o = run_cli(&[
+        "sweep",
+        "--m-max",
+        "many",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nor `inf`"));
+}
+
+#[test]
+fn exact_line_and_surface_maps_equal_the_fft_maps_of_a_large_truncation() {
+    use tiresweep::map::{self, LineModel, LineSynth};
+    use tiresweep::sweep::cpu::CpuBackend;
+    let p = PlateParams::reference();
+    let drive = PlatePoint {
+        x_m: 0.13,
+        y_m: 0.061,
+    };
+    let synth = LineSynth::new(64).unwrap();
+    let omegas: Vec<f64> = [0.5, 210.0, 905.0, 1800.0]
+        .iter()
+        .map(|&f| omega(f))
+        .collect();
+    let (m_big, n_max) = (20_000, 10);
+    let trunc = Truncation {
+        m_max: m_big,
+        n_max,
+    };
+    let mut cpu = CpuBackend;
+    for basis in [Basis::Full, Basis::Cos] {
+        for y in [0.0475, 0.095] {
+            let series = LineModel::Series(map::plate_series(&p, trunc, basis, drive, y));
+            let exact = LineModel::ExactPlate {
+                params: p,
+                n_max,
+                basis,
+                drive,
+                y_m: y,
+            };
+            let a = series.lines(&mut cpu, &synth, &omegas).unwrap();
+            let b = exact.lines(&mut cpu, &synth, &omegas).unwrap();
+            let peak = a.iter().flatten().map(|v| v.norm()).fold(0.0, f64::max);
+            let worst = a
+                .iter()
+                .flatten()
+                .zip(b.iter().flatten())
+                .map(|(u, v)| (u - v).norm())
+                .fold(0.0, f64::max);
+            assert!(
+                worst < 1e-9 * peak,
+                "{basis:?} y {y}: {worst:e} of {peak:e}"
+            );
+        }
+    }
+    // The ring over θ.
+    let r = RingParams::reference();
+    for form in [PressureForm::Prestress, PressureForm::Follower] {
+        let series = LineModel::Series(map::ring_series(&r, form, 100_000, 1.5 * PI));
+        let exact = LineModel::ExactRing {
+            params: r,
+            form,
+            drive_rad: 1.5 * PI,
+        };
+        let a = series.lines(&mut cpu, &synth, &omegas).unwrap();
+        let b = exact.lines(&mut cpu, &synth, &omegas).unwrap();
+        let peak = a.iter().flatten().map(|v| v.norm()).fold(0.0, f64::max);
+        let worst = a
+            .iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .map(|(u, v)| (u - v).norm())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9 * peak, "ring {form:?}: {worst:e} of {peak:e}");
+    }
+    // The surface over the tread.
+    let ys: Vec<f64> = (0..7).map(|l| p.ly_m * l as f64 / 6.0).collect();
+    let xs = synth.positions(p.lx_m);
+    for &w in &omegas {
+        let a = map::surface(&p, trunc, Basis::Full, drive, &synth, &ys, w);
+        let b = map::surface_exact(&p, n_max, Basis::Full, drive, &xs, &ys, w).unwrap();
+        let peak = a.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(u, v)| (u - v).norm())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9 * peak, "surface: {worst:e} of {peak:e}");
+    }
+}
+
+#[test]
+fn truncation_study_measures_against_the_exact_answer() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = run_cli(&[
+        "truncation",
+        "--m",
+        "10,40,160",
+        "--n",
+        "1,5,20",
+        "--bins",
+        "64",
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("truncation.csv")).unwrap();
+    assert!(text.contains("# reference: exact in m"), "{text:.900}");
+    let est: f64 = text
+        .lines()
+        .find(|l| l.starts_with("# reference_error:"))
+        .and_then(|l| l.split("reference ").nth(1))
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .expect("reference error line");
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("m_max"))
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), 9);
+    let smallest = rows.iter().map(|r| r[4]).fold(f64::INFINITY, f64::min);
+    // The largest truncation has an error of its own now (it was the
+    // reference before), and the reference is 100 times better than it.
+    assert!(
+        smallest > 0.0 && est <= 0.01 * smallest,
+        "est {est} smallest {smallest}"
+    );
+    // Independently: the (160, 20) error against an exact sum computed here.
+    let p = PlateParams::reference();
+    let pt = centre(&p);
+    let freqs: Vec<f64> = (0..64).map(|i| 2000.0 * i as f64 / 63.0).collect();
+    let omegas: Vec<f64> = freqs.iter().map(|&f| omega(f)).collect();
+    let t = plate_brute(&p, 160, 20, Basis::Full, pt, pt, &omegas);
+    let e = plate_exact(&p, 4000, Basis::Full, pt, pt, &omegas);
+    let want = tiresweep::truncation::db_error(&freqs, &t, &e).rms_db;
+    let got = rows.iter().find(|r| r[0] == 160.0 && r[1] == 20.0).unwrap()[4];
+    assert!((got - want).abs() < 0.01 * want, "{got} vs {want}");
+}

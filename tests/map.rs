@@ -430,6 +430,9 @@ fn static_residual_adds_the_left_out_flexibility() {
         drive,
         resp,
     );
+    // The static flexibility the residual completes to: here that of the
+    // largest truncation, so the residual is that of the modes left out of it.
+    let big_static: Complex64 = (0..big.len()).map(|r| big.residue(r) / big.pole(r)).sum();
     for (i, &m) in grid.ms.iter().enumerate() {
         for (j, &n) in grid.ns.iter().enumerate() {
             // Σ R/Λ over the reference's modes with m' > M or n' > N, by index.
@@ -449,7 +452,7 @@ fn static_residual_adds_the_left_out_flexibility() {
             );
             let direct = cpu::evaluate(&set, &omegas, &|_| {});
             for ((a, d), &w) in s
-                .residual_corrected(i, j, &omegas)
+                .residual_corrected(i, j, big_static, &omegas)
                 .iter()
                 .zip(&direct)
                 .zip(&omegas)
@@ -462,7 +465,9 @@ fn static_residual_adds_the_left_out_flexibility() {
             }
         }
     }
-    // The reference needs no residual.
-    let last = s.residual_corrected(2, 2, &omegas);
-    assert_eq!(&last[..], s.get(2, 2));
+    // The largest truncation then needs no residual.
+    let last = s.residual_corrected(2, 2, big_static, &omegas);
+    for ((a, b), &w) in last.iter().zip(s.get(2, 2)).zip(&omegas) {
+        assert!((a - b).norm() <= 1e-12 * big.abs_term_sum(w));
+    }
 }

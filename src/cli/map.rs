@@ -7,14 +7,18 @@ use super::{
     check_memory, progress_bar, BackendArgs, DriveArgs, GridArgs, ModelArgs, Plan, RespArgs,
 };
 use crate::error;
+use crate::io::npy::{write_vec, NpyOut};
 use crate::io::Staged;
-use crate::map::{self, CircSeries, LineSynth};
-use crate::plot;
-use anyhow::{Context, Result};
+use crate::map::{self, LineModel, LineSynth};
+use crate::modal::level_db;
+use crate::plot::{self, Decimated};
+use crate::problem::Order;
+use crate::sweep::Backend;
+use anyhow::{bail, Result};
 use clap::{Args, Subcommand, ValueEnum};
 use num_complex::Complex64;
+use std::f64::consts::PI;
 use std::fmt::Write as _;
-use std::io::BufWriter;
 
 #[derive(Debug, Subcommand)]
 pub(super) enum MapCommand {
@@ -83,232 +87,218 @@ pub(super) fn run(cmd: MapCommand) -> Result<()> {
     }
 }
 
-/// A `.npy` of complex128 or float64 written row by row under a staged
-/// temporary name.
-struct NpyOut<T: npyz::AutoSerialize> {
-    w: npyz::NpyWriter<T, BufWriter<std::fs::File>>,
-}
-
-impl<T: npyz::AutoSerialize> NpyOut<T> {
-    fn create(out: &mut Staged, name: &str, shape: &[u64]) -> Result<Self> {
-        let path = out.temp_path(name);
-        let f = std::fs::File::create(&path)
-            .with_context(|| format!("cannot create {}", path.display()))?;
-        use npyz::WriterBuilder;
-        let w = npyz::WriteOptions::new()
-            .default_dtype()
-            .shape(shape)
-            .writer(BufWriter::new(f))
-            .begin_nd()?;
-        Ok(Self { w })
-    }
-
-    fn push_all(&mut self, v: &[T]) -> Result<()> {
-        for x in v {
-            self.w.push(x)?;
-        }
-        Ok(())
-    }
-
-    fn finish(self) -> Result<()> {
-        self.w.finish()?;
-        Ok(())
-    }
-}
-
-fn write_vec(out: &mut Staged, name: &str, v: &[f64]) -> Result<()> {
-    let mut n = NpyOut::<f64>::create(out, name, &[v.len() as u64])?;
-    n.push_all(v)?;
-    n.finish()
-}
-
-/// A decimated dB image of at most `rows × cols` cells, filled bin by bin.
-struct Image {
-    rows: usize,
-    cols: usize,
-    bins: usize,
-    values: Vec<Vec<f64>>,
-}
-
-impl Image {
-    fn new(bins: usize, width: usize, max_rows: usize, max_cols: usize) -> Self {
-        let rows = bins.min(max_rows).max(1);
-        let cols = width.min(max_cols).max(1);
-        Self {
-            rows,
-            cols,
-            bins,
-            values: vec![vec![f64::NAN; cols]; rows],
-        }
-    }
-
-    /// Offers bin `b`'s row `v` (already in the plotted unit).
-    fn offer(&mut self, b: usize, v: &[f64]) {
-        let r = b * self.rows / self.bins.max(1);
-        if r < self.rows && (b == 0 || (b - 1) * self.rows / self.bins.max(1) != r) {
-            let w = v.len();
-            for c in 0..self.cols {
-                self.values[r][c] = v[c * w / self.cols];
-            }
-        }
-    }
-}
-
 impl MapModel {
     fn title(self) -> &'static str {
         match self {
-            MapModel::Plate => "Plate",
-            MapModel::Ring => "Ring",
+            MapModel::Plate => "plate",
+            MapModel::Ring => "ring",
         }
     }
 }
 
-/// The largest finite value of an image (its level in dB), the top of its
-/// colour window.
-fn finite_max(values: &[Vec<f64>]) -> f64 {
-    values
-        .iter()
-        .flatten()
-        .copied()
-        .filter(|v| v.is_finite())
-        .fold(f64::NEG_INFINITY, f64::max)
+/// Largest number of image rows and columns a map picture holds.
+const IMAGE_CELLS: (usize, usize) = (700, 900);
+/// Colour window of line maps and of surfaces below their peak, dB.
+const LINE_WINDOW_DB: f64 = 60.0;
+const SURFACE_WINDOW_DB: f64 = 50.0;
+
+/// A line map, validated: what to compute and how to name and label it.
+struct LineJob {
+    kind: MapModel,
+    model: LineModel,
+    /// File prefix, `map-line-plate` or `map-line-ring`.
+    name: &'static str,
+    nx: usize,
+    /// `(axis label, scale from the model's unit, npy suffix, npy unit)`.
+    pos: (&'static str, f64, &'static str, &'static str),
+    k: (&'static str, &'static str, &'static str),
+    /// The largest wavenumber shown in the dispersion picture.
+    k_vis: f64,
+    /// Cut-on frequencies marked on the dispersion picture.
+    cut_ons: Vec<(f64, String)>,
+    /// Metadata lines describing the force and the line.
+    notes: Vec<String>,
 }
 
-fn db(v: &Complex64) -> f64 {
-    20.0 * v.norm().log10()
-}
-
-fn line(a: LineArgs) -> Result<()> {
-    let plan = a
-        .common
-        .plan(&a.grid, &a.drive, &RespArgs::default(), a.backend.plan())?;
+/// Validates the options and builds the line's model.
+fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
     let c = &plan.config;
-    let nx = a.nx;
-    if nx == 0 {
-        return Err(error::invalid("nx", 0, "must be at least 1 grid point").into());
+    if a.nx == 0 {
+        bail!(error::invalid("nx", 0, "must be at least 1 grid point"));
     }
     check_memory(
         "the FFT plans and one line",
-        (nx as u128).checked_mul(96),
+        (a.nx as u128).checked_mul(96),
         "--nx",
     )?;
-    let grid = c.grid()?;
-    let freqs = grid.freqs_hz();
-    let omegas = grid.omegas_rad_s();
-    let (series, name, pos_label, pos_scale, k_label): (CircSeries, &str, &str, f64, &str) =
-        match a.model {
-            MapModel::Plate => {
-                let (drive, _) = c.plate_points();
-                let y = a.y.unwrap_or(0.5 * c.plate.ly_m);
-                if !(y.is_finite() && (0.0..=c.plate.ly_m).contains(&y)) {
-                    return Err(error::invalid(
-                        "y",
-                        y,
-                        &format!(
-                            "the line must lie on the plate, 0 <= y <= l_y = {} m",
-                            c.plate.ly_m
-                        ),
-                    )
-                    .into());
-                }
-                let t = c.plate_truncation();
-                super::check_plate_memory(t, "--m-max or --n-max")?;
-                (
-                    map::plate_series(&c.plate, t, c.truncation.basis, drive, y),
-                    "map-line-plate",
-                    "x (m)",
-                    1.0,
-                    "circumferential wavenumber k (rad/m)",
-                )
-            }
-            MapModel::Ring => {
-                let n_max = c.truncation.ring_n_max;
-                check_memory(
-                    "ring modal set",
-                    (n_max as u128 + 1).checked_mul(64),
-                    "--ring-n-max",
-                )?;
-                (
-                    map::ring_series(
-                        &c.ring,
-                        c.truncation.pressure,
-                        n_max,
-                        c.ring_points().drive_rad,
+    let f_top = c.sweep.fmax_hz;
+    match a.model {
+        MapModel::Plate => {
+            let (drive, _) = c.plate_points();
+            let y = a.y.unwrap_or(0.5 * c.plate.ly_m);
+            if !(y.is_finite() && (0.0..=c.plate.ly_m).contains(&y)) {
+                bail!(error::invalid(
+                    "y",
+                    y,
+                    &format!(
+                        "the line must lie on the plate, 0 <= y <= l_y = {} m",
+                        c.plate.ly_m
                     ),
-                    "map-line-ring",
-                    "theta (degrees)",
-                    180.0 / std::f64::consts::PI,
-                    "circumferential order n",
-                )
+                ));
             }
-        };
-    // Bins per chunk: about 64 MiB of lines and transforms at a time.
-    let per_bin = (nx as u128 * 32 + series.orders() as u128 * 16).max(1);
+            let model = match c.truncation.plate_m_max {
+                Order::Exact => {
+                    super::refuse_gpu_for_exact(plan, "plate")?;
+                    LineModel::ExactPlate {
+                        params: c.plate,
+                        n_max: c.truncation.plate_n_max,
+                        basis: c.truncation.basis,
+                        drive,
+                        y_m: y,
+                    }
+                }
+                Order::Finite(_) => {
+                    let t = c.plate_truncation_or(0);
+                    super::check_plate_memory(t, "--m-max or --n-max")?;
+                    LineModel::Series(map::plate_series(&c.plate, t, c.truncation.basis, drive, y))
+                }
+            };
+            let p = &c.plate;
+            let w_top = 2.0 * PI * f_top;
+            let k_free = crate::model::plate::free_wavenumber(p, 1, w_top).unwrap_or(0.0);
+            let cut_ons = (1..=c.truncation.plate_n_max)
+                .map(|n| (n, p.cut_on_rad_s(n) / (2.0 * PI)))
+                .take_while(|&(_, fc)| fc <= f_top)
+                .take(8)
+                .map(|(n, fc)| (fc, format!("n = {n} cut-on {fc:.0} Hz")))
+                .collect();
+            Ok(LineJob {
+                kind: a.model,
+                model,
+                name: "map-line-plate",
+                nx: a.nx,
+                pos: ("x (m)", 1.0, "x_m", "m"),
+                k: ("circumferential wavenumber k (rad/m)", "k_rad_m", "rad/m"),
+                k_vis: 1.5 * k_free.max(4.0 * p.k_m(1)),
+                cut_ons,
+                notes: vec![format!(
+                    "force at x0 = {} m, y0 = {} m; line at y = {y} m",
+                    drive.x_m, drive.y_m
+                )],
+            })
+        }
+        MapModel::Ring => {
+            if a.y.is_some() {
+                bail!("--y places a plate line across the tread; the ring has no transverse position (drop --y or use --model plate)");
+            }
+            let drive_rad = c.ring_points().drive_rad;
+            let form = c.truncation.pressure;
+            let model = match c.truncation.ring_n_max {
+                Order::Exact => {
+                    super::refuse_gpu_for_exact(plan, "ring")?;
+                    LineModel::ExactRing {
+                        params: c.ring,
+                        form,
+                        drive_rad,
+                    }
+                }
+                Order::Finite(n_max) => {
+                    check_memory(
+                        "ring modal set",
+                        (n_max as u128 + 1).checked_mul(64),
+                        "--ring-n-max",
+                    )?;
+                    LineModel::Series(map::ring_series(&c.ring, form, n_max, drive_rad))
+                }
+            };
+            // Orders up to the last flexural mode below fmax, and three more.
+            let n_top = (1..100_000)
+                .take_while(|&n| {
+                    let m = crate::model::ring::eigenpairs(&c.ring, form, n)[0];
+                    crate::model::freq_and_loss(m.eigenvalue).0 <= f_top
+                })
+                .last()
+                .unwrap_or(1);
+            Ok(LineJob {
+                kind: a.model,
+                model,
+                name: "map-line-ring",
+                nx: a.nx,
+                pos: ("theta (degrees)", 180.0 / PI, "theta_rad", "rad"),
+                k: (
+                    "circumferential order n",
+                    "order",
+                    "circumferential order (1/rad)",
+                ),
+                k_vis: n_top as f64 + 3.0,
+                cut_ons: vec![],
+                notes: vec![format!("force at theta* = {} deg", drive_rad.to_degrees())],
+            })
+        }
+    }
+}
+
+/// The two pictures of a line map, filled bin by bin.
+struct LineImages {
+    line: Decimated,
+    k: Decimated,
+    /// Columns of the transform shown (wavenumbers 0..k_vis).
+    n_kcols: usize,
+}
+
+/// Computes the map chunk by chunk (about 64 MiB of lines at a time) and
+/// streams lines and transforms to their `.npy` files.
+fn stream_line(
+    job: &LineJob,
+    synth: &LineSynth,
+    omegas: &[f64],
+    backend: &mut dyn Backend,
+    out: &mut Staged,
+    quiet: bool,
+) -> Result<LineImages> {
+    let nx = job.nx;
+    let per_bin = (nx as u128 * 32 + job.model.orders() as u128 * 16).max(1);
     let chunk = ((64u128 << 20) / per_bin).clamp(1, 4096) as usize;
     check_memory(
         "one chunk of the line map",
         Some(per_bin * chunk as u128),
         "--nx",
     )?;
-    let synth = LineSynth::new(nx).map_err(anyhow::Error::new)?;
-
-    let mut out = Staged::new(&plan.out)?;
-    let mut backend = plan.backend.open(plan.quiet)?;
-    let backend_desc = backend.describe();
-    let positions = synth.positions(series.period);
-    let ks = synth.wavenumbers(series.period);
-    let shape = [freqs.len() as u64, nx as u64];
-    let mut y_npy = NpyOut::<Complex64>::create(&mut out, &format!("{name}.npy"), &shape)?;
-    let mut k_npy = NpyOut::<Complex64>::create(&mut out, &format!("{name}-k.npy"), &shape)?;
-    // Images: positions over [0, period); wavenumbers 0 ≤ k ≤ k_vis, 1.5
-    // times the largest free wavenumber of the lowest branch at fmax.
+    let ks = synth.wavenumbers(job.model.period());
     let half = nx / 2;
-    let f_top = *freqs.last().unwrap();
-    let k_vis = 1.5
-        * match a.model {
-            MapModel::Plate => {
-                let p = &c.plate;
-                let k1 = p.k_n(1);
-                let w = 2.0 * std::f64::consts::PI * f_top;
-                let rhs =
-                    p.rho_h_kg_m2 * w * w - p.s_n_m3 - p.ty_n_m * k1 * k1 - p.by_nm * k1.powi(4);
-                let b = p.tx_n_m + 2.0 * p.bxy_nm * k1 * k1;
-                let kk = (-b + (b * b + 4.0 * p.bx_nm * rhs.max(0.0)).sqrt()) / (2.0 * p.bx_nm);
-                kk.max(0.0).sqrt().max(4.0 * p.k_m(1))
-            }
-            MapModel::Ring => {
-                let n_top = (0..=c.truncation.ring_n_max)
-                    .take_while(|&n| {
-                        let m =
-                            crate::model::ring::eigenpairs(&c.ring, c.truncation.pressure, n)[0];
-                        crate::model::freq_and_loss(m.eigenvalue).0 <= f_top
-                    })
-                    .last()
-                    .unwrap_or(1);
-                n_top as f64 + 3.0
-            }
-        };
     let n_kcols = ks[half..]
         .iter()
-        .take_while(|&&k| k <= k_vis)
+        .take_while(|&&k| k <= job.k_vis)
         .count()
-        .max(2);
-    let mut img_y = Image::new(freqs.len(), nx, 700, 900);
-    let mut img_k = Image::new(freqs.len(), n_kcols, 700, 900);
-    let bar = progress_bar(freqs.len() as u64, "map line", plan.quiet);
-    let g = series.orders();
+        .max(2)
+        .min(nx - half);
+    let shape = [omegas.len() as u64, nx as u64];
+    let mut y_npy = NpyOut::<Complex64>::create(out, &format!("{}.npy", job.name), &shape)?;
+    let mut k_npy = NpyOut::<Complex64>::create(out, &format!("{}-k.npy", job.name), &shape)?;
+    let mut images = LineImages {
+        line: Decimated::new(omegas.len(), nx, IMAGE_CELLS),
+        k: Decimated::new(omegas.len(), n_kcols, IMAGE_CELLS),
+        n_kcols,
+    };
+    let bar = progress_bar(omegas.len() as u64, "map line", quiet);
     for (ci, w) in omegas.chunks(chunk).enumerate() {
-        let sums = backend.group_sums(&series.set, &series.offsets, w, &|_| {})?;
-        for (i, &omega) in w.iter().enumerate() {
+        let lines = job.model.lines(backend, synth, w)?;
+        for (i, y) in lines.iter().enumerate() {
             let b = ci * chunk + i;
-            let y = synth.line(&series, &sums[i * g..(i + 1) * g], omega);
-            let k = synth.transform(&y);
-            y_npy.push_all(&y)?;
+            crate::problem::check_finite(job.kind.title(), &w[i..=i], &y[..])
+                .map_err(|e| anyhow::anyhow!("{e} (bin {b} of the line map)"))?;
+            let k = synth.transform(y);
+            y_npy.push_all(y)?;
             k_npy.push_all(&k)?;
-            img_y.offer(b, &y.iter().map(db).collect::<Vec<_>>());
-            img_k.offer(
+            images
+                .line
+                .offer(b, &y.iter().map(|v| level_db(*v)).collect::<Vec<_>>());
+            images.k.offer(
                 b,
-                &k[half..half + n_kcols].iter().map(db).collect::<Vec<_>>(),
+                &k[half..half + n_kcols]
+                    .iter()
+                    .map(|v| level_db(*v))
+                    .collect::<Vec<_>>(),
             );
         }
         bar.inc(w.len() as u64);
@@ -316,120 +306,123 @@ fn line(a: LineArgs) -> Result<()> {
     bar.finish_and_clear();
     y_npy.finish()?;
     k_npy.finish()?;
-    write_vec(&mut out, &format!("{name}-freq_hz.npy"), &freqs)?;
-    let pos_name = if a.model == MapModel::Plate {
-        "x_m"
-    } else {
-        "theta_rad"
-    };
-    write_vec(&mut out, &format!("{name}-{pos_name}.npy"), &positions)?;
-    let k_name = if a.model == MapModel::Plate {
-        "k_rad_m"
-    } else {
-        "order"
-    };
-    write_vec(&mut out, &format!("{name}-{k_name}.npy"), &ks)?;
+    Ok(images)
+}
 
+/// The `.txt` that describes a line map's arrays.
+fn line_description(job: &LineJob, backend_desc: &str, params_source: &str) -> String {
+    let name = job.name;
     let mut meta = String::new();
     let _ = writeln!(
         meta,
-        "# tiresweep {} map line ({:?})",
+        "# tiresweep {} map line ({})",
         env!("CARGO_PKG_VERSION"),
-        a.model
+        job.kind.title()
     );
     let _ = writeln!(meta, "{name}.npy: complex128 [bins, nx], radial mobility Y = v/F in m/(N s) at (bin, grid point)");
     let _ = writeln!(meta, "{name}-k.npy: complex128 [bins, nx], circumferential transform K_q = (1/nx) sum_j Y_j exp(-2 pi i q j / nx), m/(N s), q from -nx/2 (fftshifted)");
     let _ = writeln!(meta, "{name}-freq_hz.npy: float64 [bins], Hz");
     let _ = writeln!(
         meta,
-        "{name}-{pos_name}.npy: float64 [nx], {}",
-        if a.model == MapModel::Plate {
-            "m"
-        } else {
-            "rad"
-        }
+        "{name}-{}.npy: float64 [nx], {}",
+        job.pos.2, job.pos.3
     );
+    let _ = writeln!(meta, "{name}-{}.npy: float64 [nx], {}", job.k.1, job.k.2);
+    let evaluated = match job.model {
+        LineModel::Series(_) => backend_desc.to_string(),
+        _ => "cpu-f64, closed-form sum over the circumferential order".into(),
+    };
     let _ = writeln!(
         meta,
-        "{name}-{k_name}.npy: float64 [nx], {}",
-        if a.model == MapModel::Plate {
-            "rad/m"
-        } else {
-            "circumferential order (1/rad)"
-        }
+        "truncation: {}; evaluated on: {evaluated}; parameters: {params_source}",
+        job.model.describe()
     );
-    let _ = writeln!(
-        meta,
-        "orders: {} ({} terms), backend: {backend_desc}, params: {}",
-        g,
-        series.set.len(),
-        plan.params_source
-    );
-    if a.model == MapModel::Plate {
-        let (d, _) = c.plate_points();
-        let _ = writeln!(
-            meta,
-            "force at x0 = {} m, y0 = {} m; line at y = {} m",
-            d.x_m,
-            d.y_m,
-            a.y.unwrap_or(0.5 * c.plate.ly_m)
-        );
+    for n in &job.notes {
+        let _ = writeln!(meta, "{n}");
     }
-    out.write(&format!("{name}.txt"), meta.as_bytes())?;
+    meta
+}
 
-    let (f0, f1) = (freqs[0], *freqs.last().unwrap());
-    let zmax = finite_max(&img_y.values);
-    let png = out.temp_path(&format!("{name}.png"));
+/// The position-frequency and wavenumber-frequency pictures.
+fn draw_line(
+    job: &LineJob,
+    images: &LineImages,
+    ks: &[f64],
+    freqs: &[f64],
+    out: &mut Staged,
+) -> Result<()> {
+    let (f0, f1) = (freqs[0], freqs[freqs.len() - 1]);
+    let y_range = (f0, f1.max(f0 + 1e-9));
+    let zmax = images.line.finite_max();
+    let title = job.kind.title();
     plot::heatmap(
-        &png,
+        &out.temp_path(&format!("{}.png", job.name)),
         &plot::Heatmap {
             title: format!(
-                "{} mobility along the circumference, {} points",
-                a.model.title(),
-                nx
+                "{title} mobility along the circumference, {} points ({})",
+                job.nx,
+                job.model.describe()
             ),
-            x_label: pos_label.into(),
+            x_label: job.pos.0.into(),
             y_label: "frequency (Hz)".into(),
             z_label: "|Y| (dB re 1 m/(N s))".into(),
-            x_range: (0.0, series.period * pos_scale),
-            y_range: (f0, f1.max(f0 + 1e-9)),
-            values: &img_y.values,
-            z_range: Some((zmax - 60.0, zmax)),
+            x_range: (0.0, job.model.period() * job.pos.1),
+            y_range,
+            values: &images.line.values,
+            z_range: Some((zmax - LINE_WINDOW_DB, zmax)),
             hlines: vec![],
             log_axes: false,
         },
     )?;
-    let kmax = ks[half + n_kcols - 1].max(ks[half] + 1e-9);
-    let mut hlines = Vec::new();
-    if a.model == MapModel::Plate {
-        for n in 1..=c.truncation.plate_n_max {
-            let fc = c.plate.cut_on_rad_s(n) / (2.0 * std::f64::consts::PI);
-            if fc > f1 || hlines.len() >= 8 {
-                break;
-            }
-            hlines.push((fc, format!("n = {n} cut-on {fc:.0} Hz")));
-        }
-    }
-    let zk = finite_max(&img_k.values);
-    let png = out.temp_path(&format!("{name}-dispersion.png"));
+    let half = job.nx / 2;
+    let kmax = ks[half + images.n_kcols - 1].max(ks[half] + 1e-9);
+    let zk = images.k.finite_max();
     plot::heatmap(
-        &png,
+        &out.temp_path(&format!("{}-dispersion.png", job.name)),
         &plot::Heatmap {
-            title: format!(
-                "Wavenumber-frequency transform ({})",
-                a.model.title().to_lowercase()
-            ),
-            x_label: k_label.into(),
+            title: format!("Wavenumber-frequency transform ({title}), k >= 0 shown (the map is symmetric in k)"),
+            x_label: job.k.0.into(),
             y_label: "frequency (Hz)".into(),
             z_label: "|K| (dB re 1 m/(N s))".into(),
             x_range: (0.0, kmax),
-            y_range: (f0, f1.max(f0 + 1e-9)),
-            values: &img_k.values,
-            z_range: Some((zk - 60.0, zk)),
-            hlines,
+            y_range,
+            values: &images.k.values,
+            z_range: Some((zk - LINE_WINDOW_DB, zk)),
+            hlines: job.cut_ons.clone(),
             log_axes: false,
         },
+    )
+}
+
+fn line(a: LineArgs) -> Result<()> {
+    let plan = a
+        .common
+        .plan(&a.grid, &a.drive, &RespArgs::default(), a.backend.plan())?;
+    let job = build_line(&a, &plan)?;
+    let grid = plan.config.grid()?;
+    let (freqs, omegas) = (grid.freqs_hz(), grid.omegas_rad_s());
+    let synth = LineSynth::new(job.nx).map_err(anyhow::Error::new)?;
+    let mut out = Staged::new(&plan.out)?;
+    let mut backend = plan.backend.open(plan.quiet)?;
+    let images = stream_line(
+        &job,
+        &synth,
+        &omegas,
+        backend.as_mut(),
+        &mut out,
+        plan.quiet,
     )?;
+    let ks = synth.wavenumbers(job.model.period());
+    write_vec(&mut out, &format!("{}-freq_hz.npy", job.name), &freqs)?;
+    write_vec(
+        &mut out,
+        &format!("{}-{}.npy", job.name, job.pos.2),
+        &synth.positions(job.model.period()),
+    )?;
+    write_vec(&mut out, &format!("{}-{}.npy", job.name, job.k.1), &ks)?;
+    let meta = line_description(&job, &backend.describe(), &plan.params_source);
+    out.write(&format!("{}.txt", job.name), meta.as_bytes())?;
+    draw_line(&job, &images, &ks, &freqs, &mut out)?;
     super::commit(out, plan.quiet)
 }
 
@@ -442,21 +435,33 @@ fn surface(a: SurfaceArgs) -> Result<()> {
     )?;
     let c = &plan.config;
     if a.freqs.is_empty() {
-        return Err(error::invalid("freqs", "[]", "needs at least one frequency").into());
+        bail!(error::invalid(
+            "freqs",
+            "[]",
+            "needs at least one frequency"
+        ));
     }
     for f in &a.freqs {
         error::non_negative("freqs", *f)?;
     }
     if a.ny < 2 {
-        return Err(
-            error::invalid("ny", a.ny, "must be at least 2 points across the tread").into(),
-        );
+        bail!(error::invalid(
+            "ny",
+            a.ny,
+            "must be at least 2 points across the tread"
+        ));
     }
     if a.nx == 0 {
-        return Err(error::invalid("nx", 0, "must be at least 1 grid point").into());
+        bail!(error::invalid("nx", 0, "must be at least 1 grid point"));
     }
-    let t = c.plate_truncation();
-    super::check_plate_memory(t, "--m-max or --n-max")?;
+    let exact = c.truncation.plate_m_max == Order::Exact;
+    if exact {
+        super::refuse_gpu_for_exact(&plan, "plate")?;
+    }
+    let t = c.plate_truncation_or(0);
+    if !exact {
+        super::check_plate_memory(t, "--m-max or --n-max")?;
+    }
     check_memory(
         "one surface (n_max FFT rows and the grid)",
         (a.nx as u128).checked_mul((t.n_max + a.ny) as u128 * 16),
@@ -470,21 +475,22 @@ fn surface(a: SurfaceArgs) -> Result<()> {
     let xs = synth.positions(c.plate.lx_m);
     let mut out = Staged::new(&plan.out)?;
     let mut backend = plan.backend.open(plan.quiet)?;
-    let backend_desc = backend.describe();
+    let backend_desc = if exact {
+        "cpu-f64, closed-form sum over the circumferential order".to_string()
+    } else {
+        backend.describe()
+    };
     let shape = [a.freqs.len() as u64, a.ny as u64, a.nx as u64];
     let mut npy = NpyOut::<Complex64>::create(&mut out, "map-surface.npy", &shape)?;
     let bar = progress_bar(a.freqs.len() as u64, "map surface", plan.quiet);
-    // On the CPU: the separable evaluation, frequency by frequency. On the
-    // GPU: one line per row through the grouped modal sums, each row's
-    // modal set uploaded once for every frequency (the grids of all the
-    // chosen frequencies are held in memory).
-    let omegas: Vec<f64> = a
-        .freqs
-        .iter()
-        .map(|f| 2.0 * std::f64::consts::PI * f)
-        .collect();
+    // On the CPU: the separable evaluation, frequency by frequency (exact in
+    // m, or from the truncation). On the GPU: one line per row through the
+    // grouped modal sums, each row's modal set uploaded once for every
+    // frequency (the grids of all the chosen frequencies are held in memory).
+    let omegas: Vec<f64> = a.freqs.iter().map(|f| 2.0 * PI * f).collect();
     let mut gpu_grids: Vec<Vec<Complex64>> = Vec::new();
-    if !backend.is_cpu() {
+    let on_gpu = !exact && !backend.is_cpu();
+    if on_gpu {
         check_memory(
             "the surfaces of every chosen frequency",
             (a.freqs.len() as u128).checked_mul(a.nx as u128 * a.ny as u128 * 16),
@@ -502,17 +508,20 @@ fn surface(a: SurfaceArgs) -> Result<()> {
     }
     let mut pngs = Vec::new();
     for (b, (&f, &w)) in a.freqs.iter().zip(&omegas).enumerate() {
-        let grid: Vec<Complex64> = if backend.is_cpu() {
-            map::surface(&c.plate, t, c.truncation.basis, drive, &synth, &ys, w)
-        } else {
+        let grid: Vec<Complex64> = if exact {
+            map::surface_exact(&c.plate, t.n_max, c.truncation.basis, drive, &xs, &ys, w)?
+        } else if on_gpu {
             std::mem::take(&mut gpu_grids[b])
+        } else {
+            map::surface(&c.plate, t, c.truncation.basis, drive, &synth, &ys, w)
         };
+        crate::problem::check_finite("plate surface", &vec![w; grid.len()], &grid)?;
         npy.push_all(&grid)?;
         let values: Vec<Vec<f64>> = grid
             .chunks(a.nx)
-            .map(|r| r.iter().map(db).collect())
+            .map(|r| r.iter().map(|v| level_db(*v)).collect())
             .collect();
-        let zmax = finite_max(&values);
+        let zmax = plot::finite_max(&values);
         let name = format!("map-surface-{}hz.png", fmt_hz(f));
         let png = out.temp_path(&name);
         plot::heatmap(
@@ -528,7 +537,7 @@ fn surface(a: SurfaceArgs) -> Result<()> {
                 x_range: (0.0, c.plate.lx_m),
                 y_range: (0.0, c.plate.ly_m),
                 values: &values,
-                z_range: Some((zmax - 50.0, zmax)),
+                z_range: Some((zmax - SURFACE_WINDOW_DB, zmax)),
                 hlines: vec![],
                 log_axes: false,
             },
@@ -549,10 +558,16 @@ fn surface(a: SurfaceArgs) -> Result<()> {
     );
     let _ = writeln!(meta, "map-surface.npy: complex128 [freqs, ny, nx], radial transfer mobility Y = v/F in m/(N s), force at x0 = {} m, y0 = {} m", drive.x_m, drive.y_m);
     let _ = writeln!(meta, "map-surface-freq_hz.npy: float64, Hz; map-surface-x_m.npy, map-surface-y_m.npy: float64, m");
+    let trunc = if exact {
+        format!("exact in m (closed form), n = 1..{}", t.n_max)
+    } else {
+        format!("m = 0..{}, n = 1..{}", t.m_max, t.n_max)
+    };
     let _ = writeln!(
         meta,
-        "truncation: m = 0..{}, n = 1..{}, basis {:?}; backend: {backend_desc}; params: {}",
-        t.m_max, t.n_max, c.truncation.basis, plan.params_source
+        "truncation: {trunc}, basis {}; evaluated on: {backend_desc}; parameters: {}",
+        crate::problem::basis_words(c.truncation.basis),
+        plan.params_source
     );
     let _ = writeln!(meta, "pictures: {}", pngs.join(", "));
     out.write("map-surface.txt", meta.as_bytes())?;

@@ -84,15 +84,17 @@ struct ModelArgs {
     /// tire.
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
-    /// Plate: highest circumferential order m (m = 0..M).
-    #[arg(long, value_name = "M")]
-    m_max: Option<usize>,
+    /// Plate: highest circumferential order m (m = 0..M), or `inf`: every
+    /// order, summed in closed form (exact in m).
+    #[arg(long, value_name = "M", value_parser = crate::problem::Order::parse)]
+    m_max: Option<crate::problem::Order>,
     /// Plate: highest transverse order n (n = 1..N).
     #[arg(long, value_name = "N")]
     n_max: Option<usize>,
-    /// Ring: highest circumferential wavenumber (n = 0..N).
-    #[arg(long, value_name = "N")]
-    ring_n_max: Option<usize>,
+    /// Ring: highest circumferential wavenumber (n = 0..N), or `inf`: every
+    /// wavenumber, summed in closed form (exact in n).
+    #[arg(long, value_name = "N", value_parser = crate::problem::Order::parse)]
+    ring_n_max: Option<crate::problem::Order>,
     /// Plate circumferential basis: full (cos + sin, default) or cos (the
     /// source's).
     #[arg(long, value_enum)]
@@ -358,6 +360,31 @@ pub fn check_plate_memory(t: crate::model::plate::Truncation, hint: &str) -> Res
             .map(|n| n as u128 * crate::modal::ModalSet::BYTES_PER_MODE as u128),
         hint,
     )
+}
+
+/// The exact sums run on the CPU in f64 only: an explicit `--backend gpu`
+/// with one is refused rather than silently ignored.
+pub fn refuse_gpu_for_exact(plan: &Plan, model: &str) -> Result<()> {
+    if plan.backend.choice == BackendChoice::Gpu {
+        anyhow::bail!(
+            "the {model} is summed exactly in closed form (`{} inf`), which runs on the CPU in f64 only: use --backend cpu or auto, or a finite truncation on the GPU",
+            if model == "plate" { "--m-max" } else { "--ring-n-max" }
+        );
+    }
+    Ok(())
+}
+
+/// A library error about a model's size, with the flags that set it.
+pub fn flag_hint(e: Error, model: &str) -> anyhow::Error {
+    let flags = if model == "plate" {
+        "--m-max or --n-max"
+    } else {
+        "--ring-n-max"
+    };
+    match e {
+        Error::TooLarge { .. } => anyhow::Error::new(e).context(format!("reduce {flags}")),
+        e => anyhow::Error::new(e),
+    }
 }
 
 /// Renames every staged file into place and lists them on stderr unless

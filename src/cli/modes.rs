@@ -6,6 +6,7 @@ use super::Plan;
 use crate::io::{csv, Staged};
 use crate::model::{freq_and_loss, plate, ring};
 use crate::plot;
+use crate::problem::Order;
 use anyhow::Result;
 use std::fmt::Write;
 
@@ -16,7 +17,18 @@ pub fn mode_rows(plan: &Plan) -> Vec<csv::ModeRow> {
     let fmax = c.sweep.fmax_hz;
     let mut rows = Vec::new();
     let mut ring_rows = Vec::new();
-    for n in 0..=c.truncation.ring_n_max {
+    // With every wavenumber asked for (`inf`), list until the flexural
+    // branch, which rises with n, has passed fmax.
+    let n_last = match c.truncation.ring_n_max {
+        Order::Finite(n) => n,
+        Order::Exact => (1..1_000_000)
+            .find(|&n| {
+                freq_and_loss(ring::eigenpairs(&c.ring, c.truncation.pressure, n)[0].eigenvalue).0
+                    > fmax
+            })
+            .unwrap_or(1_000_000),
+    };
+    for n in 0..=n_last {
         for mode in ring::eigenpairs(&c.ring, c.truncation.pressure, n) {
             let (f, eta) = freq_and_loss(mode.eigenvalue);
             if f <= fmax {
@@ -33,7 +45,7 @@ pub fn mode_rows(plan: &Plan) -> Vec<csv::ModeRow> {
     }
     ring_rows.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
     rows.extend(ring_rows);
-    for m in plate::modes_below(&c.plate, c.plate_truncation(), fmax) {
+    for m in plate::modes_below(&c.plate, c.plate_truncation_or(usize::MAX - 1), fmax) {
         let (f, eta) = freq_and_loss(m.eigenvalue);
         rows.push(csv::ModeRow {
             model: "plate",
@@ -87,19 +99,22 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
             }
         })
         .collect();
-    let plate_shapes: Vec<plot::PlateShape> =
-        plate::modes_below(&c.plate, c.plate_truncation(), c.sweep.fmax_hz.max(1000.0))
-            .into_iter()
-            .take(6)
-            .map(|m| {
-                let (f, _) = freq_and_loss(m.eigenvalue);
-                plot::PlateShape {
-                    title: format!("plate (m, n) = ({}, {}), {f:.0} Hz", m.m, m.n),
-                    km: c.plate.k_m(m.m),
-                    kn: c.plate.k_n(m.n),
-                }
-            })
-            .collect();
+    let plate_shapes: Vec<plot::PlateShape> = plate::modes_below(
+        &c.plate,
+        c.plate_truncation_or(usize::MAX - 1),
+        c.sweep.fmax_hz.max(1000.0),
+    )
+    .into_iter()
+    .take(6)
+    .map(|m| {
+        let (f, _) = freq_and_loss(m.eigenvalue);
+        plot::PlateShape {
+            title: format!("plate (m, n) = ({}, {}), {f:.0} Hz", m.m, m.n),
+            km: c.plate.k_m(m.m),
+            kn: c.plate.k_n(m.n),
+        }
+    })
+    .collect();
 
     let mut out = Staged::new(&plan.out)?;
     out.write("modes.csv", csv::modes(&meta, &rows).as_bytes())?;

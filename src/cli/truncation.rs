@@ -8,6 +8,7 @@ use crate::plot;
 use crate::truncation::{self, Grid, OCTAVES_HZ};
 use anyhow::Result;
 use clap::Args;
+use num_complex::Complex64;
 use std::fmt::Write as _;
 
 /// A list `a,b,c` or a logarithmic grid `START:STOP:COUNT`.
@@ -115,12 +116,44 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
         );
     }
     let (ni, nj) = (grid.ms.len(), grid.ns.len());
-    let reference = study.get(ni - 1, nj - 1).to_vec();
+    // The reference: exact in m, with transverse orders doubled from 4 N
+    // until its own estimated error is below 1 % of the smallest plain error
+    // in the table.
+    let t1 = std::time::Instant::now();
+    let smallest_error = |y_ref: &[Complex64]| -> f64 {
+        (0..ni)
+            .flat_map(|i| (0..nj).map(move |j| (i, j)))
+            .map(|(i, j)| truncation::db_error(&freqs, study.get(i, j), y_ref).rms_db)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let exact = truncation::exact_reference(
+        &c.plate,
+        c.truncation.basis,
+        drive,
+        resp,
+        &freqs,
+        &omegas,
+        4 * big.n_max,
+        1 << 17,
+        &|y| 0.01 * smallest_error(y),
+    )?;
+    let target = 0.01 * smallest_error(&exact.y);
+    if !plan.quiet {
+        eprintln!(
+            "exact reference (every m, n = 1..{}) in {:.3} s: estimated rms error {:.2e} dB, target {:.2e} dB (1 % of the smallest plain error)",
+            exact.n_max,
+            t1.elapsed().as_secs_f64(),
+            exact.est_rms_db,
+            target
+        );
+    }
+    let reference = exact.y.clone();
     let meta = vec![
         ("tiresweep".to_string(), format!("{} truncation", env!("CARGO_PKG_VERSION"))),
-        ("quantity".to_string(), "level error of the truncated plate mobility against the largest truncation".to_string()),
-        ("units".to_string(), "m_max, n_max: orders (m = 0..m_max, n = 1..n_max); *_db: dB (difference of 20 log10 |Y|, Y in m/(N s)); octave columns: rms over the octave band of that centre frequency in Hz, empty where no bin falls in it; *_residual: the same truncation plus the static residual i omega sum R/Lambda of the modes it leaves out of the reference".to_string()),
-        ("reference".to_string(), format!("(m_max, n_max) = ({}, {})", big.m_max, big.n_max)),
+        ("quantity".to_string(), "level error of the truncated plate mobility against the exact answer (closed-form sum over every circumferential order m)".to_string()),
+        ("units".to_string(), "m_max, n_max: orders (m = 0..m_max, n = 1..n_max); *_db: dB (difference of 20 log10 |Y|, Y in m/(N s)); octave columns: rms over the octave band of that centre frequency in Hz, empty where no bin falls in it; *_residual: the same truncation plus the static residual i omega (F_exact - sum_kept R/Lambda), F_exact the exact static flexibility".to_string()),
+        ("reference".to_string(), format!("exact in m (closed form), n = 1..{}", exact.n_max)),
+        ("reference_error".to_string(), format!("estimated rms level error of the reference {:e} dB (a third of its change over the last doubling of n_max); target {:e} dB, 1 % of the smallest plain error in the table{}", exact.est_rms_db, target, if exact.est_rms_db <= target { "" } else { "; NOT reached at the cap of n_max" })),
         ("drive".to_string(), format!("x0 = {} m, y0 = {} m", drive.x_m, drive.y_m)),
         ("response".to_string(), format!("x = {} m, y = {} m", resp.x_m, resp.y_m)),
         ("grid".to_string(), format!("{} bins, {} to {} Hz", g.bins, g.fmin_hz, g.fmax_hz)),
@@ -155,8 +188,11 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
                     text.push(',');
                 }
             }
-            let r =
-                truncation::db_error(&freqs, &study.residual_corrected(i, j, &omegas), &reference);
+            let r = truncation::db_error(
+                &freqs,
+                &study.residual_corrected(i, j, exact.statics, &omegas),
+                &reference,
+            );
             rms_res[j][i] = r.rms_db;
             let _ = writeln!(text, ",{},{}", r.max_db, r.rms_db);
         }
@@ -188,8 +224,8 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
     plot::loglog(
         &png,
         &format!(
-            "Truncation error against (M, N) = ({}, {})",
-            big.m_max, big.n_max
+            "Truncation error against the exact sum (every m, n = 1..{})",
+            exact.n_max
         ),
         "M + 1, circumferential orders kept",
         "rms level error over the band (dB); dashed: with the static residual",

@@ -1,13 +1,14 @@
 //! `tiresweep verify`: the f64 CPU reference against the GPU on the same
 //! problems, with per-bin errors, speeds, a CSV and a plot.
 
-use super::sweep::{evaluate, plate_problem, ring_problem, Problem};
+use super::sweep::evaluate;
 use super::{BackendChoice, BackendPlan, ModelChoice, PointArgs};
 use crate::io::{csv, Staged};
 use crate::plot;
+use crate::problem::{Model, Order, Problem};
 use crate::sweep::cpu::CpuBackend;
 use crate::sweep::gpu::Precision;
-use crate::verify::{bin_errors, BinErrors, ErrorStats};
+use crate::verify::{bin_errors, max_rms, relative, BinErrors, ErrorStats};
 use anyhow::{bail, Result};
 use clap::Args;
 use std::fmt::Write;
@@ -40,6 +41,8 @@ pub struct VerifyArgs {
 struct Outcome {
     model: &'static str,
     n_modes: usize,
+    trunc: (f64, f64),
+    trunc_rel: Vec<f64>,
     stats: ErrorStats,
     errors: BinErrors,
     cpu_s: f64,
@@ -50,9 +53,9 @@ struct Outcome {
 pub(super) fn run(args: VerifyArgs) -> Result<()> {
     let mut point = args.common.clone();
     let m = &mut point.model;
-    m.m_max = m.m_max.or(Some(2499));
+    m.m_max = m.m_max.or(Some(Order::Finite(2499)));
     m.n_max = m.n_max.or(Some(40));
-    m.ring_n_max = m.ring_n_max.or(Some(1000));
+    m.ring_n_max = m.ring_n_max.or(Some(Order::Finite(1000)));
     point.grid.bins = point.grid.bins.or(Some(4096));
     let plan = point.plan(BackendPlan {
         choice: BackendChoice::Gpu,
@@ -73,12 +76,26 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
     let grid = plan.config.grid()?;
     let freqs = grid.freqs_hz();
     let omegas = grid.omegas_rad_s();
-    let mut problems: Vec<Problem> = Vec::new();
+    let c = &plan.config;
+    let mut models = Vec::new();
     if args.model != ModelChoice::Ring {
-        problems.push(plate_problem(&plan)?);
+        models.push(c.plate_model());
     }
     if args.model != ModelChoice::Plate {
-        problems.push(ring_problem(&plan)?);
+        models.push(c.ring_model());
+    }
+    let mut problems: Vec<Problem> = Vec::new();
+    for m in models {
+        if m.is_exact() {
+            bail!(
+                "verify runs the GPU on a finite truncation and reports its truncation error against the exact sum: give a finite {} instead of inf",
+                if m.name() == "plate" { "--m-max" } else { "--ring-n-max" }
+            );
+        }
+        problems.push(
+            Problem::new(m, super::memory_limit_bytes())
+                .map_err(|e| super::flag_hint(e, m.name()))?,
+        );
     }
     let mut out = Staged::new(&plan.out)?;
     let mut gpu = plan.backend.open_gpu()?;
@@ -91,10 +108,28 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
     for p in &problems {
         let (y_ref, cpu_s) = evaluate(&mut cpu, p, &omegas, plan.quiet)?;
         let (y, gpu_s) = evaluate(&mut gpu, p, &omegas, plan.quiet)?;
-        let errors = bin_errors(&p.set, &omegas, &y, &y_ref);
+        let set = p.set.as_ref().expect("finite truncations only");
+        let errors = bin_errors(set, &omegas, &y, &y_ref);
+        // The truncation error: the f64 sum of this truncation against the
+        // exact sum over the circumferential order (same transverse orders).
+        let exact = {
+            let mut m = p.model;
+            match &mut m {
+                Model::Plate(pp) => pp.m_max = Order::Exact,
+                Model::Ring(rr) => rr.n_max = Order::Exact,
+            }
+            crate::sweep::cpu::map_bins(&omegas, &|_| {}, |w| m.exact_mobility(w))?
+        };
+        let trunc_rel: Vec<f64> = y_ref
+            .iter()
+            .zip(&exact)
+            .map(|(a, b)| relative(*a, *b))
+            .collect();
         outcomes.push(Outcome {
-            model: p.model,
-            n_modes: p.set.len(),
+            model: p.model.name(),
+            n_modes: set.len(),
+            trunc: max_rms(&trunc_rel),
+            trunc_rel,
             stats: errors.stats(),
             errors,
             cpu_s,
@@ -119,6 +154,10 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
         );
         let _ = writeln!(
             report,
+            "  arithmetic error (gpu against the f64 cpu sum of the same truncation):"
+        );
+        let _ = writeln!(
+            report,
             "  relative error:             max {:.3e}, rms {:.3e}",
             s.max_rel, s.rms_rel
         );
@@ -126,6 +165,11 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
             report,
             "  condition-normalised error: max {:.3e}, rms {:.3e}",
             s.max_cond, s.rms_cond
+        );
+        let _ = writeln!(
+            report,
+            "  truncation error (this truncation in f64 against the exact sum over the circumferential order): max {:.3e}, rms {:.3e} relative",
+            o.trunc.0, o.trunc.1
         );
         let _ = writeln!(
             report,
@@ -145,16 +189,21 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
 
     let meta = vec![
         ("tiresweep".to_string(), format!("{} verify", env!("CARGO_PKG_VERSION"))),
-        ("units".to_string(), "freq_hz in Hz; rel_err = |Y_gpu - Y_ref| / |Y_ref|, 1; cond_err = |Y_gpu - Y_ref| / (omega sum_r |R_r| / |Lambda_r - omega^2|), 1".to_string()),
+        ("units".to_string(), "freq_hz in Hz; rel_err = |Y_gpu - Y_ref| / |Y_ref|, 1; cond_err = |Y_gpu - Y_ref| / (omega sum_r |R_r| / |Lambda_r - omega^2|), 1; trunc_rel_err = |Y_ref - Y_exact| / |Y_exact|, 1 (Y_exact: the closed-form sum over every circumferential order)".to_string()),
         ("reference".to_string(), "cpu-f64".to_string()),
         ("backend".to_string(), gpu_desc.clone()),
         ("params_source".to_string(), plan.params_source.clone()),
     ];
     let mut text = csv::metadata(&meta);
-    text.push_str("model,freq_hz,rel_err,cond_err\n");
+    text.push_str("model,freq_hz,rel_err,cond_err,trunc_rel_err\n");
     for o in &outcomes {
-        for ((f, r), c) in freqs.iter().zip(&o.errors.rel).zip(&o.errors.cond) {
-            let _ = writeln!(text, "{},{},{},{}", o.model, f, r, c);
+        for (((f, r), c), t) in freqs
+            .iter()
+            .zip(&o.errors.rel)
+            .zip(&o.errors.cond)
+            .zip(&o.trunc_rel)
+        {
+            let _ = writeln!(text, "{},{},{},{},{}", o.model, f, r, c, t);
         }
     }
     out.write("verify.csv", text.as_bytes())?;

@@ -11,11 +11,6 @@
 use num_complex::Complex64;
 use std::fmt::Write;
 
-/// Level in dB re 1 m/(N s).
-pub fn mag_db(y: Complex64) -> f64 {
-    20.0 * y.norm().log10()
-}
-
 /// Phase in degrees, `atan2(Im, Re)`.
 pub fn phase_deg(y: Complex64) -> f64 {
     y.im.atan2(y.re).to_degrees()
@@ -52,7 +47,7 @@ pub fn sweep(meta: &[(String, String)], freqs_hz: &[f64], y: &[Complex64]) -> St
             f,
             y.re,
             y.im,
-            mag_db(*y),
+            crate::modal::level_db(*y),
             phase_deg(*y)
         );
     }

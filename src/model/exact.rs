@@ -336,13 +336,13 @@ fn degenerate_error(model: &str) -> error::Error {
     )
 }
 
-/// The plate's `S_n(ξ) = Σ_{m∈Z} e^{i k_m ξ} / P_n(k_m²)`, m²/N.
-fn plate_order_sum(
+/// The denominator `P_n` (ascending coefficients, `ρh (Λ_mn − ω²)` as a
+/// polynomial in `u = k_m²`) and its roots, for transverse order n.
+fn plate_order(
     p: &PlateParams,
     n: usize,
     omega_rad_s: f64,
-    xi: f64,
-) -> std::result::Result<C, ExactFailure> {
+) -> std::result::Result<(Vec<C>, Vec<C>), ExactFailure> {
     let kn = p.k_n(n);
     let kn2 = kn * kn;
     let bx = damped(p.bx_nm, p.eta_bx);
@@ -352,37 +352,53 @@ fn plate_order_sum(
         + damped(p.s_n_m3, p.eta_s)
         - p.rho_h_kg_m2 * omega_rad_s * omega_rad_s;
     let roots = quadratic_roots(bx, b1, b0)?;
-    let den: &[C] = if bx == ZERO { &[b0, b1] } else { &[b0, b1, bx] };
-    rational_lattice_sum(&[ONE], den, &roots, xi, p.lx_m)
+    let den = if bx == ZERO {
+        vec![b0, b1]
+    } else {
+        vec![b0, b1, bx]
+    };
+    Ok((den, roots))
+}
+
+/// The plate's `S_n(ξ) = Σ_{m∈Z} e^{i k_m ξ} / P_n(k_m²)`, m²/N.
+fn plate_order_sum(
+    p: &PlateParams,
+    n: usize,
+    omega_rad_s: f64,
+    xi: f64,
+) -> std::result::Result<C, ExactFailure> {
+    let (den, roots) = plate_order(p, n, omega_rad_s)?;
+    rational_lattice_sum(&[ONE], &den, &roots, xi, p.lx_m)
 }
 
 /// `(2 / l_x l_y) Σ_n sin(k_n y) sin(k_n y0) S_n`, the plate's mobility
-/// divided by iω (m/N), exact in m, transverse orders `1..=n_max`. Orders
-/// whose transverse factor vanishes exactly (nodes) cost nothing.
+/// divided by iω (m/N), exact in m, over the transverse orders `orders`.
+/// Orders whose transverse factor vanishes exactly (nodes) cost nothing.
 fn plate_flexibility(
     p: &PlateParams,
-    n_max: usize,
+    orders: std::ops::RangeInclusive<usize>,
     basis: Basis,
     drive: PlatePoint,
     resp: PlatePoint,
     omega_rad_s: f64,
 ) -> Result<C> {
-    let trans = super::plate::trans_factors(p, n_max, drive, resp);
     let xis: &[f64] = match basis {
         Basis::Full => &[resp.x_m - drive.x_m],
         Basis::Cos => &[resp.x_m - drive.x_m, resp.x_m + drive.x_m],
     };
     let weight = 1.0 / xis.len() as f64;
     let mut sum = ZERO;
-    for (i, &t) in trans.iter().enumerate() {
+    for n in orders {
+        let nf = n as f64;
+        let t = super::sin_pi(nf * (resp.y_m / p.ly_m)) * super::sin_pi(nf * (drive.y_m / p.ly_m));
         if t == 0.0 {
             continue;
         }
         for &xi in xis {
-            let s = plate_order_sum(p, i + 1, omega_rad_s, xi).map_err(|e| match e {
+            let s = plate_order_sum(p, n, omega_rad_s, xi).map_err(|e| match e {
                 ExactFailure::Resonance { order } => resonance_error(
                     "plate",
-                    &format!("m (transverse order n = {})", i + 1),
+                    &format!("m (transverse order n = {n})"),
                     order,
                     omega_rad_s,
                 ),
@@ -391,7 +407,21 @@ fn plate_flexibility(
             sum += s * (t * weight);
         }
     }
-    Ok(sum * (2.0 / (p.lx_m * p.ly_m)))
+    // P_n carries ρh: (2 / ρh l_x l_y) / (Λ − ω²) = (2 / l_x l_y) / P_n.
+    Ok(sum * (super::plate::residue_scale(p) * p.rho_h_kg_m2))
+}
+
+/// The part of the plate's mobility from the transverse orders `orders`,
+/// exact in m, m/(N s): sums over consecutive ranges add up to the whole.
+pub fn plate_mobility_orders(
+    p: &PlateParams,
+    orders: std::ops::RangeInclusive<usize>,
+    basis: Basis,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    omega_rad_s: f64,
+) -> Result<C> {
+    Ok(I * omega_rad_s * plate_flexibility(p, orders, basis, drive, resp, omega_rad_s)?)
 }
 
 /// The plate's transfer mobility at one angular frequency, exact in m, with
@@ -404,7 +434,7 @@ pub fn plate_mobility(
     resp: PlatePoint,
     omega_rad_s: f64,
 ) -> Result<C> {
-    Ok(I * omega_rad_s * plate_flexibility(p, n_max, basis, drive, resp, omega_rad_s)?)
+    plate_mobility_orders(p, 1..=n_max, basis, drive, resp, omega_rad_s)
 }
 
 /// The plate's static flexibility `lim_{ω→0} Y / (iω)`, exact in m, m/N:
@@ -416,7 +446,7 @@ pub fn plate_static(
     drive: PlatePoint,
     resp: PlatePoint,
 ) -> Result<C> {
-    plate_flexibility(p, n_max, basis, drive, resp, 0.0)
+    plate_flexibility(p, 1..=n_max, basis, drive, resp, 0.0)
 }
 
 /// The ring's `G(u) = N(u) / Det(u)` at one angular frequency: numerator
@@ -478,7 +508,7 @@ fn ring_flexibility(
         ExactFailure::Resonance { order } => resonance_error("ring", "n", order, omega_rad_s),
         ExactFailure::Degenerate => degenerate_error("ring"),
     })?;
-    Ok(s / (2.0 * PI * p.a_m * p.b_m))
+    Ok(s * (super::ring::residue_scale(p) * p.rho_h_kg_m2))
 }
 
 /// The ring's radial mobility at one angular frequency, exact in n (every
@@ -497,4 +527,113 @@ pub fn ring_mobility(
 /// that is reported as a resonance at 0 Hz.
 pub fn ring_static(p: &RingParams, form: PressureForm, pts: RingPoints) -> Result<C> {
     ring_flexibility(p, form, pts, 0.0)
+}
+
+/// The plate's per-order lines `F_n(x_j) = (2 / l_x l_y) sin(k_n y0) S_n(x_j − x0)`
+/// (cosine basis: averaged with `S_n(x_j + x0)`), m/N, exact in m, for each
+/// transverse order `n = 1..=n_max` with `wanted(n)`; `each(n, F_n)` receives
+/// them one at a time. The roots of `P_n` are found once per order. The
+/// mobility at `(x_j, y)` is then `iω Σ_n sin(k_n y) F_n(x_j)`.
+pub fn plate_order_lines(
+    p: &PlateParams,
+    n_max: usize,
+    basis: Basis,
+    drive: PlatePoint,
+    xs: &[f64],
+    omega_rad_s: f64,
+    wanted: &dyn Fn(usize) -> bool,
+    each: &mut dyn FnMut(usize, &[C]),
+) -> Result<()> {
+    let scale = super::plate::residue_scale(p) * p.rho_h_kg_m2;
+    let mut line = vec![ZERO; xs.len()];
+    for n in 1..=n_max {
+        let sy0 = super::sin_pi(n as f64 * (drive.y_m / p.ly_m));
+        if sy0 == 0.0 || !wanted(n) {
+            continue;
+        }
+        let fail = |e: ExactFailure| match e {
+            ExactFailure::Resonance { order } => resonance_error(
+                "plate",
+                &format!("m (transverse order n = {n})"),
+                order,
+                omega_rad_s,
+            ),
+            ExactFailure::Degenerate => degenerate_error("plate"),
+        };
+        let (den, roots) = plate_order(p, n, omega_rad_s).map_err(fail)?;
+        for (v, &x) in line.iter_mut().zip(xs) {
+            let s = match basis {
+                Basis::Full => rational_lattice_sum(&[ONE], &den, &roots, x - drive.x_m, p.lx_m),
+                Basis::Cos => rational_lattice_sum(&[ONE], &den, &roots, x - drive.x_m, p.lx_m)
+                    .and_then(|a| {
+                        rational_lattice_sum(&[ONE], &den, &roots, x + drive.x_m, p.lx_m)
+                            .map(|b| (a + b) * 0.5)
+                    }),
+            }
+            .map_err(fail)?;
+            *v = s * (scale * sy0);
+        }
+        each(n, &line);
+    }
+    Ok(())
+}
+
+/// The plate's mobility along the circumference at `xs` (m), transverse
+/// position `y_m`, exact in m, m/(N s).
+pub fn plate_line(
+    p: &PlateParams,
+    n_max: usize,
+    basis: Basis,
+    drive: PlatePoint,
+    y_m: f64,
+    xs: &[f64],
+    omega_rad_s: f64,
+) -> Result<Vec<C>> {
+    let mut out = vec![ZERO; xs.len()];
+    let sy = |n: usize| super::sin_pi(n as f64 * (y_m / p.ly_m));
+    plate_order_lines(
+        p,
+        n_max,
+        basis,
+        drive,
+        xs,
+        omega_rad_s,
+        &|n| sy(n) != 0.0,
+        &mut |n, f| {
+            let s = sy(n);
+            for (o, v) in out.iter_mut().zip(f) {
+                *o += v * s;
+            }
+        },
+    )?;
+    let iw = I * omega_rad_s;
+    out.iter_mut().for_each(|v| *v *= iw);
+    Ok(out)
+}
+
+/// The ring's radial mobility at the angles `thetas` (rad), force at
+/// `drive_rad`, exact in n, m/(N s). The cubic's roots are found once.
+pub fn ring_line(
+    p: &RingParams,
+    form: PressureForm,
+    drive_rad: f64,
+    thetas: &[f64],
+    omega_rad_s: f64,
+) -> Result<Vec<C>> {
+    let (num, den) = ring_rational(p, form, omega_rad_s);
+    let roots = cubic_roots(den[3], den[2], den[1], den[0]);
+    let f = I * (omega_rad_s * super::ring::residue_scale(p) * p.rho_h_kg_m2);
+    thetas
+        .iter()
+        .map(|&t| {
+            rational_lattice_sum(&num, &den, &roots, t - drive_rad, 2.0 * PI)
+                .map(|s| s * f)
+                .map_err(|e| match e {
+                    ExactFailure::Resonance { order } => {
+                        resonance_error("ring", "n", order, omega_rad_s)
+                    }
+                    ExactFailure::Degenerate => degenerate_error("ring"),
+                })
+        })
+        .collect()
 }

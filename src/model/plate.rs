@@ -221,12 +221,7 @@ fn circ_factors(
 
 /// The transverse factor `sin(k_n y) sin(k_n y0)` for every n in `1..=n_max`
 /// (index 0 is n = 1).
-pub(crate) fn trans_factors(
-    p: &PlateParams,
-    n_max: usize,
-    drive: PlatePoint,
-    resp: PlatePoint,
-) -> Vec<f64> {
+fn trans_factors(p: &PlateParams, n_max: usize, drive: PlatePoint, resp: PlatePoint) -> Vec<f64> {
     (1..=n_max)
         .map(|n| {
             // sin(k_n y) = sin(π · n y / l_y), reduced exactly: the nodes of
@@ -235,6 +230,30 @@ pub(crate) fn trans_factors(
             sin_pi(nf * (resp.y_m / p.ly_m)) * sin_pi(nf * (drive.y_m / p.ly_m))
         })
         .collect()
+}
+
+/// The residue factor `2 / (ρh l_x l_y)` (1/kg) that multiplies the shape
+/// factors `ε_m c_m sin(k_n y) sin(k_n y0)`: both members of a degenerate
+/// pair (modal mass `ρh l_x l_y / 4` each) or the m = 0 shape (modal mass
+/// `ρh l_x l_y / 2`), docs/model.md §2.
+pub fn residue_scale(p: &PlateParams) -> f64 {
+    2.0 / (p.rho_h_kg_m2 * p.lx_m * p.ly_m)
+}
+
+/// The free circumferential wavenumber (rad/m, the propagating root of the
+/// dispersion relation of docs/model.md §2.2) of transverse order n at
+/// `omega_rad_s`, undamped; `None` below that order's cut-on.
+pub fn free_wavenumber(p: &PlateParams, n: usize, omega_rad_s: f64) -> Option<f64> {
+    let kn2 = p.k_n(n).powi(2);
+    let rhs =
+        p.rho_h_kg_m2 * omega_rad_s * omega_rad_s - p.s_n_m3 - p.ty_n_m * kn2 - p.by_nm * kn2 * kn2;
+    if rhs <= 0.0 {
+        return None;
+    }
+    let b = p.tx_n_m + 2.0 * p.bxy_nm * kn2;
+    // k² = (−b + √(b² + 4 B_x rhs)) / (2 B_x), written without cancellation.
+    let k2 = 2.0 * rhs / (b + (b * b + 4.0 * p.bx_nm * rhs).sqrt());
+    Some(k2.sqrt())
 }
 
 /// The modal set of the plate for one drive and one response point.
@@ -251,7 +270,7 @@ pub fn modal_set(
 ) -> ModalSet {
     let cm = circ_factors(p, trunc.m_max, basis, drive, resp);
     let sn = trans_factors(p, trunc.n_max, drive, resp);
-    let scale = 2.0 / (p.rho_h_kg_m2 * p.lx_m * p.ly_m);
+    let scale = residue_scale(p);
     let mut set = ModalSet::with_capacity(cm.len() * sn.len());
     for (i, s) in sn.iter().enumerate() {
         let n = i + 1;
@@ -292,7 +311,7 @@ pub fn mobility_direct(
             sum += shape_x * shape_y / (p.eigenvalue(m, n) - w2);
         }
     }
-    Complex64::new(0.0, 2.0 * omega_rad_s / (p.rho_h_kg_m2 * p.lx_m * p.ly_m)) * sum
+    Complex64::new(0.0, omega_rad_s * residue_scale(p)) * sum
 }
 
 /// One plate mode for the mode table.

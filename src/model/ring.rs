@@ -291,15 +291,21 @@ pub struct RingPoints {
     pub resp_rad: f64,
 }
 
+/// The residue factor `1 / (2π a b ρh)` (1/kg) that multiplies
+/// `ε_n cos(n (θ − θ*)) v_0²`: the force spread over the belt width b,
+/// docs/model.md §3.
+pub fn residue_scale(p: &RingParams) -> f64 {
+    1.0 / (2.0 * std::f64::consts::PI * p.a_m * p.b_m * p.rho_h_kg_m2)
+}
+
 /// The modal set of the ring, wavenumbers `0..=n_max`, two terms per n
 /// (index `2 n + j`, j = 0 the lower branch).
 pub fn modal_set(p: &RingParams, form: PressureForm, n_max: usize, pts: RingPoints) -> ModalSet {
     let mut set = ModalSet::with_capacity(2 * (n_max + 1));
-    let area = 2.0 * std::f64::consts::PI * p.a_m * p.b_m;
+    let scale = residue_scale(p);
     for n in 0..=n_max {
         let eps = if n == 0 { 1.0 } else { 2.0 };
-        let shape =
-            eps * (n as f64 * (pts.resp_rad - pts.drive_rad)).cos() / (area * p.rho_h_kg_m2);
+        let shape = eps * (n as f64 * (pts.resp_rad - pts.drive_rad)).cos() * scale;
         for mode in eigenpairs(p, form, n) {
             let w = mode.vector[0];
             set.push(mode.eigenvalue, w * w * shape);
@@ -327,7 +333,6 @@ pub fn mobility_direct(
     pts: RingPoints,
     omega_rad_s: f64,
 ) -> C {
-    let area = 2.0 * std::f64::consts::PI * p.a_m * p.b_m;
     let sum: C = (0..=n_max)
         .map(|n| {
             let eps = if n == 0 { 1.0 } else { 2.0 };
@@ -335,7 +340,8 @@ pub fn mobility_direct(
                 * (eps * (n as f64 * (pts.resp_rad - pts.drive_rad)).cos())
         })
         .sum();
-    C::new(0.0, omega_rad_s / area) * sum
+    // G_n is per ρh: (S − ω² ρh I)⁻¹ carries the mass.
+    C::new(0.0, omega_rad_s * residue_scale(p) * p.rho_h_kg_m2) * sum
 }
 
 /// Inextensional (K → ∞) flexural eigenvalue of docs/model.md §3, undamped,

@@ -92,6 +92,32 @@ pub fn group_sums(
     out
 }
 
+/// `f(ω)` at every bin, in parallel over blocks of bins (rayon), for
+/// evaluations that are not modal sums (the closed forms); the first error
+/// is returned. `progress` as in [`evaluate`].
+pub fn map_bins<F>(
+    omegas_rad_s: &[f64],
+    progress: &(dyn Fn(u64) + Sync),
+    f: F,
+) -> crate::error::Result<Vec<Complex64>>
+where
+    F: Fn(f64) -> crate::error::Result<Complex64> + Sync,
+{
+    let blocks: Vec<crate::error::Result<Vec<Complex64>>> = omegas_rad_s
+        .par_chunks(BIN_BLOCK)
+        .map(|ws| {
+            let out = ws.iter().map(|&w| f(w)).collect();
+            progress(ws.len() as u64);
+            out
+        })
+        .collect();
+    let mut out = Vec::with_capacity(omegas_rad_s.len());
+    for b in blocks {
+        out.extend(b?);
+    }
+    Ok(out)
+}
+
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx2,fma")]
 unsafe fn groups_avx512(set: &ModalSet, offsets: &[usize], w2: f64, row: &mut [Complex64]) {

@@ -1,0 +1,353 @@
+//! A problem: one model with its truncation (or its exact sum over the
+//! circumferential order), basis or pressure form, drive and response.
+//!
+//! This is what `sweep`, `verify`, `truncation` and the maps build from a
+//! validated configuration, and what a binding would build from its own
+//! arguments: it speaks in model parameters, never in command-line flags.
+
+use crate::error::{self, Error, Result};
+use crate::modal::ModalSet;
+use crate::model::exact;
+use crate::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
+use crate::model::ring::{self, PressureForm, RingParams, RingPoints};
+use crate::sweep::Backend;
+use num_complex::Complex64;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// The highest circumferential order of a truncation, or every order (the
+/// closed-form sum of docs/model.md §6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Order {
+    /// Orders `0..=max`.
+    Finite(usize),
+    /// Every order, summed in closed form.
+    Exact,
+}
+
+impl Order {
+    /// The finite value, or `fallback` for [`Order::Exact`].
+    pub fn finite_or(self, fallback: usize) -> usize {
+        match self {
+            Order::Finite(m) => m,
+            Order::Exact => fallback,
+        }
+    }
+
+    /// Parses `inf` (or `exact`) or a whole number.
+    pub fn parse(s: &str) -> std::result::Result<Self, String> {
+        match s.trim() {
+            "inf" | "infinite" | "exact" => Ok(Order::Exact),
+            t => t
+                .parse::<usize>()
+                .map(Order::Finite)
+                .map_err(|_| format!("`{t}` is neither a whole number >= 0 nor `inf`")),
+        }
+    }
+}
+
+impl std::fmt::Display for Order {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Order::Finite(m) => write!(f, "{m}"),
+            Order::Exact => f.write_str("inf"),
+        }
+    }
+}
+
+impl Serialize for Order {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            Order::Finite(m) => s.serialize_u64(*m as u64),
+            Order::Exact => s.serialize_str("inf"),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Order {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            N(u64),
+            S(String),
+        }
+        match Raw::deserialize(d)? {
+            Raw::N(n) => usize::try_from(n)
+                .map(Order::Finite)
+                .map_err(serde::de::Error::custom),
+            Raw::S(s) => Order::parse(&s).map_err(serde::de::Error::custom),
+        }
+    }
+}
+
+/// The plate problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlateProblem {
+    /// Parameters.
+    pub params: PlateParams,
+    /// Circumferential orders `m = 0..=m_max`, or every m.
+    pub m_max: Order,
+    /// Transverse orders `n = 1..=n_max`.
+    pub n_max: usize,
+    /// Circumferential basis.
+    pub basis: Basis,
+    /// Force point.
+    pub drive: PlatePoint,
+    /// Response point.
+    pub resp: PlatePoint,
+}
+
+/// The ring problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RingProblem {
+    /// Parameters.
+    pub params: RingParams,
+    /// Pressure form.
+    pub form: PressureForm,
+    /// Wavenumbers `n = 0..=n_max`, or every n.
+    pub n_max: Order,
+    /// Force and response angles.
+    pub points: RingPoints,
+}
+
+/// One model's problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Model {
+    /// The orthotropic plate.
+    Plate(PlateProblem),
+    /// The ring.
+    Ring(RingProblem),
+}
+
+/// Words for a basis, as file metadata writes them.
+pub fn basis_words(b: Basis) -> &'static str {
+    match b {
+        Basis::Full => "full (cos + sin)",
+        Basis::Cos => "cos (the source's cosine family)",
+    }
+}
+
+/// `key=value` pairs of a parameter set, in the parameter file's keys and
+/// order, derived from its serde form (a new parameter appears by itself).
+pub fn param_pairs<T: Serialize>(params: &T) -> String {
+    match toml::Value::try_from(params) {
+        Ok(toml::Value::Table(t)) => t
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect::<Vec<_>>()
+            .join(" "),
+        _ => String::new(),
+    }
+}
+
+impl Model {
+    /// `plate` or `ring`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Model::Plate(_) => "plate",
+            Model::Ring(_) => "ring",
+        }
+    }
+
+    /// True when the circumferential order is summed in closed form.
+    pub fn is_exact(&self) -> bool {
+        match self {
+            Model::Plate(p) => p.m_max == Order::Exact,
+            Model::Ring(r) => r.n_max == Order::Exact,
+        }
+    }
+
+    /// Terms of the modal set (`None` when exact).
+    pub fn n_terms(&self) -> Option<u128> {
+        match self {
+            Model::Plate(p) => match p.m_max {
+                Order::Finite(m) => Some((m as u128 + 1) * p.n_max as u128),
+                Order::Exact => None,
+            },
+            Model::Ring(r) => match r.n_max {
+                Order::Finite(n) => Some((n as u128 + 1) * 2),
+                Order::Exact => None,
+            },
+        }
+    }
+
+    /// A short label for legends: the number of terms, or "exact in m".
+    pub fn label(&self) -> String {
+        match (self, self.n_terms()) {
+            (Model::Plate(p), None) => format!("plate (exact in m, n = 1..{})", p.n_max),
+            (Model::Ring(_), None) => "ring (exact in n)".into(),
+            (Model::Plate(_), Some(t)) => format!("plate ({} (m, n) pairs)", thousands(t)),
+            (Model::Ring(_), Some(t)) => format!("ring ({} terms)", thousands(t)),
+        }
+    }
+
+    /// Metadata lines: model, truncation, drive, response, parameters.
+    pub fn describe(&self) -> Vec<(String, String)> {
+        let kv = |k: &str, v: String| (k.to_string(), v);
+        match self {
+            Model::Plate(p) => vec![
+                kv("model", "plate (orthotropic thin plate under tension on a Winkler foundation)".into()),
+                kv(
+                    "truncation",
+                    match p.m_max {
+                        Order::Finite(m) => format!(
+                            "m = 0..{m}, n = 1..{}, {} (m, n) pairs, basis {}",
+                            p.n_max,
+                            (m as u128 + 1) * p.n_max as u128,
+                            basis_words(p.basis)
+                        ),
+                        Order::Exact => format!(
+                            "exact in m (every circumferential order, closed form), n = 1..{}, basis {}",
+                            p.n_max,
+                            basis_words(p.basis)
+                        ),
+                    },
+                ),
+                kv("drive", format!("x0 = {} m, y0 = {} m", p.drive.x_m, p.drive.y_m)),
+                kv("response", format!("x = {} m, y = {} m", p.resp.x_m, p.resp.y_m)),
+                kv("params", param_pairs(&p.params)),
+            ],
+            Model::Ring(r) => vec![
+                kv("model", "ring (thin ring on an elastic foundation)".into()),
+                kv(
+                    "truncation",
+                    match r.n_max {
+                        Order::Finite(n) => format!(
+                            "n = 0..{n}, two branches per n, {} terms, pressure form {}",
+                            2 * (n as u128 + 1),
+                            r.form.name()
+                        ),
+                        Order::Exact => format!(
+                            "exact in n (every circumferential wavenumber, closed form), pressure form {}",
+                            r.form.name()
+                        ),
+                    },
+                ),
+                kv("drive", format!("theta* = {} deg", r.points.drive_rad.to_degrees())),
+                kv("response", format!("theta = {} deg", r.points.resp_rad.to_degrees())),
+                kv("params", param_pairs(&r.params)),
+            ],
+        }
+    }
+
+    /// The modal set of a finite truncation, checked against `budget_bytes`
+    /// first; `None` for an exact sum.
+    pub fn modal_set(&self, budget_bytes: u128) -> Result<Option<ModalSet>> {
+        let Some(terms) = self.n_terms() else {
+            return Ok(None);
+        };
+        let needed = terms.saturating_mul(ModalSet::BYTES_PER_MODE as u128);
+        if needed > budget_bytes {
+            return Err(Error::TooLarge {
+                what: format!("{} modal set of {terms} terms", self.name()),
+                needed_bytes: needed,
+                limit_bytes: budget_bytes,
+                hint: match self {
+                    Model::Plate(_) => "plate_m_max or plate_n_max".into(),
+                    Model::Ring(_) => "ring_n_max".into(),
+                },
+            });
+        }
+        Ok(Some(match self {
+            Model::Plate(p) => plate::modal_set(
+                &p.params,
+                Truncation {
+                    m_max: p.m_max.finite_or(0),
+                    n_max: p.n_max,
+                },
+                p.basis,
+                p.drive,
+                p.resp,
+            ),
+            Model::Ring(r) => ring::modal_set(&r.params, r.form, r.n_max.finite_or(0), r.points),
+        }))
+    }
+
+    /// The mobility at one angular frequency, exact in the circumferential
+    /// order, m/(N s).
+    pub fn exact_mobility(&self, omega_rad_s: f64) -> Result<Complex64> {
+        match self {
+            Model::Plate(p) => {
+                exact::plate_mobility(&p.params, p.n_max, p.basis, p.drive, p.resp, omega_rad_s)
+            }
+            Model::Ring(r) => exact::ring_mobility(&r.params, r.form, r.points, omega_rad_s),
+        }
+    }
+
+    /// The static flexibility `lim_{ω→0} Y / (iω)`, exact in the
+    /// circumferential order, m/N.
+    pub fn exact_static(&self) -> Result<Complex64> {
+        match self {
+            Model::Plate(p) => exact::plate_static(&p.params, p.n_max, p.basis, p.drive, p.resp),
+            Model::Ring(r) => exact::ring_static(&r.params, r.form, r.points),
+        }
+    }
+}
+
+/// A model with its modal set built (or none, for an exact sum).
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// The model.
+    pub model: Model,
+    /// Its modal set; `None` when exact.
+    pub set: Option<ModalSet>,
+}
+
+impl Problem {
+    /// Builds the modal set within `budget_bytes`.
+    pub fn new(model: Model, budget_bytes: u128) -> Result<Self> {
+        let set = model.modal_set(budget_bytes)?;
+        Ok(Self { model, set })
+    }
+
+    /// `Y(ω)` in m/(N s) at every bin: the modal set on `backend`, or the
+    /// closed form in f64 on the CPU (rayon over bins). A bin whose result is
+    /// not finite is an error naming it.
+    pub fn evaluate(
+        &self,
+        backend: &mut dyn Backend,
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<Complex64>> {
+        let y = match &self.set {
+            Some(set) => backend.evaluate(set, omegas_rad_s, progress)?,
+            None => crate::sweep::cpu::map_bins(omegas_rad_s, progress, |w| {
+                self.model.exact_mobility(w)
+            })?,
+        };
+        check_finite(self.model.name(), omegas_rad_s, &y)?;
+        Ok(y)
+    }
+}
+
+/// Refuses a result with a non-finite bin, naming the first one.
+pub fn check_finite(what: &str, omegas_rad_s: &[f64], y: &[Complex64]) -> Result<()> {
+    if let Some(i) = y
+        .iter()
+        .position(|v| !(v.re.is_finite() && v.im.is_finite()))
+    {
+        let f = omegas_rad_s.get(i).copied().unwrap_or(f64::NAN) / (2.0 * std::f64::consts::PI);
+        return Err(error::invalid(
+            &format!("{what} mobility"),
+            format!("{}", y[i]),
+            &format!(
+                "is not finite at bin {i} ({f} Hz): the parameters or the frequency are beyond the \
+                 range f64 can sum (check for huge stiffnesses or frequencies, or a resonance without damping)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// `40040` as `40,040`.
+pub fn thousands(n: u128) -> String {
+    let s = n.to_string();
+    let mut out = String::new();
+    for (i, ch) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(ch);
+    }
+    out
+}
