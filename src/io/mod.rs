@@ -5,6 +5,7 @@
 //! a half-written file never carries the final name.
 
 pub mod csv;
+pub mod npy;
 
 use anyhow::{Context, Result};
 use std::fs;
