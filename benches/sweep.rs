@@ -1,7 +1,8 @@
 //! Throughput of the backends on the plate point mobility, in mode-bin
 //! pairs per second, with the peak resident memory of the process.
 //!
-//! `cargo bench --bench sweep` (add `-- cpu` or `-- gpu` to filter).
+//! `cargo bench --bench sweep` (add `-- cpu`, `-- gpu`, `-- map`,
+//! `-- truncation` or `-- exact` to filter).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::time::Duration;
@@ -343,5 +344,132 @@ fn bench_truncation(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, bench_cpu, bench_gpu, bench_map, bench_truncation);
+/// Exact sums (closed form in the circumferential order) against the
+/// brute-force modal sum: the reference plate's 4096-bin point mobility,
+/// exact in m with N = 200, against (M, N) = (4000, 200); the ring exact at
+/// 4096 bins. Accuracy of both plate results against an N = 10⁵ closed form
+/// on every 16th bin (the reference itself takes seconds).
+fn bench_exact(c: &mut Criterion) {
+    use num_complex::Complex64;
+    use tiresweep::model::exact;
+    use tiresweep::model::ring::{PressureForm, RingParams, RingPoints};
+    let p = PlateParams::reference();
+    let pt = PlatePoint {
+        x_m: 0.0,
+        y_m: p.ly_m / 2.0,
+    };
+    let omegas = FreqGrid::new(0.0, 2000.0, 4096, Spacing::Linear)
+        .unwrap()
+        .omegas_rad_s();
+    let exact_plate = |n: usize, w: &[f64]| {
+        cpu::map_bins(w, &|_| {}, |w| {
+            exact::plate_mobility(&p, n, Basis::Full, pt, pt, w)
+        })
+        .unwrap()
+    };
+    let mut g = c.benchmark_group("exact");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(4))
+        .warm_up_time(Duration::from_secs(1));
+    let mut t_exact = f64::NAN;
+    g.bench_function("plate_exact_in_m_N200_4096bins", |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                std::hint::black_box(exact_plate(200, &omegas));
+            }
+            let el = t0.elapsed();
+            t_exact = el.as_secs_f64() / iters as f64;
+            el
+        })
+    });
+    let mut t_brute = f64::NAN;
+    g.bench_function("plate_brute_M4000_N200_4096bins", |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                let set = plate::modal_set(
+                    &p,
+                    Truncation {
+                        m_max: 4000,
+                        n_max: 200,
+                    },
+                    Basis::Full,
+                    pt,
+                    pt,
+                );
+                std::hint::black_box(cpu::evaluate(&set, &omegas, &|_| {}));
+            }
+            let el = t0.elapsed();
+            t_brute = el.as_secs_f64() / iters as f64;
+            el
+        })
+    });
+    let r = RingParams::reference();
+    let rp = RingPoints {
+        drive_rad: 1.5 * std::f64::consts::PI,
+        resp_rad: 1.5 * std::f64::consts::PI,
+    };
+    let mut t_ring = f64::NAN;
+    g.bench_function("ring_exact_in_n_4096bins", |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                std::hint::black_box(
+                    cpu::map_bins(&omegas, &|_| {}, |w| {
+                        exact::ring_mobility(&r, PressureForm::Prestress, rp, w)
+                    })
+                    .unwrap(),
+                );
+            }
+            let el = t0.elapsed();
+            t_ring = el.as_secs_f64() / iters as f64;
+            el
+        })
+    });
+    g.finish();
+    if !(t_exact.is_finite() && t_brute.is_finite()) {
+        return;
+    }
+    let sub: Vec<f64> = omegas.iter().copied().skip(1).step_by(16).collect();
+    let reference = exact_plate(100_000, &sub);
+    let err = |y: &[Complex64]| {
+        y.iter()
+            .zip(&reference)
+            .map(|(a, b)| (a - b).norm() / b.norm())
+            .fold(0.0, f64::max)
+    };
+    let e_exact = err(&exact_plate(200, &sub));
+    let e_exact_1e4 = err(&exact_plate(10_000, &sub));
+    let set = plate::modal_set(
+        &p,
+        Truncation {
+            m_max: 4000,
+            n_max: 200,
+        },
+        Basis::Full,
+        pt,
+        pt,
+    );
+    let e_brute = err(&cpu::evaluate(&set, &sub, &|_| {}));
+    println!(
+        "exact plate N = 200: {:.2} ms, max rel error {:.2e}; brute (4000, 200): {:.1} ms, max rel error {:.2e}; time ratio {:.1}x; exact N = 1e4: max rel error {:.2e} (all against N = 1e5 exact, every 16th of 4096 bins); ring exact 4096 bins: {:.2} ms",
+        t_exact * 1e3,
+        e_exact,
+        t_brute * 1e3,
+        e_brute,
+        t_brute / t_exact,
+        e_exact_1e4,
+        t_ring * 1e3
+    );
+}
+
+criterion_group!(
+    benches,
+    bench_cpu,
+    bench_gpu,
+    bench_map,
+    bench_truncation,
+    bench_exact
+);
 criterion_main!(benches);

@@ -91,11 +91,19 @@ fn expm1(z: C) -> C {
     C::new(x.exp_m1() * y.cos() - 2.0 * s * s, x.exp() * y.sin())
 }
 
-/// `g(u, ξ)` with its u-derivatives, `ξ` reduced modulo the period first.
-/// `None` where `u` lies on a lattice point (an undamped resonance), to
-/// working precision.
-pub fn green(u: C, xi: f64, period: f64) -> Option<Green> {
-    let l = period;
+/// The exponentials of `g(u, ξ)`: `κ`, `ξ` reduced modulo the period,
+/// `e^{iκξ}`, `e^{iκ(L−ξ)}`, `q = e^{iκL}` and `D = 1 − q`. `None` where `u`
+/// lies on a lattice point (an undamped resonance), to working precision.
+struct Parts {
+    kappa: C,
+    xi: f64,
+    e1: C,
+    e2: C,
+    q: C,
+    d: C,
+}
+
+fn parts(u: C, xi: f64, l: f64) -> Option<Parts> {
     let mut xi = xi.rem_euclid(l);
     if xi >= l {
         xi = 0.0;
@@ -104,17 +112,56 @@ pub fn green(u: C, xi: f64, period: f64) -> Option<Green> {
     if kappa.im < 0.0 || (kappa.im == 0.0 && kappa.re < 0.0) {
         kappa = -kappa;
     }
-    let e1 = (I * kappa * xi).exp();
+    let e1 = if xi == 0.0 {
+        ONE
+    } else {
+        (I * kappa * xi).exp()
+    };
     let e2 = (I * kappa * (l - xi)).exp();
-    let q = (I * kappa * l).exp();
-    let d = -expm1(I * kappa * l);
+    // q = e^{iκξ} e^{iκ(L−ξ)}; D by expm1 where |κL| is small.
+    let q = e1 * e2;
+    let kl = kappa * l;
+    let d = if kl.norm() < 0.5 {
+        -expm1(I * kl)
+    } else {
+        ONE - q
+    };
     // 1 − e^{iκL} vanishes on the lattice. Within 1e-10 of a lattice point
     // (relative to κL) the sum is dominated by one undamped pole whose
     // position f64 rounding alone moves by more than the distance: that is a
     // resonance on the bin, not a number.
-    if kappa.norm() == 0.0 || d.norm() <= 1e-10 * (kappa.norm() * l + 1.0) {
+    if kappa.norm() == 0.0 || d.norm() <= 1e-10 * (kl.norm() + 1.0) {
         return None;
     }
+    Some(Parts {
+        kappa,
+        xi,
+        e1,
+        e2,
+        q,
+        d,
+    })
+}
+
+/// `g(u, ξ)`, `ξ` reduced modulo the period first; `None` on a lattice
+/// point.
+pub fn green_value(u: C, xi: f64, period: f64) -> Option<C> {
+    let p = parts(u, xi, period)?;
+    Some(I * (0.5 * period) * (p.e1 + p.e2) / (p.d * p.kappa))
+}
+
+/// `g(u, ξ)` with its u-derivatives (for the confluent form of close
+/// roots), `ξ` reduced modulo the period first; `None` on a lattice point.
+pub fn green(u: C, xi: f64, period: f64) -> Option<Green> {
+    let l = period;
+    let Parts {
+        kappa,
+        xi,
+        e1,
+        e2,
+        q,
+        d,
+    } = parts(u, xi, l)?;
     let n0 = e1 + e2;
     let n1 = I * (e1 * xi + e2 * (l - xi));
     let n2 = -(e1 * (xi * xi) + e2 * ((l - xi) * (l - xi)));
@@ -188,6 +235,10 @@ pub fn rational_lattice_sum(
     let lead = *den.last().ok_or(ExactFailure::Degenerate)?;
     for &r in roots {
         let (order, v) = nearest_lattice(r, period);
+        // Only a root within rounding of a lattice point can be one.
+        if (r - v).norm() > 1e-6 * v.abs().max(r.norm()) {
+            continue;
+        }
         let (mut val, mut size, mut pow) = (ZERO, 0.0, 1.0);
         for c in den {
             val += c * pow;
@@ -198,27 +249,41 @@ pub fn rational_lattice_sum(
             return Err(ExactFailure::Resonance { order });
         }
     }
+    let resonance = |u: C| ExactFailure::Resonance {
+        order: nearest_lattice(u, period).0,
+    };
+    // F = N g and, where roots are confluent, its derivatives.
     let eval = |u: C| -> std::result::Result<[C; 3], ExactFailure> {
         green(u, xi, period)
             .map(|gr| f_values(num, gr, u))
-            .ok_or(ExactFailure::Resonance {
-                order: nearest_lattice(u, period).0,
-            })
+            .ok_or_else(|| resonance(u))
+    };
+    let eval0 = |u: C| -> std::result::Result<C, ExactFailure> {
+        let n = match num {
+            [a] => *a,
+            [a, b] => *a + *b * u,
+            _ => return Err(ExactFailure::Degenerate),
+        };
+        green_value(u, xi, period)
+            .map(|g| n * g)
+            .ok_or_else(|| resonance(u))
     };
     let close = |a: C, b: C| -> bool {
         let mid = (a + b) * 0.5;
-        (a - b).norm() <= CONFLUENT * green_scale(mid, period)
+        let gap = (a - b).norm();
+        // green_scale(mid) ≤ |mid|: most pairs are decided without it.
+        gap <= CONFLUENT * mid.norm() && gap <= CONFLUENT * green_scale(mid, period)
     };
     // First divided difference F[a, b].
     let dd2 = |a: C, b: C| -> std::result::Result<C, ExactFailure> {
         if close(a, b) {
             Ok(eval((a + b) * 0.5)?[1])
         } else {
-            Ok((eval(a)?[0] - eval(b)?[0]) / (a - b))
+            Ok((eval0(a)? - eval0(b)?) / (a - b))
         }
     };
     let sum = match *roots {
-        [u1] => eval(u1)?[0],
+        [u1] => eval0(u1)?,
         [u1, u2] => dd2(u1, u2)?,
         [u1, u2, u3] => {
             let (c12, c13, c23) = (close(u1, u2), close(u1, u3), close(u2, u3));
