@@ -31,6 +31,16 @@ pub enum Error {
     /// The GPU backend failed or is missing.
     #[error("gpu: {0}")]
     Gpu(String),
+    /// An input file that cannot be read or does not hold what it must.
+    #[error("{path}{}: {reason}", .line.map(|l| format!(", line {l}")).unwrap_or_default())]
+    File {
+        /// The file's name as the user gave it.
+        path: String,
+        /// 1-based line of the problem, when it has one.
+        line: Option<usize>,
+        /// What is wrong, starting with the dataset where a file has several.
+        reason: String,
+    },
 }
 
 /// Result with the library's error.
@@ -41,7 +51,7 @@ pub fn positive(name: &str, value: f64) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(invalid(name, value, "must be a finite number > 0"))
+        Err(invalid(name, num(value), "must be a finite number > 0"))
     }
 }
 
@@ -50,7 +60,7 @@ pub fn non_negative(name: &str, value: f64) -> Result<()> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(invalid(name, value, "must be a finite number >= 0"))
+        Err(invalid(name, num(value), "must be a finite number >= 0"))
     }
 }
 
@@ -59,7 +69,26 @@ pub fn finite(name: &str, value: f64) -> Result<()> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(invalid(name, value, "must be a finite number"))
+        Err(invalid(name, num(value), "must be a finite number"))
+    }
+}
+
+/// An [`Error::File`].
+pub fn file(path: &str, line: Option<usize>, reason: impl Into<String>) -> Error {
+    Error::File {
+        path: path.to_string(),
+        line,
+        reason: reason.into(),
+    }
+}
+
+/// A number as messages write it: the shortest round-trip form, in
+/// exponent notation when very large or small (`1e308`, not 309 digits).
+pub fn num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
 

@@ -13,6 +13,15 @@ pub enum Spacing {
     Log,
 }
 
+/// The highest frequency a grid may reach, Hz: far beyond any structural
+/// vibration, and low enough that `ω²` times any validated stiffness ratio
+/// stays well inside the f64 range.
+pub const MAX_FREQ_HZ: f64 = 1e9;
+
+/// Bytes a command holds per frequency bin (the grid, one or two models'
+/// mobilities, their CSV text and plot points), for the memory budget.
+pub const BYTES_PER_BIN: u128 = 512;
+
 /// A frequency grid of `bins` points from `fmin_hz` to `fmax_hz` inclusive.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FreqGrid {
@@ -31,6 +40,15 @@ impl FreqGrid {
     pub fn new(fmin_hz: f64, fmax_hz: f64, bins: usize, spacing: Spacing) -> Result<Self> {
         error::non_negative("fmin", fmin_hz)?;
         error::finite("fmax", fmax_hz)?;
+        for (name, f) in [("fmin", fmin_hz), ("fmax", fmax_hz)] {
+            if f > MAX_FREQ_HZ {
+                return Err(error::invalid(
+                    name,
+                    error::num(f),
+                    &format!("must be at most {MAX_FREQ_HZ:e} Hz"),
+                ));
+            }
+        }
         if bins == 0 {
             return Err(error::invalid("bins", bins, "must be at least 1"));
         }

@@ -32,8 +32,23 @@ pub fn register_fonts() {
     });
 }
 
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("plot: {e:?}")
+fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow!("plot: {e}")
+}
+
+/// A failure to write a picture (a full disk), naming the file: its final
+/// name where `path` is a staged temporary one.
+fn write_err<E: std::fmt::Display>(path: &Path, e: E) -> anyhow::Error {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let shown = name
+        .strip_prefix('.')
+        .and_then(|n| n.split(".partial-").next())
+        .unwrap_or(&name)
+        .to_string();
+    anyhow!("cannot write picture {shown} ({}): {e}", path.display())
 }
 
 /// Line colours, one per series.
@@ -183,7 +198,7 @@ pub fn frf(path: &Path, title: &str, series: &[Series], refs: &[Reference]) -> R
             ))
             .map_err(err)?;
     }
-    root.present().map_err(err)?;
+    root.present().map_err(|e| write_err(path, e))?;
     Ok(())
 }
 
@@ -330,7 +345,7 @@ pub fn mode_shapes(
     for (area, s) in bottom.split_evenly((rows, 2)).iter().zip(plate) {
         plate_panel(area, s, lx_m, ly_m)?;
     }
-    root.present().map_err(err)?;
+    root.present().map_err(|e| write_err(path, e))?;
     Ok(())
 }
 
@@ -407,7 +422,7 @@ pub fn errors(path: &Path, title: &str, curves: &[ErrorCurve], tolerance: f64) -
         .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(err)?;
-    root.present().map_err(err)?;
+    root.present().map_err(|e| write_err(path, e))?;
     Ok(())
 }
 
@@ -582,7 +597,7 @@ pub fn heatmap(path: &Path, h: &Heatmap) -> Result<()> {
         )
     }))
     .map_err(err)?;
-    root.present().map_err(err)?;
+    root.present().map_err(|e| write_err(path, e))?;
     Ok(())
 }
 
@@ -672,7 +687,7 @@ pub fn loglog(
         .position(SeriesLabelPosition::LowerLeft)
         .draw()
         .map_err(err)?;
-    root.present().map_err(err)?;
+    root.present().map_err(|e| write_err(path, e))?;
     Ok(())
 }
 

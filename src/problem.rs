@@ -230,11 +230,11 @@ impl Model {
         }
     }
 
-    /// The modal set of a finite truncation, checked against `budget_bytes`
-    /// first; `None` for an exact sum.
-    pub fn modal_set(&self, budget_bytes: u128) -> Result<Option<ModalSet>> {
+    /// Refuses a modal set larger than `budget_bytes` (nothing to check for
+    /// an exact sum).
+    pub fn check_budget(&self, budget_bytes: u128) -> Result<()> {
         let Some(terms) = self.n_terms() else {
-            return Ok(None);
+            return Ok(());
         };
         let needed = terms.saturating_mul(ModalSet::BYTES_PER_MODE as u128);
         if needed > budget_bytes {
@@ -247,6 +247,16 @@ impl Model {
                     Model::Ring(_) => "ring_n_max".into(),
                 },
             });
+        }
+        Ok(())
+    }
+
+    /// The modal set of a finite truncation, checked against `budget_bytes`
+    /// first; `None` for an exact sum.
+    pub fn modal_set(&self, budget_bytes: u128) -> Result<Option<ModalSet>> {
+        self.check_budget(budget_bytes)?;
+        if self.is_exact() {
+            return Ok(None);
         }
         Ok(Some(match self {
             Model::Plate(p) => plate::modal_set(
@@ -261,6 +271,50 @@ impl Model {
             ),
             Model::Ring(r) => ring::modal_set(&r.params, r.form, r.n_max.finite_or(0), r.points),
         }))
+    }
+
+    /// The mode of term `r` of the modal set: `(m, n)` for the plate (terms
+    /// n-major), `n` and branch for the ring.
+    pub fn mode_name(&self, r: usize) -> String {
+        match self {
+            Model::Plate(p) => {
+                let row = p.m_max.finite_or(0) + 1;
+                format!("(m, n) = ({}, {})", r % row, r / row + 1)
+            }
+            Model::Ring(_) => format!(
+                "n = {}, {}",
+                r / 2,
+                if r % 2 == 0 {
+                    "lower branch"
+                } else {
+                    "upper branch"
+                }
+            ),
+        }
+    }
+
+    /// The parameters of the model whose magnitude is beyond 1e100, in
+    /// words, for messages about overflow.
+    pub fn huge_params(&self) -> String {
+        let table = match self {
+            Model::Plate(p) => toml::Value::try_from(p.params),
+            Model::Ring(r) => toml::Value::try_from(r.params),
+        };
+        let mut out: Vec<String> = match table {
+            Ok(toml::Value::Table(t)) => t
+                .iter()
+                .filter_map(|(k, v)| {
+                    v.as_float()
+                        .filter(|x| x.abs() > 1e100)
+                        .map(|x| format!("{k} = {}", error::num(x)))
+                })
+                .collect(),
+            _ => vec![],
+        };
+        if out.is_empty() {
+            out.push("a product of stiffness and wavenumber powers overflows".into());
+        }
+        out.join(", ")
     }
 
     /// The mobility at one angular frequency, exact in the circumferential
@@ -294,9 +348,26 @@ pub struct Problem {
 }
 
 impl Problem {
-    /// Builds the modal set within `budget_bytes`.
+    /// Builds the modal set within `budget_bytes`; a term that is not
+    /// finite (parameters beyond the f64 range) is an error naming the mode.
     pub fn new(model: Model, budget_bytes: u128) -> Result<Self> {
         let set = model.modal_set(budget_bytes)?;
+        if let Some(set) = &set {
+            let bad = (0..set.len()).find(|&r| {
+                let (l, q) = (set.pole(r), set.residue(r));
+                !(l.re.is_finite() && l.im.is_finite() && q.re.is_finite() && q.im.is_finite())
+            });
+            if let Some(r) = bad {
+                return Err(error::invalid(
+                    &format!("{} mode {}", model.name(), model.mode_name(r)),
+                    format!("Lambda = {}, R = {}", set.pole(r), set.residue(r)),
+                    &format!(
+                        "is not finite: parameters beyond the range of f64 ({})",
+                        model.huge_params()
+                    ),
+                ));
+            }
+        }
         Ok(Self { model, set })
     }
 
@@ -309,6 +380,19 @@ impl Problem {
         omegas_rad_s: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<Complex64>> {
+        // A rigid-body mode (Λ = 0, a ring without foundation) has an
+        // infinite response at 0 Hz: say so rather than write NaN.
+        if let Some(set) = &self.set {
+            if omegas_rad_s.contains(&0.0) {
+                if let Some(r) = (0..set.len()).find(|&r| set.pole(r) == Complex64::new(0.0, 0.0)) {
+                    return Err(error::invalid(
+                        &format!("{} mode {}", self.model.name(), self.model.mode_name(r)),
+                        "Lambda = 0",
+                        "is a rigid-body mode (no foundation stiffness holds it): the response at 0 Hz is infinite; start the frequency grid above 0 Hz (fmin)",
+                    ));
+                }
+            }
+        }
         let y = match &self.set {
             Some(set) => backend.evaluate(set, omegas_rad_s, progress)?,
             None => crate::sweep::cpu::map_bins(omegas_rad_s, progress, |w| {

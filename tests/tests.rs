@@ -10,4 +10,5 @@ mod infinite;
 mod map;
 mod params;
 mod plate;
+mod reliability;
 mod ring;

@@ -80,10 +80,10 @@ pub(super) struct SurfaceArgs {
     ny: usize,
 }
 
-pub(super) fn run(cmd: MapCommand) -> Result<()> {
+pub(super) fn run(cmd: MapCommand, dry: bool) -> Result<()> {
     match cmd {
-        MapCommand::Line(a) => line(a),
-        MapCommand::Surface(a) => surface(a),
+        MapCommand::Line(a) => line(a, dry),
+        MapCommand::Surface(a) => surface(a, dry),
     }
 }
 
@@ -120,8 +120,9 @@ struct LineJob {
     notes: Vec<String>,
 }
 
-/// Validates the options and builds the line's model.
-fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
+/// Validates the options and builds the line's model; `None` for a dry run
+/// (every check made, nothing built).
+fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
     let c = &plan.config;
     if a.nx == 0 {
         bail!(error::invalid("nx", 0, "must be at least 1 grid point"));
@@ -149,6 +150,9 @@ fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
             let model = match c.truncation.plate_m_max {
                 Order::Exact => {
                     super::refuse_gpu_for_exact(plan, "plate")?;
+                    if dry {
+                        return Ok(None);
+                    }
                     LineModel::ExactPlate {
                         params: c.plate,
                         n_max: c.truncation.plate_n_max,
@@ -160,6 +164,9 @@ fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
                 Order::Finite(_) => {
                     let t = c.plate_truncation_or(0);
                     super::check_plate_memory(t, "--m-max or --n-max")?;
+                    if dry {
+                        return Ok(None);
+                    }
                     LineModel::Series(map::plate_series(&c.plate, t, c.truncation.basis, drive, y))
                 }
             };
@@ -172,7 +179,7 @@ fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
                 .take(8)
                 .map(|(n, fc)| (fc, format!("n = {n} cut-on {fc:.0} Hz")))
                 .collect();
-            Ok(LineJob {
+            Ok(Some(LineJob {
                 kind: a.model,
                 model,
                 name: "map-line-plate",
@@ -185,7 +192,7 @@ fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
                     "force at x0 = {} m, y0 = {} m; line at y = {y} m",
                     drive.x_m, drive.y_m
                 )],
-            })
+            }))
         }
         MapModel::Ring => {
             if a.y.is_some() {
@@ -196,6 +203,9 @@ fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
             let model = match c.truncation.ring_n_max {
                 Order::Exact => {
                     super::refuse_gpu_for_exact(plan, "ring")?;
+                    if dry {
+                        return Ok(None);
+                    }
                     LineModel::ExactRing {
                         params: c.ring,
                         form,
@@ -208,6 +218,9 @@ fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
                         (n_max as u128 + 1).checked_mul(64),
                         "--ring-n-max",
                     )?;
+                    if dry {
+                        return Ok(None);
+                    }
                     LineModel::Series(map::ring_series(&c.ring, form, n_max, drive_rad))
                 }
             };
@@ -219,7 +232,7 @@ fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
                 })
                 .last()
                 .unwrap_or(1);
-            Ok(LineJob {
+            Ok(Some(LineJob {
                 kind: a.model,
                 model,
                 name: "map-line-ring",
@@ -233,7 +246,7 @@ fn build_line(a: &LineArgs, plan: &Plan) -> Result<LineJob> {
                 k_vis: n_top as f64 + 3.0,
                 cut_ons: vec![],
                 notes: vec![format!("force at theta* = {} deg", drive_rad.to_degrees())],
-            })
+            }))
         }
     }
 }
@@ -356,7 +369,7 @@ fn draw_line(
     let zmax = images.line.finite_max();
     let title = job.kind.title();
     plot::heatmap(
-        &out.temp_path(&format!("{}.png", job.name)),
+        &out.temp_path(&format!("{}.png", job.name))?,
         &plot::Heatmap {
             title: format!(
                 "{title} mobility along the circumference, {} points ({})",
@@ -378,7 +391,7 @@ fn draw_line(
     let kmax = ks[half + images.n_kcols - 1].max(ks[half] + 1e-9);
     let zk = images.k.finite_max();
     plot::heatmap(
-        &out.temp_path(&format!("{}-dispersion.png", job.name)),
+        &out.temp_path(&format!("{}-dispersion.png", job.name))?,
         &plot::Heatmap {
             title: format!("Wavenumber-frequency transform ({title}), k >= 0 shown (the map is symmetric in k)"),
             x_label: job.k.0.into(),
@@ -394,15 +407,24 @@ fn draw_line(
     )
 }
 
-fn line(a: LineArgs) -> Result<()> {
-    let plan = a
-        .common
-        .plan(&a.grid, &a.drive, &RespArgs::default(), a.backend.plan())?;
-    let job = build_line(&a, &plan)?;
+fn line(a: LineArgs, dry: bool) -> Result<()> {
+    let plan = a.common.plan(
+        &a.grid,
+        &a.drive,
+        &RespArgs::default(),
+        a.backend.plan(),
+        super::Uses::models(match a.model {
+            MapModel::Plate => super::ModelChoice::Plate,
+            MapModel::Ring => super::ModelChoice::Ring,
+        }),
+    )?;
+    let Some(job) = build_line(&a, &plan, dry)? else {
+        return Ok(());
+    };
     let grid = plan.config.grid()?;
     let (freqs, omegas) = (grid.freqs_hz(), grid.omegas_rad_s());
     let synth = LineSynth::new(job.nx).map_err(anyhow::Error::new)?;
-    let mut out = Staged::new(&plan.out)?;
+    let mut out = Staged::new(&plan.out, "map-line")?;
     let mut backend = plan.backend.open(plan.quiet)?;
     let images = stream_line(
         &job,
@@ -426,12 +448,13 @@ fn line(a: LineArgs) -> Result<()> {
     super::commit(out, plan.quiet)
 }
 
-fn surface(a: SurfaceArgs) -> Result<()> {
+fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
     let plan: Plan = a.common.plan(
         &GridArgs::default(),
         &a.drive,
         &RespArgs::default(),
         a.backend.plan(),
+        super::Uses::models(super::ModelChoice::Plate),
     )?;
     let c = &plan.config;
     if a.freqs.is_empty() {
@@ -467,13 +490,32 @@ fn surface(a: SurfaceArgs) -> Result<()> {
         (a.nx as u128).checked_mul((t.n_max + a.ny) as u128 * 16),
         "--nx, --ny or --n-max",
     )?;
+    let mut sorted = a.freqs.clone();
+    sorted.sort_by(f64::total_cmp);
+    if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+        bail!(error::invalid(
+            "freqs",
+            w[0],
+            "is given twice; each frequency once"
+        ));
+    }
+    if !exact && plan.backend.choice != super::BackendChoice::Cpu {
+        check_memory(
+            "the surfaces of every chosen frequency (GPU path)",
+            (a.freqs.len() as u128).checked_mul(a.nx as u128 * a.ny as u128 * 16),
+            "--freqs, --nx or --ny",
+        )?;
+    }
+    if dry {
+        return Ok(());
+    }
     let synth = LineSynth::new(a.nx).map_err(anyhow::Error::new)?;
     let (drive, _) = c.plate_points();
     let ys: Vec<f64> = (0..a.ny)
         .map(|l| c.plate.ly_m * l as f64 / (a.ny - 1) as f64)
         .collect();
     let xs = synth.positions(c.plate.lx_m);
-    let mut out = Staged::new(&plan.out)?;
+    let mut out = Staged::new(&plan.out, "map-surface")?;
     let mut backend = plan.backend.open(plan.quiet)?;
     let backend_desc = if exact {
         "cpu-f64, closed-form sum over the circumferential order".to_string()
@@ -523,7 +565,7 @@ fn surface(a: SurfaceArgs) -> Result<()> {
             .collect();
         let zmax = plot::finite_max(&values);
         let name = format!("map-surface-{}hz.png", fmt_hz(f));
-        let png = out.temp_path(&name);
+        let png = out.temp_path(&name)?;
         plot::heatmap(
             &png,
             &plot::Heatmap {

@@ -76,6 +76,65 @@ impl ModelChoice {
     }
 }
 
+/// Which model options a command uses: every other one given is refused
+/// (an option is never accepted and ignored).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Uses {
+    /// The plate's options (basis, plate points).
+    pub plate: bool,
+    /// The plate truncation `--m-max`, `--n-max`.
+    pub plate_truncation: bool,
+    /// The ring's options (truncation, pressure form, angles).
+    pub ring: bool,
+}
+
+impl Uses {
+    /// Everything.
+    pub const ALL: Uses = Uses {
+        plate: true,
+        plate_truncation: true,
+        ring: true,
+    };
+
+    /// What a command of one model choice uses.
+    pub fn models(m: ModelChoice) -> Uses {
+        Uses {
+            plate: m.plate(),
+            plate_truncation: m.plate(),
+            ring: m.ring(),
+        }
+    }
+}
+
+/// Refuses the options given that `uses` does not cover, naming them.
+fn refuse_unused(m: &ModelArgs, d: &DriveArgs, r: &RespArgs, uses: Uses) -> Result<()> {
+    let mut unused = Vec::new();
+    let mut flag = |given: bool, used: bool, name: &'static str| {
+        if given && !used {
+            unused.push(name);
+        }
+    };
+    flag(m.m_max.is_some(), uses.plate_truncation, "--m-max");
+    flag(m.n_max.is_some(), uses.plate_truncation, "--n-max");
+    flag(m.basis.is_some(), uses.plate, "--basis");
+    flag(d.drive_x.is_some(), uses.plate, "--drive-x");
+    flag(d.drive_y.is_some(), uses.plate, "--drive-y");
+    flag(r.resp_x.is_some(), uses.plate, "--resp-x");
+    flag(r.resp_y.is_some(), uses.plate, "--resp-y");
+    flag(m.ring_n_max.is_some(), uses.ring, "--ring-n-max");
+    flag(m.pressure.is_some(), uses.ring, "--pressure");
+    flag(d.drive_theta.is_some(), uses.ring, "--drive-theta");
+    flag(r.resp_theta.is_some(), uses.ring, "--resp-theta");
+    if !unused.is_empty() {
+        anyhow::bail!(
+            "{} {} not used by this command with these options (an option is never accepted and ignored)",
+            unused.join(", "),
+            if unused.len() == 1 { "is" } else { "are" }
+        );
+    }
+    Ok(())
+}
+
 /// Options shared by every command that builds a model: parameters,
 /// truncation, output.
 #[derive(Debug, Clone, Args)]
@@ -192,9 +251,9 @@ struct PointArgs {
 }
 
 impl PointArgs {
-    fn plan(&self, backend: BackendPlan) -> Result<Plan> {
+    fn plan(&self, backend: BackendPlan, uses: Uses) -> Result<Plan> {
         self.model
-            .plan(&self.grid, &self.drive, &self.resp, backend)
+            .plan(&self.grid, &self.drive, &self.resp, backend, uses)
     }
 }
 
@@ -208,8 +267,8 @@ struct PointSweepArgs {
 }
 
 impl PointSweepArgs {
-    fn plan(&self) -> Result<Plan> {
-        self.point.plan(self.backend.plan())
+    fn plan(&self, uses: Uses) -> Result<Plan> {
+        self.point.plan(self.backend.plan(), uses)
     }
 }
 
@@ -256,7 +315,9 @@ impl ModelArgs {
         drive: &DriveArgs,
         resp: &RespArgs,
         backend: BackendPlan,
+        uses: Uses,
     ) -> Result<Plan> {
+        refuse_unused(self, drive, resp, uses)?;
         let (mut config, params_source) = match &self.params {
             Some(path) => (load_config(path)?, path.display().to_string()),
             None => (Config::default(), "built-in reference tire".to_string()),
@@ -282,6 +343,24 @@ impl ModelArgs {
         config
             .validate()
             .map_err(|e| with_source(e, &params_source))?;
+        check_memory(
+            &format!(
+                "a grid of {} frequency bins and its results",
+                config.sweep.bins
+            ),
+            (config.sweep.bins as u128).checked_mul(crate::grid::BYTES_PER_BIN),
+            "--bins (sweep.bins)",
+        )?;
+        crate::model::ring::check_stability(
+            &config.ring,
+            config.truncation.pressure,
+            config
+                .truncation
+                .ring_n_max
+                .finite_or(usize::MAX)
+                .min(crate::model::ring::STABILITY_ORDERS),
+        )
+        .map_err(|e| with_source(e, &params_source))?;
         Ok(Plan {
             config,
             out: self.out.clone(),
@@ -298,10 +377,34 @@ fn with_source(e: Error, source: &str) -> anyhow::Error {
     ))
 }
 
+/// The largest parameter file read, bytes.
+pub const MAX_PARAMS_BYTES: u64 = 1 << 20;
+
+/// Reads a text file of at most `limit` bytes: at most one byte more is
+/// read, so a file that never ends (`/dev/zero`, a device, a huge file) is
+/// refused without reading it (a device reports size 0, so the size on disk
+/// is not asked).
+pub fn read_limited(path: &Path, limit: u64, what: &str) -> Result<String> {
+    use std::io::Read;
+    let f = std::fs::File::open(path)
+        .with_context(|| format!("cannot read {what} {}", path.display()))?;
+    let mut bytes = Vec::new();
+    f.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .with_context(|| format!("cannot read {what} {}", path.display()))?;
+    if bytes.len() as u64 > limit {
+        anyhow::bail!(
+            "{what} {} is larger than {limit} bytes; it cannot be a {what}",
+            path.display()
+        );
+    }
+    String::from_utf8(bytes)
+        .map_err(|_| anyhow::anyhow!("{what} {} is not UTF-8 text", path.display()))
+}
+
 /// Reads and parses a parameter file; errors name the file, line and key.
 pub fn load_config(path: &Path) -> Result<Config> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read parameter file {}", path.display()))?;
+    let text = read_limited(path, MAX_PARAMS_BYTES, "parameter file")?;
     Config::from_toml(&text).map_err(|e| {
         let at = e
             .span()
@@ -415,15 +518,54 @@ pub fn progress_bar(len: u64, msg: &str, quiet: bool) -> ProgressBar {
     bar
 }
 
+/// Writes `text` to standard output. A closed pipe (`| head -1`) is a
+/// normal end, as for any Unix filter; any other failure (a full device) is
+/// an error naming standard output.
+pub fn print_stdout(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(anyhow::Error::new(e).context("cannot write to standard output")),
+    }
+}
+
+/// On SIGINT or SIGTERM (and SIGHUP): removes this run's partial files and
+/// exits with status 130, so an interrupted run leaves nothing behind.
+pub fn install_signal_handler() {
+    let _ = ctrlc::set_handler(|| {
+        crate::io::remove_partials();
+        eprintln!("interrupted: partial outputs removed");
+        std::process::exit(130);
+    });
+}
+
 /// Parses `args` and runs the command.
 pub fn run<I, T>(args: I) -> Result<()>
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
-    let cli = Cli::parse_from(args);
+    dispatch(Cli::parse_from(args), false)
+}
+
+/// Parses `args` and builds the command's validated plan, every check of
+/// sizes and options included, without computing or writing anything: what
+/// a property test drives with random options. A parse error (help and
+/// version included) is an error here.
+pub fn dry_run<I, T>(args: I) -> Result<()>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).map_err(|e| anyhow::anyhow!("{}", e.render()))?;
+    dispatch(cli, true)
+}
+
+fn dispatch(cli: Cli, dry: bool) -> Result<()> {
     match cli.command {
-        Command::Sweep(a) => sweep::run(a.model, &a.common.plan()?),
+        Command::Sweep(a) => sweep::run(a.model, &a.common.plan(Uses::models(a.model))?, dry),
         Command::Modes(a) => {
             let grid = GridArgs {
                 fmax: a.fmax,
@@ -434,17 +576,22 @@ where
                 choice: BackendChoice::Cpu,
                 precision: crate::sweep::gpu::Precision::F64,
             };
-            let plan =
-                a.common
-                    .plan(&grid, &DriveArgs::default(), &RespArgs::default(), backend)?;
+            let plan = a.common.plan(
+                &grid,
+                &DriveArgs::default(),
+                &RespArgs::default(),
+                backend,
+                Uses::ALL,
+            )?;
+            if dry {
+                return Ok(());
+            }
             modes::run(&plan)
         }
-        Command::Verify(a) => verify::run(a),
-        Command::Map(m) => map::run(m),
-        Command::Truncation(a) => truncation::run(a),
-        Command::Params => {
-            print!("{}", crate::params::default_toml());
-            Ok(())
-        }
+        Command::Verify(a) => verify::run(a, dry),
+        Command::Map(m) => map::run(m, dry),
+        Command::Truncation(a) => truncation::run(a, dry),
+        Command::Params if dry => Ok(()),
+        Command::Params => print_stdout(&crate::params::default_toml()),
     }
 }

@@ -116,9 +116,9 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
     })
     .collect();
 
-    let mut out = Staged::new(&plan.out)?;
+    let mut out = Staged::new(&plan.out, "modes")?;
     out.write("modes.csv", csv::modes(&meta, &rows).as_bytes())?;
-    let png = out.temp_path("modes.png");
+    let png = out.temp_path("modes.png")?;
     plot::mode_shapes(
         &png,
         &ring_shapes,
@@ -127,7 +127,9 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
         c.plate.lx_m,
         c.plate.ly_m,
     )?;
+    // The table first: a full device fails the command before any file is
+    // committed (a closed pipe is a normal end).
+    super::print_stdout(&table)?;
     super::commit(out, plan.quiet)?;
-    print!("{table}");
     Ok(())
 }

@@ -15,10 +15,8 @@ fn kv(k: &str, v: impl ToString) -> (String, String) {
     (k.to_string(), v.to_string())
 }
 
-/// The problems of the plan for `model`, their modal sets built within the
-/// memory budget. An exact sum runs on the CPU in f64 whatever the backend:
-/// asking for the GPU with one is refused.
-pub fn problems(model: ModelChoice, plan: &Plan) -> Result<Vec<Problem>> {
+/// The models of the plan for `model`, ring first.
+fn models(model: ModelChoice, plan: &Plan) -> Vec<crate::problem::Model> {
     let c = &plan.config;
     let mut models = Vec::new();
     if model.ring() {
@@ -27,8 +25,27 @@ pub fn problems(model: ModelChoice, plan: &Plan) -> Result<Vec<Problem>> {
     if model.plate() {
         models.push(c.plate_model());
     }
+    models
+}
+
+/// Every check [`problems`] makes, without building a modal set.
+pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
+    for m in models(model, plan) {
+        if m.is_exact() {
+            super::refuse_gpu_for_exact(plan, m.name())?;
+        }
+        m.check_budget(memory_limit_bytes())
+            .map_err(|e| super::flag_hint(e, m.name()))?;
+    }
+    Ok(())
+}
+
+/// The problems of the plan for `model`, their modal sets built within the
+/// memory budget. An exact sum runs on the CPU in f64 whatever the backend:
+/// asking for the GPU with one is refused.
+pub fn problems(model: ModelChoice, plan: &Plan) -> Result<Vec<Problem>> {
     let mut out = Vec::new();
-    for m in models {
+    for m in models(model, plan) {
         if m.is_exact() {
             super::refuse_gpu_for_exact(plan, m.name())?;
         }
@@ -85,14 +102,17 @@ pub fn infinite_plate_refs(p: &plate::PlateParams, freqs: &[f64]) -> (Curve, Cur
     (tension, vec![(lo, level), (hi, level)])
 }
 
-pub(super) fn run(model: ModelChoice, plan: &Plan) -> Result<()> {
+pub(super) fn run(model: ModelChoice, plan: &Plan, dry: bool) -> Result<()> {
+    if dry {
+        return check(model, plan);
+    }
     let c = &plan.config;
     let grid = c.grid()?;
     let freqs = grid.freqs_hz();
     let omegas = grid.omegas_rad_s();
     let problems = problems(model, plan)?;
     // Fail on an unwritable output path before any work.
-    let mut out = Staged::new(&plan.out)?;
+    let mut out = Staged::new(&plan.out, "sweep")?;
     let mut backend = plan.backend.open(plan.quiet)?;
     let backend_desc = backend.describe();
     let mut results = Vec::new();
@@ -166,7 +186,7 @@ pub(super) fn run(model: ModelChoice, plan: &Plan) -> Result<()> {
             points: &bending,
         },
     ];
-    let png = out.temp_path("mobility.png");
+    let png = out.temp_path("mobility.png")?;
     plot::frf(&png, "Radial point mobility of the tire", &series, &refs)?;
     super::commit(out, plan.quiet)?;
     Ok(())

@@ -32,6 +32,11 @@ fn parse_orders(name: &str, text: &str) -> Result<Vec<usize>> {
         if !(a >= 0.0 && b >= a && n >= 1) {
             return Err(bad("needs 0 <= START <= STOP and COUNT >= 1"));
         }
+        if n == 1 && a != b {
+            return Err(bad(
+                "COUNT = 1 gives one truncation, but START and STOP differ: give COUNT >= 2, or one value",
+            ));
+        }
         let lo = a.max(1.0);
         let mut v: Vec<usize> = (0..n)
             .map(|i| {
@@ -72,8 +77,13 @@ pub(super) struct TruncationArgs {
     n: String,
 }
 
-pub(super) fn run(a: TruncationArgs) -> Result<()> {
-    let plan = a.common.plan()?;
+pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
+    // The grid of truncations comes from --m and --n; the ring is not studied.
+    let plan = a.common.plan(super::Uses {
+        plate: true,
+        plate_truncation: false,
+        ring: false,
+    })?;
     let c = &plan.config;
     let grid = Grid::new(parse_orders("m", &a.m)?, parse_orders("n", &a.n)?)?;
     let big = grid.largest();
@@ -85,11 +95,14 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
         (big.n_max as u128 * grid.ms.len() as u128 + n_trunc).checked_mul(bins * 16),
         "--m, --n or --bins",
     )?;
+    if dry {
+        return Ok(());
+    }
     let g = c.grid()?;
     let freqs = g.freqs_hz();
     let omegas = g.omegas_rad_s();
     let (drive, resp) = c.plate_points();
-    let mut out = Staged::new(&plan.out)?;
+    let mut out = Staged::new(&plan.out, "truncation")?;
     let mut backend = plan.backend.open(plan.quiet)?;
     let backend_desc = backend.describe();
     let bar = progress_bar(omegas.len() as u64, "truncation", plan.quiet);
@@ -220,7 +233,7 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
             dashed: true,
         });
     }
-    let png = out.temp_path("truncation-convergence.png");
+    let png = out.temp_path("truncation-convergence.png")?;
     plot::loglog(
         &png,
         &format!(
@@ -239,7 +252,7 @@ pub(super) fn run(a: TruncationArgs) -> Result<()> {
                 .collect()
         })
         .collect();
-    let png = out.temp_path("truncation-heatmap.png");
+    let png = out.temp_path("truncation-heatmap.png")?;
     let m_lo = (grid.ms[0] + 1) as f64;
     let m_hi = (big.m_max + 1) as f64;
     plot::heatmap(

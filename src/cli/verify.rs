@@ -50,17 +50,24 @@ struct Outcome {
     invocations: u64,
 }
 
-pub(super) fn run(args: VerifyArgs) -> Result<()> {
+pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
+    // Options of the model not verified are refused before the defaults of
+    // verify fill in the truncations.
+    let c = &args.common;
+    super::refuse_unused(&c.model, &c.drive, &c.resp, super::Uses::models(args.model))?;
     let mut point = args.common.clone();
     let m = &mut point.model;
     m.m_max = m.m_max.or(Some(Order::Finite(2499)));
     m.n_max = m.n_max.or(Some(40));
     m.ring_n_max = m.ring_n_max.or(Some(Order::Finite(1000)));
     point.grid.bins = point.grid.bins.or(Some(4096));
-    let plan = point.plan(BackendPlan {
-        choice: BackendChoice::Gpu,
-        precision: args.precision,
-    })?;
+    let plan = point.plan(
+        BackendPlan {
+            choice: BackendChoice::Gpu,
+            precision: args.precision,
+        },
+        super::Uses::ALL,
+    )?;
     let (tol_cond, tol_rms) = match plan.backend.precision {
         Precision::F32 => (
             args.tol_cond.unwrap_or(5e-6),
@@ -92,12 +99,20 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
                 if m.name() == "plate" { "--m-max" } else { "--ring-n-max" }
             );
         }
+        if dry {
+            m.check_budget(super::memory_limit_bytes())
+                .map_err(|e| super::flag_hint(e, m.name()))?;
+            continue;
+        }
         problems.push(
             Problem::new(m, super::memory_limit_bytes())
                 .map_err(|e| super::flag_hint(e, m.name()))?,
         );
     }
-    let mut out = Staged::new(&plan.out)?;
+    if dry {
+        return Ok(());
+    }
+    let mut out = Staged::new(&plan.out, "verify")?;
     let mut gpu = plan.backend.open_gpu()?;
     let gpu_desc = crate::sweep::Backend::describe(&gpu);
     if !plan.quiet {
@@ -185,7 +200,7 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
             o.invocations
         );
     }
-    print!("{report}");
+    super::print_stdout(&report)?;
 
     let meta = vec![
         ("tiresweep".to_string(), format!("{} verify", env!("CARGO_PKG_VERSION"))),
@@ -225,7 +240,7 @@ pub(super) fn run(args: VerifyArgs) -> Result<()> {
             ]
         })
         .collect();
-    let png = out.temp_path("verify.png");
+    let png = out.temp_path("verify.png")?;
     plot::errors(
         &png,
         &format!("GPU against the f64 reference: {gpu_desc}"),

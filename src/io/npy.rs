@@ -14,7 +14,7 @@ pub struct NpyOut<T: npyz::AutoSerialize> {
 impl<T: npyz::AutoSerialize> NpyOut<T> {
     /// Creates `name` of `shape` in `out` (under its temporary name).
     pub fn create(out: &mut Staged, name: &str, shape: &[u64]) -> Result<Self> {
-        let path = out.temp_path(name);
+        let path = out.temp_path(name)?;
         let f = std::fs::File::create(&path)
             .with_context(|| format!("cannot create {}", path.display()))?;
         use npyz::WriterBuilder;

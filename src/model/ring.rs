@@ -282,6 +282,49 @@ pub fn eigenpairs(p: &RingParams, form: PressureForm, n: usize) -> [RingMode; 2]
     ]
 }
 
+/// Wavenumbers checked for stability when the sum runs over every n: past
+/// them the bending term `D n⁴ / a⁴` outgrows any pressure term.
+pub const STABILITY_ORDERS: usize = 1000;
+
+/// Refuses a ring with a mode of `Re Λ < 0` (it would grow without bound:
+/// the pressure overcomes the stiffness) or a negative modal loss factor
+/// (`Im Λ < 0`, a mode that gains energy), for `n = 0..=n_max`; the error
+/// names the order, the branch and the parameters responsible. Rigid-body
+/// modes (`Λ = 0`, a ring without foundation) are legitimate.
+pub fn check_stability(p: &RingParams, form: PressureForm, n_max: usize) -> Result<()> {
+    for n in 0..=n_max {
+        for mode in eigenpairs(p, form, n) {
+            let l = mode.eigenvalue;
+            if !(l.re.is_finite() && l.im.is_finite()) {
+                return Err(error::invalid(
+                    "ring",
+                    format!("n = {n}, {}", mode.branch.name()),
+                    "has a non-finite eigenvalue: the parameters (d_nm, k_n_m, p0_pa, kr_n_m3, ktheta_n_m3) exceed what f64 can hold",
+                ));
+            }
+            let why = if l.re < 0.0 {
+                "has Re Lambda < 0 (an unstable mode: the inflation pressure p0_pa overcomes the stiffness d_nm, k_n_m, kr_n_m3, ktheta_n_m3)"
+            } else if l.im < 0.0 {
+                "has a negative modal loss factor (a mode that gains energy; check eta_p0 and the loss factors against p0_pa)"
+            } else {
+                continue;
+            };
+            return Err(error::invalid(
+                "ring",
+                format!(
+                    "n = {n}, {} branch, Lambda = {:.4e} + {:.4e}i rad^2/s^2, pressure form {}",
+                    mode.branch.name(),
+                    l.re,
+                    l.im,
+                    form.name()
+                ),
+                why,
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Drive and response angles, rad.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RingPoints {

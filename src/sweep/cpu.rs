@@ -150,7 +150,12 @@ fn groups(set: &ModalSet, offsets: &[usize], w2: f64, row: &mut [Complex64]) {
 fn has_avx512() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("fma")
+        // Exactly the features the `target_feature` kernels enable (a unit
+        // test checks the two lists against each other).
+        std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx2")
+            && std::is_x86_feature_detected!("fma")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -256,4 +261,37 @@ fn pairwise(x: &[f64; LANES]) -> f64 {
         width /= 2;
     }
     v[0]
+}
+
+#[cfg(test)]
+mod tests {
+    /// The features every `#[target_feature(enable = ...)]` kernel of this
+    /// file enables, against those `has_avx512` detects at run time: calling
+    /// a kernel on a CPU without one of its features is undefined behaviour.
+    #[test]
+    fn avx512_kernels_enable_exactly_the_detected_features() {
+        let src = include_str!("cpu.rs");
+        let mut enabled = Vec::new();
+        for part in src.split("#[target_feature(enable = \"").skip(1) {
+            let list = part.split('"').next().unwrap_or("");
+            let mut f: Vec<&str> = list.split(',').map(str::trim).collect();
+            f.sort_unstable();
+            enabled.push(f);
+        }
+        assert!(enabled.len() >= 2, "kernels not found");
+        let body = src
+            .split("fn has_avx512() -> bool {")
+            .nth(1)
+            .and_then(|b| b.split("\n}\n").next())
+            .expect("has_avx512");
+        let mut detected: Vec<&str> = body
+            .split("is_x86_feature_detected!(\"")
+            .skip(1)
+            .filter_map(|p| p.split('"').next())
+            .collect();
+        detected.sort_unstable();
+        for f in &enabled {
+            assert_eq!(f, &detected, "enabled {f:?} vs detected {detected:?}");
+        }
+    }
 }

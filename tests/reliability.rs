@@ -1,0 +1,558 @@
+//! Hostile input, as a new user and then an adversary would give it: every
+//! case ends in one clear message (or a correct result), never a panic,
+//! never a silent NaN, and leaves no partial output behind.
+
+use proptest::prelude::*;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("run tiresweep")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Files in `dir` (names), empty when it does not exist.
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|r| {
+            r.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// Runs a case that must fail cleanly: exit status 1 (never 101, a panic),
+/// a message containing `expect`, and no output directory left.
+fn refused(args: &[&str], expect: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a/b/c");
+    let mut full: Vec<&str> = args.to_vec();
+    let out_s = out.to_str().unwrap().to_string();
+    full.extend(["--quiet", "--out", &out_s]);
+    let o = run(&full);
+    let msg = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{args:?}: {msg}");
+    assert!(
+        msg.contains(expect),
+        "{args:?}: expected {expect:?} in {msg}"
+    );
+    assert!(!msg.contains("panicked"), "{args:?}: {msg}");
+    assert!(
+        !dir.path().join("a").exists(),
+        "{args:?} left {:?}",
+        files(&dir.path().join("a/b/c"))
+    );
+}
+
+#[test]
+fn hostile_inputs_are_refused_with_one_message_and_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let huge_t = p("t.toml", "[plate]\ntx_n_m = 1e308\n");
+    let huge_d = p("d.toml", "[ring]\nd_nm = 1e308\n");
+    let unstable = p("u.toml", "[ring]\np0_pa = 1e12\n");
+    let rigid = p("r.toml", "[ring]\nkr_n_m3 = 0\nktheta_n_m3 = 0\n");
+    let big = p("big.toml", &"# padding\n".repeat(120_000));
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["sweep", "--backend", "cpu", "--bins", "1000000000"],
+            "reduce --bins",
+        ),
+        (vec!["verify", "--bins", "1000000000"], "reduce --bins"),
+        (
+            vec!["map", "line", "--backend", "cpu", "--bins", "1000000000"],
+            "reduce --bins",
+        ),
+        (
+            vec![
+                "sweep",
+                "--model",
+                "ring",
+                "--backend",
+                "cpu",
+                "--bins",
+                "100000000",
+            ],
+            "reduce --bins",
+        ),
+        (
+            vec!["sweep", "--backend", "cpu", "--params", "/dev/zero"],
+            "larger than 1048576 bytes",
+        ),
+        (
+            vec!["sweep", "--backend", "cpu", "--params", &big],
+            "larger than 1048576 bytes",
+        ),
+        (
+            vec!["sweep", "--backend", "cpu", "--fmax", "1e308"],
+            "`fmax` = 1e308: must be at most",
+        ),
+        (
+            vec![
+                "sweep",
+                "--backend",
+                "cpu",
+                "--log",
+                "--fmin",
+                "1e-300",
+                "--fmax",
+                "1e300",
+            ],
+            "`fmax` = 1e300",
+        ),
+        (
+            vec![
+                "sweep",
+                "--model",
+                "plate",
+                "--backend",
+                "cpu",
+                "--params",
+                &huge_t,
+                "--bins",
+                "11",
+            ],
+            "tx_n_m = 1e308",
+        ),
+        (
+            vec![
+                "sweep",
+                "--model",
+                "ring",
+                "--backend",
+                "cpu",
+                "--params",
+                &huge_d,
+                "--bins",
+                "11",
+            ],
+            "non-finite eigenvalue",
+        ),
+        (
+            vec![
+                "sweep",
+                "--backend",
+                "cpu",
+                "--params",
+                &unstable,
+                "--pressure",
+                "follower",
+                "--bins",
+                "11",
+            ],
+            "n = 0, breathing branch",
+        ),
+        (
+            vec![
+                "sweep",
+                "--model",
+                "ring",
+                "--backend",
+                "cpu",
+                "--params",
+                &rigid,
+                "--bins",
+                "11",
+            ],
+            "rigid-body mode",
+        ),
+        (
+            vec![
+                "sweep",
+                "--model",
+                "ring",
+                "--ring-n-max",
+                "inf",
+                "--backend",
+                "cpu",
+                "--params",
+                &rigid,
+                "--bins",
+                "11",
+            ],
+            "undamped resonance",
+        ),
+        (
+            vec!["map", "surface", "--backend", "cpu", "--freqs", "100,100"],
+            "is given twice",
+        ),
+        (
+            vec!["truncation", "--backend", "cpu", "--m", "10:100:1"],
+            "COUNT = 1",
+        ),
+        (vec!["truncation", "--m-max", "10"], "--m-max is not used"),
+        (
+            vec![
+                "truncation",
+                "--pressure",
+                "follower",
+                "--drive-theta",
+                "10",
+            ],
+            "--pressure, --drive-theta are not used",
+        ),
+        (
+            vec!["truncation", "--ring-n-max", "10"],
+            "--ring-n-max is not used",
+        ),
+        (
+            vec!["map", "surface", "--ring-n-max", "10"],
+            "--ring-n-max is not used",
+        ),
+        (
+            vec!["map", "line", "--model", "ring", "--y", "0.1"],
+            "--y places a plate line",
+        ),
+        (
+            vec!["map", "line", "--model", "ring", "--m-max", "10"],
+            "--m-max is not used",
+        ),
+        (
+            vec!["sweep", "--model", "ring", "--m-max", "5"],
+            "--m-max is not used",
+        ),
+        (
+            vec!["sweep", "--model", "plate", "--pressure", "follower"],
+            "--pressure is not used",
+        ),
+        (
+            vec!["verify", "--model", "ring", "--n-max", "5"],
+            "--n-max is not used",
+        ),
+    ];
+    for (args, expect) in &cases {
+        refused(args, expect);
+    }
+    // A rigid-body ring is legitimate above 0 Hz: finite values, exit 0.
+    let out = dir.path().join("rigid");
+    let o = run(&[
+        "sweep",
+        "--model",
+        "ring",
+        "--backend",
+        "cpu",
+        "--params",
+        &rigid,
+        "--fmin",
+        "1",
+        "--bins",
+        "11",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows =
+        tiresweep::io::csv::parse_sweep(&std::fs::read_to_string(out.join("ring.csv")).unwrap())
+            .unwrap();
+    assert!(rows
+        .iter()
+        .all(|(_, y)| y.re.is_finite() && y.im.is_finite()));
+}
+
+#[test]
+fn degenerate_maps_end_in_pictures_not_panics() {
+    // A line of one point, lines and forces on nodal lines (all zeros), a
+    // surface at 0 Hz and one of two rows: each writes its files.
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["map", "line", "--nx", "1", "--bins", "5"],
+        vec!["map", "line", "--y", "0.19", "--bins", "5", "--nx", "16"],
+        vec!["map", "line", "--drive-y", "0", "--bins", "5", "--nx", "16"],
+        vec!["map", "surface", "--freqs", "0", "--nx", "16"],
+        vec![
+            "map", "surface", "--ny", "2", "--nx", "16", "--freqs", "100",
+        ],
+        vec!["truncation", "--m", "10", "--n", "5", "--bins", "16"],
+    ];
+    for args in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o");
+        let mut full = args.clone();
+        full.extend([
+            "--backend",
+            "cpu",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let o = run(&full);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let names = files(&out);
+        assert!(
+            names.iter().any(|n| n.ends_with(".png")),
+            "{args:?}: {names:?}"
+        );
+        assert!(
+            !names.iter().any(|n| n.contains("partial")),
+            "{args:?}: {names:?}"
+        );
+    }
+}
+
+#[test]
+fn closed_pipe_is_a_normal_end_and_a_full_device_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let mut child = bin()
+        .args(["modes", "--quiet", "--out", out.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    if Path::new("/dev/full").exists() {
+        let out = dir.path().join("full");
+        let o = bin()
+            .args(["modes", "--quiet", "--out", out.to_str().unwrap()])
+            .stdout(std::fs::File::create("/dev/full").unwrap())
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1));
+        assert!(
+            stderr(&o).contains("cannot write to standard output"),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!out.join("modes.csv").exists());
+    }
+}
+
+/// Starts a map that pauses once its first partial file exists; returns the
+/// child and the partial file's path, read from the marker.
+fn paused_run(out: &Path, marker: &Path) -> (std::process::Child, String) {
+    let child = bin()
+        .args([
+            "map",
+            "line",
+            "--backend",
+            "cpu",
+            "--bins",
+            "16",
+            "--nx",
+            "32",
+            "--quiet",
+            "--out",
+        ])
+        .arg(out)
+        .env(tiresweep::io::PAUSE_ENV, marker)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while !marker.exists()
+        || std::fs::read_to_string(marker)
+            .unwrap_or_default()
+            .is_empty()
+    {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the run never paused"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let partial = std::fs::read_to_string(marker).unwrap();
+    assert!(Path::new(&partial).exists());
+    (child, partial)
+}
+
+fn signal(child: &std::process::Child, sig: &str) {
+    let ok = Command::new("kill")
+        .args([sig, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+}
+
+#[test]
+fn interrupted_runs_leave_no_partial_files_and_killed_ones_are_cleaned_later() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    // SIGINT and SIGTERM: the run removes its partial files and exits 130.
+    for (k, sig) in ["-INT", "-TERM"].iter().enumerate() {
+        let marker = dir.path().join(format!("marker{k}"));
+        let (child, partial) = paused_run(&out, &marker);
+        signal(&child, sig);
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "{sig}: {}", stderr(&o));
+        assert!(!Path::new(&partial).exists(), "{sig} left {partial}");
+        assert!(
+            !files(&out).iter().any(|n| n.contains("partial")),
+            "{:?}",
+            files(&out)
+        );
+    }
+    // A run still going keeps its partial file while another run works in
+    // the same directory; once it is killed (SIGKILL: no clean-up possible),
+    // the next run removes what it left.
+    let marker = dir.path().join("marker-kill");
+    let (mut child, partial) = paused_run(&out, &marker);
+    let o = run(&["modes", "--quiet", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        Path::new(&partial).exists(),
+        "a live run's partial file was removed"
+    );
+    signal(&child, "-KILL");
+    let _ = child.wait();
+    assert!(Path::new(&partial).exists());
+    let o = run(&["modes", "--quiet", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !Path::new(&partial).exists(),
+        "an orphaned partial file survived"
+    );
+}
+
+#[test]
+fn manifests_keep_runs_of_one_command_apart_and_leave_other_commands_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let o_s = out.to_str().unwrap();
+    let o = run(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--bins",
+        "21",
+        "--quiet",
+        "--out",
+        o_s,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("plate.csv").exists() && out.join("ring.csv").exists());
+    let o = run(&["modes", "--quiet", "--out", o_s]);
+    assert!(o.status.success());
+    // modes touched none of the sweep's files.
+    assert!(out.join("plate.csv").exists() && out.join("manifest-sweep.json").exists());
+    // A second sweep of the ring alone removes the first sweep's plate.csv.
+    let o = run(&[
+        "sweep",
+        "--model",
+        "ring",
+        "--backend",
+        "cpu",
+        "--bins",
+        "21",
+        "--quiet",
+        "--out",
+        o_s,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out.join("plate.csv").exists(), "{:?}", files(&out));
+    assert!(out.join("modes.csv").exists());
+    let m: tiresweep::io::Manifest =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest-sweep.json")).unwrap())
+            .unwrap();
+    assert_eq!(m.command, "sweep");
+    assert!(m.args.iter().any(|a| a == "ring"));
+    let mut listed = m.files.clone();
+    listed.sort();
+    assert_eq!(
+        listed,
+        vec!["manifest-sweep.json", "mobility.png", "ring.csv"]
+    );
+}
+
+#[test]
+fn a_failed_commit_puts_the_previous_outputs_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let o_s = out.to_str().unwrap();
+    let o = run(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--bins",
+        "21",
+        "--quiet",
+        "--out",
+        o_s,
+    ]);
+    assert!(o.status.success());
+    let ring_before = std::fs::read(out.join("ring.csv")).unwrap();
+    // A writer that fails on demand: plate.csv becomes a non-empty
+    // directory, so renaming the new plate.csv onto it fails mid-commit.
+    std::fs::remove_file(out.join("plate.csv")).unwrap();
+    std::fs::create_dir(out.join("plate.csv")).unwrap();
+    std::fs::write(out.join("plate.csv/keep"), b"x").unwrap();
+    let o = run(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--bins",
+        "31",
+        "--quiet",
+        "--out",
+        o_s,
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("previous outputs are left as they were"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(out.join("ring.csv")).unwrap(), ring_before);
+    assert!(
+        !files(&out)
+            .iter()
+            .any(|n| n.contains("partial") || n.contains(".old-")),
+        "{:?}",
+        files(&out)
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, .. ProptestConfig::default() })]
+    /// The parser and the plan builder, with random option values: every
+    /// case ends in a plan or a clean error, never a panic (no computation
+    /// runs, so this takes seconds).
+    #[test]
+    fn random_options_end_in_a_plan_or_a_clean_error(
+        cmd in prop::sample::select(vec!["sweep", "modes", "verify", "map line", "map surface", "truncation", "params"]),
+        opts in prop::collection::vec(
+            (
+                prop::sample::select(vec![
+                    "--bins", "--fmin", "--fmax", "--m-max", "--n-max", "--ring-n-max", "--nx", "--ny",
+                    "--y", "--drive-x", "--drive-y", "--drive-theta", "--resp-x", "--resp-y", "--resp-theta",
+                    "--freqs", "--m", "--n", "--basis", "--pressure", "--model", "--backend", "--precision",
+                    "--tol-cond", "--log",
+                ]),
+                prop::sample::select(vec![
+                    "0", "1", "2", "-1", "7", "1e9", "1e308", "-1e308", "nan", "inf", "-inf", "1e-300",
+                    "18446744073709551615", "99999999999999999999", "0.095", "0.19", "300", "10:100:3",
+                    "10:100:1", "5,5", "", "full", "cos", "ring", "plate", "both", "cpu", "f64", "x",
+                ]),
+            ),
+            0..6,
+        ),
+    ) {
+        let mut args = vec!["tiresweep".to_string()];
+        args.extend(cmd.split(' ').map(String::from));
+        for (flag, value) in &opts {
+            args.push(flag.to_string());
+            if *flag != "--log" {
+                args.push(value.to_string());
+            }
+        }
+        args.extend(["--out".into(), "/nonexistent-dir-for-dry-runs/o".into()]);
+        let r = std::panic::catch_unwind(|| tiresweep::cli::dry_run(args.clone()));
+        prop_assert!(r.is_ok(), "panic for {:?}", args);
+    }
+}
