@@ -14,6 +14,15 @@ use crate::modal::ModalSet;
 use num_complex::Complex64;
 use rayon::prelude::*;
 
+/// The f32 engine's tolerances: the largest condition-normalised error at
+/// any bin, and the largest rms of the per-bin relative error (`verify`'s
+/// defaults; the GPU tests assert the same numbers).
+pub const F32_TOL_COND: f64 = 5e-6;
+/// See [`F32_TOL_COND`].
+pub const F32_TOL_RMS_REL: f64 = 1e-5;
+/// The f64 engine's tolerance, for both statistics.
+pub const F64_TOL: f64 = 1e-12;
+
 /// Per-bin errors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BinErrors {

@@ -717,6 +717,9 @@ fn gpu_surface_and_line_maps_match_the_cpu_ones() {
             .map(|(a, b)| (a - b).norm())
             .fold(0.0, f64::max)
             / scale;
-        assert!(worst < 5e-6, "{cmd}: gpu vs cpu {worst}");
+        assert!(
+            worst < tiresweep::verify::F32_TOL_COND,
+            "{cmd}: gpu vs cpu {worst}"
+        );
     }
 }

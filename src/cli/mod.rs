@@ -76,6 +76,43 @@ impl ModelChoice {
     }
 }
 
+/// `--basis`: the command line's names for [`crate::model::plate::Basis`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum BasisArg {
+    /// Both members of each degenerate pair (rotation invariant).
+    Full,
+    /// The source's cosine family only.
+    Cos,
+}
+
+impl From<BasisArg> for crate::model::plate::Basis {
+    fn from(b: BasisArg) -> Self {
+        match b {
+            BasisArg::Full => Self::Full,
+            BasisArg::Cos => Self::Cos,
+        }
+    }
+}
+
+/// `--pressure`: the command line's names for
+/// [`crate::model::ring::PressureForm`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum PressureArg {
+    /// Pressure as a prestress (the source's form).
+    Prestress,
+    /// Pressure as a follower load.
+    Follower,
+}
+
+impl From<PressureArg> for crate::model::ring::PressureForm {
+    fn from(p: PressureArg) -> Self {
+        match p {
+            PressureArg::Prestress => Self::Prestress,
+            PressureArg::Follower => Self::Follower,
+        }
+    }
+}
+
 /// Which model options a command uses: every other one given is refused
 /// (an option is never accepted and ignored).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -157,10 +194,10 @@ struct ModelArgs {
     /// Plate circumferential basis: full (cos + sin, default) or cos (the
     /// source's).
     #[arg(long, value_enum)]
-    basis: Option<crate::model::plate::Basis>,
+    basis: Option<BasisArg>,
     /// Ring pressure form: prestress (the source's, default) or follower.
     #[arg(long, value_enum)]
-    pressure: Option<crate::model::ring::PressureForm>,
+    pressure: Option<PressureArg>,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "tiresweep-out")]
     out: PathBuf,
@@ -331,8 +368,8 @@ impl ModelArgs {
         t.plate_m_max = self.m_max.unwrap_or(t.plate_m_max);
         t.plate_n_max = self.n_max.unwrap_or(t.plate_n_max);
         t.ring_n_max = self.ring_n_max.unwrap_or(t.ring_n_max);
-        t.basis = self.basis.unwrap_or(t.basis);
-        t.pressure = self.pressure.unwrap_or(t.pressure);
+        t.basis = self.basis.map_or(t.basis, Into::into);
+        t.pressure = self.pressure.map_or(t.pressure, Into::into);
         let p = &mut config.points;
         p.plate_drive_x_m = drive.drive_x.unwrap_or(p.plate_drive_x_m);
         p.plate_drive_y_m = drive.drive_y.or(p.plate_drive_y_m);
@@ -593,5 +630,51 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
         Command::Truncation(a) => truncation::run(a, dry),
         Command::Params if dry => Ok(()),
         Command::Params => print_stdout(&crate::params::default_toml()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unused_options_are_named() {
+        let m = ModelArgs {
+            params: None,
+            m_max: Some(crate::problem::Order::Finite(3)),
+            n_max: None,
+            ring_n_max: None,
+            basis: None,
+            pressure: Some(PressureArg::Follower),
+            out: PathBuf::from("o"),
+            quiet: true,
+        };
+        let d = DriveArgs::default();
+        let r = RespArgs::default();
+        let ring_only = Uses::models(ModelChoice::Ring);
+        let e = refuse_unused(&m, &d, &r, ring_only)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("--m-max is not used"), "{e}");
+        let e = refuse_unused(&m, &d, &r, Uses::models(ModelChoice::Plate))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("--pressure is not used"), "{e}");
+        assert!(refuse_unused(&m, &d, &r, Uses::ALL).is_ok());
+    }
+
+    #[test]
+    fn files_are_read_through_the_limit() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("f.toml");
+        std::fs::write(&p, vec![b'#'; 11]).unwrap();
+        assert_eq!(read_limited(&p, 11, "file").unwrap().len(), 11);
+        let e = read_limited(&p, 10, "file").unwrap_err().to_string();
+        assert!(e.contains("larger than 10 bytes"), "{e}");
+        std::fs::write(&p, [0xff, 0xfe]).unwrap();
+        assert!(read_limited(&p, 10, "file")
+            .unwrap_err()
+            .to_string()
+            .contains("UTF-8"));
     }
 }

@@ -276,3 +276,25 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
     super::commit(out, plan.quiet)?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::parse_orders;
+
+    #[test]
+    fn order_lists_and_log_grids_parse_as_written() {
+        assert_eq!(parse_orders("m", "10,20,50").unwrap(), vec![10, 20, 50]);
+        // 1, 10, 100, 1000: a logarithmic grid of four, rounded.
+        assert_eq!(
+            parse_orders("m", "1:1000:4").unwrap(),
+            vec![1, 10, 100, 1000]
+        );
+        // START = 0 keeps the m = 0 truncation; the grid runs from 1.
+        assert_eq!(parse_orders("m", "0:100:3").unwrap(), vec![0, 10, 100]);
+        assert_eq!(parse_orders("m", "7:7:1").unwrap(), vec![7]);
+        for bad in ["10:100:1", "100:10:3", "a,b", "1:2", "-1:5:3", "1:5:x"] {
+            let e = parse_orders("m", bad).unwrap_err().to_string();
+            assert!(e.contains("`m`"), "{bad}: {e}");
+        }
+    }
+}

@@ -70,12 +70,12 @@ pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
     )?;
     let (tol_cond, tol_rms) = match plan.backend.precision {
         Precision::F32 => (
-            args.tol_cond.unwrap_or(5e-6),
-            args.tol_rms_rel.unwrap_or(1e-5),
+            args.tol_cond.unwrap_or(crate::verify::F32_TOL_COND),
+            args.tol_rms_rel.unwrap_or(crate::verify::F32_TOL_RMS_REL),
         ),
         Precision::F64 => (
-            args.tol_cond.unwrap_or(1e-12),
-            args.tol_rms_rel.unwrap_or(1e-12),
+            args.tol_cond.unwrap_or(crate::verify::F64_TOL),
+            args.tol_rms_rel.unwrap_or(crate::verify::F64_TOL),
         ),
     };
     crate::error::positive("tol_cond", tol_cond)?;

@@ -145,7 +145,7 @@ impl PlateParams {
 }
 
 /// Circumferential basis of the plate modes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Basis {
     /// Both members of each degenerate pair, `cos(k_m x)` and `sin(k_m x)`:

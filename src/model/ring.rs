@@ -123,7 +123,7 @@ impl RingParams {
 }
 
 /// How the inflation pressure enters the ring equations.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PressureForm {
     /// The source's form: pressure as a prestress, in all three entries.
