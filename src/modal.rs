@@ -56,14 +56,6 @@ impl ModalSet {
         self.res_im.push(residue.im);
     }
 
-    /// Appends every term of `other`.
-    pub fn extend(&mut self, other: &ModalSet) {
-        self.pole_re.extend_from_slice(&other.pole_re);
-        self.pole_im.extend_from_slice(&other.pole_im);
-        self.res_re.extend_from_slice(&other.res_re);
-        self.res_im.extend_from_slice(&other.res_im);
-    }
-
     /// Number of terms.
     pub fn len(&self) -> usize {
         self.pole_re.len()
