@@ -5,7 +5,9 @@
 //! a half-written file never carries the final name.
 
 pub mod csv;
+pub mod measured;
 pub mod npy;
+pub mod uff;
 
 use anyhow::{Context, Result};
 use std::fs;

@@ -1,5 +1,7 @@
 //! Helpers shared by the test modules.
 
+pub mod python;
+
 use num_complex::Complex64;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
