@@ -30,7 +30,7 @@ pub enum Error {
     },
     /// The GPU backend failed or is missing.
     #[error("gpu: {0}")]
-    Gpu(String),
+    Gpu(crate::sweep::gpu::GpuError),
     /// An input file that cannot be read or does not hold what it must.
     #[error("{path}{}: {reason}", .line.map(|l| format!(", line {l}")).unwrap_or_default())]
     File {

@@ -5,40 +5,84 @@ use crate::common::{omega, rng};
 use crate::cpu::random_set;
 use rand::Rng;
 use std::sync::{Mutex, OnceLock};
+use tiresweep::error::Error;
 use tiresweep::modal::ModalSet;
 use tiresweep::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
 use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
 use tiresweep::sweep::cpu;
+use tiresweep::sweep::gpu::adapter::{self, AdapterRequest, Candidate, Capabilities};
 use tiresweep::sweep::gpu::layout::{shader, Params, SHADERS, SHARED};
-use tiresweep::sweep::gpu::plan::{Limits, Plan};
-use tiresweep::sweep::gpu::twin::{self, SIZES_F32};
-use tiresweep::sweep::gpu::{gpu_required, GpuContext, Options, Precision};
+use tiresweep::sweep::gpu::plan::{
+    GroupPlan, Limits, Plan, MAX_GROUP_LEN, MAX_LOOP, OFFSETS_ALIGN,
+};
+use tiresweep::sweep::gpu::twin::{self, SIZES_F32, SIZES_F64};
+use tiresweep::sweep::gpu::{
+    family, gpu_required, GpuContext, GpuError, Options, Precision, Timing,
+};
 use tiresweep::verify::bin_errors;
 
-/// One context for the whole test binary; `None` (with a visible message)
-/// when no adapter exists and `TIRESWEEP_REQUIRE_GPU` is not 1.
+/// Writes a `SKIPPED` line where `cargo test` shows it without
+/// `--nocapture`: libtest captures only the `print!` family, not writes to
+/// the process's stderr handle.
+pub fn skipped(test: &str, reason: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "SKIPPED {test}: {reason}");
+}
+
+/// Whether a GPU case runs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Case {
+    /// It runs.
+    Run,
+    /// It skips, for this reason.
+    Skip(String),
+}
+
+/// The decision for a case that needs kernels of `precision` on an adapter
+/// with `caps`: a missing feature skips it (a missing adapter is decided by
+/// [`with_gpu`]). A function of the capability flags alone, so it is tested
+/// on made-up ones.
+pub fn gpu_case(caps: Capabilities, precision: Precision, adapter: &str) -> Case {
+    match caps.require(precision, adapter) {
+        Ok(()) => Case::Run,
+        Err(e) => Case::Skip(e.to_string()),
+    }
+}
+
+/// One context for the whole test binary. Without an adapter every GPU
+/// test prints a visible `SKIPPED` line, and fails instead when
+/// `TIRESWEEP_REQUIRE_GPU=1`.
 pub fn with_gpu(test: &str, f: impl FnOnce(&mut GpuContext)) {
-    static CTX: OnceLock<Mutex<Option<GpuContext>>> = OnceLock::new();
+    static CTX: OnceLock<Mutex<Result<GpuContext, String>>> = OnceLock::new();
     let ctx = CTX.get_or_init(|| {
         Mutex::new(match GpuContext::new() {
             Ok(c) => {
                 eprintln!("gpu tests on {}", c.describe());
-                Some(c)
+                Ok(c)
             }
-            Err(e) if gpu_required() => panic!("TIRESWEEP_REQUIRE_GPU=1 but no adapter: {e}"),
-            Err(e) => {
-                eprintln!(
-                    "SKIPPED gpu tests: {e} (set TIRESWEEP_REQUIRE_GPU=1 to make this a failure)"
-                );
-                None
-            }
+            Err(e) => Err(e.to_string()),
         })
     });
     let mut guard = ctx.lock().unwrap_or_else(|p| p.into_inner());
     match guard.as_mut() {
-        Some(c) => f(c),
-        None => eprintln!("SKIPPED {test}: no GPU adapter"),
+        Ok(c) => f(c),
+        Err(e) if gpu_required() => panic!("TIRESWEEP_REQUIRE_GPU=1 but no adapter: {e}"),
+        Err(e) => skipped(
+            test,
+            &format!("{e} (set TIRESWEEP_REQUIRE_GPU=1 to make this a failure)"),
+        ),
     }
+}
+
+/// [`with_gpu`] for a case that needs kernels of `precision`: skipped,
+/// visibly, on an adapter that cannot run them.
+pub fn with_gpu_in(test: &str, precision: Precision, f: impl FnOnce(&mut GpuContext)) {
+    with_gpu(test, |ctx| {
+        match gpu_case(ctx.capabilities(), precision, &ctx.info().name) {
+            Case::Run => f(ctx),
+            Case::Skip(why) => skipped(test, &why),
+        }
+    })
 }
 
 fn omegas(n: usize, fmax: f64) -> Vec<f64> {
@@ -177,10 +221,18 @@ fn twins_match_the_reference_and_batching_changes_nothing() {
             s1.max_cond < 2e-6 && s2.max_cond < 2e-6,
             "{name}: {s1:?} {s2:?}"
         );
-        let f64_many = twin::evaluate_f64(&set, &w, 64, tiny);
+        let f64_many = twin::evaluate_f64(&set, &w, 64, tiny).unwrap();
         let s3 = bin_errors(&set, &w, &f64_many, &reference).stats();
         assert!(s3.max_cond < 1e-13, "{name}: f64 twin {s3:?}");
     }
+    // The unchunked baseline's twin: one plain f32 sum per bin, right on a
+    // short set (the GPU kernel is the one with a loop cap).
+    let set = ring_set();
+    let w = omegas(300, 2500.0);
+    let reference = cpu::evaluate(&set, &w, &|_| {});
+    let naive = twin::evaluate_naive(&set, &w).unwrap();
+    let s = bin_errors(&set, &w, &naive, &reference).stats();
+    assert!(s.max_cond < 1e-5, "naive twin {s:?}");
 }
 
 #[test]
@@ -220,7 +272,7 @@ fn check_gpu(
     w: &[f64],
     opts: Options,
     tol_cond: f64,
-) {
+) -> Timing {
     let reference = cpu::evaluate(set, w, &|_| {});
     let (y, t) = ctx.evaluate(set, w, opts, &|_| {}).unwrap();
     let s = bin_errors(set, w, &y, &reference).stats();
@@ -232,6 +284,7 @@ fn check_gpu(
         t.invocations
     );
     assert!(s.max_cond <= tol_cond, "{name}: {s:?}");
+    t
 }
 
 #[test]
@@ -307,6 +360,13 @@ fn reference_plate_with_a_million_pairs_meets_the_f32_tolerances() {
 fn gpu_matches_reference_at_layout_edge_bin_counts() {
     with_gpu("gpu_matches_reference_at_layout_edge_bin_counts", |ctx| {
         let set = random_set(53, 5000);
+        let f64_case = gpu_case(ctx.capabilities(), Precision::F64, &ctx.info().name);
+        if let Case::Skip(why) = &f64_case {
+            skipped(
+                "gpu_matches_reference_at_layout_edge_bin_counts (f64 part)",
+                why,
+            );
+        }
         for n in [1, 2, 255, 256, 257, 1023, 1024, 1025] {
             let w = omegas(n, 3000.0);
             check_gpu(
@@ -317,7 +377,7 @@ fn gpu_matches_reference_at_layout_edge_bin_counts() {
                 Options::default(),
                 5e-6,
             );
-            if ctx.has_f64() {
+            if f64_case == Case::Run {
                 let f64_opts = Options {
                     precision: Precision::F64,
                     ..Options::default()
@@ -372,31 +432,41 @@ fn gpu_matches_reference_with_forced_small_batches() {
             max_binding: Some(64 * 1024),
             ..Options::default()
         };
-        check_gpu(
+        let (n_modes, n_bins) = (30_000, 5000);
+        let t = check_gpu(
             ctx,
             "many batches",
-            &random_set(51, 30_000),
-            &omegas(5000, 3000.0),
+            &random_set(51, n_modes),
+            &omegas(n_bins, 3000.0),
             opts,
             5e-6,
         );
+        // The cut the context runs honours the options: many mode and bin
+        // batches, and the invocations it launched are those of that cut.
+        let plan = ctx.plan(n_modes, n_bins, opts);
+        assert_eq!(plan.modes_per_chunk, 300);
+        assert!(
+            plan.mode_batches.len() > 5 && plan.bin_batches.len() > 5,
+            "{plan:?}"
+        );
+        let expect: u64 = plan
+            .bin_batches
+            .iter()
+            .flat_map(|b| (0..plan.mode_batches.len()).map(move |i| (b.len(), i)))
+            .map(|(n, i)| family::F32.invocations(n, plan.params(i, n).n_chunks))
+            .sum();
+        assert_eq!(t.invocations, expect);
     });
 }
 
 #[test]
 fn gpu_f64_kernel_matches_reference_to_1e12() {
-    with_gpu("gpu_f64_kernel_matches_reference_to_1e12", |ctx| {
+    let test = "gpu_f64_kernel_matches_reference_to_1e12";
+    with_gpu_in(test, Precision::F64, |ctx| {
         let opts = Options {
             precision: Precision::F64,
             ..Options::default()
         };
-        if !ctx.has_f64() {
-            if gpu_required() {
-                panic!("adapter {} has no SHADER_F64", ctx.describe());
-            }
-            eprintln!("SKIPPED f64 kernel: no SHADER_F64");
-            return;
-        }
         check_gpu(
             ctx,
             "f64 random",
@@ -461,6 +531,496 @@ fn unchunked_kernel_is_right_below_the_loop_cap_and_wrong_above_it_on_lavapipe()
         assert!(below.max_cond < 1e-5, "below the cap: {below:?}");
         if ctx.is_software() {
             assert!(above.max_cond > 1e-3, "no loop cap seen: {above:?}");
+        }
+    });
+}
+
+/// Checks grouped sums against the f64 reference, each judged against the
+/// sum of its absolute terms (output bin-major; that scale has no ω).
+fn check_group_sums(
+    name: &str,
+    set: &ModalSet,
+    offsets: &[usize],
+    w: &[f64],
+    got: &[num_complex::Complex64],
+) {
+    let reference = cpu::group_sums(set, offsets, w, &|_| {});
+    assert_eq!(got.len(), reference.len(), "{name}");
+    let n_groups = offsets.len() - 1;
+    for (g, pair) in offsets.windows(2).enumerate() {
+        let part = set.slice(pair[0]..pair[1]);
+        for (b, &wb) in w.iter().enumerate() {
+            let (x, y) = (got[b * n_groups + g], reference[b * n_groups + g]);
+            let scale = part.abs_term_sum(wb) / wb;
+            assert!(
+                (x - y).norm() <= 5e-6 * scale + 1e-300,
+                "{name}: group {g}, bin {b}: {x} vs {y}"
+            );
+        }
+    }
+}
+
+/// Uneven groups over 30,000 modes: empty, one mode, longer than
+/// MAX_GROUP_LEN, and thousands of short ones.
+fn uneven_offsets() -> Vec<usize> {
+    let mut offsets = vec![0, 0, 1, 9000, 9001];
+    offsets.extend((9008..30_000).step_by(7));
+    offsets.push(30_000);
+    offsets
+}
+
+#[test]
+fn plans_respect_every_binding_and_workgroup_limit_even_tiny_ones() {
+    let offsets = uneven_offsets();
+    for (max_binding, max_groups) in [
+        (4096, 3),
+        (4096, 65_535),
+        (64 * 1024, 40),
+        (128 << 20, 65_535),
+    ] {
+        let limits = Limits {
+            max_binding,
+            max_groups,
+        };
+        let max_dim = max_groups.min(MAX_LOOP);
+        for sizes in [SIZES_F32, SIZES_F64] {
+            for mpc in [1, 64, 2048, 1 << 20] {
+                let plan = Plan::new(20_000, 3000, mpc, limits, sizes);
+                let at = format!("{limits:?} {sizes:?} mpc {mpc}");
+                assert!(plan.modes_per_chunk <= MAX_LOOP, "{at}");
+                assert!(plan.modes_per_chunk * sizes.mode <= max_binding, "{at}");
+                let mut next = 0;
+                for m in &plan.mode_batches {
+                    assert_eq!(m.start, next, "{at}");
+                    next = m.end;
+                    assert!(m.len() as u64 * sizes.mode <= max_binding, "{at}");
+                    assert!(plan.chunks(m.len()) <= max_dim, "{at}");
+                }
+                assert_eq!(next, 20_000, "{at}");
+                let mut next = 0;
+                for b in &plan.bin_batches {
+                    assert_eq!(b.start, next, "{at}");
+                    next = b.end;
+                    let n = b.len() as u64;
+                    assert!(
+                        n * sizes.acc <= max_binding && n * sizes.omega2 <= max_binding,
+                        "{at}"
+                    );
+                    assert!(n * plan.max_chunks() * sizes.partial <= max_binding, "{at}");
+                    assert!(n.div_ceil(256) <= max_groups, "{at}: reduction workgroups");
+                }
+                assert_eq!(next, 3000, "{at}");
+            }
+        }
+        let gp = GroupPlan::new(&offsets, 3000, limits, SIZES_F32);
+        let at = format!("group plan {limits:?}");
+        for (k, r) in gp.batches.iter().enumerate() {
+            let modes = gp.batch_modes(k);
+            assert!(modes.len() as u64 * SIZES_F32.mode <= max_binding, "{at}");
+            assert!(r.len() as u64 <= max_dim, "{at}");
+            let win = gp.window(k);
+            assert_eq!(win.start % OFFSETS_ALIGN, 0, "{at}");
+            assert!(win.len() as u64 * 4 <= max_binding, "{at}: offsets window");
+            // What the kernel reads from its window, from group_base on:
+            // its pieces' bounds relative to the batch's first mode.
+            let base = gp.params(k, 1).group_base as usize;
+            let entries = &gp.offsets[win][base..];
+            for (i, p) in gp.pieces[r.clone()].iter().enumerate() {
+                assert!(p.1 - p.0 <= MAX_GROUP_LEN, "{at}");
+                assert_eq!(entries[i] as usize, p.0 - modes.start, "{at}");
+                assert_eq!(entries[i + 1] as usize, p.1 - modes.start, "{at}");
+            }
+        }
+        for b in &gp.bin_batches {
+            assert!(
+                b.len() as u64 * gp.max_batch() * SIZES_F32.partial <= max_binding,
+                "{at}"
+            );
+            assert!(b.len() as u64 * SIZES_F32.omega2 <= max_binding, "{at}");
+        }
+    }
+}
+
+#[test]
+fn group_sum_twin_matches_the_reference_with_tiny_bindings() {
+    let set = random_set(91, 30_000);
+    let offsets = uneven_offsets();
+    let w = omegas(200, 3000.0);
+    let tiny = Limits {
+        max_binding: 4096,
+        max_groups: 65_535,
+    };
+    let plan = GroupPlan::new(&offsets, w.len(), tiny, SIZES_F32);
+    assert!(
+        plan.batches.len() > 20 && plan.bin_batches.len() > 1,
+        "{:?}",
+        plan.batches.len()
+    );
+    assert!((0..plan.batches.len()).any(|k| plan.params(k, 1).group_base > 0));
+    let got = twin::group_sums_f32(&set, &offsets, &w, tiny).unwrap();
+    check_group_sums("twin, 4 KiB bindings", &set, &offsets, &w, &got);
+}
+
+#[test]
+fn gpu_group_sums_with_forced_tiny_bindings_match_the_cpu() {
+    with_gpu(
+        "gpu_group_sums_with_forced_tiny_bindings_match_the_cpu",
+        |ctx| {
+            let set = random_set(91, 30_000);
+            let offsets = uneven_offsets();
+            let w = omegas(200, 3000.0);
+            let opts = Options {
+                max_binding: Some(4096),
+                ..Options::default()
+            };
+            // The cut the GPU runs: many group batches, several bin batches,
+            // offsets windows that start before the batch's own entries.
+            let plan = ctx.group_plan(&offsets, w.len(), opts);
+            assert!(plan.batches.len() > 20 && plan.bin_batches.len() > 1);
+            assert!((0..plan.batches.len()).any(|k| plan.params(k, 1).group_base > 0));
+            let got = ctx
+                .group_sums_with(&set, &offsets, &w, opts, &|_| {})
+                .unwrap();
+            check_group_sums("gpu, 4 KiB bindings", &set, &offsets, &w, &got);
+            // Group sums are f32 only on the GPU, and say so in the library's terms.
+            let f64_opts = Options {
+                precision: Precision::F64,
+                ..opts
+            };
+            match ctx.group_sums_with(&set, &offsets, &w, f64_opts, &|_| {}) {
+                Err(Error::Gpu(GpuError::F32Only { .. })) => {}
+                other => panic!("{:?}", other.map(|v| v.len())),
+            }
+        },
+    );
+}
+
+#[test]
+fn host_memory_of_a_huge_plate_on_a_software_adapter_is_known_before_allocating() {
+    // `sweep --backend gpu --m-max 9000000 --n-max 40 --bins 4` on lavapipe
+    // (128 MiB bindings, buffers in host memory): 360,000,040 modes of 16 + 4
+    // bytes in f32 mode buffers, whatever the plan.
+    let n_modes = 9_000_001 * 40;
+    let limits = Limits {
+        max_binding: 128 << 20,
+        max_groups: 65_535,
+    };
+    let plan = Plan::new(n_modes, 4, 2048, limits, SIZES_F32);
+    let unified = plan.host_bytes(SIZES_F32, true);
+    assert!(unified.device >= n_modes as u128 * 20, "{unified:?}");
+    // Uploads are flushed one mode batch at a time.
+    assert!(unified.staging <= (128 << 20) / 16 * 20, "{unified:?}");
+    assert_eq!(unified.output, 4 * 16);
+    let discrete = plan.host_bytes(SIZES_F32, false);
+    assert_eq!((discrete.device, discrete.staging), (0, unified.staging));
+    // 6 GiB, about half of what a 24 GiB machine has left once the 11.5 GB
+    // f64 modal set exists (the command line's budget), is refused, naming
+    // what and how much.
+    match unified.check(
+        Some(6 << 30),
+        "the GPU f32 evaluation of 360000040 modes x 4 bins",
+    ) {
+        Err(Error::TooLarge {
+            what,
+            needed_bytes,
+            limit_bytes,
+            ..
+        }) => {
+            assert_eq!((needed_bytes, limit_bytes), (unified.total(), 6 << 30));
+            assert!(
+                what.contains("360000040 modes") && what.contains("device buffers"),
+                "{what}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(unified.check(None, "unlimited").is_ok());
+    assert!(unified.check(Some(unified.total()), "exactly").is_ok());
+}
+
+#[test]
+fn gpu_calls_over_the_host_budget_are_refused_and_within_it_run() {
+    with_gpu(
+        "gpu_calls_over_the_host_budget_are_refused_and_within_it_run",
+        |ctx| {
+            let set = random_set(97, 5000);
+            let w = omegas(300, 3000.0);
+            // On a software or integrated adapter the device buffers are
+            // host memory, and count.
+            let unified = ctx.unified_memory();
+            assert_eq!(unified, adapter::shares_host_memory(ctx.info().device_type));
+            let need = ctx
+                .plan(set.len(), w.len(), Options::default())
+                .host_bytes(SIZES_F32, unified)
+                .total();
+            let budget = |b: u128| Options {
+                host_budget_bytes: Some(b),
+                ..Options::default()
+            };
+            match ctx.evaluate(&set, &w, budget(need - 1), &|_| {}) {
+                Err(Error::TooLarge {
+                    what, needed_bytes, ..
+                }) => {
+                    assert_eq!(needed_bytes, need);
+                    assert!(what.contains("5000 modes x 300 bins"), "{what}");
+                }
+                other => panic!("{:?}", other.map(|v| v.0.len())),
+            }
+            check_gpu(ctx, "exact budget", &set, &w, budget(need), 5e-6);
+            let offsets = [0, 10, 2000, 5000];
+            let need = ctx
+                .group_plan(&offsets, w.len(), Options::default())
+                .host_bytes(SIZES_F32, unified)
+                .total();
+            assert!(matches!(
+                ctx.group_sums_with(&set, &offsets, &w, budget(need - 1), &|_| {}),
+                Err(Error::TooLarge { .. })
+            ));
+            let got = ctx
+                .group_sums_with(&set, &offsets, &w, budget(need), &|_| {})
+                .unwrap();
+            check_group_sums("exact budget", &set, &offsets, &w, &got);
+        },
+    );
+}
+
+#[test]
+fn f64_cases_skip_on_an_adapter_without_shader_f64() {
+    // No adapter without SHADER_F64 need exist here: the decision is a
+    // function of the feature flags, tested on made-up ones.
+    let none = Capabilities::from_features(wgpu::Features::empty());
+    let f64 = Capabilities::from_features(wgpu::Features::SHADER_F64);
+    assert_eq!(gpu_case(none, Precision::F32, "gl"), Case::Run);
+    assert_eq!(gpu_case(f64, Precision::F64, "vk"), Case::Run);
+    match gpu_case(none, Precision::F64, "ANGLE (gl)") {
+        Case::Skip(why) => assert!(
+            why.contains("SHADER_F64") && why.contains("ANGLE (gl)"),
+            "{why}"
+        ),
+        Case::Run => panic!("f64 would run without SHADER_F64"),
+    }
+    // The library refuses f64 there by the same rule.
+    assert_eq!(
+        none.require(Precision::F64, "x"),
+        Err(GpuError::NoShaderF64 {
+            adapter: "x".into()
+        })
+    );
+    assert!(none.features().is_empty());
+    assert!(f64.features().contains(wgpu::Features::SHADER_F64));
+}
+
+#[test]
+fn adapter_choice_follows_the_request() {
+    use wgpu::DeviceType::{Cpu, DiscreteGpu, IntegratedGpu};
+    let c = |name: &str, device_type, shader_f64| Candidate {
+        name: name.into(),
+        device_type,
+        caps: Capabilities {
+            shader_f64,
+            timestamps: false,
+        },
+    };
+    let cands = [
+        c("llvmpipe (LLVM 15)", Cpu, true),
+        c("Intel UHD 620", IntegratedGpu, false),
+        c("RTX 4090", DiscreteGpu, false),
+    ];
+    let req = |hardware_only, precision| AdapterRequest {
+        hardware_only,
+        precision,
+    };
+    let choose = |name: Option<&str>, r| adapter::choose(&cands, name, r, None);
+    assert_eq!(choose(None, req(false, Precision::F32)), Ok(2));
+    assert_eq!(choose(None, req(true, Precision::F32)), Ok(2));
+    // f64: the best adapter that has it, software included unless excluded.
+    assert_eq!(choose(None, req(false, Precision::F64)), Ok(0));
+    assert_eq!(
+        choose(None, req(true, Precision::F64)),
+        Err(GpuError::NoShaderF64 {
+            adapter: "RTX 4090".into()
+        })
+    );
+    assert_eq!(choose(Some("INTEL"), req(false, Precision::F32)), Ok(1));
+    // The only name match is a software adapter, which hardware_only leaves out.
+    assert!(matches!(
+        choose(Some("pipe"), req(true, Precision::F32)),
+        Err(GpuError::NoAdapter {
+            hardware_only: true,
+            ..
+        })
+    ));
+    let e = choose(Some("radeon"), req(false, Precision::F32))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("WGPU_ADAPTER_NAME=\"radeon\"") && e.contains("RTX 4090"),
+        "{e}"
+    );
+    let soft = [c("llvmpipe", Cpu, true)];
+    let e = adapter::choose(&soft, None, req(true, Precision::F32), None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no hardware") && e.contains("llvmpipe"), "{e}");
+    let e = adapter::choose(&[], None, req(false, Precision::F32), Some("gl"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("WGPU_BACKEND=\"gl\"") && e.contains("lavapipe"),
+        "{e}"
+    );
+}
+
+#[test]
+fn wgpu_backend_values_are_parsed_and_unknown_ones_refused() {
+    use wgpu::Backends;
+    assert_eq!(adapter::parse_backends("vulkan"), Ok(Backends::VULKAN));
+    assert_eq!(
+        adapter::parse_backends(" Vulkan, gl "),
+        Ok(Backends::VULKAN | Backends::GL)
+    );
+    assert_eq!(adapter::parse_backends("vk,"), Ok(Backends::VULKAN));
+    for (value, unknown) in [("bogus", "bogus"), ("vulkan,bogus", "bogus"), (",", ",")] {
+        let e = adapter::parse_backends(value).unwrap_err();
+        assert_eq!(
+            e,
+            GpuError::UnknownBackend {
+                value: value.into(),
+                unknown: unknown.into()
+            }
+        );
+        let m = e.to_string();
+        assert!(m.contains(&format!("WGPU_BACKEND={value:?}")), "{m}");
+    }
+}
+
+#[test]
+fn gpu_errors_name_parameters_not_flags() {
+    let s = String::from;
+    let errors = [
+        GpuError::UnknownBackend {
+            value: s("x"),
+            unknown: s("x"),
+        },
+        GpuError::NoAdapter {
+            backends: Some(s("vulkan")),
+            wanted_name: Some(s("y")),
+            hardware_only: true,
+            found: vec![s("z")],
+        },
+        GpuError::NoShaderF64 { adapter: s("a") },
+        GpuError::RequestDevice {
+            adapter: s("a"),
+            reason: s("r"),
+        },
+        GpuError::Pipeline {
+            adapter: s("a"),
+            reason: s("r"),
+        },
+        GpuError::BindingTooLarge {
+            what: s("w"),
+            bytes: 2,
+            limit_bytes: 1,
+        },
+        GpuError::Upload { bytes: 1 },
+        GpuError::Readback { reason: s("r") },
+        GpuError::NotRepresentable {
+            mode: 1,
+            pole: s("p"),
+            residue: s("r"),
+        },
+        GpuError::F32Only {
+            operation: "group sums",
+        },
+    ];
+    for e in errors {
+        let m = Error::Gpu(e).to_string();
+        assert!(!m.contains("--"), "{m}");
+        assert!(m.starts_with("gpu: "), "{m}");
+    }
+}
+
+#[test]
+fn runtime_dir_check_matches_what_the_loader_accepts() {
+    use std::ffi::OsStr;
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("f");
+    std::fs::write(&file, "").unwrap();
+    assert!(adapter::runtime_dir_is_valid(Some(tmp.path().as_os_str())));
+    for bad in [
+        None,
+        Some(OsStr::new("")),
+        Some(OsStr::new("relative/dir")),
+        Some(file.as_os_str()),
+    ] {
+        assert!(!adapter::runtime_dir_is_valid(bad), "{bad:?}");
+    }
+    assert!(!adapter::runtime_dir_is_valid(Some(OsStr::new(
+        "/nonexistent/tiresweep"
+    ))));
+}
+
+fn tiresweep_cmd(backend: &str, out: &std::path::Path) -> std::process::Command {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"));
+    c.args(["sweep", "--backend", backend, "--quiet", "--out"])
+        .arg(out)
+        .args(["--bins", "8", "--m-max", "10", "--n-max", "2"]);
+    c
+}
+
+#[test]
+fn a_bogus_wgpu_backend_is_an_error_naming_the_variable_and_its_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x");
+    for backend in ["gpu", "auto"] {
+        let o = tiresweep_cmd(backend, &out)
+            .env("WGPU_BACKEND", "bogus")
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "--backend {backend}: {e}");
+        assert!(
+            e.contains("WGPU_BACKEND=\"bogus\""),
+            "--backend {backend}: {e}"
+        );
+        assert_eq!(e.matches("not recognised").count(), 1, "{e}");
+        assert!(!out.exists());
+    }
+}
+
+#[test]
+fn probing_for_a_gpu_prints_nothing_without_a_valid_xdg_runtime_dir() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |backend: &str, xdg: Option<&str>| {
+        let out = dir
+            .path()
+            .join(format!("{backend}-{}", xdg.unwrap_or("unset").len()));
+        let mut c = tiresweep_cmd(backend, &out);
+        match xdg {
+            None => c.env_remove("XDG_RUNTIME_DIR"),
+            Some(v) => c.env("XDG_RUNTIME_DIR", v),
+        };
+        let o = c.output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(
+            o.status.success(),
+            "--backend {backend}, XDG_RUNTIME_DIR {xdg:?}: {e}"
+        );
+        assert_eq!(e, "", "--backend {backend}, XDG_RUNTIME_DIR {xdg:?}");
+    };
+    let cases = [
+        None,
+        Some(""),
+        Some("relative/dir"),
+        Some("/nonexistent/tiresweep"),
+    ];
+    // auto probes for an adapter whatever it finds, then may take the CPU.
+    for xdg in cases {
+        run("auto", xdg);
+    }
+    with_gpu("probing_for_a_gpu_prints_nothing (--backend gpu)", |_| {
+        for xdg in cases {
+            run("gpu", xdg);
         }
     });
 }

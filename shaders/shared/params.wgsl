@@ -7,7 +7,7 @@ struct Params {
     n_modes: u32,
     // Bins in this bin batch.
     n_bins: u32,
-    // Modes one invocation sums (modal_sum*).
+    // Modes one invocation sums for its bins (modal_sum*).
     modes_per_chunk: u32,
     // Chunks (modal_sum*, reduce*) or groups (group_sum) of this dispatch.
     n_chunks: u32,
@@ -16,7 +16,8 @@ struct Params {
     guard: f32,
     // reduce*: add onto the accumulator (1) or start afresh (0).
     accumulate: u32,
-    // group_sum: first entry of this dispatch's offsets.
+    // group_sum: index, in the bound offsets window, of this dispatch's
+    // first entry.
     group_base: u32,
     pad1: u32,
 }

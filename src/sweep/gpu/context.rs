@@ -1,25 +1,20 @@
-//! The wgpu context: adapter, device, queue, pipelines and buffers, created
-//! once and reused across dispatches and calls.
+//! The dispatch drivers: the modal sum ([`GpuContext::evaluate`]), the
+//! unchunked baseline and grouped sums, on a [`Device`] with its compiled
+//! kernel families. A driver packs through its family's format, cuts by the
+//! plan, checks the plan's host memory against the budget before any
+//! buffer exists, and never branches on precision.
 
-use super::layout::{shader, Params, BINS_PER_INVOCATION, WORKGROUP};
+use super::adapter::{self, AdapterRequest, Capabilities};
+use super::device::Device;
+use super::error::GpuError;
+use super::family::{Family, Precision, F32};
+use super::layout::{Params, WORKGROUP};
 use super::pack::{self, Scale};
 use super::plan::{GroupPlan, Limits, Plan};
-use super::twin::{SIZES_F32, SIZES_F64};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::modal::ModalSet;
 use num_complex::Complex64;
-use std::borrow::Cow;
 use std::time::Instant;
-
-/// Arithmetic of the GPU kernels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum Precision {
-    /// f32 with compensated summation and split poles.
-    #[default]
-    F32,
-    /// f64 (needs the adapter's SHADER_F64), + − × ÷ only.
-    F64,
-}
 
 /// What one evaluation cost.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -49,6 +44,11 @@ pub struct Options {
     pub max_binding: Option<u64>,
     /// Read GPU timestamps around every pass.
     pub timestamps: bool,
+    /// Host memory one call may allocate (device buffers where they live in
+    /// host memory, upload staging, readback, results), bytes; `None`:
+    /// unlimited. A call that would need more is refused before it
+    /// allocates anything.
+    pub host_budget_bytes: Option<u128>,
 }
 
 impl Default for Options {
@@ -58,182 +58,94 @@ impl Default for Options {
             modes_per_chunk: DEFAULT_MODES_PER_CHUNK,
             max_binding: None,
             timestamps: false,
+            host_budget_bytes: None,
         }
     }
 }
 
-struct Cached {
-    buffer: wgpu::Buffer,
-    size: u64,
-}
-
-struct Pipelines {
+/// One family's compiled kernels.
+#[derive(Clone)]
+struct Kernels {
+    family: &'static Family,
     sum: wgpu::ComputePipeline,
     reduce: wgpu::ComputePipeline,
 }
 
-/// Device, queue, pipelines and reusable buffers.
+/// A device with every kernel compiled.
 pub struct GpuContext {
-    device: wgpu::Device,
-    queue: wgpu::Queue,
-    info: wgpu::AdapterInfo,
-    limits: wgpu::Limits,
-    f32: Pipelines,
-    f64: Option<Pipelines>,
+    dev: Device,
+    f32: Kernels,
+    f64: Option<Kernels>,
     naive: wgpu::ComputePipeline,
     group: wgpu::ComputePipeline,
-    timestamps: Option<(wgpu::QuerySet, f64)>,
-    params: wgpu::Buffer,
-    buffers: std::collections::HashMap<&'static str, Cached>,
-    mode_buffers: Vec<(Cached, Cached)>,
-}
-
-fn device_type_name(t: wgpu::DeviceType) -> &'static str {
-    match t {
-        wgpu::DeviceType::DiscreteGpu => "discrete GPU",
-        wgpu::DeviceType::IntegratedGpu => "integrated GPU",
-        wgpu::DeviceType::VirtualGpu => "virtual GPU",
-        wgpu::DeviceType::Cpu => "CPU (software)",
-        wgpu::DeviceType::Other => "other",
-    }
-}
-
-fn rank(t: wgpu::DeviceType) -> u8 {
-    match t {
-        wgpu::DeviceType::DiscreteGpu => 0,
-        wgpu::DeviceType::IntegratedGpu => 1,
-        wgpu::DeviceType::VirtualGpu => 2,
-        wgpu::DeviceType::Cpu => 3,
-        wgpu::DeviceType::Other => 4,
-    }
-}
-
-/// Picks an adapter: the one whose name contains `WGPU_ADAPTER_NAME`
-/// (case-insensitive) when that is set, otherwise the best by device type
-/// (discrete, integrated, virtual, CPU). Backends follow `WGPU_BACKEND`.
-fn pick_adapter() -> Result<wgpu::Adapter> {
-    let instance =
-        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-    let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::all());
-    let mut adapters = pollster::block_on(instance.enumerate_adapters(backends));
-    if let Ok(want) = std::env::var("WGPU_ADAPTER_NAME") {
-        let want_l = want.to_lowercase();
-        let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
-        return adapters
-            .into_iter()
-            .find(|a| a.get_info().name.to_lowercase().contains(&want_l))
-            .ok_or_else(|| {
-                Error::Gpu(format!(
-                    "no adapter matches WGPU_ADAPTER_NAME={want:?}; available: {names:?}"
-                ))
-            });
-    }
-    adapters.sort_by_key(|a| rank(a.get_info().device_type));
-    adapters.into_iter().next().ok_or_else(|| {
-        Error::Gpu("no GPU adapter found (install a Vulkan driver, or Mesa's lavapipe for a software one; see README)".into())
-    })
 }
 
 impl GpuContext {
-    /// Acquires an adapter and a device, compiles every pipeline.
+    /// Any adapter (the best by device type, or the one `WGPU_ADAPTER_NAME`
+    /// names), on the backends of `WGPU_BACKEND`.
     pub fn new() -> Result<Self> {
-        let adapter = pick_adapter()?;
-        Self::from_adapter(adapter)
+        Self::open(AdapterRequest::default())
+    }
+
+    /// The adapter that meets `req` ([`adapter::choose`]).
+    pub fn open(req: AdapterRequest) -> Result<Self> {
+        Self::from_adapter(adapter::pick(req)?)
     }
 
     /// Builds the context on a given adapter.
     pub fn from_adapter(adapter: wgpu::Adapter) -> Result<Self> {
-        let info = adapter.get_info();
-        let features =
-            adapter.features() & (wgpu::Features::SHADER_F64 | wgpu::Features::TIMESTAMP_QUERY);
-        let limits = adapter.limits();
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("tiresweep"),
-            required_features: features,
-            required_limits: limits.clone(),
-            ..Default::default()
-        }))
-        .map_err(|e| Error::Gpu(format!("cannot open device on {}: {e}", info.name)))?;
-        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let pipeline = |name: &'static str| -> wgpu::ComputePipeline {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(name),
-                source: wgpu::ShaderSource::Wgsl(Cow::Owned(shader(name))),
-            });
-            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(name),
-                layout: None,
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                cache: None,
+        let dev = Device::open(&adapter)?;
+        let kernels = |dev: &Device, family: &'static Family| -> Result<Kernels> {
+            let p = dev.pipelines(&[family.sum_shader, family.reduce_shader])?;
+            let [sum, reduce] = <[_; 2]>::try_from(p).expect("two pipelines");
+            Ok(Kernels {
+                family,
+                sum,
+                reduce,
             })
         };
-        let f32 = Pipelines {
-            sum: pipeline("modal_sum"),
-            reduce: pipeline("reduce"),
+        let f32 = kernels(&dev, &F32)?;
+        let f64 = match dev.caps().shader_f64 {
+            true => Some(kernels(&dev, Precision::F64.family())?),
+            false => None,
         };
-        let naive = pipeline("naive_sum");
-        let group = pipeline("group_sum");
-        let f64 = features
-            .contains(wgpu::Features::SHADER_F64)
-            .then(|| Pipelines {
-                sum: pipeline("modal_sum_f64"),
-                reduce: pipeline("reduce_f64"),
-            });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(Error::Gpu(format!("pipeline creation failed: {e}")));
-        }
-        let timestamps = features.contains(wgpu::Features::TIMESTAMP_QUERY).then(|| {
-            let set = device.create_query_set(&wgpu::QuerySetDescriptor {
-                label: Some("timestamps"),
-                ty: wgpu::QueryType::Timestamp,
-                count: 2,
-            });
-            (set, queue.get_timestamp_period() as f64 * 1e-9)
-        });
-        let params = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("params"),
-            size: std::mem::size_of::<Params>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let [naive, group] =
+            <[_; 2]>::try_from(dev.pipelines(&["naive_sum", "group_sum"])?).expect("two pipelines");
         Ok(Self {
-            device,
-            queue,
-            info,
-            limits,
+            dev,
             f32,
             f64,
             naive,
             group,
-            timestamps,
-            params,
-            buffers: Default::default(),
-            mode_buffers: Vec::new(),
         })
     }
 
-    /// `name (backend, device type)` of the adapter.
+    /// `name (backend, device type, driver)` of the adapter.
     pub fn describe(&self) -> String {
+        let info = self.dev.info();
         format!(
             "{} ({:?}, {}, driver {} {})",
-            self.info.name,
-            self.info.backend,
-            device_type_name(self.info.device_type),
-            self.info.driver,
-            self.info.driver_info
+            info.name,
+            info.backend,
+            adapter::device_type_name(info.device_type),
+            info.driver,
+            info.driver_info
         )
     }
 
     /// Adapter information.
     pub fn info(&self) -> &wgpu::AdapterInfo {
-        &self.info
+        self.dev.info()
+    }
+
+    /// What the adapter offers.
+    pub fn capabilities(&self) -> Capabilities {
+        self.dev.caps()
     }
 
     /// True on a software adapter (lavapipe, SwiftShader, llvmpipe).
     pub fn is_software(&self) -> bool {
-        self.info.device_type == wgpu::DeviceType::Cpu
+        self.dev.info().device_type == wgpu::DeviceType::Cpu
     }
 
     /// True when the f64 kernels are available.
@@ -243,146 +155,108 @@ impl GpuContext {
 
     /// True when GPU timestamps can be read.
     pub fn has_timestamps(&self) -> bool {
-        self.timestamps.is_some()
+        self.dev.has_timestamps()
     }
 
     /// The limits the batch plan must respect.
     pub fn plan_limits(&self, max_binding: Option<u64>) -> Limits {
-        let device_max = self
-            .limits
-            .max_storage_buffer_binding_size
-            .min(self.limits.max_buffer_size);
-        Limits {
-            max_binding: max_binding.map_or(device_max, |m| m.min(device_max)),
-            max_groups: self.limits.max_compute_workgroups_per_dimension as u64,
-        }
+        self.dev.plan_limits(max_binding)
     }
 
-    /// A bind group for `pipeline`'s group 0: binding i is `buffers[i]`.
-    fn bind(
-        &self,
-        pipeline: &wgpu::ComputePipeline,
-        label: &str,
-        buffers: &[&wgpu::Buffer],
-    ) -> wgpu::BindGroup {
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
-            .iter()
-            .enumerate()
-            .map(|(i, b)| wgpu::BindGroupEntry {
-                binding: i as u32,
-                resource: b.as_entire_binding(),
-            })
-            .collect();
-        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(label),
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &entries,
+    /// The cut [`GpuContext::evaluate`] runs for `n_modes × n_bins` with
+    /// `opts` (precision, chunk length, binding cap).
+    pub fn plan(&self, n_modes: usize, n_bins: usize, opts: Options) -> Plan {
+        Plan::new(
+            n_modes,
+            n_bins,
+            opts.modes_per_chunk,
+            self.plan_limits(opts.max_binding),
+            opts.precision.family().format.sizes,
+        )
+    }
+
+    /// The cut [`GpuContext::group_sums_with`] runs for `offsets` over
+    /// `n_bins` with `opts` (binding cap).
+    pub fn group_plan(&self, offsets: &[usize], n_bins: usize, opts: Options) -> GroupPlan {
+        GroupPlan::new(
+            offsets,
+            n_bins,
+            self.plan_limits(opts.max_binding),
+            F32.format.sizes,
+        )
+    }
+
+    /// Whether this adapter's buffers live in host memory (they count
+    /// against [`Options::host_budget_bytes`]).
+    pub fn unified_memory(&self) -> bool {
+        self.dev.unified_memory()
+    }
+
+    /// `Ok` when kernels of `precision` run here.
+    pub fn require(&self, precision: Precision) -> Result<()> {
+        Ok(self.capabilities().require(precision, &self.info().name)?)
+    }
+
+    fn kernels(&self, precision: Precision) -> Result<Kernels> {
+        self.require(precision)?;
+        Ok(match precision {
+            Precision::F32 => self.f32.clone(),
+            Precision::F64 => self
+                .f64
+                .clone()
+                .expect("compiled where SHADER_F64 is offered"),
         })
     }
 
-    fn buffer(&mut self, name: &'static str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
-        let size = size.max(16).next_multiple_of(16);
-        if let Some(c) = self.buffers.get(name) {
-            if c.size >= size {
-                return c.buffer.clone();
-            }
-        }
-        let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(name),
-            size,
-            usage,
-            mapped_at_creation: false,
-        });
-        self.buffers.insert(
-            name,
-            Cached {
-                buffer: buffer.clone(),
-                size,
-            },
-        );
-        buffer
-    }
-
-    fn mode_buffer(
+    /// Uploads the modes of every batch; one list of buffers (the format's
+    /// parts) per batch.
+    fn upload_modes(
         &mut self,
-        index: usize,
-        main_bytes: &[u8],
-        lo_bytes: &[u8],
-    ) -> (wgpu::Buffer, wgpu::Buffer) {
-        let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
-        let make = |device: &wgpu::Device, size: u64, label: &str| Cached {
-            buffer: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: size.max(16).next_multiple_of(16),
-                usage,
-                mapped_at_creation: false,
-            }),
-            size: size.max(16).next_multiple_of(16),
-        };
-        while self.mode_buffers.len() <= index {
-            self.mode_buffers.push((
-                make(&self.device, 16, "modes"),
-                make(&self.device, 16, "modes_lo"),
-            ));
+        format: &pack::Format,
+        set: &ModalSet,
+        batches: &[std::ops::Range<usize>],
+        scale: &Scale,
+    ) -> Result<Vec<Vec<wgpu::Buffer>>> {
+        let sizes = format.sizes;
+        let elem: Vec<u64> = [sizes.mode, sizes.mode_lo]
+            .into_iter()
+            .filter(|&e| e > 0)
+            .collect();
+        let mut out = Vec::with_capacity(batches.len());
+        for (i, m) in batches.iter().enumerate() {
+            let n = m.len();
+            let bytes: Vec<u64> = elem.iter().map(|e| e * n as u64).collect();
+            let bufs = self.dev.mode_buffers(i, batches.len(), &bytes);
+            self.dev.upload(&bufs, &elem, n, |r, parts| {
+                let (main, lo) = match parts {
+                    [main, lo] => (&mut **main, &mut **lo),
+                    [main] => (&mut **main, &mut [] as &mut [u8]),
+                    _ => unreachable!("one or two parts"),
+                };
+                (format.pack_modes)(set, m.start + r.start..m.start + r.end, scale, main, lo)
+            })?;
+            out.push(bufs);
         }
-        let (main, lo) = &mut self.mode_buffers[index];
-        if main.size < main_bytes.len() as u64 {
-            *main = make(&self.device, main_bytes.len() as u64, "modes");
-        }
-        if lo.size < lo_bytes.len() as u64 {
-            *lo = make(&self.device, lo_bytes.len() as u64, "modes_lo");
-        }
-        self.queue.write_buffer(&main.buffer, 0, main_bytes);
-        if !lo_bytes.is_empty() {
-            self.queue.write_buffer(&lo.buffer, 0, lo_bytes);
-        }
-        (main.buffer.clone(), lo.buffer.clone())
+        Ok(out)
     }
 
-    fn read_back(&mut self, src: &wgpu::Buffer, bytes: u64) -> Result<Vec<u8>> {
-        let staging = self.buffer(
-            "staging",
-            bytes,
-            wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        );
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        enc.copy_buffer_to_buffer(src, 0, &staging, 0, bytes);
-        self.queue.submit([enc.finish()]);
-        let slice = staging.slice(0..bytes);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| Error::Gpu(format!("device poll failed: {e}")))?;
-        rx.recv()
-            .map_err(|e| Error::Gpu(format!("readback lost: {e}")))?
-            .map_err(|e| Error::Gpu(format!("readback failed: {e}")))?;
-        let data = slice
-            .get_mapped_range()
-            .map_err(|e| Error::Gpu(format!("cannot map readback buffer: {e:?}")))?
-            .to_vec();
-        staging.unmap();
-        Ok(data)
-    }
-
-    fn pass_time(&mut self) -> Result<f64> {
-        let Some((set, period)) = &self.timestamps else {
-            return Ok(0.0);
-        };
-        let (set, period) = (set.clone(), *period);
-        let resolve = self.buffer(
-            "timestamps",
-            16,
-            wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-        );
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        enc.resolve_query_set(&set, 0..2, &resolve, 0);
-        self.queue.submit([enc.finish()]);
-        let raw = self.read_back(&resolve, 16)?;
-        let t: &[u64] = bytemuck::cast_slice(&raw);
-        Ok(t[1].saturating_sub(t[0]) as f64 * period)
+    /// Uploads `ŵ²` of `w` into `buf` in `format`.
+    fn upload_omega2(
+        &self,
+        format: &pack::Format,
+        buf: &wgpu::Buffer,
+        w: &[f64],
+        scale: &Scale,
+    ) -> Result<()> {
+        self.dev.upload(
+            std::slice::from_ref(buf),
+            &[format.sizes.omega2],
+            w.len(),
+            |r, parts| {
+                (format.pack_omega2)(&w[r], scale, parts[0]);
+                Ok(())
+            },
+        )
     }
 
     /// `Y(ω)` in m/(N s) for every bin, on the GPU.
@@ -394,141 +268,81 @@ impl GpuContext {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<(Vec<Complex64>, Timing)> {
         let t0 = Instant::now();
-        let f64_mode = opts.precision == Precision::F64;
-        if f64_mode && self.f64.is_none() {
-            return Err(Error::Gpu(format!(
-                "--precision f64 needs SHADER_F64, which adapter {} does not offer",
-                self.info.name
-            )));
-        }
-        let sizes = if f64_mode { SIZES_F64 } else { SIZES_F32 };
-        let plan = Plan::new(
-            set.len(),
-            omegas.len(),
-            opts.modes_per_chunk,
-            self.plan_limits(opts.max_binding),
-            sizes,
-        );
+        let k = self.kernels(opts.precision)?;
+        let (family, format) = (k.family, k.family.format);
+        let plan = self.plan(set.len(), omegas.len(), opts);
+        plan.host_bytes(format.sizes, self.unified_memory()).check(
+            opts.host_budget_bytes,
+            &format!(
+                "the GPU {} evaluation of {} modes x {} bins",
+                family.precision.name(),
+                set.len(),
+                omegas.len()
+            ),
+        )?;
         let scale = Scale::new(set, omegas);
-        let timing_on = opts.timestamps && self.timestamps.is_some();
+        let timed = opts.timestamps && self.has_timestamps();
         let mut kernel_s = 0.0;
         let mut invocations = 0;
 
-        // Modes go up once per call, one buffer per mode batch.
-        let mut mode_bufs = Vec::new();
-        for (i, m) in plan.mode_batches.iter().enumerate() {
-            let bufs = if f64_mode {
-                let modes = pack::modes_f64(set, m.clone(), &scale);
-                self.mode_buffer(i, bytemuck::cast_slice(&modes), &[])
-            } else {
-                let (hi, lo) = pack::modes_f32(set, m.clone(), &scale)?;
-                self.mode_buffer(i, bytemuck::cast_slice(&hi), bytemuck::cast_slice(&lo))
-            };
-            mode_bufs.push(bufs);
-        }
-        let max_bins = plan.bin_batches.iter().map(|b| b.len()).max().unwrap_or(0) as u64;
-        let max_chunks = plan
-            .mode_batches
-            .iter()
-            .map(|m| plan.chunks(m.len()))
-            .max()
-            .unwrap_or(1);
-        let storage = wgpu::BufferUsages::STORAGE
-            | wgpu::BufferUsages::COPY_DST
-            | wgpu::BufferUsages::COPY_SRC;
-        let omega_buf = self.buffer("omega2", max_bins * 8, storage);
-        let partials = self.buffer("partials", max_bins * max_chunks * sizes.partial, storage);
-        let acc = self.buffer("acc", max_bins * sizes.acc, storage);
-        let pipes = if f64_mode {
-            self.f64.as_ref().unwrap()
-        } else {
-            &self.f32
-        };
-        let (sum_pipe, reduce_pipe) = (pipes.sum.clone(), pipes.reduce.clone());
+        // Modes go up once per call, one set of buffers per mode batch.
+        let mode_bufs = self.upload_modes(format, set, &plan.mode_batches, &scale)?;
+        let bins = plan.max_bins();
+        let omega_buf = self.dev.storage("omega2", bins * format.sizes.omega2);
+        let partials = self
+            .dev
+            .storage("partials", bins * plan.max_chunks() * format.sizes.partial);
+        let acc = self.dev.storage("acc", bins * format.sizes.acc);
+        let params = self.dev.params().clone();
         let sum_groups: Vec<wgpu::BindGroup> = mode_bufs
             .iter()
-            .map(|(main, lo)| {
-                if f64_mode {
-                    self.bind(
-                        &sum_pipe,
-                        "modal_sum_f64",
-                        &[&self.params, main, &omega_buf, &partials],
-                    )
-                } else {
-                    self.bind(
-                        &sum_pipe,
-                        "modal_sum",
-                        &[&self.params, main, lo, &omega_buf, &partials],
-                    )
-                }
+            .map(|modes| {
+                let mut b = vec![(&params, None)];
+                b.extend(modes.iter().map(|m| (m, None)));
+                b.extend([(&omega_buf, None), (&partials, None)]);
+                self.dev.bind(&k.sum, family.sum_shader, &b)
             })
             .collect();
-        let reduce_group = self.bind(&reduce_pipe, "reduce", &[&self.params, &partials, &acc]);
+        let reduce_group = self.dev.bind(
+            &k.reduce,
+            family.reduce_shader,
+            &[(&params, None), (&partials, None), (&acc, None)],
+        );
 
         let mut out = Vec::with_capacity(omegas.len());
         for bins in &plan.bin_batches {
             let w = &omegas[bins.clone()];
-            if f64_mode {
-                self.queue.write_buffer(
-                    &omega_buf,
-                    0,
-                    bytemuck::cast_slice(&pack::omega2_f64(w, &scale)),
-                );
-            } else {
-                self.queue.write_buffer(
-                    &omega_buf,
-                    0,
-                    bytemuck::cast_slice(&pack::omega2_f32(w, &scale)),
-                );
-            }
-            let groups_x = (bins.len() as u64).div_ceil(WORKGROUP as u64) as u32;
-            let sum_groups_x =
-                (bins.len() as u64).div_ceil(WORKGROUP as u64 * BINS_PER_INVOCATION as u64) as u32;
+            self.upload_omega2(format, &omega_buf, w, &scale)?;
             for (i, sum_group) in sum_groups.iter().enumerate() {
-                let params = plan.params(i, bins.len());
-                invocations += sum_groups_x as u64 * WORKGROUP as u64 * params.n_chunks as u64;
-                self.queue
-                    .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
-                let mut enc = self.device.create_command_encoder(&Default::default());
-                {
-                    let ts = if timing_on {
-                        self.timestamps
-                            .as_ref()
-                            .map(|(set, _)| wgpu::ComputePassTimestampWrites {
-                                query_set: set,
-                                beginning_of_pass_write_index: Some(0),
-                                end_of_pass_write_index: Some(1),
-                            })
-                    } else {
-                        None
-                    };
-                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                        label: Some("modal sum"),
-                        timestamp_writes: ts,
-                    });
-                    pass.set_pipeline(&sum_pipe);
-                    pass.set_bind_group(0, sum_group, &[]);
-                    pass.dispatch_workgroups(sum_groups_x, params.n_chunks, 1);
-                    pass.set_pipeline(&reduce_pipe);
-                    pass.set_bind_group(0, &reduce_group, &[]);
-                    pass.dispatch_workgroups(groups_x, 1, 1);
-                }
-                self.queue.submit([enc.finish()]);
-                if timing_on {
-                    kernel_s += self.pass_time()?;
-                }
+                let p = plan.params(i, w.len());
+                invocations += family.invocations(w.len(), p.n_chunks);
+                self.dev.write_params(&p);
+                kernel_s += self.dev.run_pass(
+                    "modal sum",
+                    timed,
+                    &[
+                        (
+                            &k.sum,
+                            sum_group,
+                            [family.sum_groups(w.len()), p.n_chunks, 1],
+                        ),
+                        (
+                            &k.reduce,
+                            &reduce_group,
+                            [family.reduce_groups(w.len()), 1, 1],
+                        ),
+                    ],
+                )?;
             }
-            let raw = self.read_back(&acc, bins.len() as u64 * sizes.acc)?;
-            if f64_mode {
-                out.extend(pack::unpack_f64(bytemuck::cast_slice(&raw), w, &scale));
-            } else {
-                out.extend(pack::unpack_f32(bytemuck::cast_slice(&raw), w, &scale));
-            }
-            progress(bins.len() as u64);
+            self.dev
+                .read_back(&acc, w.len() as u64 * format.sizes.acc, |raw| {
+                    (format.unpack)(raw, w, &scale, &mut out)
+                })?;
+            progress(w.len() as u64);
         }
         let timing = Timing {
             wall_s: t0.elapsed().as_secs_f64(),
-            kernel_s: timing_on.then_some(kernel_s),
+            kernel_s: timed.then_some(kernel_s),
             invocations,
         };
         Ok((out, timing))
@@ -544,56 +358,60 @@ impl GpuContext {
         omegas: &[f64],
     ) -> Result<(Vec<Complex64>, Timing)> {
         let t0 = Instant::now();
+        let format = F32.format;
         let limits = self.plan_limits(None);
-        if set.len() as u64 * 16 > limits.max_binding {
-            return Err(Error::Gpu("naive kernel: modes exceed one binding".into()));
+        let bytes = set.len() as u64 * format.sizes.mode;
+        if bytes > limits.max_binding {
+            return Err(GpuError::BindingTooLarge {
+                what: format!("the unchunked kernel's buffer of {} modes", set.len()),
+                bytes,
+                limit_bytes: limits.max_binding,
+            }
+            .into());
         }
         let scale = Scale::new(set, omegas);
-        let (hi, lo) = pack::modes_f32(set, 0..set.len(), &scale)?;
-        let (main, lo_buf) =
-            self.mode_buffer(0, bytemuck::cast_slice(&hi), bytemuck::cast_slice(&lo));
+        #[allow(clippy::single_range_in_vec_init)]
+        let modes = self
+            .upload_modes(format, set, &[0..set.len()], &scale)?
+            .remove(0);
         let max_bins = (limits.max_groups * WORKGROUP as u64).min(limits.max_binding / 8) as usize;
-        let storage = wgpu::BufferUsages::STORAGE
-            | wgpu::BufferUsages::COPY_DST
-            | wgpu::BufferUsages::COPY_SRC;
         let n = omegas.len().min(max_bins) as u64;
-        let omega_buf = self.buffer("omega2", n * 8, storage);
-        let out_buf = self.buffer("naive_out", n * 8, storage);
-        let group = self.bind(
+        let omega_buf = self.dev.storage("omega2", n * format.sizes.omega2);
+        let out_buf = self.dev.storage("naive_out", n * 8);
+        let params = self.dev.params().clone();
+        let group = self.dev.bind(
             &self.naive,
             "naive_sum",
-            &[&self.params, &main, &lo_buf, &omega_buf, &out_buf],
+            &[
+                (&params, None),
+                (&modes[0], None),
+                (&modes[1], None),
+                (&omega_buf, None),
+                (&out_buf, None),
+            ],
         );
+        let naive = self.naive.clone();
         let mut out = Vec::with_capacity(omegas.len());
         let mut invocations = 0;
         for w in omegas.chunks(max_bins) {
-            self.queue.write_buffer(
-                &omega_buf,
-                0,
-                bytemuck::cast_slice(&pack::omega2_f32(w, &scale)),
-            );
-            let params = Params {
+            self.upload_omega2(format, &omega_buf, w, &scale)?;
+            self.dev.write_params(&Params {
                 n_modes: set.len() as u32,
                 n_bins: w.len() as u32,
                 guard: 1.0,
                 ..Params::default()
-            };
-            self.queue
-                .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+            });
             let groups = (w.len() as u64).div_ceil(WORKGROUP as u64) as u32;
             invocations += groups as u64 * WORKGROUP as u64;
-            let mut enc = self.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = enc.begin_compute_pass(&Default::default());
-                pass.set_pipeline(&self.naive);
-                pass.set_bind_group(0, &group, &[]);
-                pass.dispatch_workgroups(groups, 1, 1);
-            }
-            self.queue.submit([enc.finish()]);
-            let raw = self.read_back(&out_buf, w.len() as u64 * 8)?;
-            let sums: &[[f32; 2]] = bytemuck::cast_slice(&raw);
-            let acc: Vec<[f32; 4]> = sums.iter().map(|s| [s[0], s[1], 0.0, 0.0]).collect();
-            out.extend(pack::unpack_f32(&acc, w, &scale));
+            self.dev
+                .run_pass("naive sum", false, &[(&naive, &group, [groups, 1, 1])])?;
+            self.dev.read_back(&out_buf, w.len() as u64 * 8, |raw| {
+                out.extend(
+                    raw.chunks_exact(8)
+                        .zip(w)
+                        .map(|(s, &wb)| Complex64::new(0.0, wb) * pack::group_sum_f32(s, &scale)),
+                )
+            })?;
         }
         Ok((
             out,
@@ -605,9 +423,7 @@ impl GpuContext {
         ))
     }
 
-    /// Grouped sums `Σ_{r in group g} R_r / (Λ_r − ω²)` (no `iω`) on the GPU
-    /// (`group_sum.wgsl`, f32); groups `offsets[g]..offsets[g + 1]`, output
-    /// `[bin * n_groups + g]` in f64.
+    /// [`GpuContext::group_sums_with`] with the default [`Options`].
     pub fn group_sums(
         &mut self,
         set: &ModalSet,
@@ -615,79 +431,109 @@ impl GpuContext {
         omegas: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<Complex64>> {
+        self.group_sums_with(set, offsets, omegas, Options::default(), progress)
+    }
+
+    /// Grouped sums `Σ_{r in group g} R_r / (Λ_r − ω²)` (no `iω`) on the GPU
+    /// (`group_sum.wgsl`, f32 only); groups `offsets[g]..offsets[g + 1]`,
+    /// output `[bin * n_groups + g]` in f64. `opts.max_binding` and
+    /// `opts.host_budget_bytes` apply; `modes_per_chunk` and `timestamps`
+    /// do not.
+    pub fn group_sums_with(
+        &mut self,
+        set: &ModalSet,
+        offsets: &[usize],
+        omegas: &[f64],
+        opts: Options,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<Complex64>> {
+        if opts.precision != Precision::F32 {
+            return Err(GpuError::F32Only {
+                operation: "group sums (maps, truncation studies)",
+            }
+            .into());
+        }
+        let format = F32.format;
         let n_groups = offsets.len().saturating_sub(1);
-        let mut out = vec![Complex64::new(0.0, 0.0); omegas.len() * n_groups];
         if n_groups == 0 || omegas.is_empty() {
-            return Ok(out);
+            return Ok(vec![Complex64::new(0.0, 0.0); omegas.len() * n_groups]);
         }
+        let plan = self.group_plan(offsets, omegas.len(), opts);
+        plan.host_bytes(format.sizes, self.unified_memory()).check(
+            opts.host_budget_bytes,
+            &format!(
+                "the GPU group sums of {} modes in {n_groups} groups x {} bins",
+                set.len(),
+                omegas.len()
+            ),
+        )?;
+        let mut out = vec![Complex64::new(0.0, 0.0); omegas.len() * n_groups];
         let scale = Scale::new(set, omegas);
-        let plan = GroupPlan::new(offsets, omegas.len(), self.plan_limits(None), SIZES_F32);
-        let storage = wgpu::BufferUsages::STORAGE
-            | wgpu::BufferUsages::COPY_DST
-            | wgpu::BufferUsages::COPY_SRC;
-        let max_bins = plan.bin_batches.iter().map(|b| b.len()).max().unwrap_or(0) as u64;
-        let max_batch = plan.batches.iter().map(|b| b.len()).max().unwrap_or(0) as u64;
-        let omega_buf = self.buffer("omega2", max_bins * 8, storage);
-        let out_buf = self.buffer("group_out", max_bins * max_batch * 8, storage);
-        // Every batch's offsets, one after another, each with its closing
-        // entry; group_base points at a batch's first entry.
-        let mut all_offsets = Vec::new();
-        let mut bases = Vec::new();
-        let mut groups = Vec::new();
-        for k in 0..plan.batches.len() {
-            bases.push(all_offsets.len() as u32);
-            all_offsets.extend(plan.batch_offsets(k));
-            let (hi, lo) = pack::modes_f32(set, plan.batch_modes(k), &scale)?;
-            groups.push(self.mode_buffer(k, bytemuck::cast_slice(&hi), bytemuck::cast_slice(&lo)));
-        }
-        let offsets_buf = self.buffer("offsets", all_offsets.len() as u64 * 4, storage);
-        self.queue
-            .write_buffer(&offsets_buf, 0, bytemuck::cast_slice(&all_offsets));
-        let pipeline = self.group.clone();
-        let bind_groups: Vec<wgpu::BindGroup> = groups
+        let batches: Vec<_> = (0..plan.batches.len())
+            .map(|k| plan.batch_modes(k))
+            .collect();
+        let mode_bufs = self.upload_modes(format, set, &batches, &scale)?;
+        let bins = plan.max_bins();
+        let omega_buf = self.dev.storage("omega2", bins * format.sizes.omega2);
+        let out_buf = self
+            .dev
+            .storage("group_out", bins * plan.max_batch() * format.sizes.partial);
+        let offsets_buf = self.dev.storage("offsets", plan.offsets.len() as u64 * 4);
+        self.dev.upload(
+            std::slice::from_ref(&offsets_buf),
+            &[4],
+            plan.offsets.len(),
+            |r, parts| {
+                parts[0].copy_from_slice(bytemuck::cast_slice(&plan.offsets[r]));
+                Ok(())
+            },
+        )?;
+        let params = self.dev.params().clone();
+        let bind_groups: Vec<wgpu::BindGroup> = mode_bufs
             .iter()
-            .map(|(main, lo)| {
-                self.bind(
-                    &pipeline,
-                    "group_sum",
-                    &[&self.params, main, lo, &omega_buf, &offsets_buf, &out_buf],
-                )
+            .enumerate()
+            .map(|(k, modes)| {
+                let win = plan.window(k);
+                let mut b = vec![(&params, None)];
+                b.extend(modes.iter().map(|m| (m, None)));
+                b.extend([
+                    (&omega_buf, None),
+                    (&offsets_buf, Some(win.start as u64 * 4..win.end as u64 * 4)),
+                    (&out_buf, None),
+                ]);
+                self.dev.bind(&self.group, "group_sum", &b)
             })
             .collect();
+        let pipeline = self.group.clone();
         for bins in &plan.bin_batches {
             let w = &omegas[bins.clone()];
-            self.queue.write_buffer(
-                &omega_buf,
-                0,
-                bytemuck::cast_slice(&pack::omega2_f32(w, &scale)),
-            );
-            let groups_x =
-                (bins.len() as u64).div_ceil(WORKGROUP as u64 * BINS_PER_INVOCATION as u64) as u32;
-            for k in 0..plan.batches.len() {
-                let n_in_batch = plan.batches[k].len();
-                let params = plan.params(k, bins.len(), bases[k]);
-                self.queue
-                    .write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
-                let mut enc = self.device.create_command_encoder(&Default::default());
-                {
-                    let mut pass = enc.begin_compute_pass(&Default::default());
-                    pass.set_pipeline(&pipeline);
-                    pass.set_bind_group(0, &bind_groups[k], &[]);
-                    pass.dispatch_workgroups(groups_x, n_in_batch as u32, 1);
-                }
-                self.queue.submit([enc.finish()]);
-                let raw = self.read_back(&out_buf, (n_in_batch * bins.len()) as u64 * 8)?;
-                super::twin::scatter_group_sums(
-                    &plan,
-                    k,
-                    bins.clone(),
-                    bytemuck::cast_slice(&raw),
-                    n_groups,
-                    &scale,
-                    &mut out,
-                );
+            self.upload_omega2(format, &omega_buf, w, &scale)?;
+            for (k, bind_group) in bind_groups.iter().enumerate() {
+                let p = plan.params(k, w.len());
+                self.dev.write_params(&p);
+                self.dev.run_pass(
+                    "group sum",
+                    false,
+                    &[(
+                        &pipeline,
+                        bind_group,
+                        [F32.sum_groups(w.len()), p.n_chunks, 1],
+                    )],
+                )?;
+                let bytes = p.n_chunks as u64 * w.len() as u64 * format.sizes.partial;
+                self.dev.read_back(&out_buf, bytes, |raw| {
+                    super::twin::scatter_group_sums(
+                        &plan,
+                        k,
+                        bins.clone(),
+                        raw,
+                        n_groups,
+                        &scale,
+                        &mut out,
+                    )
+                })?;
             }
-            progress(bins.len() as u64);
+            progress(w.len() as u64);
         }
         Ok(out)
     }

@@ -16,16 +16,18 @@ pub struct Params {
     pub n_modes: u32,
     /// Bins in this bin batch.
     pub n_bins: u32,
-    /// Modes one workgroup row sums (the chunk length).
+    /// Modes one invocation sums for its bins (the chunk length).
     pub modes_per_chunk: u32,
-    /// Chunks in this mode batch (`ceil(n_modes / modes_per_chunk)`).
+    /// Chunks in this mode batch (`ceil(n_modes / modes_per_chunk)`), or
+    /// groups of this dispatch (`group_sum.wgsl`).
     pub n_chunks: u32,
     /// Always 1.0: keeps compensated-summation terms opaque to the shader
     /// compiler.
     pub guard: f32,
     /// Reduce: add onto the accumulator (1) or start it afresh (0).
     pub accumulate: u32,
-    /// `group_sum.wgsl`: index of the first group of this dispatch.
+    /// `group_sum.wgsl`: index, in the bound offsets window, of this
+    /// dispatch's first entry.
     pub group_base: u32,
     /// Padding to 32 bytes.
     pub pad1: u32,

@@ -4,20 +4,31 @@
 //! GPU, and [`pack`] is the only module that narrows f64 to f32.
 //!
 //! Work is split two ways (see [`plan`]): each invocation sums one chunk of
-//! modes (4096 by default) for one bin, with compensated summation
-//! (`modal_sum.wgsl`); a second kernel adds the chunks' partial sums into a
-//! compensated accumulator per bin (`reduce.wgsl`). Mode buffers beyond the
-//! binding limit and bins beyond the workgroup limit become further batches,
-//! accumulated without loss. The host multiplies by `iω` and undoes the
-//! scaling in f64.
+//! modes ([`DEFAULT_MODES_PER_CHUNK`], 2048, by default) for four bins,
+//! with compensated summation (`modal_sum.wgsl`); a second kernel adds the
+//! chunks' partial sums into a compensated accumulator per bin
+//! (`reduce.wgsl`). Mode buffers beyond the binding limit and bins beyond
+//! the workgroup limit become further batches, accumulated without loss.
+//! The host multiplies by `iω` and undoes the scaling in f64.
+//!
+//! The pieces: [`adapter`] chooses the adapter, [`device`] holds the device
+//! and its buffers, [`family`] describes the f32 and f64 engines as values,
+//! [`context`] drives the dispatches, [`error`] says what went wrong.
 
+pub mod adapter;
 pub mod context;
+pub mod device;
+pub mod error;
+pub mod family;
 pub mod layout;
 pub mod pack;
 pub mod plan;
 pub mod twin;
 
-pub use context::{GpuContext, Options, Precision, Timing};
+pub use adapter::{AdapterRequest, Capabilities};
+pub use context::{GpuContext, Options, Timing, DEFAULT_MODES_PER_CHUNK};
+pub use error::GpuError;
+pub use family::Precision;
 
 use super::Backend;
 use crate::error::Result;
@@ -35,16 +46,22 @@ pub struct GpuBackend {
 }
 
 impl GpuBackend {
-    /// Opens the adapter chosen by the environment (`WGPU_BACKEND`,
-    /// `WGPU_ADAPTER_NAME`).
+    /// Opens any adapter the environment allows (`WGPU_BACKEND`,
+    /// `WGPU_ADAPTER_NAME`) that runs `opts.precision`.
     pub fn new(opts: Options) -> Result<Self> {
-        let ctx = GpuContext::new()?;
-        if opts.precision == Precision::F64 && !ctx.has_f64() {
-            return Err(crate::error::Error::Gpu(format!(
-                "--precision f64 needs SHADER_F64, which adapter {} does not offer",
-                ctx.info().name
-            )));
-        }
+        Self::open(
+            AdapterRequest {
+                hardware_only: false,
+                precision: opts.precision,
+            },
+            opts,
+        )
+    }
+
+    /// Opens the adapter that meets `req`; `opts.precision` must run on it.
+    pub fn open(req: AdapterRequest, opts: Options) -> Result<Self> {
+        let ctx = GpuContext::open(req)?;
+        ctx.require(opts.precision)?;
         Ok(Self {
             ctx,
             opts,
@@ -57,10 +74,7 @@ impl Backend for GpuBackend {
     fn describe(&self) -> String {
         format!(
             "gpu-{} on {}",
-            match self.opts.precision {
-                Precision::F32 => "f32",
-                Precision::F64 => "f64",
-            },
+            self.opts.precision.name(),
             self.ctx.describe()
         )
     }
@@ -83,12 +97,8 @@ impl Backend for GpuBackend {
         omegas_rad_s: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<Complex64>> {
-        if self.opts.precision == Precision::F64 {
-            return Err(crate::error::Error::Gpu(
-                "maps and truncation studies run in f32 on the GPU; use --precision f32, or --backend cpu for f64".into(),
-            ));
-        }
-        self.ctx.group_sums(set, offsets, omegas_rad_s, progress)
+        self.ctx
+            .group_sums_with(set, offsets, omegas_rad_s, self.opts, progress)
     }
 }
 

@@ -1,7 +1,9 @@
 //! CPU twin of `shaders/group_sum.wgsl`: same bindings, same result.
 //!
-//! `out[g * n_bins + b] = Σ_{r in group group_base + g} R̂_r / (Λ̂_r − ŵ_b²)`,
-//! f32, the same blocked compensated sum as `modal_sum`.
+//! `out[g * n_bins + b] = Σ_{r = offsets[G] .. offsets[G + 1]} R̂_r / (Λ̂_r − ŵ_b²)`,
+//! `G = group_base + g`, f32, the same blocked compensated sum as
+//! `modal_sum`; `offsets` is the window of the plan's offsets that the
+//! dispatch binds.
 
 use super::blocked_sum;
 use crate::sweep::gpu::layout::Params;
