@@ -75,8 +75,9 @@ pub(super) struct SurfaceArgs {
     /// Points around the circumference.
     #[arg(long, default_value_t = 256)]
     nx: usize,
-    /// Points across the tread, edges included.
-    #[arg(long, default_value_t = 48)]
+    /// Points across the tread, edges included (odd: a row on the belt
+    /// centre, where the default force is).
+    #[arg(long, default_value_t = 49)]
     ny: usize,
 }
 
@@ -96,11 +97,7 @@ impl MapModel {
     }
 }
 
-/// Largest number of image rows and columns a map picture holds.
-const IMAGE_CELLS: (usize, usize) = (700, 900);
-/// Colour window of line maps and of surfaces below their peak, dB.
-const LINE_WINDOW_DB: f64 = 60.0;
-const SURFACE_WINDOW_DB: f64 = 50.0;
+use crate::plot::style::{IMAGE_CELLS, LINE_WINDOW_DB, SURFACE_WINDOW_DB};
 
 /// A line map, validated: what to compute and how to name and label it.
 struct LineJob {
@@ -118,6 +115,8 @@ struct LineJob {
     cut_ons: Vec<(f64, String)>,
     /// Metadata lines describing the force and the line.
     notes: Vec<String>,
+    /// The truncation in words, for metadata and titles.
+    truncation: String,
 }
 
 /// Validates the options and builds the line's model; `None` for a dry run
@@ -174,17 +173,36 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
             let w_top = 2.0 * PI * f_top;
             let k_free = crate::model::plate::free_wavenumber(p, 1, w_top).unwrap_or(0.0);
             let cut_ons = (1..=c.truncation.plate_n_max)
-                .map(|n| (n, p.cut_on_rad_s(n) / (2.0 * PI)))
+                .map(|n| (n, super::sweep::cut_on_hz(p, n)))
                 .take_while(|&(_, fc)| fc <= f_top)
                 .take(8)
-                .map(|(n, fc)| (fc, format!("n = {n} cut-on {fc:.0} Hz")))
+                .map(|(n, fc)| {
+                    let node = if super::sweep::order_seen(p, n, y, drive.y_m) {
+                        ""
+                    } else {
+                        " (node on this line)"
+                    };
+                    (fc, format!("n = {n} cut-on, {fc:.0} Hz{node}"))
+                })
                 .collect();
+            let basis = crate::problem::basis_words(c.truncation.basis);
+            let truncation = match c.truncation.plate_m_max {
+                Order::Exact => format!(
+                    "exact in m (closed form), n = 1..{}, basis {basis}",
+                    c.truncation.plate_n_max
+                ),
+                Order::Finite(m) => format!(
+                    "m = 0..{m}, n = 1..{}, {} (m, n) pairs, basis {basis}",
+                    c.truncation.plate_n_max,
+                    crate::problem::thousands((m as u128 + 1) * c.truncation.plate_n_max as u128)
+                ),
+            };
             Ok(Some(LineJob {
                 kind: a.model,
                 model,
                 name: "map-line-plate",
                 nx: a.nx,
-                pos: ("x (m)", 1.0, "x_m", "m"),
+                pos: ("x, around the circumference (m)", 1.0, "x_m", "m"),
                 k: ("circumferential wavenumber k (rad/m)", "k_rad_m", "rad/m"),
                 k_vis: 1.5 * k_free.max(4.0 * p.k_m(1)),
                 cut_ons,
@@ -192,6 +210,7 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
                     "force at x0 = {} m, y0 = {} m; line at y = {y} m",
                     drive.x_m, drive.y_m
                 )],
+                truncation,
             }))
         }
         MapModel::Ring => {
@@ -237,7 +256,12 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
                 model,
                 name: "map-line-ring",
                 nx: a.nx,
-                pos: ("theta (degrees)", 180.0 / PI, "theta_rad", "rad"),
+                pos: (
+                    "θ, around the circumference (degrees)",
+                    180.0 / PI,
+                    "theta_rad",
+                    "rad",
+                ),
                 k: (
                     "circumferential order n",
                     "order",
@@ -246,6 +270,16 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
                 k_vis: n_top as f64 + 3.0,
                 cut_ons: vec![],
                 notes: vec![format!("force at theta* = {} deg", drive_rad.to_degrees())],
+                truncation: match c.truncation.ring_n_max {
+                    Order::Exact => {
+                        format!("exact in n (closed form), pressure form {}", form.name())
+                    }
+                    Order::Finite(n) => format!(
+                        "n = 0..{n}, two branches each ({} terms), pressure form {}",
+                        2 * (n as u128 + 1),
+                        form.name()
+                    ),
+                },
             }))
         }
     }
@@ -348,7 +382,7 @@ fn line_description(job: &LineJob, backend_desc: &str, params_source: &str) -> S
     let _ = writeln!(
         meta,
         "truncation: {}; evaluated on: {evaluated}; parameters: {params_source}",
-        job.model.describe()
+        job.truncation
     );
     for n in &job.notes {
         let _ = writeln!(meta, "{n}");
@@ -364,45 +398,72 @@ fn draw_line(
     freqs: &[f64],
     out: &mut Staged,
 ) -> Result<()> {
-    let (f0, f1) = (freqs[0], freqs[freqs.len() - 1]);
-    let y_range = (f0, f1.max(f0 + 1e-9));
+    // Cells centred on the samples they show: rows on their bins, columns
+    // on their grid points or wavenumbers.
+    let rows = |d: &Decimated| -> Vec<f64> {
+        (0..d.values.len())
+            .map(|r| freqs[d.row_bin(r).min(freqs.len() - 1)])
+            .collect()
+    };
     let zmax = images.line.finite_max();
-    let title = job.kind.title();
+    let model = match job.kind {
+        MapModel::Plate => "Plate",
+        MapModel::Ring => "Ring",
+    };
+    let step = job.model.period() * job.pos.1 / job.nx as f64;
+    let cols = images.line.values.first().map_or(0, |r| r.len());
     plot::heatmap(
         &out.temp_path(&format!("{}.png", job.name))?,
         &plot::Heatmap {
             title: format!(
-                "{title} mobility along the circumference, {} points ({})",
-                job.nx,
-                job.model.describe()
+                "{model} mobility along the circumference, {}\n{}; {} points",
+                job.notes.join("; "),
+                job.truncation,
+                job.nx
             ),
             x_label: job.pos.0.into(),
             y_label: "frequency (Hz)".into(),
-            z_label: "|Y| (dB re 1 m/(N s))".into(),
-            x_range: (0.0, job.model.period() * job.pos.1),
-            y_range,
+            z_label: format!("|Y| (dB re 1 m/(N s)), {LINE_WINDOW_DB} dB window"),
+            x_centres: (0..cols)
+                .map(|c| images.line.col_index(c, job.nx) as f64 * step)
+                .collect(),
+            y_centres: rows(&images.line),
             values: &images.line.values,
             z_range: Some((zmax - LINE_WINDOW_DB, zmax)),
-            hlines: vec![],
-            log_axes: false,
+            x_step: (job.kind == MapModel::Ring).then_some(45.0),
+            ..Default::default()
         },
     )?;
     let half = job.nx / 2;
-    let kmax = ks[half + images.n_kcols - 1].max(ks[half] + 1e-9);
+    let kmax = ks[half + images.n_kcols - 1];
     let zk = images.k.finite_max();
+    let kcols = images.k.values.first().map_or(0, |r| r.len());
+    let shown = match job.kind {
+        MapModel::Plate => format!(
+            "0 ≤ k ≤ {kmax:.0} rad/m shown of |k| ≤ {:.0} rad/m",
+            ks[0].abs()
+        ),
+        MapModel::Ring => format!("orders 0 ≤ n ≤ {kmax:.0} shown of |n| ≤ {:.0}", ks[0].abs()),
+    };
     plot::heatmap(
         &out.temp_path(&format!("{}-dispersion.png", job.name))?,
         &plot::Heatmap {
-            title: format!("Wavenumber-frequency transform ({title}), k >= 0 shown (the map is symmetric in k)"),
+            title: format!(
+                "{model}: wavenumber–frequency transform |K| around the circumference, {shown}\n{} (|K| is even in {})",
+                job.notes.join("; "),
+                if job.kind == MapModel::Ring { "n" } else { "k" }
+            ),
             x_label: job.k.0.into(),
             y_label: "frequency (Hz)".into(),
-            z_label: "|K| (dB re 1 m/(N s))".into(),
-            x_range: (0.0, kmax),
-            y_range,
+            z_label: format!("|K| (dB re 1 m/(N s)), {LINE_WINDOW_DB} dB window"),
+            x_centres: (0..kcols)
+                .map(|c| ks[half + images.k.col_index(c, images.n_kcols)])
+                .collect(),
+            y_centres: rows(&images.k),
             values: &images.k.values,
             z_range: Some((zk - LINE_WINDOW_DB, zk)),
             hlines: job.cut_ons.clone(),
-            log_axes: false,
+            ..Default::default()
         },
     )
 }
@@ -570,18 +631,28 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
             &png,
             &plot::Heatmap {
                 title: format!(
-                    "Plate mobility over the tread at {f} Hz (force at x0 = {} m, y0 = {} m)",
-                    drive.x_m, drive.y_m
+                    "Plate mobility over the tread at {f} Hz, force at x0 = {} m, y0 = {} m\n{}; {} × {} points",
+                    drive.x_m,
+                    drive.y_m,
+                    if exact {
+                        format!("exact in m, n = 1..{}", t.n_max)
+                    } else {
+                        format!("m = 0..{}, n = 1..{}", t.m_max, t.n_max)
+                    },
+                    a.nx,
+                    a.ny
                 ),
                 x_label: "x, around the circumference (m)".into(),
                 y_label: "y, across the tread (m)".into(),
-                z_label: "|Y| (dB re 1 m/(N s))".into(),
-                x_range: (0.0, c.plate.lx_m),
-                y_range: (0.0, c.plate.ly_m),
+                z_label: format!("|Y| (dB re 1 m/(N s)), {SURFACE_WINDOW_DB} dB window"),
+                // Cells centred on the grid points (the tread edges, y = 0
+                // and l_y, are rows of zeros: the lowest colour).
+                x_centres: xs.clone(),
+                y_centres: ys.clone(),
                 values: &values,
                 z_range: Some((zmax - SURFACE_WINDOW_DB, zmax)),
-                hlines: vec![],
-                log_axes: false,
+                points: vec![(drive.x_m, drive.y_m, "force".into())],
+                ..Default::default()
             },
         )?;
         pngs.push(name);

@@ -102,6 +102,81 @@ pub fn infinite_plate_refs(p: &plate::PlateParams, freqs: &[f64]) -> (Curve, Cur
     (tension, vec![(lo, level), (hi, level)])
 }
 
+/// Whether transverse order n is seen by a force at `y0_m` and a response
+/// at `y_m`: `sin(k_n y) sin(k_n y0) ≠ 0` (docs/model.md §2), reduced
+/// exactly, so that the even orders at the belt centre are nodes.
+pub(super) fn order_seen(p: &plate::PlateParams, n: usize, y_m: f64, y0_m: f64) -> bool {
+    let nf = n as f64;
+    let f = crate::model::sin_pi(nf * (y_m / p.ly_m)) * crate::model::sin_pi(nf * (y0_m / p.ly_m));
+    f.abs() > 1e-9
+}
+
+/// The plate's cut-on of transverse order n, Hz.
+pub(super) fn cut_on_hz(p: &plate::PlateParams, n: usize) -> f64 {
+    p.cut_on_rad_s(n) / (2.0 * std::f64::consts::PI)
+}
+
+/// The cut-ons that bound the ring's validity (docs/model.md §2.2), up to
+/// `f_top_hz`: the plate's n = 2, above which waves travel across the tread
+/// and the ring (one transverse shape) no longer holds, and, where the
+/// points do not see n = 2 (a node, as at the belt centre), the first order
+/// they do see.
+pub fn validity_cut_ons(
+    p: &plate::PlateParams,
+    drive: plate::PlatePoint,
+    resp: plate::PlatePoint,
+    f_top_hz: f64,
+) -> Vec<plot::CutOn> {
+    let seen = |n| order_seen(p, n, resp.y_m, drive.y_m);
+    let mut out = vec![plot::CutOn {
+        freq_hz: cut_on_hz(p, 2),
+        label: format!(
+            "n = 2 cut-on, {:.0} Hz{}",
+            cut_on_hz(p, 2),
+            if seen(2) { "" } else { " (node here)" }
+        ),
+    }];
+    if !seen(2) {
+        if let Some(n) = (3..=1000).find(|&n| seen(n)) {
+            out.push(plot::CutOn {
+                freq_hz: cut_on_hz(p, n),
+                label: format!(
+                    "n = {n} cut-on, {:.0} Hz (first seen here)",
+                    cut_on_hz(p, n)
+                ),
+            });
+        }
+    }
+    out.retain(|c| c.freq_hz <= f_top_hz);
+    out
+}
+
+/// The title of mobility.png: point or transfer mobility, and where.
+fn mobility_title(plan: &Plan) -> String {
+    let c = &plan.config;
+    let (d, r) = c.plate_points();
+    let ring = c.ring_points();
+    let point = d.x_m == r.x_m && d.y_m == r.y_m && ring.drive_rad == ring.resp_rad;
+    if point {
+        format!(
+            "Radial point mobility of the tire at x = {} m, y = {} m (ring: θ = {}°)",
+            d.x_m,
+            d.y_m,
+            ring.drive_rad.to_degrees()
+        )
+    } else {
+        format!(
+            "Radial transfer mobility of the tire: force at ({} m, {} m), response at ({} m, {} m) (ring: {}° to {}°)",
+            d.x_m,
+            d.y_m,
+            r.x_m,
+            r.y_m,
+            ring.drive_rad.to_degrees(),
+            ring.resp_rad.to_degrees()
+        )
+    }
+}
+
 pub(super) fn run(model: ModelChoice, plan: &Plan, dry: bool) -> Result<()> {
     if dry {
         return check(model, plan);
@@ -171,14 +246,15 @@ pub(super) fn run(model: ModelChoice, plan: &Plan, dry: bool) -> Result<()> {
         .zip(&results)
         .map(|(p, y)| plot::Series {
             label: p.model.label(),
+            colour: plot::style::model(p.model.name()),
             freqs_hz: &freqs,
             y,
         })
         .collect();
     let (tension, bending) = infinite_plate_refs(&c.plate, &freqs);
-    let refs = [
+    let refs = vec![
         plot::Reference {
-            label: "infinite plate (T, s; undamped)".into(),
+            label: "infinite plate (T, s; undamped), docs/model.md §2.1".into(),
             points: &tension,
         },
         plot::Reference {
@@ -186,8 +262,21 @@ pub(super) fn run(model: ModelChoice, plan: &Plan, dry: bool) -> Result<()> {
             points: &bending,
         },
     ];
+    let (drive, resp) = c.plate_points();
+    let f_top = freqs.iter().copied().fold(0.0, f64::max);
     let png = out.temp_path("mobility.png")?;
-    plot::frf(&png, "Radial point mobility of the tire", &series, &refs)?;
+    plot::frf(
+        &png,
+        &plot::Frf {
+            title: mobility_title(plan),
+            series,
+            refs,
+            cut_ons: validity_cut_ons(&c.plate, drive, resp, f_top),
+            cut_on_legend: "plate cut-ons bounding the ring (valid below n = 2)".into(),
+            log_freq: c.sweep.log,
+            ..Default::default()
+        },
+    )?;
     super::commit(out, plan.quiet)?;
     Ok(())
 }

@@ -211,6 +211,14 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
         }
     }
     out.write("truncation.csv", text.as_bytes())?;
+    let where_ = if drive.x_m == resp.x_m && drive.y_m == resp.y_m {
+        format!("point mobility at x = {} m, y = {} m", drive.x_m, drive.y_m)
+    } else {
+        format!(
+            "transfer mobility, force at ({} m, {} m), response at ({} m, {} m)",
+            drive.x_m, drive.y_m, resp.x_m, resp.y_m
+        )
+    };
     let mut curves = Vec::new();
     for (j, &n) in grid.ns.iter().enumerate() {
         let pts = |v: &[Vec<f64>]| {
@@ -220,14 +228,32 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
                 .map(|(i, &m)| ((m + 1) as f64, v[j][i]))
                 .collect()
         };
+        // Orders added since the previous N that this point does not see
+        // leave the curve unchanged: say why.
+        let prev = if j == 0 { 0 } else { grid.ns[j - 1] };
+        let added: Vec<usize> = (prev + 1..=n).collect();
+        let label = if j > 0
+            && !added.is_empty()
+            && added
+                .iter()
+                .all(|&k| !super::sweep::order_seen(&c.plate, k, resp.y_m, drive.y_m))
+        {
+            let orders = match added.as_slice() {
+                [k] => format!("n = {k} has a node"),
+                _ => format!("n = {}..{} have nodes", prev + 1, n),
+            };
+            format!("N = {n}: {orders} here")
+        } else {
+            format!("N = {n}")
+        };
         curves.push(plot::LogCurve {
-            label: format!("N = {n}"),
+            label,
             points: pts(&rms),
             color: j,
             dashed: false,
         });
         curves.push(plot::LogCurve {
-            label: format!("N = {n}, static residual"),
+            label: String::new(),
             points: pts(&rms_res),
             color: j,
             dashed: true,
@@ -236,41 +262,44 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
     let png = out.temp_path("truncation-convergence.png")?;
     plot::loglog(
         &png,
-        &format!(
-            "Truncation error against the exact sum (every m, n = 1..{})",
-            exact.n_max
-        ),
-        "M + 1, circumferential orders kept",
-        "rms level error over the band (dB); dashed: with the static residual",
-        &curves,
+        &plot::LogLog {
+            title: format!(
+                "Truncation error against the exact sum (every m, n = 1..{}), {where_}",
+                exact.n_max
+            ),
+            x_label: "M + 1, circumferential orders kept".into(),
+            y_label: format!("rms level error, {} to {} Hz (dB)", g.fmin_hz, g.fmax_hz),
+            curves,
+            dashed_label: Some("dashed: the same N with the static residual".into()),
+            levels: vec![(
+                exact.est_rms_db,
+                format!(
+                    "estimated rms error of the reference, {:.1e} dB",
+                    exact.est_rms_db
+                ),
+            )],
+        },
     )?;
-    let heat: Vec<Vec<f64>> = rms
-        .iter()
-        .map(|r| {
-            r.iter()
-                .map(|v| if *v > 0.0 { v.log10() } else { f64::NAN })
-                .collect()
-        })
-        .collect();
     let png = out.temp_path("truncation-heatmap.png")?;
-    let m_lo = (grid.ms[0] + 1) as f64;
-    let m_hi = (big.m_max + 1) as f64;
     plot::heatmap(
         &png,
         &plot::Heatmap {
-            title: "rms level error of each truncation (log10 dB)".into(),
+            title: format!(
+                "rms level error of each truncation against the exact sum (every m, n = 1..{}): no cell is the reference",
+                exact.n_max
+            ),
             x_label: "M + 1, circumferential orders kept".into(),
             y_label: "N, transverse orders kept".into(),
-            z_label: "log10 of rms error (dB)".into(),
-            x_range: (m_lo, m_hi.max(m_lo * 1.01)),
-            y_range: (
-                grid.ns[0] as f64,
-                (big.n_max as f64).max(grid.ns[0] as f64 * 1.01),
+            z_label: format!(
+                "rms level error, {} to {} Hz (dB)",
+                g.fmin_hz, g.fmax_hz
             ),
-            values: &heat,
-            z_range: None,
-            hlines: vec![],
+            x_centres: grid.ms.iter().map(|m| (m + 1) as f64).collect(),
+            y_centres: grid.ns.iter().map(|n| *n as f64).collect(),
+            values: &rms,
+            z_log: true,
             log_axes: true,
+            ..Default::default()
         },
     )?;
     super::commit(out, plan.quiet)?;

@@ -223,29 +223,60 @@ pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
     }
     out.write("verify.csv", text.as_bytes())?;
     out.write("verify.txt", report.as_bytes())?;
-    let curves: Vec<plot::ErrorCurve> = outcomes
+    // One panel per problem: the per-bin errors, both tolerances in the
+    // colour of the error they bound, and the rms relative error that the
+    // second tolerance is checked against.
+    let (cond_c, rel_c) = (plot::style::SERIES[0], plot::style::SERIES[1]);
+    let panels: Vec<plot::ErrorPanel> = outcomes
         .iter()
-        .flat_map(|o| {
-            [
+        .map(|o| plot::ErrorPanel {
+            title: format!(
+                "{}: {} modes × {} bins",
+                o.model,
+                crate::problem::thousands(o.n_modes as u128),
+                omegas.len()
+            ),
+            curves: vec![
                 plot::ErrorCurve {
-                    label: format!("{} condition-normalised", o.model),
-                    freqs_hz: &freqs,
-                    values: &o.errors.cond,
-                },
-                plot::ErrorCurve {
-                    label: format!("{} relative", o.model),
+                    label: "relative error per bin".into(),
+                    colour: rel_c,
                     freqs_hz: &freqs,
                     values: &o.errors.rel,
                 },
-            ]
+                plot::ErrorCurve {
+                    label: "condition-normalised error per bin".into(),
+                    colour: cond_c,
+                    freqs_hz: &freqs,
+                    values: &o.errors.cond,
+                },
+            ],
+            levels: vec![
+                plot::Level {
+                    label: format!("tolerance, condition-normalised (every bin) {tol_cond:e}"),
+                    value: tol_cond,
+                    colour: cond_c,
+                    dotted: false,
+                },
+                plot::Level {
+                    label: format!("tolerance, rms relative {tol_rms:e}"),
+                    value: tol_rms,
+                    colour: rel_c,
+                    dotted: false,
+                },
+                plot::Level {
+                    label: format!("rms relative error {:.2e}", o.stats.rms_rel),
+                    value: o.stats.rms_rel,
+                    colour: plot::style::MARK,
+                    dotted: true,
+                },
+            ],
         })
         .collect();
     let png = out.temp_path("verify.png")?;
     plot::errors(
         &png,
-        &format!("GPU against the f64 reference: {gpu_desc}"),
-        &curves,
-        tol_cond,
+        &format!("GPU against the f64 CPU reference: {gpu_desc}"),
+        &panels,
     )?;
     super::commit(out, plan.quiet)?;
 
