@@ -309,7 +309,7 @@ fn gpu_available() -> bool {
             !tiresweep::sweep::gpu::gpu_required(),
             "TIRESWEEP_REQUIRE_GPU=1 but no adapter"
         );
-        eprintln!("SKIPPED: no GPU adapter");
+        crate::gpu::skipped("cli GPU test", "no GPU adapter");
     }
     ok
 }
@@ -342,6 +342,31 @@ fn verify_reports_errors_within_tolerance_and_writes_its_files() {
     for f in ["verify.csv", "verify.png", "verify.txt"] {
         assert!(out.join(f).is_file(), "{f}");
     }
+    // The truncation error is reported apart from the arithmetic error: the
+    // f64 sum of (999, 20) against the exact sum in m, recomputed here.
+    assert!(stdout.contains("truncation error"), "{stdout}");
+    let csv_text = std::fs::read_to_string(out.join("verify.csv")).unwrap();
+    let p = PlateParams::reference();
+    let c = PlatePoint {
+        x_m: 0.0,
+        y_m: p.ly_m / 2.0,
+    };
+    let set = plate::modal_set(&p, Truncation { m_max: 999, n_max: 20 }, Basis::Full, c, c);
+    let mut checked = 0;
+    for line in csv_text.lines().filter(|l| l.starts_with("plate,")).step_by(37) {
+        let v: Vec<f64> = line.split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+        let (f, trunc) = (v[0], v[3]);
+        if f == 0.0 {
+            continue;
+        }
+        let w = 2.0 * std::f64::consts::PI * f;
+        let y = set.mobility(w);
+        let e = tiresweep::model::exact::plate_mobility(&p, 20, Basis::Full, c, c, w).unwrap();
+        let want = (y - e).norm() / e.norm();
+        assert!((trunc - want).abs() <= 1e-6 * want + 1e-15, "{f} Hz: {trunc} vs {want}");
+        checked += 1;
+    }
+    assert!(checked >= 10);
     // A tolerance nobody can meet fails, naming it.
     let o = tiresweep(&[
         "verify",

@@ -9,6 +9,7 @@ mod gpu;
 mod infinite;
 mod map;
 mod measured;
+mod measured_cli;
 mod params;
 mod plate;
 mod reliability;

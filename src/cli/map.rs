@@ -59,6 +59,8 @@ pub(super) struct LineArgs {
     /// Points around the circumference.
     #[arg(long, default_value_t = 1024)]
     nx: usize,
+    #[command(flatten)]
+    uff: super::measured::UffArgs,
 }
 
 #[derive(Debug, Args)]
@@ -291,6 +293,9 @@ struct LineImages {
     k: Decimated,
     /// Columns of the transform shown (wavenumbers 0..k_vis).
     n_kcols: usize,
+    /// Every grid point's mobility over the bins (`[point][bin]`), kept
+    /// only when the map is also written as UFF.
+    columns: Vec<Vec<Complex64>>,
 }
 
 /// Computes the map chunk by chunk (about 64 MiB of lines at a time) and
@@ -302,8 +307,16 @@ fn stream_line(
     backend: &mut dyn Backend,
     out: &mut Staged,
     quiet: bool,
+    keep_columns: bool,
 ) -> Result<LineImages> {
     let nx = job.nx;
+    if keep_columns {
+        check_memory(
+            "the line map held whole for its UFF file",
+            (omegas.len() as u128).checked_mul(nx as u128 * 16),
+            "--bins or --nx (or drop --uff)",
+        )?;
+    }
     let per_bin = (nx as u128 * 32 + job.model.orders() as u128 * 16).max(1);
     let chunk = ((64u128 << 20) / per_bin).clamp(1, 4096) as usize;
     check_memory(
@@ -326,6 +339,11 @@ fn stream_line(
         line: Decimated::new(omegas.len(), nx, IMAGE_CELLS),
         k: Decimated::new(omegas.len(), n_kcols, IMAGE_CELLS),
         n_kcols,
+        columns: if keep_columns {
+            vec![Vec::with_capacity(omegas.len()); nx]
+        } else {
+            Vec::new()
+        },
     };
     let bar = progress_bar(omegas.len() as u64, "map line", quiet);
     for (ci, w) in omegas.chunks(chunk).enumerate() {
@@ -335,6 +353,9 @@ fn stream_line(
             crate::problem::check_finite(job.kind.title(), &w[i..=i], &y[..])
                 .map_err(|e| anyhow::anyhow!("{e} (bin {b} of the line map)"))?;
             let k = synth.transform(y);
+            for (col, v) in images.columns.iter_mut().zip(y) {
+                col.push(*v);
+            }
             y_npy.push_all(y)?;
             k_npy.push_all(&k)?;
             images
@@ -354,6 +375,55 @@ fn stream_line(
     y_npy.finish()?;
     k_npy.finish()?;
     Ok(images)
+}
+
+/// `NAME.uff`: one dataset 58 per grid point, response node = grid index + 1
+/// (+Z), the drive reference node 1 (+Z); the ID lines name the `.txt`
+/// sidecar with the rest of the metadata.
+fn write_line_uff(
+    job: &LineJob,
+    synth: &LineSynth,
+    freqs: &[f64],
+    columns: Vec<Vec<Complex64>>,
+    encoding: crate::io::uff::Encoding,
+    out: &mut Staged,
+) -> Result<()> {
+    use crate::io::uff::{self, Dataset58, Dof, Header};
+    let positions = synth.positions(job.model.period());
+    let sidecar = format!("{}.txt", job.name);
+    let clip = |s: String| -> String { s.chars().take(80).collect() };
+    let mut bytes = Vec::new();
+    for (j, col) in columns.iter().enumerate() {
+        let header = Header {
+            id_lines: [
+                clip(format!(
+                    "tiresweep {} map line ({}) radial mobility, m/(N s)",
+                    env!("CARGO_PKG_VERSION"),
+                    job.kind.title()
+                )),
+                clip(job.model.describe()),
+                clip(job.notes.join("; ")),
+                clip(format!(
+                    "grid point {j} of {}: {} = {} {}",
+                    job.nx, job.pos.2, positions[j], job.pos.3
+                )),
+                clip(format!("metadata: {sidecar}")),
+            ],
+            response: Dof {
+                node: j as i64 + 1,
+                direction: uff::PLUS_Z,
+            },
+            reference: Dof {
+                node: 1,
+                direction: uff::PLUS_Z,
+            },
+        };
+        bytes.extend(uff::write(
+            &Dataset58::mobility(&header, freqs, col),
+            encoding,
+        )?);
+    }
+    out.write(&format!("{}.uff", job.name), &bytes)
 }
 
 /// The `.txt` that describes a line map's arrays.
@@ -487,14 +557,20 @@ fn line(a: LineArgs, dry: bool) -> Result<()> {
     let synth = LineSynth::new(job.nx).map_err(anyhow::Error::new)?;
     let mut out = Staged::new(&plan.out, "map-line")?;
     let mut backend = plan.backend.open(plan.quiet)?;
-    let images = stream_line(
+    let encoding = a.uff.encoding();
+    let mut images = stream_line(
         &job,
         &synth,
         &omegas,
         backend.as_mut(),
         &mut out,
         plan.quiet,
+        encoding.is_some(),
     )?;
+    if let Some(enc) = encoding {
+        let columns = std::mem::take(&mut images.columns);
+        write_line_uff(&job, &synth, &freqs, columns, enc, &mut out)?;
+    }
     let ks = synth.wavenumbers(job.model.period());
     write_vec(&mut out, &format!("{}-freq_hz.npy", job.name), &freqs)?;
     write_vec(
@@ -503,7 +579,15 @@ fn line(a: LineArgs, dry: bool) -> Result<()> {
         &synth.positions(job.model.period()),
     )?;
     write_vec(&mut out, &format!("{}-{}.npy", job.name, job.k.1), &ks)?;
-    let meta = line_description(&job, &backend.describe(), &plan.params_source);
+    let mut meta = line_description(&job, &backend.describe(), &plan.params_source);
+    if encoding.is_some() {
+        let _ = writeln!(
+            meta,
+            "{}.uff: UFF dataset 58{} per grid point (function type 4, FRF), velocity (m/s) over force (N), abscissa frequency (Hz); response node = grid index + 1, +Z; drive reference node 1, +Z",
+            job.name,
+            if encoding == Some(crate::io::uff::Encoding::Binary) { "b" } else { "" }
+        );
+    }
     out.write(&format!("{}.txt", job.name), meta.as_bytes())?;
     draw_line(&job, &images, &ks, &freqs, &mut out)?;
     super::commit(out, plan.quiet)

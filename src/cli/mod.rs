@@ -3,6 +3,7 @@
 
 mod backend;
 mod map;
+mod measured;
 mod modes;
 mod sweep;
 mod truncation;
@@ -261,14 +262,14 @@ struct BackendArgs {
     backend: BackendChoice,
     /// GPU arithmetic: f32 (compensated) or f64 (needs SHADER_F64).
     #[arg(long, value_enum, default_value = "f32")]
-    precision: crate::sweep::gpu::Precision,
+    precision: backend::PrecisionArg,
 }
 
 impl BackendArgs {
     fn plan(&self) -> BackendPlan {
         BackendPlan {
             choice: self.backend,
-            precision: self.precision,
+            precision: self.precision.into(),
         }
     }
 }
@@ -316,12 +317,22 @@ struct SweepArgs {
     model: ModelChoice,
     #[command(flatten)]
     common: PointSweepArgs,
+    #[command(flatten)]
+    measured: measured::MeasuredFrfArgs,
+    #[command(flatten)]
+    uff: measured::UffArgs,
 }
 
 #[derive(Debug, Args)]
 struct ModesArgs {
     #[command(flatten)]
     common: ModelArgs,
+    /// A measured modal table (CSV: circ_order, optional trans_order,
+    /// freq_hz, and loss_factor or damping_ratio, optionally with `_pct`) to
+    /// compare both models with: a table on stdout, modes-compare.csv and
+    /// modes-compare.png.
+    #[arg(long, value_name = "FILE")]
+    measured_modes: Option<PathBuf>,
     /// Modes up to this natural frequency, Hz (default: the sweep's fmax,
     /// 2000 Hz for the reference tire).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
@@ -602,7 +613,16 @@ where
 
 fn dispatch(cli: Cli, dry: bool) -> Result<()> {
     match cli.command {
-        Command::Sweep(a) => sweep::run(a.model, &a.common.plan(Uses::models(a.model))?, dry),
+        Command::Sweep(a) => {
+            let g = &a.common.point.grid;
+            if a.measured.measured_frf.is_some()
+                && (g.fmin.is_some() || g.fmax.is_some() || g.bins.is_some() || g.log)
+            {
+                anyhow::bail!("--measured-frf evaluates the models on the measurement's own frequencies: --fmin, --fmax, --bins and --log are not used with it");
+            }
+            let plan = a.common.plan(Uses::models(a.model))?;
+            sweep::run(a.model, &plan, &a.measured, a.uff, dry)
+        }
         Command::Modes(a) => {
             let grid = GridArgs {
                 fmax: a.fmax,
@@ -623,7 +643,7 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
             if dry {
                 return Ok(());
             }
-            modes::run(&plan)
+            modes::run(&plan, a.measured_modes.as_deref())
         }
         Command::Verify(a) => verify::run(a, dry),
         Command::Map(m) => map::run(m, dry),

@@ -59,7 +59,7 @@ pub fn mode_rows(plan: &Plan) -> Vec<csv::ModeRow> {
     rows
 }
 
-pub(super) fn run(plan: &Plan) -> Result<()> {
+pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Result<()> {
     let c = &plan.config;
     let rows = mode_rows(plan);
     let mut table = String::new();
@@ -127,6 +127,67 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
         c.plate.lx_m,
         c.plate.ly_m,
     )?;
+    if let Some(path) = measured_modes {
+        let name = path.display().to_string();
+        let measured = crate::io::measured::load_modal_table(path)?;
+        let models = [c.ring_model(), c.plate_model()];
+        let rows = super::measured::compare_modes(&name, &measured, &models)?;
+        let meta = vec![
+            ("tiresweep".to_string(), format!("{} modes, comparison with a measured modal table", env!("CARGO_PKG_VERSION"))),
+            ("units".to_string(), "freq in Hz; loss factors eta (1); *_freq_err_pct = 100 (f_model - f_meas) / f_meas, %; *_loss_err_pts = 100 (eta_model - eta_meas), percentage points".to_string()),
+            ("measured".to_string(), name.clone()),
+            ("pairing".to_string(), "ring: the flexural branch of order n (breathing at n = 0); plate: mode (m, n) = (circ_order, trans_order); a doublet (an order measured twice) pairs both rows with the model's degenerate pair".to_string()),
+            ("params_source".to_string(), plan.params_source.clone()),
+        ];
+        let (text, csv_text) = super::measured::modes_compare_texts(&meta, &rows);
+        let _ = writeln!(table, "\ncomparison with {name}:");
+        table.push_str(&text);
+        out.write("modes-compare.csv", csv_text.as_bytes())?;
+        // The picture: measured points, each model's curve over the orders.
+        let cols = |v: &[(usize, f64, f64)]| -> (Vec<usize>, Vec<f64>, Vec<f64>) {
+            (
+                v.iter().map(|r| r.0).collect(),
+                v.iter().map(|r| r.1).collect(),
+                v.iter().map(|r| r.2).collect(),
+            )
+        };
+        let meas: Vec<(usize, f64, f64)> = measured
+            .iter()
+            .filter(|m| m.trans_order == 1)
+            .map(|m| (m.circ_order, m.freq_hz, m.loss_factor))
+            .collect();
+        let (mo, mf, ml) = cols(&meas);
+        let curves: Vec<(&str, (Vec<usize>, Vec<f64>, Vec<f64>))> =
+            super::measured::mode_curves(&models, &measured)
+                .into_iter()
+                .map(|(name, pts)| (name, cols(&pts)))
+                .collect();
+        let model_curves: Vec<plot::ModeCurve> = curves
+            .iter()
+            .map(|(name, (o, f, l))| plot::ModeCurve {
+                label: match *name {
+                    "ring" => "ring, flexural branch".to_string(),
+                    _ => "plate, n = 1 family".to_string(),
+                },
+                colour: plot::style::model(name),
+                orders: o,
+                freqs_hz: f,
+                loss_factors: l,
+            })
+            .collect();
+        let png = out.temp_path("modes-compare.png")?;
+        plot::modes_compare(
+            &png,
+            &format!("Measured modes ({name}) against both models"),
+            &[plot::ModePoints {
+                label: "measured".into(),
+                orders: &mo,
+                freqs_hz: &mf,
+                loss_factors: &ml,
+            }],
+            &model_curves,
+        )?;
+    }
     // The table first: a full device fails the command before any file is
     // committed (a closed pipe is a normal end).
     super::print_stdout(&table)?;

@@ -1,7 +1,9 @@
 //! `tiresweep sweep`: both models over a frequency grid, CSV per model and
 //! the magnitude/phase plot with the infinite-plate level.
 
-use super::{memory_limit_bytes, progress_bar, ModelChoice, Plan};
+use super::measured::{self, MeasuredFrfArgs, UffArgs};
+use super::{check_memory, memory_limit_bytes, progress_bar, ModelChoice, Plan};
+use crate::io::uff::Encoding;
 use crate::io::{csv, Staged};
 use crate::model::{infinite, plate};
 use crate::plot;
@@ -9,6 +11,7 @@ use crate::problem::Problem;
 use crate::sweep::Backend;
 use anyhow::Result;
 use num_complex::Complex64;
+use std::fmt::Write as _;
 use std::time::Instant;
 
 fn kv(k: &str, v: impl ToString) -> (String, String) {
@@ -177,14 +180,54 @@ fn mobility_title(plan: &Plan) -> String {
     }
 }
 
-pub(super) fn run(model: ModelChoice, plan: &Plan, dry: bool) -> Result<()> {
+pub(super) fn run(
+    model: ModelChoice,
+    plan: &Plan,
+    measured_args: &MeasuredFrfArgs,
+    uff_args: UffArgs,
+    dry: bool,
+) -> Result<()> {
+    let measured = measured_args.load()?;
+    if let Some(m) = &measured {
+        check_memory(
+            &format!(
+                "{} measured frequency bins and their results",
+                m.freqs_hz.len()
+            ),
+            (m.freqs_hz.len() as u128).checked_mul(crate::grid::BYTES_PER_BIN),
+            "the measured file's bins",
+        )?;
+    }
     if dry {
         return check(model, plan);
     }
     let c = &plan.config;
     let grid = c.grid()?;
-    let freqs = grid.freqs_hz();
-    let omegas = grid.omegas_rad_s();
+    // On a measurement's own frequencies, or on the grid.
+    let (freqs, grid_words) = match &measured {
+        Some(m) => (
+            m.freqs_hz.clone(),
+            format!(
+                "{} bins, the measured file's frequencies ({})",
+                m.freqs_hz.len(),
+                m.source
+            ),
+        ),
+        None => (
+            grid.freqs_hz(),
+            format!(
+                "{} bins, {} to {} Hz, {}",
+                grid.bins,
+                grid.fmin_hz,
+                grid.fmax_hz,
+                if c.sweep.log { "log" } else { "linear" }
+            ),
+        ),
+    };
+    let omegas: Vec<f64> = freqs
+        .iter()
+        .map(|f| 2.0 * std::f64::consts::PI * f)
+        .collect();
     let problems = problems(model, plan)?;
     // Fail on an unwritable output path before any work.
     let mut out = Staged::new(&plan.out, "sweep")?;
@@ -224,22 +267,62 @@ pub(super) fn run(model: ModelChoice, plan: &Plan, dry: bool) -> Result<()> {
             kv("units", csv::SWEEP_UNITS),
         ];
         meta.extend(p.model.describe());
-        meta.push(kv(
-            "grid",
-            format!(
-                "{} bins, {} to {} Hz, {}",
-                grid.bins,
-                grid.fmin_hz,
-                grid.fmax_hz,
-                if c.sweep.log { "log" } else { "linear" }
-            ),
-        ));
+        meta.push(kv("grid", &grid_words));
         meta.push(kv("backend", evaluated_on(p, &backend_desc)));
         meta.push(kv("params_source", &plan.params_source));
         out.write(
             &format!("{}.csv", p.model.name()),
             csv::sweep(&meta, &freqs, y).as_bytes(),
         )?;
+        if let Some(enc) = uff_args.encoding() {
+            // The UFF ID lines hold model, truncation and points; the rest of
+            // the metadata goes in the sidecar they name.
+            let sidecar = format!("{}-uff.txt", p.model.name());
+            let mut text = csv::metadata(&meta);
+            let _ = writeln!(
+                text,
+                "# uff: {}.uff, dataset 58{} (function type 4, FRF), velocity (m/s) over force (N), abscissa frequency (Hz); drive node 1 +Z, response node {} +Z",
+                p.model.name(),
+                if enc == Encoding::Binary { "b" } else { "" },
+                measured::header(&p.model, &sidecar).response.node
+            );
+            out.write(&sidecar, text.as_bytes())?;
+            measured::write_uff(&mut out, &p.model, &freqs, y, enc, &sidecar)?;
+        }
+    }
+    if let Some(m) = &measured {
+        let keep = measured_args.keep(m);
+        let meta = vec![
+            kv("tiresweep", format!("{} sweep, comparison with a measured FRF", env!("CARGO_PKG_VERSION"))),
+            kv("quantity", "level difference model minus measured, 20 log10(rms |Y_model| / rms |Y_meas|) over the bins of each band (kind octave or third, base-10 bands labelled by ISO 266 nominal centres), then per bin (kind bin: 20 log10 |Y_model| - 20 log10 |Y_meas| at nominal_hz = freq_hz)"),
+            kv("units", "nominal_hz, lower_hz, upper_hz in Hz (lower inclusive, upper exclusive); diff_db in dB"),
+            kv("measured", &m.source),
+            kv(
+                "bins",
+                match measured_args.min_coherence {
+                    Some(c) => format!("bins with coherence >= {c} only"),
+                    None => "every measured bin".into(),
+                },
+            ),
+            kv("params_source", &plan.params_source),
+        ];
+        let named: Vec<(&str, &[Complex64])> = problems
+            .iter()
+            .zip(&results)
+            .map(|(p, y)| (p.model.name(), &y[..]))
+            .collect();
+        let (text, bands) = measured::compare_csv(&meta, m, keep.as_deref(), &named)?;
+        out.write("compare.csv", text.as_bytes())?;
+        if !plan.quiet {
+            for (name, b) in &bands {
+                let list: Vec<String> = b
+                    .octaves
+                    .iter()
+                    .map(|o| format!("{} Hz {:+.2} dB", o.nominal_hz, o.diff_db))
+                    .collect();
+                eprintln!("{name} minus measured, octaves: {}", list.join(", "));
+            }
+        }
     }
     let series: Vec<plot::Series> = problems
         .iter()
@@ -273,7 +356,18 @@ pub(super) fn run(model: ModelChoice, plan: &Plan, dry: bool) -> Result<()> {
             refs,
             cut_ons: validity_cut_ons(&c.plate, drive, resp, f_top),
             cut_on_legend: "plate cut-ons bounding the ring (valid below n = 2)".into(),
-            log_freq: c.sweep.log,
+            log_freq: c.sweep.log || measured.is_some(),
+            measured: measured.as_ref().map(|m| plot::Measured {
+                label: format!("measured ({})", m.source),
+                freqs_hz: &m.freqs_hz,
+                y: &m.mobility,
+            }),
+            coherence: measured.as_ref().and_then(|m| {
+                m.coherence.as_deref().map(|values| plot::Coherence {
+                    freqs_hz: &m.freqs_hz,
+                    values,
+                })
+            }),
             ..Default::default()
         },
     )?;

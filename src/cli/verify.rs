@@ -24,7 +24,7 @@ pub struct VerifyArgs {
     /// reference is always the f64 CPU backend; the GPU is any adapter
     /// (`WGPU_BACKEND`, `WGPU_ADAPTER_NAME` choose), software ones included.
     #[arg(long, value_enum, default_value = "f32")]
-    precision: Precision,
+    precision: super::backend::PrecisionArg,
     /// Which model(s) to verify.
     #[arg(long, value_enum, default_value = "both")]
     model: ModelChoice,
@@ -64,7 +64,7 @@ pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
     let plan = point.plan(
         BackendPlan {
             choice: BackendChoice::Gpu,
-            precision: args.precision,
+            precision: args.precision.into(),
         },
         super::Uses::ALL,
     )?;

@@ -393,6 +393,27 @@ fn resonance_error(model: &str, order: &str, o: u64, omega_rad_s: f64) -> error:
     )
 }
 
+/// The library error of a plate sum that failed at transverse order n.
+fn plate_failure(e: ExactFailure, n: usize, omega_rad_s: f64) -> error::Error {
+    match e {
+        ExactFailure::Resonance { order } => resonance_error(
+            "plate",
+            &format!("m (transverse order n = {n})"),
+            order,
+            omega_rad_s,
+        ),
+        ExactFailure::Degenerate => degenerate_error("plate"),
+    }
+}
+
+/// The library error of a ring sum that failed.
+fn ring_failure(e: ExactFailure, omega_rad_s: f64) -> error::Error {
+    match e {
+        ExactFailure::Resonance { order } => resonance_error("ring", "n", order, omega_rad_s),
+        ExactFailure::Degenerate => degenerate_error("ring"),
+    }
+}
+
 fn degenerate_error(model: &str) -> error::Error {
     error::invalid(
         &format!("{model} exact sum"),
@@ -460,15 +481,8 @@ fn plate_flexibility(
             continue;
         }
         for &xi in xis {
-            let s = plate_order_sum(p, n, omega_rad_s, xi).map_err(|e| match e {
-                ExactFailure::Resonance { order } => resonance_error(
-                    "plate",
-                    &format!("m (transverse order n = {n})"),
-                    order,
-                    omega_rad_s,
-                ),
-                ExactFailure::Degenerate => degenerate_error("plate"),
-            })?;
+            let s = plate_order_sum(p, n, omega_rad_s, xi)
+                .map_err(|e| plate_failure(e, n, omega_rad_s))?;
             sum += s * (t * weight);
         }
     }
@@ -569,10 +583,8 @@ fn ring_flexibility(
     let (num, den) = ring_rational(p, form, omega_rad_s);
     let roots = cubic_roots(den[3], den[2], den[1], den[0]);
     let xi = pts.resp_rad - pts.drive_rad;
-    let s = rational_lattice_sum(&num, &den, &roots, xi, 2.0 * PI).map_err(|e| match e {
-        ExactFailure::Resonance { order } => resonance_error("ring", "n", order, omega_rad_s),
-        ExactFailure::Degenerate => degenerate_error("ring"),
-    })?;
+    let s = rational_lattice_sum(&num, &den, &roots, xi, 2.0 * PI)
+        .map_err(|e| ring_failure(e, omega_rad_s))?;
     Ok(s * (super::ring::residue_scale(p) * p.rho_h_kg_m2))
 }
 
@@ -616,15 +628,7 @@ pub fn plate_order_lines(
         if sy0 == 0.0 || !wanted(n) {
             continue;
         }
-        let fail = |e: ExactFailure| match e {
-            ExactFailure::Resonance { order } => resonance_error(
-                "plate",
-                &format!("m (transverse order n = {n})"),
-                order,
-                omega_rad_s,
-            ),
-            ExactFailure::Degenerate => degenerate_error("plate"),
-        };
+        let fail = |e: ExactFailure| plate_failure(e, n, omega_rad_s);
         let (den, roots) = plate_order(p, n, omega_rad_s).map_err(fail)?;
         for (v, &x) in line.iter_mut().zip(xs) {
             let s = match basis {
@@ -693,12 +697,7 @@ pub fn ring_line(
         .map(|&t| {
             rational_lattice_sum(&num, &den, &roots, t - drive_rad, 2.0 * PI)
                 .map(|s| s * f)
-                .map_err(|e| match e {
-                    ExactFailure::Resonance { order } => {
-                        resonance_error("ring", "n", order, omega_rad_s)
-                    }
-                    ExactFailure::Degenerate => degenerate_error("ring"),
-                })
+                .map_err(|e| ring_failure(e, omega_rad_s))
         })
         .collect()
 }

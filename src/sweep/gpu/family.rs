@@ -8,7 +8,7 @@ use super::layout::{BINS_PER_INVOCATION, WORKGROUP};
 use super::pack::{self, Format};
 
 /// Arithmetic of the GPU kernels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Precision {
     /// f32 with compensated summation and split poles.
     #[default]

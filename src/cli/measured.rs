@@ -1,0 +1,397 @@
+//! Measured data on the command line: `--measured-frf` and `--uff` on
+//! `sweep`, `--measured-modes` on `modes`. Reading and writing the formats is
+//! `crate::io::{uff, measured}`; this module turns flags into those calls and
+//! writes the comparisons.
+
+use crate::io::measured::{self, BandComparison, MeasuredFrf, MeasuredMode};
+use crate::io::uff::{self, Convert, Dataset58, Dof, Encoding, Header};
+use crate::io::{csv, Staged};
+use crate::modal::level_db;
+use crate::model::{freq_and_loss, ring};
+use crate::problem::{Model, Order};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use num_complex::Complex64;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// `--measured-frf` and its options.
+#[derive(Debug, Clone, Default, Args)]
+pub(super) struct MeasuredFrfArgs {
+    /// A measured FRF to compare with: UFF 58/58b (`FILE`, `FILE#K` for the
+    /// K-th dataset 58, `FILE@RESP:DIR,REF:DIR` by nodes) or a CSV
+    /// `freq_hz,re,im` or `freq_hz,mag_db[,phase_deg]`. The models are
+    /// evaluated on its own frequencies (the grid options are then refused).
+    #[arg(long, value_name = "FILE")]
+    pub measured_frf: Option<String>,
+    /// The measured file uses the e^{-i omega t} convention: conjugate it.
+    #[arg(long)]
+    pub conjugate: bool,
+    /// Drop the bins whose measured coherence is below this (0 to 1) from the
+    /// band comparison (needs a coherence dataset for the same nodes).
+    #[arg(long, value_name = "X")]
+    pub min_coherence: Option<f64>,
+}
+
+/// `--uff` / `--uff-binary`.
+#[derive(Debug, Clone, Copy, Default, Args)]
+pub(super) struct UffArgs {
+    /// Also write each model's mobility as UFF dataset 58 (ASCII), `MODEL.uff`.
+    #[arg(long, conflicts_with = "uff_binary")]
+    pub uff: bool,
+    /// Also write each model's mobility as UFF dataset 58b (binary),
+    /// `MODEL.uff`.
+    #[arg(long)]
+    pub uff_binary: bool,
+}
+
+impl UffArgs {
+    /// The encoding asked for, if any.
+    pub fn encoding(self) -> Option<Encoding> {
+        if self.uff {
+            Some(Encoding::Ascii)
+        } else if self.uff_binary {
+            Some(Encoding::Binary)
+        } else {
+            None
+        }
+    }
+}
+
+impl MeasuredFrfArgs {
+    /// Reads the measured FRF, if one was given; refuses the options that
+    /// need one when none was.
+    pub fn load(&self) -> Result<Option<MeasuredFrf>> {
+        let Some(arg) = &self.measured_frf else {
+            if self.conjugate || self.min_coherence.is_some() {
+                bail!("--conjugate and --min-coherence apply to a --measured-frf file, and none was given");
+            }
+            return Ok(None);
+        };
+        if let Some(c) = self.min_coherence {
+            if !(0.0..=1.0).contains(&c) {
+                bail!(crate::error::invalid(
+                    "min_coherence",
+                    c,
+                    "must lie between 0 and 1"
+                ));
+            }
+        }
+        let (path, selection) = uff::parse_source(arg)?;
+        let frf = measured::load_frf(
+            Path::new(&path),
+            selection,
+            Convert {
+                conjugate: self.conjugate,
+            },
+        )?;
+        if frf.freqs_hz.is_empty() {
+            bail!("{path}: the measured FRF holds no frequency bin");
+        }
+        if self.min_coherence.is_some() && frf.coherence.is_none() {
+            bail!("--min-coherence needs a coherence dataset for the same nodes in {path}, and it holds none");
+        }
+        Ok(Some(frf))
+    }
+
+    /// The bins kept for the comparison (`None`: all).
+    pub fn keep(&self, frf: &MeasuredFrf) -> Option<Vec<bool>> {
+        match (self.min_coherence, &frf.coherence) {
+            (Some(c), Some(coh)) => Some(measured::coherence_mask(coh, c)),
+            _ => None,
+        }
+    }
+}
+
+/// The UFF header of a model's sweep: drive node 1 +Z; a point mobility's
+/// response node 1 +Z, a transfer response node 2 +Z; ID lines with the
+/// model, truncation and points, naming the sidecar with the rest.
+pub fn header(model: &Model, sidecar: &str) -> Header {
+    let meta = model.describe();
+    let get = |k: &str| {
+        meta.iter()
+            .find(|(key, _)| key == k)
+            .map(|(_, v)| v.clone())
+            .unwrap_or_default()
+    };
+    let point = match model {
+        Model::Plate(p) => p.drive == p.resp,
+        Model::Ring(r) => r.points.drive_rad == r.points.resp_rad,
+    };
+    let clip = |s: String| -> String { s.chars().take(80).collect() };
+    Header {
+        id_lines: [
+            clip(format!(
+                "tiresweep {} {} radial mobility, m/(N s)",
+                env!("CARGO_PKG_VERSION"),
+                model.name()
+            )),
+            clip(get("truncation")),
+            clip(format!("drive {}", get("drive"))),
+            clip(format!("response {}", get("response"))),
+            clip(format!("metadata: {sidecar}")),
+        ],
+        response: Dof {
+            node: if point { 1 } else { 2 },
+            direction: uff::PLUS_Z,
+        },
+        reference: Dof {
+            node: 1,
+            direction: uff::PLUS_Z,
+        },
+    }
+}
+
+/// Writes `MODEL.uff`, one dataset 58.
+pub fn write_uff(
+    out: &mut Staged,
+    model: &Model,
+    freqs_hz: &[f64],
+    y: &[Complex64],
+    encoding: Encoding,
+    sidecar: &str,
+) -> Result<()> {
+    let ds = Dataset58::mobility(&header(model, sidecar), freqs_hz, y);
+    let bytes = uff::write(&ds, encoding)?;
+    out.write(&format!("{}.uff", model.name()), &bytes)
+}
+
+/// `compare.csv`: for each model, the level difference
+/// `20 log10(rms |Y_model| / rms |Y_meas|)` per octave and third-octave band,
+/// then per bin.
+pub fn compare_csv(
+    meta: &[(String, String)],
+    frf: &MeasuredFrf,
+    keep: Option<&[bool]>,
+    models: &[(&str, &[Complex64])],
+) -> Result<(String, Vec<(String, BandComparison)>)> {
+    let mut text = csv::metadata(meta);
+    text.push_str("model,kind,nominal_hz,lower_hz,upper_hz,bins,diff_db\n");
+    let mut all = Vec::new();
+    for (name, y) in models {
+        let c = measured::compare_bands(&frf.freqs_hz, y, &frf.mobility, keep)?;
+        for b in c.octaves.iter().chain(&c.thirds) {
+            let kind = match b.kind {
+                measured::BandKind::Octave => "octave",
+                measured::BandKind::Third => "third",
+            };
+            let _ = writeln!(
+                text,
+                "{name},{kind},{},{},{},{},{}",
+                b.nominal_hz, b.lower_hz, b.upper_hz, b.bins, b.diff_db
+            );
+        }
+        for (i, (&f, (ym, yx))) in frf
+            .freqs_hz
+            .iter()
+            .zip(y.iter().zip(&frf.mobility))
+            .enumerate()
+        {
+            if keep.is_some_and(|k| !k[i]) {
+                continue;
+            }
+            let _ = writeln!(
+                text,
+                "{name},bin,{f},{f},{f},1,{}",
+                level_db(*ym) - level_db(*yx)
+            );
+        }
+        all.push((name.to_string(), c));
+    }
+    Ok((text, all))
+}
+
+/// One model's natural frequency (Hz) and loss factor for a measured row;
+/// an error naming the row where the model has no such mode.
+fn model_mode(model: &Model, m: &MeasuredMode) -> Result<(f64, f64)> {
+    match model {
+        Model::Ring(r) => {
+            if m.trans_order != 1 {
+                bail!(
+                    "line {}: the ring has transverse order 1 only, not {}",
+                    m.line,
+                    m.trans_order
+                );
+            }
+            if let Order::Finite(n_max) = r.n_max {
+                if m.circ_order > n_max {
+                    bail!(
+                        "line {}: circumferential order {} lies beyond the ring's truncation n = 0..{n_max} (--ring-n-max)",
+                        m.line,
+                        m.circ_order
+                    );
+                }
+            }
+            let [lower, upper] = ring::eigenpairs(&r.params, r.form, m.circ_order);
+            // The radial mode of order n: the flexural branch for n ≥ 1, the
+            // breathing mode at n = 0.
+            let mode = if m.circ_order == 0 {
+                if lower.branch == ring::Branch::Breathing {
+                    lower
+                } else {
+                    upper
+                }
+            } else {
+                lower
+            };
+            Ok(freq_and_loss(mode.eigenvalue))
+        }
+        Model::Plate(p) => {
+            if m.trans_order == 0 || m.trans_order > p.n_max {
+                bail!(
+                    "line {}: transverse order {} lies outside the plate's n = 1..{} (--n-max)",
+                    m.line,
+                    m.trans_order,
+                    p.n_max
+                );
+            }
+            if let Order::Finite(m_max) = p.m_max {
+                if m.circ_order > m_max {
+                    bail!(
+                        "line {}: circumferential order {} lies beyond the plate's m = 0..{m_max} (--m-max)",
+                        m.line,
+                        m.circ_order
+                    );
+                }
+            }
+            Ok(freq_and_loss(
+                p.params.eigenvalue(m.circ_order, m.trans_order),
+            ))
+        }
+    }
+}
+
+/// One row of the modal comparison.
+pub struct ModeComparison {
+    /// The measured row.
+    pub measured: MeasuredMode,
+    /// Per model: name, frequency (Hz), loss factor.
+    pub models: Vec<(&'static str, f64, f64)>,
+}
+
+/// Compares a measured modal table with each model. A split doublet (an
+/// order measured twice) pairs both rows with the model's degenerate pair.
+pub fn compare_modes(
+    path: &str,
+    table: &[MeasuredMode],
+    models: &[Model],
+) -> Result<Vec<ModeComparison>> {
+    if table.is_empty() {
+        bail!("{path}: the modal table holds no mode");
+    }
+    table
+        .iter()
+        .map(|m| {
+            let mut v = Vec::new();
+            for model in models {
+                let (f, eta) = model_mode(model, m).with_context(|| path.to_string())?;
+                v.push((model.name(), f, eta));
+            }
+            Ok(ModeComparison {
+                measured: m.clone(),
+                models: v,
+            })
+        })
+        .collect()
+}
+
+/// The comparison as a table for stdout and as `modes-compare.csv`.
+pub fn modes_compare_texts(meta: &[(String, String)], rows: &[ModeComparison]) -> (String, String) {
+    let mut csv_text = csv::metadata(meta);
+    let mut table = String::new();
+    let names: Vec<&str> = rows
+        .first()
+        .map(|r| r.models.iter().map(|m| m.0).collect())
+        .unwrap_or_default();
+    csv_text.push_str("circ_order,trans_order,doublet,freq_meas_hz,loss_meas");
+    let _ = write!(
+        table,
+        "{:>5} {:>5} {:>7} {:>10} {:>8}",
+        "circ", "trans", "doublet", "meas (Hz)", "meas eta"
+    );
+    for n in &names {
+        let _ = write!(
+            csv_text,
+            ",{n}_freq_hz,{n}_loss,{n}_freq_err_pct,{n}_loss_err_pts"
+        );
+        let _ = write!(
+            table,
+            " {:>11} {:>9} {:>8} {:>9}",
+            format!("{n} (Hz)"),
+            format!("{n} eta"),
+            "df (%)",
+            "deta (pt)"
+        );
+    }
+    csv_text.push('\n');
+    table.push('\n');
+    let mut sq: Vec<(f64, f64)> = vec![(0.0, 0.0); names.len()];
+    for r in rows {
+        let m = &r.measured;
+        let doublet = match m.doublet {
+            Some(measured::Doublet::Lower) => "lower",
+            Some(measured::Doublet::Upper) => "upper",
+            None => "-",
+        };
+        let _ = write!(
+            csv_text,
+            "{},{},{doublet},{},{}",
+            m.circ_order, m.trans_order, m.freq_hz, m.loss_factor
+        );
+        let _ = write!(
+            table,
+            "{:>5} {:>5} {:>7} {:>10.2} {:>8.4}",
+            m.circ_order, m.trans_order, doublet, m.freq_hz, m.loss_factor
+        );
+        for (k, (_, f, eta)) in r.models.iter().enumerate() {
+            let df = 100.0 * (f - m.freq_hz) / m.freq_hz;
+            let de = 100.0 * (eta - m.loss_factor);
+            sq[k].0 += df * df;
+            sq[k].1 += de * de;
+            let _ = write!(csv_text, ",{f},{eta},{df},{de}");
+            let _ = write!(table, " {:>11.2} {:>9.4} {:>8.2} {:>9.2}", f, eta, df, de);
+        }
+        csv_text.push('\n');
+        table.push('\n');
+    }
+    let n = rows.len().max(1) as f64;
+    for (k, name) in names.iter().enumerate() {
+        let _ = writeln!(
+            table,
+            "{name}: rms frequency error {:.2} %, rms loss-factor error {:.2} percentage points",
+            (sq[k].0 / n).sqrt(),
+            (sq[k].1 / n).sqrt()
+        );
+    }
+    (table, csv_text)
+}
+
+/// The model curves of the modal comparison picture: per model, the
+/// circumferential orders and each order's natural frequency (Hz) and loss
+/// factor, over the measured orders' range (transverse order 1).
+pub fn mode_curves(
+    models: &[Model],
+    table: &[MeasuredMode],
+) -> Vec<(&'static str, Vec<(usize, f64, f64)>)> {
+    let top = table.iter().map(|m| m.circ_order).max().unwrap_or(1) + 1;
+    models
+        .iter()
+        .map(|model| {
+            let pts = (0..=top)
+                .filter_map(|n| {
+                    let probe = MeasuredMode {
+                        circ_order: n,
+                        trans_order: 1,
+                        freq_hz: 1.0,
+                        loss_factor: 0.0,
+                        doublet: None,
+                        line: 0,
+                    };
+                    model_mode(model, &probe).ok().map(|(f, e)| (n, f, e))
+                })
+                .filter(|&(n, _, _)| n >= 1 || matches!(model, Model::Plate(_)))
+                .collect();
+            (model.name(), pts)
+        })
+        .collect()
+}
