@@ -79,19 +79,13 @@ pub fn plate_series(
     let mut set = ModalSet::with_capacity((trunc.m_max + 1) * trunc.n_max);
     let mut offsets = vec![0];
     for m in 0..=trunc.m_max {
-        let cx = match basis {
-            Basis::Full => 1.0,
-            Basis::Cos => cos_pi(2.0 * m as f64 * (drive.x_m / p.lx_m)),
-        };
+        let cx = basis.series_factor(p, m, drive);
         for (i, s) in sn.iter().enumerate() {
             set.push(p.eigenvalue(m, i + 1), C::new(scale * cx * s, 0.0));
         }
         offsets.push(set.len());
     }
-    let x0 = match basis {
-        Basis::Full => drive.x_m,
-        Basis::Cos => 0.0,
-    };
+    let x0 = basis.series_origin_m(drive);
     CircSeries {
         period: p.lx_m,
         x0,
@@ -318,10 +312,7 @@ pub fn surface(
     let nx = synth.nx;
     let w2 = omega_rad_s * omega_rad_s;
     let scale = crate::model::plate::residue_scale(p);
-    let x0 = match basis {
-        Basis::Full => drive.x_m,
-        Basis::Cos => 0.0,
-    };
+    let x0 = basis.series_origin_m(drive);
     // F_n(x_j) for every n: one FFT each.
     let mut f = Vec::with_capacity(trunc.n_max);
     for n in 1..=trunc.n_max {
@@ -329,10 +320,7 @@ pub fn surface(
         let mut d = vec![C::new(0.0, 0.0); nx];
         if sy0 != 0.0 {
             for m in 0..=trunc.m_max {
-                let cx = match basis {
-                    Basis::Full => 1.0,
-                    Basis::Cos => cos_pi(2.0 * m as f64 * (drive.x_m / p.lx_m)),
-                };
+                let cx = basis.series_factor(p, m, drive);
                 let a = sy0 * cx / (p.eigenvalue(m, n) - w2);
                 place(&mut d, m, a, x0 / p.lx_m);
             }

@@ -175,11 +175,11 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
             let w_top = 2.0 * PI * f_top;
             let k_free = crate::model::plate::free_wavenumber(p, 1, w_top).unwrap_or(0.0);
             let cut_ons = (1..=c.truncation.plate_n_max)
-                .map(|n| (n, super::sweep::cut_on_hz(p, n)))
+                .map(|n| (n, p.cut_on_hz(n)))
                 .take_while(|&(_, fc)| fc <= f_top)
                 .take(8)
                 .map(|(n, fc)| {
-                    let node = if super::sweep::order_seen(p, n, y, drive.y_m) {
+                    let node = if p.order_seen(n, y, drive.y_m) {
                         ""
                     } else {
                         " (node on this line)"

@@ -105,20 +105,6 @@ pub fn infinite_plate_refs(p: &plate::PlateParams, freqs: &[f64]) -> (Curve, Cur
     (tension, vec![(lo, level), (hi, level)])
 }
 
-/// Whether transverse order n is seen by a force at `y0_m` and a response
-/// at `y_m`: `sin(k_n y) sin(k_n y0) ≠ 0` (docs/model.md §2), reduced
-/// exactly, so that the even orders at the belt centre are nodes.
-pub(super) fn order_seen(p: &plate::PlateParams, n: usize, y_m: f64, y0_m: f64) -> bool {
-    let nf = n as f64;
-    let f = crate::model::sin_pi(nf * (y_m / p.ly_m)) * crate::model::sin_pi(nf * (y0_m / p.ly_m));
-    f.abs() > 1e-9
-}
-
-/// The plate's cut-on of transverse order n, Hz.
-pub(super) fn cut_on_hz(p: &plate::PlateParams, n: usize) -> f64 {
-    p.cut_on_rad_s(n) / (2.0 * std::f64::consts::PI)
-}
-
 /// The cut-ons that bound the ring's validity (docs/model.md §2.2), up to
 /// `f_top_hz`: the plate's n = 2, above which waves travel across the tread
 /// and the ring (one transverse shape) no longer holds, and, where the
@@ -130,23 +116,20 @@ pub fn validity_cut_ons(
     resp: plate::PlatePoint,
     f_top_hz: f64,
 ) -> Vec<plot::CutOn> {
-    let seen = |n| order_seen(p, n, resp.y_m, drive.y_m);
+    let seen = |n| p.order_seen(n, resp.y_m, drive.y_m);
     let mut out = vec![plot::CutOn {
-        freq_hz: cut_on_hz(p, 2),
+        freq_hz: p.cut_on_hz(2),
         label: format!(
             "n = 2 cut-on, {:.0} Hz{}",
-            cut_on_hz(p, 2),
+            p.cut_on_hz(2),
             if seen(2) { "" } else { " (node here)" }
         ),
     }];
     if !seen(2) {
         if let Some(n) = (3..=1000).find(|&n| seen(n)) {
             out.push(plot::CutOn {
-                freq_hz: cut_on_hz(p, n),
-                label: format!(
-                    "n = {n} cut-on, {:.0} Hz (first seen here)",
-                    cut_on_hz(p, n)
-                ),
+                freq_hz: p.cut_on_hz(n),
+                label: format!("n = {n} cut-on, {:.0} Hz (first seen here)", p.cut_on_hz(n)),
             });
         }
     }

@@ -236,7 +236,7 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
             && !added.is_empty()
             && added
                 .iter()
-                .all(|&k| !super::sweep::order_seen(&c.plate, k, resp.y_m, drive.y_m))
+                .all(|&k| !c.plate.order_seen(k, resp.y_m, drive.y_m))
         {
             let orders = match added.as_slice() {
                 [k] => format!("n = {k} has a node"),

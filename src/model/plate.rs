@@ -135,6 +135,20 @@ impl PlateParams {
         self.stiffness(self.k_m(m), self.k_n(n)) / self.rho_h_kg_m2
     }
 
+    /// Whether transverse order n is seen by a force at `y0_m` and a
+    /// response at `y_m`: `sin(k_n y) sin(k_n y0) ≠ 0`, reduced exactly, so
+    /// that the even orders at the belt centre are nodes (docs/model.md §2.2).
+    pub fn order_seen(&self, n: usize, y_m: f64, y0_m: f64) -> bool {
+        let nf = n as f64;
+        let f = sin_pi(nf * (y_m / self.ly_m)) * sin_pi(nf * (y0_m / self.ly_m));
+        f.abs() > 1e-9
+    }
+
+    /// Cut-on frequency of transverse order n, Hz (see [`Self::cut_on_rad_s`]).
+    pub fn cut_on_hz(&self, n: usize) -> f64 {
+        self.cut_on_rad_s(n) / (2.0 * PI)
+    }
+
     /// Cut-on angular frequency of transverse order n (docs/model.md §2.2),
     /// undamped, rad/s.
     pub fn cut_on_rad_s(&self, n: usize) -> f64 {
@@ -155,6 +169,28 @@ pub enum Basis {
     /// The source's cosine family only, `cos(k_m x)`: reproduces the paper,
     /// exact only when drive and response lie on `x = 0` or `x = l_x / 2`.
     Cos,
+}
+
+impl Basis {
+    /// The basis as a cosine series in `k_m (x − x_s)` around the
+    /// circumference, for a force at `drive`: the series origin `x_s` and
+    /// order m's factor that joins the residues. Full basis:
+    /// `cos(k_m (x − x0))`, origin x0, factor 1; cosine basis:
+    /// `cos(k_m x) cos(k_m x0)`, origin 0, factor `cos(k_m x0)`.
+    pub fn series_origin_m(self, drive: PlatePoint) -> f64 {
+        match self {
+            Basis::Full => drive.x_m,
+            Basis::Cos => 0.0,
+        }
+    }
+
+    /// Order m's factor of [`Self::series_origin_m`]'s series.
+    pub fn series_factor(self, p: &PlateParams, m: usize, drive: PlatePoint) -> f64 {
+        match self {
+            Basis::Full => 1.0,
+            Basis::Cos => cos_pi(2.0 * m as f64 * (drive.x_m / p.lx_m)),
+        }
+    }
 }
 
 /// A point on the plate, m.
