@@ -12,6 +12,7 @@ mod measured;
 mod measured_cli;
 mod params;
 mod plate;
+mod python;
 mod reliability;
 mod ring;
 mod uff;

@@ -1,0 +1,71 @@
+"""Long calls release the GIL (another Python thread makes progress while
+one runs) and stop on Ctrl-C with KeyboardInterrupt."""
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+
+import tiresweep
+
+# About 1 s of CPU work: 4e5 modes x 8192 bins.
+LONG = dict(m_max=9999, n_max=40, backend="cpu")
+FREQS = np.linspace(0.0, 2000.0, 8192)
+
+
+def test_gil_is_released_during_a_long_call():
+    ticks = []
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=spin)
+    t.start()
+    try:
+        time.sleep(0.05)
+        start = time.perf_counter()
+        y = tiresweep.Plate().mobility(FREQS, **LONG)
+        end = time.perf_counter()
+    finally:
+        stop.set()
+        t.join()
+    assert y.shape == FREQS.shape
+    during = [x for x in ticks if start < x < end]
+    # The other thread ran throughout: at least one tick per 50 ms of the call
+    # (with the GIL held it would tick zero times).
+    assert end - start > 0.2, "the call was too short to tell"
+    assert len(during) >= (end - start) / 0.05, (len(during), end - start)
+
+
+def test_ctrl_c_interrupts_a_long_call():
+    code = (
+        "import sys, time, numpy as np, tiresweep\n"
+        "f = np.linspace(0.0, 2000.0, 8192)\n"
+        "print('ready', flush=True)\n"
+        "t0 = time.perf_counter()\n"
+        "try:\n"
+        "    for _ in range(100):\n"
+        "        tiresweep.Plate().mobility(f, m_max=9999, n_max=40, backend='cpu')\n"
+        "    print('not interrupted', flush=True)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted after %.2f s' % (time.perf_counter() - t0), flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    waited = time.perf_counter() - sent
+    assert p.returncode == 0, err
+    assert out.startswith("interrupted after"), out + err
+    # The call stops at the next piece (about 30 ms of work), not at the end
+    # of the 100 calls (a minute or more).
+    assert waited < 5.0, waited
