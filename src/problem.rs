@@ -284,7 +284,7 @@ impl Model {
             Model::Ring(_) => format!(
                 "n = {}, {}",
                 r / 2,
-                if r % 2 == 0 {
+                if r.is_multiple_of(2) {
                     "lower branch"
                 } else {
                     "upper branch"
@@ -428,7 +428,7 @@ pub fn thousands(n: u128) -> String {
     let s = n.to_string();
     let mut out = String::new();
     for (i, ch) in s.chars().enumerate() {
-        if i > 0 && (s.len() - i) % 3 == 0 {
+        if i > 0 && (s.len() - i).is_multiple_of(3) {
             out.push(',');
         }
         out.push(ch);

@@ -366,13 +366,13 @@ pub fn modes_compare_texts(meta: &[(String, String)], rows: &[ModeComparison]) -
     (table, csv_text)
 }
 
+/// A model's modes for the comparison picture: `(order, Hz, loss factor)`.
+pub type ModePointsOf = Vec<(usize, f64, f64)>;
+
 /// The model curves of the modal comparison picture: per model, the
 /// circumferential orders and each order's natural frequency (Hz) and loss
 /// factor, over the measured orders' range (transverse order 1).
-pub fn mode_curves(
-    models: &[Model],
-    table: &[MeasuredMode],
-) -> Vec<(&'static str, Vec<(usize, f64, f64)>)> {
+pub fn mode_curves(models: &[Model], table: &[MeasuredMode]) -> Vec<(&'static str, ModePointsOf)> {
     let top = table.iter().map(|m| m.circ_order).max().unwrap_or(1) + 1;
     models
         .iter()

@@ -144,7 +144,8 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
         table.push_str(&text);
         out.write("modes-compare.csv", csv_text.as_bytes())?;
         // The picture: measured points, each model's curve over the orders.
-        let cols = |v: &[(usize, f64, f64)]| -> (Vec<usize>, Vec<f64>, Vec<f64>) {
+        type Columns = (Vec<usize>, Vec<f64>, Vec<f64>);
+        let cols = |v: &[(usize, f64, f64)]| -> Columns {
             (
                 v.iter().map(|r| r.0).collect(),
                 v.iter().map(|r| r.1).collect(),
@@ -157,11 +158,10 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
             .map(|m| (m.circ_order, m.freq_hz, m.loss_factor))
             .collect();
         let (mo, mf, ml) = cols(&meas);
-        let curves: Vec<(&str, (Vec<usize>, Vec<f64>, Vec<f64>))> =
-            super::measured::mode_curves(&models, &measured)
-                .into_iter()
-                .map(|(name, pts)| (name, cols(&pts)))
-                .collect();
+        let curves: Vec<(&str, Columns)> = super::measured::mode_curves(&models, &measured)
+            .into_iter()
+            .map(|(name, pts)| (name, cols(&pts)))
+            .collect();
         let model_curves: Vec<plot::ModeCurve> = curves
             .iter()
             .map(|(name, (o, f, l))| plot::ModeCurve {

@@ -351,7 +351,6 @@ pub(super) fn run(
                     values,
                 })
             }),
-            ..Default::default()
         },
     )?;
     super::commit(out, plan.quiet)?;

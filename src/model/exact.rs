@@ -287,7 +287,8 @@ pub fn rational_lattice_sum(
         [u1, u2] => dd2(u1, u2)?,
         [u1, u2, u3] => {
             let (c12, c13, c23) = (close(u1, u2), close(u1, u3), close(u2, u3));
-            if (c12 && c13) || (c12 && c23) || (c13 && c23) {
+            // Two of the three pairs close: all three together.
+            if [c12, c13, c23].iter().filter(|&&c| c).count() >= 2 {
                 // All three together: F[a, b, c] ≈ F''(mean) / 2.
                 eval((u1 + u2 + u3) / 3.0)?[2] * 0.5
             } else {
@@ -611,6 +612,7 @@ pub fn ring_static(p: &RingParams, form: PressureForm, pts: RingPoints) -> Resul
 /// transverse order `n = 1..=n_max` with `wanted(n)`; `each(n, F_n)` receives
 /// them one at a time. The roots of `P_n` are found once per order. The
 /// mobility at `(x_j, y)` is then `iω Σ_n sin(k_n y) F_n(x_j)`.
+#[allow(clippy::too_many_arguments)]
 pub fn plate_order_lines(
     p: &PlateParams,
     n_max: usize,
