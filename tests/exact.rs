@@ -321,6 +321,7 @@ fn wide_plate_approaches_the_infinite_plate() {
         worst = worst.max(db.abs());
         mean += db.abs() / freqs.len() as f64;
     }
+    eprintln!("plate 10x wider, exact in m, N = 4000, 1-2 kHz against the damped infinite plate: worst {worst:.3} dB, mean {mean:.3} dB");
     assert!(worst < 0.5, "worst {worst} dB, mean {mean} dB");
 }
 
