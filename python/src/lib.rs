@@ -18,9 +18,7 @@ use num_complex::Complex64;
 use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::create_exception;
-use pyo3::exceptions::{
-    PyFileNotFoundError, PyKeyboardInterrupt, PyMemoryError, PyRuntimeError, PyValueError,
-};
+use pyo3::exceptions::{PyFileNotFoundError, PyMemoryError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyTuple};
 use std::path::PathBuf;
@@ -603,7 +601,14 @@ fn evaluate_problem(
     omegas: &[f64],
     cancel: &Cancel,
 ) -> Result<Vec<C>, Fail> {
-    let n = problem.set.as_ref().map_or(1 << 14, |s| s.len());
+    // Work per bin in mode-bin pairs: the set's size, or for a closed form
+    // about what a bin costs against a pair (the plate: ~0.1 µs per
+    // transverse order, the ring: ~0.5 µs).
+    let n = match (&problem.set, &problem.model) {
+        (Some(s), _) => s.len(),
+        (None, Model::Plate(p)) => 512 * p.n_max,
+        (None, Model::Ring(_)) => 2048,
+    };
     let mut y = Vec::with_capacity(omegas.len());
     for w in omegas.chunks(piece_bins(n)) {
         cancel.check()?;
@@ -641,6 +646,9 @@ fn rebase_bin(e: Error, all: &[f64], piece: &[f64]) -> Error {
         e => e,
     }
 }
+
+/// `(poles, residues)` as numpy arrays.
+type ComplexPair<'py> = (Bound<'py, PyArray1<C>>, Bound<'py, PyArray1<C>>);
 
 fn c_array<'py>(py: Python<'py>, v: Vec<C>) -> Bound<'py, PyArray1<C>> {
     PyArray1::from_vec(py, v)
@@ -680,7 +688,7 @@ impl PyConfig {
     /// the parameter file: `{"rho_h_kg_m2": 12.0}`) replaced.
     #[staticmethod]
     fn from_params(model: &str, params: &Bound<'_, PyDict>) -> PyResult<Self> {
-        let kind = kind_arg(model)?;
+        kind_arg(model)?;
         let mut table = toml::map::Map::new();
         for (k, v) in params.iter() {
             let key: String = k.extract().map_err(|_| {
@@ -713,7 +721,6 @@ impl PyConfig {
                     PyValueError::new_err(format!("{model}: {}", e.message().trim_end()))
                 })?;
         validate(&config)?;
-        let _ = kind;
         Ok(Self {
             config,
             source: "Python dict over the built-in reference tire".into(),
@@ -795,7 +802,7 @@ impl PyConfig {
         py: Python<'py>,
         model: &str,
         opts: Option<&Bound<'py, PyDict>>,
-    ) -> PyResult<(Bound<'py, PyArray1<C>>, Bound<'py, PyArray1<C>>)> {
+    ) -> PyResult<ComplexPair<'py>> {
         let kind = kind_arg(model)?;
         let c = self.with(kind, opts)?;
         let m = model_of(&c, kind);
@@ -963,7 +970,8 @@ impl PyConfig {
                 let per_bin = nx * 2 + line_model.orders();
                 let chunk = piece_bins(match &line_model {
                     LineModel::Series(s) => s.set.len().max(per_bin),
-                    _ => per_bin * 64,
+                    LineModel::ExactPlate { n_max, .. } => n_max * nx * 64,
+                    LineModel::ExactRing { .. } => nx * 256,
                 });
                 let mut ys = Vec::with_capacity(freqs.len() * nx);
                 let mut ks = Vec::with_capacity(freqs.len() * nx);
@@ -1016,6 +1024,7 @@ impl PyConfig {
     /// The plate over the tread: `[freqs, ny, nx]` mobilities at the grid
     /// `x_j = j l_x / nx`, `y_l = l l_y / (ny − 1)`, as `map surface`.
     #[pyo3(signature = (freq_hz, nx = 256, ny = 48, opts = None, backend = "auto", precision = "f32"))]
+    #[allow(clippy::too_many_arguments)]
     fn surface_map<'py>(
         &self,
         py: Python<'py>,
@@ -1125,6 +1134,7 @@ impl PyConfig {
     /// doubled until the reference's own estimated error is below 1 % of the
     /// smallest error in the table), as `truncation` computes them.
     #[pyo3(signature = (freq_hz, ms, ns, opts = None, backend = "auto", precision = "f32"))]
+    #[allow(clippy::too_many_arguments)]
     fn truncation<'py>(
         &self,
         py: Python<'py>,
@@ -1509,7 +1519,7 @@ fn _bench_native(
     what: &str,
 ) -> PyResult<Vec<f64>> {
     let n_max = 40;
-    if n_modes < n_max || n_modes % n_max != 0 {
+    if n_modes < n_max || !n_modes.is_multiple_of(n_max) {
         return Err(invalid("n_modes", n_modes, "must be a multiple of 40"));
     }
     if what != "problem" && what != "set" {
