@@ -25,6 +25,9 @@ pub struct Config {
     pub truncation: TruncationConfig,
     /// Drive and response points.
     pub points: PointsConfig,
+    /// `[fit]`: model updating (`[fit.bounds]`), read by `tiresweep fit`.
+    #[serde(skip_serializing_if = "crate::fit::FitConfig::is_empty")]
+    pub fit: crate::fit::FitConfig,
 }
 
 /// `[sweep]`: the frequency grid.

@@ -5,6 +5,7 @@ mod common;
 mod cli;
 mod cpu;
 mod exact;
+mod fit;
 mod gpu;
 mod infinite;
 mod map;

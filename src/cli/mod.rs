@@ -2,6 +2,7 @@
 //! files. This is the outer layer; it alone touches files and the terminal.
 
 mod backend;
+mod fit;
 mod map;
 mod measured;
 mod modes;
@@ -55,6 +56,11 @@ enum Command {
     /// the modes: level errors against the largest (CSV, per octave band),
     /// a convergence plot and a heatmap.
     Truncation(truncation::TruncationArgs),
+    /// Model updating: fits the ring's and the plate's parameters to a
+    /// measured modal table, a measured FRF or both, with standard errors,
+    /// 95 % intervals, correlations and a warning for every parameter the
+    /// data do not identify.
+    Fit(fit::FitArgs),
 }
 
 /// Which model to run.
@@ -648,6 +654,7 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
         Command::Verify(a) => verify::run(a, dry),
         Command::Map(m) => map::run(m, dry),
         Command::Truncation(a) => truncation::run(a, dry),
+        Command::Fit(a) => fit::run(a, dry),
         Command::Params if dry => Ok(()),
         Command::Params => print_stdout(&crate::params::default_toml()),
     }

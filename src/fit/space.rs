@@ -1,0 +1,409 @@
+//! The parameters a fit can free: their parameter-file keys, roles, scales
+//! and default bounds, and the map between a bounded fit scale and the
+//! unbounded coordinates the optimiser moves.
+//!
+//! **Scales.** A stiffness-like parameter or a mass `p > 0` is fitted as
+//! `q = ln p` (positivity by construction, relative steps); a loss factor
+//! `η ≥ 0` as `q = η` itself, so that `η = 0`, a normal value (the pressure's
+//! loss factor), is an ordinary point of its scale (docs/model.md §8).
+//!
+//! **Bounds.** Each free parameter has a box `[lo, hi]` in its own unit
+//! ([`ParamInfo::bounds`], overridable in `[fit.bounds]`), mapped to
+//! `[q_lo, q_hi]` on its scale. The optimiser sees `z ∈ R` with
+//!
+//! ```text
+//! q = q_lo + (q_hi − q_lo) (1 + sin z) / 2,      dq/dz = (q_hi − q_lo) cos z / 2
+//! ```
+//!
+//! (MINUIT's transformation): every `z` is inside the box, and a parameter
+//! whose optimum lies on a bound settles there with `cos z = 0`.
+
+use crate::error::{self, Result};
+use crate::problem::Model;
+
+/// What a parameter is, which sets its scale.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// A stiffness-like term `X (1 + iη)` with the key of its loss factor;
+    /// fitted on a log scale.
+    Stiffness {
+        /// Key of its loss factor.
+        loss: &'static str,
+    },
+    /// The loss factor of the stiffness `of`; fitted on a linear scale that
+    /// includes 0.
+    Loss {
+        /// Key of its stiffness.
+        of: &'static str,
+    },
+    /// The mass per unit area; fitted on a log scale.
+    Mass,
+    /// A length: measured, never fitted.
+    Geometry,
+}
+
+/// The scale a parameter is fitted on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scale {
+    /// `q = ln p`.
+    Log,
+    /// `q = p`.
+    Linear,
+}
+
+/// One parameter of a model, as the parameter file names it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParamInfo {
+    /// The parameter-file key (`d_nm`).
+    pub key: &'static str,
+    /// The symbol of docs/model.md (`D`).
+    pub symbol: &'static str,
+    /// Its unit (`N m`; `1` for a loss factor).
+    pub unit: &'static str,
+    /// Its role.
+    pub role: Role,
+    /// Default bounds `[lo, hi]` in its unit: a physically plausible range
+    /// for a passenger-car tire, wide around the reference tire of
+    /// docs/model.md §4.
+    pub bounds: [f64; 2],
+}
+
+impl ParamInfo {
+    /// The scale it is fitted on.
+    pub fn scale(&self) -> Scale {
+        match self.role {
+            Role::Loss { .. } => Scale::Linear,
+            _ => Scale::Log,
+        }
+    }
+}
+
+const LOSS_BOUNDS: [f64; 2] = [0.0, 1.0];
+
+const fn stiff(
+    key: &'static str,
+    symbol: &'static str,
+    unit: &'static str,
+    loss: &'static str,
+    bounds: [f64; 2],
+) -> ParamInfo {
+    ParamInfo {
+        key,
+        symbol,
+        unit,
+        role: Role::Stiffness { loss },
+        bounds,
+    }
+}
+
+const fn loss(key: &'static str, symbol: &'static str, of: &'static str) -> ParamInfo {
+    ParamInfo {
+        key,
+        symbol,
+        unit: "1",
+        role: Role::Loss { of },
+        bounds: LOSS_BOUNDS,
+    }
+}
+
+const fn geometry(key: &'static str, symbol: &'static str) -> ParamInfo {
+    ParamInfo {
+        key,
+        symbol,
+        unit: "m",
+        role: Role::Geometry,
+        bounds: [0.0, 0.0],
+    }
+}
+
+const MASS: ParamInfo = ParamInfo {
+    key: "rho_h_kg_m2",
+    symbol: "rho h",
+    unit: "kg/m^2",
+    role: Role::Mass,
+    bounds: [1.0, 100.0],
+};
+
+/// The ring's parameters (docs/model.md §3), in the parameter file's order.
+pub const RING: &[ParamInfo] = &[
+    geometry("a_m", "a"),
+    geometry("b_m", "b"),
+    MASS,
+    stiff("d_nm", "D", "N m", "eta_d", [0.5, 500.0]),
+    stiff("k_n_m", "K", "N/m", "eta_k", [1e5, 1e9]),
+    stiff("p0_pa", "p0", "Pa", "eta_p0", [2e4, 1e6]),
+    stiff("kr_n_m3", "k_r", "N/m^3", "eta_kr", [1e5, 1e9]),
+    stiff("ktheta_n_m3", "k_theta", "N/m^3", "eta_ktheta", [1e4, 1e9]),
+    loss("eta_d", "eta_D", "d_nm"),
+    loss("eta_k", "eta_K", "k_n_m"),
+    loss("eta_p0", "eta_p0", "p0_pa"),
+    loss("eta_kr", "eta_kr", "kr_n_m3"),
+    loss("eta_ktheta", "eta_ktheta", "ktheta_n_m3"),
+];
+
+/// The plate's parameters (docs/model.md §2), in the parameter file's order.
+pub const PLATE: &[ParamInfo] = &[
+    geometry("lx_m", "l_x"),
+    geometry("ly_m", "l_y"),
+    MASS,
+    stiff("tx_n_m", "T_x", "N/m", "eta_tx", [1e2, 1e6]),
+    stiff("ty_n_m", "T_y", "N/m", "eta_ty", [1e1, 1e6]),
+    stiff("bx_nm", "B_x", "N m", "eta_bx", [1e-2, 1e3]),
+    stiff("by_nm", "B_y", "N m", "eta_by", [1e-1, 1e4]),
+    stiff("bxy_nm", "B_xy", "N m", "eta_bxy", [1e-2, 1e4]),
+    stiff("s_n_m3", "s", "N/m^3", "eta_s", [1e4, 1e9]),
+    loss("eta_tx", "eta_Tx", "tx_n_m"),
+    loss("eta_ty", "eta_Ty", "ty_n_m"),
+    loss("eta_bx", "eta_Bx", "bx_nm"),
+    loss("eta_by", "eta_By", "by_nm"),
+    loss("eta_bxy", "eta_Bxy", "bxy_nm"),
+    loss("eta_s", "eta_s", "s_n_m3"),
+];
+
+/// The parameters of a model.
+pub fn catalogue(model: &Model) -> &'static [ParamInfo] {
+    match model {
+        Model::Ring(_) => RING,
+        Model::Plate(_) => PLATE,
+    }
+}
+
+/// The entry of `key` in a model's catalogue.
+pub fn info(model: &Model, key: &str) -> Option<&'static ParamInfo> {
+    catalogue(model).iter().find(|p| p.key == key)
+}
+
+/// The parameter-file key with its table, `ring.d_nm`.
+pub fn qualified(model: &Model, key: &str) -> String {
+    format!("{}.{key}", model.name())
+}
+
+fn field<'a>(model: &'a mut Model, key: &str) -> Option<&'a mut f64> {
+    Some(match model {
+        Model::Ring(r) => {
+            let p = &mut r.params;
+            match key {
+                "a_m" => &mut p.a_m,
+                "b_m" => &mut p.b_m,
+                "rho_h_kg_m2" => &mut p.rho_h_kg_m2,
+                "d_nm" => &mut p.d_nm,
+                "k_n_m" => &mut p.k_n_m,
+                "p0_pa" => &mut p.p0_pa,
+                "kr_n_m3" => &mut p.kr_n_m3,
+                "ktheta_n_m3" => &mut p.ktheta_n_m3,
+                "eta_d" => &mut p.eta_d,
+                "eta_k" => &mut p.eta_k,
+                "eta_p0" => &mut p.eta_p0,
+                "eta_kr" => &mut p.eta_kr,
+                "eta_ktheta" => &mut p.eta_ktheta,
+                _ => return None,
+            }
+        }
+        Model::Plate(q) => {
+            let p = &mut q.params;
+            match key {
+                "lx_m" => &mut p.lx_m,
+                "ly_m" => &mut p.ly_m,
+                "rho_h_kg_m2" => &mut p.rho_h_kg_m2,
+                "tx_n_m" => &mut p.tx_n_m,
+                "ty_n_m" => &mut p.ty_n_m,
+                "bx_nm" => &mut p.bx_nm,
+                "by_nm" => &mut p.by_nm,
+                "bxy_nm" => &mut p.bxy_nm,
+                "s_n_m3" => &mut p.s_n_m3,
+                "eta_tx" => &mut p.eta_tx,
+                "eta_ty" => &mut p.eta_ty,
+                "eta_bx" => &mut p.eta_bx,
+                "eta_by" => &mut p.eta_by,
+                "eta_bxy" => &mut p.eta_bxy,
+                "eta_s" => &mut p.eta_s,
+                _ => return None,
+            }
+        }
+    })
+}
+
+/// The value of parameter `key` (NaN for a key the model lacks).
+pub fn get(model: &Model, key: &str) -> f64 {
+    let mut m = *model;
+    field(&mut m, key).map_or(f64::NAN, |v| *v)
+}
+
+/// Sets parameter `key` (a key the model lacks is ignored; keys come from
+/// the catalogue).
+pub fn set(model: &mut Model, key: &str, value: f64) {
+    if let Some(v) = field(model, key) {
+        *v = value;
+    }
+}
+
+/// The model with every stiffness-like term and loss factor zero and the
+/// stiffness `key` equal to one, undamped: since each model's stiffness is
+/// linear in its complex terms `X* = X (1 + iη)` jointly, its stiffness
+/// matrix (ring) or modal stiffness (plate) is `∂S/∂X*`.
+pub fn unit(model: &Model, key: &str) -> Model {
+    let mut m = *model;
+    for p in catalogue(model) {
+        if matches!(p.role, Role::Stiffness { .. } | Role::Loss { .. }) {
+            set(&mut m, p.key, 0.0);
+        }
+    }
+    set(&mut m, key, 1.0);
+    m
+}
+
+/// The default free set of a model for a target: what a modal table or an
+/// FRF can identify, with the inflation pressure and the geometry at their
+/// nominal values.
+///
+/// * Ring, modal table: `d_nm, kr_n_m3, ktheta_n_m3` and their loss factors
+///   with `eta_p0`. Flexural frequencies see stiffness over `ρh` and set by
+///   the pressure's scale (docs/model.md §8), so `ρh` stays out; `K` moves
+///   the flexural modes of n = 1..7 little and is left out with `η_K`.
+/// * Plate, modal table: all six stiffnesses and their loss factors, `ρh`
+///   out. A table of one transverse order cannot separate them (§8): the
+///   report flags those it does not identify and names the combinations it
+///   pins down.
+/// * With an FRF: the same plus `rho_h_kg_m2`, which the level identifies.
+pub fn default_free(model: &Model, has_frf: bool) -> Vec<&'static str> {
+    let mut keys: Vec<&'static str> = match model {
+        Model::Ring(_) => vec![
+            "d_nm",
+            "kr_n_m3",
+            "ktheta_n_m3",
+            "eta_d",
+            "eta_p0",
+            "eta_kr",
+            "eta_ktheta",
+        ],
+        Model::Plate(_) => vec![
+            "tx_n_m", "ty_n_m", "bx_nm", "by_nm", "bxy_nm", "s_n_m3", "eta_tx", "eta_ty", "eta_bx",
+            "eta_by", "eta_bxy", "eta_s",
+        ],
+    };
+    if has_frf {
+        keys.insert(0, "rho_h_kg_m2");
+    }
+    keys
+}
+
+/// One free parameter with its box on its fit scale.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Free {
+    /// The catalogue entry.
+    pub info: &'static ParamInfo,
+    /// Bounds in the parameter's unit.
+    pub bounds: [f64; 2],
+    /// Lower bound on the fit scale.
+    pub q_lo: f64,
+    /// Upper bound on the fit scale.
+    pub q_hi: f64,
+}
+
+impl Free {
+    /// A free parameter of `model`, bounds checked (`name` is the key as the
+    /// bounds' source names it, for messages).
+    pub fn new(model: &Model, key: &str, bounds: [f64; 2], name: &str) -> Result<Self> {
+        let Some(info) = info(model, key) else {
+            return Err(error::invalid(
+                "fit.free",
+                key,
+                &format!(
+                    "is not a parameter of the {} (its keys: {})",
+                    model.name(),
+                    catalogue(model)
+                        .iter()
+                        .filter(|p| p.role != Role::Geometry)
+                        .map(|p| p.key)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        };
+        if info.role == Role::Geometry {
+            return Err(error::invalid(
+                "fit.free",
+                key,
+                &format!(
+                    "is the {}'s geometry, which is measured, not fitted",
+                    model.name()
+                ),
+            ));
+        }
+        let [lo, hi] = bounds;
+        let shown = format!("[{}, {}]", error::num(lo), error::num(hi));
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(error::invalid(
+                name,
+                &shown,
+                "must be two finite numbers, lower below upper",
+            ));
+        }
+        let (q_lo, q_hi) = match info.scale() {
+            Scale::Log => {
+                if lo <= 0.0 {
+                    return Err(error::invalid(
+                        name,
+                        &shown,
+                        "must lie above 0: the parameter is fitted on a log scale",
+                    ));
+                }
+                (lo.ln(), hi.ln())
+            }
+            Scale::Linear => {
+                if lo < 0.0 {
+                    return Err(error::invalid(
+                        name,
+                        &shown,
+                        "must not go below 0: a loss factor is never negative",
+                    ));
+                }
+                (lo, hi)
+            }
+        };
+        Ok(Self {
+            info,
+            bounds,
+            q_lo,
+            q_hi,
+        })
+    }
+
+    /// The value of the parameter on its fit scale.
+    pub fn to_q(&self, value: f64) -> f64 {
+        match self.info.scale() {
+            Scale::Log => value.ln(),
+            Scale::Linear => value,
+        }
+    }
+
+    /// The parameter's value from its fit scale.
+    pub fn from_q(&self, q: f64) -> f64 {
+        match self.info.scale() {
+            Scale::Log => q.exp(),
+            Scale::Linear => q,
+        }
+    }
+
+    /// The position `t ∈ [0, 1]` of `q` in the box.
+    pub fn unit_of(&self, q: f64) -> f64 {
+        (q - self.q_lo) / (self.q_hi - self.q_lo)
+    }
+
+    /// `q` at position `t` of the box.
+    pub fn q_at(&self, t: f64) -> f64 {
+        self.q_lo + (self.q_hi - self.q_lo) * t
+    }
+
+    /// `q(z)` and `dq/dz`.
+    pub fn q_of_z(&self, z: f64) -> (f64, f64) {
+        let half = 0.5 * (self.q_hi - self.q_lo);
+        (self.q_lo + half * (1.0 + z.sin()), half * z.cos())
+    }
+
+    /// The `z` of a box position `t`, kept `margin` inside the bounds so that
+    /// a start on a bound can still move (at a bound `dq/dz = 0`).
+    pub fn z_of_unit(&self, t: f64, margin: f64) -> f64 {
+        (2.0 * t.clamp(margin, 1.0 - margin) - 1.0).asin()
+    }
+}
