@@ -464,12 +464,89 @@ fn bench_exact(c: &mut Criterion) {
     );
 }
 
+/// The time kernel at 1e5 modes × 1e5 samples (1e10 mode-sample pairs):
+/// the f64 CPU reference and the f32 GPU kernel (any adapter), on a
+/// seeded synthetic set of modes between 100 Hz and 20 kHz with damping
+/// ratios 0.01 to 0.08, sampled at 100 kHz (1 s). Each criterion sample
+/// is one full evaluation (`cargo bench --bench sweep -- transient`).
+fn bench_transient(c: &mut Criterion) {
+    use num_complex::Complex64;
+    use rand::{Rng, SeedableRng};
+    use tiresweep::model::transient::{TimeMode, TimeSet};
+    use tiresweep::transient::{cpu::CpuTime, TimeBackend};
+    let (n_modes, n_samples, dt) = (100_000usize, 100_000usize, 1e-5);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    let mut set = TimeSet::with_capacity(n_modes);
+    for _ in 0..n_modes {
+        let wn = 2.0 * std::f64::consts::PI * rng.gen_range(100.0..20_000.0);
+        let zeta: f64 = rng.gen_range(0.01..0.08);
+        set.push(TimeMode {
+            s: Complex64::new(-zeta * wn, wn * (1.0 - zeta * zeta).sqrt()),
+            a: Complex64::new(0.0, -1.0 / (2.0 * wn)),
+        });
+    }
+    let pairs = n_modes as f64 * n_samples as f64;
+    let id = "1e5modes_x_1e5samples";
+    let mut g = c.benchmark_group("transient");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(1))
+        .warm_up_time(Duration::from_millis(1));
+    g.throughput(Throughput::Elements(pairs as u64));
+    let run = |g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+               label: &str,
+               backend: &mut dyn TimeBackend| {
+        g.bench_with_input(BenchmarkId::new(label, id), &(), |b, _| {
+            b.iter_custom(|iters| {
+                let t0 = std::time::Instant::now();
+                for _ in 0..iters {
+                    std::hint::black_box(backend.decay_sums(&set, dt, n_samples, &|_| {}).unwrap());
+                }
+                let el = t0.elapsed();
+                println!(
+                    "transient {label} {id}: {:.3e} mode-sample pairs/s ({:.2} s per evaluation), peak RSS {:.1} MiB",
+                    pairs * iters as f64 / el.as_secs_f64(),
+                    el.as_secs_f64() / iters as f64,
+                    peak_rss_bytes() as f64 / (1 << 20) as f64
+                );
+                el
+            })
+        });
+    };
+    run(&mut g, "cpu_f64", &mut CpuTime);
+    match tiresweep::sweep::gpu::transient::open(true, u128::MAX) {
+        // Criterion's ten samples would take a quarter of an hour on a
+        // software adapter (lavapipe runs about 1e8 pairs/s): there, one
+        // evaluation is timed instead.
+        Ok(mut gpu) if gpu.is_software() => {
+            println!(
+                "transient gpu: {} (software: one evaluation)",
+                gpu.describe()
+            );
+            let t0 = std::time::Instant::now();
+            std::hint::black_box(gpu.decay_sums(&set, dt, n_samples, &|_| {}).unwrap());
+            let secs = t0.elapsed().as_secs_f64();
+            println!(
+                "transient gpu_f32 {id}: {:.3e} mode-sample pairs/s ({secs:.2} s, one evaluation), peak RSS {:.1} MiB",
+                pairs / secs,
+                peak_rss_bytes() as f64 / (1 << 20) as f64
+            );
+        }
+        Ok(mut gpu) => {
+            println!("transient gpu: {}", gpu.describe());
+            run(&mut g, "gpu_f32", &mut gpu);
+        }
+        Err(e) => println!("transient gpu benchmark skipped: {e}"),
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     bench_cpu,
     bench_gpu,
     bench_map,
     bench_truncation,
-    bench_exact
+    bench_exact,
+    bench_transient
 );
 criterion_main!(benches);

@@ -18,5 +18,6 @@ pub mod params;
 pub mod plot;
 pub mod problem;
 pub mod sweep;
+pub mod transient;
 pub mod truncation;
 pub mod verify;

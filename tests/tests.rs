@@ -16,4 +16,5 @@ mod plate;
 mod python;
 mod reliability;
 mod ring;
+mod transient;
 mod uff;

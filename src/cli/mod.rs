@@ -7,6 +7,7 @@ mod map;
 mod measured;
 mod modes;
 mod sweep;
+mod transient;
 mod truncation;
 mod verify;
 
@@ -56,6 +57,11 @@ enum Command {
     /// the modes: level errors against the largest (CSV, per octave band),
     /// a convergence plot and a heatmap.
     Truncation(truncation::TruncationArgs),
+    /// The response in time to an impulse, a hammer pulse or a force
+    /// history (viscous equivalent damping, declared in the outputs): force
+    /// and velocity at the response point (CSV, NPY, UFF) and the velocity
+    /// around the circumference against time (a space-time map).
+    Transient(transient::TransientArgs),
     /// Model updating: fits the ring's and the plate's parameters to a
     /// measured modal table, a measured FRF or both, with standard errors,
     /// 95 % intervals, correlations and a warning for every parameter the
@@ -654,6 +660,7 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
         Command::Verify(a) => verify::run(a, dry),
         Command::Map(m) => map::run(m, dry),
         Command::Truncation(a) => truncation::run(a, dry),
+        Command::Transient(a) => transient::run(a, dry),
         Command::Fit(a) => fit::run(a, dry),
         Command::Params if dry => Ok(()),
         Command::Params => print_stdout(&crate::params::default_toml()),

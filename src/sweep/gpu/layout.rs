@@ -61,7 +61,7 @@ pub const SHARED: [(&str, &str); 3] = [
 /// Every shader of the engine: `(name, own WGSL, shared parts prepended)`.
 /// The name is the file stem in `shaders/` and the module name of its CPU
 /// twin.
-pub const SHADERS: [(&str, &str, &[&str]); 6] = [
+pub const SHADERS: [(&str, &str, &[&str]); 7] = [
     (
         "modal_sum",
         include_str!("../../../shaders/modal_sum.wgsl"),
@@ -91,6 +91,11 @@ pub const SHADERS: [(&str, &str, &[&str]); 6] = [
         "group_sum",
         include_str!("../../../shaders/group_sum.wgsl"),
         &["params", "term_f32", "modes_f32"],
+    ),
+    (
+        "transient_sum",
+        include_str!("../../../shaders/transient_sum.wgsl"),
+        &["params", "term_f32"],
     ),
 ];
 

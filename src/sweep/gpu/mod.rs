@@ -23,6 +23,7 @@ pub mod family;
 pub mod layout;
 pub mod pack;
 pub mod plan;
+pub mod transient;
 pub mod twin;
 
 pub use adapter::{AdapterRequest, Capabilities};

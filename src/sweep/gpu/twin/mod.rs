@@ -14,6 +14,7 @@ pub mod modal_sum_f64;
 pub mod naive_sum;
 pub mod reduce;
 pub mod reduce_f64;
+pub mod transient_sum;
 
 use super::family::{F32, F64};
 use super::pack::{self, Format, Scale};
