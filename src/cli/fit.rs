@@ -8,7 +8,6 @@
 use super::{DriveArgs, GridArgs, ModelArgs, ModelChoice, RespArgs, Uses};
 use crate::fit::{self, Event, FitResult, FitSpec, FrfTarget, ModalTarget, Noise, Weights};
 use crate::io::measured::{self, MeasuredMode};
-use crate::io::uff::{self, Convert};
 use crate::io::Staged;
 use crate::model::freq_and_loss;
 use crate::params::Config;
@@ -34,18 +33,10 @@ pub struct FitArgs {
     /// absent); for the ring the flexural mode of order n (n = 0: breathing).
     #[arg(long, value_name = "FILE")]
     measured_modes: Option<PathBuf>,
-    /// Target: a measured FRF, UFF 58/58b (`FILE`, `FILE#K` for the K-th
-    /// dataset 58, `FILE@RESP:DIR,REF:DIR` by nodes) or a CSV
-    /// `freq_hz,re,im` or `freq_hz,mag_db[,phase_deg]`, with the force and
-    /// response points as in `sweep`.
-    #[arg(long, value_name = "FILE")]
-    measured_frf: Option<String>,
-    /// The measured FRF uses the e^{-i omega t} convention: conjugate it.
-    #[arg(long)]
-    conjugate: bool,
-    /// Leave out the FRF bins whose measured coherence is below this (0 to 1).
-    #[arg(long, value_name = "X")]
-    min_coherence: Option<f64>,
+    /// Target: a measured FRF (`--measured-frf`, as in `sweep`), with the
+    /// force and response points as in `sweep`.
+    #[command(flatten)]
+    frf: super::measured::MeasuredFrfArgs,
     /// First frequency of the FRF band fitted, Hz (> 0; default: the
     /// file's first bin above 0 Hz).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
@@ -134,8 +125,8 @@ fn refuse_unused(a: &FitArgs, has_modes: bool, has_frf: bool) -> Result<()> {
         }
     };
     let frf_plate = has_frf && a.model != ModelChoice::Ring;
-    flag(a.conjugate, has_frf, "--conjugate");
-    flag(a.min_coherence.is_some(), has_frf, "--min-coherence");
+    flag(a.frf.conjugate, has_frf, "--conjugate");
+    flag(a.frf.min_coherence.is_some(), has_frf, "--min-coherence");
     flag(a.fmin.is_some(), has_frf, "--fmin");
     flag(a.fmax.is_some(), has_frf, "--fmax");
     flag(a.weight_modes.is_some(), has_modes, "--weight-modes");
@@ -173,27 +164,12 @@ fn load_modes(path: &Path) -> Result<ModalTarget> {
     })
 }
 
-fn load_frf(a: &FitArgs, arg: &str) -> Result<FrfTarget> {
-    if let Some(c) = a.min_coherence {
-        if !(0.0..=1.0).contains(&c) {
-            bail!("--min-coherence {c} must lie between 0 and 1");
-        }
-    }
-    let (path, selection) = uff::parse_source(arg)?;
-    let frf = measured::load_frf(
-        Path::new(&path),
-        selection,
-        Convert {
-            conjugate: a.conjugate,
-        },
-    )?;
-    let keep = match (a.min_coherence, &frf.coherence) {
-        (Some(c), Some(coh)) => Some(measured::coherence_mask(coh, c)),
-        (Some(_), None) => bail!(
-            "--min-coherence needs a coherence curve for the same points in {path}, and it holds none"
-        ),
-        _ => None,
+fn load_frf(a: &FitArgs) -> Result<Option<FrfTarget>> {
+    let Some(frf) = a.frf.load()? else {
+        return Ok(None);
     };
+    let keep = a.frf.keep(&frf);
+    let path = a.frf.measured_frf.clone().unwrap_or_default();
     let band_hz = match (a.fmin, a.fmax) {
         (None, None) => None,
         (lo, hi) => Some((
@@ -207,13 +183,13 @@ fn load_frf(a: &FitArgs, arg: &str) -> Result<FrfTarget> {
             hi.unwrap_or_else(|| frf.freqs_hz.last().copied().unwrap_or(f64::INFINITY)),
         )),
     };
-    Ok(FrfTarget {
+    Ok(Some(FrfTarget {
         freqs_hz: frf.freqs_hz,
         mobility: frf.mobility,
         keep,
         band_hz,
         source: format!("{path} ({})", frf.source),
-    })
+    }))
 }
 
 /// The free keys of one model from `--free`, or `None` for the default.
@@ -255,11 +231,7 @@ fn free_for(
 
 fn plan(a: &FitArgs) -> Result<FitPlan> {
     let modal = a.measured_modes.as_deref().map(load_modes).transpose()?;
-    let frf = a
-        .measured_frf
-        .as_deref()
-        .map(|f| load_frf(a, f))
-        .transpose()?;
+    let frf = load_frf(a)?;
     if modal.is_none() && frf.is_none() {
         bail!("fit needs a target: --measured-modes FILE, --measured-frf FILE, or both");
     }
