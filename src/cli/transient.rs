@@ -168,10 +168,29 @@ fn read_force_file(spec: &str) -> Result<Force> {
                 ),
             }
         }
+        uff::Selection::Dofs {
+            response,
+            reference,
+        } => {
+            let found: Vec<&&Dataset58> = histories
+                .iter()
+                .filter(|d| d.response == response && d.reference == reference)
+                .collect();
+            match found.as_slice() {
+                [one] => **one,
+                [] => bail!(
+                    "{path} holds no time history with response {response} and reference {reference}"
+                ),
+                _ => bail!(
+                    "{path} holds several time histories with response {response} and reference {reference}: choose one with `{path}#K`"
+                ),
+            }
+        }
         sel => uff::select(&sets, sel, &path)?,
     };
     let (t, f) = uff::time_response(ds, &path)?;
-    let first_line = ds.origin.map(|o| o.line + 12);
+    // The line of the data record (record 12), as the UFF reader counts.
+    let first_line = ds.origin.map(|o| o.line + 13);
     Ok(Force::from_history(&t, &f, &path, |_| first_line)?)
 }
 

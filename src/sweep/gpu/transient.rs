@@ -172,8 +172,11 @@ pub const TIME_F32: TimeFamily = TimeFamily {
 
 /// The condition-normalised tolerance of the f32 time kernel:
 /// `|D_gpu − D_ref| ≤ TOL × Σ_r 2 |b_r| |s_r|^q e^{Re s_r m Δt}` at every
-/// sample (phase about 2e-7 rad, decay and summation rounding about 1e-7
-/// each, Neumaier-compensated sums).
+/// sample of a record up to about 40 nepers of its slowest mode's decay
+/// (phase about 2e-7 rad and summation rounding about 1e-7 at any time,
+/// Neumaier-compensated; the decay's f32 exponent adds about 1e-7 per
+/// neper to the relative error of a decayed term, while its error against
+/// the term's first amplitude stays below 4e-8).
 pub const TIME_F32_TOL: f64 = 5e-6;
 
 impl TimeFamily {
@@ -327,14 +330,16 @@ impl TimeBackend for GpuTime {
             self.opts.modes_per_chunk,
             self.plan_limits(),
         );
-        plan.host_bytes(fam.sizes, self.dev.unified_memory())
-            .check(
-                self.opts.host_budget_bytes,
-                &format!(
-                    "the GPU time sums of {} modes x {n_samples} samples",
-                    set.len()
-                ),
-            )?;
+        let mut host = plan.host_bytes(fam.sizes, self.dev.unified_memory());
+        // Three f64 results per sample, not one complex.
+        host.output = n_samples as u128 * 24;
+        host.check(
+            self.opts.host_budget_bytes,
+            &format!(
+                "the GPU time sums of {} modes x {n_samples} samples",
+                set.len()
+            ),
+        )?;
         let scale = TimeScale::new(set);
         let n_batches = plan.mode_batches.len();
         let mut mode_bufs = Vec::with_capacity(n_batches);
