@@ -103,10 +103,25 @@ impl MeasuredFrfArgs {
     }
 }
 
-/// The UFF header of a model's sweep: drive node 1 +Z; a point mobility's
-/// response node 1 +Z, a transfer response node 2 +Z; ID lines with the
-/// model, truncation and points, naming the sidecar with the rest.
-pub fn header(model: &Model, sidecar: &str) -> Header {
+/// The UFF node of a model's response: 1 for a point response (on the
+/// drive, which is node 1), 2 for a transfer response.
+pub fn response_node(model: &Model) -> i64 {
+    let point = match model {
+        Model::Plate(p) => p.drive == p.resp,
+        Model::Ring(r) => r.points.drive_rad == r.points.resp_rad,
+    };
+    if point {
+        1
+    } else {
+        2
+    }
+}
+
+/// A UFF header for one of a model's datasets: ID lines with `title`, the
+/// model's truncation and points, and the sidecar that holds the rest of the
+/// metadata (each clipped to the format's 80 columns); the drive is
+/// reference node 1 +Z, the response `response` +Z.
+pub fn header_for(model: &Model, title: &str, sidecar: &str, response: i64) -> Header {
     let meta = model.describe();
     let get = |k: &str| {
         meta.iter()
@@ -114,15 +129,11 @@ pub fn header(model: &Model, sidecar: &str) -> Header {
             .map(|(_, v)| v.clone())
             .unwrap_or_default()
     };
-    let point = match model {
-        Model::Plate(p) => p.drive == p.resp,
-        Model::Ring(r) => r.points.drive_rad == r.points.resp_rad,
-    };
     let clip = |s: String| -> String { s.chars().take(80).collect() };
     Header {
         id_lines: [
             clip(format!(
-                "tiresweep {} {} radial mobility, m/(N s)",
+                "tiresweep {} {} {title}",
                 env!("CARGO_PKG_VERSION"),
                 model.name()
             )),
@@ -132,7 +143,7 @@ pub fn header(model: &Model, sidecar: &str) -> Header {
             clip(format!("metadata: {sidecar}")),
         ],
         response: Dof {
-            node: if point { 1 } else { 2 },
+            node: response,
             direction: uff::PLUS_Z,
         },
         reference: Dof {
@@ -140,6 +151,16 @@ pub fn header(model: &Model, sidecar: &str) -> Header {
             direction: uff::PLUS_Z,
         },
     }
+}
+
+/// The UFF header of a model's sweep: the mobility at its response node.
+pub fn header(model: &Model, sidecar: &str) -> Header {
+    header_for(
+        model,
+        "radial mobility, m/(N s)",
+        sidecar,
+        response_node(model),
+    )
 }
 
 /// Writes `MODEL.uff`, one dataset 58.

@@ -9,7 +9,7 @@ use super::{
     GridArgs, ModelArgs, ModelChoice, RespArgs, Uses,
 };
 use crate::error::{self, Error};
-use crate::io::uff::{self, Axis, Dataset58, Dof, Encoding, Header};
+use crate::io::uff::{self, Axis, Dataset58, Encoding};
 use crate::io::{csv, npy, Staged};
 use crate::model::transient as tm;
 use crate::plot;
@@ -275,40 +275,16 @@ fn uff_bytes(
     r: &Response,
     enc: Encoding,
 ) -> Result<Vec<u8>> {
-    let meta = model.describe();
-    let get = |k: &str| {
-        meta.iter()
-            .find(|(key, _)| key == k)
-            .map(|(_, v)| v.clone())
-            .unwrap_or_default()
+    let sidecar = format!("transient-{}.csv", model.name());
+    let header = |resp_node: i64, what: &str| {
+        super::measured::header_for(
+            model,
+            &format!("transient {what} (viscous equivalent)"),
+            &sidecar,
+            resp_node,
+        )
     };
-    let point = match model {
-        Model::Plate(p) => p.drive == p.resp,
-        Model::Ring(r) => r.points.drive_rad == r.points.resp_rad,
-    };
-    let clip = |s: String| -> String { s.chars().take(80).collect() };
-    let header = |resp_node: i64, what: &str| Header {
-        id_lines: [
-            clip(format!(
-                "tiresweep {} {} transient {what} (viscous equivalent)",
-                env!("CARGO_PKG_VERSION"),
-                model.name()
-            )),
-            clip(get("truncation")),
-            clip(format!("drive {}", get("drive"))),
-            clip(format!("response {}", get("response"))),
-            clip(format!("metadata: transient-{}.csv", model.name())),
-        ],
-        response: Dof {
-            node: resp_node,
-            direction: uff::PLUS_Z,
-        },
-        reference: Dof {
-            node: 1,
-            direction: uff::PLUS_Z,
-        },
-    };
-    let node = if point { 1 } else { 2 };
+    let node = super::measured::response_node(model);
     let impulse = matches!(force, Force::Impulse);
     let mut out = Vec::new();
     let mut push = |ds: Dataset58| -> Result<()> {

@@ -147,7 +147,9 @@ fn groups(set: &ModalSet, offsets: &[usize], w2: f64, row: &mut [Complex64]) {
     }
 }
 
-fn has_avx512() -> bool {
+/// Whether the CPU has every feature the AVX-512 kernels enable (this
+/// file's and `transient::cpu`'s; a unit test checks both lists).
+pub(crate) fn has_avx512() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         // Exactly the features the `target_feature` kernels enable (a unit
@@ -271,16 +273,21 @@ mod tests {
     #[test]
     fn avx512_kernels_enable_exactly_the_detected_features() {
         let src = include_str!("cpu.rs");
+        let transient = include_str!("../transient/cpu.rs");
         let mut enabled = Vec::new();
-        for part in src.split("#[target_feature(enable = \"").skip(1) {
+        for part in src
+            .split("#[target_feature(enable = \"")
+            .skip(1)
+            .chain(transient.split("#[target_feature(enable = \"").skip(1))
+        {
             let list = part.split('"').next().unwrap_or("");
             let mut f: Vec<&str> = list.split(',').map(str::trim).collect();
             f.sort_unstable();
             enabled.push(f);
         }
-        assert!(enabled.len() >= 2, "kernels not found");
+        assert!(enabled.len() >= 3, "kernels not found");
         let body = src
-            .split("fn has_avx512() -> bool {")
+            .split("pub(crate) fn has_avx512() -> bool {")
             .nth(1)
             .and_then(|b| b.split("\n}\n").next())
             .expect("has_avx512");

@@ -29,7 +29,11 @@ impl TimeBackend for CpuTime {
         format!(
             "cpu-f64 (rayon, {} threads, {})",
             rayon::current_num_threads(),
-            if has_avx512() { "avx512" } else { "portable" }
+            if crate::sweep::cpu::has_avx512() {
+                "avx512"
+            } else {
+                "portable"
+            }
         )
     }
 
@@ -100,7 +104,7 @@ pub fn decay_sums(
         vec![0.0; n_samples],
         vec![0.0; n_samples],
     ];
-    let wide = has_avx512();
+    let wide = crate::sweep::cpu::has_avx512();
     let [x, v, a] = &mut out;
     x.par_chunks_mut(BLOCK_SAMPLES)
         .zip(v.par_chunks_mut(BLOCK_SAMPLES))
@@ -189,19 +193,4 @@ fn pairwise(x: &[f64; LANES]) -> f64 {
         width /= 2;
     }
     v[0]
-}
-
-fn has_avx512() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        // Exactly the features `block_avx512` enables.
-        std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx512dq")
-            && std::is_x86_feature_detected!("avx2")
-            && std::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
 }
