@@ -50,6 +50,7 @@ __all__ = [
     "LineMap",
     "SurfaceMap",
     "TruncationStudy",
+    "FitResult",
     "modal_sum",
     "modal_mobility",
     "ema_to_modal",
@@ -271,6 +272,50 @@ class TruncationStudy:
         )
 
 
+class FitResult:
+    """The result of :meth:`Ring.fit` / :meth:`Plate.fit` (model updating,
+    ``tiresweep fit``, docs/model.md §8), one model's.
+
+    By parameter-file key of each free parameter (dicts, in the fit's
+    order ``free``): ``params`` (fitted values), ``start``, ``se``
+    (standard errors in the parameter's unit), ``rel_se``, ``ci95`` (95 %
+    intervals ``(lower, upper)``, clipped to the bounds), ``bounds``,
+    ``units``, ``identified`` (bool) and ``flags`` (why a parameter is not
+    identified). ``warnings`` (list of str): everything a reader must know,
+    as ``fit.txt`` lists it; ``combinations``: ``(text, value, rel_se)`` of
+    the combinations the data pin down.
+
+    ``modes``: per measured mode, numpy arrays ``circ_order``,
+    ``trans_order``, ``measured_freq_hz``, ``measured_loss_factor``,
+    ``start_freq_hz``, ``start_loss_factor``, ``freq_hz`` and
+    ``loss_factor`` (fitted), and the residuals ``df_hz``, ``df_pct``
+    (percent) and ``deta_pts`` (percentage points); ``mode_errors``:
+    ``(rms_df_pct, max_df_pct, rms_deta_pts, max_deta_pts)``. ``frf``:
+    ``None`` without a measured FRF, else a dict of arrays ``freq_hz``,
+    ``measured``, ``start``, ``fitted``, ``weights``, ``level_error_db``,
+    ``phase_error_deg``.
+
+    ``cost`` and ``start_cost`` (sums of squared scaled residuals),
+    ``residuals``, ``dof``, ``noise_factor``, ``noise_estimated``, ``t95``,
+    ``runs`` (LM runs), ``seconds``, ``corr`` (correlation matrix of the
+    free parameters, fit scales) and ``model``: the fitted model, a new
+    :class:`Ring` or :class:`Plate` (the rest of the parameter set as
+    the model that was fitted).
+    """
+
+    def __init__(self, model: "_Model", data: Dict[str, Any]):
+        config = data.pop("config")
+        for k, v in data.items():
+            setattr(self, k, v)
+        fitted = object.__new__(type(model))
+        fitted._config = config
+        self.model = fitted
+
+    def __repr__(self) -> str:
+        vals = ", ".join(f"{k}={v:.6g}" for k, v in self.params.items())
+        return f"FitResult({type(self.model).__name__}, cost={self.cost:.5g}, {vals})"
+
+
 # ---------------------------------------------------------------------------
 # Models
 
@@ -307,6 +352,54 @@ class _Model:
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.source})"
+
+    def fit(
+        self,
+        measured_modes: Union[None, str, "os.PathLike[str]"] = None,
+        measured_frf: Union[None, str, "os.PathLike[str]"] = None,
+        free: Optional[Iterable[str]] = None,
+        fmin: Optional[float] = None,
+        fmax: Optional[float] = None,
+        starts: Optional[int] = None,
+        noise: bool = False,
+    ) -> "FitResult":
+        """Model updating, as ``tiresweep fit --model ring|plate``: this
+        model's parameters fitted to a measured modal table, a measured FRF
+        or both, starting from this model's values (docs/model.md §8).
+
+        ``measured_modes``: a modal table (CSV: ``circ_order``, optional
+        ``trans_order``, ``freq_hz``, and ``loss_factor`` or
+        ``damping_ratio``, optionally with ``_pct``); for the ring a row is
+        the flexural mode of order n. ``measured_frf``: a measured FRF file
+        as ``--measured-frf`` takes it, with ``fmin``/``fmax`` (Hz) the band
+        fitted (default: the file's bins above 0 Hz); for the plate the
+        transverse truncation is chosen as on the command line. ``free``:
+        the free parameters by their parameter-file keys (default: the
+        command line's set for the model and target). ``starts``:
+        Levenberg-Marquardt runs (default 24 for a modal table, more with
+        an FRF as on the command line). ``noise``: the residual scales
+        (1 % in frequency, 1 point in loss factor, 0.05 per FRF bin) are the
+        measurement's known noise, so standard errors use them as they are.
+        Bounds come from the parameter file's ``[fit.bounds]``.
+
+        Returns a :class:`FitResult` (``result.params``, ``result.se``,
+        ``result.ci95``, ``result.warnings``, ``result.modes``,
+        ``result.cost``, ``result.model``, the fitted model). Bad targets,
+        keys or bounds raise ``ValueError`` with the library's message. The
+        GIL is released while it runs.
+        """
+        modes_path = None if measured_modes is None else os.fspath(measured_modes)
+        frf_path = None if measured_frf is None else os.fspath(measured_frf)
+        if isinstance(free, str):
+            free_keys: Optional[list] = [k for k in free.split(",")]
+        elif free is None:
+            free_keys = None
+        else:
+            free_keys = [str(k) for k in free]
+        data = self._config.fit(
+            self._kind, modes_path, frf_path, free_keys, fmin, fmax, starts, bool(noise), None
+        )
+        return FitResult(self, data)
 
     def _mobility(self, freq_hz: Any, opts: Dict[str, Any], backend: str, precision: str) -> np.ndarray:
         f = _real_array(freq_hz, "freq_hz")

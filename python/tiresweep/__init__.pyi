@@ -2,7 +2,7 @@
 documentation of each name)."""
 
 import os
-from typing import Any, Dict, Iterable, Optional, Tuple, Union
+from typing import Any, Dict, Iterable, List, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -73,6 +73,34 @@ class TruncationStudy:
     rms_db_residual: FloatArray
     def to_pandas(self) -> Any: ...
 
+class FitResult:
+    model: Union["Ring", "Plate"]
+    free: List[str]
+    params: Dict[str, float]
+    start: Dict[str, float]
+    se: Dict[str, float]
+    rel_se: Dict[str, float]
+    ci95: Dict[str, Tuple[float, float]]
+    bounds: Dict[str, Tuple[float, float]]
+    units: Dict[str, str]
+    identified: Dict[str, bool]
+    flags: Dict[str, List[str]]
+    warnings: List[str]
+    combinations: List[Tuple[str, Optional[float], float]]
+    modes: Dict[str, npt.NDArray[Any]]
+    mode_errors: Tuple[float, float, float, float]
+    frf: Optional[Dict[str, npt.NDArray[Any]]]
+    cost: float
+    start_cost: float
+    residuals: int
+    dof: int
+    noise_factor: float
+    noise_estimated: bool
+    t95: float
+    runs: int
+    seconds: float
+    corr: FloatArray
+
 class Ring:
     def __init__(self, params: Params = None) -> None: ...
     @property
@@ -114,6 +142,16 @@ class Ring:
         precision: str = "f32",
     ) -> LineMap: ...
     def describe(self, **options: Any) -> Dict[str, str]: ...
+    def fit(
+        self,
+        measured_modes: Union[None, str, "os.PathLike[str]"] = None,
+        measured_frf: Union[None, str, "os.PathLike[str]"] = None,
+        free: Optional[Union[str, Iterable[str]]] = None,
+        fmin: Optional[float] = None,
+        fmax: Optional[float] = None,
+        starts: Optional[int] = None,
+        noise: bool = False,
+    ) -> FitResult: ...
 
 class Plate:
     def __init__(self, params: Params = None) -> None: ...
@@ -185,6 +223,16 @@ class Plate:
         precision: str = "f32",
     ) -> TruncationStudy: ...
     def describe(self, **options: Any) -> Dict[str, str]: ...
+    def fit(
+        self,
+        measured_modes: Union[None, str, "os.PathLike[str]"] = None,
+        measured_frf: Union[None, str, "os.PathLike[str]"] = None,
+        free: Optional[Union[str, Iterable[str]]] = None,
+        fmin: Optional[float] = None,
+        fmax: Optional[float] = None,
+        starts: Optional[int] = None,
+        noise: bool = False,
+    ) -> FitResult: ...
     def infinite_mobility(self, freq_hz: ArrayLike, *, damped: bool = False) -> ComplexArray: ...
     def infinite_bending_level(self) -> float: ...
 
