@@ -351,10 +351,27 @@ fn verify_reports_errors_within_tolerance_and_writes_its_files() {
         x_m: 0.0,
         y_m: p.ly_m / 2.0,
     };
-    let set = plate::modal_set(&p, Truncation { m_max: 999, n_max: 20 }, Basis::Full, c, c);
+    let set = plate::modal_set(
+        &p,
+        Truncation {
+            m_max: 999,
+            n_max: 20,
+        },
+        Basis::Full,
+        c,
+        c,
+    );
     let mut checked = 0;
-    for line in csv_text.lines().filter(|l| l.starts_with("plate,")).step_by(37) {
-        let v: Vec<f64> = line.split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+    for line in csv_text
+        .lines()
+        .filter(|l| l.starts_with("plate,"))
+        .step_by(37)
+    {
+        let v: Vec<f64> = line
+            .split(',')
+            .skip(1)
+            .map(|x| x.parse().unwrap())
+            .collect();
         let (f, trunc) = (v[0], v[3]);
         if f == 0.0 {
             continue;
@@ -363,7 +380,10 @@ fn verify_reports_errors_within_tolerance_and_writes_its_files() {
         let y = set.mobility(w);
         let e = tiresweep::model::exact::plate_mobility(&p, 20, Basis::Full, c, c, w).unwrap();
         let want = (y - e).norm() / e.norm();
-        assert!((trunc - want).abs() <= 1e-6 * want + 1e-15, "{f} Hz: {trunc} vs {want}");
+        assert!(
+            (trunc - want).abs() <= 1e-6 * want + 1e-15,
+            "{f} Hz: {trunc} vs {want}"
+        );
         checked += 1;
     }
     assert!(checked >= 10);

@@ -294,7 +294,9 @@ fn measured_modes_are_compared_in_hz_percent_and_points() {
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
     assert!(
-        e.contains("table.csv") && e.contains("line 2") && e.contains("circumferential order 150 lies beyond"),
+        e.contains("table.csv")
+            && e.contains("line 2")
+            && e.contains("circumferential order 150 lies beyond"),
         "{e}"
     );
 }
