@@ -1129,8 +1129,9 @@ fn positive_range(vals: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     finite_range(vals.filter(|v| *v > 0.0))
 }
 
+/// Level in dB re 1 m/(N s) (one home: [`crate::modal::level_db`]).
 fn db(y: Complex64) -> f64 {
-    20.0 * y.norm().log10()
+    crate::modal::level_db(y)
 }
 
 // ---------------------------------------------------------------------------
