@@ -284,3 +284,40 @@ pub fn exact_reference(
         }
     }
 }
+
+/// The reference a truncation study is measured against: exact in m, with
+/// transverse orders doubled from 4 N (N the table's largest) until its own
+/// estimated error is at most 1 % of the smallest plain error in the table
+/// (`table`: every truncation's mobility per bin), capped at 2¹⁷ orders.
+/// Returns the reference and that target, dB.
+#[allow(clippy::too_many_arguments)]
+pub fn reference_for_table(
+    p: &PlateParams,
+    basis: Basis,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    freqs_hz: &[f64],
+    omegas: &[f64],
+    n_largest: usize,
+    table: &[&[Complex64]],
+) -> Result<(ExactReference, f64)> {
+    let target = |y_ref: &[Complex64]| -> f64 {
+        0.01 * table
+            .iter()
+            .map(|t| db_error(freqs_hz, t, y_ref).rms_db)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let exact = exact_reference(
+        p,
+        basis,
+        drive,
+        resp,
+        freqs_hz,
+        omegas,
+        4 * n_largest,
+        1 << 17,
+        &target,
+    )?;
+    let t = target(&exact.y);
+    Ok((exact, t))
+}

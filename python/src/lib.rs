@@ -1203,22 +1203,12 @@ impl PyConfig {
             })?;
             cancel.check()?;
             let get = |i: usize, j: usize| &y[(i * nj + j) * bins..(i * nj + j + 1) * bins];
-            let smallest_error = |y_ref: &[C]| -> f64 {
-                (0..ni)
-                    .flat_map(|i| (0..nj).map(move |j| (i, j)))
-                    .map(|(i, j)| truncation::db_error(&freqs, get(i, j), y_ref).rms_db)
-                    .fold(f64::INFINITY, f64::min)
-            };
-            let exact = truncation::exact_reference(
-                &c.plate,
-                basis,
-                drive,
-                resp,
-                &freqs,
-                &omegas,
-                4 * big.n_max,
-                1 << 17,
-                &|r| 0.01 * smallest_error(r),
+            let table: Vec<&[C]> = (0..ni)
+                .flat_map(|i| (0..nj).map(move |j| (i, j)))
+                .map(|(i, j)| get(i, j))
+                .collect();
+            let (exact, _) = truncation::reference_for_table(
+                &c.plate, basis, drive, resp, &freqs, &omegas, big.n_max, &table,
             )?;
             Ok((y, statics, exact))
         })?;

@@ -133,24 +133,20 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
     // until its own estimated error is below 1 % of the smallest plain error
     // in the table.
     let t1 = std::time::Instant::now();
-    let smallest_error = |y_ref: &[Complex64]| -> f64 {
-        (0..ni)
-            .flat_map(|i| (0..nj).map(move |j| (i, j)))
-            .map(|(i, j)| truncation::db_error(&freqs, study.get(i, j), y_ref).rms_db)
-            .fold(f64::INFINITY, f64::min)
-    };
-    let exact = truncation::exact_reference(
+    let table: Vec<&[Complex64]> = (0..ni)
+        .flat_map(|i| (0..nj).map(move |j| (i, j)))
+        .map(|(i, j)| study.get(i, j))
+        .collect();
+    let (exact, target) = truncation::reference_for_table(
         &c.plate,
         c.truncation.basis,
         drive,
         resp,
         &freqs,
         &omegas,
-        4 * big.n_max,
-        1 << 17,
-        &|y| 0.01 * smallest_error(y),
+        big.n_max,
+        &table,
     )?;
-    let target = 0.01 * smallest_error(&exact.y);
     if !plan.quiet {
         eprintln!(
             "exact reference (every m, n = 1..{}) in {:.3} s: estimated rms error {:.2e} dB, target {:.2e} dB (1 % of the smallest plain error)",
