@@ -1129,6 +1129,18 @@ fn positive_range(vals: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     finite_range(vals.filter(|v| *v > 0.0))
 }
 
+/// The magnitude axis of a mobility picture, dB: whole tens around the
+/// finite levels, at most `style::MAG_WINDOW_DB` below the highest.
+fn db_window(levels: impl Iterator<Item = f64>) -> (f64, f64) {
+    match finite_range(levels) {
+        Some((lo, hi)) => (
+            ((lo.max(hi - style::MAG_WINDOW_DB) - 2.0) / 10.0).floor() * 10.0,
+            ((hi + 2.0) / 10.0).ceil() * 10.0,
+        ),
+        None => (-100.0, 0.0),
+    }
+}
+
 /// Level in dB re 1 m/(N s) (one home: [`crate::modal::level_db`]).
 fn db(y: Complex64) -> f64 {
     crate::modal::level_db(y)
@@ -1292,13 +1304,7 @@ pub fn frf(path: &Path, p: &Frf) -> Result<()> {
                 .iter()
                 .flat_map(|r| r.points.iter().map(|q| 20.0 * q.1.log10())),
         );
-    let (lo_db, hi_db) = match finite_range(levels) {
-        Some((lo, hi)) => (
-            ((lo.max(hi - style::MAG_WINDOW_DB) - 2.0) / 10.0).floor() * 10.0,
-            ((hi + 2.0) / 10.0).ceil() * 10.0,
-        ),
-        None => (-100.0, 0.0),
-    };
+    let (lo_db, hi_db) = db_window(levels);
     let freq_desc = "frequency (Hz)";
 
     // Magnitude.
@@ -2974,13 +2980,7 @@ pub fn fit_frf(
         .iter()
         .chain(curves.iter().flat_map(|c| c.y.iter()))
         .map(|y| db(*y));
-    let (lo_db, hi_db) = match finite_range(levels) {
-        Some((lo, hi)) => (
-            ((lo.max(hi - style::MAG_WINDOW_DB) - 2.0) / 10.0).floor() * 10.0,
-            ((hi + 2.0) / 10.0).ceil() * 10.0,
-        ),
-        None => (-100.0, 0.0),
-    };
+    let (lo_db, hi_db) = db_window(levels);
     let freq_desc = "frequency (Hz)";
     let mag = panel(
         &mag_area,
