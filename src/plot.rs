@@ -27,6 +27,9 @@ use std::ops::Range;
 use std::path::Path;
 use std::sync::Once;
 
+mod profiles;
+pub use profiles::{fit_profiles, ProfilePanel};
+
 /// Chart styling, in one place: fonts, sizes, colours, margins, image sizes
 /// and colour windows.
 pub mod style {
@@ -112,6 +115,9 @@ pub mod style {
     pub const COLOUR_BAR_PX: u32 = 150;
     /// Log-log curves, px.
     pub const LOGLOG_PX: (u32, u32) = (1350, 800);
+    /// Profile-likelihood pictures: width, and height of one row of
+    /// panels, px.
+    pub const PROFILES_PX: (u32, u32) = (1500, 330);
 
     /// Magnitude shown below the peak of a mobility plot, dB.
     pub const MAG_WINDOW_DB: f64 = 80.0;

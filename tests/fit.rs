@@ -241,7 +241,13 @@ fn ring_modal_recovery_from_30_percent_away() {
         z < 3.0,
         "an identified parameter is {z:.2} standard errors off"
     );
-    assert!(r.params.iter().filter(|p| p.identified()).count() >= 4);
+    // The three stiffnesses are pinned to a few percent by seven
+    // frequencies at 0.5 % noise; the rule's verdicts are tested against
+    // closed forms in fit_profile.rs.
+    for k in ["d_nm", "kr_n_m3", "ktheta_n_m3"] {
+        let p = r.param(k).unwrap();
+        assert!(p.identified(), "{k}: {}", p.reason);
+    }
     assert!(r.seconds < 1.0, "ring modal fit took {} s", r.seconds);
 }
 
@@ -789,7 +795,8 @@ fn cli_fit_writes_a_loadable_parameter_file_and_its_report() {
     let text = std::fs::read_to_string(out.join("fitted.toml")).unwrap();
     assert!(
         text.contains("# ring target: modal table")
-            && text.contains("# ring free: rho_h_kg_m2, d_nm"),
+            && text.contains("# ring free: rho_h_kg_m2 (")
+            && text.contains("profile 95 % not computed"),
         "{text}"
     );
     let c = tiresweep::params::Config::from_toml(&text).unwrap();

@@ -6,6 +6,7 @@ mod cli;
 mod cpu;
 mod exact;
 mod fit;
+mod fit_profile;
 mod gpu;
 mod infinite;
 mod map;

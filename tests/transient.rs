@@ -455,39 +455,59 @@ fn quasi_static_residual_matches_a_static_solve() {
     assert!(e < 1e-9);
 }
 
-/// Nothing responds before the force: a history that is zero until t = 0
-/// (record from −5 ms) gives exactly zero before t = 0, for a short force
-/// (direct convolution) and a long one (FFT).
+/// Nothing responds before the force. A rectangular pulse of 1 N that
+/// starts at non-zero force late in the record (samples 0..K zero, then
+/// 1 N from sample K on for `len` samples): with the force linear between
+/// samples it is zero up to and including `t_{K−1}` and ramps to 1 N at
+/// `t_K`, so every sample before `t_{K−1}` is exactly zero, and so is the
+/// displacement at `t_{K−1}` (velocity and acceleration there carry the
+/// mean of the derivative's two sides, by the convention of a kink), while
+/// the samples from `t_K` on are not. A short pulse takes the direct
+/// convolution, a long one the FFT; ring and plate. A response shifted by
+/// one sample towards the past fails this.
 #[test]
 fn nothing_happens_before_the_force() {
-    let p = RingParams::reference();
-    let model = ring_model(p, 40, 200.0);
-    for (t_pulse, rate) in [(1e-3, 1e5), (5e-3, 1e5)] {
-        let dt = 1.0 / rate;
-        let n = 3000;
-        let times: Vec<f64> = (0..n).map(|k| -5e-3 + k as f64 * dt).collect();
-        let hann = Force::Hann {
-            duration_s: t_pulse,
-        };
-        let values: Vec<f64> = times
-            .iter()
-            .map(|&t| {
-                if (0.0..=t_pulse).contains(&t) {
-                    0.5 * (1.0 - (2.0 * PI * t / t_pulse).cos())
-                } else {
-                    0.0
+    let ring = ring_model(RingParams::reference(), 40, 200.0);
+    let plate = plate_model(PlateParams::reference(), 60, 6);
+    for model in [ring, plate] {
+        for (k_on, len) in [(137usize, 50usize), (411, 2000)] {
+            let rate = 1e5;
+            let n = 3000;
+            let times: Vec<f64> = (0..n).map(|k| k as f64 / rate).collect();
+            let values: Vec<f64> = (0..n)
+                .map(|k| {
+                    if (k_on..k_on + len).contains(&k) {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let force = Force::from_history(&times, &values, "test", |_| None).unwrap();
+            let record = Record::new(force.start_s(), 0.03, rate).unwrap();
+            let kept = transient::time_modes(&model, 5e3, record.nyquist_hz(), BUDGET).unwrap();
+            let y = transient::respond(&mut CpuTime, &kept, &force, &record, &|_| {}).unwrap();
+            for (what, v) in [
+                ("displacement", &y.disp_m),
+                ("velocity", &y.vel_m_s),
+                ("acceleration", &y.acc_m_s2),
+            ] {
+                let first = v.iter().position(|&x| x != 0.0).unwrap();
+                eprintln!(
+                    "{} k_on {k_on}: first non-zero {what} at sample {first}",
+                    model.name()
+                );
+                assert!(
+                    first >= k_on - 1,
+                    "{}: {what} is {:.3e} at sample {first}, before the force starts at sample {k_on}",
+                    model.name(),
+                    v[first]
+                );
+                if what == "displacement" {
+                    assert_eq!(first, k_on, "{}: displacement", model.name());
                 }
-            })
-            .collect();
-        let _ = hann;
-        let force = Force::from_history(&times, &values, "test", |_| None).unwrap();
-        let record = Record::new(force.start_s(), 0.03, rate).unwrap();
-        let kept = transient::time_modes(&model, 5e3, record.nyquist_hz(), BUDGET).unwrap();
-        let y = transient::respond(&mut CpuTime, &kept, &force, &record, &|_| {}).unwrap();
-        let before = record.times().iter().filter(|&&t| t < -1e-12).count();
-        for v in [&y.disp_m, &y.vel_m_s, &y.acc_m_s2] {
-            assert!(v[..before].iter().all(|&x| x == 0.0));
-            assert!(peak(&v[before..]) > 0.0);
+                assert!(v[k_on] != 0.0 && peak(&v[k_on..]) > 0.0);
+            }
         }
     }
 }

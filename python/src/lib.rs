@@ -1325,13 +1325,16 @@ impl PyConfig {
     /// parameters fitted to a measured modal table (`measured_modes`, a CSV
     /// path), a measured FRF (`measured_frf`, a path as `--measured-frf`
     /// takes it) or both, by the library's `fit::fit`, from this model's
-    /// values with the bounds of its `[fit.bounds]`. A dict: `params`,
-    /// `start`, `se`, `rel_se`, `ci95`, `identified`, `flags` (by key),
+    /// values with the bounds of its `[fit.bounds]`. `profile`: profile-
+    /// likelihood intervals (`None`: on for a modal table alone). A dict:
+    /// `params`, `start`, `se`, `rel_se`, `ci95` (Wald), `profile_ci95`,
+    /// `profile_limits`, `profile_points`, `verdict`, `reason`,
+    /// `identified`, `flags` (by key), `rule`,
     /// `warnings`, `combinations`, per-mode arrays under `modes`, the FRF
     /// under `frf`, `cost`, `start_cost`, `residuals`, `dof`,
     /// `noise_factor`, `runs`, `seconds`, and `config` (a `_Config` with the
     /// fitted parameters).
-    #[pyo3(signature = (model, measured_modes = None, measured_frf = None, free = None, fmin = None, fmax = None, starts = None, noise = false, opts = None))]
+    #[pyo3(signature = (model, measured_modes = None, measured_frf = None, free = None, fmin = None, fmax = None, starts = None, noise = false, profile = None, opts = None))]
     #[allow(clippy::too_many_arguments)]
     fn fit<'py>(
         &self,
@@ -1344,6 +1347,7 @@ impl PyConfig {
         fmax: Option<f64>,
         starts: Option<usize>,
         noise: bool,
+        profile: Option<bool>,
         opts: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         use tiresweep::fit::{self, FitSpec, FrfTarget, ModalTarget, Noise};
@@ -1428,6 +1432,7 @@ impl PyConfig {
             ..Noise::default()
         };
         spec.starts = starts;
+        spec.profile = profile;
         let r = run_detached(py, |cancel| {
             // Every check of the targets, the free set and the bounds first.
             fit::objective(&spec)?;
@@ -1485,6 +1490,58 @@ impl PyConfig {
             "flags",
             by_key(&|p| Ok(p.flags.clone().into_pyobject(py)?.into_any()))?,
         )?;
+        d.set_item(
+            "verdict",
+            by_key(&|p| Ok(p.verdict.words().into_pyobject(py)?.into_any()))?,
+        )?;
+        d.set_item(
+            "reason",
+            by_key(&|p| Ok(p.reason.clone().into_pyobject(py)?.into_any()))?,
+        )?;
+        d.set_item(
+            "profile_ci95",
+            by_key(&|p| match &p.profile {
+                Some(pr) => Ok((pr.lower.value(), pr.upper.value())
+                    .into_pyobject(py)?
+                    .into_any()),
+                None => Ok(py.None().into_bound(py)),
+            })?,
+        )?;
+        let limit = |l: fit::Limit| if l.by_data() { "data" } else { "bound" };
+        d.set_item(
+            "profile_limits",
+            by_key(&|p| match &p.profile {
+                Some(pr) => Ok((limit(pr.lower), limit(pr.upper))
+                    .into_pyobject(py)?
+                    .into_any()),
+                None => Ok(py.None().into_bound(py)),
+            })?,
+        )?;
+        d.set_item(
+            "profile_points",
+            by_key(&|p| match &p.profile {
+                Some(pr) => {
+                    let flat: Vec<f64> = pr.points.iter().flat_map(|q| [q.0, q.1]).collect();
+                    Ok(Array2::from_shape_vec((pr.points.len(), 2), flat)
+                        .expect("shape")
+                        .into_pyarray(py)
+                        .into_any())
+                }
+                None => Ok(py.None().into_bound(py)),
+            })?,
+        )?;
+        d.set_item(
+            "profile_threshold",
+            by_key(&|p| match &p.profile {
+                Some(pr) => Ok(pr.threshold.into_pyobject(py)?.into_any()),
+                None => Ok(py.None().into_bound(py)),
+            })?,
+        )?;
+        d.set_item(
+            "rule",
+            r.rule.words(if r.profiled { "profile" } else { "Wald" }),
+        )?;
+        d.set_item("profiled", r.profiled)?;
         d.set_item("warnings", r.warnings.clone())?;
         d.set_item(
             "combinations",

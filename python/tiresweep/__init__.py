@@ -280,8 +280,16 @@ class FitResult:
     order ``free``): ``params`` (fitted values), ``start``, ``se``
     (standard errors in the parameter's unit), ``rel_se``, ``ci95`` (95 %
     intervals ``(lower, upper)``, clipped to the bounds), ``bounds``,
-    ``units``, ``identified`` (bool) and ``flags`` (why a parameter is not
-    identified). ``warnings`` (list of str): everything a reader must know,
+    ``units``, ``verdict`` (``"identified"``, ``"poorly determined"`` or
+    ``"not identified"``, by the rule stated in ``rule``), ``reason`` (why,
+    in words), ``identified`` (bool: the verdict is ``"identified"``) and
+    ``flags`` (a value on a bound, a correlation beyond ±0.99). ``ci95`` is
+    the Wald interval. Where profiles were computed (``profiled``):
+    ``profile_ci95`` (the 95 % profile-likelihood interval),
+    ``profile_limits`` (what sets each end, ``"data"`` or ``"bound"``),
+    ``profile_points`` (an ``(n, 2)`` array of value and cost rise) and
+    ``profile_threshold`` (the cost rise at the interval's ends); each
+    ``None`` where not. ``warnings`` (list of str): everything a reader must know,
     as ``fit.txt`` lists it; ``combinations``: ``(text, value, rel_se)`` of
     the combinations the data pin down.
 
@@ -362,6 +370,7 @@ class _Model:
         fmax: Optional[float] = None,
         starts: Optional[int] = None,
         noise: bool = False,
+        profile: Optional[bool] = None,
     ) -> "FitResult":
         """Model updating, as ``tiresweep fit --model ring|plate``: this
         model's parameters fitted to a measured modal table, a measured FRF
@@ -380,6 +389,9 @@ class _Model:
         an FRF as on the command line). ``noise``: the residual scales
         (1 % in frequency, 1 point in loss factor, 0.05 per FRF bin) are the
         measurement's known noise, so standard errors use them as they are.
+        ``profile``: profile-likelihood 95 % intervals for every free
+        parameter (``None``: on for a modal table alone, where they take
+        milliseconds; off with an FRF unless asked, as ``--profile``).
         Bounds come from the parameter file's ``[fit.bounds]``.
 
         Returns a :class:`FitResult` (``result.params``, ``result.se``,
@@ -397,7 +409,16 @@ class _Model:
         else:
             free_keys = [str(k) for k in free]
         data = self._config.fit(
-            self._kind, modes_path, frf_path, free_keys, fmin, fmax, starts, bool(noise), None
+            self._kind,
+            modes_path,
+            frf_path,
+            free_keys,
+            fmin,
+            fmax,
+            starts,
+            bool(noise),
+            None if profile is None else bool(profile),
+            None,
         )
         return FitResult(self, data)
 

@@ -84,7 +84,15 @@ class FitResult:
     bounds: Dict[str, Tuple[float, float]]
     units: Dict[str, str]
     identified: Dict[str, bool]
+    verdict: Dict[str, str]
+    reason: Dict[str, str]
     flags: Dict[str, List[str]]
+    rule: str
+    profiled: bool
+    profile_ci95: Dict[str, Optional[Tuple[float, float]]]
+    profile_limits: Dict[str, Optional[Tuple[str, str]]]
+    profile_points: Dict[str, Optional[FloatArray]]
+    profile_threshold: Dict[str, Optional[float]]
     warnings: List[str]
     combinations: List[Tuple[str, Optional[float], float]]
     modes: Dict[str, npt.NDArray[Any]]
@@ -151,6 +159,7 @@ class Ring:
         fmax: Optional[float] = None,
         starts: Optional[int] = None,
         noise: bool = False,
+        profile: Optional[bool] = None,
     ) -> FitResult: ...
 
 class Plate:
@@ -232,6 +241,7 @@ class Plate:
         fmax: Optional[float] = None,
         starts: Optional[int] = None,
         noise: bool = False,
+        profile: Optional[bool] = None,
     ) -> FitResult: ...
     def infinite_mobility(self, freq_hz: ArrayLike, *, damped: bool = False) -> ComplexArray: ...
     def infinite_bending_level(self) -> float: ...

@@ -1,8 +1,9 @@
 //! `tiresweep fit`: the ring's and the plate's parameters fitted to a
 //! measured modal table, a measured FRF or both (docs/model.md §8), with
-//! standard errors, intervals, correlations and identifiability warnings;
-//! `fitted.toml`, `fit.txt`, `fit-modes.png` and, with an FRF,
-//! `fit-frf.png`. The fitting is `crate::fit`; this module turns flags
+//! standard errors, Wald and profile-likelihood intervals, correlations and
+//! the identifiability rule's verdicts; `fitted.toml`, `fit.txt`,
+//! `fit-modes.png`, `fit-profiles.png` where profiles were computed and,
+//! with an FRF, `fit-frf.png`. The fitting is `crate::fit`; this module turns flags
 //! into its specs, shows progress and writes the files.
 
 use super::{DriveArgs, GridArgs, ModelArgs, ModelChoice, RespArgs, Uses};
@@ -53,6 +54,18 @@ pub struct FitArgs {
     /// Free parameters by their parameter-file keys, comma-separated
     /// (`d_nm,kr_n_m3`); with `--model both` each key goes to the model that
     /// has it. Default: a set per model and target (see the README).
+    ///
+    /// The default sets, and why: ring with a modal table: d_nm, kr_n_m3,
+    /// ktheta_n_m3, eta_d, eta_p0, eta_kr, eta_ktheta (flexural frequencies
+    /// see stiffness over rho_h, so the mass stays out and the inflation
+    /// pressure at its nominal value sets the scale; the membrane stiffness
+    /// k_n_m moves the modes of n = 1..7 little and stays out with eta_k;
+    /// eta_p0 stays in: without it the ring's loss factors fit several
+    /// times worse on real tables). Plate with a modal table: all six
+    /// stiffnesses and their loss factors, rho_h out (a table of one
+    /// transverse order cannot separate s, ty_n_m and by_nm: the report
+    /// says so and names the combinations it pins down). With an FRF: the
+    /// same plus rho_h_kg_m2, which the level identifies.
     #[arg(long, value_name = "KEYS", value_delimiter = ',')]
     free: Option<Vec<String>>,
     /// Scale of the modal frequency residuals, percent of the measured
@@ -92,6 +105,34 @@ pub struct FitArgs {
     /// Iterations allowed per run.
     #[arg(long, value_name = "N", default_value_t = fit::DEFAULT_MAX_ITER)]
     max_iter: usize,
+    /// Profile-likelihood 95 % intervals with an FRF target (each free
+    /// parameter held on a walk from the optimum, the others re-fitted:
+    /// tens of re-fits per parameter). On by default for a modal table
+    /// alone, where they take milliseconds.
+    #[arg(long, conflicts_with = "no_profile")]
+    profile: bool,
+    /// No profiles: the verdicts read the Wald intervals.
+    #[arg(long)]
+    no_profile: bool,
+    /// Identifiability rule: largest upper/lower ratio of the 95 % interval
+    /// of an identified stiffness or mass.
+    #[arg(
+        long,
+        value_name = "R",
+        default_value = "2",
+        allow_negative_numbers = true
+    )]
+    identified_ratio: f64,
+    /// Identifiability rule: largest full width of the 95 % interval of an
+    /// identified loss factor, percentage points (or the value itself where
+    /// that is larger).
+    #[arg(
+        long,
+        value_name = "PTS",
+        default_value = "2",
+        allow_negative_numbers = true
+    )]
+    identified_loss_width: f64,
     #[command(flatten)]
     common: ModelArgs,
     #[command(flatten)]
@@ -275,6 +316,15 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
         spec.plate_n_max = a.common.n_max;
         spec.starts = a.starts;
         spec.max_iter = a.max_iter;
+        spec.profile = match (a.profile, a.no_profile) {
+            (true, _) => Some(true),
+            (_, true) => Some(false),
+            _ => None,
+        };
+        spec.rule = fit::Rule {
+            max_ratio: a.identified_ratio,
+            max_loss_width: a.identified_loss_width / 100.0,
+        };
         // Every check of the targets, the free set and the bounds.
         fit::objective(&spec).map_err(|e| flag_context(e, &p.params_source))?;
         specs.push(spec);
@@ -302,6 +352,8 @@ fn flag_context(e: crate::error::Error, params_source: &str) -> anyhow::Error {
         ("fit.sigma_frf", "--sigma-frf"),
         ("fit.weight_modes", "--weight-modes"),
         ("fit.weight_frf", "--weight-frf"),
+        ("fit.identified_ratio", "--identified-ratio"),
+        ("fit.identified_loss_width", "--identified-loss-width"),
         ("truncation.plate_n_max", "--n-max"),
         ("fit.bounds.", "[fit.bounds] of the parameter file"),
         ("default bounds of", "[fit.bounds] of the parameter file"),
@@ -394,14 +446,22 @@ fn summary(r: &FitResult) {
             "; modes: rms {rf:.3} % in frequency, {re:.3} points in loss factor"
         ));
     }
-    let flagged: Vec<&str> = r
-        .params
-        .iter()
-        .filter(|p| !p.identified())
-        .map(|p| p.info.key)
-        .collect();
-    if !flagged.is_empty() {
-        s.push_str(&format!("; not identified: {}", flagged.join(", ")));
+    for v in [fit::Verdict::PoorlyDetermined, fit::Verdict::NotIdentified] {
+        let keys: Vec<&str> = r
+            .params
+            .iter()
+            .filter(|p| p.verdict == v)
+            .map(|p| p.info.key)
+            .collect();
+        if !keys.is_empty() {
+            s.push_str(&format!("; {}: {}", v.words(), keys.join(", ")));
+        }
+    }
+    if r.profiled {
+        s.push_str(&format!(
+            "; profiles {} re-fits, {:.3} s",
+            r.profile_fits, r.profile_seconds
+        ));
     }
     eprintln!("{s}");
 }
@@ -496,6 +556,7 @@ fn draw(out: &mut Staged, plan: &FitPlan, results: &[FitResult]) -> Result<()> {
         &measured,
         &models,
     )?;
+    draw_profiles(out, results)?;
     let with_frf: Vec<&FitResult> = results.iter().filter(|r| r.frf.is_some()).collect();
     if let Some(first) = with_frf.first().and_then(|r| r.frf.as_ref()) {
         let mut curves = Vec::new();
@@ -532,6 +593,40 @@ fn draw(out: &mut Staged, plan: &FitPlan, results: &[FitResult]) -> Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// `fit-profiles.png` where profiles were computed.
+fn draw_profiles(out: &mut Staged, results: &[FitResult]) -> Result<()> {
+    let mut panels = Vec::new();
+    for r in results {
+        let name = r.fitted.name();
+        for p in &r.params {
+            let Some(pr) = &p.profile else { continue };
+            panels.push(plot::ProfilePanel {
+                caption: format!("{name} {}: {}", p.info.key, p.verdict.words()),
+                colour: plot::style::model(name),
+                log: p.info.scale() == fit::Scale::Log,
+                unit: p.info.unit.to_string(),
+                points: &pr.points,
+                threshold: pr.threshold,
+                value: p.value,
+                wald_half_q: pr.wald_half_q,
+                ends: [
+                    (pr.lower.value(), pr.lower.by_data()),
+                    (pr.upper.value(), pr.upper.by_data()),
+                ],
+            });
+        }
+    }
+    if panels.is_empty() {
+        return Ok(());
+    }
+    let png = out.temp_path("fit-profiles.png")?;
+    plot::fit_profiles(
+        &png,
+        "Model updating: profile of the cost (sum of squared residuals) for each free parameter, the others re-fitted",
+        &panels,
+    )
 }
 
 /// Runs `tiresweep fit`; with `dry`, validates everything (flags, files,

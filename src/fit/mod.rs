@@ -11,11 +11,13 @@
 //! Levenberg–Marquardt runs from the given start and from screened
 //! low-discrepancy starts ([`solve`]); at the best optimum the covariance
 //! `σ² (JᵀJ)⁻¹` (its sandwich form for unequal weights) gives standard
-//! errors, 95 % intervals and correlations ([`stats`]), and every
-//! parameter the data do not identify is flagged: a relative standard error
-//! above 1, a correlation beyond ±0.99 or a value on a bound. Where single
-//! parameters are not identified, the report names the combinations the
-//! data do pin down.
+//! errors, Wald 95 % intervals and correlations ([`stats`]); profile
+//! likelihoods give the 95 % intervals that a nonlinear, bounded problem
+//! has ([`profile`]); and one stated rule ([`verdict`]) reads each
+//! parameter's interval as identified, poorly determined or not identified,
+//! flagging correlations beyond ±0.99 and values on a bound besides. Where
+//! single parameters are not identified, the report names the combinations
+//! the data do pin down.
 //!
 //! The plate's FRF is summed exactly in m ([`crate::model::exact`]) over
 //! transverse orders `1..=N`, with N doubled until its estimated error is a
@@ -25,13 +27,17 @@
 //! never in command-line flags.
 
 pub mod objective;
+pub mod profile;
 pub mod report;
 pub mod solve;
 pub mod space;
 pub mod stats;
+pub mod verdict;
 
 pub use objective::{mode_of, FrfTarget, ModalTarget, Noise, Objective, Weights};
+pub use profile::{Limit, Profile};
 pub use space::{default_free, Free, ParamInfo, Role, Scale};
+pub use verdict::{Rule, Verdict};
 
 use crate::error::{self, Result};
 use crate::io::measured::MeasuredMode;
@@ -128,6 +134,12 @@ pub struct FitSpec {
     pub starts: Option<usize>,
     /// Iterations (Jacobian evaluations) allowed per LM run.
     pub max_iter: usize,
+    /// Profile-likelihood intervals ([`profile`]); `None`: on for a modal
+    /// table alone (milliseconds), off with an FRF (each re-fit costs what
+    /// a fit's iterations cost, seconds to minutes in all).
+    pub profile: Option<bool>,
+    /// The identifiability rule ([`verdict`]).
+    pub rule: Rule,
 }
 
 impl FitSpec {
@@ -145,6 +157,8 @@ impl FitSpec {
             plate_n_max: None,
             starts: None,
             max_iter: DEFAULT_MAX_ITER,
+            profile: None,
+            rule: Rule::default(),
         }
     }
 }
@@ -197,20 +211,29 @@ pub struct ParamFit {
     pub se: f64,
     /// Relative standard error (`se_q` on a log scale, `se / |η|` else).
     pub rel_se: f64,
-    /// 95 % interval, in its unit, clipped to the bounds.
+    /// Wald 95 % interval (`± t` standard errors on the fit scale), in its
+    /// unit, clipped to the bounds.
     pub ci95: [f64; 2],
-    /// The interval was clipped to a bound.
+    /// The Wald interval was clipped to a bound.
     pub ci_clipped: bool,
     /// Ended on a bound.
     pub at_bound: Option<Bound>,
-    /// Why it is flagged (empty when identified).
+    /// The profile and its 95 % interval, where profiles were computed.
+    pub profile: Option<Profile>,
+    /// The rule's verdict ([`verdict`]), from the profile interval (the
+    /// Wald interval where there is none).
+    pub verdict: Verdict,
+    /// Why, in words.
+    pub reason: String,
+    /// What else a reader must know: a value on a bound, a correlation
+    /// beyond ±0.99.
     pub flags: Vec<String>,
 }
 
 impl ParamFit {
-    /// True when the data identify it (no flag).
+    /// True when the rule's verdict is "identified".
     pub fn identified(&self) -> bool {
-        self.flags.is_empty()
+        self.verdict == Verdict::Identified
     }
 }
 
@@ -351,6 +374,15 @@ pub struct FitResult {
     pub weights: Weights,
     /// The 95 % quantile used.
     pub t95: f64,
+    /// The identifiability rule applied.
+    pub rule: Rule,
+    /// Profiles were computed (the verdicts read them; else the Wald
+    /// intervals).
+    pub profiled: bool,
+    /// Re-fits of the profiles.
+    pub profile_fits: usize,
+    /// Wall time of the profiles, s (included in `seconds`).
+    pub profile_seconds: f64,
     /// Every LM run, the given start first.
     pub runs: Vec<RunSummary>,
     /// Index of the winning run.
@@ -452,6 +484,7 @@ pub fn resolve_free(spec: &FitSpec) -> Result<Vec<Free>> {
 /// set, nothing fitted): what a dry run validates.
 pub fn objective(spec: &FitSpec) -> Result<Objective> {
     let free = resolve_free(spec)?;
+    spec.rule.validate()?;
     if spec.max_iter == 0 {
         return Err(error::invalid("fit.max_iter", 0, "must be at least 1"));
     }
@@ -637,14 +670,45 @@ pub fn fit(spec: &FitSpec, progress: &dyn Fn(&Event)) -> Result<FitResult> {
         ));
     }
     let fitted = obj.model_at(&best.q);
-    let params = param_fits(&obj, &spec.model, &fitted, &best.q, &cov);
+    let t_profile = Instant::now();
+    let profiled = spec.profile.unwrap_or(!has_frf);
+    let profiles = if profiled {
+        let s0 = obj.eval(&best.q, false)?.r.norm_squared();
+        Some(profile::profiles(&obj, &best.q, s0, &cov, spec.max_iter))
+    } else {
+        None
+    };
+    let profile_seconds = t_profile.elapsed().as_secs_f64();
+    let params = verdict::param_fits(
+        &obj,
+        &spec.model,
+        &fitted,
+        &best.q,
+        &cov,
+        profiles.as_deref(),
+        &spec.rule,
+    );
     for p in &params {
+        let name = space::qualified(&fitted, p.info.key);
+        if !p.identified() {
+            warnings.push(format!("{name}: {}: {}", p.verdict.words(), p.reason));
+        }
         if !p.flags.is_empty() {
-            warnings.push(format!(
-                "{}: {}",
-                space::qualified(&fitted, p.info.key),
-                p.flags.join("; ")
-            ));
+            warnings.push(format!("{name}: {}", p.flags.join("; ")));
+        }
+        if let Some(pr) = &p.profile {
+            if let Some(c) = pr.lower_cost {
+                warnings.push(format!(
+                    "{name}: its profile found a cost of {c:.6e}, below the fit's {:.6e}: the reported optimum is not the best one (raise fit.starts)",
+                    best.cost
+                ));
+            }
+            if pr.not_converged > 0 {
+                warnings.push(format!(
+                    "{name}: {} of its {} profile re-fits did not converge within fit.max_iter (their costs bound the profile from above: the interval may be too narrow)",
+                    pr.not_converged, pr.fits
+                ));
+            }
         }
     }
     let failed = ms
@@ -668,6 +732,9 @@ pub fn fit(spec: &FitSpec, progress: &dyn Fn(&Event)) -> Result<FitResult> {
         }
     }
     let combinations = combinations(&obj, &fitted, &best.q, &cov, &params);
+    let profile_fits = profiles
+        .as_ref()
+        .map_or(0, |p| p.iter().map(|x| x.fits).sum());
     let modes = obj
         .rows()
         .iter()
@@ -716,6 +783,10 @@ pub fn fit(spec: &FitSpec, progress: &dyn Fn(&Event)) -> Result<FitResult> {
         noise: spec.noise,
         weights: spec.weights,
         t95: cov.t95,
+        rule: spec.rule,
+        profiled,
+        profile_fits,
+        profile_seconds,
         runs,
         best: ms.best,
         screened: ms.screened,
@@ -759,97 +830,6 @@ fn not_converged(name: &str, max_iter: usize, runs: &[solve::Run]) -> error::Err
             reasons.join("; ")
         ),
     )
-}
-
-/// A value within this fraction of its box from a bound is on it.
-const AT_BOUND: f64 = 1e-4;
-
-fn param_fits(
-    obj: &Objective,
-    start: &Model,
-    fitted: &Model,
-    q: &[f64],
-    cov: &stats::Covariance,
-) -> Vec<ParamFit> {
-    let n = obj.free.len();
-    (0..n)
-        .map(|i| {
-            let f = &obj.free[i];
-            let key = f.info.key;
-            let value = space::get(fitted, key);
-            let se_q = cov.se[i];
-            let (se, rel_se, lo, hi) = match f.info.scale() {
-                Scale::Log => (
-                    value * se_q,
-                    se_q,
-                    value * (-cov.t95 * se_q).exp(),
-                    value * (cov.t95 * se_q).exp(),
-                ),
-                Scale::Linear => (
-                    se_q,
-                    if value != 0.0 {
-                        se_q / value.abs()
-                    } else {
-                        f64::INFINITY
-                    },
-                    value - cov.t95 * se_q,
-                    value + cov.t95 * se_q,
-                ),
-            };
-            let (lo_c, hi_c) = (lo.max(f.bounds[0]), hi.min(f.bounds[1]));
-            let t = f.unit_of(q[i]);
-            let at_bound = if t <= AT_BOUND {
-                Some(Bound::Lower)
-            } else if t >= 1.0 - AT_BOUND {
-                Some(Bound::Upper)
-            } else {
-                None
-            };
-            let mut flags = Vec::new();
-            if let Some(b) = at_bound {
-                let (which, v) = match b {
-                    Bound::Lower => ("lower", f.bounds[0]),
-                    Bound::Upper => ("upper", f.bounds[1]),
-                };
-                flags.push(format!(
-                    "at its {which} bound {}: the data push it there, and its standard error and interval do not account for the bound",
-                    error::num(v)
-                ));
-            }
-            if !(rel_se <= 1.0) {
-                flags.push(if rel_se > 1e6 || !rel_se.is_finite() {
-                    "not identified: the data do not see it (relative standard error infinite)".to_string()
-                } else {
-                    format!("not identified: relative standard error {rel_se:.3} > 1")
-                });
-            }
-            let worst = (0..n)
-                .filter(|&k| k != i)
-                .map(|k| (k, cov.corr[(i, k)]))
-                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
-            if let Some((k, r)) = worst {
-                if r.abs() > 0.99 {
-                    flags.push(format!(
-                        "not separated from {}: correlation {r:+.5}",
-                        obj.free[k].info.key
-                    ));
-                }
-            }
-            ParamFit {
-                info: f.info,
-                bounds: f.bounds,
-                start: space::get(start, key),
-                value,
-                se_q,
-                se,
-                rel_se,
-                ci95: [lo_c, hi_c],
-                ci_clipped: lo_c != lo || hi_c != hi,
-                at_bound,
-                flags,
-            }
-        })
-        .collect()
 }
 
 /// The combinations pinned down where parameters are flagged: the

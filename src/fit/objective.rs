@@ -285,6 +285,15 @@ impl Objective {
             .collect()
     }
 
+    /// The same objective with free parameter `i` held at fit-scale value
+    /// `q_i` (a point of its profile): the others stay free.
+    pub fn fixing(&self, i: usize, q_i: f64) -> Self {
+        let mut o = self.clone();
+        let f = o.free.remove(i);
+        space::set(&mut o.template, f.info.key, f.from_q(q_i));
+        o
+    }
+
     /// The same objective with the plate's FRF summed over transverse
     /// orders `1..=n_max`.
     pub fn with_plate_n_max(&self, n_max: usize) -> Self {

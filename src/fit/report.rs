@@ -48,6 +48,37 @@ fn g_se(se: f64, rel: f64) -> String {
     }
 }
 
+/// A profile interval, a side limited by a parameter bound marked.
+fn profile_interval(p: &super::Profile) -> String {
+    let end = |l: super::Limit| match l {
+        super::Limit::Data(v) => g(v),
+        super::Limit::Bound(v) => format!("{} (bound)", g(v)),
+    };
+    format!("[{}, {}]", end(p.lower), end(p.upper))
+}
+
+/// The profiles' thresholds: one number with equal weights, else a range.
+fn threshold_words(r: &FitResult) -> String {
+    let th: Vec<f64> = r
+        .params
+        .iter()
+        .filter_map(|p| p.profile.as_ref().map(|x| x.threshold))
+        .collect();
+    let lo = th.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = th.iter().copied().fold(0.0, f64::max);
+    if th.is_empty() {
+        "-".into()
+    } else if hi - lo <= 1e-6 * hi {
+        g(hi)
+    } else {
+        format!(
+            "{}..{} by parameter (unequal weights: each threshold carries the sandwich covariance's ratio to (J^T J)^-1)",
+            g(lo),
+            g(hi)
+        )
+    }
+}
+
 /// The targets of a spec in words.
 pub fn target_words(spec: &FitSpec) -> Vec<String> {
     let mut out = Vec::new();
@@ -163,20 +194,50 @@ pub fn text(spec: &FitSpec, r: &FitResult) -> String {
             );
         }
     }
+    let source = if r.profiled { "profile" } else { "Wald" };
+    let _ = writeln!(t, "identifiability: {}", r.rule.words(source));
+    if r.profiled {
+        let _ = writeln!(
+            t,
+            "profiles: each free parameter held on a walk outwards from the optimum, the others re-fitted from the previous point's solution; \
+             the 95 % interval is where the cost rises by {} ({}); {} re-fits, {:.3} s",
+            threshold_words(r),
+            if r.noise_estimated {
+                format!("F(1, {}) at 95 % times the estimated noise factor squared", r.dof)
+            } else {
+                "chi-square with 1 degree of freedom at 95 %".to_string()
+            },
+            r.profile_fits,
+            r.profile_seconds
+        );
+    } else {
+        let _ = writeln!(
+            t,
+            "profiles: not computed (with an FRF each re-fit costs what a fit's iterations cost: ask with --profile); the verdicts read the Wald intervals"
+        );
+    }
     let _ = writeln!(
         t,
-        "\nparameters (95 % intervals: {} x the standard error, on the fit scale: ln for stiffnesses and the mass, the value for loss factors):",
+        "\nparameters (Wald 95 % intervals: {} x the standard error on the fit scale, ln for stiffnesses and the mass, the value for loss factors; profile 95 % intervals: see above):",
         g(r.t95)
     );
     let _ = writeln!(
         t,
-        "{:<13} {:<8} {:>12} {:>12} {:>11} {:>8} {:>27} {:>23}  identified",
-        "key", "unit", "start", "fitted", "std err", "rel err", "95 % interval", "bounds"
+        "{:<13} {:<8} {:>12} {:>12} {:>11} {:>8} {:>27} {:>36} {:>23}  verdict",
+        "key",
+        "unit",
+        "start",
+        "fitted",
+        "std err",
+        "rel err",
+        "Wald 95 %",
+        "profile 95 %",
+        "bounds"
     );
     for p in &r.params {
         let _ = writeln!(
             t,
-            "{:<13} {:<8} {:>12} {:>12} {:>11} {:>8} {:>27} {:>23}  {}",
+            "{:<13} {:<8} {:>12} {:>12} {:>11} {:>8} {:>27} {:>36} {:>23}  {}",
             p.info.key,
             p.info.unit,
             g(p.start),
@@ -189,16 +250,36 @@ pub fn text(spec: &FitSpec, r: &FitResult) -> String {
                 g(p.ci95[1]),
                 if p.ci_clipped { "*" } else { " " }
             ),
+            p.profile.as_ref().map_or("-".to_string(), profile_interval),
             format!("[{}, {}]", g(p.bounds[0]), g(p.bounds[1])),
-            if p.identified() { "yes" } else { "NO" }
+            p.verdict.words()
         );
     }
     if r.params.iter().any(|p| p.ci_clipped) {
-        let _ = writeln!(t, "* interval clipped to the bounds");
+        let _ = writeln!(t, "* Wald interval clipped to the bounds");
+    }
+    if r.params.iter().any(|p| p.profile.is_some()) {
+        let _ = writeln!(
+            t,
+            "(bound): a parameter bound, not the data, limits the profile interval on that side"
+        );
+    }
+    let _ = writeln!(t, "\nverdicts:");
+    for p in &r.params {
+        let _ = writeln!(
+            t,
+            "  {:<13} {}: {}",
+            p.info.key,
+            p.verdict.words(),
+            p.reason
+        );
     }
     let _ = writeln!(t, "\nwarnings:");
     if r.warnings.is_empty() {
-        let _ = writeln!(t, "  none: every free parameter is identified");
+        let _ = writeln!(
+            t,
+            "  none: every free parameter is identified by the rule above"
+        );
     }
     for w in &r.warnings {
         let _ = writeln!(t, "  - {w}");
@@ -354,19 +435,29 @@ pub fn fitted_toml(config: &Config, fits: &[(&FitSpec, &FitResult)]) -> Result<S
         let free: Vec<String> = r
             .params
             .iter()
-            .map(|p| {
-                format!(
-                    "{}{}",
-                    p.info.key,
-                    if p.identified() {
-                        ""
-                    } else {
-                        " (not identified)"
-                    }
-                )
-            })
+            .map(|p| format!("{} ({})", p.info.key, p.verdict.words()))
             .collect();
         let _ = writeln!(head, "# {name} free: {}", free.join(", "));
+        for p in &r.params {
+            let _ = writeln!(
+                head,
+                "# {name}.{} = {}{}: Wald 95 % [{}, {}], profile 95 % {}; {}: {}",
+                p.info.key,
+                g(p.value),
+                if p.info.unit == "1" {
+                    String::new()
+                } else {
+                    format!(" {}", p.info.unit)
+                },
+                g(p.ci95[0]),
+                g(p.ci95[1]),
+                p.profile
+                    .as_ref()
+                    .map_or("not computed".to_string(), profile_interval),
+                p.verdict.words(),
+                p.reason
+            );
+        }
         let log: Vec<&str> = r
             .params
             .iter()

@@ -77,6 +77,8 @@ struct Lm<'a> {
     best_before: Option<f64>,
     /// Abandoned by [`PRUNE`].
     abandoned: Cell<bool>,
+    /// The stall test's relative and absolute parts ([`STALL`]).
+    stall: (f64, f64),
 }
 
 impl Lm<'_> {
@@ -136,7 +138,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Lm<'_> {
                 }
             }
             if let [.., a, _, _, _, _, _, _, _, _, _, b] = costs[..] {
-                if a - b <= STALL.0 * a + STALL.1 {
+                if a - b <= self.stall.0 * a + self.stall.1 {
                     self.stalled.set(true);
                     return None;
                 }
@@ -183,6 +185,19 @@ pub fn run_from(
     best_before: Option<f64>,
     on_iter: &dyn Fn(usize, f64),
 ) -> Run {
+    run_with_stall(obj, t0, max_iter, best_before, on_iter, STALL)
+}
+
+/// [`run_from`] with the stall test's tolerances `(relative, absolute)`:
+/// a profile's re-fit needs its cost to a fraction of its threshold only.
+pub fn run_with_stall(
+    obj: &Objective,
+    t0: &[f64],
+    max_iter: usize,
+    best_before: Option<f64>,
+    on_iter: &dyn Fn(usize, f64),
+    stall: (f64, f64),
+) -> Run {
     let z0 = DVector::from_iterator(
         t0.len(),
         obj.free
@@ -202,6 +217,7 @@ pub fn run_from(
         stalled: Cell::new(false),
         best_before,
         abandoned: Cell::new(false),
+        stall,
     };
     lm.set_params(&z0);
     let start_cost = if lm.failed {
@@ -238,7 +254,15 @@ pub fn run_from(
         evaluations: report.number_of_evaluations,
         converged: converged && cost.is_finite(),
         reason: if stalled {
-            "stalled: the cost fell by less than 1e-7 of itself over ten iterations".into()
+            format!(
+                "stalled: the cost fell by less than {:.0e} of itself{} over ten iterations",
+                stall.0,
+                if stall.1 > STALL.1 {
+                    format!(" plus {:.1e}", stall.1)
+                } else {
+                    String::new()
+                }
+            )
         } else if lm.abandoned.get() {
             format!(
                 "abandoned after {} iterations: cost still above {} times the best run's",

@@ -45,6 +45,10 @@ pub struct Covariance {
     pub t95: f64,
     /// Singular values of `J`, largest first.
     pub singular: Vec<f64>,
+    /// `[(JᵀJ)⁻¹]_ii`, the curvature of the cost alone (no noise factor,
+    /// no weights): the profile's quadratic limit is
+    /// `ΔS = δq_i² / [(JᵀJ)⁻¹]_ii`.
+    pub hinv_diag: Vec<f64>,
 }
 
 impl Covariance {
@@ -52,6 +56,20 @@ impl Covariance {
     pub fn se_of(&self, g: &[f64]) -> f64 {
         let gv = DVector::from_column_slice(g);
         (self.factor.transpose() * gv).norm()
+    }
+
+    /// `C_ii / [(JᵀJ)⁻¹]_ii`: the cost rise, per unit squared standard
+    /// error, of parameter `i`'s profile in its quadratic limit. It is `c²`
+    /// with equal weights; with unequal ones it carries the sandwich, so
+    /// that a profile's threshold `t² C_ii / [(JᵀJ)⁻¹]_ii` gives the Wald
+    /// interval `± t √C_ii` wherever the cost is quadratic.
+    pub fn profile_scale(&self, i: usize) -> f64 {
+        let h = self.hinv_diag[i];
+        if h > 0.0 && h.is_finite() {
+            self.cov[(i, i)] / h
+        } else {
+            self.c2
+        }
     }
 }
 
@@ -115,6 +133,13 @@ pub fn covariance(j: &DMatrix<f64>, r: &DVector<f64>, w: &[f64], known: bool) ->
         col.scale_mut(wp[i].sqrt());
     }
     let factor = vt.transpose() * a;
+    let hinv_diag: Vec<f64> = (0..p)
+        .map(|i| {
+            (0..vt.nrows())
+                .map(|k| (vt[(k, i)] / s[k].max(floor)).powi(2))
+                .sum()
+        })
+        .collect();
     let cov = &factor * factor.transpose();
     let se: Vec<f64> = (0..p).map(|i| factor.row(i).norm()).collect();
     let corr = DMatrix::from_fn(p, p, |a, b| {
@@ -143,6 +168,7 @@ pub fn covariance(j: &DMatrix<f64>, r: &DVector<f64>, w: &[f64], known: bool) ->
             t975(usize::MAX)
         },
         singular,
+        hinv_diag,
     }
 }
 

@@ -1,0 +1,628 @@
+//! Model updating, honest intervals: profile-likelihood coverage on seeded
+//! synthetic tables, the sandwich covariance on the estimated-noise path
+//! with unequal weights, the identifiability rule on parameters that are
+//! truly unidentifiable or pushed to a bound, and intervals and verdicts
+//! against independent closed forms (the inextensional ring of
+//! docs/model.md §3 and the plate's `Λ_mn` of §2), not against the code's
+//! own eigenpairs.
+
+use crate::common::rng;
+use num_complex::Complex64 as C;
+use rand::rngs::StdRng;
+use rand::Rng;
+use std::f64::consts::PI;
+use tiresweep::fit::{
+    self, FitResult, FitSpec, FrfTarget, Limit, ModalTarget, Noise, Scale, Verdict,
+};
+use tiresweep::io::measured::MeasuredMode;
+use tiresweep::model::freq_and_loss;
+use tiresweep::model::plate::{Basis, PlateParams, PlatePoint};
+use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
+use tiresweep::problem::{Model, Order, PlateProblem, RingProblem};
+
+fn normal(rng: &mut StdRng) -> f64 {
+    let u1: f64 = rng.gen_range(f64::MIN_POSITIVE..1.0);
+    let u2: f64 = rng.gen();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+}
+
+fn ring_model(params: RingParams) -> Model {
+    Model::Ring(RingProblem {
+        params,
+        form: PressureForm::Prestress,
+        n_max: Order::Exact,
+        points: RingPoints {
+            drive_rad: 1.5 * PI,
+            resp_rad: 1.5 * PI,
+        },
+    })
+}
+
+fn plate_model(params: PlateParams) -> Model {
+    let c = PlatePoint {
+        x_m: 0.0,
+        y_m: 0.5 * params.ly_m,
+    };
+    Model::Plate(PlateProblem {
+        params,
+        m_max: Order::Exact,
+        n_max: 40,
+        basis: Basis::Full,
+        drive: c,
+        resp: c,
+    })
+}
+
+fn row(circ: usize, trans: usize, f: f64, eta: f64, line: usize) -> MeasuredMode {
+    MeasuredMode {
+        circ_order: circ,
+        trans_order: trans,
+        freq_hz: f,
+        loss_factor: eta,
+        doublet: None,
+        line,
+    }
+}
+
+fn table(modes: Vec<MeasuredMode>, what: &str) -> ModalTarget {
+    ModalTarget {
+        modes,
+        source: what.into(),
+    }
+}
+
+/// The ring's flexural modes n = 1..=7 from its 2×2 eigenproblem, noise
+/// `sf` (relative) and `se` (absolute) added.
+fn ring_table(p: &RingParams, sf: f64, se: f64, g: &mut StdRng) -> ModalTarget {
+    let modes = (1..=7)
+        .map(|n| {
+            let [flex, _] = ring::eigenpairs(p, PressureForm::Prestress, n);
+            let (f, eta) = freq_and_loss(flex.eigenvalue);
+            row(
+                n,
+                1,
+                f * (1.0 + sf * normal(g)),
+                eta + se * normal(g),
+                n + 1,
+            )
+        })
+        .collect();
+    table(modes, "synthetic ring table")
+}
+
+fn quiet(_: &fit::Event) {}
+
+/// The fit-scale value of a model's parameter.
+fn q_of(model: &Model, key: &str, scale: Scale) -> f64 {
+    let v = fit::space::get(model, key);
+    match scale {
+        Scale::Log => v.ln(),
+        Scale::Linear => v,
+    }
+}
+
+// ------------------------------------------------------------ coverage
+
+/// Seeded draws of the coverage tests: with 200 draws the binomial
+/// standard deviation of a 95 % coverage is 1.5 %, so the band accepted,
+/// 0.90 to 0.99, is more than three of them on either side; a nonlinear
+/// model with 7 degrees of freedom need not be exact, and the band says how
+/// far it may be off.
+const DRAWS: u64 = 200;
+const COVERAGE: (f64, f64) = (0.90, 0.99);
+
+/// Profile intervals of a seven-mode ring table cover the true parameters
+/// 95 % of the time, on the default path (noise estimated from the
+/// residuals, F threshold) with the noise 1.5 times the stated scales, and
+/// with known noise (χ² threshold).
+#[test]
+fn profile_intervals_cover_the_truth() {
+    let mut truth_p = RingParams::reference();
+    truth_p.eta_p0 = 0.04;
+    truth_p.eta_ktheta = 0.05;
+    let truth = ring_model(truth_p);
+    let keys = fit::default_free(&truth, false);
+    for (known, factor, seed0) in [(false, 1.5, 3000), (true, 1.0, 4000)] {
+        let noise = Noise {
+            freq_rel: 0.003,
+            loss_abs: 0.002,
+            known,
+            ..Noise::default()
+        };
+        let mut covered = vec![0usize; keys.len()];
+        let mut wald = vec![0usize; keys.len()];
+        let mut c_sum = 0.0;
+        for seed in 0..DRAWS {
+            let mut g = rng(seed0 + seed);
+            let t = ring_table(
+                &truth_p,
+                factor * noise.freq_rel,
+                factor * noise.loss_abs,
+                &mut g,
+            );
+            let mut spec = FitSpec::new(truth, Some(t), None);
+            spec.noise = noise;
+            spec.starts = Some(4);
+            let r = fit::fit(&spec, &quiet).unwrap();
+            assert!(r.profiled, "a modal table alone is profiled by default");
+            c_sum += r.noise_factor;
+            for (k, p) in r.params.iter().enumerate() {
+                let v = fit::space::get(&truth, p.info.key);
+                let [lo, hi] = p.profile.as_ref().unwrap().interval();
+                if lo <= v && v <= hi {
+                    covered[k] += 1;
+                }
+                if p.ci95[0] <= v && v <= p.ci95[1] {
+                    wald[k] += 1;
+                }
+            }
+        }
+        let mean_c = c_sum / DRAWS as f64;
+        eprintln!("known noise {known}: mean noise factor {mean_c:.3} (true {factor})");
+        for (k, key) in keys.iter().enumerate() {
+            let c = covered[k] as f64 / DRAWS as f64;
+            let w = wald[k] as f64 / DRAWS as f64;
+            eprintln!("  {key:<12} profile coverage {c:.3}, Wald {w:.3}");
+            assert!(
+                (COVERAGE.0..=COVERAGE.1).contains(&c),
+                "{key}: the 95 % profile interval covered the truth in {c:.3} of {DRAWS} draws (known noise {known})"
+            );
+        }
+        if !known {
+            // E[ĉ] is a little below the true factor (E[√χ²/ν] < 1); within
+            // 10 % at 7 degrees of freedom (the bias is about 3.5 %).
+            assert!(
+                (mean_c / factor - 1.0).abs() < 0.10,
+                "the estimated noise factor averages {mean_c:.3}, the truth is {factor}"
+            );
+        }
+    }
+}
+
+// ------------------------------------------------------------ sandwich
+
+/// The ring's point mobility from its direct 2×2 inverses, n ≤ 3000.
+fn ring_frf(p: &RingParams, freqs: &[f64]) -> Vec<C> {
+    let pts = RingPoints {
+        drive_rad: 1.5 * PI,
+        resp_rad: 1.5 * PI,
+    };
+    freqs
+        .iter()
+        .map(|f| ring::mobility_direct(p, PressureForm::Prestress, 3000, pts, 2.0 * PI * f))
+        .collect()
+}
+
+/// On the estimated-noise path with unequal weights (an FRF on linearly
+/// spaced bins: each bin weighs its width on a log axis, so the weights
+/// fall as 1/f and span a factor 6.7), the spread of 200 seeded fits
+/// matches the reported standard errors, which the sandwich
+/// `ĉ² (JᵀJ)⁻¹ JᵀWJ (JᵀJ)⁻¹` gives, and the estimated noise factor matches
+/// the noise put in. (Without the sandwich, `ĉ² (JᵀJ)⁻¹`, the reported
+/// errors of this case are up to 20 % off, `eta_d`'s spread 0.81 of it,
+/// and the check fails.)
+#[test]
+fn spread_matches_the_sandwich_on_the_estimated_noise_path() {
+    let mut truth_p = RingParams::reference();
+    truth_p.eta_p0 = 0.04;
+    truth_p.eta_ktheta = 0.05;
+    let truth = ring_model(truth_p);
+    let freqs: Vec<f64> = (0..120).map(|i| 60.0 + 340.0 * i as f64 / 119.0).collect();
+    let y = ring_frf(&truth_p, &freqs);
+    let sigma_true = 0.03;
+    let noise = Noise::default(); // σ_Y = 0.05, estimated
+    let keys = fit::default_free(&truth, true);
+    let mut est: Vec<Vec<f64>> = vec![Vec::new(); keys.len()];
+    let mut se: Vec<Vec<f64>> = vec![Vec::new(); keys.len()];
+    let mut c2 = 0.0;
+    let mut weights = (f64::INFINITY, 0.0f64);
+    for seed in 0..DRAWS {
+        let mut g = rng(5000 + seed);
+        let mobility = y
+            .iter()
+            .map(|v| v * C::new(sigma_true * normal(&mut g), sigma_true * normal(&mut g)).exp())
+            .collect();
+        let target = FrfTarget {
+            freqs_hz: freqs.clone(),
+            mobility,
+            keep: None,
+            band_hz: None,
+            source: "synthetic ring frf, linear bins".into(),
+        };
+        let mut spec = FitSpec::new(truth, None, Some(target));
+        spec.noise = noise;
+        spec.starts = Some(1);
+        let r = fit::fit(&spec, &quiet).unwrap();
+        assert!(r.noise_estimated && !r.profiled);
+        let w = &r.frf.as_ref().unwrap().weights;
+        weights = (
+            w.iter().copied().fold(weights.0, f64::min),
+            w.iter().copied().fold(weights.1, f64::max),
+        );
+        c2 += r.noise_factor.powi(2);
+        for (k, p) in r.params.iter().enumerate() {
+            est[k].push(q_of(&r.fitted, p.info.key, p.info.scale()));
+            se[k].push(p.se_q);
+        }
+    }
+    eprintln!("weights {:.3}..{:.3}", weights.0, weights.1);
+    assert!(weights.1 > 5.0 * weights.0, "the weights must be unequal");
+    let c2 = c2 / DRAWS as f64;
+    let expected = (sigma_true / noise.frf_log).powi(2);
+    eprintln!("mean c^2 {c2:.4}, expected {expected:.4}");
+    assert!(
+        (c2 / expected - 1.0).abs() < 0.05,
+        "mean estimated c^2 {c2:.4} against {expected:.4}"
+    );
+    for (k, key) in keys.iter().enumerate() {
+        let n = est[k].len() as f64;
+        let mean = est[k].iter().sum::<f64>() / n;
+        let spread = (est[k].iter().map(|q| (q - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        let reported = se[k].iter().sum::<f64>() / n;
+        let ratio = spread / reported;
+        eprintln!("spread/se {key:<12} spread {spread:.4e} se {reported:.4e} ratio {ratio:.3}");
+        assert!(
+            (0.85..=1.18).contains(&ratio),
+            "{key}: the spread of {DRAWS} fits is {ratio:.3} times the reported standard error"
+        );
+    }
+}
+
+// ------------------------------------------------------------ the rule
+
+/// The plate's modes (m, n) for m in `ms`, n in `ns`, from its eigenvalue.
+fn plate_table(p: &PlateParams, ns: &[usize], sf: f64, se: f64, g: &mut StdRng) -> ModalTarget {
+    let mut modes = Vec::new();
+    for &n in ns {
+        for m in 0..=8 {
+            let (f, eta) = freq_and_loss(p.eigenvalue(m, n));
+            let line = modes.len() + 2;
+            modes.push(row(
+                m,
+                n,
+                f * (1.0 + sf * normal(g)),
+                eta + se * normal(g),
+                line,
+            ));
+        }
+    }
+    table(modes, "synthetic plate table")
+}
+
+/// A table of one transverse order cannot tell `s`, `T_y` and `B_y` apart
+/// (they appear only in `s + T_y k_1² + B_y k_1⁴`): holding one, the others
+/// make up for it to a bound, so the profile is limited by bounds, not by
+/// the data, and each is "not identified"; the combination is named. The
+/// same three with three transverse orders are identified.
+#[test]
+fn a_truly_unidentifiable_parameter_is_not_identified() {
+    let truth_p = PlateParams::reference();
+    let truth = plate_model(truth_p);
+    let noise = Noise {
+        freq_rel: 0.003,
+        loss_abs: 0.002,
+        known: true,
+        ..Noise::default()
+    };
+    for (ns, expect) in [(&[1usize][..], false), (&[1, 2, 3][..], true)] {
+        let mut g = rng(41);
+        let t = plate_table(&truth_p, ns, noise.freq_rel, noise.loss_abs, &mut g);
+        let mut spec = FitSpec::new(truth, Some(t), None);
+        spec.noise = noise;
+        let r = fit::fit(&spec, &quiet).unwrap();
+        eprintln!("{}", fit::report::text(&spec, &r));
+        for k in ["s_n_m3", "ty_n_m", "by_nm"] {
+            let p = r.param(k).unwrap();
+            let pr = p.profile.as_ref().unwrap();
+            if expect {
+                assert_eq!(p.verdict, Verdict::Identified, "{k}: {}", p.reason);
+            } else {
+                assert_eq!(p.verdict, Verdict::NotIdentified, "{k}: {}", p.reason);
+                assert!(
+                    !(pr.lower.by_data() && pr.upper.by_data()),
+                    "{k}: a side must be limited by a bound only"
+                );
+            }
+        }
+        if !expect {
+            assert!(
+                r.combinations
+                    .iter()
+                    .any(|c| c.text.contains("s + T_y k_n^2 + B_y k_n^4")),
+                "the pinned combination must be named"
+            );
+        }
+    }
+}
+
+/// A loss factor whose truth is 0 ends on its bound in about half the
+/// seeds; such a value is never "identified", and its profile's lower side
+/// is the bound's.
+#[test]
+fn a_parameter_pushed_to_a_bound_is_never_identified() {
+    let mut truth_p = RingParams::reference();
+    truth_p.eta_ktheta = 0.0;
+    truth_p.eta_p0 = 0.04;
+    let truth = ring_model(truth_p);
+    let mut at_bound = 0;
+    for seed in 0..20 {
+        let mut g = rng(600 + seed);
+        let t = ring_table(&truth_p, 0.003, 0.002, &mut g);
+        let mut spec = FitSpec::new(truth, Some(t), None);
+        spec.noise = Noise {
+            freq_rel: 0.003,
+            loss_abs: 0.002,
+            ..Noise::default()
+        };
+        spec.starts = Some(4);
+        let r = fit::fit(&spec, &quiet).unwrap();
+        for p in &r.params {
+            if p.at_bound.is_some() {
+                at_bound += 1;
+                assert_ne!(p.verdict, Verdict::Identified, "{} on a bound", p.info.key);
+                let pr = p.profile.as_ref().unwrap();
+                assert!(matches!(pr.lower, Limit::Bound(_)) || matches!(pr.upper, Limit::Bound(_)));
+            }
+        }
+        // The Wald path too (profiles off).
+        spec.profile = Some(false);
+        let r = fit::fit(&spec, &quiet).unwrap();
+        for p in r.params.iter().filter(|p| p.at_bound.is_some()) {
+            assert_ne!(
+                p.verdict,
+                Verdict::Identified,
+                "{} on a bound (Wald)",
+                p.info.key
+            );
+        }
+    }
+    assert!(
+        at_bound >= 3,
+        "only {at_bound} fits ended on a bound: the test tests nothing"
+    );
+}
+
+// ------------------------------------------------------------ closed forms
+
+/// One mode of a closed form: `Λ = Σ_X X* g_X / m` with `X* = X (1 + iη_X)`:
+/// per stiffness key its value, loss factor and factor `g_X`.
+struct ClosedMode {
+    terms: Vec<(&'static str, &'static str, f64, f64, f64)>,
+    mass: f64,
+}
+
+impl ClosedMode {
+    fn lambda(&self) -> C {
+        self.terms
+            .iter()
+            .map(|&(_, _, x, eta, g)| C::new(x, x * eta) * g)
+            .sum::<C>()
+            / self.mass
+    }
+}
+
+/// The linearised covariance of the fit-scale parameters `keys` (stiffness
+/// keys on `ln X`, their loss factors on `η`) for a table of `modes` with
+/// known noise `σ_f` (relative) and `σ_η`, from the closed form alone:
+/// `ln f = ½ ln Re Λ`, so `∂ln f/∂ln X = ½ w_X` with `w_X = X g_X / Σ Y g_Y`;
+/// `η = Σ η_X w_X`, so `∂η/∂η_X = w_X` and `∂η/∂ln X = w_X (η_X − η)`.
+fn closed_form_se(modes: &[ClosedMode], keys: &[&str], sf: f64, se: f64) -> Vec<f64> {
+    let p = keys.len();
+    let mut jt_j = nalgebra::DMatrix::<f64>::zeros(p, p);
+    for m in modes {
+        let re: f64 = m.terms.iter().map(|t| t.2 * t.4).sum();
+        let eta: f64 = m.terms.iter().map(|t| t.2 * t.3 * t.4).sum::<f64>() / re;
+        let mut rf = vec![0.0; p];
+        let mut re_row = vec![0.0; p];
+        for &(stiff, loss, x, eta_x, g) in &m.terms {
+            let w = x * g / re;
+            for (c, k) in keys.iter().enumerate() {
+                if *k == stiff {
+                    rf[c] = 0.5 * w / sf;
+                    re_row[c] = w * (eta_x - eta) / se;
+                } else if *k == loss {
+                    re_row[c] = w / se;
+                }
+            }
+        }
+        for a in 0..p {
+            for b in 0..p {
+                jt_j[(a, b)] += rf[a] * rf[b] + re_row[a] * re_row[b];
+            }
+        }
+    }
+    let inv = jt_j.try_inverse().expect("closed-form information matrix");
+    (0..p).map(|i| inv[(i, i)].sqrt()).collect()
+}
+
+/// Checks a fit of an exact closed-form table against the closed form's
+/// own linearised intervals: standard errors within 2 %; profile intervals
+/// within 10 % of their width of `q ± 1.96 se` (the quadratic limit: the
+/// profile's own shape moves them by a few percent of the width where a
+/// standard error is 10 % or more of its value, as the plate's `T_y`'s);
+/// each side limited by the data where the closed form's is inside the
+/// bounds; and each verdict equal to the rule applied to the closed form's
+/// interval, where that interval is not within 15 % of the rule's limit.
+fn check_against_closed_form(r: &FitResult, truth: &Model, modes: &[ClosedMode], noise: Noise) {
+    let keys: Vec<&str> = r.params.iter().map(|p| p.info.key).collect();
+    let se = closed_form_se(modes, &keys, noise.freq_rel, noise.loss_abs);
+    let rule = fit::Rule::default();
+    let mut decided = 0;
+    for (p, se_c) in r.params.iter().zip(&se) {
+        let q = q_of(truth, p.info.key, p.info.scale());
+        let (lo, hi) = (q - 1.959964 * se_c, q + 1.959964 * se_c);
+        eprintln!(
+            "{:<12} se {:.4e} closed form {:.4e}; profile {:?}; {}: {}",
+            p.info.key,
+            p.se_q,
+            se_c,
+            p.profile.as_ref().unwrap().interval(),
+            p.verdict.words(),
+            p.reason
+        );
+        assert!(
+            (p.se_q / se_c - 1.0).abs() < 0.02,
+            "{}: standard error {:.4e} against the closed form's {:.4e}",
+            p.info.key,
+            p.se_q,
+            se_c
+        );
+        let f = fit::space::Free::new(truth, p.info.key, p.bounds, "test").unwrap();
+        let (lo_u, hi_u) = (f.from_q(lo.max(f.q_lo)), f.from_q(hi.min(f.q_hi)));
+        let expected_lower = if lo < f.q_lo {
+            Limit::Bound(lo_u)
+        } else {
+            Limit::Data(lo_u)
+        };
+        let expected_upper = if hi > f.q_hi {
+            Limit::Bound(hi_u)
+        } else {
+            Limit::Data(hi_u)
+        };
+        let pr = p.profile.as_ref().unwrap();
+        assert_eq!(
+            pr.lower.by_data(),
+            expected_lower.by_data(),
+            "{}",
+            p.info.key
+        );
+        assert_eq!(
+            pr.upper.by_data(),
+            expected_upper.by_data(),
+            "{}",
+            p.info.key
+        );
+        let [plo, phi] = pr.interval();
+        let width = hi_u - lo_u;
+        assert!(
+            (plo - lo_u).abs() < 0.10 * width && (phi - hi_u).abs() < 0.10 * width,
+            "{}: profile [{plo}, {phi}] against the closed form's [{lo_u}, {hi_u}]",
+            p.info.key
+        );
+        let (v, _) = fit::verdict::judge(
+            &rule,
+            p.info.scale(),
+            p.value,
+            expected_lower,
+            expected_upper,
+        );
+        let margin = match p.info.scale() {
+            Scale::Log => ((hi_u / lo_u).ln() / rule.max_ratio.ln() - 1.0).abs(),
+            Scale::Linear => (width / rule.max_loss_width.max(p.value.abs()) - 1.0).abs(),
+        };
+        if margin > 0.15 || !(expected_lower.by_data() && expected_upper.by_data()) {
+            assert_eq!(p.verdict, v, "{}: {}", p.info.key, p.reason);
+            decided += 1;
+        }
+    }
+    assert!(decided >= keys.len() - 1, "too few verdicts decided");
+}
+
+/// The inextensional ring of docs/model.md §3 (prestress form):
+/// `ω_n² = [D n² (n² − 1)² / a⁴ + p0 (n² − 1)² / a + k_r n² + k_θ] / (ρh (n² + 1))`
+/// with complex stiffnesses, the table exact (noise-free) and the noise
+/// stated as known. The fitted ring has `K = 10¹³`, where its flexural
+/// modes equal the closed form. Every loss factor lies well inside its
+/// bounds, so that the closed form's unbounded intervals apply (a bound
+/// that holds another parameter narrows a profile, rightly).
+#[test]
+fn ring_intervals_and_verdicts_match_the_inextensional_closed_form() {
+    let mut p = RingParams::reference();
+    p.k_n_m = 1e13;
+    p.eta_p0 = 0.03;
+    p.eta_ktheta = 0.05;
+    let a = p.a_m;
+    let modes: Vec<ClosedMode> = (1..=7)
+        .map(|n| {
+            let n2 = (n * n) as f64;
+            ClosedMode {
+                terms: vec![
+                    (
+                        "d_nm",
+                        "eta_d",
+                        p.d_nm,
+                        p.eta_d,
+                        n2 * (n2 - 1.0).powi(2) / a.powi(4),
+                    ),
+                    ("p0_pa", "eta_p0", p.p0_pa, p.eta_p0, (n2 - 1.0).powi(2) / a),
+                    ("kr_n_m3", "eta_kr", p.kr_n_m3, p.eta_kr, n2),
+                    (
+                        "ktheta_n_m3",
+                        "eta_ktheta",
+                        p.ktheta_n_m3,
+                        p.eta_ktheta,
+                        1.0,
+                    ),
+                ],
+                mass: p.rho_h_kg_m2 * (n2 + 1.0),
+            }
+        })
+        .collect();
+    let rows = modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let (f, eta) = freq_and_loss(m.lambda());
+            row(i + 1, 1, f, eta, i + 2)
+        })
+        .collect();
+    let truth = ring_model(p);
+    let noise = Noise {
+        freq_rel: 0.005,
+        loss_abs: 0.003,
+        known: true,
+        ..Noise::default()
+    };
+    let mut spec = FitSpec::new(truth, Some(table(rows, "inextensional ring")), None);
+    spec.noise = noise;
+    let r = fit::fit(&spec, &quiet).unwrap();
+    eprintln!("{}", fit::report::text(&spec, &r));
+    check_against_closed_form(&r, &truth, &modes, noise);
+}
+
+/// The plate's `Λ_mn = S_mn / ρh` of docs/model.md §2 written out here,
+/// three transverse orders and m = 0..8, exact, the noise known.
+#[test]
+fn plate_intervals_and_verdicts_match_the_closed_form() {
+    let p = PlateParams::reference();
+    let mut modes = Vec::new();
+    let mut rows = Vec::new();
+    for n in 1..=3usize {
+        for m in 0..=8usize {
+            let km = 2.0 * PI * m as f64 / p.lx_m;
+            let kn = PI * n as f64 / p.ly_m;
+            let cm = ClosedMode {
+                terms: vec![
+                    ("tx_n_m", "eta_tx", p.tx_n_m, p.eta_tx, km * km),
+                    ("ty_n_m", "eta_ty", p.ty_n_m, p.eta_ty, kn * kn),
+                    ("bx_nm", "eta_bx", p.bx_nm, p.eta_bx, km.powi(4)),
+                    (
+                        "bxy_nm",
+                        "eta_bxy",
+                        p.bxy_nm,
+                        p.eta_bxy,
+                        2.0 * km * km * kn * kn,
+                    ),
+                    ("by_nm", "eta_by", p.by_nm, p.eta_by, kn.powi(4)),
+                    ("s_n_m3", "eta_s", p.s_n_m3, p.eta_s, 1.0),
+                ],
+                mass: p.rho_h_kg_m2,
+            };
+            let (f, eta) = freq_and_loss(cm.lambda());
+            rows.push(row(m, n, f, eta, rows.len() + 2));
+            modes.push(cm);
+        }
+    }
+    let truth = plate_model(p);
+    let noise = Noise {
+        freq_rel: 0.003,
+        loss_abs: 0.002,
+        known: true,
+        ..Noise::default()
+    };
+    let mut spec = FitSpec::new(truth, Some(table(rows, "closed-form plate")), None);
+    spec.noise = noise;
+    let r = fit::fit(&spec, &quiet).unwrap();
+    eprintln!("{}", fit::report::text(&spec, &r));
+    check_against_closed_form(&r, &truth, &modes, noise);
+}
