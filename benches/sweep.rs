@@ -2,7 +2,7 @@
 //! pairs per second, with the peak resident memory of the process.
 //!
 //! `cargo bench --bench sweep` (add `-- cpu`, `-- gpu`, `-- map`,
-//! `-- truncation` or `-- exact` to filter).
+//! `-- truncation`, `-- exact`, `-- transient` or `-- fit` to filter).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::time::Duration;
@@ -540,8 +540,147 @@ fn bench_transient(c: &mut Criterion) {
     g.finish();
 }
 
+/// Model updating with profile-likelihood intervals: a ring fit to a
+/// seven-mode table (24 runs, then the seven profiles), criterion-timed with
+/// and without profiles; and one plate FRF fit of 500 linear bins at
+/// `y = l_y/4` (13 free parameters) with profiles, timed once (it takes tens
+/// of seconds).
+fn bench_fit(c: &mut Criterion) {
+    use num_complex::Complex64;
+    use rand::{Rng, SeedableRng};
+    use std::f64::consts::PI;
+    use tiresweep::fit::{self, FitSpec, FrfTarget, ModalTarget};
+    use tiresweep::io::measured::MeasuredMode;
+    use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
+    use tiresweep::problem::{Model, Order, PlateProblem, RingProblem};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+    let mut normal = move || -> f64 {
+        let u1: f64 = rng.gen_range(f64::MIN_POSITIVE..1.0);
+        let u2: f64 = rng.gen();
+        (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+    };
+    let rp = RingParams::reference();
+    let modes: Vec<MeasuredMode> = (1..=7)
+        .map(|n| {
+            let [flex, _] = ring::eigenpairs(&rp, PressureForm::Prestress, n);
+            let (f, eta) = tiresweep::model::freq_and_loss(flex.eigenvalue);
+            MeasuredMode {
+                circ_order: n,
+                trans_order: 1,
+                freq_hz: f * (1.0 + 0.005 * normal()),
+                loss_factor: eta + 0.003 * normal(),
+                doublet: None,
+                line: n + 1,
+            }
+        })
+        .collect();
+    let ring_model = Model::Ring(RingProblem {
+        params: rp,
+        form: PressureForm::Prestress,
+        n_max: Order::Exact,
+        points: RingPoints {
+            drive_rad: 1.5 * PI,
+            resp_rad: 1.5 * PI,
+        },
+    });
+    let table = ModalTarget {
+        modes,
+        source: "bench".into(),
+    };
+    let mut g = c.benchmark_group("fit");
+    g.sample_size(20)
+        .measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(200));
+    for profile in [false, true] {
+        let mut spec = FitSpec::new(ring_model, Some(table.clone()), None);
+        spec.profile = Some(profile);
+        let label = if profile {
+            "with_profiles"
+        } else {
+            "without_profiles"
+        };
+        let r = fit::fit(&spec, &|_| {}).unwrap();
+        println!(
+            "fit ring_table_7_modes {label}: {:.1} ms in all, profiles {} re-fits in {:.1} ms",
+            1e3 * r.seconds,
+            r.profile_fits,
+            1e3 * r.profile_seconds
+        );
+        g.bench_with_input(
+            BenchmarkId::new("ring_table_7_modes", label),
+            &(),
+            |b, _| b.iter(|| std::hint::black_box(fit::fit(&spec, &|_| {}).unwrap())),
+        );
+    }
+    g.finish();
+
+    // Only where the run's filter (if any) names this case.
+    let wanted = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .all(|f| "fit/plate_frf_500_bins".contains(f.as_str()));
+    if !wanted {
+        return;
+    }
+    let mut pp = PlateParams::reference();
+    pp.tx_n_m = 6e4;
+    pp.s_n_m3 = 2.6e6;
+    pp.by_nm = 66.0;
+    pp.bx_nm = 9.0;
+    pp.eta_s = 0.07;
+    pp.eta_by = 0.1;
+    let quarter = PlatePoint {
+        x_m: 0.0,
+        y_m: 0.25 * pp.ly_m,
+    };
+    let freqs: Vec<f64> = (0..500)
+        .map(|i| 100.0 + 1100.0 * i as f64 / 499.0)
+        .collect();
+    let mobility = freqs
+        .iter()
+        .map(|f| {
+            let y = tiresweep::model::exact::plate_mobility(
+                &pp,
+                400,
+                Basis::Full,
+                quarter,
+                quarter,
+                2.0 * PI * f,
+            )
+            .unwrap();
+            y * Complex64::new(0.02 * normal(), 0.02 * normal()).exp()
+        })
+        .collect();
+    let plate_model = Model::Plate(PlateProblem {
+        params: PlateParams::reference(),
+        m_max: Order::Exact,
+        n_max: 40,
+        basis: Basis::Full,
+        drive: quarter,
+        resp: quarter,
+    });
+    let frf = FrfTarget {
+        freqs_hz: freqs,
+        mobility,
+        keep: None,
+        band_hz: None,
+        source: "bench".into(),
+    };
+    let mut spec = FitSpec::new(plate_model, None, Some(frf));
+    spec.profile = Some(true);
+    let r = fit::fit(&spec, &|_| {}).unwrap();
+    println!(
+        "fit plate_frf_500_bins with_profiles (one evaluation): {:.1} s in all, profiles {} re-fits in {:.1} s, peak RSS {:.1} MiB",
+        r.seconds,
+        r.profile_fits,
+        r.profile_seconds,
+        peak_rss_bytes() as f64 / (1 << 20) as f64
+    );
+}
+
 criterion_group!(
     benches,
+    bench_fit,
     bench_cpu,
     bench_gpu,
     bench_map,

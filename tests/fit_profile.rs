@@ -626,3 +626,140 @@ fn plate_intervals_and_verdicts_match_the_closed_form() {
     eprintln!("{}", fit::report::text(&spec, &r));
     check_against_closed_form(&r, &truth, &modes, noise);
 }
+
+// ------------------------------------------------------------ command line
+
+fn tiresweep(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args(args)
+        .output()
+        .expect("run tiresweep")
+}
+
+/// The example table of docs/examples: the report prints the rule, both
+/// kinds of interval and a verdict per parameter; fitted.toml carries them
+/// in its comments; fit-profiles.png is drawn; no parameter on a bound is
+/// identified (checked on the library's result for the same table). With
+/// `--no-profile` the verdicts read the Wald intervals and say so; a rule
+/// that cannot hold is refused naming its flag, and nothing is written.
+#[test]
+fn cli_report_prints_both_intervals_and_the_rule() {
+    let table = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples/modal-table.csv");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = tiresweep(&[
+        "fit",
+        "--model",
+        "both",
+        "--measured-modes",
+        table,
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("fit.txt")).unwrap();
+    for needle in [
+        "identifiability: a parameter is identified when its 95 % profile interval is bounded on both sides by the data",
+        "Wald 95 %",
+        "profile 95 %",
+        "verdicts:",
+    ] {
+        assert!(text.contains(needle), "fit.txt lacks {needle:?}:\n{text}");
+    }
+    assert_eq!(
+        text.matches("identifiability: ").count(),
+        2,
+        "one rule per model"
+    );
+    assert!(out.join("fit-profiles.png").exists());
+    let toml = std::fs::read_to_string(out.join("fitted.toml")).unwrap();
+    assert!(
+        toml.contains("# ring.d_nm = ") && toml.contains("profile 95 % ["),
+        "{toml}"
+    );
+    // Every parameter row ends with its verdict; a profile side limited by a
+    // bound is never "identified".
+    let rows: Vec<&str> = text
+        .lines()
+        .filter(|l| {
+            l.ends_with("  identified")
+                || l.ends_with("poorly determined")
+                || l.ends_with("not identified")
+        })
+        .filter(|l| l.contains('['))
+        .collect();
+    assert_eq!(rows.len(), 7 + 12, "{text}");
+    for r in &rows {
+        if r.contains("(bound)") {
+            assert!(r.ends_with("not identified"), "{r}");
+        }
+    }
+    let modes = tiresweep::io::measured::load_modal_table(std::path::Path::new(table)).unwrap();
+    let target = ModalTarget {
+        modes,
+        source: table.into(),
+    };
+    for model in [
+        ring_model(RingParams::reference()),
+        plate_model(PlateParams::reference()),
+    ] {
+        let r = fit::fit(&FitSpec::new(model, Some(target.clone()), None), &quiet).unwrap();
+        for p in &r.params {
+            if p.at_bound.is_some() {
+                assert_eq!(
+                    p.verdict,
+                    Verdict::NotIdentified,
+                    "{} on a bound",
+                    p.info.key
+                );
+            }
+        }
+    }
+
+    let wald = dir.path().join("wald");
+    let o = tiresweep(&[
+        "fit",
+        "--model",
+        "ring",
+        "--measured-modes",
+        table,
+        "--no-profile",
+        "--out",
+        wald.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(wald.join("fit.txt")).unwrap();
+    assert!(
+        text.contains("its 95 % Wald interval") && text.contains("profiles: not computed"),
+        "{text}"
+    );
+    assert!(!wald.join("fit-profiles.png").exists());
+
+    for (flag, value) in [
+        ("--identified-ratio", "1"),
+        ("--identified-loss-width", "0"),
+    ] {
+        let bad = dir.path().join("bad");
+        let o = tiresweep(&[
+            "fit",
+            "--model",
+            "ring",
+            "--measured-modes",
+            table,
+            flag,
+            value,
+            "--out",
+            bad.to_str().unwrap(),
+            "-q",
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(flag), "{flag}: {err}");
+        assert!(
+            !bad.exists(),
+            "{flag}: a refused run wrote {}",
+            bad.display()
+        );
+    }
+}

@@ -89,3 +89,38 @@ def test_fit_refuses_bad_inputs(tmp_path):
     missing = tmp_path / "missing.csv"
     with pytest.raises(ValueError):
         tiresweep.Ring().fit(measured_modes=missing)
+
+
+def test_fit_profiles_and_verdicts_match_the_cli(run_cli):
+    """Profile intervals, their limits and points, and the rule's verdicts
+    on the example table, as ``fit.txt`` reports them; profiles change what
+    is reported, never the fitted values."""
+    from conftest import ROOT
+
+    table = ROOT / "docs" / "examples" / "modal-table.csv"
+    r = tiresweep.Ring().fit(measured_modes=table)
+    assert r.profiled and "profile interval" in r.rule
+    for k in r.free:
+        lo, hi = r.profile_ci95[k]
+        assert lo <= r.params[k] <= hi, k
+        limits = r.profile_limits[k]
+        assert set(limits) <= {"data", "bound"}, limits
+        pts = r.profile_points[k]
+        assert pts.ndim == 2 and pts.shape[1] == 2
+        assert np.all(np.diff(pts[:, 0]) >= 0)
+        # The optimum is on the profile with no cost rise; where the data
+        # limit a side, the profile has been followed past its threshold.
+        assert np.min(np.abs(pts[:, 0] - r.params[k])) == 0.0
+        if limits == ("data", "data"):
+            assert np.max(pts[:, 1]) >= 0.9 * r.profile_threshold[k], k
+        assert r.verdict[k] in ("identified", "poorly determined", "not identified")
+        assert r.identified[k] == (r.verdict[k] == "identified")
+        if "bound" in limits:
+            assert r.verdict[k] == "not identified", k
+    text = (run_cli("fit", "--model", "ring", "--measured-modes", str(table)) / "fit.txt").read_text()
+    for k in r.free:
+        assert f"  {k:<13} {r.verdict[k]}: {r.reason[k]}" in text, k
+    wald = tiresweep.Ring().fit(measured_modes=table, profile=False)
+    assert not wald.profiled and "Wald interval" in wald.rule
+    assert all(v is None for v in wald.profile_ci95.values())
+    assert wald.params == r.params
