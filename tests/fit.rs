@@ -16,7 +16,7 @@ use tiresweep::model::{exact, freq_and_loss};
 use tiresweep::problem::{Model, Order, PlateProblem, RingProblem};
 
 /// A standard normal draw (Box–Muller).
-fn normal(rng: &mut StdRng) -> f64 {
+pub(crate) fn normal(rng: &mut StdRng) -> f64 {
     let u1: f64 = rng.gen_range(f64::MIN_POSITIVE..1.0);
     let u2: f64 = rng.gen();
     (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
@@ -52,7 +52,7 @@ fn centre(p: &PlateParams) -> PlatePoint {
     }
 }
 
-fn row(circ: usize, trans: usize, f: f64, eta: f64, line: usize) -> MeasuredMode {
+pub(crate) fn row(circ: usize, trans: usize, f: f64, eta: f64, line: usize) -> MeasuredMode {
     MeasuredMode {
         circ_order: circ,
         trans_order: trans,
@@ -65,7 +65,7 @@ fn row(circ: usize, trans: usize, f: f64, eta: f64, line: usize) -> MeasuredMode
 
 /// The ring's flexural modes n = 1..=7 from the 2×2 eigenproblem, with
 /// relative frequency noise `sf` and absolute loss-factor noise `se`.
-fn ring_table(
+pub(crate) fn ring_table(
     p: &RingParams,
     form: PressureForm,
     sf: f64,
@@ -92,7 +92,7 @@ fn ring_table(
 }
 
 /// The plate's modes (m, n) for m in `ms`, n in `ns`, from `Λ_mn = S_mn/ρh`.
-fn plate_table(
+pub(crate) fn plate_table(
     p: &PlateParams,
     ms: std::ops::RangeInclusive<usize>,
     ns: &[usize],
@@ -142,7 +142,7 @@ fn noisy(freqs: Vec<f64>, y: Vec<C>, sigma: f64, rng: &mut StdRng, what: &str) -
 }
 
 /// The ring's point mobility from the direct 2×2 inverses, n ≤ 3000.
-fn ring_frf(p: &RingParams, form: PressureForm, freqs: &[f64]) -> Vec<C> {
+pub(crate) fn ring_frf(p: &RingParams, form: PressureForm, freqs: &[f64]) -> Vec<C> {
     let pts = RingPoints {
         drive_rad: 1.5 * PI,
         resp_rad: 1.5 * PI,
@@ -184,7 +184,7 @@ fn start_away(truth: &Model, keys: &[&str]) -> Model {
     m
 }
 
-fn quiet(_: &fit::Event) {}
+pub(crate) fn quiet(_: &fit::Event) {}
 
 /// Distance of each identified parameter from the truth in standard errors
 /// (fit scale); the largest.

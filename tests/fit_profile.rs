@@ -7,6 +7,7 @@
 //! own eigenpairs.
 
 use crate::common::rng;
+use crate::fit::{normal, quiet, ring_frf, ring_table, row};
 use num_complex::Complex64 as C;
 use rand::rngs::StdRng;
 use rand::Rng;
@@ -19,12 +20,6 @@ use tiresweep::model::freq_and_loss;
 use tiresweep::model::plate::{Basis, PlateParams, PlatePoint};
 use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
 use tiresweep::problem::{Model, Order, PlateProblem, RingProblem};
-
-fn normal(rng: &mut StdRng) -> f64 {
-    let u1: f64 = rng.gen_range(f64::MIN_POSITIVE..1.0);
-    let u2: f64 = rng.gen();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
-}
 
 fn ring_model(params: RingParams) -> Model {
     Model::Ring(RingProblem {
@@ -53,44 +48,12 @@ fn plate_model(params: PlateParams) -> Model {
     })
 }
 
-fn row(circ: usize, trans: usize, f: f64, eta: f64, line: usize) -> MeasuredMode {
-    MeasuredMode {
-        circ_order: circ,
-        trans_order: trans,
-        freq_hz: f,
-        loss_factor: eta,
-        doublet: None,
-        line,
-    }
-}
-
 fn table(modes: Vec<MeasuredMode>, what: &str) -> ModalTarget {
     ModalTarget {
         modes,
         source: what.into(),
     }
 }
-
-/// The ring's flexural modes n = 1..=7 from its 2×2 eigenproblem, noise
-/// `sf` (relative) and `se` (absolute) added.
-fn ring_table(p: &RingParams, sf: f64, se: f64, g: &mut StdRng) -> ModalTarget {
-    let modes = (1..=7)
-        .map(|n| {
-            let [flex, _] = ring::eigenpairs(p, PressureForm::Prestress, n);
-            let (f, eta) = freq_and_loss(flex.eigenvalue);
-            row(
-                n,
-                1,
-                f * (1.0 + sf * normal(g)),
-                eta + se * normal(g),
-                n + 1,
-            )
-        })
-        .collect();
-    table(modes, "synthetic ring table")
-}
-
-fn quiet(_: &fit::Event) {}
 
 /// The fit-scale value of a model's parameter.
 fn q_of(model: &Model, key: &str, scale: Scale) -> f64 {
@@ -136,6 +99,7 @@ fn profile_intervals_cover_the_truth() {
             let mut g = rng(seed0 + seed);
             let t = ring_table(
                 &truth_p,
+                PressureForm::Prestress,
                 factor * noise.freq_rel,
                 factor * noise.loss_abs,
                 &mut g,
@@ -181,18 +145,6 @@ fn profile_intervals_cover_the_truth() {
 
 // ------------------------------------------------------------ sandwich
 
-/// The ring's point mobility from its direct 2×2 inverses, n ≤ 3000.
-fn ring_frf(p: &RingParams, freqs: &[f64]) -> Vec<C> {
-    let pts = RingPoints {
-        drive_rad: 1.5 * PI,
-        resp_rad: 1.5 * PI,
-    };
-    freqs
-        .iter()
-        .map(|f| ring::mobility_direct(p, PressureForm::Prestress, 3000, pts, 2.0 * PI * f))
-        .collect()
-}
-
 /// On the estimated-noise path with unequal weights (an FRF on linearly
 /// spaced bins: each bin weighs its width on a log axis, so the weights
 /// fall as 1/f and span a factor 6.7), the spread of 200 seeded fits
@@ -208,7 +160,7 @@ fn spread_matches_the_sandwich_on_the_estimated_noise_path() {
     truth_p.eta_ktheta = 0.05;
     let truth = ring_model(truth_p);
     let freqs: Vec<f64> = (0..120).map(|i| 60.0 + 340.0 * i as f64 / 119.0).collect();
-    let y = ring_frf(&truth_p, &freqs);
+    let y = ring_frf(&truth_p, PressureForm::Prestress, &freqs);
     let sigma_true = 0.03;
     let noise = Noise::default(); // σ_Y = 0.05, estimated
     let keys = fit::default_free(&truth, true);
@@ -270,25 +222,6 @@ fn spread_matches_the_sandwich_on_the_estimated_noise_path() {
 
 // ------------------------------------------------------------ the rule
 
-/// The plate's modes (m, n) for m in `ms`, n in `ns`, from its eigenvalue.
-fn plate_table(p: &PlateParams, ns: &[usize], sf: f64, se: f64, g: &mut StdRng) -> ModalTarget {
-    let mut modes = Vec::new();
-    for &n in ns {
-        for m in 0..=8 {
-            let (f, eta) = freq_and_loss(p.eigenvalue(m, n));
-            let line = modes.len() + 2;
-            modes.push(row(
-                m,
-                n,
-                f * (1.0 + sf * normal(g)),
-                eta + se * normal(g),
-                line,
-            ));
-        }
-    }
-    table(modes, "synthetic plate table")
-}
-
 /// A table of one transverse order cannot tell `s`, `T_y` and `B_y` apart
 /// (they appear only in `s + T_y k_1² + B_y k_1⁴`): holding one, the others
 /// make up for it to a bound, so the profile is limited by bounds, not by
@@ -306,7 +239,8 @@ fn a_truly_unidentifiable_parameter_is_not_identified() {
     };
     for (ns, expect) in [(&[1usize][..], false), (&[1, 2, 3][..], true)] {
         let mut g = rng(41);
-        let t = plate_table(&truth_p, ns, noise.freq_rel, noise.loss_abs, &mut g);
+        let t =
+            crate::fit::plate_table(&truth_p, 0..=8, ns, noise.freq_rel, noise.loss_abs, &mut g);
         let mut spec = FitSpec::new(truth, Some(t), None);
         spec.noise = noise;
         let r = fit::fit(&spec, &quiet).unwrap();
@@ -347,7 +281,7 @@ fn a_parameter_pushed_to_a_bound_is_never_identified() {
     let mut at_bound = 0;
     for seed in 0..20 {
         let mut g = rng(600 + seed);
-        let t = ring_table(&truth_p, 0.003, 0.002, &mut g);
+        let t = ring_table(&truth_p, PressureForm::Prestress, 0.003, 0.002, &mut g);
         let mut spec = FitSpec::new(truth, Some(t), None);
         spec.noise = Noise {
             freq_rel: 0.003,
@@ -629,9 +563,12 @@ fn plate_intervals_and_verdicts_match_the_closed_form() {
 
 // ------------------------------------------------------------ command line
 
-fn tiresweep(args: &[&str]) -> std::process::Output {
+/// `tiresweep fit --measured-modes TABLE ARGS --out OUT -q`.
+fn fit_cli(table: &str, args: &[&str], out: &std::path::Path) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args(["fit", "--measured-modes", table])
         .args(args)
+        .args(["--out", out.to_str().unwrap(), "-q"])
         .output()
         .expect("run tiresweep")
 }
@@ -647,16 +584,7 @@ fn cli_report_prints_both_intervals_and_the_rule() {
     let table = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples/modal-table.csv");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = tiresweep(&[
-        "fit",
-        "--model",
-        "both",
-        "--measured-modes",
-        table,
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let o = fit_cli(table, &["--model", "both"], &out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(out.join("fit.txt")).unwrap();
     for needle in [
@@ -718,17 +646,7 @@ fn cli_report_prints_both_intervals_and_the_rule() {
     }
 
     let wald = dir.path().join("wald");
-    let o = tiresweep(&[
-        "fit",
-        "--model",
-        "ring",
-        "--measured-modes",
-        table,
-        "--no-profile",
-        "--out",
-        wald.to_str().unwrap(),
-        "-q",
-    ]);
+    let o = fit_cli(table, &["--model", "ring", "--no-profile"], &wald);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(wald.join("fit.txt")).unwrap();
     assert!(
@@ -742,18 +660,7 @@ fn cli_report_prints_both_intervals_and_the_rule() {
         ("--identified-loss-width", "0"),
     ] {
         let bad = dir.path().join("bad");
-        let o = tiresweep(&[
-            "fit",
-            "--model",
-            "ring",
-            "--measured-modes",
-            table,
-            flag,
-            value,
-            "--out",
-            bad.to_str().unwrap(),
-            "-q",
-        ]);
+        let o = fit_cli(table, &["--model", "ring", flag, value], &bad);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success() && err.contains(flag), "{flag}: {err}");
         assert!(

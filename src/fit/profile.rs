@@ -311,26 +311,36 @@ pub fn profiles(
         .map(|i| {
             let f = &obj.free[i];
             let (lo, hi) = (&sides[2 * i], &sides[2 * i + 1]);
-            let limit = |s: &Side| {
-                let v = f.from_q(s.limit_q);
+            // A bound is given as the user wrote it, not through exp(ln).
+            let limit = |s: &Side, bound: f64| {
                 if s.by_data {
-                    Limit::Data(v)
+                    Limit::Data(f.from_q(s.limit_q))
                 } else {
-                    Limit::Bound(v)
+                    Limit::Bound(bound)
+                }
+            };
+            let tiny = 1e-12 * (f.q_hi - f.q_lo);
+            let at = |q: f64| {
+                if (q - f.q_lo).abs() <= tiny {
+                    f.bounds[0]
+                } else if (q - f.q_hi).abs() <= tiny {
+                    f.bounds[1]
+                } else {
+                    f.from_q(q)
                 }
             };
             let mut points: Vec<(f64, f64)> = lo
                 .points
                 .iter()
                 .chain(&hi.points)
-                .map(|&(q, ds)| (f.from_q(q), ds))
+                .map(|&(q, ds)| (at(q), ds))
                 .collect();
             points.push((f.from_q(q_hat[i]), 0.0));
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
             let lowest = lo.lowest.min(hi.lowest);
             Profile {
-                lower: limit(lo),
-                upper: limit(hi),
+                lower: limit(lo, f.bounds[0]),
+                upper: limit(hi, f.bounds[1]),
                 points,
                 threshold: thr[i],
                 wald_half_q: cov.t95 * cov.se[i],
