@@ -221,7 +221,7 @@ fn side(
     let mut outer = None;
     for _ in 0..MAX_STEPS {
         let p = eval(d, &inner.others, &mut out);
-        if !(p.ds < thr) {
+        if p.ds >= thr || p.ds.is_nan() {
             outer = Some(p);
             break;
         }
