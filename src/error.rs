@@ -73,13 +73,56 @@ pub fn finite(name: &str, value: f64) -> Result<()> {
     }
 }
 
-/// An [`Error::File`].
+/// An [`Error::File`]; the path and the reason pass through [`quote`]
+/// (a reason may carry a cell of the file).
 pub fn file(path: &str, line: Option<usize>, reason: impl Into<String>) -> Error {
     Error::File {
-        path: path.to_string(),
+        path: quote(path, MAX_QUOTED * 4),
         line,
-        reason: reason.into(),
+        reason: quote(&reason.into(), MAX_QUOTED * 8),
     }
+}
+
+/// The most characters of one input value a message quotes.
+pub const MAX_QUOTED: usize = 80;
+
+/// Input as a message may show it on a terminal: control characters
+/// written as escapes (`\x1b`, `\n`, `\u{9b}`), so that no byte of a file
+/// or an argument can move the cursor or clear the screen, and text longer
+/// than `max_chars` cut, with its length stated. Every message that quotes
+/// a user's value goes through here.
+pub fn quote(s: &str, max_chars: usize) -> String {
+    let mut out = String::new();
+    let mut n = 0usize;
+    for c in s.chars() {
+        n += 1;
+        if n > max_chars {
+            continue;
+        }
+        match c {
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if (c as u32) < 0x80 && c.is_control() => {
+                out.push_str(&format!("\\x{:02x}", c as u32));
+            }
+            c if c.is_control() => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    if n > max_chars {
+        out.push_str(&format!("... ({n} characters)"));
+    }
+    out
+}
+
+/// A whole message as the terminal gets it: every control character but
+/// the newline escaped as [`quote`] does, nothing cut.
+pub fn terminal_safe(s: &str) -> String {
+    s.split('\n')
+        .map(|l| quote(l, usize::MAX))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// A number as messages write it: the shortest round-trip form, in
@@ -95,8 +138,30 @@ pub fn num(x: f64) -> String {
 /// An [`Error::InvalidParameter`].
 pub fn invalid(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
     Error::InvalidParameter {
-        name: name.to_string(),
-        value: value.to_string(),
+        name: quote(name, MAX_QUOTED),
+        value: quote(&value.to_string(), MAX_QUOTED),
         reason: reason.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoted_input_cannot_reach_the_terminal_raw() {
+        assert_eq!(quote("a\x1b[2Jb", 80), "a\\x1b[2Jb");
+        assert_eq!(quote("x\u{9b}y\r\n\t", 80), "x\\u{9b}y\\r\\n\\t");
+        assert_eq!(quote("plain é", 80), "plain é");
+        let long = "z".repeat(200);
+        assert_eq!(
+            quote(&long, 80),
+            format!("{}... (200 characters)", "z".repeat(80))
+        );
+        assert_eq!(terminal_safe("line 1\nline\x07 2"), "line 1\nline\\x07 2");
+        let e = invalid("fit.free", "\x1b[2J", "is not a key").to_string();
+        assert!(e.contains("\\x1b[2J") && !e.contains('\x1b'), "{e}");
+        let e = file("f.csv", Some(3), "bad cell `\x1b]0;x\x07`").to_string();
+        assert!(!e.contains('\x1b') && !e.contains('\x07'), "{e}");
     }
 }

@@ -5,7 +5,12 @@ fn main() -> ExitCode {
     match tiresweep::cli::run(std::env::args_os()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // Whatever a message quotes, no control byte reaches the
+            // terminal.
+            eprintln!(
+                "error: {}",
+                tiresweep::error::terminal_safe(&format!("{e:#}"))
+            );
             ExitCode::FAILURE
         }
     }

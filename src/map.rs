@@ -241,7 +241,15 @@ pub struct LineSynth {
 }
 
 impl LineSynth {
-    /// Plans for `nx` points; `nx ≥ 1`.
+    /// Bytes the plans and one line of `nx` points take (96 per point: the
+    /// two plans' twiddles and scratch, a complex line and its transform),
+    /// for the memory budget before [`LineSynth::new`]; `None` on overflow.
+    pub fn plan_bytes(nx: usize) -> Option<u128> {
+        (nx as u128).checked_mul(96)
+    }
+
+    /// Plans for `nx` points; `nx ≥ 1`. Check [`LineSynth::plan_bytes`]
+    /// against the memory budget first: the planner allocates them.
     pub fn new(nx: usize) -> Result<Self> {
         if nx == 0 {
             return Err(error::invalid("nx", 0, "must be at least 1 grid point"));

@@ -128,6 +128,13 @@ impl Default for PlateParams {
     }
 }
 
+/// The highest order a truncation may name (`truncation.*_max`), so that
+/// every loop over orders is bounded before it starts: 10⁷ orders reach
+/// far beyond any frequency the models serve (the ring's n = 10⁷ lies near
+/// 10¹¹ Hz), and a mode table or an exact reference of that many orders
+/// still takes seconds.
+pub const MAX_ORDER: usize = 10_000_000;
+
 impl Config {
     /// Parses a parameter file's text. The error carries toml's line and
     /// column.
@@ -139,6 +146,7 @@ impl Config {
     pub fn validate(&self) -> Result<()> {
         self.ring.validate()?;
         self.plate.validate()?;
+        self.fit.validate()?;
         self.grid()?;
         if self.truncation.plate_n_max == 0 {
             return Err(error::invalid(
@@ -146,6 +154,20 @@ impl Config {
                 0,
                 "must be at least 1",
             ));
+        }
+        let t = &self.truncation;
+        for (name, n) in [
+            ("truncation.plate_m_max", t.plate_m_max.finite_or(0)),
+            ("truncation.plate_n_max", t.plate_n_max),
+            ("truncation.ring_n_max", t.ring_n_max.finite_or(0)),
+        ] {
+            if n > MAX_ORDER {
+                return Err(error::invalid(
+                    name,
+                    n,
+                    &format!("must be at most {MAX_ORDER} (the highest order a truncation may name; use \"inf\" for every order)"),
+                ));
+            }
         }
         let (drive, resp) = self.plate_points();
         crate::model::plate::check_point(&self.plate, drive, "points.plate_drive")?;

@@ -243,7 +243,7 @@ fn uff_frf_with_its_coherence() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("none.uff: cannot read: "), "{e}");
+    assert!(e.contains("none.uff: cannot read measured file: "), "{e}");
 
     // A coherence on other frequencies, out of range, or twice; record r
     // of the dataset opened on line L is on line L + 1 + r, lines counted
@@ -397,6 +397,23 @@ fn band_differences_of_a_hand_computed_case() {
     let o = &b.octaves[0];
     assert_eq!(o.kind, BandKind::Octave);
     assert!((o.upper_hz / o.lower_hz - 10f64.powf(0.3)).abs() < 1e-12);
+    // The 0 Hz bin has no level difference: counted, in no band.
+    assert_eq!(b.not_compared, 1);
+    // Nor has a bin of zero magnitude (an all-zero export): the 1500 Hz
+    // bin's bands vanish instead of carrying -inf, and it is counted.
+    let mut zero = meas.clone();
+    zero[4] = C::new(0.0, 0.0);
+    let z = measured::compare_bands(&f, &model, &zero, None).unwrap();
+    assert_eq!(z.not_compared, 2);
+    near(summary(&z.thirds), vec![(1000.0, 3, db(11.0 / 3.0))]);
+    assert!(z
+        .octaves
+        .iter()
+        .chain(&z.thirds)
+        .all(|b| b.diff_db.is_finite()));
+    let all_zero = vec![C::new(0.0, 0.0); 5];
+    let z = measured::compare_bands(&f, &model, &all_zero, None).unwrap();
+    assert!(z.octaves.is_empty() && z.thirds.is_empty() && z.not_compared == 5);
     // A mask (coherence below 0.9) drops the 1000 Hz bin.
     let keep = measured::coherence_mask(&[1.0, 1.0, 0.5, 0.95, 0.9], 0.9);
     assert_eq!(keep, [true, true, false, true, true]);

@@ -556,3 +556,243 @@ proptest! {
         prop_assert!(r.is_ok(), "panic for {:?}", args);
     }
 }
+
+/// The newer surfaces: counts bounded with the bound in the message, fit
+/// options that the targets given do not use refused by name, and
+/// `[fit.bounds]` checked when the parameter file is read, whatever
+/// command reads it.
+#[test]
+fn fit_counts_unused_options_and_bounds_tables_are_refused() {
+    let table = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/examples/modal-table.csv");
+    let fit = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = ["fit", "--model", "ring", "--measured-modes", table]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    for (extra, expect) in [
+        (&["--starts", "1000000000"][..], "must be 1 to 10000"),
+        (&["--max-iter", "1000000"][..], "must be 1 to 100000"),
+        (&["--sigma-frf", "0.1"][..], "--sigma-frf is not used"),
+        (&["--weight-modes", "2"][..], "--weight-modes is not used"),
+        (&["--weight-frf", "2"][..], "--weight-frf is not used"),
+    ] {
+        let args = fit(extra);
+        let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        refused(&args, expect);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for (body, expect) in [
+        ("d_nm = [10.0, 1.0]", "fit.bounds.d_nm"),
+        ("eta_d = [-0.1, 0.5]", "a loss factor is never negative"),
+        ("not_a_key = [1.0, 2.0]", "fit.bounds.not_a_key"),
+        (
+            "d_nm = [1.0, 2.0, 3.0]",
+            "expected [lower, upper], found 3 numbers",
+        ),
+        ("tx_n_m = [0.0, 2.0]", "must lie above 0"),
+    ] {
+        let p = dir.path().join("p.toml");
+        std::fs::write(&p, format!("[fit.bounds]\n{body}\n")).unwrap();
+        let p = p.to_str().unwrap();
+        refused(&["sweep", "--params", p, "--bins", "8"], expect);
+        refused(&["modes", "--params", p], expect);
+    }
+    // Orders a loop would walk for hours are refused before it starts.
+    for flag in ["--ring-n-max", "--m-max", "--n-max"] {
+        refused(&["modes", flag, "99999999999"], "must be at most 10000000");
+    }
+    // Measured values outside any physical range, naming file and line.
+    for (row, expect) in [
+        (
+            "1,1e300,0.05",
+            "line 2: freq_hz 1e300 is not above 0 and at most 1e9 Hz",
+        ),
+        (
+            "99999999999,140,0.05",
+            "line 2: circ_order 99999999999 is above 10000000",
+        ),
+        (
+            "1,140,50",
+            "line 2: loss_factor 50 is a loss factor of 50, above 10",
+        ),
+    ] {
+        let t = dir.path().join("t.csv");
+        std::fs::write(&t, format!("circ_order,freq_hz,loss_factor\n{row}\n")).unwrap();
+        let t = t.to_str().unwrap();
+        refused(&["fit", "--model", "ring", "--measured-modes", t], expect);
+        refused(&["modes", "--measured-modes", t], expect);
+    }
+}
+
+/// The memory budget is the smallest of the available memory, the
+/// address-space limit's headroom and the cgroup's: under `ulimit -v` of
+/// 8 GB a line map of 1e8 points (about 9.6 GB, which half this machine's
+/// available memory would allow) is refused by the budget, with a message
+/// and exit status 1, not aborted by a failed allocation.
+#[test]
+fn the_memory_budget_honours_the_address_space_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 8000000 && exec {} map line --nx 100000000 --bins 1 --fmin 100 --fmax 100 --quiet --out {}",
+            env!("CARGO_BIN_EXE_tiresweep"),
+            out.display()
+        ))
+        .output()
+        .unwrap();
+    let msg = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{msg}");
+    assert!(
+        msg.contains("bytes allowed") && msg.contains("--nx"),
+        "{msg}"
+    );
+    assert!(!out.exists());
+}
+
+/// Measured files are read through a size limit (a 3 GB sparse file is
+/// refused without reading it), and bins that have no level difference (a
+/// 0 Hz row of an export, a zero magnitude) are counted in compare.csv's
+/// metadata and left out, never written as inf or NaN.
+#[test]
+fn measured_files_are_bounded_and_incomparable_bins_are_counted() {
+    let dir = tempfile::tempdir().unwrap();
+    let huge = dir.path().join("huge.csv");
+    std::fs::File::create(&huge)
+        .unwrap()
+        .set_len(3 << 30)
+        .unwrap();
+    let huge = huge.to_str().unwrap();
+    let limit = "is larger than 268435456 bytes";
+    refused(&["fit", "--model", "ring", "--measured-modes", huge], limit);
+    refused(&["sweep", "--model", "ring", "--measured-frf", huge], limit);
+    refused(&["modes", "--measured-modes", huge], limit);
+    refused(&["transient", "--model", "ring", "--force", huge], limit);
+
+    let frf = dir.path().join("frf.csv");
+    let mut text = String::from("freq_hz,re,im\n0,0,0\n");
+    for k in 1..=40 {
+        let f = 50.0 * k as f64;
+        let (re, im) = if k == 7 { (0.0, 0.0) } else { (1e-4, 1e-3) };
+        text.push_str(&format!("{f},{re},{im}\n"));
+    }
+    std::fs::write(&frf, text).unwrap();
+    let out = dir.path().join("out");
+    let o = run(&[
+        "sweep",
+        "--model",
+        "ring",
+        "--measured-frf",
+        frf.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let c = std::fs::read_to_string(out.join("compare.csv")).unwrap();
+    assert!(c.contains("# ring_bins_not_compared: 2 "), "{c}");
+    let rows: Vec<&str> = c.lines().filter(|l| !l.starts_with('#')).collect();
+    for r in &rows {
+        let low = r.to_ascii_lowercase();
+        assert!(!low.contains("inf") && !low.contains("nan"), "{r}");
+    }
+    assert_eq!(rows.iter().filter(|r| r.contains(",bin,")).count(), 39);
+}
+
+/// Force histories are read by what their columns and datasets say: a CSV
+/// header must name `time_s` and `force_n` (either order; other names are
+/// refused, not read by position), and a UFF time history of velocity,
+/// displacement or acceleration is refused as a force.
+#[test]
+fn force_histories_are_read_by_name_and_quantity() {
+    let dir = tempfile::tempdir().unwrap();
+    let rows: String = (0..200)
+        .map(|k| {
+            let t = k as f64 * 1e-5;
+            let f = if (10..30).contains(&k) { 1.0 } else { 0.0 };
+            format!("{t},{f}\n")
+        })
+        .collect();
+    let swapped: String = rows
+        .lines()
+        .map(|l| {
+            let (t, f) = l.split_once(',').unwrap();
+            format!("{f},{t}\n")
+        })
+        .collect();
+    for header in ["t,f", "velocity,accel", "time,force_n"] {
+        let p = dir.path().join("f.csv");
+        std::fs::write(&p, format!("{header}\n{rows}")).unwrap();
+        refused(
+            &[
+                "transient",
+                "--model",
+                "ring",
+                "--force",
+                p.to_str().unwrap(),
+            ],
+            "does not name the columns time_s and force_n",
+        );
+    }
+    // Read by name: the swapped columns give the same response.
+    let mut outs = Vec::new();
+    for (name, text) in [
+        ("a.csv", format!("time_s,force_n\n{rows}")),
+        ("b.csv", format!("force_n,time_s\n{swapped}")),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let out = dir.path().join(format!("out-{name}"));
+        let o = run(&[
+            "transient",
+            "--model",
+            "ring",
+            "--force",
+            p.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let csv = std::fs::read_to_string(out.join("transient-ring.csv")).unwrap();
+        outs.push(
+            csv.lines()
+                .filter(|l| !l.starts_with('#'))
+                .map(String::from)
+                .collect::<Vec<_>>(),
+        );
+    }
+    assert_eq!(outs[0], outs[1]);
+    // The command's own UFF output: dataset 1 is the force, 2..4 responses.
+    let out = dir.path().join("uff");
+    let o = run(&[
+        "transient",
+        "--model",
+        "ring",
+        "--uff",
+        "--duration",
+        "0.01",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let uff = out.join("transient-ring.uff");
+    let uff = uff.to_str().unwrap();
+    for (k, what) in [(2, "velocity"), (3, "displacement"), (4, "acceleration")] {
+        refused(
+            &[
+                "transient",
+                "--model",
+                "ring",
+                "--force",
+                &format!("{uff}#{k}"),
+            ],
+            &format!("the time history is of {what}"),
+        );
+    }
+}

@@ -7,6 +7,7 @@ mod cpu;
 mod exact;
 mod fit;
 mod fit_profile;
+mod fuzz;
 mod gpu;
 mod infinite;
 mod map;

@@ -203,7 +203,7 @@ static GPU_SLOTS: [Slot; 4] = [
 fn open_gpu(hardware_only: bool, precision: Precision) -> Result<GpuBackend, LibGpuError> {
     let opts = Options {
         precision,
-        host_budget_bytes: Some(tiresweep::cli::memory_limit_bytes()),
+        host_budget_bytes: Some(tiresweep::io::budget::memory_limit_bytes()),
         ..Options::default()
     };
     match GpuBackend::open(
@@ -311,7 +311,7 @@ fn check_freqs(name: &str, freqs: &[f64]) -> PyResult<()> {
 }
 
 fn check_bytes(what: &str, needed: Option<u128>, hint: &str) -> PyResult<()> {
-    let limit = tiresweep::cli::memory_limit_bytes();
+    let limit = tiresweep::io::budget::memory_limit_bytes();
     let needed = needed.unwrap_or(u128::MAX);
     if needed > limit {
         return Err(lib_err(Error::TooLarge {
@@ -785,7 +785,7 @@ impl PyConfig {
         refuse_gpu_for_exact(&m, engine)?;
         let omegas = omegas_of(&freqs);
         let y = run_detached(py, |cancel| {
-            let problem = Problem::new(m, tiresweep::cli::memory_limit_bytes())?;
+            let problem = Problem::new(m, tiresweep::io::budget::memory_limit_bytes())?;
             if problem.set.is_none() {
                 return evaluate_problem(&problem, &mut CpuBackend, &omegas, cancel);
             }
@@ -819,7 +819,10 @@ impl PyConfig {
             ));
         }
         let problem = run_detached(py, |_| {
-            Ok(Problem::new(m, tiresweep::cli::memory_limit_bytes())?)
+            Ok(Problem::new(
+                m,
+                tiresweep::io::budget::memory_limit_bytes(),
+            )?)
         })?;
         let set = problem.set.expect("finite truncation");
         let poles: Vec<C> = (0..set.len()).map(|r| set.pole(r)).collect();
@@ -898,6 +901,11 @@ impl PyConfig {
         let c = self.with(kind, opts)?;
         let freqs = f64s(&freq_hz);
         check_freqs("freq_hz", &freqs)?;
+        check_bytes(
+            "the FFT plans and one line",
+            LineSynth::plan_bytes(nx),
+            "nx",
+        )?;
         let synth = LineSynth::new(nx).map_err(lib_err)?;
         check_bytes(
             "the line map",
@@ -906,7 +914,7 @@ impl PyConfig {
         )?;
         let m = model_of(&c, kind);
         refuse_gpu_for_exact(&m, engine)?;
-        m.check_budget(tiresweep::cli::memory_limit_bytes())
+        m.check_budget(tiresweep::io::budget::memory_limit_bytes())
             .map_err(lib_err)?;
         let line_model = match kind {
             Kind::Plate => {
@@ -1055,10 +1063,15 @@ impl PyConfig {
                 "must be at least 2 points across the tread",
             ));
         }
+        check_bytes(
+            "the FFT plans and one line",
+            LineSynth::plan_bytes(nx),
+            "nx",
+        )?;
         let synth = LineSynth::new(nx).map_err(lib_err)?;
         let m = model_of(&c, Kind::Plate);
         refuse_gpu_for_exact(&m, engine)?;
-        m.check_budget(tiresweep::cli::memory_limit_bytes())
+        m.check_budget(tiresweep::io::budget::memory_limit_bytes())
             .map_err(lib_err)?;
         let t = c.plate_truncation_or(0);
         check_bytes(
@@ -1843,7 +1856,7 @@ fn _bench_native(
         .map(|i| 2000.0 * i as f64 / (n_bins.max(2) - 1) as f64)
         .collect();
     let omegas = omegas_of(&freqs);
-    let budget = tiresweep::cli::memory_limit_bytes();
+    let budget = tiresweep::io::budget::memory_limit_bytes();
     py.detach(|| {
         let built = Problem::new(model, budget)?;
         (0..reps)

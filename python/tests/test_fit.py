@@ -124,3 +124,18 @@ def test_fit_profiles_and_verdicts_match_the_cli(run_cli):
     assert not wald.profiled and "Wald interval" in wald.rule
     assert all(v is None for v in wald.profile_ci95.values())
     assert wald.params == r.params
+
+
+def test_counts_are_bounded_before_they_are_used():
+    """A count a user gives is bounded with the bound in the message, and
+    the interpreter survives: ``starts`` of a fit, ``nx`` of a line map
+    (the FFT planner's memory is checked against the budget first)."""
+    from conftest import ROOT
+
+    table = ROOT / "docs" / "examples" / "modal-table.csv"
+    with pytest.raises(ValueError, match="fit.starts.*must be 1 to 10000"):
+        tiresweep.Ring().fit(measured_modes=table, starts=10**9)
+    with pytest.raises(MemoryError, match="FFT plans"):
+        tiresweep.Plate().line_map([100.0] * 10, nx=10**10)
+    # Still alive, and still right.
+    assert tiresweep.Ring().fit(measured_modes=table, starts=2).runs >= 1

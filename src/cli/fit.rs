@@ -69,40 +69,28 @@ pub struct FitArgs {
     #[arg(long, value_name = "KEYS", value_delimiter = ',')]
     free: Option<Vec<String>>,
     /// Scale of the modal frequency residuals, percent of the measured
-    /// frequency.
-    #[arg(
-        long,
-        value_name = "PCT",
-        default_value = "1",
-        allow_negative_numbers = true
-    )]
-    sigma_freq: f64,
-    /// Scale of the modal loss-factor residuals, percentage points.
-    #[arg(
-        long,
-        value_name = "PTS",
-        default_value = "1",
-        allow_negative_numbers = true
-    )]
-    sigma_loss: f64,
-    /// Scale of the FRF residuals per bin: ln|Y| and phase in rad.
-    #[arg(
-        long,
-        value_name = "X",
-        default_value = "0.05",
-        allow_negative_numbers = true
-    )]
-    sigma_frf: f64,
+    /// frequency (a modal table; default 1).
+    #[arg(long, value_name = "PCT", allow_negative_numbers = true)]
+    sigma_freq: Option<f64>,
+    /// Scale of the modal loss-factor residuals, percentage points (a modal
+    /// table; default 1).
+    #[arg(long, value_name = "PTS", allow_negative_numbers = true)]
+    sigma_loss: Option<f64>,
+    /// Scale of the FRF residuals per bin: ln|Y| and phase in rad (an FRF;
+    /// default 0.05).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    sigma_frf: Option<f64>,
     /// The --sigma-* scales are the measurement's known noise (standard
     /// deviations): standard errors use them as they are instead of the
     /// noise estimated from the residuals.
     #[arg(long)]
     noise: bool,
     /// Levenberg-Marquardt runs: the given start and the best screened
-    /// low-discrepancy starts (default 24 for a modal table, 6 with an FRF).
+    /// low-discrepancy starts (default 24 for a modal table, 12 with an
+    /// FRF; at most 10000).
     #[arg(long, value_name = "N")]
     starts: Option<usize>,
-    /// Iterations allowed per run.
+    /// Iterations allowed per run (at most 100000).
     #[arg(long, value_name = "N", default_value_t = fit::DEFAULT_MAX_ITER)]
     max_iter: usize,
     /// Profile-likelihood 95 % intervals with an FRF target (each free
@@ -170,8 +158,16 @@ fn refuse_unused(a: &FitArgs, has_modes: bool, has_frf: bool) -> Result<()> {
     flag(a.frf.min_coherence.is_some(), has_frf, "--min-coherence");
     flag(a.fmin.is_some(), has_frf, "--fmin");
     flag(a.fmax.is_some(), has_frf, "--fmax");
-    flag(a.weight_modes.is_some(), has_modes, "--weight-modes");
-    flag(a.weight_frf.is_some(), has_frf, "--weight-frf");
+    // A target's weight counts against the other target's only.
+    flag(
+        a.weight_modes.is_some(),
+        has_modes && has_frf,
+        "--weight-modes",
+    );
+    flag(a.weight_frf.is_some(), has_modes && has_frf, "--weight-frf");
+    flag(a.sigma_freq.is_some(), has_modes, "--sigma-freq");
+    flag(a.sigma_loss.is_some(), has_modes, "--sigma-loss");
+    flag(a.sigma_frf.is_some(), has_frf, "--sigma-frf");
     flag(m.n_max.is_some(), frf_plate, "--n-max");
     flag(m.basis.is_some(), frf_plate, "--basis");
     let d = &a.drive;
@@ -289,10 +285,11 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
     let p = a
         .common
         .plan(&GridArgs::default(), &a.drive, &a.resp, backend, uses)?;
+    let d = Noise::default();
     let noise = Noise {
-        freq_rel: a.sigma_freq / 100.0,
-        loss_abs: a.sigma_loss / 100.0,
-        frf_log: a.sigma_frf,
+        freq_rel: a.sigma_freq.map_or(d.freq_rel, |v| v / 100.0),
+        loss_abs: a.sigma_loss.map_or(d.loss_abs, |v| v / 100.0),
+        frf_log: a.sigma_frf.unwrap_or(d.frf_log),
         known: a.noise,
     };
     let weights = Weights {

@@ -130,7 +130,7 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
     }
     check_memory(
         "the FFT plans and one line",
-        (a.nx as u128).checked_mul(96),
+        LineSynth::plan_bytes(a.nx),
         "--nx",
     )?;
     let f_top = c.sweep.fmax_hz;

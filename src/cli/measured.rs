@@ -186,11 +186,22 @@ pub fn compare_csv(
     keep: Option<&[bool]>,
     models: &[(&str, &[Complex64])],
 ) -> Result<(String, Vec<(String, BandComparison)>)> {
-    let mut text = csv::metadata(meta);
-    text.push_str("model,kind,nominal_hz,lower_hz,upper_hz,bins,diff_db\n");
     let mut all = Vec::new();
+    let mut meta = meta.to_vec();
     for (name, y) in models {
         let c = measured::compare_bands(&frf.freqs_hz, y, &frf.mobility, keep)?;
+        meta.push((
+            format!("{name}_bins_not_compared"),
+            format!(
+                "{} (0 Hz, or a magnitude that is zero or not finite: no level difference; left out of bands and rows)",
+                c.not_compared
+            ),
+        ));
+        all.push((name.to_string(), c));
+    }
+    let mut text = csv::metadata(&meta);
+    text.push_str("model,kind,nominal_hz,lower_hz,upper_hz,bins,diff_db\n");
+    for ((name, y), (_, c)) in models.iter().zip(&all) {
         for b in c.octaves.iter().chain(&c.thirds) {
             let kind = match b.kind {
                 measured::BandKind::Octave => "octave",
@@ -208,7 +219,7 @@ pub fn compare_csv(
             .zip(y.iter().zip(&frf.mobility))
             .enumerate()
         {
-            if keep.is_some_and(|k| !k[i]) {
+            if keep.is_some_and(|k| !k[i]) || !measured::comparable(f, *ym, *yx) {
                 continue;
             }
             let _ = writeln!(
@@ -217,7 +228,6 @@ pub fn compare_csv(
                 level_db(*ym) - level_db(*yx)
             );
         }
-        all.push((name.to_string(), c));
     }
     Ok((text, all))
 }

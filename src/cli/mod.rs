@@ -15,7 +15,7 @@ pub use backend::{BackendChoice, BackendPlan};
 
 use crate::error::Error;
 use crate::params::Config;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -193,15 +193,16 @@ struct ModelArgs {
     /// tire.
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
-    /// Plate: highest circumferential order m (m = 0..M), or `inf`: every
-    /// order, summed in closed form (exact in m).
+    /// Plate: highest circumferential order m (m = 0..M, M at most
+    /// 10000000), or `inf`: every order, summed in closed form (exact in m).
     #[arg(long, value_name = "M", value_parser = crate::problem::Order::parse)]
     m_max: Option<crate::problem::Order>,
-    /// Plate: highest transverse order n (n = 1..N).
+    /// Plate: highest transverse order n (n = 1..N, N at most 10000000).
     #[arg(long, value_name = "N")]
     n_max: Option<usize>,
-    /// Ring: highest circumferential wavenumber (n = 0..N), or `inf`: every
-    /// wavenumber, summed in closed form (exact in n).
+    /// Ring: highest circumferential wavenumber (n = 0..N, N at most
+    /// 10000000), or `inf`: every wavenumber, summed in closed form (exact
+    /// in n).
     #[arg(long, value_name = "N", value_parser = crate::problem::Order::parse)]
     ring_n_max: Option<crate::problem::Order>,
     /// Plate circumferential basis: full (cos + sin, default) or cos (the
@@ -432,8 +433,19 @@ impl ModelArgs {
 }
 
 fn with_source(e: Error, source: &str) -> anyhow::Error {
+    // The truncation's orders are options too: name the flag.
+    let flag = match &e {
+        Error::InvalidParameter { name, .. } => match name.as_str() {
+            "truncation.plate_m_max" => Some("--m-max"),
+            "truncation.plate_n_max" => Some("--n-max"),
+            "truncation.ring_n_max" => Some("--ring-n-max"),
+            _ => None,
+        },
+        _ => None,
+    };
+    let also = flag.map_or(String::new(), |f| format!("; {f} sets it"));
     anyhow::Error::new(e).context(format!(
-        "invalid input (parameters from {source}, overridden by options)"
+        "invalid input (parameters from {source}, overridden by options{also})"
     ))
 }
 
@@ -445,19 +457,7 @@ pub const MAX_PARAMS_BYTES: u64 = 1 << 20;
 /// refused without reading it (a device reports size 0, so the size on disk
 /// is not asked).
 pub fn read_limited(path: &Path, limit: u64, what: &str) -> Result<String> {
-    use std::io::Read;
-    let f = std::fs::File::open(path)
-        .with_context(|| format!("cannot read {what} {}", path.display()))?;
-    let mut bytes = Vec::new();
-    f.take(limit + 1)
-        .read_to_end(&mut bytes)
-        .with_context(|| format!("cannot read {what} {}", path.display()))?;
-    if bytes.len() as u64 > limit {
-        anyhow::bail!(
-            "{what} {} is larger than {limit} bytes; it cannot be a {what}",
-            path.display()
-        );
-    }
+    let bytes = crate::io::read_limited_bytes(path, limit, what)?;
     String::from_utf8(bytes)
         .map_err(|_| anyhow::anyhow!("{what} {} is not UTF-8 text", path.display()))
 }
@@ -469,7 +469,11 @@ pub fn load_config(path: &Path) -> Result<Config> {
         let at = e
             .span()
             .map(|s| {
-                let before = &text[..s.start.min(text.len())];
+                let mut end = s.start.min(text.len());
+                while !text.is_char_boundary(end) {
+                    end -= 1;
+                }
+                let before = &text[..end];
                 let line = before.matches('\n').count() + 1;
                 let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
                 format!(", line {line}, column {col}")
@@ -477,22 +481,20 @@ pub fn load_config(path: &Path) -> Result<Config> {
             .unwrap_or_default();
         anyhow::anyhow!(
             "parameter file {}{at}: {}",
-            path.display(),
-            e.message().trim_end().replace('\n', " ")
+            crate::error::quote(&path.display().to_string(), usize::MAX),
+            crate::error::quote(
+                &e.message().trim_end().replace('\n', " "),
+                4 * crate::error::MAX_QUOTED
+            )
         )
     })
 }
 
-/// Bytes this machine lets one allocation plan take: half the memory
-/// available now (8 GiB where that cannot be read).
+/// Bytes this machine lets one allocation plan take: the one budget of
+/// [`crate::io::budget`] (half the smallest of the available memory, the
+/// address-space limit's and the cgroup's headroom).
 pub fn memory_limit_bytes() -> u128 {
-    let avail_kib = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
-        s.lines()
-            .find(|l| l.starts_with("MemAvailable:"))
-            .and_then(|l| l.split_whitespace().nth(1))
-            .and_then(|v| v.parse::<u128>().ok())
-    });
-    avail_kib.map(|k| k * 1024 / 2).unwrap_or(8 << 30)
+    crate::io::budget::memory_limit_bytes()
 }
 
 /// Refuses a plan whose allocation exceeds [`memory_limit_bytes`].

@@ -27,7 +27,7 @@ pub const DEFAULT_RATE_HZ: f64 = 100_000.0;
 /// Record length, s.
 pub const DEFAULT_DURATION_S: f64 = 0.05;
 /// The largest force file read, bytes.
-pub const MAX_FORCE_BYTES: u64 = 256 << 20;
+pub const MAX_FORCE_BYTES: u64 = crate::io::MAX_MEASURED_BYTES;
 
 /// Options of `tiresweep transient`.
 #[derive(Debug, Args)]
@@ -118,19 +118,8 @@ fn parse_force(spec: &str) -> Result<Force> {
 fn read_force_file(spec: &str) -> Result<Force> {
     let (path, selection) = uff::parse_source(spec)?;
     let p = Path::new(&path);
-    let bytes = {
-        use std::io::Read;
-        let f = std::fs::File::open(p)
-            .with_context(|| format!("--force: cannot read force file {path}"))?;
-        let mut b = Vec::new();
-        f.take(MAX_FORCE_BYTES + 1)
-            .read_to_end(&mut b)
-            .with_context(|| format!("--force: cannot read force file {path}"))?;
-        if b.len() as u64 > MAX_FORCE_BYTES {
-            bail!("--force: force file {path} is larger than {MAX_FORCE_BYTES} bytes");
-        }
-        b
-    };
+    let bytes =
+        crate::io::read_limited_bytes(p, MAX_FORCE_BYTES, "force file").context("--force")?;
     let is_csv = p
         .extension()
         .and_then(|e| e.to_str())
@@ -188,6 +177,15 @@ fn read_force_file(spec: &str) -> Result<Force> {
         }
         sel => uff::select(&sets, sel, &path)?,
     };
+    // The quantity must be a force: a displacement, velocity or
+    // acceleration history given as a force is refused, not used in N.
+    let q = ds.numerator.data_type;
+    if !matches!(q, 0 | 1 | 9 | uff::data_type::FORCE) {
+        bail!(
+            "--force {spec}: the time history is of {} (specific data type {q}), not a force: --force needs a force in N (data type 13, excitation force)",
+            uff::data_type_name(q)
+        );
+    }
     let (t, f) = uff::time_response(ds, &path)?;
     // The line of the data record (record 12), as the UFF reader counts.
     let first_line = ds.origin.map(|o| o.line + 13);

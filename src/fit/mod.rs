@@ -56,8 +56,29 @@ pub struct FitConfig {
     /// `[fit.bounds]`: `key = [lower, upper]` in the parameter's unit,
     /// replacing the default bounds of that key (for every model that has
     /// it: `rho_h_kg_m2` is both the ring's and the plate's).
-    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(
+        skip_serializing_if = "BTreeMap::is_empty",
+        deserialize_with = "bound_pairs"
+    )]
     pub bounds: BTreeMap<String, [f64; 2]>,
+}
+
+/// `[fit.bounds]` entries of exactly two numbers (a longer array is an
+/// error, not cut to two).
+fn bound_pairs<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<BTreeMap<String, [f64; 2]>, D::Error> {
+    use serde::de::Error as _;
+    let raw: BTreeMap<String, Vec<f64>> = BTreeMap::deserialize(d)?;
+    raw.into_iter()
+        .map(|(k, v)| match v.as_slice() {
+            [lo, hi] => Ok((k, [*lo, *hi])),
+            _ => Err(D::Error::custom(format!(
+                "fit.bounds.{k}: expected [lower, upper], found {} numbers",
+                v.len()
+            ))),
+        })
+        .collect()
 }
 
 impl FitConfig {
@@ -65,7 +86,39 @@ impl FitConfig {
     pub fn is_empty(&self) -> bool {
         self.bounds.is_empty()
     }
+
+    /// Checks every entry of `[fit.bounds]` when the file is read, whatever
+    /// command reads it: a key a fit can free (of the ring or the plate),
+    /// and bounds its scale allows ([`Free::from_info`]).
+    pub fn validate(&self) -> Result<()> {
+        for (key, b) in &self.bounds {
+            let name = format!("fit.bounds.{key}");
+            let infos: Vec<&'static ParamInfo> = space::RING
+                .iter()
+                .chain(space::PLATE)
+                .filter(|p| p.key == key && p.role != Role::Geometry)
+                .collect();
+            if infos.is_empty() {
+                return Err(error::invalid(
+                    &name,
+                    key,
+                    "is not a parameter a fit can free",
+                ));
+            }
+            for info in infos {
+                Free::from_info(info, *b, &name)?;
+            }
+        }
+        Ok(())
+    }
 }
+
+/// The most LM runs a fit may ask for (`fit.starts`): each screens 32
+/// points and runs up to `fit.max_iter` iterations.
+pub const MAX_STARTS: usize = 10_000;
+
+/// The most iterations a run may take (`fit.max_iter`).
+pub const MAX_ITER: usize = 100_000;
 
 /// What a fit reports while it runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -485,11 +538,19 @@ pub fn resolve_free(spec: &FitSpec) -> Result<Vec<Free>> {
 pub fn objective(spec: &FitSpec) -> Result<Objective> {
     let free = resolve_free(spec)?;
     spec.rule.validate()?;
-    if spec.max_iter == 0 {
-        return Err(error::invalid("fit.max_iter", 0, "must be at least 1"));
+    if !(1..=MAX_ITER).contains(&spec.max_iter) {
+        return Err(error::invalid(
+            "fit.max_iter",
+            spec.max_iter,
+            &format!("must be 1 to {MAX_ITER}"),
+        ));
     }
-    if spec.starts == Some(0) {
-        return Err(error::invalid("fit.starts", 0, "must be at least 1"));
+    if let Some(n) = spec.starts.filter(|n| !(1..=MAX_STARTS).contains(n)) {
+        return Err(error::invalid(
+            "fit.starts",
+            n,
+            &format!("must be 1 to {MAX_STARTS}"),
+        ));
     }
     if let Some(0) = spec.plate_n_max {
         return Err(error::invalid(

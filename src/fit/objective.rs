@@ -202,14 +202,46 @@ impl Objective {
                 &format!("names no parameter of the {}", template.name()),
             ));
         }
-        for (what, v) in [
-            ("fit.sigma_freq", noise.freq_rel),
-            ("fit.sigma_loss", noise.loss_abs),
-            ("fit.sigma_frf", noise.frf_log),
-            ("fit.weight_modes", weights.modes),
-            ("fit.weight_frf", weights.frf),
+        // Scales and weights within ranges that keep every residual and
+        // its square far inside f64 (a scale of 1e-300 would overflow the
+        // cost, and the failure would be blamed on the iterations).
+        for (what, v, lo, hi, unit) in [
+            (
+                "fit.sigma_freq",
+                noise.freq_rel,
+                1e-8,
+                1.0,
+                "(relative: 1e-6 % to 100 %)",
+            ),
+            (
+                "fit.sigma_loss",
+                noise.loss_abs,
+                1e-8,
+                1.0,
+                "(loss factor: 1e-6 to 100 points)",
+            ),
+            (
+                "fit.sigma_frf",
+                noise.frf_log,
+                1e-8,
+                10.0,
+                "(ln|Y| and rad)",
+            ),
+            ("fit.weight_modes", weights.modes, 1e-6, 1e6, ""),
+            ("fit.weight_frf", weights.frf, 1e-6, 1e6, ""),
         ] {
             error::positive(what, v)?;
+            if !(lo..=hi).contains(&v) {
+                return Err(error::invalid(
+                    what,
+                    error::num(v),
+                    &format!(
+                        "must lie in [{}, {}] {unit}",
+                        error::num(lo),
+                        error::num(hi)
+                    ),
+                ));
+            }
         }
         let mut template = template;
         match &mut template {

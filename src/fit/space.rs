@@ -330,6 +330,13 @@ impl Free {
                 ),
             ));
         }
+        Self::from_info(info, bounds, name)
+    }
+
+    /// A free parameter of catalogue entry `info` (not geometry), its
+    /// bounds checked: finite, lower below upper, above 0 on a log scale,
+    /// not below 0 for a loss factor.
+    pub fn from_info(info: &'static ParamInfo, bounds: [f64; 2], name: &str) -> Result<Self> {
         let [lo, hi] = bounds;
         let shown = format!("[{}, {}]", error::num(lo), error::num(hi));
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {

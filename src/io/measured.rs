@@ -97,10 +97,8 @@ pub fn detect_format(name: &str, bytes: &[u8]) -> Format {
 }
 
 fn read_bytes(path: &Path) -> Result<(Vec<u8>, String)> {
-    let name = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| error::file(&name, None, format!("cannot read: {e}")))?;
-    Ok((bytes, name))
+    let bytes = super::read_limited_bytes(path, super::MAX_MEASURED_BYTES, "measured file")?;
+    Ok((bytes, path.display().to_string()))
 }
 
 fn utf8<'a>(bytes: &'a [u8], name: &str) -> Result<&'a str> {
@@ -358,6 +356,17 @@ fn read_csv_frf(text: &str, name: &str, opts: Convert) -> Result<MeasuredFrf> {
                 format!("freq_hz {f} is negative"),
             ));
         }
+        if f > crate::grid::MAX_FREQ_HZ {
+            return Err(error::file(
+                name,
+                Some(*n),
+                format!(
+                    "freq_hz {} is above {:e} Hz",
+                    error::num(f),
+                    crate::grid::MAX_FREQ_HZ
+                ),
+            ));
+        }
         if let Some(&prev) = out.freqs_hz.last() {
             if f <= prev {
                 return Err(error::file(
@@ -377,6 +386,16 @@ fn read_csv_frf(text: &str, name: &str, opts: Convert) -> Result<MeasuredFrf> {
                 Complex64::from_polar(10f64.powf(num(m)? / 20.0), phase)
             }
         };
+        if !(y.norm() <= MAX_MOBILITY) {
+            return Err(error::file(
+                name,
+                Some(*n),
+                format!(
+                    "the value is a magnitude of {}, above {MAX_MOBILITY:e} (in the file's units) or not a finite number",
+                    error::num(y.norm())
+                ),
+            ));
+        }
         out.freqs_hz.push(f);
         out.mobility.push(if opts.conjugate { y.conj() } else { y });
         if let (Some(c), Some(list)) = (coh, out.coherence.as_mut()) {
@@ -439,8 +458,18 @@ pub fn load_modal_table(path: &Path) -> Result<Vec<MeasuredMode>> {
     read_modal_table(utf8(&bytes, &name)?, &name)
 }
 
+/// The largest magnitude a measured FRF value may have, in its file's
+/// units: far beyond any receptance, mobility or accelerance of a tire
+/// (about 1e-3 m/(N s)), far inside f64 once squared and summed.
+pub const MAX_MOBILITY: f64 = 1e100;
+
+/// The largest loss factor a measured mode may have (a damping ratio of
+/// 5): beyond it a peak is no resonance a modal analysis identifies.
+pub const MAX_LOSS_FACTOR: f64 = 10.0;
+
 /// A modal table from its text; `name` is the file for messages. Rows
-/// keep the file's order.
+/// keep the file's order; frequencies lie in `(0, 1e9]` Hz, orders at most
+/// [`crate::params::MAX_ORDER`], loss factors in `[0, 10]`.
 pub fn read_modal_table(text: &str, name: &str) -> Result<Vec<MeasuredMode>> {
     const DAMPING: [(&str, f64); 4] = [
         ("loss_factor", 1.0),
@@ -477,22 +506,38 @@ pub fn read_modal_table(text: &str, name: &str) -> Result<Vec<MeasuredMode>> {
     };
     let order = |n: usize, row: &[String], c: usize| -> Result<usize> {
         let f = row.get(c).map_or("", String::as_str);
-        f.parse().map_err(|_| {
+        let v: usize = f.parse().map_err(|_| {
             error::file(
                 name,
                 Some(n),
                 format!("{} `{f}` is not an order (an integer ≥ 0)", t.columns[c]),
             )
-        })
+        })?;
+        if v > crate::params::MAX_ORDER {
+            return Err(error::file(
+                name,
+                Some(n),
+                format!(
+                    "{} {v} is above {}, the highest order a model takes",
+                    t.columns[c],
+                    crate::params::MAX_ORDER
+                ),
+            ));
+        }
+        Ok(v)
     };
     let mut modes = Vec::with_capacity(t.rows.len());
     for (n, row) in &t.rows {
         let freq_hz = number(name, *n, "freq_hz", row.get(freq))?;
-        if freq_hz <= 0.0 {
+        if !(freq_hz > 0.0 && freq_hz <= crate::grid::MAX_FREQ_HZ) {
             return Err(error::file(
                 name,
                 Some(*n),
-                format!("freq_hz {freq_hz} is not above 0"),
+                format!(
+                    "freq_hz {} is not above 0 and at most {:e} Hz",
+                    error::num(freq_hz),
+                    crate::grid::MAX_FREQ_HZ
+                ),
             ));
         }
         let d = number(name, *n, &t.columns[damp], row.get(damp))?;
@@ -501,6 +546,18 @@ pub fn read_modal_table(text: &str, name: &str) -> Result<Vec<MeasuredMode>> {
                 name,
                 Some(*n),
                 format!("{} {d} is negative", t.columns[damp]),
+            ));
+        }
+        if d * factor > MAX_LOSS_FACTOR {
+            return Err(error::file(
+                name,
+                Some(*n),
+                format!(
+                    "{} {} is a loss factor of {}, above {MAX_LOSS_FACTOR}: not a resonance a modal table can hold",
+                    t.columns[damp],
+                    error::num(d),
+                    error::num(d * factor)
+                ),
             ));
         }
         modes.push(MeasuredMode {
@@ -577,7 +634,8 @@ pub struct Band {
     pub upper_hz: f64,
     /// Bins counted (kept by the mask).
     pub bins: usize,
-    /// `20 log10(rms|Y_model| / rms|Y_meas|)`, dB (±∞ when one rms is 0).
+    /// `20 log10(rms|Y_model| / rms|Y_meas|)`, dB, over comparable bins
+    /// (both rms above zero).
     pub diff_db: f64,
 }
 
@@ -588,6 +646,20 @@ pub struct BandComparison {
     pub octaves: Vec<Band>,
     /// Third-octave bands with at least one kept bin.
     pub thirds: Vec<Band>,
+    /// Kept bins that could not be compared ([`comparable`]: 0 Hz, or a
+    /// magnitude that is zero or not finite on either side), left out of
+    /// every band and counted here.
+    pub not_compared: usize,
+}
+
+/// A bin whose level difference exists: above 0 Hz, both magnitudes finite
+/// and above zero (a 0 Hz row of an export, an all-zero FRF are not).
+pub fn comparable(freq_hz: f64, model: Complex64, measured: Complex64) -> bool {
+    let ok = |y: Complex64| {
+        let a = y.norm();
+        a > 0.0 && a.is_finite()
+    };
+    freq_hz > 0.0 && ok(model) && ok(measured)
 }
 
 /// ISO 266 nominal value of the third-octave centre `10^(k/10)`.
@@ -660,8 +732,13 @@ pub fn compare_bands(
     }
     let mut octaves = BTreeMap::new();
     let mut thirds = BTreeMap::new();
+    let mut not_compared = 0;
     for (i, &f) in freqs_hz.iter().enumerate() {
-        if f == 0.0 || keep.is_some_and(|k| !k[i]) {
+        if keep.is_some_and(|k| !k[i]) {
+            continue;
+        }
+        if !comparable(f, model[i], measured[i]) {
+            not_compared += 1;
             continue;
         }
         let decidb = 10.0 * f.log10();
@@ -678,5 +755,6 @@ pub fn compare_bands(
     Ok(BandComparison {
         octaves: bands(BandKind::Octave, octaves),
         thirds: bands(BandKind::Third, thirds),
+        not_compared,
     })
 }

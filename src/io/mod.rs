@@ -4,6 +4,7 @@
 //! **Invariant:** a command either writes every one of its files or none;
 //! a half-written file never carries the final name.
 
+pub mod budget;
 pub mod csv;
 pub mod measured;
 pub mod npy;
@@ -14,6 +15,33 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+
+/// The largest measured file (FRF, coherence, modal table, force history)
+/// read, bytes: far above any measurement's size, far below what would
+/// exhaust the memory budget while it is parsed.
+pub const MAX_MEASURED_BYTES: u64 = 256 << 20;
+
+/// Reads a file of at most `limit` bytes, `what` naming it in messages: at
+/// most one byte more is read, so a file that never ends (`/dev/zero`, a
+/// device, a huge sparse file) is refused without reading it (a device
+/// reports size 0, so the size on disk is not asked).
+pub fn read_limited_bytes(path: &Path, limit: u64, what: &str) -> crate::error::Result<Vec<u8>> {
+    use std::io::Read;
+    let name = path.display().to_string();
+    let cannot =
+        |e: std::io::Error| crate::error::file(&name, None, format!("cannot read {what}: {e}"));
+    let f = fs::File::open(path).map_err(cannot)?;
+    let mut bytes = Vec::new();
+    f.take(limit + 1).read_to_end(&mut bytes).map_err(cannot)?;
+    if bytes.len() as u64 > limit {
+        return Err(crate::error::file(
+            &name,
+            None,
+            format!("is larger than {limit} bytes, the most a {what} may hold"),
+        ));
+    }
+    Ok(bytes)
+}
 
 /// Every partial file of this process that is not yet committed or
 /// removed: what an interrupted run must delete ([`remove_partials`]).

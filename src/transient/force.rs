@@ -343,12 +343,16 @@ impl Force {
     }
 }
 
-/// Parses a force CSV: `#` lines and one optional header row
-/// (`time_s,force_n`), then `time,force` rows in s and N. Returns the
-/// columns and the 1-based line of each sample.
+/// Parses a force CSV: `#` lines and one optional header row naming the
+/// columns `time_s` and `force_n` (in either order; read by name, any other
+/// names refused), then rows of two numbers in s and N (`time,force` where
+/// there is no header). Returns the columns and the 1-based line of each
+/// sample.
 pub fn parse_csv(text: &str, name: &str) -> Result<(Vec<f64>, Vec<f64>, Vec<usize>)> {
     let (mut t, mut f, mut lines) = (Vec::new(), Vec::new(), Vec::new());
     let mut header_seen = false;
+    // Column of the time and of the force.
+    let mut at = (0usize, 1usize);
     for (i, raw) in text.lines().enumerate() {
         let l = raw.trim();
         if l.is_empty() || l.starts_with('#') {
@@ -358,8 +362,8 @@ pub fn parse_csv(text: &str, name: &str) -> Result<(Vec<f64>, Vec<f64>, Vec<usiz
         let nums: Option<Vec<f64>> = cols.iter().map(|c| c.parse::<f64>().ok()).collect();
         match nums {
             Some(v) if v.len() == 2 => {
-                t.push(v[0]);
-                f.push(v[1]);
+                t.push(v[at.0]);
+                f.push(v[at.1]);
                 lines.push(i + 1);
             }
             Some(v) => {
@@ -370,12 +374,19 @@ pub fn parse_csv(text: &str, name: &str) -> Result<(Vec<f64>, Vec<f64>, Vec<usiz
                 ))
             }
             None if !header_seen && t.is_empty() => {
-                if cols.len() != 2 {
-                    return Err(error::file(
-                        name,
-                        Some(i + 1),
-                        format!("expected the header time_s,force_n, found `{l}`"),
-                    ));
+                let lower: Vec<String> = cols.iter().map(|c| c.to_ascii_lowercase()).collect();
+                let pos = |n: &str| lower.iter().position(|c| c == n);
+                match (cols.len(), pos("time_s"), pos("force_n")) {
+                    (2, Some(a), Some(b)) => at = (a, b),
+                    _ => {
+                        return Err(error::file(
+                            name,
+                            Some(i + 1),
+                            format!(
+                                "the header `{l}` does not name the columns time_s and force_n (s and N): a force history is read by its column names"
+                            ),
+                        ))
+                    }
                 }
                 header_seen = true;
             }
