@@ -251,6 +251,18 @@ fn ring_modal_recovery_from_30_percent_away() {
     assert!(r.seconds < 1.0, "ring modal fit took {} s", r.seconds);
 }
 
+/// The sample standard deviation of fit-scale estimates `est` over the
+/// mean reported standard error `se`, printed with `key`.
+pub(crate) fn spread_ratio(key: &str, est: &[f64], se: &[f64]) -> f64 {
+    let n = est.len() as f64;
+    let mean = est.iter().sum::<f64>() / n;
+    let spread = (est.iter().map(|q| (q - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let reported = se.iter().sum::<f64>() / n;
+    let ratio = spread / reported;
+    eprintln!("spread/se {key:<12} spread {spread:.4e} se {reported:.4e} ratio {ratio:.3}");
+    ratio
+}
+
 /// Seeded draws of the spread test. With 20 draws the sample standard
 /// deviation of each of the seven parameters scatters by about 16 %, and a
 /// factor of 1.5 fails for some parameter in about three of ten disjoint
@@ -315,12 +327,7 @@ fn covariance_matches_the_spread_of_seeded_fits() {
         );
     }
     for (k, key) in keys.iter().enumerate() {
-        let n = est[k].len() as f64;
-        let mean = est[k].iter().sum::<f64>() / n;
-        let spread = (est[k].iter().map(|q| (q - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-        let reported = se[k].iter().sum::<f64>() / n;
-        let ratio = spread / reported;
-        eprintln!("spread/se {key:<12} spread {spread:.4e} se {reported:.4e} ratio {ratio:.3}");
+        let ratio = spread_ratio(key, &est[k], &se[k]);
         assert!(
             (1.0 / 1.5..=1.5).contains(&ratio),
             "{key}: the spread of {DRAWS} fits is {ratio:.3} times the reported standard error"

@@ -207,12 +207,7 @@ fn spread_matches_the_sandwich_on_the_estimated_noise_path() {
         "mean estimated c^2 {c2:.4} against {expected:.4}"
     );
     for (k, key) in keys.iter().enumerate() {
-        let n = est[k].len() as f64;
-        let mean = est[k].iter().sum::<f64>() / n;
-        let spread = (est[k].iter().map(|q| (q - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-        let reported = se[k].iter().sum::<f64>() / n;
-        let ratio = spread / reported;
-        eprintln!("spread/se {key:<12} spread {spread:.4e} se {reported:.4e} ratio {ratio:.3}");
+        let ratio = crate::fit::spread_ratio(key, &est[k], &se[k]);
         assert!(
             (0.85..=1.18).contains(&ratio),
             "{key}: the spread of {DRAWS} fits is {ratio:.3} times the reported standard error"

@@ -212,9 +212,12 @@ def test_bad_ring_options():
 
 def test_too_large_is_a_memory_error():
     with pytest.raises(MemoryError, match="reduce plate_m_max or plate_n_max"):
-        tiresweep.Plate().mobility([100.0], m_max=10**13, n_max=1000)
+        tiresweep.Plate().mobility([100.0], m_max=10**7, n_max=1000)
     with pytest.raises(MemoryError):
-        tiresweep.Plate().modal_set(m_max=10**13)
+        tiresweep.Plate().modal_set(m_max=10**7, n_max=1000)
+    # An order beyond any truncation is refused by its bound first.
+    with pytest.raises(ValueError, match="must be at most 10000000"):
+        tiresweep.Plate().mobility([100.0], m_max=10**13, n_max=1000)
 
 
 def test_bad_map_and_study_inputs():

@@ -38,10 +38,10 @@ fn g(x: f64) -> String {
     }
 }
 
-/// A standard error for the report: `inf` where the data do not see the
-/// parameter.
-fn g_se(se: f64, rel: f64) -> String {
-    if rel > 1e6 || !rel.is_finite() {
+/// A standard error for the report: `inf` where `scale` (the error on
+/// the fit scale, or the relative error) says the data do not see it.
+fn g_se(se: f64, scale: f64) -> String {
+    if scale > 1e6 || !scale.is_finite() {
         "inf".into()
     } else {
         g(se)
@@ -242,7 +242,9 @@ pub fn text(spec: &FitSpec, r: &FitResult) -> String {
             p.info.unit,
             g(p.start),
             g(p.value),
-            g_se(p.se, p.rel_se),
+            // The error itself where the data see the parameter (a value of
+            // 0 makes only the relative error infinite).
+            g_se(p.se, p.se_q),
             g_se(p.rel_se, p.rel_se),
             format!(
                 "[{}, {}]{}",
