@@ -9,8 +9,6 @@
 use crate::common::rng;
 use crate::fit::{normal, quiet, ring_frf, ring_table, row};
 use num_complex::Complex64 as C;
-use rand::rngs::StdRng;
-use rand::Rng;
 use std::f64::consts::PI;
 use tiresweep::fit::{
     self, FitResult, FitSpec, FrfTarget, Limit, ModalTarget, Noise, Scale, Verdict,
@@ -18,7 +16,7 @@ use tiresweep::fit::{
 use tiresweep::io::measured::MeasuredMode;
 use tiresweep::model::freq_and_loss;
 use tiresweep::model::plate::{Basis, PlateParams, PlatePoint};
-use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
+use tiresweep::model::ring::{PressureForm, RingParams, RingPoints};
 use tiresweep::problem::{Model, Order, PlateProblem, RingProblem};
 
 fn ring_model(params: RingParams) -> Model {
