@@ -32,12 +32,18 @@ pub enum Error {
     #[error("gpu: {0}")]
     Gpu(crate::sweep::gpu::GpuError),
     /// An input file that cannot be read or does not hold what it must.
-    #[error("{path}{}: {reason}", .line.map(|l| format!(", line {l}")).unwrap_or_default())]
+    #[error(
+        "{path}{}{}: {reason}",
+        .line.map(|l| format!(", line {l}")).unwrap_or_default(),
+        .column.map(|c| format!(", column {c}")).unwrap_or_default()
+    )]
     File {
         /// The file's name as the user gave it.
         path: String,
         /// 1-based line of the problem, when it has one.
         line: Option<usize>,
+        /// 1-based column, where the reader knows it.
+        column: Option<usize>,
         /// What is wrong, starting with the dataset where a file has several.
         reason: String,
     },
@@ -76,9 +82,20 @@ pub fn finite(name: &str, value: f64) -> Result<()> {
 /// An [`Error::File`]; the path and the reason pass through [`quote`]
 /// (a reason may carry a cell of the file).
 pub fn file(path: &str, line: Option<usize>, reason: impl Into<String>) -> Error {
+    file_at(path, line, None, reason)
+}
+
+/// An [`Error::File`] at a line and column.
+pub fn file_at(
+    path: &str,
+    line: Option<usize>,
+    column: Option<usize>,
+    reason: impl Into<String>,
+) -> Error {
     Error::File {
         path: quote(path, MAX_QUOTED * 4),
         line,
+        column,
         reason: quote(&reason.into(), MAX_QUOTED * 8),
     }
 }

@@ -275,8 +275,8 @@ fn parameter_file_keeps_its_promises_under_fuzzing() {
     let name = path.display().to_string();
     fuzz("parameter file", &seeds, 5, |input| {
         std::fs::write(&path, input).unwrap();
-        match tiresweep::cli::load_config(&path) {
-            Err(e) => check_error(&format!("{e:#}"), &name, input),
+        match tiresweep::io::load_config(&path) {
+            Err(e) => check_error(&e.to_string(), &name, input),
             Ok(c) => {
                 if let Err(e) = c.validate() {
                     let m = e.to_string();

@@ -675,8 +675,7 @@ impl PyConfig {
                 path.display()
             )));
         }
-        let config = tiresweep::cli::load_config(&path)
-            .map_err(|e| PyValueError::new_err(format!("{e:#}")))?;
+        let config = tiresweep::io::load_config(&path).map_err(lib_err)?;
         validate(&config)?;
         Ok(Self {
             config,

@@ -449,45 +449,16 @@ fn with_source(e: Error, source: &str) -> anyhow::Error {
     ))
 }
 
-/// The largest parameter file read, bytes.
-pub const MAX_PARAMS_BYTES: u64 = 1 << 20;
+pub use crate::io::MAX_PARAMS_BYTES;
 
-/// Reads a text file of at most `limit` bytes: at most one byte more is
-/// read, so a file that never ends (`/dev/zero`, a device, a huge file) is
-/// refused without reading it (a device reports size 0, so the size on disk
-/// is not asked).
+/// Reads a text file of at most `limit` bytes ([`crate::io::read_limited_text`]).
 pub fn read_limited(path: &Path, limit: u64, what: &str) -> Result<String> {
-    let bytes = crate::io::read_limited_bytes(path, limit, what)?;
-    String::from_utf8(bytes)
-        .map_err(|_| anyhow::anyhow!("{what} {} is not UTF-8 text", path.display()))
+    Ok(crate::io::read_limited_text(path, limit, what)?)
 }
 
-/// Reads and parses a parameter file; errors name the file, line and key.
+/// Reads and parses a parameter file ([`crate::io::load_config`]).
 pub fn load_config(path: &Path) -> Result<Config> {
-    let text = read_limited(path, MAX_PARAMS_BYTES, "parameter file")?;
-    Config::from_toml(&text).map_err(|e| {
-        let at = e
-            .span()
-            .map(|s| {
-                let mut end = s.start.min(text.len());
-                while !text.is_char_boundary(end) {
-                    end -= 1;
-                }
-                let before = &text[..end];
-                let line = before.matches('\n').count() + 1;
-                let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-                format!(", line {line}, column {col}")
-            })
-            .unwrap_or_default();
-        anyhow::anyhow!(
-            "parameter file {}{at}: {}",
-            crate::error::quote(&path.display().to_string(), usize::MAX),
-            crate::error::quote(
-                &e.message().trim_end().replace('\n', " "),
-                4 * crate::error::MAX_QUOTED
-            )
-        )
-    })
+    Ok(crate::io::load_config(path).map_err(anyhow::Error::new)?)
 }
 
 /// Bytes this machine lets one allocation plan take: the one budget of

@@ -43,6 +43,48 @@ pub fn read_limited_bytes(path: &Path, limit: u64, what: &str) -> crate::error::
     Ok(bytes)
 }
 
+/// The largest parameter file read, bytes.
+pub const MAX_PARAMS_BYTES: u64 = 1 << 20;
+
+/// [`read_limited_bytes`] of a text file: not UTF-8 is an error naming it.
+pub fn read_limited_text(path: &Path, limit: u64, what: &str) -> crate::error::Result<String> {
+    let bytes = read_limited_bytes(path, limit, what)?;
+    String::from_utf8(bytes).map_err(|_| {
+        crate::error::file(
+            &path.display().to_string(),
+            None,
+            format!("{what} is not UTF-8 text"),
+        )
+    })
+}
+
+/// Reads and parses a parameter file within [`MAX_PARAMS_BYTES`]; errors
+/// name the file, line, column and key (the command line and the Python
+/// binding both read parameter files here). The parameters are not yet
+/// validated: [`crate::params::Config::validate`] checks them after
+/// options are applied.
+pub fn load_config(path: &Path) -> crate::error::Result<crate::params::Config> {
+    let text = read_limited_text(path, MAX_PARAMS_BYTES, "parameter file")?;
+    crate::params::Config::from_toml(&text).map_err(|e| {
+        let at = e.span().map(|s| {
+            let mut end = s.start.min(text.len());
+            while !text.is_char_boundary(end) {
+                end -= 1;
+            }
+            let before = &text[..end];
+            let line = before.matches('\n').count() + 1;
+            let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            (line, col)
+        });
+        crate::error::file_at(
+            &path.display().to_string(),
+            at.map(|a| a.0),
+            at.map(|a| a.1),
+            e.message().trim_end().replace('\n', " "),
+        )
+    })
+}
+
 /// Every partial file of this process that is not yet committed or
 /// removed: what an interrupted run must delete ([`remove_partials`]).
 static PARTIALS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
