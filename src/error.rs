@@ -153,6 +153,12 @@ pub fn num(x: f64) -> String {
 }
 
 /// An [`Error::InvalidParameter`].
+/// How a layer spells a parameter of the library in its messages: the
+/// command line as a flag (`plate_m_max` → `--m-max`), the Python binding
+/// as a keyword (`m_max`). Recipes of the library that name what the user
+/// set take one, so that a message names the option the user typed.
+pub type Spell<'a> = &'a dyn Fn(&str) -> String;
+
 pub fn invalid(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
     Error::InvalidParameter {
         name: quote(name, MAX_QUOTED),

@@ -6,6 +6,8 @@
 //! set ([`modal`]) → backend ([`sweep`]) → response → writers ([`io`],
 //! [`plot`]).
 
+pub mod budget;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod error;
 pub mod fit;

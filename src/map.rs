@@ -25,7 +25,10 @@
 //! The naive point-by-point evaluation ([`naive_point`]) is kept as the
 //! oracle.
 
-use crate::error::{self, Result};
+use crate::error::{self, Result, Spell};
+use crate::budget;
+use crate::params::Config;
+use crate::problem::Order;
 use crate::modal::ModalSet;
 use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{self, PressureForm, RingParams};
@@ -161,6 +164,105 @@ pub enum LineModel {
         /// Force angle, rad.
         drive_rad: f64,
     },
+}
+
+/// Which model a line map runs along.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LineKind {
+    /// The plate, along x at a transverse position y.
+    Plate,
+    /// The ring, over θ.
+    Ring,
+}
+
+/// The line model of a parameter set: the plate along x at `y_m` (default
+/// mid-width) or the ring over θ, each as a series of its truncation or in
+/// closed form where the truncation is `inf`. Every check comes first: `y`
+/// on the plate (and none for the ring), the series' modal set within the
+/// memory budget, the closed form not asked of the GPU. `build = false`
+/// makes the checks only (a dry run) and returns `None`. `spell` names the
+/// options as the caller's user writes them.
+pub fn line_model(
+    c: &Config,
+    kind: LineKind,
+    y_m: Option<f64>,
+    gpu_requested: bool,
+    build: bool,
+    spell: Spell,
+) -> Result<Option<LineModel>> {
+    match kind {
+        LineKind::Plate => {
+            let (drive, _) = c.plate_points();
+            let y = y_m.unwrap_or(0.5 * c.plate.ly_m);
+            if !(y.is_finite() && (0.0..=c.plate.ly_m).contains(&y)) {
+                return Err(error::invalid(
+                    &spell("y"),
+                    y,
+                    &format!(
+                        "the line must lie on the plate, 0 <= y <= l_y = {} m",
+                        c.plate.ly_m
+                    ),
+                ));
+            }
+            let model = match c.truncation.plate_m_max {
+                Order::Exact => {
+                    crate::problem::refuse_gpu_for_exact("plate", gpu_requested, spell)?;
+                    LineModel::ExactPlate {
+                        params: c.plate,
+                        n_max: c.truncation.plate_n_max,
+                        basis: c.truncation.basis,
+                        drive,
+                        y_m: y,
+                    }
+                }
+                Order::Finite(_) => {
+                    let t = c.plate_truncation_or(0);
+                    budget::check_plate_set(
+                        t,
+                        &format!("{} or {}", spell("plate_m_max"), spell("plate_n_max")),
+                    )?;
+                    if !build {
+                        return Ok(None);
+                    }
+                    LineModel::Series(plate_series(&c.plate, t, c.truncation.basis, drive, y))
+                }
+            };
+            Ok(build.then_some(model))
+        }
+        LineKind::Ring => {
+            if let Some(y) = y_m {
+                return Err(error::invalid(
+                    &spell("y"),
+                    y,
+                    "places a plate line across the tread; the ring has no transverse position",
+                ));
+            }
+            let drive_rad = c.ring_points().drive_rad;
+            let form = c.truncation.pressure;
+            let model = match c.truncation.ring_n_max {
+                Order::Exact => {
+                    crate::problem::refuse_gpu_for_exact("ring", gpu_requested, spell)?;
+                    LineModel::ExactRing {
+                        params: c.ring,
+                        form,
+                        drive_rad,
+                    }
+                }
+                Order::Finite(n_max) => {
+                    budget::check(
+                        "ring modal set",
+                        (n_max as u128 + 1).checked_mul(64),
+                        &spell("ring_n_max"),
+                    )?;
+                    if !build {
+                        return Ok(None);
+                    }
+                    LineModel::Series(ring_series(&c.ring, form, n_max, drive_rad))
+                }
+            };
+            Ok(build.then_some(model))
+        }
+    }
 }
 
 impl LineModel {

@@ -5,7 +5,7 @@
 //! validated configuration, and what a binding would build from its own
 //! arguments: it speaks in model parameters, never in command-line flags.
 
-use crate::error::{self, Error, Result};
+use crate::error::{self, Error, Result, Spell};
 use crate::modal::ModalSet;
 use crate::model::exact;
 use crate::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
@@ -140,6 +140,25 @@ pub fn param_pairs<T: Serialize>(params: &T) -> String {
     }
 }
 
+/// The closed forms run on the CPU in f64 only: `model` (`plate` or `ring`)
+/// summed exactly with the GPU asked for by name is refused rather than
+/// run elsewhere than asked. `spell` names the options as the user wrote
+/// them.
+pub fn refuse_gpu_for_exact(model: &str, gpu_requested: bool, spell: Spell) -> Result<()> {
+    if !gpu_requested {
+        return Ok(());
+    }
+    let order = spell(if model == "plate" { "plate_m_max" } else { "ring_n_max" });
+    let backend = spell("backend");
+    Err(error::invalid(
+        &backend,
+        "gpu",
+        &format!(
+            "the {model} is summed exactly in closed form ({order} inf), which runs on the CPU in f64 only: use {backend} cpu or auto, or a finite {order} on the GPU"
+        ),
+    ))
+}
+
 impl Model {
     /// `plate` or `ring`.
     pub fn name(&self) -> &'static str {
@@ -155,6 +174,14 @@ impl Model {
             Model::Plate(p) => p.m_max == Order::Exact,
             Model::Ring(r) => r.n_max == Order::Exact,
         }
+    }
+
+    /// [`refuse_gpu_for_exact`] of this model.
+    pub fn check_backend(&self, gpu_requested: bool, spell: Spell) -> Result<()> {
+        if self.is_exact() {
+            refuse_gpu_for_exact(self.name(), gpu_requested, spell)?;
+        }
+        Ok(())
     }
 
     /// Terms of the modal set (`None` when exact).

@@ -96,6 +96,81 @@ impl Study {
             .map(|(y, &w)| y + Complex64::new(0.0, w) * tail)
             .collect()
     }
+
+    /// Every truncation's mobility, `[i * ns.len() + j]`.
+    pub fn table(&self) -> Vec<&[Complex64]> {
+        let nj = self.grid.ns.len();
+        (0..self.grid.ms.len() * nj)
+            .map(|k| self.get(k / nj, k % nj))
+            .collect()
+    }
+
+    /// The exact reference of this study and its target, dB
+    /// ([`reference_for_table`] of [`Study::table`]).
+    pub fn reference(
+        &self,
+        p: &PlateParams,
+        basis: Basis,
+        drive: PlatePoint,
+        resp: PlatePoint,
+        freqs_hz: &[f64],
+        omegas: &[f64],
+    ) -> Result<(ExactReference, f64)> {
+        reference_for_table(
+            p,
+            basis,
+            drive,
+            resp,
+            freqs_hz,
+            omegas,
+            self.grid.largest().n_max,
+            &self.table(),
+        )
+    }
+
+    /// The error table: every truncation's level error against `exact`,
+    /// plain and with the static residual
+    /// ([`Study::residual_corrected`]), `[i * ns.len() + j]`.
+    pub fn errors(&self, exact: &ExactReference, freqs_hz: &[f64], omegas: &[f64]) -> Vec<CellError> {
+        let nj = self.grid.ns.len();
+        (0..self.grid.ms.len() * nj)
+            .map(|k| {
+                let (i, j) = (k / nj, k % nj);
+                CellError {
+                    plain: db_error(freqs_hz, self.get(i, j), &exact.y),
+                    residual: db_error(
+                        freqs_hz,
+                        &self.residual_corrected(i, j, exact.statics, omegas),
+                        &exact.y,
+                    ),
+                }
+            })
+            .collect()
+    }
+}
+
+/// One truncation's row of the error table.
+#[derive(Debug, Clone)]
+pub struct CellError {
+    /// The truncated sum against the reference.
+    pub plain: DbError,
+    /// The truncated sum plus the static residual against the reference.
+    pub residual: DbError,
+}
+
+/// Refuses a study whose modal set, sums and mobilities would not fit the
+/// memory budget, before anything is allocated: `grid`'s largest
+/// truncation over `bins` bins. `orders` names the options that set the
+/// grid, `bins_hint` the one that sets the bins, as the user writes them.
+pub fn check_budget(grid: &Grid, bins: usize, orders: &str, bins_hint: &str) -> Result<()> {
+    let big = grid.largest();
+    crate::budget::check_plate_set(big, orders)?;
+    let (ni, nj) = (grid.ms.len() as u128, grid.ns.len() as u128);
+    crate::budget::check(
+        "the truncation study's sums and mobilities",
+        (big.n_max as u128 * ni + ni * nj).checked_mul(bins as u128 * 16),
+        &format!("{orders} or {bins_hint}"),
+    )
 }
 
 /// Every truncation's `Σ_{n ≤ N_j} Σ_{m ≤ M_i}` of one bin's group sums

@@ -203,7 +203,7 @@ static GPU_SLOTS: [Slot; 4] = [
 fn open_gpu(hardware_only: bool, precision: Precision) -> Result<GpuBackend, LibGpuError> {
     let opts = Options {
         precision,
-        host_budget_bytes: Some(tiresweep::io::budget::memory_limit_bytes()),
+        host_budget_bytes: Some(tiresweep::budget::memory_limit_bytes()),
         ..Options::default()
     };
     match GpuBackend::open(
@@ -311,17 +311,7 @@ fn check_freqs(name: &str, freqs: &[f64]) -> PyResult<()> {
 }
 
 fn check_bytes(what: &str, needed: Option<u128>, hint: &str) -> PyResult<()> {
-    let limit = tiresweep::io::budget::memory_limit_bytes();
-    let needed = needed.unwrap_or(u128::MAX);
-    if needed > limit {
-        return Err(lib_err(Error::TooLarge {
-            what: what.into(),
-            needed_bytes: needed,
-            limit_bytes: limit,
-            hint: hint.into(),
-        }));
-    }
-    Ok(())
+    tiresweep::budget::check(what, needed, hint).map_err(lib_err)
 }
 
 fn omegas_of(freqs: &[f64]) -> Vec<f64> {
@@ -574,23 +564,23 @@ fn model_of(c: &Config, kind: Kind) -> Model {
     }
 }
 
+/// A parameter of the library as its keyword (see
+/// [`tiresweep::error::Spell`]).
+fn spell(param: &str) -> String {
+    match param {
+        "plate_m_max" => "m_max".into(),
+        "plate_n_max" | "ring_n_max" => "n_max".into(),
+        "y" => "y_m".into(),
+        other => other.into(),
+    }
+}
+
 /// The exact sums run on the CPU in f64 only: `backend="gpu"` with one is
 /// refused rather than ignored.
 fn refuse_gpu_for_exact(model: &Model, engine: Engine) -> PyResult<()> {
-    if model.is_exact() && engine.choice == Choice::Gpu {
-        let (what, arg) = match model {
-            Model::Plate(_) => ("plate", "m_max"),
-            Model::Ring(_) => ("ring", "n_max"),
-        };
-        return Err(invalid(
-            "backend",
-            "\"gpu\"",
-            &format!(
-                "the {what} is summed exactly in closed form ({arg} = inf), which runs on the CPU in f64 only: use backend \"cpu\" or \"auto\", or a finite {arg} on the GPU"
-            ),
-        ));
-    }
-    Ok(())
+    model
+        .check_backend(engine.choice == Choice::Gpu, &spell)
+        .map_err(lib_err)
 }
 
 /// `Y(ω)` of a problem, piece by piece (a cancellation point between
@@ -784,7 +774,7 @@ impl PyConfig {
         refuse_gpu_for_exact(&m, engine)?;
         let omegas = omegas_of(&freqs);
         let y = run_detached(py, |cancel| {
-            let problem = Problem::new(m, tiresweep::io::budget::memory_limit_bytes())?;
+            let problem = Problem::new(m, tiresweep::budget::memory_limit_bytes())?;
             if problem.set.is_none() {
                 return evaluate_problem(&problem, &mut CpuBackend, &omegas, cancel);
             }
@@ -820,7 +810,7 @@ impl PyConfig {
         let problem = run_detached(py, |_| {
             Ok(Problem::new(
                 m,
-                tiresweep::io::budget::memory_limit_bytes(),
+                tiresweep::budget::memory_limit_bytes(),
             )?)
         })?;
         let set = problem.set.expect("finite truncation");
@@ -911,65 +901,20 @@ impl PyConfig {
             (freqs.len() as u128).checked_mul(nx as u128 * 32),
             "the length of freq_hz or nx",
         )?;
-        let m = model_of(&c, kind);
-        refuse_gpu_for_exact(&m, engine)?;
-        m.check_budget(tiresweep::io::budget::memory_limit_bytes())
-            .map_err(lib_err)?;
-        let line_model = match kind {
-            Kind::Plate => {
-                let (drive, _) = c.plate_points();
-                let y = y_m.unwrap_or(0.5 * c.plate.ly_m);
-                if !(y.is_finite() && (0.0..=c.plate.ly_m).contains(&y)) {
-                    return Err(invalid(
-                        "y_m",
-                        y,
-                        &format!(
-                            "the line must lie on the plate, 0 <= y <= l_y = {} m",
-                            c.plate.ly_m
-                        ),
-                    ));
-                }
-                match c.truncation.plate_m_max {
-                    Order::Exact => LineModel::ExactPlate {
-                        params: c.plate,
-                        n_max: c.truncation.plate_n_max,
-                        basis: c.truncation.basis,
-                        drive,
-                        y_m: y,
-                    },
-                    Order::Finite(_) => LineModel::Series(map::plate_series(
-                        &c.plate,
-                        c.plate_truncation_or(0),
-                        c.truncation.basis,
-                        drive,
-                        y,
-                    )),
-                }
-            }
-            Kind::Ring => {
-                if y_m.is_some() {
-                    return Err(invalid(
-                        "y_m",
-                        y_m.unwrap_or_default(),
-                        "places a plate line across the tread; the ring has no transverse position",
-                    ));
-                }
-                let drive_rad = c.ring_points().drive_rad;
-                match c.truncation.ring_n_max {
-                    Order::Exact => LineModel::ExactRing {
-                        params: c.ring,
-                        form: c.truncation.pressure,
-                        drive_rad,
-                    },
-                    Order::Finite(n) => LineModel::Series(map::ring_series(
-                        &c.ring,
-                        c.truncation.pressure,
-                        n,
-                        drive_rad,
-                    )),
-                }
-            }
+        let line_kind = match kind {
+            Kind::Plate => map::LineKind::Plate,
+            Kind::Ring => map::LineKind::Ring,
         };
+        let line_model = map::line_model(
+            &c,
+            line_kind,
+            y_m,
+            engine.choice == Choice::Gpu,
+            true,
+            &spell,
+        )
+        .map_err(lib_err)?
+        .expect("built");
         let omegas = omegas_of(&freqs);
         let name = if kind == Kind::Plate { "plate" } else { "ring" };
         let (lines, ks) = run_detached(py, |cancel| {
@@ -1070,7 +1015,7 @@ impl PyConfig {
         let synth = LineSynth::new(nx).map_err(lib_err)?;
         let m = model_of(&c, Kind::Plate);
         refuse_gpu_for_exact(&m, engine)?;
-        m.check_budget(tiresweep::io::budget::memory_limit_bytes())
+        m.check_budget(tiresweep::budget::memory_limit_bytes())
             .map_err(lib_err)?;
         let t = c.plate_truncation_or(0);
         check_bytes(
@@ -1175,26 +1120,13 @@ impl PyConfig {
         let grid = Grid::new(ms, ns).map_err(lib_err)?;
         let big = grid.largest();
         let (ni, nj) = (grid.ms.len(), grid.ns.len());
-        check_bytes(
-            &format!(
-                "plate modal set with (m_max, n_max) = ({}, {})",
-                big.m_max, big.n_max
-            ),
-            big.n_pairs()
-                .map(|n| n as u128 * ModalSet::BYTES_PER_MODE as u128),
-            "m or n",
-        )?;
-        check_bytes(
-            "the truncation study's sums and mobilities",
-            (big.n_max as u128 * ni as u128 + (ni * nj) as u128)
-                .checked_mul(freqs.len() as u128 * 16),
-            "m, n or the length of freq_hz",
-        )?;
+        truncation::check_budget(&grid, freqs.len(), "m or n", "the length of freq_hz")
+            .map_err(lib_err)?;
         let omegas = omegas_of(&freqs);
         let (drive, resp) = c.plate_points();
         let basis = c.truncation.basis;
         let bins = freqs.len();
-        let (y, statics, exact) = run_detached(py, |cancel| {
+        let (study, exact, target) = run_detached(py, |cancel| {
             let (y, statics) = with_backend(engine, |b| {
                 let chunk = piece_bins(big.n_pairs().unwrap_or(1));
                 let mut y = vec![C::new(0.0, 0.0); ni * nj * bins];
@@ -1214,50 +1146,25 @@ impl PyConfig {
                 Ok((y, statics))
             })?;
             cancel.check()?;
-            let get = |i: usize, j: usize| &y[(i * nj + j) * bins..(i * nj + j + 1) * bins];
-            let table: Vec<&[C]> = (0..ni)
-                .flat_map(|i| (0..nj).map(move |j| (i, j)))
-                .map(|(i, j)| get(i, j))
-                .collect();
-            let (exact, _) = truncation::reference_for_table(
-                &c.plate, basis, drive, resp, &freqs, &omegas, big.n_max, &table,
-            )?;
-            Ok((y, statics, exact))
+            let study = truncation::Study {
+                grid: grid.clone(),
+                bins,
+                y,
+                statics,
+            };
+            let (exact, target) = study.reference(&c.plate, basis, drive, resp, &freqs, &omegas)?;
+            Ok((study, exact, target))
         })?;
-        let get = |i: usize, j: usize| &y[(i * nj + j) * bins..(i * nj + j + 1) * bins];
-        let target = {
-            (0..ni)
-                .flat_map(|i| (0..nj).map(move |j| (i, j)))
-                .map(|(i, j)| truncation::db_error(&freqs, get(i, j), &exact.y).rms_db)
-                .fold(f64::INFINITY, f64::min)
-                * 0.01
-        };
         let n_oct = OCTAVES_HZ.len();
-        let (mut max_db, mut rms_db) = (vec![0.0; ni * nj], vec![0.0; ni * nj]);
-        let (mut max_res, mut rms_res) = (vec![0.0; ni * nj], vec![0.0; ni * nj]);
-        let mut octave = vec![0.0; ni * nj * n_oct];
-        let study = truncation::Study {
-            grid: grid.clone(),
-            bins,
-            y: y.clone(),
-            statics: statics.clone(),
-        };
-        for i in 0..ni {
-            for j in 0..nj {
-                let k = i * nj + j;
-                let e = truncation::db_error(&freqs, get(i, j), &exact.y);
-                max_db[k] = e.max_db;
-                rms_db[k] = e.rms_db;
-                octave[k * n_oct..(k + 1) * n_oct].copy_from_slice(&e.octave_rms_db);
-                let r = truncation::db_error(
-                    &freqs,
-                    &study.residual_corrected(i, j, exact.statics, &omegas),
-                    &exact.y,
-                );
-                max_res[k] = r.max_db;
-                rms_res[k] = r.rms_db;
-            }
-        }
+        let errors = study.errors(&exact, &freqs, &omegas);
+        let column = |f: &dyn Fn(&truncation::CellError) -> f64| errors.iter().map(f).collect::<Vec<f64>>();
+        let octave: Vec<f64> = errors
+            .iter()
+            .flat_map(|e| e.plain.octave_rms_db.iter().copied())
+            .collect();
+        let (max_db, rms_db) = (column(&|e| e.plain.max_db), column(&|e| e.plain.rms_db));
+        let (max_res, rms_res) = (column(&|e| e.residual.max_db), column(&|e| e.residual.rms_db));
+        let truncation::Study { y, statics, .. } = study;
         let d = PyDict::new(py);
         let a2 = |v: Vec<f64>| Array2::from_shape_vec((ni, nj), v).expect("shape");
         d.set_item(
@@ -1409,26 +1316,14 @@ impl PyConfig {
                         "holds no frequency bin",
                     ));
                 }
-                let band_hz = match (fmin, fmax) {
-                    (None, None) => None,
-                    (lo, hi) => Some((
-                        lo.unwrap_or_else(|| {
-                            frf.freqs_hz
-                                .iter()
-                                .copied()
-                                .find(|f| *f > 0.0)
-                                .unwrap_or(f64::MIN_POSITIVE)
-                        }),
-                        hi.unwrap_or_else(|| frf.freqs_hz.last().copied().unwrap_or(f64::INFINITY)),
-                    )),
-                };
-                Ok(FrfTarget {
-                    freqs_hz: frf.freqs_hz,
-                    mobility: frf.mobility,
-                    keep: None,
-                    band_hz,
-                    source: format!("{path} ({})", frf.source),
-                })
+                Ok(FrfTarget::new(
+                    frf.freqs_hz,
+                    frf.mobility,
+                    None,
+                    fmin,
+                    fmax,
+                    format!("{path} ({})", frf.source),
+                ))
             })
             .transpose()?;
         let mut spec = FitSpec::new(model_of(&c, kind), modal, frf);
@@ -1855,7 +1750,7 @@ fn _bench_native(
         .map(|i| 2000.0 * i as f64 / (n_bins.max(2) - 1) as f64)
         .collect();
     let omegas = omegas_of(&freqs);
-    let budget = tiresweep::io::budget::memory_limit_bytes();
+    let budget = tiresweep::budget::memory_limit_bytes();
     py.detach(|| {
         let built = Problem::new(model, budget)?;
         (0..reps)

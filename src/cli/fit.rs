@@ -207,26 +207,14 @@ fn load_frf(a: &FitArgs) -> Result<Option<FrfTarget>> {
     };
     let keep = a.frf.keep(&frf);
     let path = a.frf.measured_frf.clone().unwrap_or_default();
-    let band_hz = match (a.fmin, a.fmax) {
-        (None, None) => None,
-        (lo, hi) => Some((
-            lo.unwrap_or_else(|| {
-                frf.freqs_hz
-                    .iter()
-                    .copied()
-                    .find(|f| *f > 0.0)
-                    .unwrap_or(f64::MIN_POSITIVE)
-            }),
-            hi.unwrap_or_else(|| frf.freqs_hz.last().copied().unwrap_or(f64::INFINITY)),
-        )),
-    };
-    Ok(Some(FrfTarget {
-        freqs_hz: frf.freqs_hz,
-        mobility: frf.mobility,
+    Ok(Some(FrfTarget::new(
+        frf.freqs_hz,
+        frf.mobility,
         keep,
-        band_hz,
-        source: format!("{path} ({})", frf.source),
-    }))
+        a.fmin,
+        a.fmax,
+        format!("{path} ({})", frf.source),
+    )))
 }
 
 /// The free keys of one model from `--free`, or `None` for the default.

@@ -9,7 +9,7 @@ use super::{
 use crate::error;
 use crate::io::npy::{write_vec, NpyOut};
 use crate::io::Staged;
-use crate::map::{self, LineModel, LineSynth};
+use crate::map::{self, line_model, LineKind, LineModel, LineSynth};
 use crate::modal::level_db;
 use crate::plot::{self, Decimated};
 use crate::problem::Order;
@@ -134,43 +134,14 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
         "--nx",
     )?;
     let f_top = c.sweep.fmax_hz;
+    let gpu = plan.backend.choice == super::BackendChoice::Gpu;
     match a.model {
         MapModel::Plate => {
+            let Some(model) = line_model(c, LineKind::Plate, a.y, gpu, !dry, &super::spell)? else {
+                return Ok(None);
+            };
             let (drive, _) = c.plate_points();
             let y = a.y.unwrap_or(0.5 * c.plate.ly_m);
-            if !(y.is_finite() && (0.0..=c.plate.ly_m).contains(&y)) {
-                bail!(error::invalid(
-                    "y",
-                    y,
-                    &format!(
-                        "the line must lie on the plate, 0 <= y <= l_y = {} m",
-                        c.plate.ly_m
-                    ),
-                ));
-            }
-            let model = match c.truncation.plate_m_max {
-                Order::Exact => {
-                    super::refuse_gpu_for_exact(plan, "plate")?;
-                    if dry {
-                        return Ok(None);
-                    }
-                    LineModel::ExactPlate {
-                        params: c.plate,
-                        n_max: c.truncation.plate_n_max,
-                        basis: c.truncation.basis,
-                        drive,
-                        y_m: y,
-                    }
-                }
-                Order::Finite(_) => {
-                    let t = c.plate_truncation_or(0);
-                    super::check_plate_memory(t, "--m-max or --n-max")?;
-                    if dry {
-                        return Ok(None);
-                    }
-                    LineModel::Series(map::plate_series(&c.plate, t, c.truncation.basis, drive, y))
-                }
-            };
             let p = &c.plate;
             let w_top = 2.0 * PI * f_top;
             let k_free = crate::model::plate::free_wavenumber(p, 1, w_top).unwrap_or(0.0);
@@ -219,32 +190,11 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
             if a.y.is_some() {
                 bail!("--y places a plate line across the tread; the ring has no transverse position (drop --y or use --model plate)");
             }
+            let Some(model) = line_model(c, LineKind::Ring, None, gpu, !dry, &super::spell)? else {
+                return Ok(None);
+            };
             let drive_rad = c.ring_points().drive_rad;
             let form = c.truncation.pressure;
-            let model = match c.truncation.ring_n_max {
-                Order::Exact => {
-                    super::refuse_gpu_for_exact(plan, "ring")?;
-                    if dry {
-                        return Ok(None);
-                    }
-                    LineModel::ExactRing {
-                        params: c.ring,
-                        form,
-                        drive_rad,
-                    }
-                }
-                Order::Finite(n_max) => {
-                    check_memory(
-                        "ring modal set",
-                        (n_max as u128 + 1).checked_mul(64),
-                        "--ring-n-max",
-                    )?;
-                    if dry {
-                        return Ok(None);
-                    }
-                    LineModel::Series(map::ring_series(&c.ring, form, n_max, drive_rad))
-                }
-            };
             // Orders up to the last flexural mode below fmax, and three more.
             let n_top = (1..100_000)
                 .take_while(|&n| {

@@ -253,18 +253,7 @@ fn model_mode(model: &Model, m: &MeasuredMode) -> Result<(f64, f64)> {
                     );
                 }
             }
-            let [lower, upper] = ring::eigenpairs(&r.params, r.form, m.circ_order);
-            // The radial mode of order n: the flexural branch for n ≥ 1, the
-            // breathing mode at n = 0.
-            let mode = if m.circ_order == 0 {
-                if lower.branch == ring::Branch::Breathing {
-                    lower
-                } else {
-                    upper
-                }
-            } else {
-                lower
-            };
+            let mode = ring::radial_mode(&r.params, r.form, m.circ_order);
             Ok(freq_and_loss(mode.eigenvalue))
         }
         Model::Plate(p) => {

@@ -462,52 +462,40 @@ pub fn load_config(path: &Path) -> Result<Config> {
 }
 
 /// Bytes this machine lets one allocation plan take: the one budget of
-/// [`crate::io::budget`] (half the smallest of the available memory, the
+/// [`crate::budget`] (half the smallest of the available memory, the
 /// address-space limit's and the cgroup's headroom).
 pub fn memory_limit_bytes() -> u128 {
-    crate::io::budget::memory_limit_bytes()
+    crate::budget::memory_limit_bytes()
 }
 
 /// Refuses a plan whose allocation exceeds [`memory_limit_bytes`].
 pub fn check_memory(what: &str, needed_bytes: Option<u128>, hint: &str) -> Result<()> {
-    let limit = memory_limit_bytes();
-    let needed = needed_bytes.unwrap_or(u128::MAX);
-    if needed > limit {
-        return Err(Error::TooLarge {
-            what: what.into(),
-            needed_bytes: needed,
-            limit_bytes: limit,
-            hint: hint.into(),
-        }
-        .into());
-    }
-    Ok(())
+    Ok(crate::budget::check(what, needed_bytes, hint)?)
 }
 
 /// Refuses a plate truncation whose modal set would not fit in memory;
 /// `hint` names the options to reduce.
 pub fn check_plate_memory(t: crate::model::plate::Truncation, hint: &str) -> Result<()> {
-    check_memory(
-        &format!(
-            "plate modal set with (m_max, n_max) = ({}, {})",
-            t.m_max, t.n_max
-        ),
-        t.n_pairs()
-            .map(|n| n as u128 * crate::modal::ModalSet::BYTES_PER_MODE as u128),
-        hint,
-    )
+    Ok(crate::budget::check_plate_set(t, hint)?)
+}
+
+/// A parameter of the library as its flag (see [`crate::error::Spell`]).
+pub fn spell(param: &str) -> String {
+    match param {
+        "plate_m_max" => "--m-max".into(),
+        "plate_n_max" => "--n-max".into(),
+        other => format!("--{}", other.replace('_', "-")),
+    }
 }
 
 /// The exact sums run on the CPU in f64 only: an explicit `--backend gpu`
 /// with one is refused rather than silently ignored.
 pub fn refuse_gpu_for_exact(plan: &Plan, model: &str) -> Result<()> {
-    if plan.backend.choice == BackendChoice::Gpu {
-        anyhow::bail!(
-            "the {model} is summed exactly in closed form (`{} inf`), which runs on the CPU in f64 only: use --backend cpu or auto, or a finite truncation on the GPU",
-            if model == "plate" { "--m-max" } else { "--ring-n-max" }
-        );
-    }
-    Ok(())
+    Ok(crate::problem::refuse_gpu_for_exact(
+        model,
+        plan.backend.choice == BackendChoice::Gpu,
+        &spell,
+    )?)
 }
 
 /// A library error about a model's size, with the flags that set it.

@@ -1,14 +1,13 @@
 //! `tiresweep truncation`: the plate's mobility for a grid of truncations
 //! (M, N) in one pass over the modes, and its error against the largest.
 
-use super::{check_memory, progress_bar, PointSweepArgs};
+use super::{progress_bar, PointSweepArgs};
 use crate::error;
 use crate::io::{csv, Staged};
 use crate::plot;
-use crate::truncation::{self, Grid, OCTAVES_HZ};
+use crate::truncation::{self, CellError, Grid, OCTAVES_HZ};
 use anyhow::Result;
 use clap::Args;
-use num_complex::Complex64;
 use std::fmt::Write as _;
 
 /// A list `a,b,c` or a logarithmic grid `START:STOP:COUNT`.
@@ -87,14 +86,8 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
     let c = &plan.config;
     let grid = Grid::new(parse_orders("m", &a.m)?, parse_orders("n", &a.n)?)?;
     let big = grid.largest();
-    super::check_plate_memory(big, "--m or --n")?;
     let n_trunc = (grid.ms.len() * grid.ns.len()) as u128;
-    let bins = c.sweep.bins as u128;
-    check_memory(
-        "the truncation study's sums and mobilities",
-        (big.n_max as u128 * grid.ms.len() as u128 + n_trunc).checked_mul(bins * 16),
-        "--m, --n or --bins",
-    )?;
+    truncation::check_budget(&grid, c.sweep.bins, "--m or --n", "--bins")?;
     if dry {
         return Ok(());
     }
@@ -133,19 +126,13 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
     // until its own estimated error is below 1 % of the smallest plain error
     // in the table.
     let t1 = std::time::Instant::now();
-    let table: Vec<&[Complex64]> = (0..ni)
-        .flat_map(|i| (0..nj).map(move |j| (i, j)))
-        .map(|(i, j)| study.get(i, j))
-        .collect();
-    let (exact, target) = truncation::reference_for_table(
+    let (exact, target) = study.reference(
         &c.plate,
         c.truncation.basis,
         drive,
         resp,
         &freqs,
         &omegas,
-        big.n_max,
-        &table,
     )?;
     if !plan.quiet {
         eprintln!(
@@ -156,7 +143,6 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
             target
         );
     }
-    let reference = exact.y.clone();
     let meta = vec![
         ("tiresweep".to_string(), format!("{} truncation", env!("CARGO_PKG_VERSION"))),
         ("quantity".to_string(), "level error of the truncated plate mobility against the exact answer (closed-form sum over every circumferential order m)".to_string()),
@@ -177,9 +163,10 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
     text.push_str(",max_db_err_residual,rms_db_err_residual\n");
     let mut rms = vec![vec![f64::NAN; ni]; nj];
     let mut rms_res = vec![vec![f64::NAN; ni]; nj];
+    let errors = study.errors(&exact, &freqs, &omegas);
     for (i, &m) in grid.ms.iter().enumerate() {
         for (j, &n) in grid.ns.iter().enumerate() {
-            let e = truncation::db_error(&freqs, study.get(i, j), &reference);
+            let CellError { plain: e, residual: r } = &errors[i * nj + j];
             rms[j][i] = e.rms_db;
             let _ = write!(
                 text,
@@ -197,11 +184,6 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
                     text.push(',');
                 }
             }
-            let r = truncation::db_error(
-                &freqs,
-                &study.residual_corrected(i, j, exact.statics, &omegas),
-                &reference,
-            );
             rms_res[j][i] = r.rms_db;
             let _ = writeln!(text, ",{},{}", r.max_db, r.rms_db);
         }

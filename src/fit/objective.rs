@@ -75,6 +75,41 @@ pub struct FrfTarget {
     pub source: String,
 }
 
+impl FrfTarget {
+    /// A measured FRF as a target, fitted over `fmin_hz..=fmax_hz`: with
+    /// neither given every bin above 0 Hz; with one, the other is the
+    /// measurement's first bin above 0 Hz or its last bin.
+    pub fn new(
+        freqs_hz: Vec<f64>,
+        mobility: Vec<C>,
+        keep: Option<Vec<bool>>,
+        fmin_hz: Option<f64>,
+        fmax_hz: Option<f64>,
+        source: String,
+    ) -> Self {
+        let band_hz = match (fmin_hz, fmax_hz) {
+            (None, None) => None,
+            (lo, hi) => Some((
+                lo.unwrap_or_else(|| {
+                    freqs_hz
+                        .iter()
+                        .copied()
+                        .find(|f| *f > 0.0)
+                        .unwrap_or(f64::MIN_POSITIVE)
+                }),
+                hi.unwrap_or_else(|| freqs_hz.last().copied().unwrap_or(f64::INFINITY)),
+            )),
+        };
+        FrfTarget {
+            freqs_hz,
+            mobility,
+            keep,
+            band_hz,
+            source,
+        }
+    }
+}
+
 /// The residual scales, and whether they are the measurement's known noise.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Noise {
@@ -712,16 +747,7 @@ fn frf_part(t: &FrfTarget, weight: f64, sigma: f64) -> Result<FrfPart> {
 pub fn mode_of(model: &Model, m: &MeasuredMode) -> (C, Option<[C; 2]>) {
     match model {
         Model::Ring(r) => {
-            let pair = ring::eigenpairs(&r.params, r.form, m.circ_order);
-            // The radial mode of order n: the flexural branch for n ≥ 1, the
-            // breathing mode at n = 0.
-            let mode = if m.circ_order == 0 {
-                pair.into_iter()
-                    .find(|p| p.branch == ring::Branch::Breathing)
-                    .unwrap_or(pair[1])
-            } else {
-                pair[0]
-            };
+            let mode = ring::radial_mode(&r.params, r.form, m.circ_order);
             (mode.eigenvalue, Some(mode.vector))
         }
         Model::Plate(p) => (p.params.eigenvalue(m.circ_order, m.trans_order), None),

@@ -4,7 +4,6 @@
 //! **Invariant:** a command either writes every one of its files or none;
 //! a half-written file never carries the final name.
 
-pub mod budget;
 pub mod csv;
 pub mod measured;
 pub mod npy;

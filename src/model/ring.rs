@@ -282,6 +282,17 @@ pub fn eigenpairs(p: &RingParams, form: PressureForm, n: usize) -> [RingMode; 2]
     ]
 }
 
+/// The radial mode of order n, the one a measured mode of order n means:
+/// the flexural branch for n ≥ 1, the breathing mode at n = 0.
+pub fn radial_mode(p: &RingParams, form: PressureForm, n: usize) -> RingMode {
+    let [lower, upper] = eigenpairs(p, form, n);
+    if n == 0 && lower.branch != Branch::Breathing {
+        upper
+    } else {
+        lower
+    }
+}
+
 /// Wavenumbers checked for stability when the sum runs over every n: past
 /// them the bending term `D n⁴ / a⁴` outgrows any pressure term.
 pub const STABILITY_ORDERS: usize = 1000;

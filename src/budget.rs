@@ -81,6 +81,37 @@ pub fn memory_limit_bytes() -> u128 {
     Sources::read().budget_bytes()
 }
 
+/// Refuses an allocation of `needed_bytes` (`None`: beyond counting) above
+/// [`memory_limit_bytes`], before anything is allocated: `what` says what
+/// it is, `hint` which parameters to reduce, spelled as the caller's user
+/// writes them.
+pub fn check(what: &str, needed_bytes: Option<u128>, hint: &str) -> crate::error::Result<()> {
+    let limit = memory_limit_bytes();
+    let needed = needed_bytes.unwrap_or(u128::MAX);
+    if needed > limit {
+        return Err(crate::error::Error::TooLarge {
+            what: what.into(),
+            needed_bytes: needed,
+            limit_bytes: limit,
+            hint: hint.into(),
+        });
+    }
+    Ok(())
+}
+
+/// [`check`] of a plate modal set of truncation `t`.
+pub fn check_plate_set(t: crate::model::plate::Truncation, hint: &str) -> crate::error::Result<()> {
+    check(
+        &format!(
+            "plate modal set with (m_max, n_max) = ({}, {})",
+            t.m_max, t.n_max
+        ),
+        t.n_pairs()
+            .map(|n| n as u128 * crate::modal::ModalSet::BYTES_PER_MODE as u128),
+        hint,
+    )
+}
+
 /// A `NAME:  N kB` field of `/proc/meminfo` or `/proc/self/status`, bytes.
 pub fn kib_field(text: &str, name: &str) -> Option<u128> {
     text.lines()
