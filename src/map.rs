@@ -25,14 +25,14 @@
 //! The naive point-by-point evaluation ([`naive_point`]) is kept as the
 //! oracle.
 
-use crate::error::{self, Result, Spell};
 use crate::budget;
-use crate::params::Config;
-use crate::problem::Order;
+use crate::error::{self, Result, Spell};
 use crate::modal::ModalSet;
 use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{self, PressureForm, RingParams};
 use crate::model::{cos_pi, exact, sin_pi};
+use crate::params::Config;
+use crate::problem::Order;
 use crate::sweep::Backend;
 use num_complex::Complex64;
 use rayon::prelude::*;

@@ -148,7 +148,11 @@ pub fn refuse_gpu_for_exact(model: &str, gpu_requested: bool, spell: Spell) -> R
     if !gpu_requested {
         return Ok(());
     }
-    let order = spell(if model == "plate" { "plate_m_max" } else { "ring_n_max" });
+    let order = spell(if model == "plate" {
+        "plate_m_max"
+    } else {
+        "ring_n_max"
+    });
     let backend = spell("backend");
     Err(error::invalid(
         &backend,

@@ -131,7 +131,12 @@ impl Study {
     /// The error table: every truncation's level error against `exact`,
     /// plain and with the static residual
     /// ([`Study::residual_corrected`]), `[i * ns.len() + j]`.
-    pub fn errors(&self, exact: &ExactReference, freqs_hz: &[f64], omegas: &[f64]) -> Vec<CellError> {
+    pub fn errors(
+        &self,
+        exact: &ExactReference,
+        freqs_hz: &[f64],
+        omegas: &[f64],
+    ) -> Vec<CellError> {
         let nj = self.grid.ns.len();
         (0..self.grid.ms.len() * nj)
             .map(|k| {

@@ -808,10 +808,7 @@ impl PyConfig {
             ));
         }
         let problem = run_detached(py, |_| {
-            Ok(Problem::new(
-                m,
-                tiresweep::budget::memory_limit_bytes(),
-            )?)
+            Ok(Problem::new(m, tiresweep::budget::memory_limit_bytes())?)
         })?;
         let set = problem.set.expect("finite truncation");
         let poles: Vec<C> = (0..set.len()).map(|r| set.pole(r)).collect();
@@ -1157,13 +1154,17 @@ impl PyConfig {
         })?;
         let n_oct = OCTAVES_HZ.len();
         let errors = study.errors(&exact, &freqs, &omegas);
-        let column = |f: &dyn Fn(&truncation::CellError) -> f64| errors.iter().map(f).collect::<Vec<f64>>();
+        let column =
+            |f: &dyn Fn(&truncation::CellError) -> f64| errors.iter().map(f).collect::<Vec<f64>>();
         let octave: Vec<f64> = errors
             .iter()
             .flat_map(|e| e.plain.octave_rms_db.iter().copied())
             .collect();
         let (max_db, rms_db) = (column(&|e| e.plain.max_db), column(&|e| e.plain.rms_db));
-        let (max_res, rms_res) = (column(&|e| e.residual.max_db), column(&|e| e.residual.rms_db));
+        let (max_res, rms_res) = (
+            column(&|e| e.residual.max_db),
+            column(&|e| e.residual.rms_db),
+        );
         let truncation::Study { y, statics, .. } = study;
         let d = PyDict::new(py);
         let a2 = |v: Vec<f64>| Array2::from_shape_vec((ni, nj), v).expect("shape");

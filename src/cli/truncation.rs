@@ -126,14 +126,8 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
     // until its own estimated error is below 1 % of the smallest plain error
     // in the table.
     let t1 = std::time::Instant::now();
-    let (exact, target) = study.reference(
-        &c.plate,
-        c.truncation.basis,
-        drive,
-        resp,
-        &freqs,
-        &omegas,
-    )?;
+    let (exact, target) =
+        study.reference(&c.plate, c.truncation.basis, drive, resp, &freqs, &omegas)?;
     if !plan.quiet {
         eprintln!(
             "exact reference (every m, n = 1..{}) in {:.3} s: estimated rms error {:.2e} dB, target {:.2e} dB (1 % of the smallest plain error)",
@@ -166,7 +160,10 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
     let errors = study.errors(&exact, &freqs, &omegas);
     for (i, &m) in grid.ms.iter().enumerate() {
         for (j, &n) in grid.ns.iter().enumerate() {
-            let CellError { plain: e, residual: r } = &errors[i * nj + j];
+            let CellError {
+                plain: e,
+                residual: r,
+            } = &errors[i * nj + j];
             rms[j][i] = e.rms_db;
             let _ = write!(
                 text,

@@ -26,7 +26,6 @@
 //! This module speaks in parameter-file keys (`ring.d_nm`, `fit.max_iter`),
 //! never in command-line flags.
 
-pub mod config;
 pub mod objective;
 pub mod profile;
 pub mod report;
@@ -35,7 +34,7 @@ pub mod space;
 pub mod stats;
 pub mod verdict;
 
-pub use config::FitConfig;
+pub use crate::params::fit::FitConfig;
 pub use objective::{mode_of, FrfTarget, ModalTarget, Noise, Objective, Weights};
 pub use profile::{Limit, Profile};
 pub use space::{default_free, Free, ParamInfo, Role, Scale};

@@ -6,6 +6,7 @@
 
 pub mod cpu;
 pub mod gpu;
+pub mod time;
 
 use crate::modal::ModalSet;
 use num_complex::Complex64;

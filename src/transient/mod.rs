@@ -46,7 +46,9 @@
 //! central differences of a history's samples. For an impulse these are
 //! delta terms at `t = 0`, reported, not sampled.
 
-pub mod cpu;
+/// The CPU time backend, [`crate::sweep::time::cpu`].
+pub use crate::sweep::time::cpu;
+pub use crate::sweep::time::{DecaySums, TimeBackend};
 pub mod force;
 
 pub use force::{Force, Record};
@@ -99,34 +101,6 @@ pub fn cutoff_words(record: &Record, force: &Force, cutoff_hz: f64, given: bool)
             error::num(cutoff_hz)
         ),
     }
-}
-
-/// Sums of decaying exponentials at lags `m Δt`:
-/// `D_q[m] = Σ_r 2 Re(a_r s_r^q e^{s_r m Δt})`.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct DecaySums {
-    /// q = 0 (displacement).
-    pub x: Vec<f64>,
-    /// q = 1 (velocity).
-    pub v: Vec<f64>,
-    /// q = 2 (acceleration).
-    pub a: Vec<f64>,
-}
-
-/// Something that sums time-domain modes over samples.
-pub trait TimeBackend {
-    /// A one-line description for metadata.
-    fn describe(&self) -> String;
-
-    /// [`DecaySums`] of `set` for `m = 0..n_samples` at step `dt_s`.
-    /// `progress` is called with the samples finished since its last call.
-    fn decay_sums(
-        &mut self,
-        set: &TimeSet,
-        dt_s: f64,
-        n_samples: usize,
-        progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<DecaySums>;
 }
 
 /// The modes of one response kept below a cut-off, and what the others do.

@@ -8,8 +8,8 @@
 //! The choice itself ([`choose`]) is a pure function of the candidates, so
 //! it is tested on made-up adapters.
 
-use super::error::GpuError;
 use super::family::Precision;
+use crate::error::GpuError;
 
 /// What an adapter offers that the engine cares about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -6,11 +6,11 @@
 
 use super::adapter::{self, AdapterRequest, Capabilities};
 use super::device::Device;
-use super::error::GpuError;
 use super::family::{Family, Precision, F32};
 use super::layout::{Params, WORKGROUP};
 use super::pack::{self, Scale};
 use super::plan::{GroupPlan, Limits, Plan};
+use crate::error::GpuError;
 use crate::error::Result;
 use crate::modal::ModalSet;
 use num_complex::Complex64;

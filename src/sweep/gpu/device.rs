@@ -5,9 +5,9 @@
 //! dispatches and calls. Knows nothing of modes or precisions.
 
 use super::adapter::{shares_host_memory, Capabilities};
-use super::error::GpuError;
 use super::layout::Params;
 use super::plan::Limits;
+use crate::error::GpuError;
 use crate::error::Result;
 use std::borrow::Cow;
 use std::collections::HashMap;

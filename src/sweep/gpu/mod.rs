@@ -18,7 +18,6 @@
 pub mod adapter;
 pub mod context;
 pub mod device;
-pub mod error;
 pub mod family;
 pub mod layout;
 pub mod pack;
@@ -26,9 +25,9 @@ pub mod plan;
 pub mod transient;
 pub mod twin;
 
+pub use crate::error::GpuError;
 pub use adapter::{AdapterRequest, Capabilities};
 pub use context::{GpuContext, Options, Timing, DEFAULT_MODES_PER_CHUNK};
-pub use error::GpuError;
 pub use family::Precision;
 
 use super::Backend;

@@ -16,8 +16,8 @@
 //! buffer on the GPU, a typed vector for the twins); unpackers read bytes
 //! at any alignment.
 
-use super::error::GpuError;
 use super::plan::Sizes;
+use crate::error::GpuError;
 use crate::error::Result;
 use crate::modal::ModalSet;
 use bytemuck::{bytes_of, pod_read_unaligned};

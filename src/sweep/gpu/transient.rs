@@ -29,13 +29,13 @@
 
 use super::adapter::{self, AdapterRequest};
 use super::device::Device;
-use super::error::GpuError;
 use super::family::Precision;
 use super::layout::{Params, WORKGROUP};
 use super::plan::{Limits, Plan, Sizes};
+use crate::error::GpuError;
 use crate::error::Result;
 use crate::model::transient::TimeSet;
-use crate::transient::{DecaySums, TimeBackend};
+use crate::sweep::time::{DecaySums, TimeBackend};
 use bytemuck::{Pod, Zeroable};
 use std::f64::consts::PI;
 use std::ops::Range;

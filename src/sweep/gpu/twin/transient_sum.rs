@@ -13,7 +13,7 @@ use crate::model::transient::TimeSet;
 use crate::sweep::gpu::layout::Params;
 use crate::sweep::gpu::plan::Limits;
 use crate::sweep::gpu::transient::{pack_modes, unpack, TimeModeF32, TimeScale, TIME_F32};
-use crate::transient::DecaySums;
+use crate::sweep::time::DecaySums;
 
 /// Modes summed plainly before joining the compensated total (`BLOCK` in
 /// the shader).

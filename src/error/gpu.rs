@@ -1,4 +1,5 @@
-//! What can go wrong on the GPU path, as values: the library wraps a
+//! What can go wrong on the GPU path, as values (here, with the other
+//! errors, so that nothing below the GPU backend imports from it): the library wraps a
 //! [`GpuError`] in [`crate::error::Error::Gpu`]. Messages name the
 //! library's parameters (`precision`) and environment variables, never
 //! command-line flags: the command line adds its own context.

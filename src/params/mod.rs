@@ -4,6 +4,9 @@
 //! This module parses and validates text; reading the file is the command
 //! line's job.
 
+pub mod catalogue;
+pub mod fit;
+
 use crate::error::{self, Result};
 use crate::grid::{FreqGrid, Spacing};
 use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
@@ -26,8 +29,8 @@ pub struct Config {
     /// Drive and response points.
     pub points: PointsConfig,
     /// `[fit]`: model updating (`[fit.bounds]`), read by `tiresweep fit`.
-    #[serde(skip_serializing_if = "crate::fit::FitConfig::is_empty")]
-    pub fit: crate::fit::FitConfig,
+    #[serde(skip_serializing_if = "fit::FitConfig::is_empty")]
+    pub fit: fit::FitConfig,
 }
 
 /// `[sweep]`: the frequency grid.

@@ -1,6 +1,9 @@
 //! Errors of the library. The command line adds file and path context with
 //! `anyhow`.
 
+mod gpu;
+
+pub use gpu::GpuError;
 use thiserror::Error;
 
 /// An error raised by the library.
@@ -30,7 +33,7 @@ pub enum Error {
     },
     /// The GPU backend failed or is missing.
     #[error("gpu: {0}")]
-    Gpu(crate::sweep::gpu::GpuError),
+    Gpu(GpuError),
     /// An input file that cannot be read or does not hold what it must.
     #[error(
         "{path}{}{}: {reason}",

@@ -1,7 +1,7 @@
 //! `[fit]` of the parameter file: bounds replacing the defaults, checked
 //! when the file is read, whatever command reads it.
 
-use super::space::{self, Free, ParamInfo, Role};
+use super::catalogue::{self, ParamInfo, Role};
 use crate::error::{self, Result};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -46,13 +46,13 @@ impl FitConfig {
 
     /// Checks every entry of `[fit.bounds]` when the file is read, whatever
     /// command reads it: a key a fit can free (of the ring or the plate),
-    /// and bounds its scale allows ([`Free::from_info`]).
+    /// and bounds its scale allows ([`ParamInfo::fit_scale`]).
     pub fn validate(&self) -> Result<()> {
         for (key, b) in &self.bounds {
             let name = format!("fit.bounds.{key}");
-            let infos: Vec<&'static ParamInfo> = space::RING
+            let infos: Vec<&'static ParamInfo> = catalogue::RING
                 .iter()
-                .chain(space::PLATE)
+                .chain(catalogue::PLATE)
                 .filter(|p| p.key == key && p.role != Role::Geometry)
                 .collect();
             if infos.is_empty() {
@@ -63,7 +63,7 @@ impl FitConfig {
                 ));
             }
             for info in infos {
-                Free::from_info(info, *b, &name)?;
+                info.fit_scale(*b, &name)?;
             }
         }
         Ok(())
