@@ -6,6 +6,7 @@ mod fit;
 mod map;
 mod measured;
 mod modes;
+pub mod reference;
 mod sweep;
 mod transient;
 mod truncation;
