@@ -36,4 +36,3 @@ pub trait TimeBackend {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<DecaySums>;
 }
-
