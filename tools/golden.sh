@@ -76,7 +76,7 @@ EOF
     run fit-frf $t fit --model ring --measured-frf "$uff" --fmin 50 --fmax 700 --starts 2 --free d_nm,eta_d --no-profile --out .
     run fit-plate $t fit --model plate --measured-frf "$plate_uff" --fmin 100 --fmax 700 --n-max 6 --starts 2 --free tx_n_m,eta_tx --out .
     # One listing, so a file that appears or goes away shows too.
-    (cd "$out" && find . -type f ! -name files.txt | LC_ALL=C sort >files.lst && mv files.lst files.txt)
+    (cd "$out" && find . -type f ! -name files.txt ! -name files.lst | LC_ALL=C sort >files.lst && mv files.lst files.txt)
 }
 
 compare() {
