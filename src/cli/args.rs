@@ -355,16 +355,9 @@ impl ModelArgs {
             (config.sweep.bins as u128).checked_mul(crate::grid::BYTES_PER_BIN),
             "--bins (sweep.bins)",
         )?;
-        crate::model::ring::check_stability(
-            &config.ring,
-            config.truncation.pressure,
-            config
-                .truncation
-                .ring_n_max
-                .finite_or(usize::MAX)
-                .min(crate::model::ring::STABILITY_ORDERS),
-        )
-        .map_err(|e| with_source(e, &params_source))?;
+        config
+            .check_ring_stability()
+            .map_err(|e| with_source(e, &params_source))?;
         Ok(Plan {
             config,
             out: self.out.clone(),

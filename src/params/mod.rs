@@ -182,6 +182,21 @@ impl Config {
         Ok(())
     }
 
+    /// The ring's stability over the orders its truncation sums (all of
+    /// them, up to [`crate::model::ring::STABILITY_ORDERS`], for `inf`):
+    /// [`crate::model::ring::check_stability`]. With [`Config::validate`],
+    /// what every caller checks before a model is built.
+    pub fn check_ring_stability(&self) -> Result<()> {
+        crate::model::ring::check_stability(
+            &self.ring,
+            self.truncation.pressure,
+            self.truncation
+                .ring_n_max
+                .finite_or(usize::MAX)
+                .min(crate::model::ring::STABILITY_ORDERS),
+        )
+    }
+
     /// The frequency grid.
     pub fn grid(&self) -> Result<FreqGrid> {
         let s = &self.sweep;
