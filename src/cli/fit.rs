@@ -548,10 +548,12 @@ fn draw(out: &mut Staged, plan: &FitPlan, results: &[FitResult]) -> Result<()> {
     let png = out.temp_path("fit-modes.png")?;
     plot::fit_modes(
         &png,
-        "Model updating: natural frequencies and loss factors",
-        &measured_label,
-        &measured,
-        &models,
+        &plot::FitModes {
+            title: "Model updating: natural frequencies and loss factors".into(),
+            measured_label,
+            measured: &measured,
+            models,
+        },
     )?;
     draw_profiles(out, results)?;
     let with_frf: Vec<&FitResult> = results.iter().filter(|r| r.frf.is_some()).collect();
@@ -582,11 +584,13 @@ fn draw(out: &mut Staged, plan: &FitPlan, results: &[FitResult]) -> Result<()> {
         let png = out.temp_path("fit-frf.png")?;
         plot::fit_frf(
             &png,
-            "Model updating: measured, start and fitted mobility",
-            &first.freqs_hz,
-            &format!("measured ({source})"),
-            &first.measured,
-            &curves,
+            &plot::FitFrf {
+                title: "Model updating: measured, start and fitted mobility".into(),
+                freqs_hz: &first.freqs_hz,
+                measured_label: format!("measured ({source})"),
+                measured: &first.measured,
+                curves,
+            },
         )?;
     }
     Ok(())
@@ -621,8 +625,10 @@ fn draw_profiles(out: &mut Staged, results: &[FitResult]) -> Result<()> {
     let png = out.temp_path("fit-profiles.png")?;
     plot::fit_profiles(
         &png,
-        "Model updating: profile of the cost (sum of squared residuals) for each free parameter, the others re-fitted",
-        &panels,
+        &plot::FitProfiles {
+            title: "Model updating: profile of the cost (sum of squared residuals) for each free parameter, the others re-fitted".into(),
+            panels,
+        },
     )
 }
 

@@ -4,7 +4,10 @@
 //! interval's ends (filled where the data set them, hollow where only a
 //! parameter bound does).
 
-use super::{canvas, draw_legend, finish, panel, style, title, Axis, Entry, Glyph, Result, Shape};
+use super::canvas::{canvas, finish, title, Canvas};
+use super::panel::{draw_legend, panel, Entry, Glyph};
+use super::{style, Axis, Shape};
+use anyhow::Result;
 use plotters::style::RGBColor;
 use std::path::Path;
 
@@ -32,20 +35,29 @@ pub struct ProfilePanel<'a> {
     pub ends: [(f64, bool); 2],
 }
 
-/// Draws [`ProfilePanel`]s four to a row under `title_text`, one legend
-/// below them all.
-pub fn fit_profiles(path: &Path, title_text: &str, panels: &[ProfilePanel]) -> Result<()> {
-    const COLS: usize = 4;
-    const LEGEND_H: u32 = 150;
-    let rows = panels.len().div_ceil(COLS).max(1);
+/// What [`fit_profiles`] draws.
+#[derive(Default)]
+pub struct FitProfiles<'a> {
+    /// Picture title.
+    pub title: String,
+    /// One panel per free parameter.
+    pub panels: Vec<ProfilePanel<'a>>,
+}
+
+/// Draws the [`ProfilePanel`]s [`style::PROFILES_COLS`] to a row under the
+/// title, one legend below them all.
+pub fn fit_profiles(path: &Path, p: &FitProfiles) -> Result<()> {
+    let cols = style::PROFILES_COLS;
+    let legend_h = style::PROFILES_LEGEND_PX;
+    let rows = p.panels.len().div_ceil(cols).max(1);
     let (w, row_h) = style::PROFILES_PX;
-    let root = canvas(path, (w, 40 + LEGEND_H + row_h * rows as u32))?;
-    let body = title(&root, title_text, style::TITLE_PX - 2)?;
+    let root = canvas(path, (w, 40 + legend_h + row_h * rows as u32))?;
+    let body = title(&root, &p.title, style::TITLE_PX - 2)?;
     let (_, h) = body.dim_in_pixel();
-    let (grid, strip) = body.split_vertically(h.saturating_sub(LEGEND_H));
-    let areas = grid.split_evenly((rows, COLS));
+    let (grid, strip) = body.split_vertically(h.saturating_sub(legend_h));
+    let areas = grid.split_evenly((rows, cols));
     let mut entries = Vec::new();
-    for (area, p) in areas.iter().zip(panels) {
+    for (area, p) in areas.iter().zip(&p.panels) {
         entries = profile_panel(area, p)?;
     }
     entries.push(Entry::new(
@@ -57,7 +69,7 @@ pub fn fit_profiles(path: &Path, title_text: &str, panels: &[ProfilePanel]) -> R
 }
 
 /// One panel; the legend entries of what it drew.
-fn profile_panel(area: &super::Canvas, p: &ProfilePanel) -> Result<Vec<Entry>> {
+fn profile_panel(area: &Canvas, p: &ProfilePanel) -> Result<Vec<Entry>> {
     let xs: Vec<f64> = p
         .points
         .iter()
