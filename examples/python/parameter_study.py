@@ -114,7 +114,9 @@ def plot(result: dict, path: Path, title: str) -> None:
 
     f = result["freq_hz"]
     fig, ax = plt.subplots(figsize=(9, 5), dpi=110)
-    for key, label, colour in (("plate_db", "plate", "C0"), ("ring_db", "ring", "C3")):
+    # The models' colours of the tool's own pictures (plot::style::PLATE and
+    # plot::style::RING), so that a model looks the same in every picture.
+    for key, label, colour in (("plate_db", "plate", "#d62728"), ("ring_db", "ring", "#1f77b4")):
         lo, med, hi = np.percentile(result[key], [5, 50, 95], axis=0)
         ax.fill_between(f, lo, hi, color=colour, alpha=0.25, lw=0, label=f"{label}, 5-95 %")
         ax.plot(f, med, color=colour, lw=1.5, label=f"{label}, median")

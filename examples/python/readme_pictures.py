@@ -30,6 +30,12 @@ import numpy as np
 import tiresweep
 
 
+# The models' colours of the tool's own pictures (plot::style::RING and
+# plot::style::PLATE), so that a model looks the same in every picture.
+RING = "#1f77b4"
+PLATE = "#d62728"
+
+
 def db(y):
     with np.errstate(divide="ignore"):
         return 20 * np.log10(np.abs(y))
@@ -43,16 +49,16 @@ def mobility(plt, out: Path, bins: int) -> None:
     inf_plate = plate.infinite_mobility(f)
     fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(9, 6.5), dpi=110,
                                  gridspec_kw={"height_ratios": [2, 1]})
-    a1.plot(f, db(y_ring), color="C3", label="ring (202 terms)")
-    a1.plot(f, db(y_plate), color="C0", label="plate (40,040 (m, n) pairs)")
+    a1.plot(f, db(y_ring), color=RING, label="ring (202 terms)")
+    a1.plot(f, db(y_plate), color=PLATE, label="plate (40,040 (m, n) pairs)")
     a1.plot(f, db(inf_plate), "k--", lw=1, label="infinite plate (T, s; undamped)")
     a1.axhline(db(plate.infinite_bending_level()), color="0.5", ls=":", label="infinite plate, pure bending")
     a1.set_ylabel("|Y| (dB re 1 m/(N s))")
     a1.set_title("Radial point mobility of the tire")
     a1.legend(loc="lower right")
     a1.grid(True, alpha=0.3)
-    a2.plot(f, np.degrees(np.angle(y_ring)), color="C3")
-    a2.plot(f, np.degrees(np.angle(y_plate)), color="C0")
+    a2.plot(f, np.degrees(np.angle(y_ring)), color=RING)
+    a2.plot(f, np.degrees(np.angle(y_plate)), color=PLATE)
     a2.set_ylabel("phase (degrees)")
     a2.set_xlabel("frequency (Hz)")
     a2.set_ylim(-180, 180)
