@@ -549,8 +549,8 @@ impl<'b> Panel<'b> {
 }
 
 /// Builds a chart, draws its mesh and returns its panel.
-pub(super) fn panel<'a, 'b>(
-    area: &'a Canvas<'b>,
+pub(super) fn panel<'b>(
+    area: &Canvas<'b>,
     x: Axis,
     y: Axis,
     caption: Option<&str>,
