@@ -136,47 +136,8 @@ fn read_force_file(spec: &str) -> Result<Force> {
         })?);
     }
     let sets = uff::read(&bytes, &path)?;
-    let histories: Vec<&Dataset58> = sets
-        .iter()
-        .filter(|d| d.function_type == uff::function_type::TIME_RESPONSE)
-        .collect();
-    let ds = match selection {
-        uff::Selection::Only => {
-            // The only time history; among several, the only force.
-            let forces: Vec<&&Dataset58> = histories
-                .iter()
-                .filter(|d| d.numerator.data_type == uff::data_type::FORCE)
-                .collect();
-            match (histories.as_slice(), forces.as_slice()) {
-                ([one], _) => *one,
-                (_, [one]) => **one,
-                ([], _) => bail!("{path} holds no time history (dataset 58 of function type 1)"),
-                _ => bail!(
-                    "{path} holds {} time histories and not exactly one force among them: choose one with `{path}#K`",
-                    histories.len()
-                ),
-            }
-        }
-        uff::Selection::Dofs {
-            response,
-            reference,
-        } => {
-            let found: Vec<&&Dataset58> = histories
-                .iter()
-                .filter(|d| d.response == response && d.reference == reference)
-                .collect();
-            match found.as_slice() {
-                [one] => **one,
-                [] => bail!(
-                    "{path} holds no time history with response {response} and reference {reference}"
-                ),
-                _ => bail!(
-                    "{path} holds several time histories with response {response} and reference {reference}: choose one with `{path}#K`"
-                ),
-            }
-        }
-        sel => uff::select(&sets, sel, &path)?,
-    };
+    // The only time history; among several, the only force.
+    let ds = uff::select_kind(&sets, selection, &path, uff::Kind::FORCE_HISTORY)?;
     // The quantity must be a force: a displacement, velocity or
     // acceleration history given as a force is refused, not used in N.
     let q = ds.numerator.data_type;

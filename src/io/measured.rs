@@ -178,11 +178,7 @@ fn coherence_for(
     name: &str,
     dropped_zero_hz: bool,
 ) -> Result<Option<Vec<f64>>> {
-    let mut it = sets.iter().filter(|d| {
-        d.function_type == function_type::COHERENCE
-            && d.response == frf.response
-            && d.reference == frf.reference
-    });
+    let mut it = uff::with_dofs(sets, function_type::COHERENCE, frf.response, frf.reference);
     let Some(c) = it.next() else {
         return Ok(None);
     };
