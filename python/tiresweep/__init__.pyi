@@ -1,5 +1,7 @@
 """Type stubs of the tiresweep package (see ``__init__.py`` for the
-documentation of each name)."""
+documentation of each name). Names with a leading underscore are the stubs'
+own type aliases, absent from the package at runtime;
+``tests/test_stubs.py`` holds every other name to the runtime's signature."""
 
 import os
 from typing import Any, Dict, Iterable, List, Optional, Tuple, Union
@@ -10,25 +12,25 @@ import numpy.typing as npt
 __version__: str
 OCTAVES_HZ: Tuple[float, ...]
 
-Order = Union[int, float, str]
+_Order = Union[int, float, str]
 """A truncation: a whole number, or ``math.inf`` / ``"inf"`` for the closed form."""
-Point = Tuple[float, float]
-Params = Union[None, Dict[str, float], str, "os.PathLike[str]"]
-FloatArray = npt.NDArray[np.float64]
-ComplexArray = npt.NDArray[np.complex128]
-IntArray = npt.NDArray[np.int64]
-ArrayLike = npt.ArrayLike
+_Point = Tuple[float, float]
+Params = Union[None, Dict[str, Any], str, "os.PathLike[str]"]
+_FloatArray = npt.NDArray[np.float64]
+_ComplexArray = npt.NDArray[np.complex128]
+_IntArray = npt.NDArray[np.int64]
+_ArrayLike = npt.ArrayLike
 
 class GpuError(RuntimeError): ...
 
 class Modes:
     columns: Tuple[str, ...]
     model: str
-    circ_order: IntArray
-    trans_order: IntArray
+    circ_order: _IntArray
+    trans_order: _IntArray
     branch: npt.NDArray[np.str_]
-    freq_hz: FloatArray
-    loss_factor: FloatArray
+    freq_hz: _FloatArray
+    loss_factor: _FloatArray
     def __init__(self, model: str, data: Dict[str, Any]) -> None: ...
     def __len__(self) -> int: ...
     def __getitem__(self, column: str) -> np.ndarray: ...
@@ -37,40 +39,43 @@ class Modes:
 
 class LineMap:
     model: str
-    y: ComplexArray
-    k: ComplexArray
-    freq_hz: FloatArray
-    position: FloatArray
-    wavenumber: FloatArray
+    y: _ComplexArray
+    k: _ComplexArray
+    freq_hz: _FloatArray
+    position: _FloatArray
+    wavenumber: _FloatArray
     truncation: str
-    x_m: FloatArray
-    k_rad_m: FloatArray
-    theta_rad: FloatArray
-    order: FloatArray
+    x_m: _FloatArray
+    k_rad_m: _FloatArray
+    theta_rad: _FloatArray
+    order: _FloatArray
+    def __init__(self, model: str, data: Dict[str, Any]) -> None: ...
 
 class SurfaceMap:
-    y: ComplexArray
-    freq_hz: FloatArray
-    x_m: FloatArray
-    y_m: FloatArray
+    y: _ComplexArray
+    freq_hz: _FloatArray
+    x_m: _FloatArray
+    y_m: _FloatArray
+    def __init__(self, data: Dict[str, Any]) -> None: ...
 
 class TruncationStudy:
-    m: IntArray
-    n: IntArray
-    freq_hz: FloatArray
-    y: ComplexArray
-    statics: ComplexArray
-    reference: ComplexArray
+    m: _IntArray
+    n: _IntArray
+    freq_hz: _FloatArray
+    y: _ComplexArray
+    statics: _ComplexArray
+    reference: _ComplexArray
     reference_n_max: int
     reference_statics: complex
     reference_est_rms_db: float
     target_db: float
-    max_db: FloatArray
-    rms_db: FloatArray
-    octave_rms_db: FloatArray
-    octaves_hz: FloatArray
-    max_db_residual: FloatArray
-    rms_db_residual: FloatArray
+    max_db: _FloatArray
+    rms_db: _FloatArray
+    octave_rms_db: _FloatArray
+    octaves_hz: _FloatArray
+    max_db_residual: _FloatArray
+    rms_db_residual: _FloatArray
+    def __init__(self, data: Dict[str, Any]) -> None: ...
     def to_pandas(self) -> Any: ...
 
 class FitResult:
@@ -91,7 +96,7 @@ class FitResult:
     profiled: bool
     profile_ci95: Dict[str, Optional[Tuple[float, float]]]
     profile_limits: Dict[str, Optional[Tuple[str, str]]]
-    profile_points: Dict[str, Optional[FloatArray]]
+    profile_points: Dict[str, Optional[_FloatArray]]
     profile_threshold: Dict[str, Optional[float]]
     warnings: List[str]
     combinations: List[Tuple[str, Optional[float], float]]
@@ -107,7 +112,8 @@ class FitResult:
     t95: float
     runs: int
     seconds: float
-    corr: FloatArray
+    corr: _FloatArray
+    def __init__(self, model: Union[Ring, Plate], data: Dict[str, Any]) -> None: ...
 
 class Ring:
     def __init__(self, params: Params = None) -> None: ...
@@ -117,19 +123,19 @@ class Ring:
     def source(self) -> str: ...
     def to_toml(self) -> str: ...
     def modes(
-        self, fmax_hz: Optional[float] = None, *, n_max: Optional[Order] = None, pressure: Optional[str] = None
+        self, fmax_hz: Optional[float] = None, *, n_max: Optional[_Order] = None, pressure: Optional[str] = None
     ) -> Modes: ...
     def mobility(
         self,
-        freq_hz: ArrayLike,
+        freq_hz: _ArrayLike,
         *,
-        n_max: Optional[Order] = None,
+        n_max: Optional[_Order] = None,
         pressure: Optional[str] = None,
         drive_deg: Optional[float] = None,
         resp_deg: Optional[float] = None,
         backend: str = "auto",
         precision: str = "f32",
-    ) -> ComplexArray: ...
+    ) -> _ComplexArray: ...
     def modal_set(
         self,
         *,
@@ -137,13 +143,13 @@ class Ring:
         pressure: Optional[str] = None,
         drive_deg: Optional[float] = None,
         resp_deg: Optional[float] = None,
-    ) -> Tuple[ComplexArray, ComplexArray]: ...
+    ) -> Tuple[_ComplexArray, _ComplexArray]: ...
     def line_map(
         self,
-        freq_hz: ArrayLike,
+        freq_hz: _ArrayLike,
         *,
         nx: int = 1024,
-        n_max: Optional[Order] = None,
+        n_max: Optional[_Order] = None,
         pressure: Optional[str] = None,
         drive_deg: Optional[float] = None,
         backend: str = "auto",
@@ -170,64 +176,64 @@ class Plate:
     def source(self) -> str: ...
     def to_toml(self) -> str: ...
     def modes(
-        self, fmax_hz: Optional[float] = None, *, m_max: Optional[Order] = None, n_max: Optional[int] = None
+        self, fmax_hz: Optional[float] = None, *, m_max: Optional[_Order] = None, n_max: Optional[int] = None
     ) -> Modes: ...
     def mobility(
         self,
-        freq_hz: ArrayLike,
+        freq_hz: _ArrayLike,
         *,
-        m_max: Optional[Order] = None,
+        m_max: Optional[_Order] = None,
         n_max: Optional[int] = None,
         basis: Optional[str] = None,
-        drive: Optional[Point] = None,
-        resp: Optional[Point] = None,
+        drive: Optional[_Point] = None,
+        resp: Optional[_Point] = None,
         backend: str = "auto",
         precision: str = "f32",
-    ) -> ComplexArray: ...
+    ) -> _ComplexArray: ...
     def modal_set(
         self,
         *,
         m_max: Optional[Union[int, str]] = None,
         n_max: Optional[int] = None,
         basis: Optional[str] = None,
-        drive: Optional[Point] = None,
-        resp: Optional[Point] = None,
-    ) -> Tuple[ComplexArray, ComplexArray]: ...
+        drive: Optional[_Point] = None,
+        resp: Optional[_Point] = None,
+    ) -> Tuple[_ComplexArray, _ComplexArray]: ...
     def line_map(
         self,
-        freq_hz: ArrayLike,
+        freq_hz: _ArrayLike,
         *,
         y_m: Optional[float] = None,
         nx: int = 1024,
-        m_max: Optional[Order] = None,
+        m_max: Optional[_Order] = None,
         n_max: Optional[int] = None,
         basis: Optional[str] = None,
-        drive: Optional[Point] = None,
+        drive: Optional[_Point] = None,
         backend: str = "auto",
         precision: str = "f32",
     ) -> LineMap: ...
     def surface_map(
         self,
-        freq_hz: ArrayLike,
+        freq_hz: _ArrayLike,
         *,
         nx: int = 256,
         ny: int = 48,
-        m_max: Optional[Order] = None,
+        m_max: Optional[_Order] = None,
         n_max: Optional[int] = None,
         basis: Optional[str] = None,
-        drive: Optional[Point] = None,
+        drive: Optional[_Point] = None,
         backend: str = "auto",
         precision: str = "f32",
     ) -> SurfaceMap: ...
     def truncation(
         self,
-        freq_hz: ArrayLike,
+        freq_hz: _ArrayLike,
         *,
         m: Iterable[int],
         n: Iterable[int],
         basis: Optional[str] = None,
-        drive: Optional[Point] = None,
-        resp: Optional[Point] = None,
+        drive: Optional[_Point] = None,
+        resp: Optional[_Point] = None,
         backend: str = "auto",
         precision: str = "f32",
     ) -> TruncationStudy: ...
@@ -243,17 +249,17 @@ class Plate:
         noise: bool = False,
         profile: Optional[bool] = None,
     ) -> FitResult: ...
-    def infinite_mobility(self, freq_hz: ArrayLike, *, damped: bool = False) -> ComplexArray: ...
+    def infinite_mobility(self, freq_hz: _ArrayLike, *, damped: bool = False) -> _ComplexArray: ...
     def infinite_bending_level(self) -> float: ...
 
 def modal_sum(
-    poles: ArrayLike, residues: ArrayLike, omega: ArrayLike, *, backend: str = "auto", precision: str = "f32"
-) -> ComplexArray: ...
+    poles: _ArrayLike, residues: _ArrayLike, omega: _ArrayLike, *, backend: str = "auto", precision: str = "f32"
+) -> _ComplexArray: ...
 def modal_mobility(
-    poles: ArrayLike, residues: ArrayLike, omega: ArrayLike, *, backend: str = "auto", precision: str = "f32"
-) -> ComplexArray: ...
-def ema_to_modal(s: ArrayLike, residues: ArrayLike, *, frf: str = "receptance") -> Tuple[ComplexArray, ComplexArray]: ...
-def modal_to_ema(poles: ArrayLike, residues: ArrayLike) -> Tuple[ComplexArray, ComplexArray]: ...
+    poles: _ArrayLike, residues: _ArrayLike, omega: _ArrayLike, *, backend: str = "auto", precision: str = "f32"
+) -> _ComplexArray: ...
+def ema_to_modal(s: _ArrayLike, residues: _ArrayLike, *, frf: str = "receptance") -> Tuple[_ComplexArray, _ComplexArray]: ...
+def modal_to_ema(poles: _ArrayLike, residues: _ArrayLike) -> Tuple[_ComplexArray, _ComplexArray]: ...
 def default_toml() -> str: ...
 def backend_info(backend: str = "auto", precision: str = "f32") -> str: ...
 def gpu_available(precision: str = "f32") -> bool: ...

@@ -1,0 +1,395 @@
+//! The parameter set of a model (`_Config`): how the Python classes hold
+//! it, the options of a call applied to it, and the one `#[pymethods]`
+//! block of the module, each method of which hands its work to the file
+//! of its subject.
+
+use crate::args::{
+    bad_value, count_arg, float_arg, kind_arg, named, order_arg, point_arg, toml_scalar,
+    toml_to_py, Kind,
+};
+use crate::errors::{invalid, lib_err};
+use crate::sweep::ComplexPair;
+use crate::{fit, maps, modal, sweep, truncation, C};
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::{PyFileNotFoundError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+use tiresweep::model::plate::Basis;
+use tiresweep::model::ring::{self, PressureForm};
+use tiresweep::params::Config;
+use tiresweep::problem::Model;
+
+/// A validated parameter set: the whole parameter file of the library
+/// (`tiresweep::params::Config`), of which a `Ring` uses `[ring]`, the ring
+/// truncation and the ring points, and a `Plate` the plate's.
+#[pyclass(name = "_Config", module = "tiresweep._tiresweep", frozen)]
+#[derive(Clone)]
+pub(crate) struct PyConfig {
+    pub(crate) config: Config,
+    pub(crate) source: String,
+}
+
+impl PyConfig {
+    /// A copy with the call's options (`opts`, a dict) applied and the
+    /// result validated as the command line validates its plan.
+    pub(crate) fn with(&self, kind: Kind, opts: Option<&Bound<'_, PyDict>>) -> PyResult<Config> {
+        let mut c = self.config.clone();
+        if let Some(opts) = opts {
+            for (k, v) in opts.iter() {
+                let key: String = k.extract()?;
+                if v.is_none() {
+                    continue;
+                }
+                match (kind, key.as_str()) {
+                    (Kind::Plate, "m_max") => c.truncation.plate_m_max = order_arg("m_max", &v)?,
+                    (Kind::Plate, "n_max") => {
+                        c.truncation.plate_n_max = count_arg("n_max", &v)?;
+                    }
+                    (Kind::Plate, "basis") => c.truncation.basis = named::<Basis>("basis", &v)?,
+                    (Kind::Plate, "drive") => {
+                        let (x, y) = point_arg("drive", &v)?;
+                        c.points.plate_drive_x_m = x;
+                        c.points.plate_drive_y_m = Some(y);
+                    }
+                    (Kind::Plate, "resp") => {
+                        let (x, y) = point_arg("resp", &v)?;
+                        c.points.plate_resp_x_m = Some(x);
+                        c.points.plate_resp_y_m = Some(y);
+                    }
+                    (Kind::Ring, "n_max") => c.truncation.ring_n_max = order_arg("n_max", &v)?,
+                    (Kind::Ring, "pressure") => {
+                        c.truncation.pressure = named::<PressureForm>("pressure", &v)?;
+                    }
+                    (Kind::Ring, "drive_deg") => {
+                        c.points.ring_drive_deg = float_arg("drive_deg", &v)?;
+                    }
+                    (Kind::Ring, "resp_deg") => {
+                        c.points.ring_resp_deg = Some(float_arg("resp_deg", &v)?);
+                    }
+                    _ => {
+                        return Err(invalid(
+                            &key,
+                            v.repr()?,
+                            &format!("is not an option of the {}", kind.name()),
+                        ))
+                    }
+                }
+            }
+        }
+        validate(&c)?;
+        Ok(c)
+    }
+}
+
+/// The checks of the command line's plan that concern the parameters: every
+/// value, and the stability of the ring.
+pub(crate) fn validate(c: &Config) -> PyResult<()> {
+    c.validate().map_err(lib_err)?;
+    ring::check_stability(
+        &c.ring,
+        c.truncation.pressure,
+        c.truncation
+            .ring_n_max
+            .finite_or(usize::MAX)
+            .min(ring::STABILITY_ORDERS),
+    )
+    .map_err(lib_err)
+}
+
+pub(crate) fn model_of(c: &Config, kind: Kind) -> Model {
+    match kind {
+        Kind::Ring => c.ring_model(),
+        Kind::Plate => c.plate_model(),
+    }
+}
+
+#[pymethods]
+impl PyConfig {
+    /// The reference tire (docs/model.md §4).
+    #[staticmethod]
+    fn reference() -> Self {
+        Self {
+            config: Config::default(),
+            source: "built-in reference tire".into(),
+        }
+    }
+
+    /// A parameter file (TOML), read through the library's 1 MiB limit;
+    /// messages name the file, line, column and key.
+    #[staticmethod]
+    fn from_file(path: PathBuf) -> PyResult<Self> {
+        from_file(path)
+    }
+
+    /// The reference tire with the keys of `params` (one model's table of
+    /// the parameter file: `{"rho_h_kg_m2": 12.0}`) replaced.
+    #[staticmethod]
+    fn from_params(model: &str, params: &Bound<'_, PyDict>) -> PyResult<Self> {
+        from_params(model, params)
+    }
+
+    /// Where the parameters came from.
+    #[getter]
+    fn source(&self) -> String {
+        self.source.clone()
+    }
+
+    /// One model's parameters, or the whole file (`model=None`), as a dict.
+    #[pyo3(signature = (model = None))]
+    fn params<'py>(&self, py: Python<'py>, model: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
+        params(self, py, model)
+    }
+
+    /// The whole parameter set as parameter-file text.
+    fn to_toml(&self) -> PyResult<String> {
+        toml::to_string(&self.config).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
+    /// Metadata of the problem a call with `opts` would build: model,
+    /// truncation, drive, response, parameters (the CSV `#` lines).
+    #[pyo3(signature = (model, opts = None))]
+    fn describe(
+        &self,
+        model: &str,
+        opts: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Vec<(String, String)>> {
+        let kind = kind_arg(model)?;
+        Ok(model_of(&self.with(kind, opts)?, kind).describe())
+    }
+
+    /// The mobility `Y(2πf)` in m/(N s) at `freq_hz` (float64, 1-D),
+    /// complex128.
+    #[pyo3(signature = (model, freq_hz, opts = None, backend = "auto", precision = "f32"))]
+    fn mobility<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        freq_hz: PyReadonlyArray1<'py, f64>,
+        opts: Option<&Bound<'py, PyDict>>,
+        backend: &str,
+        precision: &str,
+    ) -> PyResult<Bound<'py, PyArray1<C>>> {
+        sweep::mobility(self, py, model, freq_hz, opts, backend, precision)
+    }
+
+    /// `(poles, residues)` of a finite truncation, complex128: `Λ_r` in
+    /// rad²/s², `R_r` in 1/kg.
+    #[pyo3(signature = (model, opts = None))]
+    fn modal_set<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        opts: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<ComplexPair<'py>> {
+        sweep::modal_set(self, py, model, opts)
+    }
+
+    /// Natural frequencies (Hz) and loss factors below `fmax_hz`, as the
+    /// `modes` command lists them: a dict of arrays `circ_order`,
+    /// `trans_order`, `branch`, `freq_hz`, `loss_factor`.
+    #[pyo3(signature = (model, fmax_hz = None, opts = None))]
+    fn modes<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        fmax_hz: Option<f64>,
+        opts: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        modal::modes(self, py, model, fmax_hz, opts)
+    }
+
+    /// A line map: the mobility along the circumference (plate: at
+    /// transverse position `y_m`) for every bin, and its wavenumber
+    /// transform, as `map line` computes them.
+    #[pyo3(signature = (model, freq_hz, y_m = None, nx = 1024, opts = None, backend = "auto", precision = "f32"))]
+    #[allow(clippy::too_many_arguments)]
+    fn line_map<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        freq_hz: PyReadonlyArray1<'py, f64>,
+        y_m: Option<f64>,
+        nx: usize,
+        opts: Option<&Bound<'py, PyDict>>,
+        backend: &str,
+        precision: &str,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        maps::line_map(self, py, model, freq_hz, y_m, nx, opts, backend, precision)
+    }
+
+    /// The plate over the tread: `[freqs, ny, nx]` mobilities at the grid
+    /// `x_j = j l_x / nx`, `y_l = l l_y / (ny − 1)`, as `map surface`.
+    #[pyo3(signature = (freq_hz, nx = 256, ny = 48, opts = None, backend = "auto", precision = "f32"))]
+    #[allow(clippy::too_many_arguments)]
+    fn surface_map<'py>(
+        &self,
+        py: Python<'py>,
+        freq_hz: PyReadonlyArray1<'py, f64>,
+        nx: usize,
+        ny: usize,
+        opts: Option<&Bound<'py, PyDict>>,
+        backend: &str,
+        precision: &str,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        maps::surface_map(self, py, freq_hz, nx, ny, opts, backend, precision)
+    }
+
+    /// A truncation study of the plate: the mobility of every (M_i, N_j)
+    /// of the grid from one pass over the largest truncation's modes, its
+    /// level errors against the exact answer (every m, transverse orders
+    /// doubled until the reference's own estimated error is below 1 % of the
+    /// smallest error in the table), as `truncation` computes them.
+    #[pyo3(signature = (freq_hz, ms, ns, opts = None, backend = "auto", precision = "f32"))]
+    #[allow(clippy::too_many_arguments)]
+    fn truncation<'py>(
+        &self,
+        py: Python<'py>,
+        freq_hz: PyReadonlyArray1<'py, f64>,
+        ms: Vec<usize>,
+        ns: Vec<usize>,
+        opts: Option<&Bound<'py, PyDict>>,
+        backend: &str,
+        precision: &str,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        truncation::study(self, py, freq_hz, ms, ns, opts, backend, precision)
+    }
+
+    /// The infinite plate's point mobility (docs/model.md §2.1) at
+    /// `freq_hz`: undamped (NaN below the foundation's cut-on, where it is
+    /// not defined) or with the loss factors (`damped`).
+    #[pyo3(signature = (freq_hz, damped = false))]
+    fn infinite_plate<'py>(
+        &self,
+        py: Python<'py>,
+        freq_hz: PyReadonlyArray1<'py, f64>,
+        damped: bool,
+    ) -> PyResult<Bound<'py, PyArray1<C>>> {
+        sweep::infinite_plate(self, py, freq_hz, damped)
+    }
+
+    /// The level of the infinite plate in pure bending (no tension, no
+    /// foundation), m/(N s): frequency independent (docs/model.md §2.1).
+    fn infinite_bending(&self) -> f64 {
+        tiresweep::model::infinite::bending_closed_form(&self.config.plate)
+    }
+
+    /// Model updating (`tiresweep fit`, docs/model.md §8): the model's
+    /// parameters fitted to a measured modal table (`measured_modes`, a CSV
+    /// path), a measured FRF (`measured_frf`, a path as `--measured-frf`
+    /// takes it) or both, by the library's `fit::fit`, from this model's
+    /// values with the bounds of its `[fit.bounds]`. `profile`: profile-
+    /// likelihood intervals (`None`: on for a modal table alone). A dict:
+    /// `params`, `start`, `se`, `rel_se`, `ci95` (Wald), `profile_ci95`,
+    /// `profile_limits`, `profile_points`, `verdict`, `reason`,
+    /// `identified`, `flags` (by key), `rule`,
+    /// `warnings`, `combinations`, per-mode arrays under `modes`, the FRF
+    /// under `frf`, `cost`, `start_cost`, `residuals`, `dof`,
+    /// `noise_factor`, `runs`, `seconds`, and `config` (a `_Config` with the
+    /// fitted parameters).
+    #[pyo3(signature = (model, measured_modes = None, measured_frf = None, free = None, fmin = None, fmax = None, starts = None, noise = false, profile = None, opts = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn fit<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        measured_modes: Option<PathBuf>,
+        measured_frf: Option<String>,
+        free: Option<Vec<String>>,
+        fmin: Option<f64>,
+        fmax: Option<f64>,
+        starts: Option<usize>,
+        noise: bool,
+        profile: Option<bool>,
+        opts: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        fit::fit(
+            self,
+            py,
+            model,
+            measured_modes,
+            measured_frf,
+            free,
+            fmin,
+            fmax,
+            starts,
+            noise,
+            profile,
+            opts,
+        )
+    }
+
+    fn __repr__(&self) -> String {
+        format!("_Config(source={:?})", self.source)
+    }
+}
+
+/// A parameter file (TOML), validated.
+fn from_file(path: PathBuf) -> PyResult<PyConfig> {
+    if !path.exists() {
+        return Err(PyFileNotFoundError::new_err(format!(
+            "parameter file {} does not exist",
+            path.display()
+        )));
+    }
+    let config = tiresweep::io::load_config(&path).map_err(lib_err)?;
+    validate(&config)?;
+    Ok(PyConfig {
+        config,
+        source: path.display().to_string(),
+    })
+}
+
+/// The reference tire with one model's keys replaced (see
+/// [`PyConfig::from_params`]).
+fn from_params(model: &str, params: &Bound<'_, PyDict>) -> PyResult<PyConfig> {
+    kind_arg(model)?;
+    let mut table = toml::map::Map::new();
+    for (k, v) in params.iter() {
+        let key: String = k
+            .extract()
+            .map_err(|_| bad_value(model, &k, "parameter names must be strings"))?;
+        let value = toml_scalar(&format!("{model}.{key}"), &v)?;
+        table.insert(key, value);
+    }
+    let mut root = match toml::Value::try_from(Config::default()) {
+        Ok(toml::Value::Table(t)) => t,
+        _ => unreachable!("a Config serialises to a table"),
+    };
+    let section = root
+        .get_mut(model)
+        .and_then(|v| v.as_table_mut())
+        .expect("the config has the model's table");
+    // Unknown keys must reach serde (deny_unknown_fields): insert them
+    // all, then deserialise the whole file.
+    for (k, v) in table {
+        section.insert(k, v);
+    }
+    let config: Config = toml::Value::Table(root)
+        .try_into()
+        .map_err(|e: toml::de::Error| {
+            PyValueError::new_err(format!("{model}: {}", e.message().trim_end()))
+        })?;
+    validate(&config)?;
+    Ok(PyConfig {
+        config,
+        source: "Python dict over the built-in reference tire".into(),
+    })
+}
+
+/// One model's parameters, or the whole file, as a dict.
+fn params<'py>(
+    cfg: &PyConfig,
+    py: Python<'py>,
+    model: Option<&str>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let v = match model {
+        None => toml::Value::try_from(&cfg.config),
+        Some(m) => match kind_arg(m)? {
+            Kind::Ring => toml::Value::try_from(cfg.config.ring),
+            Kind::Plate => toml::Value::try_from(cfg.config.plate),
+        },
+    }
+    .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    toml_to_py(py, &v)
+}

@@ -1,0 +1,99 @@
+//! Errors and the running of long calls: the Python exception of every
+//! library error, and work run with the GIL released that Ctrl-C stops
+//! between its pieces.
+
+use pyo3::create_exception;
+use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use tiresweep::error::{self, Error};
+use tiresweep::sweep::gpu::GpuError as LibGpuError;
+
+create_exception!(
+    _tiresweep,
+    GpuError,
+    PyRuntimeError,
+    "The GPU backend is missing or failed (no adapter, no SHADER_F64, device or pipeline errors)."
+);
+
+/// Why a call failed, on the worker side (no Python object there).
+pub(crate) enum Fail {
+    /// The library's error.
+    Lib(Error),
+    /// Ctrl-C (or another signal handler raising) while the work ran.
+    Interrupted(PyErr),
+}
+
+impl From<Error> for Fail {
+    fn from(e: Error) -> Self {
+        Fail::Lib(e)
+    }
+}
+
+/// The Python exception of a library error: `ValueError` for bad
+/// parameters and inputs, `MemoryError` for problems too large for this
+/// machine, `GpuError` (a `RuntimeError`) for the GPU. The message is the
+/// library's.
+pub(crate) fn lib_err(e: Error) -> PyErr {
+    let msg = e.to_string();
+    match e {
+        Error::InvalidParameter { .. } | Error::File { .. } => PyValueError::new_err(msg),
+        Error::TooLarge { .. } => PyMemoryError::new_err(msg),
+        Error::Gpu(LibGpuError::F32Only { .. }) => PyValueError::new_err(msg),
+        Error::Gpu(_) => GpuError::new_err(msg),
+    }
+}
+
+fn fail_err(f: Fail) -> PyErr {
+    match f {
+        Fail::Lib(e) => lib_err(e),
+        Fail::Interrupted(e) => e,
+    }
+}
+
+/// The library's invalid-parameter error (`ValueError`) naming `name`.
+pub(crate) fn invalid(name: &str, value: impl std::fmt::Display, reason: &str) -> PyErr {
+    lib_err(error::invalid(name, value, reason))
+}
+
+// ---------------------------------------------------------------------------
+// Running with the GIL released, interruptibly
+
+/// The signal check between pieces of work.
+pub(crate) struct Cancel;
+
+impl Cancel {
+    /// Takes the GIL back for a moment and runs Python's signal handlers
+    /// (only the main thread runs them; elsewhere this is a no-op): Ctrl-C
+    /// raises `KeyboardInterrupt` here, and the work stops.
+    pub(crate) fn check(&self) -> Result<(), Fail> {
+        Python::attach(|py| py.check_signals()).map_err(Fail::Interrupted)
+    }
+}
+
+/// Runs `work` on the calling thread with the GIL released. The work calls
+/// [`Cancel::check`] between its pieces, which takes the GIL back to check
+/// for signals; a panic becomes a `RuntimeError`.
+///
+/// (Work on a thread of its own would cost more than it saves: a fresh
+/// thread's allocations fault in their pages anew on every call.)
+pub(crate) fn run_detached<T, F>(py: Python<'_>, work: F) -> PyResult<T>
+where
+    T: Send,
+    F: FnOnce(&Cancel) -> Result<T, Fail> + Send,
+{
+    let out =
+        py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&Cancel))));
+    match out {
+        Ok(r) => r.map_err(fail_err),
+        Err(p) => {
+            let what = p
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default();
+            Err(PyRuntimeError::new_err(format!(
+                "internal error in tiresweep: {what}"
+            )))
+        }
+    }
+}

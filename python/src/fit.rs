@@ -1,0 +1,313 @@
+//! Model updating (`fit`): a model's parameters fitted to a measured modal
+//! table, a measured FRF or both, and the result as a dict.
+
+use crate::args::{c_array, kind_arg};
+use crate::config::{model_of, PyConfig};
+use crate::errors::{invalid, lib_err, run_detached};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict};
+use std::path::PathBuf;
+use tiresweep::error;
+use tiresweep::fit::{self, FitSpec, FrfTarget, ModalTarget, Noise};
+use tiresweep::io::measured;
+use tiresweep::problem::Model;
+
+/// `PyConfig::fit`: the fit, and its result as a dict.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn fit<'py>(
+    cfg: &PyConfig,
+    py: Python<'py>,
+    model: &str,
+    measured_modes: Option<PathBuf>,
+    measured_frf: Option<String>,
+    free: Option<Vec<String>>,
+    fmin: Option<f64>,
+    fmax: Option<f64>,
+    starts: Option<usize>,
+    noise: bool,
+    profile: Option<bool>,
+    opts: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let kind = kind_arg(model)?;
+    let c = cfg.with(kind, opts)?;
+    if measured_modes.is_none() && measured_frf.is_none() {
+        return Err(invalid(
+            "measured_modes",
+            "None",
+            "fit needs a target: measured_modes, measured_frf, or both",
+        ));
+    }
+    if measured_frf.is_none() {
+        for (name, v) in [("fmin", fmin), ("fmax", fmax)] {
+            if let Some(v) = v {
+                return Err(invalid(
+                    name,
+                    error::num(v),
+                    "sets the FRF band and needs measured_frf",
+                ));
+            }
+        }
+    }
+    let modal = measured_modes
+        .map(|path| -> PyResult<ModalTarget> {
+            let modes = measured::load_modal_table(&path).map_err(lib_err)?;
+            Ok(ModalTarget {
+                modes,
+                source: path.display().to_string(),
+            })
+        })
+        .transpose()?;
+    let frf = measured_frf
+        .map(|arg| -> PyResult<FrfTarget> {
+            let (path, selection) = tiresweep::io::uff::parse_source(&arg).map_err(lib_err)?;
+            let frf = measured::load_frf(
+                std::path::Path::new(&path),
+                selection,
+                tiresweep::io::uff::Convert { conjugate: false },
+            )
+            .map_err(lib_err)?;
+            if frf.freqs_hz.is_empty() {
+                return Err(invalid(
+                    "measured_frf",
+                    format!("{path:?}"),
+                    "holds no frequency bin",
+                ));
+            }
+            Ok(FrfTarget::new(
+                frf.freqs_hz,
+                frf.mobility,
+                None,
+                fmin,
+                fmax,
+                format!("{path} ({})", frf.source),
+            ))
+        })
+        .transpose()?;
+    let mut spec = FitSpec::new(model_of(&c, kind), modal, frf);
+    spec.free = free.map(|keys| {
+        keys.iter()
+            .map(|k| k.trim().to_string())
+            .filter(|k| !k.is_empty())
+            .collect()
+    });
+    spec.bounds = c.fit.bounds.clone();
+    spec.noise = Noise {
+        known: noise,
+        ..Noise::default()
+    };
+    spec.starts = starts;
+    spec.profile = profile;
+    let r = run_detached(py, |cancel| {
+        // Every check of the targets, the free set and the bounds first.
+        fit::objective(&spec)?;
+        cancel.check()?;
+        Ok(fit::fit(&spec, &|_| {})?)
+    })?;
+    let mut fitted = c.clone();
+    match r.fitted {
+        Model::Ring(p) => fitted.ring = p.params,
+        Model::Plate(p) => fitted.plate = p.params,
+    }
+    let fitted = PyConfig {
+        config: fitted,
+        source: format!("fitted by tiresweep fit from {}", cfg.source),
+    };
+    result_dict(py, model, &r, fitted)
+}
+
+/// The dict of a fit's result (see `PyConfig::fit`), with `fitted`, the
+/// parameter set of the fitted model, under `config`.
+fn result_dict<'py>(
+    py: Python<'py>,
+    model: &str,
+    r: &fit::FitResult,
+    fitted: PyConfig,
+) -> PyResult<Bound<'py, PyDict>> {
+    let by_key = |f: &dyn Fn(&fit::ParamFit) -> PyResult<Bound<'py, PyAny>>| {
+        let d = PyDict::new(py);
+        for p in &r.params {
+            d.set_item(p.info.key, f(p)?)?;
+        }
+        PyResult::Ok(d)
+    };
+    let d = PyDict::new(py);
+    d.set_item("model", model)?;
+    d.set_item(
+        "free",
+        r.params.iter().map(|p| p.info.key).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "params",
+        by_key(&|p| Ok(p.value.into_pyobject(py)?.into_any()))?,
+    )?;
+    d.set_item(
+        "start",
+        by_key(&|p| Ok(p.start.into_pyobject(py)?.into_any()))?,
+    )?;
+    d.set_item("se", by_key(&|p| Ok(p.se.into_pyobject(py)?.into_any()))?)?;
+    d.set_item(
+        "rel_se",
+        by_key(&|p| Ok(p.rel_se.into_pyobject(py)?.into_any()))?,
+    )?;
+    d.set_item(
+        "ci95",
+        by_key(&|p| Ok((p.ci95[0], p.ci95[1]).into_pyobject(py)?.into_any()))?,
+    )?;
+    d.set_item(
+        "bounds",
+        by_key(&|p| Ok((p.bounds[0], p.bounds[1]).into_pyobject(py)?.into_any()))?,
+    )?;
+    d.set_item(
+        "units",
+        by_key(&|p| Ok(p.info.unit.into_pyobject(py)?.into_any()))?,
+    )?;
+    d.set_item(
+        "identified",
+        by_key(&|p| Ok(PyBool::new(py, p.identified()).to_owned().into_any()))?,
+    )?;
+    d.set_item(
+        "flags",
+        by_key(&|p| Ok(p.flags.clone().into_pyobject(py)?.into_any()))?,
+    )?;
+    d.set_item(
+        "verdict",
+        by_key(&|p| Ok(p.verdict.words().into_pyobject(py)?.into_any()))?,
+    )?;
+    d.set_item(
+        "reason",
+        by_key(&|p| Ok(p.reason.clone().into_pyobject(py)?.into_any()))?,
+    )?;
+    d.set_item(
+        "profile_ci95",
+        by_key(&|p| match &p.profile {
+            Some(pr) => Ok((pr.lower.value(), pr.upper.value())
+                .into_pyobject(py)?
+                .into_any()),
+            None => Ok(py.None().into_bound(py)),
+        })?,
+    )?;
+    let limit = |l: fit::Limit| if l.by_data() { "data" } else { "bound" };
+    d.set_item(
+        "profile_limits",
+        by_key(&|p| match &p.profile {
+            Some(pr) => Ok((limit(pr.lower), limit(pr.upper))
+                .into_pyobject(py)?
+                .into_any()),
+            None => Ok(py.None().into_bound(py)),
+        })?,
+    )?;
+    d.set_item(
+        "profile_points",
+        by_key(&|p| match &p.profile {
+            Some(pr) => {
+                let flat: Vec<f64> = pr.points.iter().flat_map(|q| [q.0, q.1]).collect();
+                Ok(Array2::from_shape_vec((pr.points.len(), 2), flat)
+                    .expect("shape")
+                    .into_pyarray(py)
+                    .into_any())
+            }
+            None => Ok(py.None().into_bound(py)),
+        })?,
+    )?;
+    d.set_item(
+        "profile_threshold",
+        by_key(&|p| match &p.profile {
+            Some(pr) => Ok(pr.threshold.into_pyobject(py)?.into_any()),
+            None => Ok(py.None().into_bound(py)),
+        })?,
+    )?;
+    d.set_item(
+        "rule",
+        r.rule.words(if r.profiled { "profile" } else { "Wald" }),
+    )?;
+    d.set_item("profiled", r.profiled)?;
+    d.set_item("warnings", r.warnings.clone())?;
+    d.set_item(
+        "combinations",
+        r.combinations
+            .iter()
+            .map(|k| (k.text.clone(), k.value, k.rel_se))
+            .collect::<Vec<_>>(),
+    )?;
+    let modes = PyDict::new(py);
+    let col = |f: &dyn Fn(&fit::ModeFit) -> f64| {
+        PyArray1::from_vec(py, r.modes.iter().map(f).collect::<Vec<f64>>())
+    };
+    modes.set_item(
+        "circ_order",
+        PyArray1::from_vec(
+            py,
+            r.modes
+                .iter()
+                .map(|m| m.measured.circ_order as i64)
+                .collect(),
+        ),
+    )?;
+    modes.set_item(
+        "trans_order",
+        PyArray1::from_vec(
+            py,
+            r.modes
+                .iter()
+                .map(|m| m.measured.trans_order as i64)
+                .collect(),
+        ),
+    )?;
+    modes.set_item("measured_freq_hz", col(&|m| m.measured.freq_hz))?;
+    modes.set_item("measured_loss_factor", col(&|m| m.measured.loss_factor))?;
+    modes.set_item("start_freq_hz", col(&|m| m.start.0))?;
+    modes.set_item("start_loss_factor", col(&|m| m.start.1))?;
+    modes.set_item("freq_hz", col(&|m| m.fitted.0))?;
+    modes.set_item("loss_factor", col(&|m| m.fitted.1))?;
+    modes.set_item("df_hz", col(&|m| m.df_hz()))?;
+    modes.set_item("df_pct", col(&|m| m.df_pct()))?;
+    modes.set_item("deta_pts", col(&|m| m.deta_pts()))?;
+    d.set_item("modes", modes)?;
+    let (rf, mf, re, me) = r.mode_errors();
+    d.set_item("mode_errors", (rf, mf, re, me))?;
+    match &r.frf {
+        None => d.set_item("frf", py.None())?,
+        Some(f) => {
+            let e = PyDict::new(py);
+            e.set_item("freq_hz", PyArray1::from_vec(py, f.freqs_hz.clone()))?;
+            e.set_item("measured", c_array(py, f.measured.clone()))?;
+            e.set_item("start", c_array(py, f.start.clone()))?;
+            e.set_item("fitted", c_array(py, f.fitted.clone()))?;
+            e.set_item("weights", PyArray1::from_vec(py, f.weights.clone()))?;
+            let errs = f.errors();
+            e.set_item(
+                "level_error_db",
+                PyArray1::from_vec(py, errs.iter().map(|x| x.0).collect()),
+            )?;
+            e.set_item(
+                "phase_error_deg",
+                PyArray1::from_vec(py, errs.iter().map(|x| x.1).collect()),
+            )?;
+            d.set_item("frf", e)?;
+        }
+    }
+    d.set_item("cost", r.cost)?;
+    d.set_item("start_cost", r.start_cost)?;
+    d.set_item("residuals", r.residuals)?;
+    d.set_item("dof", r.dof)?;
+    d.set_item("noise_factor", r.noise_factor)?;
+    d.set_item("noise_estimated", r.noise_estimated)?;
+    d.set_item("t95", r.t95)?;
+    d.set_item("runs", r.runs.len())?;
+    d.set_item("seconds", r.seconds)?;
+    let (ni, nj) = (r.corr.nrows(), r.corr.ncols());
+    let corr: Vec<f64> = (0..ni)
+        .flat_map(|i| (0..nj).map(move |j| (i, j)))
+        .map(|(i, j)| r.corr[(i, j)])
+        .collect();
+    d.set_item(
+        "corr",
+        Array2::from_shape_vec((ni, nj), corr)
+            .expect("shape")
+            .into_pyarray(py),
+    )?;
+    d.set_item("config", fitted)?;
+    Ok(d)
+}

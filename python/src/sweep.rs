@@ -1,0 +1,173 @@
+//! A model's mobility and modal set, and the evaluation of a frequency
+//! grid in pieces.
+//!
+//! Long calls release the GIL and run on the calling thread (the library's
+//! rayon pool does the parallel work). The binding cuts frequency grids
+//! into pieces of about [`PIECE_PAIRS`] mode-bin pairs and, between pieces,
+//! takes the GIL back to check for signals: Ctrl-C stops the work at the
+//! next piece and raises `KeyboardInterrupt`.
+
+use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, Kind};
+use crate::config::{model_of, PyConfig};
+use crate::engine::{parse_engine, refuse_gpu_for_exact, with_backend};
+use crate::errors::{invalid, run_detached, Cancel, Fail};
+use crate::C;
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use tiresweep::error::Error;
+use tiresweep::problem::{Model, Problem};
+use tiresweep::sweep::cpu::CpuBackend;
+use tiresweep::sweep::Backend;
+
+/// Mode-bin pairs per piece of a long evaluation: about 0.2 s on two CPU
+/// cores, so that Ctrl-C is felt at once while pieces stay large enough
+/// that their boundaries (a pass of rayon each) cost nothing measurable.
+pub(crate) const PIECE_PAIRS: usize = 500_000_000;
+
+/// Bins per piece for a set of `n_modes` terms.
+pub(crate) fn piece_bins(n_modes: usize) -> usize {
+    (PIECE_PAIRS / n_modes.max(1))
+        .clamp(64, 1 << 20)
+        .next_multiple_of(32)
+}
+
+/// `Y(ω)` of a problem, piece by piece (a cancellation point between
+/// pieces), with the checks of [`Problem::evaluate`].
+pub(crate) fn evaluate_problem(
+    problem: &Problem,
+    backend: &mut dyn Backend,
+    omegas: &[f64],
+    cancel: &Cancel,
+) -> Result<Vec<C>, Fail> {
+    // Work per bin in mode-bin pairs: the set's size, or for a closed form
+    // about what a bin costs against a pair (the plate: ~0.1 µs per
+    // transverse order, the ring: ~0.5 µs).
+    let n = match (&problem.set, &problem.model) {
+        (Some(s), _) => s.len(),
+        (None, Model::Plate(p)) => 512 * p.n_max,
+        (None, Model::Ring(_)) => 2048,
+    };
+    let mut y = Vec::with_capacity(omegas.len());
+    for w in omegas.chunks(piece_bins(n)) {
+        cancel.check()?;
+        y.extend(
+            problem
+                .evaluate(backend, w, &|_| {})
+                .map_err(|e| rebase_bin(e, omegas, w))?,
+        );
+    }
+    Ok(y)
+}
+
+/// A non-finite-bin error of a piece, renamed with the bin's index in the
+/// whole grid.
+fn rebase_bin(e: Error, all: &[f64], piece: &[f64]) -> Error {
+    let offset = (piece.as_ptr() as usize - all.as_ptr() as usize) / std::mem::size_of::<f64>();
+    match e {
+        Error::InvalidParameter {
+            name,
+            value,
+            reason,
+        } if offset > 0 && reason.starts_with("is not finite at bin ") => {
+            let rest = &reason["is not finite at bin ".len()..];
+            let (idx, tail) = rest.split_once(' ').unwrap_or((rest, ""));
+            let reason = match idx.parse::<usize>() {
+                Ok(i) => format!("is not finite at bin {} {tail}", i + offset),
+                Err(_) => reason,
+            };
+            Error::InvalidParameter {
+                name,
+                value,
+                reason,
+            }
+        }
+        e => e,
+    }
+}
+
+/// `(poles, residues)` as numpy arrays.
+pub(crate) type ComplexPair<'py> = (Bound<'py, PyArray1<C>>, Bound<'py, PyArray1<C>>);
+
+/// `PyConfig::mobility`: `Y(2πf)` of the model at `freq_hz`.
+pub(crate) fn mobility<'py>(
+    cfg: &PyConfig,
+    py: Python<'py>,
+    model: &str,
+    freq_hz: PyReadonlyArray1<'py, f64>,
+    opts: Option<&Bound<'py, PyDict>>,
+    backend: &str,
+    precision: &str,
+) -> PyResult<Bound<'py, PyArray1<C>>> {
+    let kind = kind_arg(model)?;
+    let engine = parse_engine(backend, precision)?;
+    let c = cfg.with(kind, opts)?;
+    let freqs = f64s(&freq_hz);
+    check_freqs("freq_hz", &freqs)?;
+    let m = model_of(&c, kind);
+    refuse_gpu_for_exact(&m, engine)?;
+    let omegas = omegas_of(&freqs);
+    let y = run_detached(py, |cancel| {
+        let problem = Problem::new(m, tiresweep::budget::memory_limit_bytes())?;
+        if problem.set.is_none() {
+            return evaluate_problem(&problem, &mut CpuBackend, &omegas, cancel);
+        }
+        with_backend(engine, |b| evaluate_problem(&problem, b, &omegas, cancel))
+    })?;
+    Ok(c_array(py, y))
+}
+
+/// `PyConfig::modal_set`: the poles and residues of a finite truncation.
+pub(crate) fn modal_set<'py>(
+    cfg: &PyConfig,
+    py: Python<'py>,
+    model: &str,
+    opts: Option<&Bound<'py, PyDict>>,
+) -> PyResult<ComplexPair<'py>> {
+    let kind = kind_arg(model)?;
+    let c = cfg.with(kind, opts)?;
+    let m = model_of(&c, kind);
+    if m.is_exact() {
+        let arg = if kind == Kind::Plate {
+            "m_max"
+        } else {
+            "n_max"
+        };
+        return Err(invalid(
+            arg,
+            "inf",
+            "a modal set is a finite truncation; give a whole number",
+        ));
+    }
+    let problem = run_detached(py, |_| {
+        Ok(Problem::new(m, tiresweep::budget::memory_limit_bytes())?)
+    })?;
+    let set = problem.set.expect("finite truncation");
+    let poles: Vec<C> = (0..set.len()).map(|r| set.pole(r)).collect();
+    let residues: Vec<C> = (0..set.len()).map(|r| set.residue(r)).collect();
+    Ok((c_array(py, poles), c_array(py, residues)))
+}
+
+/// `PyConfig::infinite_plate`: the infinite plate's point mobility.
+pub(crate) fn infinite_plate<'py>(
+    cfg: &PyConfig,
+    py: Python<'py>,
+    freq_hz: PyReadonlyArray1<'py, f64>,
+    damped: bool,
+) -> PyResult<Bound<'py, PyArray1<C>>> {
+    let freqs = f64s(&freq_hz);
+    check_freqs("freq_hz", &freqs)?;
+    let p = cfg.config.plate;
+    let nan = C::new(f64::NAN, f64::NAN);
+    let y = omegas_of(&freqs)
+        .into_iter()
+        .map(|w| {
+            if damped {
+                tiresweep::model::infinite::mobility_damped(&p, w)
+            } else {
+                tiresweep::model::infinite::mobility_undamped(&p, w).unwrap_or(nan)
+            }
+        })
+        .collect();
+    Ok(c_array(py, y))
+}
