@@ -180,6 +180,79 @@ impl Model {
         }
     }
 
+    /// The mode a measured mode of orders `(circ, trans)` means: its
+    /// eigenvalue `Λ` (rad²/s²) and, for the ring, its eigenvector. The
+    /// ring's is [`ring::radial_mode`] of order `circ`; the plate's is
+    /// `(m, n) = (circ, trans)`. [`Model::check_orders`] says whether the
+    /// model has it.
+    pub fn mode_at(&self, circ: usize, trans: usize) -> (Complex64, Option<[Complex64; 2]>) {
+        match self {
+            Model::Ring(r) => {
+                let mode = ring::radial_mode(&r.params, r.form, circ);
+                (mode.eigenvalue, Some(mode.vector))
+            }
+            Model::Plate(p) => (p.params.eigenvalue(circ, trans), None),
+        }
+    }
+
+    /// Refuses orders `(circ, trans)` the model does not have: the ring's
+    /// transverse order is 1 only, the plate's run 1..=n_max, and neither
+    /// goes beyond a finite circumferential truncation. `spell` names the
+    /// truncation's options.
+    pub fn check_orders(&self, circ: usize, trans: usize, spell: Spell) -> Result<()> {
+        let bad =
+            |what: &str, value: usize, reason: String| Err(error::invalid(what, value, &reason));
+        match self {
+            Model::Ring(r) => {
+                if trans != 1 {
+                    return bad(
+                        "transverse order",
+                        trans,
+                        "is not 1: the ring has transverse order 1 only".into(),
+                    );
+                }
+                if let Order::Finite(n_max) = r.n_max {
+                    if circ > n_max {
+                        return bad(
+                            "circumferential order",
+                            circ,
+                            format!(
+                                "lies beyond the ring's truncation n = 0..{n_max} ({})",
+                                spell("ring_n_max")
+                            ),
+                        );
+                    }
+                }
+            }
+            Model::Plate(p) => {
+                if trans == 0 || trans > p.n_max {
+                    return bad(
+                        "transverse order",
+                        trans,
+                        format!(
+                            "lies outside the plate's n = 1..{} ({})",
+                            p.n_max,
+                            spell("plate_n_max")
+                        ),
+                    );
+                }
+                if let Order::Finite(m_max) = p.m_max {
+                    if circ > m_max {
+                        return bad(
+                            "circumferential order",
+                            circ,
+                            format!(
+                                "lies beyond the plate's m = 0..{m_max} ({})",
+                                spell("plate_m_max")
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// [`refuse_gpu_for_exact`] of this model.
     pub fn check_backend(&self, gpu_requested: bool, spell: Spell) -> Result<()> {
         if self.is_exact() {

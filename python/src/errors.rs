@@ -36,7 +36,9 @@ impl From<Error> for Fail {
 pub(crate) fn lib_err(e: Error) -> PyErr {
     let msg = e.to_string();
     match e {
-        Error::InvalidParameter { .. } | Error::File { .. } => PyValueError::new_err(msg),
+        Error::InvalidParameter { .. } | Error::File { .. } | Error::NoSuchMode(_) => {
+            PyValueError::new_err(msg)
+        }
         Error::TooLarge { .. } => PyMemoryError::new_err(msg),
         Error::Gpu(LibGpuError::F32Only { .. }) => PyValueError::new_err(msg),
         Error::Gpu(_) => GpuError::new_err(msg),

@@ -71,24 +71,17 @@ pub(crate) fn modes<'py>(
 /// n = 0..n_max (with `inf`, until the flexural branch has passed `fmax`),
 /// sorted by frequency.
 fn ring_rows(c: &Config, fmax: f64) -> Vec<(usize, usize, &'static str, f64, f64)> {
-    let form = c.truncation.pressure;
-    let n_last = match c.truncation.ring_n_max {
-        Order::Finite(n) => n,
-        Order::Exact => (1..1_000_000)
-            .find(|&n| freq_and_loss(ring::eigenpairs(&c.ring, form, n)[0].eigenvalue).0 > fmax)
-            .unwrap_or(1_000_000),
+    let n_max = match c.truncation.ring_n_max {
+        Order::Finite(n) => Some(n),
+        Order::Exact => None,
     };
-    let mut rows = Vec::new();
-    for n in 0..=n_last {
-        for mode in ring::eigenpairs(&c.ring, form, n) {
+    ring::modes_below(&c.ring, c.truncation.pressure, n_max, fmax)
+        .into_iter()
+        .map(|(n, mode)| {
             let (f, eta) = freq_and_loss(mode.eigenvalue);
-            if f <= fmax {
-                rows.push((n, 0, mode.branch.name(), f, eta));
-            }
-        }
-    }
-    rows.sort_by(|a, b| a.3.total_cmp(&b.3));
-    rows
+            (n, 0, mode.branch.name(), f, eta)
+        })
+        .collect()
 }
 
 // ---------------------------------------------------------------------------

@@ -276,7 +276,7 @@ pub(super) struct SweepArgs {
     #[command(flatten)]
     pub(super) measured: measured::MeasuredFrfArgs,
     #[command(flatten)]
-    pub(super) uff: measured::UffArgs,
+    pub(super) uff: super::uff::UffArgs,
 }
 
 #[derive(Debug, Args)]

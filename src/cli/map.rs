@@ -60,7 +60,7 @@ pub(super) struct LineArgs {
     #[arg(long, default_value_t = 1024)]
     nx: usize,
     #[command(flatten)]
-    uff: super::measured::UffArgs,
+    uff: super::uff::UffArgs,
 }
 
 #[derive(Debug, Args)]

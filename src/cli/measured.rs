@@ -1,14 +1,15 @@
-//! Measured data on the command line: `--measured-frf` and `--uff` on
-//! `sweep`, `--measured-modes` on `modes`. Reading and writing the formats is
-//! `crate::io::{uff, measured}`; this module turns flags into those calls and
-//! writes the comparisons.
+//! Comparisons with measured data on the command line: `--measured-frf` on
+//! `sweep` (the band comparison), `--measured-modes` on `modes` (the modal
+//! comparison). Reading the formats is `crate::io::{uff, measured}`, which
+//! mode a measured row means is `problem::Model::mode_at`; this module
+//! turns flags into those calls and writes the comparisons.
 
+use crate::io::csv;
 use crate::io::measured::{self, BandComparison, MeasuredFrf, MeasuredMode};
-use crate::io::uff::{self, Convert, Dataset58, Dof, Encoding, Header};
-use crate::io::{csv, Staged};
+use crate::io::uff::{self, Convert};
 use crate::modal::level_db;
-use crate::model::{freq_and_loss, ring};
-use crate::problem::{Model, Order};
+use crate::model::freq_and_loss;
+use crate::problem::Model;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use num_complex::Complex64;
@@ -31,31 +32,6 @@ pub(super) struct MeasuredFrfArgs {
     /// band comparison (needs a coherence dataset for the same nodes).
     #[arg(long, value_name = "X")]
     pub min_coherence: Option<f64>,
-}
-
-/// `--uff` / `--uff-binary`.
-#[derive(Debug, Clone, Copy, Default, Args)]
-pub(super) struct UffArgs {
-    /// Also write each model's mobility as UFF dataset 58 (ASCII), `MODEL.uff`.
-    #[arg(long, conflicts_with = "uff_binary")]
-    pub uff: bool,
-    /// Also write each model's mobility as UFF dataset 58b (binary),
-    /// `MODEL.uff`.
-    #[arg(long)]
-    pub uff_binary: bool,
-}
-
-impl UffArgs {
-    /// The encoding asked for, if any.
-    pub fn encoding(self) -> Option<Encoding> {
-        if self.uff {
-            Some(Encoding::Ascii)
-        } else if self.uff_binary {
-            Some(Encoding::Binary)
-        } else {
-            None
-        }
-    }
 }
 
 impl MeasuredFrfArgs {
@@ -101,80 +77,6 @@ impl MeasuredFrfArgs {
             _ => None,
         }
     }
-}
-
-/// The UFF node of a model's response: 1 for a point response (on the
-/// drive, which is node 1), 2 for a transfer response.
-pub fn response_node(model: &Model) -> i64 {
-    let point = match model {
-        Model::Plate(p) => p.drive == p.resp,
-        Model::Ring(r) => r.points.drive_rad == r.points.resp_rad,
-    };
-    if point {
-        1
-    } else {
-        2
-    }
-}
-
-/// A UFF header for one of a model's datasets: ID lines with `title`, the
-/// model's truncation and points, and the sidecar that holds the rest of the
-/// metadata (each clipped to the format's 80 columns); the drive is
-/// reference node 1 +Z, the response `response` +Z.
-pub fn header_for(model: &Model, title: &str, sidecar: &str, response: i64) -> Header {
-    let meta = model.describe();
-    let get = |k: &str| {
-        meta.iter()
-            .find(|(key, _)| key == k)
-            .map(|(_, v)| v.clone())
-            .unwrap_or_default()
-    };
-    let clip = |s: String| -> String { s.chars().take(80).collect() };
-    Header {
-        id_lines: [
-            clip(format!(
-                "tiresweep {} {} {title}",
-                env!("CARGO_PKG_VERSION"),
-                model.name()
-            )),
-            clip(get("truncation")),
-            clip(format!("drive {}", get("drive"))),
-            clip(format!("response {}", get("response"))),
-            clip(format!("metadata: {sidecar}")),
-        ],
-        response: Dof {
-            node: response,
-            direction: uff::PLUS_Z,
-        },
-        reference: Dof {
-            node: 1,
-            direction: uff::PLUS_Z,
-        },
-    }
-}
-
-/// The UFF header of a model's sweep: the mobility at its response node.
-pub fn header(model: &Model, sidecar: &str) -> Header {
-    header_for(
-        model,
-        "radial mobility, m/(N s)",
-        sidecar,
-        response_node(model),
-    )
-}
-
-/// Writes `MODEL.uff`, one dataset 58.
-pub fn write_uff(
-    out: &mut Staged,
-    model: &Model,
-    freqs_hz: &[f64],
-    y: &[Complex64],
-    encoding: Encoding,
-    sidecar: &str,
-) -> Result<()> {
-    let ds = Dataset58::mobility(&header(model, sidecar), freqs_hz, y);
-    let bytes = uff::write(&ds, encoding)?;
-    out.write(&format!("{}.uff", model.name()), &bytes)
 }
 
 /// `compare.csv`: for each model, the level difference
@@ -235,50 +137,10 @@ pub fn compare_csv(
 /// One model's natural frequency (Hz) and loss factor for a measured row;
 /// an error naming the row where the model has no such mode.
 fn model_mode(model: &Model, m: &MeasuredMode) -> Result<(f64, f64)> {
-    match model {
-        Model::Ring(r) => {
-            if m.trans_order != 1 {
-                bail!(
-                    "line {}: the ring has transverse order 1 only, not {}",
-                    m.line,
-                    m.trans_order
-                );
-            }
-            if let Order::Finite(n_max) = r.n_max {
-                if m.circ_order > n_max {
-                    bail!(
-                        "line {}: circumferential order {} lies beyond the ring's truncation n = 0..{n_max} (--ring-n-max)",
-                        m.line,
-                        m.circ_order
-                    );
-                }
-            }
-            let mode = ring::radial_mode(&r.params, r.form, m.circ_order);
-            Ok(freq_and_loss(mode.eigenvalue))
-        }
-        Model::Plate(p) => {
-            if m.trans_order == 0 || m.trans_order > p.n_max {
-                bail!(
-                    "line {}: transverse order {} lies outside the plate's n = 1..{} (--n-max)",
-                    m.line,
-                    m.trans_order,
-                    p.n_max
-                );
-            }
-            if let Order::Finite(m_max) = p.m_max {
-                if m.circ_order > m_max {
-                    bail!(
-                        "line {}: circumferential order {} lies beyond the plate's m = 0..{m_max} (--m-max)",
-                        m.line,
-                        m.circ_order
-                    );
-                }
-            }
-            Ok(freq_and_loss(
-                p.params.eigenvalue(m.circ_order, m.trans_order),
-            ))
-        }
-    }
+    model
+        .check_orders(m.circ_order, m.trans_order, &super::spell)
+        .map_err(|e| anyhow::anyhow!("line {}: {e}", m.line))?;
+    Ok(freq_and_loss(model.mode_at(m.circ_order, m.trans_order).0))
 }
 
 /// One row of the modal comparison.

@@ -12,6 +12,7 @@ pub mod reference;
 mod sweep;
 mod transient;
 mod truncation;
+mod uff;
 mod verify;
 
 pub use args::*;

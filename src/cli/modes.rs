@@ -16,35 +16,21 @@ pub fn mode_rows(plan: &Plan) -> Vec<csv::ModeRow> {
     let c = &plan.config;
     let fmax = c.sweep.fmax_hz;
     let mut rows = Vec::new();
-    let mut ring_rows = Vec::new();
-    // With every wavenumber asked for (`inf`), list until the flexural
-    // branch, which rises with n, has passed fmax.
-    let n_last = match c.truncation.ring_n_max {
-        Order::Finite(n) => n,
-        Order::Exact => (1..1_000_000)
-            .find(|&n| {
-                freq_and_loss(ring::eigenpairs(&c.ring, c.truncation.pressure, n)[0].eigenvalue).0
-                    > fmax
-            })
-            .unwrap_or(1_000_000),
+    let n_max = match c.truncation.ring_n_max {
+        Order::Finite(n) => Some(n),
+        Order::Exact => None,
     };
-    for n in 0..=n_last {
-        for mode in ring::eigenpairs(&c.ring, c.truncation.pressure, n) {
-            let (f, eta) = freq_and_loss(mode.eigenvalue);
-            if f <= fmax {
-                ring_rows.push(csv::ModeRow {
-                    model: "ring",
-                    circ_order: n,
-                    trans_order: 0,
-                    branch: mode.branch.name(),
-                    freq_hz: f,
-                    loss_factor: eta,
-                });
-            }
-        }
+    for (n, mode) in ring::modes_below(&c.ring, c.truncation.pressure, n_max, fmax) {
+        let (f, eta) = freq_and_loss(mode.eigenvalue);
+        rows.push(csv::ModeRow {
+            model: "ring",
+            circ_order: n,
+            trans_order: 0,
+            branch: mode.branch.name(),
+            freq_hz: f,
+            loss_factor: eta,
+        });
     }
-    ring_rows.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
-    rows.extend(ring_rows);
     for m in plate::modes_below(&c.plate, c.plate_truncation_or(usize::MAX - 1), fmax) {
         let (f, eta) = freq_and_loss(m.eigenvalue);
         rows.push(csv::ModeRow {

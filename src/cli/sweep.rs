@@ -1,7 +1,8 @@
 //! `tiresweep sweep`: both models over a frequency grid, CSV per model and
 //! the magnitude/phase plot with the infinite-plate level.
 
-use super::measured::{self, MeasuredFrfArgs, UffArgs};
+use super::measured::{self, MeasuredFrfArgs};
+use super::uff::UffArgs;
 use super::{check_memory, memory_limit_bytes, progress_bar, ModelChoice, Plan};
 use crate::io::uff::Encoding;
 use crate::io::{csv, Staged};
@@ -267,10 +268,10 @@ pub(super) fn run(
                 "# uff: {}.uff, dataset 58{} (function type 4, FRF), velocity (m/s) over force (N), abscissa frequency (Hz); drive node 1 +Z, response node {} +Z",
                 p.model.name(),
                 if enc == Encoding::Binary { "b" } else { "" },
-                measured::header(&p.model, &sidecar).response.node
+                super::uff::header(&p.model, &sidecar).response.node
             );
             out.write(&sidecar, text.as_bytes())?;
-            measured::write_uff(&mut out, &p.model, &freqs, y, enc, &sidecar)?;
+            super::uff::write_uff(&mut out, &p.model, &freqs, y, enc, &sidecar)?;
         }
     }
     if let Some(m) = &measured {

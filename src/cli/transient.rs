@@ -3,7 +3,7 @@
 //! (CSV, NPY, UFF 58 type 1, `transient.png`) and along the circumference
 //! (`transient-map.npy`, `transient-map.png`).
 
-use super::measured::UffArgs;
+use super::uff::UffArgs;
 use super::{
     check_memory, memory_limit_bytes, progress_bar, BackendArgs, BackendChoice, DriveArgs,
     GridArgs, ModelArgs, ModelChoice, RespArgs, Uses,
@@ -236,14 +236,14 @@ fn uff_bytes(
 ) -> Result<Vec<u8>> {
     let sidecar = format!("transient-{}.csv", model.name());
     let header = |resp_node: i64, what: &str| {
-        super::measured::header_for(
+        super::uff::header_for(
             model,
             &format!("transient {what} (viscous equivalent)"),
             &sidecar,
             resp_node,
         )
     };
-    let node = super::measured::response_node(model);
+    let node = super::uff::response_node(model);
     let impulse = matches!(force, Force::Impulse);
     let mut out = Vec::new();
     let mut push = |ds: Dataset58| -> Result<()> {

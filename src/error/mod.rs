@@ -31,6 +31,10 @@ pub enum Error {
         /// Which parameter to reduce.
         hint: String,
     },
+    /// Orders of a mode the model does not have (a measured mode that
+    /// compares with nothing).
+    #[error("{0}")]
+    NoSuchMode(String),
     /// The GPU backend failed or is missing.
     #[error("gpu: {0}")]
     Gpu(GpuError),
@@ -155,13 +159,13 @@ pub fn num(x: f64) -> String {
     }
 }
 
-/// An [`Error::InvalidParameter`].
 /// How a layer spells a parameter of the library in its messages: the
 /// command line as a flag (`plate_m_max` → `--m-max`), the Python binding
 /// as a keyword (`m_max`). Recipes of the library that name what the user
 /// set take one, so that a message names the option the user typed.
 pub type Spell<'a> = &'a dyn Fn(&str) -> String;
 
+/// An [`Error::InvalidParameter`].
 pub fn invalid(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
     Error::InvalidParameter {
         name: quote(name, MAX_QUOTED),

@@ -745,13 +745,7 @@ fn frf_part(t: &FrfTarget, weight: f64, sigma: f64) -> Result<FrfPart> {
 /// The model mode a measured row compares with: its eigenvalue and, for
 /// the ring, its eigenvector.
 pub fn mode_of(model: &Model, m: &MeasuredMode) -> (C, Option<[C; 2]>) {
-    match model {
-        Model::Ring(r) => {
-            let mode = ring::radial_mode(&r.params, r.form, m.circ_order);
-            (mode.eigenvalue, Some(mode.vector))
-        }
-        Model::Plate(p) => (p.params.eigenvalue(m.circ_order, m.trans_order), None),
-    }
+    model.mode_at(m.circ_order, m.trans_order)
 }
 
 /// `∂Λ/∂X*` of the stiffness `key` for the mode of row `m`.

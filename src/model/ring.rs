@@ -25,7 +25,7 @@
 //! cancellation of `S_11 S_22 − S_12²` removed analytically, so that the
 //! flexural eigenvalue `det / λ_extensional` keeps full f64 precision.
 
-use super::damped;
+use super::{damped, freq_and_loss};
 use crate::error::{self, Result};
 use crate::modal::ModalSet;
 use nalgebra::Matrix2;
@@ -280,6 +280,34 @@ pub fn eigenpairs(p: &RingParams, form: PressureForm, n: usize) -> [RingMode; 2]
             vector: vector(big),
         },
     ]
+}
+
+/// Every mode of the ring at or below `fmax_hz`, both branches of each
+/// n = 0..=n_max (`None`: every n, until the flexural branch, which rises
+/// with n, has passed `fmax_hz`), with its order, sorted by frequency.
+pub fn modes_below(
+    p: &RingParams,
+    form: PressureForm,
+    n_max: Option<usize>,
+    fmax_hz: f64,
+) -> Vec<(usize, RingMode)> {
+    const EVERY_N: usize = 1_000_000;
+    let n_last = n_max.unwrap_or_else(|| {
+        (1..EVERY_N)
+            .find(|&n| freq_and_loss(eigenpairs(p, form, n)[0].eigenvalue).0 > fmax_hz)
+            .unwrap_or(EVERY_N)
+    });
+    let mut rows: Vec<(usize, RingMode, f64)> = Vec::new();
+    for n in 0..=n_last {
+        for mode in eigenpairs(p, form, n) {
+            let f = freq_and_loss(mode.eigenvalue).0;
+            if f <= fmax_hz {
+                rows.push((n, mode, f));
+            }
+        }
+    }
+    rows.sort_by(|a, b| a.2.total_cmp(&b.2));
+    rows.into_iter().map(|(n, m, _)| (n, m)).collect()
 }
 
 /// The radial mode of order n, the one a measured mode of order n means:
