@@ -810,3 +810,43 @@ fn readme_options_table_is_generated_and_current() {
         assert!(table.contains(flag), "{flag} missing from the table");
     }
 }
+
+/// ARCHITECTURE.md's code map names every file and folder of `src/` and
+/// every command (a new file or command without its line in the map fails).
+#[test]
+fn architecture_names_every_file_folder_and_command() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("ARCHITECTURE.md")).expect("ARCHITECTURE.md");
+    fn walk(dir: &Path, base: &Path, out: &mut Vec<(String, bool)>) {
+        for e in std::fs::read_dir(dir).expect("src/ readable") {
+            let p = e.expect("entry").path();
+            let rel = p.strip_prefix(base).expect("under src").to_string_lossy().replace('\\', "/");
+            if p.is_dir() {
+                out.push((rel, true));
+                walk(&p, base, out);
+            } else if rel.ends_with(".rs") {
+                out.push((rel, false));
+            }
+        }
+    }
+    let mut entries = Vec::new();
+    walk(&root.join("src"), &root.join("src"), &mut entries);
+    let mut missing = Vec::new();
+    for (rel, dir) in &entries {
+        let name = rel.rsplit('/').next().unwrap_or(rel);
+        let named = if *dir {
+            text.contains(&format!("src/{rel}/")) || text.contains(&format!("`{name}/`"))
+        } else {
+            text.contains(&format!("src/{rel}")) || text.contains(&format!("`{name}`"))
+        };
+        if !named {
+            missing.push(rel.clone());
+        }
+    }
+    for c in tiresweep::cli::reference::command_names() {
+        if !text.contains(&format!("`{c}`")) {
+            missing.push(format!("command {c}"));
+        }
+    }
+    assert!(missing.is_empty(), "ARCHITECTURE.md does not name: {missing:?}");
+}

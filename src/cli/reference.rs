@@ -168,6 +168,11 @@ pub fn options_table() -> String {
     t
 }
 
+/// The full names of the commands that run (`sweep`, `map line`, ...).
+pub fn command_names() -> Vec<String> {
+    commands().into_iter().map(|(n, _)| n).collect()
+}
+
 /// The commands, each with its one-line summary, as a markdown list.
 pub fn command_list() -> String {
     let mut s = String::new();
