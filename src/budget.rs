@@ -99,6 +99,15 @@ pub fn check(what: &str, needed_bytes: Option<u128>, hint: &str) -> crate::error
     Ok(())
 }
 
+/// [`check`] of a frequency grid of `bins` bins and its results.
+pub fn check_bins(bins: usize, hint: &str) -> crate::error::Result<()> {
+    check(
+        &format!("a grid of {bins} frequency bins and its results"),
+        (bins as u128).checked_mul(crate::grid::BYTES_PER_BIN),
+        hint,
+    )
+}
+
 /// [`check`] of a plate modal set of truncation `t`.
 pub fn check_plate_set(t: crate::model::plate::Truncation, hint: &str) -> crate::error::Result<()> {
     check(

@@ -200,8 +200,9 @@ impl Model {
     /// goes beyond a finite circumferential truncation. `spell` names the
     /// truncation's options.
     pub fn check_orders(&self, circ: usize, trans: usize, spell: Spell) -> Result<()> {
-        let bad =
-            |what: &str, value: usize, reason: String| Err(error::invalid(what, value, &reason));
+        let bad = |what: &str, value: usize, reason: String| {
+            Err(Error::NoSuchMode(format!("{what} {value} {reason}")))
+        };
         match self {
             Model::Ring(r) => {
                 if trans != 1 {

@@ -166,15 +166,15 @@ pub struct CellError {
 /// Refuses a study whose modal set, sums and mobilities would not fit the
 /// memory budget, before anything is allocated: `grid`'s largest
 /// truncation over `bins` bins. `orders` names the options that set the
-/// grid, `bins_hint` the one that sets the bins, as the user writes them.
-pub fn check_budget(grid: &Grid, bins: usize, orders: &str, bins_hint: &str) -> Result<()> {
+/// grid, `all` those of the grid and the bins, as the user writes them.
+pub fn check_budget(grid: &Grid, bins: usize, orders: &str, all: &str) -> Result<()> {
     let big = grid.largest();
     crate::budget::check_plate_set(big, orders)?;
     let (ni, nj) = (grid.ms.len() as u128, grid.ns.len() as u128);
     crate::budget::check(
         "the truncation study's sums and mobilities",
         (big.n_max as u128 * ni + ni * nj).checked_mul(bins as u128 * 16),
-        &format!("{orders} or {bins_hint}"),
+        all,
     )
 }
 

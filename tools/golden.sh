@@ -34,9 +34,9 @@ record() {
         local name=$1
         shift
         mkdir -p "$out/$name"
-        if ! (cd "$out/$name" && "$@" >stdout.txt 2>stderr.txt); then
-            echo "exit=$?" >>"$out/$name/stderr.txt"
-        fi
+        local rc=0
+        (cd "$out/$name" && "$@" >stdout.txt 2>stderr.txt) || rc=$?
+        if [ "$rc" != 0 ]; then echo "exit=$rc" >>"$out/$name/stderr.txt"; fi
     }
     local B="--backend cpu"
     run params $bin params

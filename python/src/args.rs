@@ -51,11 +51,7 @@ pub(crate) fn check_freqs(name: &str, freqs: &[f64]) -> PyResult<()> {
             ));
         }
     }
-    check_bytes(
-        &format!("a grid of {} frequency bins and its results", freqs.len()),
-        (freqs.len() as u128).checked_mul(tiresweep::grid::BYTES_PER_BIN),
-        &format!("the length of {name}"),
-    )
+    tiresweep::budget::check_bins(freqs.len(), &format!("the length of {name}")).map_err(lib_err)
 }
 
 pub(crate) fn check_bytes(what: &str, needed: Option<u128>, hint: &str) -> PyResult<()> {

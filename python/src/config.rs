@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 use tiresweep::model::plate::Basis;
-use tiresweep::model::ring::{self, PressureForm};
+use tiresweep::model::ring::PressureForm;
 use tiresweep::params::Config;
 use tiresweep::problem::Model;
 
@@ -86,15 +86,7 @@ impl PyConfig {
 /// value, and the stability of the ring.
 pub(crate) fn validate(c: &Config) -> PyResult<()> {
     c.validate().map_err(lib_err)?;
-    ring::check_stability(
-        &c.ring,
-        c.truncation.pressure,
-        c.truncation
-            .ring_n_max
-            .finite_or(usize::MAX)
-            .min(ring::STABILITY_ORDERS),
-    )
-    .map_err(lib_err)
+    c.check_ring_stability().map_err(lib_err)
 }
 
 pub(crate) fn model_of(c: &Config, kind: Kind) -> Model {

@@ -111,8 +111,7 @@ pub(crate) fn with_backend<T>(
     }
     match slot.as_mut().expect("filled above") {
         Ok(gpu) => f(gpu),
-        Err(e @ LibGpuError::UnknownBackend { .. }) => Err(Error::Gpu(e.clone()).into()),
-        Err(_) if engine.choice == Choice::Auto => f(&mut CpuBackend),
+        Err(e) if engine.choice == Choice::Auto && e.auto_falls_back() => f(&mut CpuBackend),
         Err(e) => Err(Error::Gpu(e.clone()).into()),
     }
 }

@@ -34,6 +34,7 @@ impl From<Error> for Fail {
 /// machine, `GpuError` (a `RuntimeError`) for the GPU. The message is the
 /// library's.
 pub(crate) fn lib_err(e: Error) -> PyErr {
+    let e = e.respelled(&crate::args::spell);
     let msg = e.to_string();
     match e {
         Error::InvalidParameter { .. } | Error::File { .. } | Error::NoSuchMode(_) => {

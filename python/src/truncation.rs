@@ -44,8 +44,13 @@ pub(crate) fn study<'py>(
     let grid = Grid::new(ms, ns).map_err(lib_err)?;
     let big = grid.largest();
     let (ni, nj) = (grid.ms.len(), grid.ns.len());
-    truncation::check_budget(&grid, freqs.len(), "m or n", "the length of freq_hz")
-        .map_err(lib_err)?;
+    truncation::check_budget(
+        &grid,
+        freqs.len(),
+        "m or n",
+        "m, n or the length of freq_hz",
+    )
+    .map_err(lib_err)?;
     let omegas = omegas_of(&freqs);
     let (drive, resp) = c.plate_points();
     let basis = c.truncation.basis;

@@ -347,14 +347,7 @@ impl ModelArgs {
         config
             .validate()
             .map_err(|e| with_source(e, &params_source))?;
-        check_memory(
-            &format!(
-                "a grid of {} frequency bins and its results",
-                config.sweep.bins
-            ),
-            (config.sweep.bins as u128).checked_mul(crate::grid::BYTES_PER_BIN),
-            "--bins (sweep.bins)",
-        )?;
+        crate::budget::check_bins(config.sweep.bins, "--bins (sweep.bins)")?;
         config
             .check_ring_stability()
             .map_err(|e| with_source(e, &params_source))?;
@@ -435,14 +428,6 @@ pub fn refuse_gpu_for_exact(plan: &Plan, model: &str) -> Result<()> {
 }
 
 /// A library error about a model's size, with the flags that set it.
-pub fn flag_hint(e: Error, model: &str) -> anyhow::Error {
-    let flags = if model == "plate" {
-        "--m-max or --n-max"
-    } else {
-        "--ring-n-max"
-    };
-    match e {
-        Error::TooLarge { .. } => anyhow::Error::new(e).context(format!("reduce {flags}")),
-        e => anyhow::Error::new(e),
-    }
+pub fn flag_hint(e: Error, _model: &str) -> anyhow::Error {
+    anyhow::Error::new(e.respelled(&spell))
 }

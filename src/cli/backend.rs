@@ -89,9 +89,7 @@ impl BackendPlan {
                 };
                 match GpuBackend::open(req, self.options()) {
                     Ok(gpu) => Box::new(gpu),
-                    // A misspelt WGPU_BACKEND is a mistake to report, not a
-                    // reason to fall back quietly.
-                    Err(e @ Error::Gpu(GpuError::UnknownBackend { .. })) => return Err(e.into()),
+                    Err(Error::Gpu(e)) if !e.auto_falls_back() => return Err(Error::Gpu(e).into()),
                     Err(e) => {
                         if !quiet {
                             eprintln!("auto: {e}; using the CPU");

@@ -149,6 +149,7 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::PathBuf;
 
     #[test]
     fn unused_options_are_named() {

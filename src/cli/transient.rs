@@ -169,9 +169,7 @@ fn open_backend(b: &BackendArgs, quiet: bool) -> Result<Box<dyn TimeBackend>> {
             Err(e) if choice == BackendChoice::Gpu => {
                 return Err(anyhow::Error::new(e).context("--backend gpu"))
             }
-            Err(e @ Error::Gpu(crate::sweep::gpu::GpuError::UnknownBackend { .. })) => {
-                return Err(e.into())
-            }
+            Err(Error::Gpu(e)) if !e.auto_falls_back() => return Err(Error::Gpu(e).into()),
             Err(e) => {
                 if !quiet {
                     eprintln!("auto: {e}; using the CPU");

@@ -87,7 +87,7 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
     let grid = Grid::new(parse_orders("m", &a.m)?, parse_orders("n", &a.n)?)?;
     let big = grid.largest();
     let n_trunc = (grid.ms.len() * grid.ns.len()) as u128;
-    truncation::check_budget(&grid, c.sweep.bins, "--m or --n", "--bins")?;
+    truncation::check_budget(&grid, c.sweep.bins, "--m or --n", "--m, --n or --bins")?;
     if dry {
         return Ok(());
     }

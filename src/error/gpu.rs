@@ -99,6 +99,15 @@ impl From<GpuError> for crate::error::Error {
     }
 }
 
+impl GpuError {
+    /// Whether `auto` may run on the CPU instead: every failure to find or
+    /// open an adapter, but not a misspelt `WGPU_BACKEND`, which is a
+    /// mistake to report rather than a reason to fall back quietly.
+    pub fn auto_falls_back(&self) -> bool {
+        !matches!(self, GpuError::UnknownBackend { .. })
+    }
+}
+
 fn no_adapter(
     backends: &Option<String>,
     wanted_name: &Option<String>,

@@ -159,6 +159,41 @@ pub fn num(x: f64) -> String {
     }
 }
 
+impl Error {
+    /// This error with the parameter names of a [`Error::TooLarge`] hint
+    /// (`plate_m_max or plate_n_max`) spelled by `spell`, as the caller's
+    /// user writes them; words of a hint that are not one parameter name
+    /// stay as they are.
+    pub fn respelled(self, spell: Spell) -> Error {
+        match self {
+            Error::TooLarge {
+                what,
+                needed_bytes,
+                limit_bytes,
+                hint,
+            } => {
+                let is_name = |w: &str| {
+                    w.contains('_')
+                        && w.chars()
+                            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+                };
+                let hint = hint
+                    .split(" or ")
+                    .map(|w| if is_name(w) { spell(w) } else { w.to_string() })
+                    .collect::<Vec<_>>()
+                    .join(" or ");
+                Error::TooLarge {
+                    what,
+                    needed_bytes,
+                    limit_bytes,
+                    hint,
+                }
+            }
+            e => e,
+        }
+    }
+}
+
 /// How a layer spells a parameter of the library in its messages: the
 /// command line as a flag (`plate_m_max` → `--m-max`), the Python binding
 /// as a keyword (`m_max`). Recipes of the library that name what the user

@@ -1,8 +1,9 @@
 //! The parameter file: TOML, unknown keys refused, every key optional (a
 //! missing key keeps the reference tire's value of docs/model.md §4).
 //!
-//! This module parses and validates text; reading the file is the command
-//! line's job.
+//! This module parses and validates text; reading the file, within its
+//! size limit, is `io::load_config`'s job, for the command line and the
+//! binding alike.
 
 pub mod catalogue;
 pub mod fit;

@@ -273,7 +273,7 @@ mod tests {
     #[test]
     fn avx512_kernels_enable_exactly_the_detected_features() {
         let src = include_str!("cpu.rs");
-        let transient = include_str!("../transient/cpu.rs");
+        let transient = include_str!("time/cpu.rs");
         let mut enabled = Vec::new();
         for part in src
             .split("#[target_feature(enable = \"")

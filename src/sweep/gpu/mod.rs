@@ -1,7 +1,8 @@
 //! The GPU backend (wgpu, WGSL compute shaders).
 //!
 //! **Invariant:** this is the only part of the crate that knows f32 or the
-//! GPU, and [`pack`] is the only module that narrows f64 to f32.
+//! GPU, and [`pack`] (the frequency kernels) and [`transient`] (the time
+//! kernel's phases and decays) are the only modules that narrow f64 to f32.
 //!
 //! Work is split two ways (see [`plan`]): each invocation sums one chunk of
 //! modes ([`DEFAULT_MODES_PER_CHUNK`], 2048, by default) for four bins,
@@ -13,7 +14,8 @@
 //!
 //! The pieces: [`adapter`] chooses the adapter, [`device`] holds the device
 //! and its buffers, [`family`] describes the f32 and f64 engines as values,
-//! [`context`] drives the dispatches, [`error`] says what went wrong.
+//! [`context`] drives the dispatches; what went wrong is
+//! [`crate::error::GpuError`], re-exported here.
 
 pub mod adapter;
 pub mod context;
