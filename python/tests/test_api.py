@@ -211,7 +211,7 @@ def test_bad_ring_options():
 
 
 def test_too_large_is_a_memory_error():
-    with pytest.raises(MemoryError, match="reduce plate_m_max or plate_n_max"):
+    with pytest.raises(MemoryError, match="reduce m_max or n_max"):
         tiresweep.Plate().mobility([100.0], m_max=10**7, n_max=1000)
     with pytest.raises(MemoryError):
         tiresweep.Plate().modal_set(m_max=10**7, n_max=1000)
