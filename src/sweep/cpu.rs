@@ -252,10 +252,12 @@ fn tile_sum(pr: &[f64], pi: &[f64], rr: &[f64], ri: &[f64], w2: f64) -> (f64, f6
     (pairwise(&acc_re), pairwise(&acc_im))
 }
 
+/// The sum of `N` lanes (a power of two) added pairwise, the last step of
+/// every lane-parallel sum of the CPU backends (frequency and time).
 #[inline(always)]
-fn pairwise(x: &[f64; LANES]) -> f64 {
+pub(crate) fn pairwise<const N: usize>(x: &[f64; N]) -> f64 {
     let mut v = *x;
-    let mut width = LANES / 2;
+    let mut width = N / 2;
     while width > 0 {
         for j in 0..width {
             v[j] += v[j + width];

@@ -10,6 +10,7 @@
 //! `BLOCK_SAMPLES · 2ε` relative whatever the record's length.
 
 use super::{DecaySums, TimeBackend};
+use crate::sweep::cpu::pairwise;
 use crate::model::transient::TimeSet;
 use rayon::prelude::*;
 
@@ -182,15 +183,3 @@ fn block(tiles: &[Vec<Group>], dt: f64, m0: usize, out: [&mut [f64]; 3]) {
     }
 }
 
-#[inline(always)]
-fn pairwise(x: &[f64; LANES]) -> f64 {
-    let mut v = *x;
-    let mut width = LANES / 2;
-    while width > 0 {
-        for j in 0..width {
-            v[j] += v[j + width];
-        }
-        width /= 2;
-    }
-    v[0]
-}
