@@ -820,7 +820,11 @@ fn architecture_names_every_file_folder_and_command() {
     fn walk(dir: &Path, base: &Path, out: &mut Vec<(String, bool)>) {
         for e in std::fs::read_dir(dir).expect("src/ readable") {
             let p = e.expect("entry").path();
-            let rel = p.strip_prefix(base).expect("under src").to_string_lossy().replace('\\', "/");
+            let rel = p
+                .strip_prefix(base)
+                .expect("under src")
+                .to_string_lossy()
+                .replace('\\', "/");
             if p.is_dir() {
                 out.push((rel, true));
                 walk(&p, base, out);
@@ -848,5 +852,8 @@ fn architecture_names_every_file_folder_and_command() {
             missing.push(format!("command {c}"));
         }
     }
-    assert!(missing.is_empty(), "ARCHITECTURE.md does not name: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "ARCHITECTURE.md does not name: {missing:?}"
+    );
 }

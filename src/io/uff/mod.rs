@@ -80,7 +80,6 @@
 //! displacement, acceleration `iω` times velocity. Data of the `e^{-iωt}`
 //! convention is read with [`Convert::conjugate`].
 
-
 mod convert;
 mod fortran;
 mod read;
@@ -95,7 +94,6 @@ pub use write::write;
 
 use crate::error::{self, Error};
 use num_complex::Complex64;
-
 
 /// Function types of record 6 used here.
 pub mod function_type {
@@ -400,4 +398,3 @@ impl Dataset58 {
         )
     }
 }
-

@@ -3,9 +3,7 @@
 //! skipped. Errors name the file, the dataset and the line.
 
 use super::fortran::{column, data_widths, is_end, text, trim, At};
-use super::records::{
-    binary_header, id_line, read_axis, read_record6, read_record7, BinaryHeader,
-};
+use super::records::{binary_header, id_line, read_axis, read_record6, read_record7, BinaryHeader};
 use super::{Dataset58, Encoding, Origin, UnitSystem};
 use crate::error::{self, Result};
 use num_complex::Complex64;
@@ -39,7 +37,6 @@ impl<'a> Lines<'a> {
         self.next_line.saturating_sub(1).max(1)
     }
 }
-
 
 /// Reads every dataset 58 of a UFF file, in order; other dataset types are
 /// skipped. `name` is the file's name for messages: every error names it,

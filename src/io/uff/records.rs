@@ -332,7 +332,10 @@ mod tests {
             (r6.function_type, r6.response, r6.reference),
             (4, header.response, header.reference)
         );
-        assert_eq!((&*r6.response_entity, &*r6.reference_entity), ("NONE", "NONE"));
+        assert_eq!(
+            (&*r6.response_entity, &*r6.reference_entity),
+            ("NONE", "NONE")
+        );
         let r7 = read_record7(&at, lines[8]).unwrap();
         assert_eq!(
             (r7.ordinate_type, r7.points, r7.even, r7.min, r7.inc),

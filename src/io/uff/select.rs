@@ -267,7 +267,13 @@ mod tests {
 
     fn header(response: i64) -> Header {
         Header {
-            id_lines: ["selection test".into(), "".into(), "".into(), "".into(), "".into()],
+            id_lines: [
+                "selection test".into(),
+                "".into(),
+                "".into(),
+                "".into(),
+                "".into(),
+            ],
             response: dof(response),
             reference: dof(1),
         }
@@ -295,7 +301,12 @@ mod tests {
         let frf = Dataset58::mobility(
             &header(101),
             &FREQS,
-            &[C::new(0.5, -0.25), C::new(1.0, 0.0), C::new(0.0, 2.0), C::new(-1.0, 0.5)],
+            &[
+                C::new(0.5, -0.25),
+                C::new(1.0, 0.0),
+                C::new(0.0, 2.0),
+                C::new(-1.0, 0.5),
+            ],
         );
         let mut force = Dataset58::time_response(&header(1), &TIMES, &FORCE);
         force.numerator = Axis::new(data_type::FORCE, "Force", "N");

@@ -10,8 +10,8 @@
 //! `BLOCK_SAMPLES · 2ε` relative whatever the record's length.
 
 use super::{DecaySums, TimeBackend};
-use crate::sweep::cpu::pairwise;
 use crate::model::transient::TimeSet;
+use crate::sweep::cpu::pairwise;
 use rayon::prelude::*;
 
 /// Samples between restarts of the recurrence.
@@ -182,4 +182,3 @@ fn block(tiles: &[Vec<Group>], dt: f64, m0: usize, out: [&mut [f64]; 3]) {
         }
     }
 }
-
