@@ -175,24 +175,19 @@ pub enum LineKind {
     Ring,
 }
 
-/// The line model of a parameter set: the plate along x at `y_m` (default
-/// mid-width) or the ring over θ, each as a series of its truncation or in
-/// closed form where the truncation is `inf`. Every check comes first: `y`
-/// on the plate (and none for the ring), the series' modal set within the
-/// memory budget, the closed form not asked of the GPU. `build = false`
-/// makes the checks only (a dry run) and returns `None`. `spell` names the
-/// options as the caller's user writes them.
-pub fn line_model(
+/// Every check [`line_model`] makes, without building anything (a dry
+/// run): `y` on the plate (and none for the ring), the series' modal set
+/// within the memory budget, the closed form not asked of the GPU. `spell`
+/// names the options as the caller's user writes them.
+pub fn check_line_model(
     c: &Config,
     kind: LineKind,
     y_m: Option<f64>,
     gpu_requested: bool,
-    build: bool,
     spell: Spell,
-) -> Result<Option<LineModel>> {
+) -> Result<()> {
     match kind {
         LineKind::Plate => {
-            let (drive, _) = c.plate_points();
             let y = y_m.unwrap_or(0.5 * c.plate.ly_m);
             if !(y.is_finite() && (0.0..=c.plate.ly_m).contains(&y)) {
                 return Err(error::invalid(
@@ -204,65 +199,82 @@ pub fn line_model(
                     ),
                 ));
             }
-            let model = match c.truncation.plate_m_max {
-                Order::Exact => {
-                    crate::problem::refuse_gpu_for_exact("plate", gpu_requested, spell)?;
-                    LineModel::ExactPlate {
-                        params: c.plate,
-                        n_max: c.truncation.plate_n_max,
-                        basis: c.truncation.basis,
-                        drive,
-                        y_m: y,
-                    }
-                }
-                Order::Finite(_) => {
-                    let t = c.plate_truncation_or(0);
-                    budget::check_plate_set(
-                        t,
-                        &format!("{} or {}", spell("plate_m_max"), spell("plate_n_max")),
-                    )?;
-                    if !build {
-                        return Ok(None);
-                    }
-                    LineModel::Series(plate_series(&c.plate, t, c.truncation.basis, drive, y))
-                }
-            };
-            Ok(build.then_some(model))
+            match c.truncation.plate_m_max {
+                Order::Exact => crate::problem::refuse_gpu_for_exact("plate", gpu_requested, spell),
+                Order::Finite(_) => budget::check_plate_set(
+                    c.plate_truncation_or(0),
+                    &format!("{} or {}", spell("plate_m_max"), spell("plate_n_max")),
+                ),
+            }
         }
         LineKind::Ring => {
             if let Some(y) = y_m {
                 return Err(error::invalid(
                     &spell("y"),
                     y,
-                    "places a plate line across the tread; the ring has no transverse position",
+                    "places a plate line across the tread; the ring has no transverse position (drop it, or map the plate)",
                 ));
             }
-            let drive_rad = c.ring_points().drive_rad;
-            let form = c.truncation.pressure;
-            let model = match c.truncation.ring_n_max {
-                Order::Exact => {
-                    crate::problem::refuse_gpu_for_exact("ring", gpu_requested, spell)?;
-                    LineModel::ExactRing {
-                        params: c.ring,
-                        form,
-                        drive_rad,
-                    }
-                }
-                Order::Finite(n_max) => {
-                    budget::check(
-                        "ring modal set",
-                        (n_max as u128 + 1).checked_mul(64),
-                        &spell("ring_n_max"),
-                    )?;
-                    if !build {
-                        return Ok(None);
-                    }
-                    LineModel::Series(ring_series(&c.ring, form, n_max, drive_rad))
-                }
-            };
-            Ok(build.then_some(model))
+            match c.truncation.ring_n_max {
+                Order::Exact => crate::problem::refuse_gpu_for_exact("ring", gpu_requested, spell),
+                Order::Finite(n_max) => budget::check(
+                    "ring modal set",
+                    (n_max as u128 + 1).checked_mul(64),
+                    &spell("ring_n_max"),
+                ),
+            }
         }
     }
+}
+
+/// The line model of a parameter set, after every check of
+/// [`check_line_model`]: the plate along x at `y_m` (default mid-width) or
+/// the ring over θ, each as a series of its truncation or in closed form
+/// where the truncation is `inf`.
+pub fn line_model(
+    c: &Config,
+    kind: LineKind,
+    y_m: Option<f64>,
+    gpu_requested: bool,
+    spell: Spell,
+) -> Result<LineModel> {
+    check_line_model(c, kind, y_m, gpu_requested, spell)?;
+    Ok(match kind {
+        LineKind::Plate => {
+            let (drive, _) = c.plate_points();
+            let y = y_m.unwrap_or(0.5 * c.plate.ly_m);
+            match c.truncation.plate_m_max {
+                Order::Exact => LineModel::ExactPlate {
+                    params: c.plate,
+                    n_max: c.truncation.plate_n_max,
+                    basis: c.truncation.basis,
+                    drive,
+                    y_m: y,
+                },
+                Order::Finite(_) => LineModel::Series(plate_series(
+                    &c.plate,
+                    c.plate_truncation_or(0),
+                    c.truncation.basis,
+                    drive,
+                    y,
+                )),
+            }
+        }
+        LineKind::Ring => {
+            let drive_rad = c.ring_points().drive_rad;
+            let form = c.truncation.pressure;
+            match c.truncation.ring_n_max {
+                Order::Exact => LineModel::ExactRing {
+                    params: c.ring,
+                    form,
+                    drive_rad,
+                },
+                Order::Finite(n_max) => {
+                    LineModel::Series(ring_series(&c.ring, form, n_max, drive_rad))
+                }
+            }
+        }
+    })
 }
 
 impl LineModel {

@@ -216,7 +216,7 @@ fn hostile_inputs_are_refused_with_one_message_and_no_output() {
         ),
         (
             vec!["map", "line", "--model", "ring", "--y", "0.1"],
-            "--y places a plate line",
+            "`--y` = 0.1: places a plate line",
         ),
         (
             vec!["map", "line", "--model", "ring", "--m-max", "10"],

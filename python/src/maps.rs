@@ -46,16 +46,8 @@ pub(crate) fn line_map<'py>(
         Kind::Plate => map::LineKind::Plate,
         Kind::Ring => map::LineKind::Ring,
     };
-    let line_model = map::line_model(
-        &c,
-        line_kind,
-        y_m,
-        engine.choice == Choice::Gpu,
-        true,
-        &spell,
-    )
-    .map_err(lib_err)?
-    .expect("built");
+    let line_model = map::line_model(&c, line_kind, y_m, engine.choice == Choice::Gpu, &spell)
+        .map_err(lib_err)?;
     let omegas = omegas_of(&freqs);
     let name = kind.name();
     let (lines, ks) = run_detached(py, |cancel| {

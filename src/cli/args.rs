@@ -428,6 +428,6 @@ pub fn refuse_gpu_for_exact(plan: &Plan, model: &str) -> Result<()> {
 }
 
 /// A library error about a model's size, with the flags that set it.
-pub fn flag_hint(e: Error, _model: &str) -> anyhow::Error {
+pub fn flag_hint(e: Error) -> anyhow::Error {
     anyhow::Error::new(e.respelled(&spell))
 }

@@ -9,7 +9,7 @@ use super::{
 use crate::error;
 use crate::io::npy::{write_vec, NpyOut};
 use crate::io::Staged;
-use crate::map::{self, line_model, LineKind, LineModel, LineSynth};
+use crate::map::{self, check_line_model, line_model, LineKind, LineModel, LineSynth};
 use crate::modal::level_db;
 use crate::plot::{self, Decimated};
 use crate::problem::Order;
@@ -137,9 +137,11 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
     let gpu = plan.backend.choice == super::BackendChoice::Gpu;
     match a.model {
         MapModel::Plate => {
-            let Some(model) = line_model(c, LineKind::Plate, a.y, gpu, !dry, &super::spell)? else {
+            if dry {
+                check_line_model(c, LineKind::Plate, a.y, gpu, &super::spell)?;
                 return Ok(None);
-            };
+            }
+            let model = line_model(c, LineKind::Plate, a.y, gpu, &super::spell)?;
             let (drive, _) = c.plate_points();
             let y = a.y.unwrap_or(0.5 * c.plate.ly_m);
             let p = &c.plate;
@@ -187,12 +189,11 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
             }))
         }
         MapModel::Ring => {
-            if a.y.is_some() {
-                bail!("--y places a plate line across the tread; the ring has no transverse position (drop --y or use --model plate)");
-            }
-            let Some(model) = line_model(c, LineKind::Ring, None, gpu, !dry, &super::spell)? else {
+            if dry {
+                check_line_model(c, LineKind::Ring, a.y, gpu, &super::spell)?;
                 return Ok(None);
-            };
+            }
+            let model = line_model(c, LineKind::Ring, a.y, gpu, &super::spell)?;
             let drive_rad = c.ring_points().drive_rad;
             let form = c.truncation.pressure;
             // Orders up to the last flexural mode below fmax, and three more.

@@ -39,7 +39,7 @@ pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
             super::refuse_gpu_for_exact(plan, m.name())?;
         }
         m.check_budget(memory_limit_bytes())
-            .map_err(|e| super::flag_hint(e, m.name()))?;
+            .map_err(super::flag_hint)?;
     }
     Ok(())
 }
@@ -53,7 +53,7 @@ pub fn problems(model: ModelChoice, plan: &Plan) -> Result<Vec<Problem>> {
         if m.is_exact() {
             super::refuse_gpu_for_exact(plan, m.name())?;
         }
-        out.push(Problem::new(m, memory_limit_bytes()).map_err(|e| super::flag_hint(e, m.name()))?);
+        out.push(Problem::new(m, memory_limit_bytes()).map_err(super::flag_hint)?);
     }
     Ok(out)
 }

@@ -333,8 +333,7 @@ pub(super) fn run(a: TransientArgs, dry: bool) -> Result<()> {
     let n = record.n_samples;
     let force_len = n + 1;
     for m in &models {
-        m.check_budget(budget)
-            .map_err(|e| super::flag_hint(e, m.name()))?;
+        m.check_budget(budget).map_err(super::flag_hint)?;
         if m.is_exact() {
             return Err(flagged(error::invalid(
                 match m {

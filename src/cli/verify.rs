@@ -101,13 +101,10 @@ pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
         }
         if dry {
             m.check_budget(super::memory_limit_bytes())
-                .map_err(|e| super::flag_hint(e, m.name()))?;
+                .map_err(super::flag_hint)?;
             continue;
         }
-        problems.push(
-            Problem::new(m, super::memory_limit_bytes())
-                .map_err(|e| super::flag_hint(e, m.name()))?,
-        );
+        problems.push(Problem::new(m, super::memory_limit_bytes()).map_err(super::flag_hint)?);
     }
     if dry {
         return Ok(());
