@@ -12,6 +12,7 @@ pub mod cli;
 pub mod error;
 pub mod fit;
 pub mod grid;
+pub mod identify;
 pub mod io;
 pub mod map;
 pub mod modal;

@@ -9,6 +9,7 @@ mod fit;
 mod fit_profile;
 mod fuzz;
 mod gpu;
+mod identify;
 mod infinite;
 mod map;
 mod measured;

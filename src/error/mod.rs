@@ -35,6 +35,10 @@ pub enum Error {
     /// compares with nothing).
     #[error("{0}")]
     NoSuchMode(String),
+    /// Modal identification found nothing it can stand behind (no stable
+    /// pole, no resonance in the band), or data it cannot work on.
+    #[error("identify: {0}")]
+    Identification(String),
     /// The GPU backend failed or is missing.
     #[error("gpu: {0}")]
     Gpu(GpuError),

@@ -1,0 +1,504 @@
+//! Modal identification from measured FRFs (docs/model.md §11): poles by
+//! PolyMAX over a range of model orders ([`plscf`]), a stabilisation
+//! diagram and the choice of stable poles ([`stab`]), residues and shapes
+//! by LSFD ([`lsfd`]), and each shape's circumferential order from the
+//! response angles ([`circ`]), with doublets paired.
+//!
+//! Pure f64: it reads no file. Parameters are named as the binding spells
+//! them (`fmin_hz`, `angles_deg`, …); a layer respells them with a
+//! [`Spell`].
+
+pub mod circ;
+pub mod lsfd;
+pub mod plscf;
+pub mod stab;
+
+use crate::error::{invalid, Error, Result, Spell};
+use num_complex::Complex64;
+pub use stab::{Class, Criteria};
+
+/// FRFs on one frequency grid: `n_resp` responses × `n_ref` references,
+/// mobility in m/(N s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrfSet {
+    /// Frequencies, Hz, strictly increasing, ≥ 0.
+    pub freqs_hz: Vec<f64>,
+    /// Responses.
+    pub n_resp: usize,
+    /// References (forces).
+    pub n_ref: usize,
+    /// Values, FRF `(o, i)` at bin k at `(o * n_ref + i) * nf + k`.
+    pub data: Vec<Complex64>,
+}
+
+impl FrfSet {
+    /// Checks the shape and the numbers: a strictly increasing finite grid
+    /// from 0 Hz up, finite values, `data.len() = n_resp n_ref nf`.
+    pub fn new(freqs_hz: Vec<f64>, n_resp: usize, n_ref: usize, data: Vec<Complex64>) -> Result<Self> {
+        let nf = freqs_hz.len();
+        if n_resp == 0 || n_ref == 0 || nf == 0 {
+            return Err(Error::Identification(format!(
+                "no FRFs: {n_resp} responses, {n_ref} references, {nf} frequencies"
+            )));
+        }
+        if data.len() != n_resp * n_ref * nf {
+            return Err(Error::Identification(format!(
+                "{} values for {n_resp} responses × {n_ref} references × {nf} frequencies",
+                data.len()
+            )));
+        }
+        for (k, w) in freqs_hz.windows(2).enumerate() {
+            if !(w[1] > w[0]) {
+                return Err(invalid(
+                    "freq_hz",
+                    w[1],
+                    &format!("frequency {} is not above the one before ({})", k + 1, w[0]),
+                ));
+            }
+        }
+        if !(freqs_hz[0] >= 0.0) || !freqs_hz[nf - 1].is_finite() {
+            return Err(invalid("freq_hz", freqs_hz[0], "frequencies must be finite and ≥ 0"));
+        }
+        if let Some(k) = data.iter().position(|v| !v.is_finite()) {
+            return Err(invalid(
+                "frf",
+                data[k],
+                &format!(
+                    "FRF {} (response {}, reference {}) is not finite at {} Hz",
+                    k / nf,
+                    k / nf / n_ref,
+                    k / nf % n_ref,
+                    freqs_hz[k % nf]
+                ),
+            ));
+        }
+        Ok(FrfSet {
+            freqs_hz,
+            n_resp,
+            n_ref,
+            data,
+        })
+    }
+
+    /// FRF of response `o`, reference `i`.
+    pub fn curve(&self, o: usize, i: usize) -> &[Complex64] {
+        let nf = self.freqs_hz.len();
+        let s = (o * self.n_ref + i) * nf;
+        &self.data[s..s + nf]
+    }
+}
+
+/// What to identify, and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Lowest frequency of the band, Hz (default: the first bin above 0 Hz).
+    pub fmin_hz: Option<f64>,
+    /// Highest frequency, Hz (default: the last bin).
+    pub fmax_hz: Option<f64>,
+    /// Model orders `1..=max_model_order` (default 40).
+    pub max_model_order: usize,
+    /// Stability criteria.
+    pub criteria: Criteria,
+    /// Poles stable at this many orders or more are modes (default 5).
+    pub min_stable: usize,
+    /// The user's approximate frequencies, Hz, in place of the automatic
+    /// choice.
+    pub poles_hz: Option<Vec<f64>>,
+    /// Highest circumferential order the projection uses (default: all
+    /// the angles resolve).
+    pub max_circ_order: Option<usize>,
+    /// Two modes of one order whose frequencies differ by less than this
+    /// (relative) are a doublet (default 0.1).
+    pub doublet_window: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            fmin_hz: None,
+            fmax_hz: None,
+            max_model_order: 40,
+            criteria: Criteria::default(),
+            min_stable: 5,
+            poles_hz: None,
+            max_circ_order: None,
+            doublet_window: 0.1,
+        }
+    }
+}
+
+/// The most model orders asked at once.
+pub const MAX_MODEL_ORDER: usize = 400;
+
+/// A user's pole near this (relative) of its frequency is taken.
+pub const POLE_WINDOW: f64 = 0.05;
+
+/// Ellipticity above which a shape is a travelling mixture: an unresolved
+/// doublet, when no partner of its order was found.
+pub const UNRESOLVED_ELLIPTICITY: f64 = 0.25;
+
+/// One identified mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode {
+    /// Laplace pole `s`, rad/s.
+    pub s: Complex64,
+    /// `Λ = −s²`, rad²/s².
+    pub lambda: Complex64,
+    /// `√Re Λ / 2π`, Hz.
+    pub freq_hz: f64,
+    /// Hysteretic loss factor `Im Λ / Re Λ`.
+    pub loss_factor: f64,
+    /// Viscous natural frequency `|s| / 2π`, Hz.
+    pub viscous_freq_hz: f64,
+    /// Viscous damping ratio `−Re s / |s|`.
+    pub damping_ratio: f64,
+    /// Shape over the responses: the residues (1/kg) of the best-driven
+    /// reference direction.
+    pub shape: Vec<Complex64>,
+    /// Circumferential order and its quality.
+    pub circ: circ::Label,
+    /// Model orders at which the pole is stable.
+    pub stable_orders: usize,
+    /// Model order the pole was taken from.
+    pub from_order: usize,
+    /// Index of the other member of its doublet.
+    pub doublet: Option<usize>,
+}
+
+/// A doublet: two modes of one order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Doublet {
+    /// Lower mode (index in [`Identification::modes`]).
+    pub lower: usize,
+    /// Upper mode.
+    pub upper: usize,
+    /// `(f_upper − f_lower) / f_lower`.
+    pub split: f64,
+    /// `|cos n(φ_0,a − φ_0,b)|`: 0 when the shapes are in quadrature.
+    pub quadrature: f64,
+}
+
+/// The result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identification {
+    /// Bins used, `lo..hi` of the FRFs' grid.
+    pub bins: (usize, usize),
+    /// The band, Hz.
+    pub band_hz: (f64, f64),
+    /// Poles of every model order (index p − 1), the stabilisation diagram.
+    pub orders: Vec<Vec<plscf::Pole>>,
+    /// Their classes.
+    pub classes: Vec<Vec<Class>>,
+    /// Modes, by frequency.
+    pub modes: Vec<Mode>,
+    /// Doublets.
+    pub doublets: Vec<Doublet>,
+    /// The LSFD fit.
+    pub fit: lsfd::Fit,
+    /// Highest circumferential order the angles resolve (and the
+    /// projection used).
+    pub circ_max: usize,
+    /// How the poles were chosen (for reports).
+    pub choice: String,
+    /// Findings the user should read: unresolved doublets, orders at the
+    /// resolution limit.
+    pub notes: Vec<String>,
+}
+
+/// Identifies the modes of `frf` with responses at `angles_deg` (degrees,
+/// one per response, distinct modulo 360). `spell` names parameters for
+/// messages.
+pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) -> Result<Identification> {
+    let bad = |key: &str, v: &dyn std::fmt::Display, why: &str| invalid(&spell(key), v, why);
+    if frf.n_resp < 3 {
+        return Err(Error::Identification(format!(
+            "{} response FRF{}: the circumferential order needs responses at 3 or more angles",
+            frf.n_resp,
+            if frf.n_resp == 1 { "" } else { "s" }
+        )));
+    }
+    if angles_deg.len() != frf.n_resp {
+        return Err(bad(
+            "angles_deg",
+            &angles_deg.len(),
+            &format!("one angle per response: {} responses", frf.n_resp),
+        ));
+    }
+    if let Some(a) = angles_deg.iter().find(|a| !a.is_finite()) {
+        return Err(bad("angles_deg", a, "angles must be finite numbers of degrees"));
+    }
+    for i in 0..angles_deg.len() {
+        for j in 0..i {
+            let d = (angles_deg[i] - angles_deg[j]).rem_euclid(360.0);
+            if d.min(360.0 - d) < 1e-6 {
+                return Err(bad(
+                    "angles_deg",
+                    &angles_deg[i],
+                    &format!(
+                        "response {} repeats the angle of response {} ({}°): each response needs its own angle",
+                        i + 1,
+                        j + 1,
+                        angles_deg[j]
+                    ),
+                ));
+            }
+        }
+    }
+    let c = &opts.criteria;
+    let in_unit = |key: &str, v: f64| -> Result<()> {
+        if v > 0.0 && v < 1.0 {
+            Ok(())
+        } else {
+            Err(bad(key, &v, "must lie between 0 and 1"))
+        }
+    };
+    in_unit("freq_tol", c.freq_rel)?;
+    in_unit("damp_tol", c.damp_rel)?;
+    in_unit("mac_min", c.mac_min)?;
+    in_unit("doublet_window", opts.doublet_window)?;
+    if opts.max_model_order < 2 || opts.max_model_order > MAX_MODEL_ORDER {
+        return Err(bad(
+            "max_model_order",
+            &opts.max_model_order,
+            &format!("must be 2 to {MAX_MODEL_ORDER}"),
+        ));
+    }
+    if opts.min_stable == 0 || opts.min_stable >= opts.max_model_order {
+        return Err(bad(
+            "min_stable",
+            &opts.min_stable,
+            &format!(
+                "must be 1 to {} (below max_model_order {})",
+                opts.max_model_order - 1,
+                opts.max_model_order
+            ),
+        ));
+    }
+    let freqs = &frf.freqs_hz;
+    let nf = freqs.len();
+    let first = freqs.iter().copied().find(|&f| f > 0.0).unwrap_or(freqs[0]);
+    let fmin = opts.fmin_hz.unwrap_or(first);
+    let fmax = opts.fmax_hz.unwrap_or(freqs[nf - 1]);
+    if !(fmin > 0.0 && fmin.is_finite()) {
+        return Err(bad("fmin_hz", &fmin, "must be a frequency above 0 Hz"));
+    }
+    if !(fmax > fmin && fmax.is_finite()) {
+        return Err(bad("fmax_hz", &fmax, &format!("must be above fmin ({fmin} Hz)")));
+    }
+    if fmin > freqs[nf - 1] || fmax < freqs[0] {
+        return Err(bad(
+            "fmin_hz",
+            &fmin,
+            &format!(
+                "the band {fmin}–{fmax} Hz lies outside the FRFs' {}–{} Hz",
+                freqs[0],
+                freqs[nf - 1]
+            ),
+        ));
+    }
+    let lo = freqs.partition_point(|&f| f < fmin);
+    let hi = freqs.partition_point(|&f| f <= fmax);
+    let nb = hi - lo;
+    let need = 2 * (opts.max_model_order + 1);
+    if nb < need {
+        return Err(bad(
+            "max_model_order",
+            &opts.max_model_order,
+            &format!(
+                "needs at least {need} bins in the band; {fmin}–{fmax} Hz holds {nb}: lower the order or widen the band"
+            ),
+        ));
+    }
+    let n_angles = angles_deg.len();
+    let circ_max = match opts.max_circ_order {
+        Some(n) if n > circ::resolvable(n_angles) || n == 0 => {
+            return Err(bad(
+                "max_circ_order",
+                &n,
+                &format!(
+                    "{n_angles} angles resolve orders 1 to {}",
+                    circ::resolvable(n_angles)
+                ),
+            ))
+        }
+        Some(n) => n,
+        None => circ::resolvable(n_angles),
+    };
+    let angles_rad: Vec<f64> = angles_deg.iter().map(|a| a.to_radians()).collect();
+    let projector = circ::Projector::new(&angles_rad, circ_max).ok_or_else(|| {
+        bad(
+            "angles_deg",
+            &format!("{n_angles} angles"),
+            &format!(
+                "cannot tell orders 0 to {circ_max} apart (angles too close together); lower max_circ_order"
+            ),
+        )
+    })?;
+    if let Some(p) = &opts.poles_hz {
+        if p.is_empty() {
+            return Err(bad("poles_hz", &"[]", "give at least one frequency"));
+        }
+        if let Some(f) = p.iter().find(|f| !(**f >= fmin && **f <= fmax)) {
+            return Err(bad("poles_hz", f, &format!("must lie in the band {fmin}–{fmax} Hz")));
+        }
+    }
+
+    let band = plscf::Band {
+        lo,
+        hi,
+        f_lo: freqs[lo],
+        f_hi: freqs[hi - 1],
+    };
+    let orders = plscf::poles(frf, band, opts.max_model_order)?;
+    let classes = stab::classify(&orders, c);
+    let (chosen, choice) = match &opts.poles_hz {
+        Some(p) => {
+            let ch = stab::nearest(&orders, &classes, p, POLE_WINDOW).map_err(|f| {
+                Error::Identification(format!(
+                    "no pole within {} % of {f} Hz at any model order up to {}",
+                    POLE_WINDOW * 100.0,
+                    opts.max_model_order
+                ))
+            })?;
+            (ch, format!("the poles nearest to {} Hz", join(p)))
+        }
+        None => {
+            let ch = stab::select(&orders, &classes, c, opts.min_stable);
+            (
+                ch,
+                format!(
+                    "automatic: poles stable at {} or more of model orders 1 to {}",
+                    opts.min_stable, opts.max_model_order
+                ),
+            )
+        }
+    };
+    if chosen.is_empty() {
+        return Err(Error::Identification(format!(
+            "no pole is stable at {} or more of model orders 1 to {} in {}–{} Hz: the FRFs show no resonance there the model can stand behind (noise, or no mode in the band); widen the band, raise max_model_order, or give poles_hz",
+            opts.min_stable,
+            opts.max_model_order,
+            band.f_lo,
+            band.f_hi
+        )));
+    }
+    let mut chosen = chosen;
+    chosen.dedup_by(|a, b| a.order == b.order && a.index == b.index);
+    let poles: Vec<&plscf::Pole> = chosen.iter().map(|c| &orders[c.order - 1][c.index]).collect();
+    let lambdas: Vec<Complex64> = poles.iter().map(|p| -(p.s * p.s)).collect();
+    let fit = lsfd::fit(frf, lo, hi, &lambdas)?;
+    let mut modes = Vec::with_capacity(poles.len());
+    for (r, (pole, ch)) in poles.iter().zip(&chosen).enumerate() {
+        let lambda = lambdas[r];
+        let (freq_hz, loss_factor) = crate::model::freq_and_loss(lambda);
+        let shape = dominant_shape(&fit.residues[r], frf.n_resp, frf.n_ref);
+        let label = projector.label(&shape);
+        modes.push(Mode {
+            s: pole.s,
+            lambda,
+            freq_hz,
+            loss_factor,
+            viscous_freq_hz: pole.s.norm() / (2.0 * std::f64::consts::PI),
+            damping_ratio: -pole.s.re / pole.s.norm(),
+            shape,
+            circ: label,
+            stable_orders: ch.stable_count,
+            from_order: ch.order,
+            doublet: None,
+        });
+    }
+    let mut notes = Vec::new();
+    let doublets = pair_doublets(&mut modes, opts.doublet_window);
+    for (r, m) in modes.iter().enumerate() {
+        if m.doublet.is_none() && m.circ.order > 0 && m.circ.ellipticity > UNRESOLVED_ELLIPTICITY {
+            notes.push(format!(
+                "mode {} ({:.2} Hz, order {}): its shape is a travelling mixture (ellipticity {:.2}), the mark of a doublet split too little to resolve here; more references or less noise would separate it",
+                r + 1,
+                m.freq_hz,
+                m.circ.order,
+                m.circ.ellipticity
+            ));
+        }
+        if m.circ.order == circ_max {
+            notes.push(format!(
+                "mode {} ({:.2} Hz): order {} is the highest {} angles resolve; a higher order aliases onto it",
+                r + 1,
+                m.freq_hz,
+                m.circ.order,
+                n_angles
+            ));
+        }
+    }
+    Ok(Identification {
+        bins: (lo, hi),
+        band_hz: (band.f_lo, band.f_hi),
+        orders,
+        classes,
+        modes,
+        doublets,
+        fit,
+        circ_max,
+        choice,
+        notes,
+    })
+}
+
+fn join(v: &[f64]) -> String {
+    v.iter().map(|f| f.to_string()).collect::<Vec<_>>().join(", ")
+}
+
+/// The shape of a mode from its residues (`o * n_ref + i`): with one
+/// reference the residues themselves; with several, the dominant left
+/// singular vector of the l × m residue matrix, scaled by its singular
+/// value.
+fn dominant_shape(residues: &[Complex64], l: usize, m: usize) -> Vec<Complex64> {
+    if m == 1 {
+        return residues.to_vec();
+    }
+    let a = nalgebra::DMatrix::from_fn(l, m, |o, i| residues[o * m + i]);
+    let svd = a.svd(true, false);
+    match svd.u {
+        Some(u) => {
+            let s0 = svd.singular_values[0];
+            (0..l).map(|o| u[(o, 0)] * s0).collect()
+        }
+        None => (0..l).map(|o| residues[o * m]).collect(),
+    }
+}
+
+/// Pairs modes of one order within `window` of each other, nearest first.
+fn pair_doublets(modes: &mut [Mode], window: f64) -> Vec<Doublet> {
+    let mut cands: Vec<(f64, usize, usize)> = Vec::new();
+    for a in 0..modes.len() {
+        for b in a + 1..modes.len() {
+            let (ma, mb) = (&modes[a], &modes[b]);
+            if ma.circ.order == 0 || ma.circ.order != mb.circ.order {
+                continue;
+            }
+            let split = (mb.freq_hz - ma.freq_hz).abs() / ma.freq_hz.min(mb.freq_hz);
+            if split <= window {
+                cands.push((split, a, b));
+            }
+        }
+    }
+    cands.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut out = Vec::new();
+    for (split, a, b) in cands {
+        if modes[a].doublet.is_some() || modes[b].doublet.is_some() {
+            continue;
+        }
+        let (lower, upper) = if modes[a].freq_hz <= modes[b].freq_hz { (a, b) } else { (b, a) };
+        let n = modes[a].circ.order as f64;
+        let d = (modes[a].circ.orientation_deg - modes[b].circ.orientation_deg).to_radians();
+        modes[a].doublet = Some(b);
+        modes[b].doublet = Some(a);
+        out.push(Doublet {
+            lower,
+            upper,
+            split,
+            quadrature: (n * d).cos().abs(),
+        });
+    }
+    out.sort_by_key(|d| d.lower);
+    out
+}

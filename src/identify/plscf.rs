@@ -1,0 +1,209 @@
+//! Poles by the poly-reference least-squares complex frequency-domain
+//! method (pLSCF, PolyMAX), docs/model.md §11.1.
+//!
+//! A right matrix-fraction model in `Ω_k = e^{−iω_k Δt}` with real
+//! coefficients, `H_o(ω_k) ≈ Σ_r Ω_k^r β_{o,r} · [Σ_r Ω_k^r α_r]^{−1}`
+//! (`β_{o,r}`: 1 × m, `α_r`: m × m, `α_p = I`), with `Δt = 1/(2 f_top)` so
+//! that the band `[0, f_top]` maps onto the upper half of the unit circle
+//! and real coefficients mirror it onto the lower half. Only the band's
+//! bins enter. The numerator unknowns are eliminated from the real normal
+//! equations, `M = Σ_o (T_o − S_oᵀ R⁻¹ S_o)`, and the constraint
+//! `α_p = I` gives the denominator from `M`'s leading block. `R`, `S_o`
+//! and `T_o` depend on `r − s` only (Toeplitz), so one pass over the data
+//! at the highest order gives every order's matrices as leading blocks.
+//!
+//! Poles are the eigenvalues `Ω_r` of the block companion matrix,
+//! `s_r = −ln(Ω_r)/Δt`. With several references a pole's participation
+//! vector is the null vector of `A(Ω_r) = Σ α_r Ω_r^r`; with one reference
+//! it is a scalar, and each pole carries instead its shape, the numerators
+//! `B_o(Ω_r)` over the responses (proportional to the residues).
+
+use super::FrfSet;
+use crate::error::{Error, Result};
+use nalgebra::{DMatrix, Schur, SVD};
+use num_complex::Complex64;
+
+/// A pole of one model order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pole {
+    /// Laplace-domain pole `s = −σ + iω_d`, rad/s (`e^{st}`).
+    pub s: Complex64,
+    /// With several references the participation vector (length m); with
+    /// one, the shape over the responses (length l). Compared between
+    /// orders by MAC.
+    pub vector: Vec<Complex64>,
+}
+
+/// The band the poles are estimated in: bins `lo..hi` of the FRFs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Band {
+    /// First bin.
+    pub lo: usize,
+    /// One past the last bin.
+    pub hi: usize,
+    /// Lowest frequency, Hz.
+    pub f_lo: f64,
+    /// Highest frequency, Hz.
+    pub f_hi: f64,
+}
+
+/// Poles of model orders `1..=max_order` in `band`, with the
+/// in-band, stable, underdamped ones kept (`0 < ζ < 1/√2`,
+/// `f_lo ≤ ω_d/2π ≤ f_hi`).
+pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>>> {
+    let (l, m) = (frf.n_resp, frf.n_ref);
+    let p_max = max_order;
+    let dt = 0.5 / band.f_hi;
+    let phases: Vec<f64> = frf.freqs_hz[band.lo..band.hi]
+        .iter()
+        .map(|f| 2.0 * std::f64::consts::PI * f * dt)
+        .collect();
+    // Scale the data to order 1 (the normal equations square it).
+    let scale = (0..l)
+        .flat_map(|o| (0..m).map(move |i| (o, i)))
+        .flat_map(|(o, i)| frf.curve(o, i)[band.lo..band.hi].iter().map(|h| h.norm()))
+        .fold(0.0_f64, f64::max);
+    if !(scale > 0.0 && scale.is_finite()) {
+        return Err(Error::Identification(format!(
+            "the FRFs are zero over {}–{} Hz: nothing to identify",
+            band.f_lo, band.f_hi
+        )));
+    }
+    let nd = 2 * p_max + 1;
+    // e[d][k] = exp(i phase_k (d − p_max)).
+    let e: Vec<Vec<Complex64>> = (0..nd)
+        .map(|d| {
+            let dd = d as f64 - p_max as f64;
+            phases
+                .iter()
+                .map(|&ph| Complex64::from_polar(1.0, ph * dd))
+                .collect()
+        })
+        .collect();
+    let lag = |row: &[Complex64], v: &dyn Fn(usize) -> Complex64| -> Complex64 {
+        row.iter().enumerate().map(|(k, &ek)| ek * v(k)).sum()
+    };
+    let g0: Vec<f64> = e.iter().map(|row| lag(row, &|_| Complex64::ONE).re).collect();
+    let h = |o: usize, i: usize| -> Vec<Complex64> {
+        frf.curve(o, i)[band.lo..band.hi]
+            .iter()
+            .map(|v| v / scale)
+            .collect()
+    };
+    // g[o][j][d] and q[o][i][j][d] (real parts, which is all the real
+    // normal equations use).
+    let mut g = vec![vec![vec![0.0; nd]; m]; l];
+    let mut q = vec![vec![vec![vec![0.0; nd]; m]; m]; l];
+    for o in 0..l {
+        let hs: Vec<Vec<Complex64>> = (0..m).map(|i| h(o, i)).collect();
+        for j in 0..m {
+            for d in 0..nd {
+                g[o][j][d] = lag(&e[d], &|k| hs[j][k]).re;
+            }
+            for i in 0..m {
+                for d in 0..nd {
+                    q[o][i][j][d] = lag(&e[d], &|k| hs[i][k].conj() * hs[j][k]).re;
+                }
+            }
+        }
+    }
+    let at = |r: usize, s: usize| p_max + r - s; // index of lag r − s
+    let mut out = Vec::with_capacity(p_max);
+    for p in 1..=p_max {
+        let nn = p + 1;
+        let r_mat = DMatrix::from_fn(nn, nn, |r, s| g0[at(r, s)]);
+        let Some(chol) = r_mat.cholesky() else {
+            return Err(Error::Identification(format!(
+                "model order {p}: the band's {} bins do not determine the numerator (too few distinct frequencies)",
+                band.hi - band.lo
+            )));
+        };
+        let nm = m * nn;
+        let mut big = DMatrix::<f64>::zeros(nm, nm);
+        let mut w_all = Vec::with_capacity(if m == 1 { l } else { 0 });
+        for o in 0..l {
+            let s_o = DMatrix::from_fn(nn, nm, |r, c| -g[o][c % m][at(r, c / m)]);
+            let t_o = DMatrix::from_fn(nm, nm, |a, b| q[o][a % m][b % m][at(a / m, b / m)]);
+            let w_o = chol.solve(&s_o);
+            big += t_o - s_o.transpose() * &w_o;
+            if m == 1 {
+                w_all.push(w_o);
+            }
+        }
+        let n = m * p;
+        let a = big.view((0, 0), (n, n)).into_owned();
+        let b = big.view((0, n), (n, m)).into_owned();
+        let Some(svd) = SVD::try_new(a, true, true, f64::EPSILON, 10_000) else {
+            continue;
+        };
+        let tol = svd.singular_values.max() * 1e-14;
+        let Ok(sol) = svd.solve(&(-b), tol) else {
+            continue;
+        };
+        // theta = [α_0; …; α_{p−1}; I].
+        let mut theta = DMatrix::<f64>::zeros(n + m, m);
+        theta.view_mut((0, 0), (n, m)).copy_from(&sol);
+        for i in 0..m {
+            theta[(n + i, i)] = 1.0;
+        }
+        let mut comp = DMatrix::<f64>::zeros(n, n);
+        for i in 0..n - m {
+            comp[(i, i + m)] = 1.0;
+        }
+        for a_ in 0..m {
+            for c in 0..n {
+                comp[(n - m + a_, c)] = -theta[(c, a_)];
+            }
+        }
+        let Some(schur) = Schur::try_new(comp, f64::EPSILON, 10_000) else {
+            continue;
+        };
+        let zs = schur.complex_eigenvalues();
+        let betas: Vec<DMatrix<f64>> = w_all.iter().map(|w| -(w * &theta)).collect();
+        let mut kept = Vec::new();
+        for &z in zs.iter() {
+            if !(z.norm() > 0.0) || !z.is_finite() {
+                continue;
+            }
+            let s = -z.ln() / dt;
+            let f_d = s.im / (2.0 * std::f64::consts::PI);
+            let zeta = -s.re / s.norm();
+            if !(f_d >= band.f_lo && f_d <= band.f_hi && zeta > 0.0 && zeta < std::f64::consts::FRAC_1_SQRT_2) {
+                continue;
+            }
+            let vector = if m == 1 {
+                let powers: Vec<Complex64> = (0..nn).map(|r| z.powu(r as u32)).collect();
+                betas
+                    .iter()
+                    .map(|beta| (0..nn).map(|r| powers[r] * beta[(r, 0)]).sum())
+                    .collect()
+            } else {
+                participation(&theta, z, m, p)
+            };
+            kept.push(Pole { s, vector });
+        }
+        kept.sort_by(|a, b| a.s.im.total_cmp(&b.s.im));
+        out.push(kept);
+    }
+    Ok(out)
+}
+
+/// The null vector of `A(z) = Σ_r α_r z^r` (m × m).
+fn participation(theta: &DMatrix<f64>, z: Complex64, m: usize, p: usize) -> Vec<Complex64> {
+    let mut a = DMatrix::<Complex64>::zeros(m, m);
+    let mut zr = Complex64::ONE;
+    for r in 0..=p {
+        for i in 0..m {
+            for j in 0..m {
+                a[(i, j)] += theta[(r * m + i, j)] * zr;
+            }
+        }
+        zr *= z;
+    }
+    // A l = 0: l is the right singular vector of the smallest singular
+    // value (nalgebra orders them descending).
+    match a.svd(false, true).v_t {
+        Some(vt) => (0..m).map(|j| vt[(m - 1, j)].conj()).collect(),
+        None => vec![Complex64::ONE; m],
+    }
+}
