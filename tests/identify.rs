@@ -154,3 +154,39 @@ fn identify_ring_flexural_orders_1_to_7_with_noise() {
     eprintln!("{:?}", t.elapsed());
     show(&id);
 }
+
+#[test]
+fn identify_plate_experiment() {
+    let freqs = grid(120.0, 380.0, 1200);
+    let ang = angles(24);
+    let mut frf = model_frfs(plate_at(0.0), &freqs, &ang);
+    add_noise(&mut frf.data, 0.01, &mut rng(20));
+    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    show(&id);
+}
+
+#[test]
+fn identify_doublet_experiment() {
+    let freqs = grid(100.0, 300.0, 1200);
+    let ang = angles(24);
+    for (split, seed) in [0.03, 0.02, 0.015, 0.01].iter().flat_map(|s| (0..4).map(move |k| (*s, k))) {
+        let a = 10f64.to_radians();
+        let c = move |phi: f64| (3.0 * (phi - a)).cos();
+        let s = move |phi: f64| (3.0 * (phi - a)).sin();
+        let one = |phi: f64| 0.3 * (phi).cos();
+        let r = Complex64::new(0.02, 0.0);
+        let mut frf = modal_frfs(
+            &freqs,
+            &ang,
+            &[
+                (lambda(180.0, 0.08), r, &c),
+                (lambda(180.0 * (1.0 + split), 0.08), r * 0.8, &s),
+                (lambda(140.0, 0.07), r, &one),
+            ],
+        );
+        add_noise(&mut frf.data, 0.01, &mut rng(21 + seed));
+        let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+        let m: Vec<String> = id.modes.iter().map(|m| format!("{:.2}/{:.4}/{}", m.freq_hz, m.loss_factor, m.circ.order)).collect();
+        eprintln!("split {split} seed {seed}: {} doublets; {}", id.doublets.len(), m.join(" "));
+    }
+}

@@ -4,6 +4,7 @@
 mod args;
 mod backend;
 mod fit;
+mod identify;
 mod map;
 mod measured;
 mod modes;
@@ -68,6 +69,11 @@ enum Command {
     /// 95 % intervals, correlations and a warning for every parameter the
     /// data do not identify.
     Fit(fit::FitArgs),
+    /// Modal identification from measured FRFs (PolyMAX poles, LSFD
+    /// residues): the modal table labelled by circumferential order that
+    /// `fit --measured-modes` reads, its quality figures, a report, the
+    /// stabilisation diagram, the synthesised FRFs and the mode shapes.
+    Identify(identify::IdentifyArgs),
 }
 
 /// On SIGINT or SIGTERM (and SIGHUP): removes this run's partial files and
@@ -141,6 +147,7 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
         Command::Truncation(a) => truncation::run(a, dry),
         Command::Transient(a) => transient::run(a, dry),
         Command::Fit(a) => fit::run(a, dry),
+        Command::Identify(a) => identify::run(a, dry),
         Command::Params if dry => Ok(()),
         Command::Params => print_stdout(&crate::params::default_toml()),
     }

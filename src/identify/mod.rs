@@ -11,6 +11,7 @@
 pub mod circ;
 pub mod lsfd;
 pub mod plscf;
+pub mod refine;
 pub mod stab;
 
 use crate::error::{invalid, Error, Result, Spell};
@@ -99,8 +100,9 @@ pub struct Options {
     pub max_model_order: usize,
     /// Stability criteria.
     pub criteria: Criteria,
-    /// Poles stable at this many orders or more are modes (default 5).
-    pub min_stable: usize,
+    /// Poles stable at this many orders or more are modes (default: a
+    /// quarter of the orders, rounded up).
+    pub min_stable: Option<usize>,
     /// The user's approximate frequencies, Hz, in place of the automatic
     /// choice.
     pub poles_hz: Option<Vec<f64>>,
@@ -110,6 +112,8 @@ pub struct Options {
     /// Two modes of one order whose frequencies differ by less than this
     /// (relative) are a doublet (default 0.1).
     pub doublet_window: f64,
+    /// Refine the chosen poles by output error ([`refine`]; default on).
+    pub refine: bool,
 }
 
 impl Default for Options {
@@ -119,10 +123,11 @@ impl Default for Options {
             fmax_hz: None,
             max_model_order: 40,
             criteria: Criteria::default(),
-            min_stable: 5,
+            min_stable: None,
             poles_hz: None,
             max_circ_order: None,
             doublet_window: 0.1,
+            refine: true,
         }
     }
 }
@@ -263,10 +268,11 @@ pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) 
             &format!("must be 2 to {MAX_MODEL_ORDER}"),
         ));
     }
-    if opts.min_stable == 0 || opts.min_stable >= opts.max_model_order {
+    let min_stable = opts.min_stable.unwrap_or(opts.max_model_order.div_ceil(4));
+    if min_stable == 0 || min_stable >= opts.max_model_order {
         return Err(bad(
             "min_stable",
-            &opts.min_stable,
+            &min_stable,
             &format!(
                 "must be 1 to {} (below max_model_order {})",
                 opts.max_model_order - 1,
@@ -363,12 +369,12 @@ pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) 
             (ch, format!("the poles nearest to {} Hz", join(p)))
         }
         None => {
-            let ch = stab::select(&orders, &classes, c, opts.min_stable);
+            let ch = stab::select(&orders, &classes, c, min_stable);
             (
                 ch,
                 format!(
                     "automatic: poles stable at {} or more of model orders 1 to {}",
-                    opts.min_stable, opts.max_model_order
+                    min_stable, opts.max_model_order
                 ),
             )
         }
@@ -376,7 +382,7 @@ pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) 
     if chosen.is_empty() {
         return Err(Error::Identification(format!(
             "no pole is stable at {} or more of model orders 1 to {} in {}–{} Hz: the FRFs show no resonance there the model can stand behind (noise, or no mode in the band); widen the band, raise max_model_order, or give poles_hz",
-            opts.min_stable,
+            min_stable,
             opts.max_model_order,
             band.f_lo,
             band.f_hi
@@ -385,21 +391,33 @@ pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) 
     let mut chosen = chosen;
     chosen.dedup_by(|a, b| a.order == b.order && a.index == b.index);
     let poles: Vec<&plscf::Pole> = chosen.iter().map(|c| &orders[c.order - 1][c.index]).collect();
-    let lambdas: Vec<Complex64> = poles.iter().map(|p| -(p.s * p.s)).collect();
+    let start: Vec<Complex64> = poles.iter().map(|p| -(p.s * p.s)).collect();
+    let (lambdas, iterations) = if opts.refine {
+        refine::refine(frf, lo, hi, &start)?
+    } else {
+        (start, 0)
+    };
+    let choice = if opts.refine {
+        format!("{choice}; refined by output error ({iterations} iterations)")
+    } else {
+        choice
+    };
     let fit = lsfd::fit(frf, lo, hi, &lambdas)?;
     let mut modes = Vec::with_capacity(poles.len());
-    for (r, (pole, ch)) in poles.iter().zip(&chosen).enumerate() {
+    for (r, ch) in chosen.iter().enumerate() {
         let lambda = lambdas[r];
+        // s = i√Λ: the stable pole of positive frequency.
+        let s = Complex64::I * lambda.sqrt();
         let (freq_hz, loss_factor) = crate::model::freq_and_loss(lambda);
         let shape = dominant_shape(&fit.residues[r], frf.n_resp, frf.n_ref);
         let label = projector.label(&shape);
         modes.push(Mode {
-            s: pole.s,
+            s,
             lambda,
             freq_hz,
             loss_factor,
-            viscous_freq_hz: pole.s.norm() / (2.0 * std::f64::consts::PI),
-            damping_ratio: -pole.s.re / pole.s.norm(),
+            viscous_freq_hz: s.norm() / (2.0 * std::f64::consts::PI),
+            damping_ratio: -s.re / s.norm(),
             shape,
             circ: label,
             stable_orders: ch.stable_count,

@@ -111,23 +111,27 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
     let mut out = Vec::with_capacity(p_max);
     for p in 1..=p_max {
         let nn = p + 1;
+        // R⁺ = W Wᵀ from the eigenpairs of R above 1e-13 of the largest: on
+        // a narrow arc the monomials' Gram matrix loses rank at high orders,
+        // and the directions it loses are left out rather than amplified.
         let r_mat = DMatrix::from_fn(nn, nn, |r, s| g0[at(r, s)]);
-        let Some(chol) = r_mat.cholesky() else {
-            return Err(Error::Identification(format!(
-                "model order {p}: the band's {} bins do not determine the numerator (too few distinct frequencies)",
-                band.hi - band.lo
-            )));
-        };
+        let eig = r_mat.symmetric_eigen();
+        let top = eig.eigenvalues.max();
+        let keep: Vec<usize> = (0..nn).filter(|&i| eig.eigenvalues[i] > 1e-13 * top).collect();
+        let w = DMatrix::from_fn(nn, keep.len(), |r, c| {
+            eig.eigenvectors[(r, keep[c])] / eig.eigenvalues[keep[c]].sqrt()
+        });
         let nm = m * nn;
         let mut big = DMatrix::<f64>::zeros(nm, nm);
         let mut w_all = Vec::with_capacity(if m == 1 { l } else { 0 });
         for o in 0..l {
             let s_o = DMatrix::from_fn(nn, nm, |r, c| -g[o][c % m][at(r, c / m)]);
             let t_o = DMatrix::from_fn(nm, nm, |a, b| q[o][a % m][b % m][at(a / m, b / m)]);
-            let w_o = chol.solve(&s_o);
-            big += t_o - s_o.transpose() * &w_o;
+            let z_o = w.transpose() * &s_o;
+            big += t_o - z_o.transpose() * &z_o;
             if m == 1 {
-                w_all.push(w_o);
+                // R⁺ S_o
+                w_all.push(&w * z_o);
             }
         }
         let n = m * p;

@@ -5,6 +5,7 @@
 //! a half-written file never carries the final name.
 
 pub mod csv;
+pub mod frfset;
 pub mod measured;
 pub mod npy;
 pub mod uff;

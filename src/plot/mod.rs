@@ -25,7 +25,8 @@
 //! - the pictures, a file per family: `frf.rs` (mobility), `modes.rs`
 //!   (mode shapes, modes against order), `map.rs` (heatmaps, colour bars,
 //!   decimated images), `convergence.rs` (errors, log-log curves),
-//!   `time.rs` (transient), `fit.rs` and `profiles.rs` (model updating).
+//!   `time.rs` (transient), `fit.rs` and `profiles.rs` (model updating),
+//!   `identify.rs` (modal identification).
 
 pub mod style;
 
@@ -34,6 +35,7 @@ mod canvas;
 mod convergence;
 mod fit;
 mod frf;
+mod identify;
 mod map;
 mod modes;
 mod panel;
@@ -47,6 +49,7 @@ pub use canvas::register_fonts;
 pub use convergence::{errors, loglog, ErrorCurve, ErrorPanel, Level, LogCurve, LogLog};
 pub use fit::{fit_frf, fit_modes, FitFrf, FitFrfCurve, FitMode, FitModeSet, FitModes};
 pub use frf::{frf, Coherence, CutOn, Frf, Measured, Reference, Series};
+pub use identify::{identified_frfs, identified_shapes, stabilisation, IdFrf, IdShape, IdentifiedFrfs, Stabilisation};
 pub use map::{finite_max, heatmap, Decimated, Heatmap};
 pub use modes::{mode_shapes, modes_compare, ModeCurve, ModePoints, PlateShape, RingShape};
 pub use panel::Shape;
