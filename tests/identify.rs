@@ -23,7 +23,9 @@ pub(crate) fn angles(n: usize) -> Vec<f64> {
 
 /// A linear grid.
 fn grid(f0: f64, f1: f64, n: usize) -> Vec<f64> {
-    (0..n).map(|k| f0 + (f1 - f0) * k as f64 / (n - 1) as f64).collect()
+    (0..n)
+        .map(|k| f0 + (f1 - f0) * k as f64 / (n - 1) as f64)
+        .collect()
 }
 
 /// Multiplies every value by `1 + σ (g₁ + i g₂)/√2`, g standard normal.
@@ -35,7 +37,11 @@ pub(crate) fn add_noise(data: &mut [Complex64], sigma: f64, rng: &mut StdRng) {
 }
 
 /// A modal sum `iω Σ_r R_r ψ_r(φ_j) / (Λ_r − ω²)` at the angles.
-fn modal_frfs(freqs: &[f64], angles_deg: &[f64], modes: &[(Complex64, Complex64, &dyn Fn(f64) -> f64)]) -> FrfSet {
+fn modal_frfs(
+    freqs: &[f64],
+    angles_deg: &[f64],
+    modes: &[(Complex64, Complex64, &dyn Fn(f64) -> f64)],
+) -> FrfSet {
     let mut data = Vec::new();
     for &a in angles_deg {
         for &f in freqs {
@@ -56,7 +62,11 @@ fn lambda(f_hz: f64, eta: f64) -> Complex64 {
 }
 
 /// The model's mobility at each angle (drive fixed), the closed form.
-pub(crate) fn model_frfs(model: impl Fn(f64) -> Model, freqs: &[f64], angles_deg: &[f64]) -> FrfSet {
+pub(crate) fn model_frfs(
+    model: impl Fn(f64) -> Model,
+    freqs: &[f64],
+    angles_deg: &[f64],
+) -> FrfSet {
     let mut data = Vec::new();
     for &a in angles_deg {
         let m = model(a);
@@ -123,70 +133,363 @@ fn near(id: &Identification, f: f64) -> &identify::Mode {
         .unwrap()
 }
 
+/// The model's mode of orders (circ, trans) (ring: the flexural branch):
+/// frequency (Hz) and loss factor.
+fn model_mode(model: &Model, circ: usize, trans: usize) -> (f64, f64) {
+    tiresweep::model::freq_and_loss(model.mode_at(circ, trans).0)
+}
+
+/// Every mode of orders `orders` found once, within 0.2 % in frequency and
+/// 0.3 points in loss factor of `truth`, labelled right.
+fn assert_found(
+    id: &Identification,
+    orders: std::ops::RangeInclusive<usize>,
+    truth: impl Fn(usize) -> (f64, f64),
+) {
+    for n in orders {
+        let (f, eta) = truth(n);
+        let of_n: Vec<&identify::Mode> = id.modes.iter().filter(|m| m.circ.order == n).collect();
+        assert_eq!(of_n.len(), 1, "order {n}: {} modes labelled n", of_n.len());
+        let m = of_n[0];
+        assert!(
+            (m.freq_hz / f - 1.0).abs() < 2e-3,
+            "order {n}: {} Hz against {f}",
+            m.freq_hz
+        );
+        assert!(
+            (m.loss_factor - eta).abs() < 3e-3,
+            "order {n}: loss factor {} against {eta}",
+            m.loss_factor
+        );
+        assert!(m.circ.share > 0.9, "order {n}: share {}", m.circ.share);
+    }
+}
+
 #[test]
-fn identify_single_hysteretic_mode_loss_factor_exact_without_noise() {
+fn identify_single_hysteretic_mode_loss_factor_exact() {
     let freqs = grid(50.0, 300.0, 1000);
     let ang = angles(3);
     let lam = lambda(150.0, 0.05);
     let shape = |phi: f64| 1.0 + 0.5 * phi.cos();
     let frf = modal_frfs(&freqs, &ang, &[(lam, Complex64::new(0.02, 0.0), &shape)]);
-    for order in [10, 20, 40] {
+    // PolyMAX alone (real coefficients, a discrete-time model of an
+    // s-domain hysteretic FRF) reaches 1e-5 at order 20; refined by output
+    // error, the pole is exact to rounding from order 10.
+    for (order, refine, tol) in [(20, false, 1e-5), (10, true, 1e-12)] {
         let opts = Options {
             max_model_order: order,
+            refine,
             ..Options::default()
         };
         let id = identify::identify(&frf, &ang, &opts, &same).unwrap();
-        show(&id);
-        let m = near(&id, 150.0);
-        eprintln!("order {order}: f err {:e} eta err {:e}", m.freq_hz / 150.0 - 1.0, m.loss_factor - 0.05);
+        assert_eq!(id.modes.len(), 1, "{:?}", id.modes);
+        let m = &id.modes[0];
+        assert!(
+            (m.loss_factor - 0.05).abs() < tol,
+            "order {order}: eta {}",
+            m.loss_factor
+        );
+        assert!(
+            (m.freq_hz / 150.0 - 1.0).abs() < tol,
+            "order {order}: f {}",
+            m.freq_hz
+        );
+        // Λ = −s² exactly: the viscous figures are the same pole's.
+        let s = m.s;
+        assert!(((-(s * s)) - m.lambda).norm() < 1e-9 * m.lambda.norm());
+        assert!((m.damping_ratio - (-s.re / s.norm())).abs() < 1e-15);
+        // 1 + cos φ / 2: order 0 holds 8/9 of it.
+        assert_eq!(m.circ.order, 0);
+        assert!((m.circ.share - 8.0 / 9.0).abs() < 1e-9);
     }
+}
+
+#[test]
+fn identify_two_separated_modes_and_their_residues() {
+    let freqs = grid(60.0, 500.0, 1500);
+    let ang = angles(8);
+    let (r1, r2) = (Complex64::new(0.02, 0.001), Complex64::new(0.01, -0.002));
+    let c2 = |phi: f64| (2.0 * phi).cos();
+    let s3 = |phi: f64| (3.0 * phi).sin();
+    let frf = modal_frfs(
+        &freqs,
+        &ang,
+        &[
+            (lambda(150.0, 0.03), r1, &c2),
+            (lambda(320.0, 0.06), r2, &s3),
+        ],
+    );
+    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    assert_eq!(id.modes.len(), 2);
+    for (m, (f, eta, n, r, shape)) in id.modes.iter().zip([
+        (150.0, 0.03, 2, r1, &c2 as &dyn Fn(f64) -> f64),
+        (320.0, 0.06, 3, r2, &s3),
+    ]) {
+        assert!(
+            (m.freq_hz / f - 1.0).abs() < 1e-9 && (m.loss_factor - eta).abs() < 1e-9,
+            "{m:?}"
+        );
+        assert_eq!(m.circ.order, n);
+        assert!((m.circ.share - 1.0).abs() < 1e-9);
+        for (j, a) in ang.iter().enumerate() {
+            let want = r * shape(a.to_radians());
+            assert!(
+                (m.shape[j] - want).norm() < 1e-8 * r.norm(),
+                "residue at {a}°: {} against {want}",
+                m.shape[j]
+            );
+        }
+    }
+    assert!(id.fit.error.iter().all(|e| *e < 1e-8), "{:?}", id.fit.error);
 }
 
 #[test]
 fn identify_ring_flexural_orders_1_to_7_with_noise() {
-    let freqs = grid(100.0, 380.0, 1200);
+    let freqs = grid(100.0, 430.0, 1320);
     let ang = angles(24);
     let mut frf = model_frfs(ring_at(270.0), &freqs, &ang);
     add_noise(&mut frf.data, 0.01, &mut rng(19));
-    let opts = Options::default();
-    let t = std::time::Instant::now();
-    let id = identify::identify(&frf, &ang, &opts, &same).unwrap();
-    eprintln!("{:?}", t.elapsed());
-    show(&id);
+    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    let model = ring_at(270.0)(0.0);
+    assert_found(&id, 1..=7, |n| model_mode(&model, n, 1));
+    // One drive: each order's standing wave is cos n(θ − θ*).
+    for m in id.modes.iter().filter(|m| (1..=7).contains(&m.circ.order)) {
+        let period = 180.0 / m.circ.order as f64;
+        let want = 270f64.rem_euclid(period);
+        let d = (m.circ.orientation_deg - want).rem_euclid(period);
+        assert!(
+            d.min(period - d) < 0.5,
+            "order {}: orientation {}",
+            m.circ.order,
+            m.circ.orientation_deg
+        );
+        assert!(m.circ.ellipticity < 0.05);
+    }
 }
 
 #[test]
-fn identify_plate_experiment() {
-    let freqs = grid(120.0, 380.0, 1200);
+fn identify_plate_n1_family_with_noise() {
+    let freqs = grid(120.0, 430.0, 1240);
     let ang = angles(24);
     let mut frf = model_frfs(plate_at(0.0), &freqs, &ang);
     add_noise(&mut frf.data, 0.01, &mut rng(20));
     let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
-    show(&id);
+    let model = plate_at(0.0)(0.0);
+    assert_found(&id, 0..=7, |m| model_mode(&model, m, 1));
+}
+
+/// Two poles of order 3, shapes in quadrature (oriented at 10° and 40°),
+/// split by `split`, beside a mode of order 1; 1 % noise.
+fn doublet(split: f64) -> (FrfSet, Vec<f64>) {
+    let freqs = grid(100.0, 300.0, 1200);
+    let ang = angles(24);
+    let a = 10f64.to_radians();
+    let c = move |phi: f64| (3.0 * (phi - a)).cos();
+    let s = move |phi: f64| (3.0 * (phi - a)).sin();
+    let one = |phi: f64| 0.3 * phi.cos();
+    let r = Complex64::new(0.02, 0.0);
+    let mut frf = modal_frfs(
+        &freqs,
+        &ang,
+        &[
+            (lambda(180.0, 0.08), r, &c),
+            (lambda(180.0 * (1.0 + split), 0.08), r * 0.8, &s),
+            (lambda(140.0, 0.07), r, &one),
+        ],
+    );
+    add_noise(&mut frf.data, 0.01, &mut rng(21));
+    (frf, ang)
 }
 
 #[test]
-fn identify_doublet_experiment() {
-    let freqs = grid(100.0, 300.0, 1200);
-    let ang = angles(24);
-    for (split, seed) in [0.03, 0.02, 0.015, 0.01].iter().flat_map(|s| (0..4).map(move |k| (*s, k))) {
-        let a = 10f64.to_radians();
-        let c = move |phi: f64| (3.0 * (phi - a)).cos();
-        let s = move |phi: f64| (3.0 * (phi - a)).sin();
-        let one = |phi: f64| 0.3 * (phi).cos();
-        let r = Complex64::new(0.02, 0.0);
-        let mut frf = modal_frfs(
-            &freqs,
-            &ang,
-            &[
-                (lambda(180.0, 0.08), r, &c),
-                (lambda(180.0 * (1.0 + split), 0.08), r * 0.8, &s),
-                (lambda(140.0, 0.07), r, &one),
-            ],
+fn identify_doublet_split_by_3_percent_paired() {
+    let (frf, ang) = doublet(0.03);
+    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    assert_eq!(id.doublets.len(), 1, "{:?}", id.modes);
+    let d = id.doublets[0];
+    let (lo, hi) = (&id.modes[d.lower], &id.modes[d.upper]);
+    assert_eq!((lo.circ.order, hi.circ.order), (3, 3));
+    for (m, f) in [(lo, 180.0), (hi, 180.0 * 1.03)] {
+        assert!(
+            (m.freq_hz / f - 1.0).abs() < 2e-3,
+            "{} against {f}",
+            m.freq_hz
         );
-        add_noise(&mut frf.data, 0.01, &mut rng(21 + seed));
-        let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
-        let m: Vec<String> = id.modes.iter().map(|m| format!("{:.2}/{:.4}/{}", m.freq_hz, m.loss_factor, m.circ.order)).collect();
-        eprintln!("split {split} seed {seed}: {} doublets; {}", id.doublets.len(), m.join(" "));
+        assert!((m.loss_factor - 0.08).abs() < 3e-3, "{}", m.loss_factor);
     }
+    assert!((d.split - 0.03).abs() < 0.003, "{}", d.split);
+    // In quadrature: orientations 30° apart at n = 3.
+    assert!(d.quadrature < 0.1, "{}", d.quadrature);
+    assert!(
+        (lo.circ.orientation_deg - 10.0).abs() < 2.0,
+        "{}",
+        lo.circ.orientation_deg
+    );
+    assert!(id.notes.iter().all(|n| !n.contains("modes 2, 3 ")));
+}
+
+#[test]
+fn identify_doublet_too_close_is_one_pole_and_said() {
+    let (frf, ang) = doublet(0.005);
+    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    let of3: Vec<&identify::Mode> = id.modes.iter().filter(|m| m.circ.order == 3).collect();
+    assert_eq!(of3.len(), 1, "{:?}", id.modes);
+    assert!(id.doublets.is_empty());
+    assert!(
+        id.notes.iter().any(|n| n.contains("cannot be resolved")),
+        "{:?}",
+        id.notes
+    );
+}
+
+#[test]
+fn identify_user_poles_pick_the_nearest() {
+    let (frf, ang) = doublet(0.03);
+    let opts = Options {
+        poles_hz: Some(vec![141.0, 179.0, 186.0]),
+        ..Options::default()
+    };
+    let id = identify::identify(&frf, &ang, &opts, &same).unwrap();
+    let got: Vec<f64> = id.modes.iter().map(|m| m.freq_hz).collect();
+    for (g, want) in got.iter().zip([140.0, 180.0, 185.4]) {
+        assert!((g / want - 1.0).abs() < 2e-3, "{got:?}");
+    }
+    assert_eq!(id.doublets.len(), 1);
+    let far = Options {
+        poles_hz: Some(vec![250.0]),
+        ..Options::default()
+    };
+    let e = identify::identify(&frf, &ang, &far, &same)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no pole within 5 % of 250 Hz"), "{e}");
+}
+
+#[test]
+fn identify_refuses_what_it_cannot_identify() {
+    let freqs = grid(50.0, 300.0, 400);
+    let ang = angles(6);
+    let shape = |phi: f64| (2.0 * phi).cos();
+    let frf = modal_frfs(
+        &freqs,
+        &ang,
+        &[(lambda(150.0, 0.05), Complex64::new(0.02, 0.0), &shape)],
+    );
+    let err = |frf: &FrfSet, ang: &[f64], o: &Options| {
+        identify::identify(frf, ang, o, &same)
+            .unwrap_err()
+            .to_string()
+    };
+    let d = Options::default();
+    // One FRF.
+    let one = FrfSet::new(freqs.clone(), 1, 1, frf.curve(0, 0).to_vec()).unwrap();
+    assert!(err(&one, &[0.0], &d).contains("1 response FRF"));
+    // Angles that repeat (modulo 360).
+    let mut rep = ang.clone();
+    rep[3] = rep[1] + 360.0;
+    let e = err(&frf, &rep, &d);
+    assert!(
+        e.contains("angles_deg") && e.contains("repeats the angle of response 2"),
+        "{e}"
+    );
+    assert!(err(&frf, &ang[..5], &d).contains("one angle per response"));
+    // A band with no resonance.
+    let e = err(
+        &frf,
+        &ang,
+        &Options {
+            fmin_hz: Some(250.0),
+            max_model_order: 20,
+            ..d.clone()
+        },
+    );
+    assert!(e.contains("no pole is stable"), "{e}");
+    // Noise alone.
+    let mut noise = frf.clone();
+    let mut g = rng(7);
+    for v in &mut noise.data {
+        *v = Complex64::new(normal(&mut g), normal(&mut g)) * 1e-3;
+    }
+    let e = err(
+        &noise,
+        &ang,
+        &Options {
+            max_model_order: 20,
+            ..d.clone()
+        },
+    );
+    assert!(e.contains("no pole is stable"), "{e}");
+    // More orders than the data hold.
+    let e = err(
+        &frf,
+        &ang,
+        &Options {
+            fmin_hz: Some(140.0),
+            fmax_hz: Some(160.0),
+            ..d.clone()
+        },
+    );
+    assert!(
+        e.contains("max_model_order") && e.contains("needs at least 82 bins"),
+        "{e}"
+    );
+    // Options out of range, each named.
+    for (o, key) in [
+        (
+            Options {
+                max_model_order: 1,
+                ..d.clone()
+            },
+            "max_model_order",
+        ),
+        (
+            Options {
+                min_stable: Some(40),
+                ..d.clone()
+            },
+            "min_stable",
+        ),
+        (
+            Options {
+                max_circ_order: Some(3),
+                ..d.clone()
+            },
+            "max_circ_order",
+        ),
+        (
+            Options {
+                fmin_hz: Some(400.0),
+                fmax_hz: Some(500.0),
+                ..d.clone()
+            },
+            "fmin_hz",
+        ),
+        (
+            Options {
+                poles_hz: Some(vec![10.0]),
+                ..d.clone()
+            },
+            "poles_hz",
+        ),
+        (
+            Options {
+                criteria: identify::Criteria {
+                    mac_min: 1.5,
+                    ..Default::default()
+                },
+                ..d.clone()
+            },
+            "mac_min",
+        ),
+    ] {
+        let e = err(&frf, &ang, &o);
+        assert!(e.contains(key), "{key}: {e}");
+    }
+    // Not finite data.
+    let mut bad = frf.data.clone();
+    bad[17] = Complex64::new(f64::NAN, 0.0);
+    let e = FrfSet::new(freqs.clone(), 6, 1, bad)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not finite"), "{e}");
 }

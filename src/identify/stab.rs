@@ -126,7 +126,12 @@ pub struct Chosen {
 }
 
 /// The automatic choice (see the module doc), sorted by frequency.
-pub fn select(orders: &[Vec<Pole>], classes: &[Vec<Class>], c: &Criteria, min_stable: usize) -> Vec<Chosen> {
+pub fn select(
+    orders: &[Vec<Pole>],
+    classes: &[Vec<Class>],
+    c: &Criteria,
+    min_stable: usize,
+) -> Vec<Chosen> {
     // (frequency, order index, pole index)
     let mut stable: Vec<(f64, usize, usize)> = Vec::new();
     for (p, cl) in classes.iter().enumerate() {
@@ -182,8 +187,8 @@ pub fn select(orders: &[Vec<Pole>], classes: &[Vec<Class>], c: &Criteria, min_st
 }
 
 /// The poles nearest to the user's approximate frequencies: for each, the
-/// pole within `window` (relative) of it at the highest order that has
-/// one, a stable pole preferred; `Err(f)` names a frequency with none.
+/// pole nearest to it at the highest model order that has a pole within
+/// `window` (relative) of it; `Err(f)` names a frequency with none.
 pub fn nearest(
     orders: &[Vec<Pole>],
     classes: &[Vec<Class>],
@@ -192,24 +197,16 @@ pub fn nearest(
 ) -> std::result::Result<Vec<Chosen>, f64> {
     let mut out = Vec::with_capacity(freqs_hz.len());
     for &f in freqs_hz {
-        let mut best: Option<(bool, usize, f64, usize)> = None; // (stable, order, -distance, index)
-        for (p, poles) in orders.iter().enumerate() {
-            for (i, pole) in poles.iter().enumerate() {
-                let d = (freq_loss(pole.s).0 - f).abs();
-                if d > window * f {
-                    continue;
-                }
-                let key = (classes[p][i] == Class::Stable, p, -d, i);
-                let better = match best {
-                    None => true,
-                    Some(b) => (key.0, key.1).cmp(&(b.0, b.1)).then(key.2.total_cmp(&b.2)).is_gt(),
-                };
-                if better {
-                    best = Some(key);
-                }
-            }
-        }
-        let Some((_, p, _, i)) = best else {
+        let found = orders.iter().enumerate().rev().find_map(|(p, poles)| {
+            poles
+                .iter()
+                .enumerate()
+                .map(|(i, pole)| (i, (freq_loss(pole.s).0 - f).abs()))
+                .filter(|&(_, d)| d <= window * f)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(i, _)| (p, i))
+        });
+        let Some((p, i)) = found else {
             return Err(f);
         };
         let stable_count = classes
@@ -218,8 +215,7 @@ pub fn nearest(
             .flat_map(|(q, cl)| cl.iter().enumerate().map(move |(j, &k)| (q, j, k)))
             .filter(|&(q, j, k)| {
                 k == Class::Stable
-                    && (freq_loss(orders[q][j].s).0 - freq_loss(orders[p][i].s).0).abs()
-                        <= 0.01 * f
+                    && (freq_loss(orders[q][j].s).0 - freq_loss(orders[p][i].s).0).abs() <= 0.01 * f
             })
             .count();
         out.push(Chosen {
