@@ -493,3 +493,229 @@ fn identify_refuses_what_it_cannot_identify() {
         .to_string();
     assert!(e.contains("not finite"), "{e}");
 }
+
+// ---------------------------------------------------------------- command line
+
+fn tiresweep(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args(args)
+        .output()
+        .expect("run tiresweep")
+}
+
+fn ok(args: &[&str]) {
+    let o = tiresweep(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn identify_sweep_frfs_at_24_angles_give_a_table_fit_accepts_and_fits_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = |s: &str| dir.path().join(s).display().to_string();
+    let mut files = Vec::new();
+    for j in 0..24 {
+        let a = (15 * j).to_string();
+        let out = d(&format!("s{a}"));
+        ok(&[
+            "sweep",
+            "--model",
+            "ring",
+            "--resp-theta",
+            &a,
+            "--fmin",
+            "100",
+            "--fmax",
+            "430",
+            "--bins",
+            "1320",
+            "--uff",
+            "--out",
+            &out,
+            "-q",
+        ]);
+        files.push(format!("{out}/ring.uff"));
+    }
+    let angles: Vec<String> = (0..24).map(|j| (15 * j).to_string()).collect();
+    let angles = angles.join(",");
+    let mut args: Vec<&str> = vec!["identify"];
+    args.extend(files.iter().map(String::as_str));
+    let id = d("id");
+    args.extend(["--angles", &angles, "--out", &id, "-q"]);
+    ok(&args);
+    for f in [
+        "modes-identified.csv",
+        "modes-identified-quality.csv",
+        "identify.txt",
+        "identify-stabilisation.png",
+        "identify-frf.png",
+        "identify-shapes.png",
+    ] {
+        assert!(dir.path().join("id").join(f).is_file(), "{f}");
+    }
+    let table = format!("{id}/modes-identified.csv");
+    let rows = tiresweep::io::measured::load_modal_table(std::path::Path::new(&table)).unwrap();
+    let reference = ring_at(270.0)(0.0);
+    for n in 1..=7 {
+        let r = rows
+            .iter()
+            .find(|r| r.circ_order == n)
+            .unwrap_or_else(|| panic!("order {n} missing"));
+        let (f, eta) = model_mode(&reference, n, 1);
+        assert!(
+            (r.freq_hz / f - 1.0).abs() < 2e-3 && (r.loss_factor - eta).abs() < 3e-3,
+            "{r:?} against {f}, {eta}"
+        );
+    }
+    ok(&[
+        "modes",
+        "--measured-modes",
+        &table,
+        "--out",
+        &d("modes"),
+        "-q",
+    ]);
+    let fit = d("fit");
+    ok(&[
+        "fit",
+        "--model",
+        "ring",
+        "--measured-modes",
+        &table,
+        "--out",
+        &fit,
+        "-q",
+    ]);
+    // Noise-free FRFs: the fit lands on the reference tire's stiffnesses.
+    let fitted = tiresweep::io::load_config(&dir.path().join("fit/fitted.toml")).unwrap();
+    let r0 = RingParams::reference();
+    for (key, got, want) in [
+        ("d_nm", fitted.ring.d_nm, r0.d_nm),
+        ("kr_n_m3", fitted.ring.kr_n_m3, r0.kr_n_m3),
+        ("ktheta_n_m3", fitted.ring.ktheta_n_m3, r0.ktheta_n_m3),
+    ] {
+        assert!(
+            (got / want - 1.0).abs() < 0.01,
+            "{key}: {got} against {want}"
+        );
+    }
+    assert!((fitted.ring.eta_kr - r0.eta_kr).abs() < 0.01);
+}
+
+#[test]
+fn identify_refuses_mixed_files_cleanly() {
+    use tiresweep::io::uff::{self, Dataset58, Dof, Encoding, Header};
+    let dir = tempfile::tempdir().unwrap();
+    let p = |s: &str| dir.path().join(s).display().to_string();
+    let out = p("never");
+    let refused = |args: &[&str], needle: &str| {
+        let o = tiresweep(args);
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(!o.status.success(), "{args:?}");
+        assert!(e.contains(needle), "{args:?}: {e}");
+        assert_eq!(e.trim().lines().count(), 1, "{e}");
+        assert!(!std::path::Path::new(&out).exists(), "{args:?} wrote {out}");
+    };
+    let csv = |name: &str, f0: f64| {
+        let mut s = String::from("freq_hz,re,im\n");
+        for k in 0..300 {
+            let f = f0 + k as f64;
+            s.push_str(&format!(
+                "{f},{},{}\n",
+                1e-3 / (1.0 + (f - 150.0).powi(2) / 25.0),
+                1e-4
+            ));
+        }
+        std::fs::write(p(name), s).unwrap();
+        p(name)
+    };
+    let (a, b, c) = (csv("a.csv", 50.0), csv("b.csv", 50.0), csv("c.csv", 51.0));
+    refused(
+        &[
+            "identify",
+            &a,
+            &b,
+            &c,
+            "--angles",
+            "0,120,240",
+            "--out",
+            &out,
+        ],
+        "not those of",
+    );
+    refused(
+        &["identify", &a, &b, &b, "--angles", "0,120", "--out", &out],
+        "--angles",
+    );
+    refused(
+        &["identify", &a, "--angles", "0", "--out", &out],
+        "1 response FRF",
+    );
+    refused(
+        &["identify", &a, &b, &a, "--angles", "0,90,90", "--out", &out],
+        "repeats the angle",
+    );
+    refused(
+        &["identify", &a, &b, &b, "--angles", "0,x,9", "--out", &out],
+        "neither a list of degrees nor an existing file",
+    );
+    // UFF files of different references.
+    let freqs: Vec<f64> = (0..300).map(|k| 50.0 + k as f64).collect();
+    let y: Vec<Complex64> = freqs
+        .iter()
+        .map(|f| Complex64::new(1e-3 / (1.0 + (f - 150.0).powi(2) / 25.0), 1e-4))
+        .collect();
+    let write = |name: &str, resp: i64, reference: i64| {
+        let h = Header {
+            id_lines: Default::default(),
+            response: Dof {
+                node: resp,
+                direction: 3,
+            },
+            reference: Dof {
+                node: reference,
+                direction: 3,
+            },
+        };
+        let ds = Dataset58::mobility(&h, &freqs, &y);
+        std::fs::write(p(name), uff::write(&ds, Encoding::Ascii).unwrap()).unwrap();
+        p(name)
+    };
+    let (u1, u2, u3) = (
+        write("u1.uff", 2, 1),
+        write("u2.uff", 3, 1),
+        write("u3.uff", 4, 9),
+    );
+    refused(
+        &[
+            "identify",
+            &u1,
+            &u2,
+            &u3,
+            "--angles",
+            "0,120,240",
+            "--out",
+            &out,
+        ],
+        "has no FRF for reference",
+    );
+    // An angle file by node: node 4 has none.
+    std::fs::write(p("ang.csv"), "node,angle_deg\n2,0\n3,120\n").unwrap();
+    let u4 = write("u4.uff", 4, 1);
+    refused(
+        &[
+            "identify",
+            &u1,
+            &u2,
+            &u4,
+            "--angles",
+            &p("ang.csv"),
+            "--out",
+            &out,
+        ],
+        "no angle for node 4",
+    );
+}
