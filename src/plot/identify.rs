@@ -5,7 +5,7 @@
 //! ([`identified_shapes`]).
 
 use super::axis::finite_range;
-use super::canvas::{canvas, err, finish, font, title, Canvas};
+use super::canvas::{canvas, finish, title, Canvas};
 use super::frf::{db, db_window, magnitude_panel, magnitude_points};
 use super::panel::{panel, Entry, Look, Panel};
 use super::{style, Axis, Shape};
@@ -13,7 +13,6 @@ use crate::identify::Class;
 use anyhow::Result;
 use num_complex::Complex64;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// What [`stabilisation`] draws.
@@ -214,23 +213,7 @@ pub fn identified_shapes(path: &Path, title_text: &str, shapes: &[IdShape]) -> R
 }
 
 fn shape_panel(area: &Canvas, s: &IdShape) -> Result<()> {
-    let (w, h) = area.dim_in_pixel();
-    let cap = style::PANEL_TITLE_PX as i32 + 12;
-    area.draw(&Text::new(
-        s.title.clone(),
-        (w as i32 / 2, 4),
-        font(style::PANEL_TITLE_PX - 4).pos(Pos::new(HPos::Center, VPos::Top)),
-    ))
-    .map_err(err)?;
-    let side = (w as i32 - 10).min(h as i32 - cap - 6).max(10);
-    let left = (w as i32 - side) / 2;
-    let top = cap + (h as i32 - cap - side) / 2;
-    let sq = area.margin(top, h as i32 - top - side, left, w as i32 - left - side);
-    let lim = 1.45;
-    let ch = ChartBuilder::on(&sq)
-        .build_cartesian_2d(Axis::linear(-lim, lim, 3), Axis::linear(-lim, lim, 3))
-        .map_err(err)?;
-    let pan = Panel::of(&ch);
+    let pan = super::modes::square_panel(area, &s.title, style::PANEL_TITLE_PX - 4, 1.45)?;
     let amp = 0.35;
     let n_pts = 361;
     let t = |i: usize| 2.0 * std::f64::consts::PI * i as f64 / (n_pts - 1) as f64;

@@ -35,26 +35,36 @@ pub struct PlateShape {
     pub kn: f64,
 }
 
-/// One ring mode shape: the deformed ring over the undeformed circle.
-fn ring_panel(area: &Canvas, s: &RingShape, a_m: f64) -> Result<()> {
+/// A titled panel with a square plotting area over `[-lim, lim]²`, no axes:
+/// circles stay circles.
+pub(super) fn square_panel<'b>(
+    area: &Canvas<'b>,
+    title: &str,
+    title_px: u32,
+    lim: f64,
+) -> Result<Panel<'b>> {
     let (w, h) = area.dim_in_pixel();
     let cap = style::PANEL_TITLE_PX as i32 + 12;
     area.draw(&Text::new(
-        s.title.clone(),
+        title.to_string(),
         (w as i32 / 2, 4),
-        font(style::PANEL_TITLE_PX - 2).pos(Pos::new(HPos::Center, VPos::Top)),
+        font(title_px).pos(Pos::new(HPos::Center, VPos::Top)),
     ))
     .map_err(err)?;
-    // A square plotting area: circles stay circles.
     let side = (w as i32 - 10).min(h as i32 - cap - 6).max(10);
     let left = (w as i32 - side) / 2;
     let top = cap + (h as i32 - cap - side) / 2;
     let sq = area.margin(top, h as i32 - top - side, left, w as i32 - left - side);
-    let lim = 1.45 * a_m.abs().max(1e-30);
     let ch = ChartBuilder::on(&sq)
         .build_cartesian_2d(Axis::linear(-lim, lim, 3), Axis::linear(-lim, lim, 3))
         .map_err(err)?;
-    let pan = Panel::of(&ch);
+    Ok(Panel::of(&ch))
+}
+
+/// One ring mode shape: the deformed ring over the undeformed circle.
+fn ring_panel(area: &Canvas, s: &RingShape, a_m: f64) -> Result<()> {
+    let lim = 1.45 * a_m.abs().max(1e-30);
+    let pan = square_panel(area, &s.title, style::PANEL_TITLE_PX - 2, lim)?;
     let n_pts = 241;
     let angle = |i: usize| 2.0 * std::f64::consts::PI * i as f64 / (n_pts - 1) as f64;
     pan.line(
