@@ -23,7 +23,9 @@ pub(crate) fn angles(n: usize) -> Vec<f64> {
 
 /// A linear grid.
 fn grid(f0: f64, f1: f64, n: usize) -> Vec<f64> {
-    (0..n).map(|k| f0 + (f1 - f0) * k as f64 / (n - 1) as f64).collect()
+    (0..n)
+        .map(|k| f0 + (f1 - f0) * k as f64 / (n - 1) as f64)
+        .collect()
 }
 
 /// Multiplies every value by `1 + σ (g₁ + i g₂)/√2`, g standard normal.
@@ -35,7 +37,11 @@ pub(crate) fn add_noise(data: &mut [Complex64], sigma: f64, rng: &mut StdRng) {
 }
 
 /// A modal sum `iω Σ_r R_r ψ_r(φ_j) / (Λ_r − ω²)` at the angles.
-fn modal_frfs(freqs: &[f64], angles_deg: &[f64], modes: &[(Complex64, Complex64, &dyn Fn(f64) -> f64)]) -> FrfSet {
+fn modal_frfs(
+    freqs: &[f64],
+    angles_deg: &[f64],
+    modes: &[(Complex64, Complex64, &dyn Fn(f64) -> f64)],
+) -> FrfSet {
     let mut data = Vec::new();
     for &a in angles_deg {
         for &f in freqs {
@@ -56,7 +62,11 @@ fn lambda(f_hz: f64, eta: f64) -> Complex64 {
 }
 
 /// The model's mobility at each angle (drive fixed), the closed form.
-pub(crate) fn model_frfs(model: impl Fn(f64) -> Model, freqs: &[f64], angles_deg: &[f64]) -> FrfSet {
+pub(crate) fn model_frfs(
+    model: impl Fn(f64) -> Model,
+    freqs: &[f64],
+    angles_deg: &[f64],
+) -> FrfSet {
     let mut data = Vec::new();
     for &a in angles_deg {
         let m = model(a);
@@ -138,7 +148,11 @@ fn identify_single_hysteretic_mode_loss_factor_exact_without_noise() {
         let id = identify::identify(&frf, &ang, &opts, &same).unwrap();
         show(&id);
         let m = near(&id, 150.0);
-        eprintln!("order {order}: f err {:e} eta err {:e}", m.freq_hz / 150.0 - 1.0, m.loss_factor - 0.05);
+        eprintln!(
+            "order {order}: f err {:e} eta err {:e}",
+            m.freq_hz / 150.0 - 1.0,
+            m.loss_factor - 0.05
+        );
     }
 }
 
@@ -169,7 +183,10 @@ fn identify_plate_experiment() {
 fn identify_doublet_experiment() {
     let freqs = grid(100.0, 300.0, 1200);
     let ang = angles(24);
-    for (split, seed) in [0.03, 0.02, 0.015, 0.01].iter().flat_map(|s| (0..4).map(move |k| (*s, k))) {
+    for (split, seed) in [0.03, 0.02, 0.015, 0.01]
+        .iter()
+        .flat_map(|s| (0..4).map(move |k| (*s, k)))
+    {
         let a = 10f64.to_radians();
         let c = move |phi: f64| (3.0 * (phi - a)).cos();
         let s = move |phi: f64| (3.0 * (phi - a)).sin();
@@ -186,7 +203,15 @@ fn identify_doublet_experiment() {
         );
         add_noise(&mut frf.data, 0.01, &mut rng(21 + seed));
         let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
-        let m: Vec<String> = id.modes.iter().map(|m| format!("{:.2}/{:.4}/{}", m.freq_hz, m.loss_factor, m.circ.order)).collect();
-        eprintln!("split {split} seed {seed}: {} doublets; {}", id.doublets.len(), m.join(" "));
+        let m: Vec<String> = id
+            .modes
+            .iter()
+            .map(|m| format!("{:.2}/{:.4}/{}", m.freq_hz, m.loss_factor, m.circ.order))
+            .collect();
+        eprintln!(
+            "split {split} seed {seed}: {} doublets; {}",
+            id.doublets.len(),
+            m.join(" ")
+        );
     }
 }

@@ -45,19 +45,39 @@ pub struct IdentifyArgs {
     #[arg(long, value_name = "N")]
     min_stable: Option<usize>,
     /// Stability: largest frequency change between successive orders, %.
-    #[arg(long, value_name = "PCT", default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "PCT",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
     freq_tol: f64,
     /// Stability: largest loss-factor change between successive orders, %
     /// of the loss factor.
-    #[arg(long, value_name = "PCT", default_value_t = 5.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "PCT",
+        default_value_t = 5.0,
+        allow_negative_numbers = true
+    )]
     damp_tol: f64,
     /// Stability: smallest MAC between successive orders of the
     /// participation vectors (several references) or the shapes (one).
-    #[arg(long, value_name = "MAC", default_value_t = 0.98, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "MAC",
+        default_value_t = 0.98,
+        allow_negative_numbers = true
+    )]
     mac_min: f64,
     /// Approximate natural frequencies, Hz, comma separated: the poles
     /// nearest to them (within 5 %) instead of the automatic choice.
-    #[arg(long, value_name = "HZ,...", value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "HZ,...",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     poles: Option<Vec<f64>>,
     /// Highest circumferential order of the projection (default: all the
     /// angles resolve, (J − 1)/2 for J angles).
@@ -120,7 +140,10 @@ fn angles(arg: &str, channels: &[Channel]) -> Result<Vec<f64>> {
         let cells: Vec<&str> = t.split(',').map(str::trim).collect();
         if !header {
             if cells != ["node", "angle_deg"] {
-                bail!("{name}, line {}: the header must be `node,angle_deg`", i + 1);
+                bail!(
+                    "{name}, line {}: the header must be `node,angle_deg`",
+                    i + 1
+                );
             }
             header = true;
             continue;
@@ -130,7 +153,10 @@ fn angles(arg: &str, channels: &[Channel]) -> Result<Vec<f64>> {
             cells.get(1).and_then(|c| c.parse::<f64>().ok()),
             cells.len(),
         ) else {
-            bail!("{name}, line {}: expected a node number and an angle in degrees", i + 1);
+            bail!(
+                "{name}, line {}: expected a node number and an angle in degrees",
+                i + 1
+            );
         };
         if by_node.insert(n, a).is_some() {
             bail!("{name}, line {}: node {n} appears twice", i + 1);
@@ -140,7 +166,10 @@ fn angles(arg: &str, channels: &[Channel]) -> Result<Vec<f64>> {
         .iter()
         .map(|c| {
             let Some(d) = c.response else {
-                bail!("{name}: {} is a csv file, which names no node; give --angles as a list", c.file);
+                bail!(
+                    "{name}: {} is a csv file, which names no node; give --angles as a list",
+                    c.file
+                );
             };
             by_node
                 .get(&d.node)
@@ -174,7 +203,13 @@ fn table_rows(id: &Identification) -> Vec<Option<&'static str>> {
     let mut out: Vec<Option<&'static str>> = id
         .modes
         .iter()
-        .map(|m| if m.circ.share >= 0.5 { None } else { Some("order share below 0.5") })
+        .map(|m| {
+            if m.circ.share >= 0.5 {
+                None
+            } else {
+                Some("order share below 0.5")
+            }
+        })
         .collect();
     let mut orders: Vec<usize> = id.modes.iter().map(|m| m.circ.order).collect();
     orders.sort_unstable();
@@ -202,7 +237,12 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
         Some(p) => Some(crate::io::load_config(p)?.points.ring_drive_deg),
         None => None,
     };
-    let (frf, channels, refs) = frfset::load(&paths, Convert { conjugate: a.conjugate })?;
+    let (frf, channels, refs) = frfset::load(
+        &paths,
+        Convert {
+            conjugate: a.conjugate,
+        },
+    )?;
     let ang = angles(&a.angles, &channels)?;
     let opts = Options {
         fmin_hz: a.fmin,
@@ -240,8 +280,20 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
 
     let meta = |what: &str| -> String {
         let mut s = String::new();
-        let _ = writeln!(s, "# tiresweep: {} identify, {what}", env!("CARGO_PKG_VERSION"));
-        let _ = writeln!(s, "# frfs: {} responses x {} references, {} bins in {}-{} Hz", frf.n_resp, frf.n_ref, id.bins.1 - id.bins.0, id.band_hz.0, id.band_hz.1);
+        let _ = writeln!(
+            s,
+            "# tiresweep: {} identify, {what}",
+            env!("CARGO_PKG_VERSION")
+        );
+        let _ = writeln!(
+            s,
+            "# frfs: {} responses x {} references, {} bins in {}-{} Hz",
+            frf.n_resp,
+            frf.n_ref,
+            id.bins.1 - id.bins.0,
+            id.band_hz.0,
+            id.band_hz.1
+        );
         let _ = writeln!(s, "# units: freq_hz in Hz (sqrt(Re Lambda)/2pi, Lambda = -s^2); loss_factor = Im Lambda / Re Lambda, 1 (hysteretic, exact from the pole)");
         let _ = writeln!(s, "# poles: {}", id.choice);
         s
@@ -257,7 +309,11 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
     quality.push('\n');
     for (r, m) in id.modes.iter().enumerate() {
         if in_table[r].is_none() {
-            let _ = writeln!(table, "{},{:.6},{:.6}", m.circ.order, m.freq_hz, m.loss_factor);
+            let _ = writeln!(
+                table,
+                "{},{:.6},{:.6}",
+                m.circ.order, m.freq_hz, m.loss_factor
+            );
         }
         let _ = write!(
             quality,
@@ -285,13 +341,26 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
 
     let mut report = String::new();
     let _ = writeln!(report, "tiresweep {} identify", env!("CARGO_PKG_VERSION"));
-    let _ = writeln!(report, "\nFRFs: {} response channel(s) x {} reference(s):", frf.n_resp, frf.n_ref);
+    let _ = writeln!(
+        report,
+        "\nFRFs: {} response channel(s) x {} reference(s):",
+        frf.n_resp, frf.n_ref
+    );
     for (c, a_deg) in channels.iter().zip(&ang) {
         let _ = writeln!(report, "  {:>8.2} deg  {}", a_deg, c.label());
     }
-    let refs_text: Vec<String> = refs.iter().map(|r| r.map_or("(csv)".into(), |d| d.to_string())).collect();
+    let refs_text: Vec<String> = refs
+        .iter()
+        .map(|r| r.map_or("(csv)".into(), |d| d.to_string()))
+        .collect();
     let _ = writeln!(report, "references: {}", refs_text.join(", "));
-    let _ = writeln!(report, "band: {} to {} Hz, {} bins", id.band_hz.0, id.band_hz.1, id.bins.1 - id.bins.0);
+    let _ = writeln!(
+        report,
+        "band: {} to {} Hz, {} bins",
+        id.band_hz.0,
+        id.band_hz.1,
+        id.bins.1 - id.bins.0
+    );
     let _ = writeln!(report, "method: PolyMAX (poly-reference least-squares complex frequency, real coefficients, z = exp(-i omega dt), dt = 1/(2 f_top)), model orders 1 to {}", a.max_model_order);
     let _ = writeln!(report, "stability: frequency within {} %, loss factor within {} %, MAC > {} of the {} between successive orders", a.freq_tol, a.damp_tol, a.mac_min, if frf.n_ref > 1 { "participation vectors" } else { "shapes" });
     let _ = writeln!(report, "poles: {}", id.choice);
@@ -300,7 +369,16 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
     let _ = writeln!(
         report,
         "{:>4} {:>11} {:>9} {:>11} {:>9} {:>5} {:>6} {:>6} {:>8} {:>6}  table",
-        "mode", "freq (Hz)", "eta", "f_visc (Hz)", "zeta", "order", "share", "ellip", "phi0 (deg)", "stable"
+        "mode",
+        "freq (Hz)",
+        "eta",
+        "f_visc (Hz)",
+        "zeta",
+        "order",
+        "share",
+        "ellip",
+        "phi0 (deg)",
+        "stable"
     );
     for (r, m) in id.modes.iter().enumerate() {
         let _ = writeln!(
@@ -345,10 +423,21 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
     let errs = &id.fit.error;
     let worst = errs.iter().cloned().fold(0.0, f64::max);
     let mean = errs.iter().sum::<f64>() / errs.len() as f64;
-    let _ = writeln!(report, "\nLSFD fit error (relative rms over the band): mean {:.3} %, worst {:.3} %", 100.0 * mean, 100.0 * worst);
+    let _ = writeln!(
+        report,
+        "\nLSFD fit error (relative rms over the band): mean {:.3} %, worst {:.3} %",
+        100.0 * mean,
+        100.0 * worst
+    );
     for ((c, e), a_deg) in channels.iter().zip(errs.chunks(frf.n_ref)).zip(&ang) {
         let es: Vec<String> = e.iter().map(|v| format!("{:.3} %", 100.0 * v)).collect();
-        let _ = writeln!(report, "  {:>8.2} deg  {}  {}", a_deg, es.join(", "), c.label());
+        let _ = writeln!(
+            report,
+            "  {:>8.2} deg  {}  {}",
+            a_deg,
+            es.join(", "),
+            c.label()
+        );
     }
     if let Some(d) = drive_deg {
         let _ = writeln!(report, "\nMAC with the ring's standing wave cos n(theta - {d} deg) at each mode's order: see mac_model in modes-identified-quality.csv");
@@ -421,7 +510,12 @@ fn draw(
             synthesised: &id.fit.synthesised[o * frf.n_ref],
         })
         .collect();
-    let errors: Vec<f64> = id.fit.error.chunks(frf.n_ref).map(|e| e.iter().cloned().fold(0.0, f64::max)).collect();
+    let errors: Vec<f64> = id
+        .fit
+        .error
+        .chunks(frf.n_ref)
+        .map(|e| e.iter().cloned().fold(0.0, f64::max))
+        .collect();
     let png = out.temp_path("identify-frf.png")?;
     plot::identified_frfs(
         &png,
@@ -430,7 +524,11 @@ fn draw(
                 "Measured FRFs and the LSFD synthesis of {} modes ({} responses{})",
                 id.modes.len(),
                 channels.len(),
-                if frf.n_ref > 1 { ", first reference" } else { "" }
+                if frf.n_ref > 1 {
+                    ", first reference"
+                } else {
+                    ""
+                }
             ),
             freqs_hz: freqs,
             curves,
@@ -447,7 +545,11 @@ fn draw(
             let (ca, cb) = m.circ.coefficients;
             let order = m.circ.order as f64;
             let harmonic: Box<dyn Fn(f64) -> f64> = Box::new(move |phi: f64| {
-                let h = if order == 0.0 { ca } else { ca * (order * phi).cos() + cb * (order * phi).sin() };
+                let h = if order == 0.0 {
+                    ca
+                } else {
+                    ca * (order * phi).cos() + cb * (order * phi).sin()
+                };
                 (h * rot).re
             });
             plot::IdShape {

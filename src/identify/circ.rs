@@ -66,11 +66,7 @@ impl Projector {
             return None;
         }
         let pinv = svd.pseudo_inverse(0.0).ok()?;
-        Some(Projector {
-            basis,
-            pinv,
-            n_max,
-        })
+        Some(Projector { basis, pinv, n_max })
     }
 
     /// The highest order.
@@ -99,7 +95,11 @@ impl Projector {
         };
         let shares: Vec<f64> = (0..=self.n_max)
             .map(|n| {
-                let e = if n == 0 { part(&[0]) } else { part(&[2 * n - 1, 2 * n]) };
+                let e = if n == 0 {
+                    part(&[0])
+                } else {
+                    part(&[2 * n - 1, 2 * n])
+                };
                 if total > 0.0 {
                     e / total
                 } else {
@@ -142,7 +142,11 @@ fn ellipse(a: Complex64, b: Complex64) -> (f64, (f64, f64)) {
     let m = Matrix2::new(a.re, a.im, b.re, b.im);
     let svd = m.svd(true, false);
     let s = svd.singular_values;
-    let (big, small, k) = if s[0] >= s[1] { (s[0], s[1], 0) } else { (s[1], s[0], 1) };
+    let (big, small, k) = if s[0] >= s[1] {
+        (s[0], s[1], 0)
+    } else {
+        (s[1], s[0], 1)
+    };
     let ratio = if big > 0.0 { small / big } else { 0.0 };
     let u = svd.u.map(|u| (u[(0, k)], u[(1, k)])).unwrap_or((1.0, 0.0));
     (ratio, u)

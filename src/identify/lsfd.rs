@@ -61,7 +61,9 @@ pub fn fit(frf: &FrfSet, lo: usize, hi: usize, lambdas: &[Complex64]) -> Result<
         frf.curve(c / frf.n_ref, c % frf.n_ref)[lo + k]
     });
     let Some(svd) = SVD::try_new(a.clone(), true, true, f64::EPSILON, 10_000) else {
-        return Err(Error::Identification("LSFD: the SVD did not converge".into()));
+        return Err(Error::Identification(
+            "LSFD: the SVD did not converge".into(),
+        ));
     };
     let tol = svd.singular_values.max() * 1e-13;
     let x = svd
@@ -88,7 +90,8 @@ pub fn fit(frf: &FrfSet, lo: usize, hi: usize, lambdas: &[Complex64]) -> Result<
             .map(|(s, m)| (s - m).norm_sqr())
             .sum();
         let den: f64 = b.column(c).iter().map(|m| m.norm_sqr()).sum();
-        out.error.push(if den > 0.0 { (num / den).sqrt() } else { 0.0 });
+        out.error
+            .push(if den > 0.0 { (num / den).sqrt() } else { 0.0 });
         out.synthesised.push(syn);
     }
     let finite = out

@@ -35,7 +35,12 @@ pub struct FrfSet {
 impl FrfSet {
     /// Checks the shape and the numbers: a strictly increasing finite grid
     /// from 0 Hz up, finite values, `data.len() = n_resp n_ref nf`.
-    pub fn new(freqs_hz: Vec<f64>, n_resp: usize, n_ref: usize, data: Vec<Complex64>) -> Result<Self> {
+    pub fn new(
+        freqs_hz: Vec<f64>,
+        n_resp: usize,
+        n_ref: usize,
+        data: Vec<Complex64>,
+    ) -> Result<Self> {
         let nf = freqs_hz.len();
         if n_resp == 0 || n_ref == 0 || nf == 0 {
             return Err(Error::Identification(format!(
@@ -58,7 +63,11 @@ impl FrfSet {
             }
         }
         if !(freqs_hz[0] >= 0.0) || !freqs_hz[nf - 1].is_finite() {
-            return Err(invalid("freq_hz", freqs_hz[0], "frequencies must be finite and ≥ 0"));
+            return Err(invalid(
+                "freq_hz",
+                freqs_hz[0],
+                "frequencies must be finite and ≥ 0",
+            ));
         }
         if let Some(k) = data.iter().position(|v| !v.is_finite()) {
             return Err(invalid(
@@ -213,7 +222,12 @@ pub struct Identification {
 /// Identifies the modes of `frf` with responses at `angles_deg` (degrees,
 /// one per response, distinct modulo 360). `spell` names parameters for
 /// messages.
-pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) -> Result<Identification> {
+pub fn identify(
+    frf: &FrfSet,
+    angles_deg: &[f64],
+    opts: &Options,
+    spell: Spell,
+) -> Result<Identification> {
     let bad = |key: &str, v: &dyn std::fmt::Display, why: &str| invalid(&spell(key), v, why);
     if frf.n_resp < 3 {
         return Err(Error::Identification(format!(
@@ -230,7 +244,11 @@ pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) 
         ));
     }
     if let Some(a) = angles_deg.iter().find(|a| !a.is_finite()) {
-        return Err(bad("angles_deg", a, "angles must be finite numbers of degrees"));
+        return Err(bad(
+            "angles_deg",
+            a,
+            "angles must be finite numbers of degrees",
+        ));
     }
     for i in 0..angles_deg.len() {
         for j in 0..i {
@@ -289,7 +307,11 @@ pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) 
         return Err(bad("fmin_hz", &fmin, "must be a frequency above 0 Hz"));
     }
     if !(fmax > fmin && fmax.is_finite()) {
-        return Err(bad("fmax_hz", &fmax, &format!("must be above fmin ({fmin} Hz)")));
+        return Err(bad(
+            "fmax_hz",
+            &fmax,
+            &format!("must be above fmin ({fmin} Hz)"),
+        ));
     }
     if fmin > freqs[nf - 1] || fmax < freqs[0] {
         return Err(bad(
@@ -345,7 +367,11 @@ pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) 
             return Err(bad("poles_hz", &"[]", "give at least one frequency"));
         }
         if let Some(f) = p.iter().find(|f| !(**f >= fmin && **f <= fmax)) {
-            return Err(bad("poles_hz", f, &format!("must lie in the band {fmin}–{fmax} Hz")));
+            return Err(bad(
+                "poles_hz",
+                f,
+                &format!("must lie in the band {fmin}–{fmax} Hz"),
+            ));
         }
     }
 
@@ -390,7 +416,10 @@ pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) 
     }
     let mut chosen = chosen;
     chosen.dedup_by(|a, b| a.order == b.order && a.index == b.index);
-    let poles: Vec<&plscf::Pole> = chosen.iter().map(|c| &orders[c.order - 1][c.index]).collect();
+    let poles: Vec<&plscf::Pole> = chosen
+        .iter()
+        .map(|c| &orders[c.order - 1][c.index])
+        .collect();
     let start: Vec<Complex64> = poles.iter().map(|p| -(p.s * p.s)).collect();
     let (lambdas, iterations) = if opts.refine {
         refine::refine(frf, lo, hi, &start)?
@@ -462,7 +491,10 @@ pub fn identify(frf: &FrfSet, angles_deg: &[f64], opts: &Options, spell: Spell) 
 }
 
 fn join(v: &[f64]) -> String {
-    v.iter().map(|f| f.to_string()).collect::<Vec<_>>().join(", ")
+    v.iter()
+        .map(|f| f.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The shape of a mode from its residues (`o * n_ref + i`): with one
@@ -505,7 +537,11 @@ fn pair_doublets(modes: &mut [Mode], window: f64) -> Vec<Doublet> {
         if modes[a].doublet.is_some() || modes[b].doublet.is_some() {
             continue;
         }
-        let (lower, upper) = if modes[a].freq_hz <= modes[b].freq_hz { (a, b) } else { (b, a) };
+        let (lower, upper) = if modes[a].freq_hz <= modes[b].freq_hz {
+            (a, b)
+        } else {
+            (b, a)
+        };
         let n = modes[a].circ.order as f64;
         let d = (modes[a].circ.orientation_deg - modes[b].circ.orientation_deg).to_radians();
         modes[a].doublet = Some(b);

@@ -83,7 +83,10 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
     let lag = |row: &[Complex64], v: &dyn Fn(usize) -> Complex64| -> Complex64 {
         row.iter().enumerate().map(|(k, &ek)| ek * v(k)).sum()
     };
-    let g0: Vec<f64> = e.iter().map(|row| lag(row, &|_| Complex64::ONE).re).collect();
+    let g0: Vec<f64> = e
+        .iter()
+        .map(|row| lag(row, &|_| Complex64::ONE).re)
+        .collect();
     let h = |o: usize, i: usize| -> Vec<Complex64> {
         frf.curve(o, i)[band.lo..band.hi]
             .iter()
@@ -117,7 +120,9 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
         let r_mat = DMatrix::from_fn(nn, nn, |r, s| g0[at(r, s)]);
         let eig = r_mat.symmetric_eigen();
         let top = eig.eigenvalues.max();
-        let keep: Vec<usize> = (0..nn).filter(|&i| eig.eigenvalues[i] > 1e-13 * top).collect();
+        let keep: Vec<usize> = (0..nn)
+            .filter(|&i| eig.eigenvalues[i] > 1e-13 * top)
+            .collect();
         let w = DMatrix::from_fn(nn, keep.len(), |r, c| {
             eig.eigenvectors[(r, keep[c])] / eig.eigenvalues[keep[c]].sqrt()
         });
@@ -172,7 +177,11 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
             let s = -z.ln() / dt;
             let f_d = s.im / (2.0 * std::f64::consts::PI);
             let zeta = -s.re / s.norm();
-            if !(f_d >= band.f_lo && f_d <= band.f_hi && zeta > 0.0 && zeta < std::f64::consts::FRAC_1_SQRT_2) {
+            if !(f_d >= band.f_lo
+                && f_d <= band.f_hi
+                && zeta > 0.0
+                && zeta < std::f64::consts::FRAC_1_SQRT_2)
+            {
                 continue;
             }
             let vector = if m == 1 {

@@ -36,7 +36,12 @@ fn cost(frf: &FrfSet, lo: usize, hi: usize, lambdas: &[Complex64]) -> Option<(f6
 /// The refined eigenvalues and the number of iterations, or the start
 /// when no step lowers the cost (or a step would leave the band or make a
 /// loss factor negative).
-pub fn refine(frf: &FrfSet, lo: usize, hi: usize, start: &[Complex64]) -> Result<(Vec<Complex64>, usize)> {
+pub fn refine(
+    frf: &FrfSet,
+    lo: usize,
+    hi: usize,
+    start: &[Complex64],
+) -> Result<(Vec<Complex64>, usize)> {
     let nm = start.len();
     let scale: Vec<f64> = start.iter().map(|l| l.re.abs().max(1.0)).collect();
     let to_lambda = |p: &[f64]| -> Vec<Complex64> {
@@ -51,7 +56,10 @@ pub fn refine(frf: &FrfSet, lo: usize, hi: usize, start: &[Complex64]) -> Result
         (2.0 * std::f64::consts::PI * frf.freqs_hz[lo]).powi(2),
         (2.0 * std::f64::consts::PI * frf.freqs_hz[hi - 1]).powi(2),
     );
-    let admissible = |l: &[Complex64]| l.iter().all(|l| l.re >= w_lo && l.re <= w_hi && l.im >= 0.0);
+    let admissible = |l: &[Complex64]| {
+        l.iter()
+            .all(|l| l.re >= w_lo && l.re <= w_hi && l.im >= 0.0)
+    };
     let Some((mut c0, mut r0)) = cost(frf, lo, hi, &to_lambda(&p)) else {
         return Ok((start.to_vec(), 0));
     };

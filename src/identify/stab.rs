@@ -126,7 +126,12 @@ pub struct Chosen {
 }
 
 /// The automatic choice (see the module doc), sorted by frequency.
-pub fn select(orders: &[Vec<Pole>], classes: &[Vec<Class>], c: &Criteria, min_stable: usize) -> Vec<Chosen> {
+pub fn select(
+    orders: &[Vec<Pole>],
+    classes: &[Vec<Class>],
+    c: &Criteria,
+    min_stable: usize,
+) -> Vec<Chosen> {
     // (frequency, order index, pole index)
     let mut stable: Vec<(f64, usize, usize)> = Vec::new();
     for (p, cl) in classes.iter().enumerate() {
@@ -202,7 +207,10 @@ pub fn nearest(
                 let key = (classes[p][i] == Class::Stable, p, -d, i);
                 let better = match best {
                     None => true,
-                    Some(b) => (key.0, key.1).cmp(&(b.0, b.1)).then(key.2.total_cmp(&b.2)).is_gt(),
+                    Some(b) => (key.0, key.1)
+                        .cmp(&(b.0, b.1))
+                        .then(key.2.total_cmp(&b.2))
+                        .is_gt(),
                 };
                 if better {
                     best = Some(key);
@@ -218,8 +226,7 @@ pub fn nearest(
             .flat_map(|(q, cl)| cl.iter().enumerate().map(move |(j, &k)| (q, j, k)))
             .filter(|&(q, j, k)| {
                 k == Class::Stable
-                    && (freq_loss(orders[q][j].s).0 - freq_loss(orders[p][i].s).0).abs()
-                        <= 0.01 * f
+                    && (freq_loss(orders[q][j].s).0 - freq_loss(orders[p][i].s).0).abs() <= 0.01 * f
             })
             .count();
         out.push(Chosen {

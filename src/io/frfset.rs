@@ -94,13 +94,22 @@ pub fn load(paths: &[&Path], opts: Convert) -> Result<(FrfSet, Vec<Channel>, Vec
                     curves.push(Curve {
                         channel: ch,
                         reference: r,
-                        at: format!("{name}, dataset {} (response {}, reference {})", k + 1, ds.response, ds.reference),
+                        at: format!(
+                            "{name}, dataset {} (response {}, reference {})",
+                            k + 1,
+                            ds.response,
+                            ds.reference
+                        ),
                         freqs: m.freqs_hz,
                         y: m.y,
                     });
                 }
                 if !any {
-                    return Err(error::file(&name, None, "holds no FRF dataset 58 (function type 4)"));
+                    return Err(error::file(
+                        &name,
+                        None,
+                        "holds no FRF dataset 58 (function type 4)",
+                    ));
                 }
             }
         }

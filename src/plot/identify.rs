@@ -73,8 +73,14 @@ pub fn stabilisation(path: &Path, p: &Stabilisation) -> Result<()> {
         )?;
     }
     for (class, look) in [
-        (Class::Unstable, Look::markers(UNSTABLE, Shape::Diamond, 2, false)),
-        (Class::FrequencyStable, Look::markers(FREQ_STABLE, Shape::Circle, 3, false)),
+        (
+            Class::Unstable,
+            Look::markers(UNSTABLE, Shape::Diamond, 2, false),
+        ),
+        (
+            Class::FrequencyStable,
+            Look::markers(FREQ_STABLE, Shape::Circle, 3, false),
+        ),
         (Class::Stable, Look::markers(STABLE, Shape::Circle, 3, true)),
     ] {
         let pts: Vec<(f64, f64)> = p
@@ -156,7 +162,10 @@ pub fn identified_frfs(path: &Path, p: &IdentifiedFrfs) -> Result<()> {
         .map(|(a, e)| (*a, 100.0 * e))
         .collect();
     let (a_lo, a_hi) = finite_range(p.angles_deg.iter().copied()).unwrap_or((0.0, 360.0));
-    let e_hi = finite_range(pct.iter().map(|q| q.1)).map_or(1.0, |r| r.1).max(1e-3) * 1.15;
+    let e_hi = finite_range(pct.iter().map(|q| q.1))
+        .map_or(1.0, |r| r.1)
+        .max(1e-3)
+        * 1.15;
     let pan = panel(
         &bottom,
         Axis::linear(a_lo.min(0.0), a_hi.max(a_lo + 1.0), 8),
@@ -225,7 +234,11 @@ fn shape_panel(area: &Canvas, s: &IdShape) -> Result<()> {
     let amp = 0.35;
     let n_pts = 361;
     let t = |i: usize| 2.0 * std::f64::consts::PI * i as f64 / (n_pts - 1) as f64;
-    pan.line((0..n_pts).map(|i| (t(i).cos(), t(i).sin())), style::UNDEFORMED, 1)?;
+    pan.line(
+        (0..n_pts).map(|i| (t(i).cos(), t(i).sin())),
+        style::UNDEFORMED,
+        1,
+    )?;
     let polar = |phi: f64, v: f64| {
         let r = 1.0 + amp * v;
         (r * phi.cos(), r * phi.sin())

@@ -49,7 +49,10 @@ pub use canvas::register_fonts;
 pub use convergence::{errors, loglog, ErrorCurve, ErrorPanel, Level, LogCurve, LogLog};
 pub use fit::{fit_frf, fit_modes, FitFrf, FitFrfCurve, FitMode, FitModeSet, FitModes};
 pub use frf::{frf, Coherence, CutOn, Frf, Measured, Reference, Series};
-pub use identify::{identified_frfs, identified_shapes, stabilisation, IdFrf, IdShape, IdentifiedFrfs, Stabilisation};
+pub use identify::{
+    identified_frfs, identified_shapes, stabilisation, IdFrf, IdShape, IdentifiedFrfs,
+    Stabilisation,
+};
 pub use map::{finite_max, heatmap, Decimated, Heatmap};
 pub use modes::{mode_shapes, modes_compare, ModeCurve, ModePoints, PlateShape, RingShape};
 pub use panel::Shape;
