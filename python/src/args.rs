@@ -5,7 +5,7 @@
 
 use crate::errors::{invalid, lib_err};
 use crate::C;
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList};
 use tiresweep::error;
@@ -227,4 +227,21 @@ pub(crate) fn spell(param: &str) -> String {
 /// A complex vector as a numpy array (complex128).
 pub(crate) fn c_array<'py>(py: Python<'py>, v: Vec<C>) -> Bound<'py, PyArray1<C>> {
     PyArray1::from_vec(py, v)
+}
+
+/// A one-dimensional real array as a vector; `ValueError` naming `name`
+/// for any other number of dimensions.
+pub(crate) fn vector(name: &str, a: &PyReadonlyArrayDyn<'_, f64>) -> PyResult<Vec<f64>> {
+    let v = a.as_array();
+    if v.ndim() != 1 {
+        return Err(invalid(
+            name,
+            format!("an array of shape {:?}", v.shape()),
+            "must be one-dimensional",
+        ));
+    }
+    Ok(match a.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => v.iter().copied().collect(),
+    })
 }

@@ -30,16 +30,17 @@ impl From<Error> for Fail {
 }
 
 /// The Python exception of a library error: `ValueError` for bad
-/// parameters and inputs, `MemoryError` for problems too large for this
-/// machine, `GpuError` (a `RuntimeError`) for the GPU. The message is the
-/// library's.
+/// parameters and inputs (data modal identification cannot work on
+/// included), `MemoryError` for problems too large for this machine,
+/// `GpuError` (a `RuntimeError`) for the GPU. The message is the library's.
 pub(crate) fn lib_err(e: Error) -> PyErr {
     let e = e.respelled(&crate::args::spell);
     let msg = e.to_string();
     match e {
-        Error::InvalidParameter { .. } | Error::File { .. } | Error::NoSuchMode(_) => {
-            PyValueError::new_err(msg)
-        }
+        Error::InvalidParameter { .. }
+        | Error::File { .. }
+        | Error::NoSuchMode(_)
+        | Error::Identification(_) => PyValueError::new_err(msg),
         Error::TooLarge { .. } => PyMemoryError::new_err(msg),
         Error::Gpu(LibGpuError::F32Only { .. }) => PyValueError::new_err(msg),
         Error::Gpu(_) => GpuError::new_err(msg),

@@ -9,7 +9,8 @@
 //! One file a subject: [`errors`] (exceptions, running with the GIL
 //! released), [`args`] (arguments in, results out), [`engine`] (backends),
 //! [`config`] (the `_Config` class and its methods, each handing its work
-//! to one of) [`sweep`], [`maps`], [`truncation`], [`fit`] and [`modal`].
+//! to one of) [`sweep`], [`maps`], [`truncation`], [`fit`] and [`modal`];
+//! [`identify`] (modal identification from measured FRFs).
 
 use num_complex::Complex64;
 use pyo3::prelude::*;
@@ -21,6 +22,7 @@ mod config;
 mod engine;
 mod errors;
 mod fit;
+mod identify;
 mod maps;
 mod modal;
 mod sweep;
@@ -33,6 +35,7 @@ fn _tiresweep(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<config::PyConfig>()?;
     m.add_function(wrap_pyfunction!(modal::modal_sum, m)?)?;
     m.add_function(wrap_pyfunction!(modal::default_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(engine::backend_info, m)?)?;
     m.add_function(wrap_pyfunction!(engine::gpu_available, m)?)?;
     m.add_function(wrap_pyfunction!(modal::_bench_native, m)?)?;

@@ -55,6 +55,7 @@ __all__ = [
     "modal_mobility",
     "ema_to_modal",
     "modal_to_ema",
+    "identify",
     "default_toml",
     "backend_info",
     "gpu_available",
@@ -794,6 +795,109 @@ def modal_to_ema(poles: Any, residues: Any) -> Tuple[np.ndarray, np.ndarray]:
     s = 1j * root
     s = np.where(s.imag > 0, s, -s)
     return s, r / (2.0 * s)
+
+
+# ---------------------------------------------------------------------------
+# Modal identification
+
+
+def identify(
+    freq_hz: Any,
+    frf: Any,
+    angles_deg: Any,
+    *,
+    fmin_hz: Optional[float] = None,
+    fmax_hz: Optional[float] = None,
+    max_model_order: int = 40,
+    min_stable: Optional[int] = None,
+    freq_tol: float = 0.01,
+    damp_tol: float = 0.05,
+    mac_min: float = 0.98,
+    poles_hz: Any = None,
+    max_circ_order: Optional[int] = None,
+    doublet_window: float = 0.1,
+    refine: bool = True,
+) -> Dict[str, Any]:
+    """Modal identification from measured FRFs around the circumference,
+    as ``tiresweep identify`` does it (docs/model.md §11): poles by PolyMAX
+    over model orders 1..``max_model_order``, the stable ones chosen from
+    the stabilisation diagram (or those nearest ``poles_hz``), refined by
+    output error (``refine``), residues and shapes by LSFD with lower and
+    upper residual terms, and each shape's circumferential order from the
+    response angles, with doublets paired.
+
+    ``freq_hz``: the frequency grid, Hz, strictly increasing, ``>= 0``.
+    ``frf``: mobilities in m/(N s), time dependence e^{+iωt} (complex), of
+    shape ``(n_resp, n_bins)`` (one reference) or ``(n_resp, n_ref,
+    n_bins)``, ``n_bins = len(freq_hz)``. ``angles_deg``: the angle of each
+    response around the circumference, degrees (as the ring's
+    ``resp_deg``), one per response, distinct modulo 360; 3 or more.
+
+    ``fmin_hz``/``fmax_hz``: the band, Hz (default: the first bin above
+    0 Hz to the last); it needs ``2 (max_model_order + 1)`` bins or more.
+    Stability between successive model orders: frequency within
+    ``freq_tol`` (relative), loss factor within ``damp_tol`` (relative),
+    MAC above ``mac_min``. A pole stable at ``min_stable`` orders or more
+    (default: a quarter of ``max_model_order``, rounded up) is a mode.
+    ``poles_hz``: approximate natural frequencies, Hz, in place of the
+    automatic choice (the pole nearest each, within 5 %).
+    ``max_circ_order``: highest circumferential order of the projection
+    (default: all the angles resolve, ``(J − 1) // 2`` for J angles).
+    ``doublet_window``: two modes of one order closer than this (relative)
+    are a doublet.
+
+    Returns a dict:
+
+    * ``table``: dict of numpy arrays, one row per mode by frequency
+      (``pandas.DataFrame(result["table"])``): ``mode`` (row index, 0-based),
+      ``circ_order`` (n), ``freq_hz`` (Hz, ``√Re Λ / 2π``, ``Λ = −s²``),
+      ``loss_factor`` (``Im Λ / Re Λ``, hysteretic), ``viscous_freq_hz`` (Hz,
+      ``|s| / 2π``), ``damping_ratio`` (``−Re s / |s|``, viscous),
+      ``order_share`` (share of the labelled order in the shape, 0 to 1),
+      ``ellipticity`` (0 standing wave, 1 travelling), ``orientation_deg``
+      (φ₀ of ``cos n(φ − φ₀)``, degrees), ``stable_orders`` (model orders at
+      which the pole is stable), ``from_model_order``, ``doublet_with`` (row
+      of its doublet partner, -1 if none) and ``in_table`` (bool: the mode
+      goes into the modal table that ``fit(measured_modes=...)`` reads, an
+      order share of 0.5 or more and at most two modes per order);
+    * ``shapes``: complex128 ``(n_modes, n_resp)``, residues in 1/kg of the
+      best-driven reference direction;
+    * ``shares``: ``(n_modes, circ_max + 1)``, the share of every order
+      0..``circ_max``;
+    * ``fit_error``: relative rms error of the LSFD fit over the band, per
+      FRF (``n_resp * n_ref``, response-major);
+    * ``synthesised``: complex128 ``(n_resp * n_ref, n_band_bins)``, the
+      fitted FRFs, m/(N s), at ``band_freq_hz`` (Hz, the bins of the band);
+    * ``band_hz`` (the band's first and last bin, Hz), ``circ_max``,
+      ``notes`` (list of str: unresolved doublets, orders at the resolution
+      limit), ``choice`` (str: how the poles were chosen).
+
+    Bad arguments raise ``ValueError`` naming the keyword; FRFs in which no
+    pole is stable raise ``ValueError`` too. Runs with the GIL released.
+    """
+    f = _real_array(freq_hz, "freq_hz")
+    y = np.asarray(frf)
+    if y.dtype.kind not in "iufc":
+        raise TypeError(f"frf must be numbers (converted to complex128), not an array of dtype {y.dtype}")
+    y = np.ascontiguousarray(y, dtype=np.complex128)
+    a = _real_array(angles_deg, "angles_deg")
+    p = None if poles_hz is None else _real_array(poles_hz, "poles_hz")
+    return _native.identify(
+        f,
+        y,
+        a,
+        fmin_hz,
+        fmax_hz,
+        _order(max_model_order),
+        _order(min_stable),
+        freq_tol,
+        damp_tol,
+        mac_min,
+        p,
+        _order(max_circ_order),
+        doublet_window,
+        refine,
+    )
 
 
 # ---------------------------------------------------------------------------

@@ -260,6 +260,23 @@ def modal_mobility(
 ) -> _ComplexArray: ...
 def ema_to_modal(s: _ArrayLike, residues: _ArrayLike, *, frf: str = "receptance") -> Tuple[_ComplexArray, _ComplexArray]: ...
 def modal_to_ema(poles: _ArrayLike, residues: _ArrayLike) -> Tuple[_ComplexArray, _ComplexArray]: ...
+def identify(
+    freq_hz: _ArrayLike,
+    frf: _ArrayLike,
+    angles_deg: _ArrayLike,
+    *,
+    fmin_hz: Optional[float] = None,
+    fmax_hz: Optional[float] = None,
+    max_model_order: int = 40,
+    min_stable: Optional[int] = None,
+    freq_tol: float = 0.01,
+    damp_tol: float = 0.05,
+    mac_min: float = 0.98,
+    poles_hz: Optional[_ArrayLike] = None,
+    max_circ_order: Optional[int] = None,
+    doublet_window: float = 0.1,
+    refine: bool = True,
+) -> Dict[str, Any]: ...
 def default_toml() -> str: ...
 def backend_info(backend: str = "auto", precision: str = "f32") -> str: ...
 def gpu_available(precision: str = "f32") -> bool: ...

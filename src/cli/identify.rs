@@ -196,36 +196,6 @@ fn real_shape(psi: &[Complex64]) -> (Vec<f64>, Complex64) {
     (re.iter().map(|v| v / m).collect(), rot / m)
 }
 
-/// Which identified modes go into the table: a labelled order (share at
-/// least one half), at most two modes per order (a doublet; beyond that the
-/// two of best share), `None` with the reason otherwise.
-fn table_rows(id: &Identification) -> Vec<Option<&'static str>> {
-    let mut out: Vec<Option<&'static str>> = id
-        .modes
-        .iter()
-        .map(|m| {
-            if m.circ.share >= 0.5 {
-                None
-            } else {
-                Some("order share below 0.5")
-            }
-        })
-        .collect();
-    let mut orders: Vec<usize> = id.modes.iter().map(|m| m.circ.order).collect();
-    orders.sort_unstable();
-    orders.dedup();
-    for n in orders {
-        let mut idx: Vec<usize> = (0..id.modes.len())
-            .filter(|&r| id.modes[r].circ.order == n && out[r].is_none())
-            .collect();
-        idx.sort_by(|&a, &b| id.modes[b].circ.share.total_cmp(&id.modes[a].circ.share));
-        for &r in idx.iter().skip(2) {
-            out[r] = Some("a third mode of its order");
-        }
-    }
-    out.into_iter().map(|o| o.or(None)).collect()
-}
-
 pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
     let paths: Vec<&Path> = a.frfs.iter().map(PathBuf::as_path).collect();
     let criteria = Criteria {
@@ -262,7 +232,7 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
     let t0 = std::time::Instant::now();
     let id = identify::identify(&frf, &ang, &opts, &spell)?;
     let seconds = t0.elapsed().as_secs_f64();
-    let in_table = table_rows(&id);
+    let in_table = id.table_rows();
     let mac_model: Vec<Option<f64>> = id
         .modes
         .iter()

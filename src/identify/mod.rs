@@ -219,6 +219,43 @@ pub struct Identification {
     pub notes: Vec<String>,
 }
 
+/// A mode's share of its labelled order must be at least this for the
+/// modal table.
+pub const TABLE_SHARE_MIN: f64 = 0.5;
+
+impl Identification {
+    /// Which modes go into the modal table (what `fit --measured-modes`
+    /// reads): a labelled order (share at least [`TABLE_SHARE_MIN`]), at
+    /// most two modes per order (a doublet; beyond that the two of best
+    /// share). One entry per mode: `None` when it goes in, else the reason
+    /// it does not.
+    pub fn table_rows(&self) -> Vec<Option<&'static str>> {
+        let mut out: Vec<Option<&'static str>> = self
+            .modes
+            .iter()
+            .map(|m| (m.circ.share < TABLE_SHARE_MIN).then_some("order share below 0.5"))
+            .collect();
+        let mut orders: Vec<usize> = self.modes.iter().map(|m| m.circ.order).collect();
+        orders.sort_unstable();
+        orders.dedup();
+        for n in orders {
+            let mut idx: Vec<usize> = (0..self.modes.len())
+                .filter(|&r| self.modes[r].circ.order == n && out[r].is_none())
+                .collect();
+            idx.sort_by(|&a, &b| {
+                self.modes[b]
+                    .circ
+                    .share
+                    .total_cmp(&self.modes[a].circ.share)
+            });
+            for &r in idx.iter().skip(2) {
+                out[r] = Some("a third mode of its order");
+            }
+        }
+        out
+    }
+}
+
 /// Identifies the modes of `frf` with responses at `angles_deg` (degrees,
 /// one per response, distinct modulo 360). `spell` names parameters for
 /// messages.

@@ -1,0 +1,189 @@
+//! Modal identification from measured FRFs (`identify`): the arrays in,
+//! the library's `identify::identify`, and its result as a dict of numpy
+//! arrays.
+
+use crate::args::{order_arg, vector};
+use crate::errors::{invalid, run_detached};
+use crate::C;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArrayDyn};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use tiresweep::identify::{self as lib, Criteria, FrfSet, Identification, Options};
+use tiresweep::problem::Order;
+
+/// A whole number `>= 0` given for `name` (`ValueError` naming it
+/// otherwise, `inf` included).
+fn whole(name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
+    match order_arg(name, v)? {
+        Order::Finite(n) => Ok(n),
+        Order::Exact => Err(invalid(name, "inf", "must be a whole number")),
+    }
+}
+
+/// The FRFs: `frf` of shape `(n_resp, n_bins)` (one reference) or
+/// `(n_resp, n_ref, n_bins)`, `n_bins` the length of `freq_hz`; the
+/// library checks the numbers.
+fn frf_set(freqs: Vec<f64>, frf: &PyReadonlyArrayDyn<'_, C>) -> PyResult<FrfSet> {
+    let v = frf.as_array();
+    let shape = v.shape().to_vec();
+    let (n_resp, n_ref, nf) = match shape[..] {
+        [o, k] => (o, 1, k),
+        [o, i, k] => (o, i, k),
+        _ => {
+            return Err(invalid(
+                "frf",
+                format!("an array of shape {shape:?}"),
+                "must be of shape (n_resp, n_bins) or (n_resp, n_ref, n_bins)",
+            ))
+        }
+    };
+    if nf != freqs.len() {
+        return Err(invalid(
+            "frf",
+            format!("an array of shape {shape:?}"),
+            &format!(
+                "its last axis must hold one value per frequency of freq_hz ({})",
+                freqs.len()
+            ),
+        ));
+    }
+    // C order of (n_resp, n_ref, n_bins) is the library's layout (ndarray's
+    // slice is C order only; its iterator walks C order whatever the
+    // strides).
+    let data: Vec<C> = match v.as_slice() {
+        Some(s) => s.to_vec(),
+        None => v.iter().copied().collect(),
+    };
+    FrfSet::new(freqs, n_resp, n_ref, data).map_err(crate::errors::lib_err)
+}
+
+/// `tiresweep.identify`: see the Python package's docstring.
+#[pyfunction]
+#[pyo3(signature = (
+    freq_hz, frf, angles_deg, fmin_hz, fmax_hz, max_model_order, min_stable,
+    freq_tol, damp_tol, mac_min, poles_hz, max_circ_order, doublet_window, refine
+))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn identify<'py>(
+    py: Python<'py>,
+    freq_hz: PyReadonlyArrayDyn<'py, f64>,
+    frf: PyReadonlyArrayDyn<'py, C>,
+    angles_deg: PyReadonlyArrayDyn<'py, f64>,
+    fmin_hz: Option<f64>,
+    fmax_hz: Option<f64>,
+    max_model_order: &Bound<'py, PyAny>,
+    min_stable: Option<&Bound<'py, PyAny>>,
+    freq_tol: f64,
+    damp_tol: f64,
+    mac_min: f64,
+    poles_hz: Option<PyReadonlyArrayDyn<'py, f64>>,
+    max_circ_order: Option<&Bound<'py, PyAny>>,
+    doublet_window: f64,
+    refine: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let freqs = vector("freq_hz", &freq_hz)?;
+    let angles = vector("angles_deg", &angles_deg)?;
+    let set = frf_set(freqs, &frf)?;
+    let opts = Options {
+        fmin_hz,
+        fmax_hz,
+        max_model_order: whole("max_model_order", max_model_order)?,
+        criteria: Criteria {
+            freq_rel: freq_tol,
+            damp_rel: damp_tol,
+            mac_min,
+        },
+        min_stable: min_stable.map(|v| whole("min_stable", v)).transpose()?,
+        poles_hz: poles_hz.map(|p| vector("poles_hz", &p)).transpose()?,
+        max_circ_order: max_circ_order
+            .map(|v| whole("max_circ_order", v))
+            .transpose()?,
+        doublet_window,
+        refine,
+    };
+    let id = run_detached(py, |_| {
+        Ok(lib::identify(&set, &angles, &opts, &|k| k.to_string())?)
+    })?;
+    result_dict(py, &set, &id)
+}
+
+/// The dict of an identification (see the Python docstring).
+fn result_dict<'py>(
+    py: Python<'py>,
+    frf: &FrfSet,
+    id: &Identification,
+) -> PyResult<Bound<'py, PyDict>> {
+    let modes = &id.modes;
+    let in_table = id.table_rows();
+    let f64_col = |f: &dyn Fn(&lib::Mode) -> f64| {
+        PyArray1::from_vec(py, modes.iter().map(f).collect::<Vec<f64>>())
+    };
+    let i64_col = |f: &dyn Fn(usize, &lib::Mode) -> i64| {
+        PyArray1::from_vec(
+            py,
+            modes
+                .iter()
+                .enumerate()
+                .map(|(r, m)| f(r, m))
+                .collect::<Vec<i64>>(),
+        )
+    };
+    let table = PyDict::new(py);
+    table.set_item("mode", i64_col(&|r, _| r as i64))?;
+    table.set_item("circ_order", i64_col(&|_, m| m.circ.order as i64))?;
+    table.set_item("freq_hz", f64_col(&|m| m.freq_hz))?;
+    table.set_item("loss_factor", f64_col(&|m| m.loss_factor))?;
+    table.set_item("viscous_freq_hz", f64_col(&|m| m.viscous_freq_hz))?;
+    table.set_item("damping_ratio", f64_col(&|m| m.damping_ratio))?;
+    table.set_item("order_share", f64_col(&|m| m.circ.share))?;
+    table.set_item("ellipticity", f64_col(&|m| m.circ.ellipticity))?;
+    table.set_item("orientation_deg", f64_col(&|m| m.circ.orientation_deg))?;
+    table.set_item("stable_orders", i64_col(&|_, m| m.stable_orders as i64))?;
+    table.set_item("from_model_order", i64_col(&|_, m| m.from_order as i64))?;
+    table.set_item(
+        "doublet_with",
+        i64_col(&|_, m| m.doublet.map_or(-1, |d| d as i64)),
+    )?;
+    table.set_item(
+        "in_table",
+        PyArray1::from_vec(py, in_table.iter().map(Option::is_none).collect()),
+    )?;
+
+    let n = modes.len();
+    let shapes: Vec<C> = modes.iter().flat_map(|m| m.shape.iter().copied()).collect();
+    let n_shares = id.circ_max + 1;
+    let shares: Vec<f64> = modes
+        .iter()
+        .flat_map(|m| m.circ.shares.iter().copied())
+        .collect();
+    let (lo, hi) = id.bins;
+    let nb = hi - lo;
+    let n_frf = frf.n_resp * frf.n_ref;
+    let synthesised: Vec<C> = id.fit.synthesised.iter().flatten().copied().collect();
+    let d = PyDict::new(py);
+    d.set_item("table", table)?;
+    d.set_item("shapes", array2(py, (n, frf.n_resp), shapes)?)?;
+    d.set_item("shares", array2(py, (n, n_shares), shares)?)?;
+    d.set_item("fit_error", PyArray1::from_vec(py, id.fit.error.clone()))?;
+    d.set_item("synthesised", array2(py, (n_frf, nb), synthesised)?)?;
+    d.set_item(
+        "band_freq_hz",
+        PyArray1::from_vec(py, frf.freqs_hz[lo..hi].to_vec()),
+    )?;
+    d.set_item("band_hz", id.band_hz)?;
+    d.set_item("circ_max", id.circ_max)?;
+    d.set_item("notes", id.notes.clone())?;
+    d.set_item("choice", id.choice.clone())?;
+    Ok(d)
+}
+
+fn array2<'py, T: numpy::Element>(
+    py: Python<'py>,
+    shape: (usize, usize),
+    v: Vec<T>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let a = Array2::from_shape_vec(shape, v)
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("internal: {e}")))?;
+    Ok(a.into_pyarray(py).into_any())
+}
