@@ -16,9 +16,7 @@ use crate::plot;
 use crate::problem::Model;
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use std::cell::Cell;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 /// `tiresweep fit`.
@@ -353,22 +351,8 @@ fn flag_context(e: crate::error::Error, params_source: &str) -> anyhow::Error {
     anyhow::Error::new(e).context(context)
 }
 
-/// A spinner on stderr with the stage, start, iteration and cost; hidden
-/// when quiet or when stderr is not a terminal.
-fn spinner(quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new_spinner();
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
-            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
-    );
-    bar
-}
-
 fn run_fits(plan: &FitPlan) -> Result<Vec<FitResult>> {
-    let bar = spinner(plan.quiet);
+    let bar = super::out::spinner(plan.quiet);
     let of = Cell::new(0usize);
     let progress = |e: &Event| match *e {
         Event::Truncation {

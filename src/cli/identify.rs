@@ -230,7 +230,15 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
     }
     let mut out = Staged::new(&a.out, "identify")?;
     let t0 = std::time::Instant::now();
-    let id = identify::identify(&frf, &ang, &opts, &spell)?;
+    let bar = super::out::spinner(a.quiet);
+    bar.set_message(format!(
+        "identifying {} FRFs: PolyMAX at model orders 1 to {}, refinement, LSFD",
+        frf.n_resp * frf.n_ref,
+        a.max_model_order
+    ));
+    let id = identify::identify(&frf, &ang, &opts, &spell);
+    bar.finish_and_clear();
+    let id = id?;
     let seconds = t0.elapsed().as_secs_f64();
     let in_table = id.table_rows();
     let mac_model: Vec<Option<f64>> = id

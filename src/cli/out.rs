@@ -34,6 +34,22 @@ pub fn progress_bar(len: u64, msg: &str, quiet: bool) -> ProgressBar {
     bar
 }
 
+/// A spinner on stderr with a message and the elapsed time, for work of
+/// unknown length (a fit, an identification); hidden with `--quiet` or
+/// when stderr is not a terminal.
+pub fn spinner(quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new_spinner();
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    bar
+}
+
 /// Writes `text` to standard output. A closed pipe (`| head -1`) is a
 /// normal end, as for any Unix filter; any other failure (a full device) is
 /// an error naming standard output.

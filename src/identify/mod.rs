@@ -412,6 +412,26 @@ pub fn identify(
         }
     }
 
+    // What PolyMAX and LSFD allocate: the band's data (scaled copy), the
+    // lag sums, the LSFD basis with its SVD (at most m·P/2 modes, real
+    // coefficients giving poles in pairs).
+    let (nb_, l_, m_, p_) = (
+        nb as u128,
+        frf.n_resp as u128,
+        frf.n_ref as u128,
+        opts.max_model_order as u128,
+    );
+    let modes_max = m_ * p_ / 2 + 2;
+    let bytes = 16 * l_ * m_ * nb_
+        + 8 * (2 * p_ + 1) * (1 + l_ * m_ + l_ * m_ * m_)
+        + 16 * 4 * nb_ * modes_max
+        + 16 * 2 * nb_ * l_ * m_;
+    crate::budget::check(
+        "identification (the band's sums and the LSFD basis)",
+        Some(bytes),
+        "fmin_hz or fmax_hz or max_model_order",
+    )
+    .map_err(|e| e.respelled(spell))?;
     let band = plscf::Band {
         lo,
         hi,
@@ -458,6 +478,16 @@ pub fn identify(
         .map(|c| &orders[c.order - 1][c.index])
         .collect();
     let start: Vec<Complex64> = poles.iter().map(|p| -(p.s * p.s)).collect();
+    if opts.refine {
+        // The Jacobian: two columns per mode over every FRF's band.
+        let jac = 8 * 2 * nb_ * l_ * m_ * 2 * start.len() as u128;
+        crate::budget::check(
+            "the output-error refinement's Jacobian (refine off skips it)",
+            Some(jac),
+            "fmin_hz or fmax_hz",
+        )
+        .map_err(|e| e.respelled(spell))?;
+    }
     let (lambdas, iterations) = if opts.refine {
         refine::refine(frf, lo, hi, &start)?
     } else {

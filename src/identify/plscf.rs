@@ -71,45 +71,52 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
     }
     let nd = 2 * p_max + 1;
     // e[d][k] = exp(i phase_k (d − p_max)).
-    let e: Vec<Vec<Complex64>> = (0..nd)
-        .map(|d| {
-            let dd = d as f64 - p_max as f64;
-            phases
+    // The band's data, scaled: h[(o * m + i)][k].
+    let h: Vec<Vec<Complex64>> = (0..l * m)
+        .map(|c| {
+            frf.curve(c / m, c % m)[band.lo..band.hi]
                 .iter()
-                .map(|&ph| Complex64::from_polar(1.0, ph * dd))
+                .map(|v| v / scale)
                 .collect()
         })
         .collect();
-    let lag = |row: &[Complex64], v: &dyn Fn(usize) -> Complex64| -> Complex64 {
-        row.iter().enumerate().map(|(k, &ek)| ek * v(k)).sum()
-    };
-    let g0: Vec<f64> = e
-        .iter()
-        .map(|row| lag(row, &|_| Complex64::ONE).re)
-        .collect();
-    let h = |o: usize, i: usize| -> Vec<Complex64> {
-        frf.curve(o, i)[band.lo..band.hi]
-            .iter()
-            .map(|v| v / scale)
+    // Per lag d − p_max, with e_k = exp(i phase_k (d − p_max)): Σ e_k,
+    // Σ e_k H_oj and Σ e_k conj(H_oi) H_oj, real parts (all the real normal
+    // equations use), one row of e at a time, lags in parallel.
+    let lags: Vec<(f64, Vec<f64>, Vec<f64>)> = {
+        use rayon::prelude::*;
+        (0..nd)
+            .into_par_iter()
+            .map(|d| {
+                let dd = d as f64 - p_max as f64;
+                let e: Vec<Complex64> = phases
+                    .iter()
+                    .map(|&ph| Complex64::from_polar(1.0, ph * dd))
+                    .collect();
+                let g0: f64 = e.iter().map(|v| v.re).sum();
+                let mut g = vec![0.0; l * m];
+                let mut q = vec![0.0; l * m * m];
+                for o in 0..l {
+                    for j in 0..m {
+                        let hj = &h[o * m + j];
+                        g[o * m + j] = e.iter().zip(hj).map(|(a, b)| (a * b).re).sum();
+                        for i in 0..m {
+                            let hi = &h[o * m + i];
+                            q[(o * m + i) * m + j] = e
+                                .iter()
+                                .zip(hi.iter().zip(hj))
+                                .map(|(a, (x, y))| (a * x.conj() * y).re)
+                                .sum();
+                        }
+                    }
+                }
+                (g0, g, q)
+            })
             .collect()
     };
-    // g[o][j][d] and q[o][i][j][d] (real parts, which is all the real
-    // normal equations use).
-    let mut g = vec![vec![vec![0.0; nd]; m]; l];
-    let mut q = vec![vec![vec![vec![0.0; nd]; m]; m]; l];
-    for o in 0..l {
-        let hs: Vec<Vec<Complex64>> = (0..m).map(|i| h(o, i)).collect();
-        for j in 0..m {
-            for d in 0..nd {
-                g[o][j][d] = lag(&e[d], &|k| hs[j][k]).re;
-            }
-            for i in 0..m {
-                for d in 0..nd {
-                    q[o][i][j][d] = lag(&e[d], &|k| hs[i][k].conj() * hs[j][k]).re;
-                }
-            }
-        }
-    }
+    let g0: Vec<f64> = lags.iter().map(|x| x.0).collect();
+    let g = |o: usize, j: usize, d: usize| lags[d].1[o * m + j];
+    let q = |o: usize, i: usize, j: usize, d: usize| lags[d].2[(o * m + i) * m + j];
     let at = |r: usize, s: usize| p_max + r - s; // index of lag r − s
     let mut out = Vec::with_capacity(p_max);
     for p in 1..=p_max {
@@ -130,8 +137,8 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
         let mut big = DMatrix::<f64>::zeros(nm, nm);
         let mut w_all = Vec::with_capacity(if m == 1 { l } else { 0 });
         for o in 0..l {
-            let s_o = DMatrix::from_fn(nn, nm, |r, c| -g[o][c % m][at(r, c / m)]);
-            let t_o = DMatrix::from_fn(nm, nm, |a, b| q[o][a % m][b % m][at(a / m, b / m)]);
+            let s_o = DMatrix::from_fn(nn, nm, |r, c| -g(o, c % m, at(r, c / m)));
+            let t_o = DMatrix::from_fn(nm, nm, |a, b| q(o, a % m, b % m, at(a / m, b / m)));
             let z_o = w.transpose() * &s_o;
             big += t_o - z_o.transpose() * &z_o;
             if m == 1 {

@@ -139,6 +139,12 @@ pub fn load(paths: &[&Path], opts: Convert) -> Result<(FrfSet, Vec<Channel>, Vec
         }
     }
     let (l, m, nf) = (channels.len(), refs.len(), grid.len());
+    // The set is a second copy of what was read.
+    crate::budget::check(
+        "the FRF set",
+        Some(16 * (l * m * nf) as u128),
+        "the number of FRF files",
+    )?;
     let mut slot: Vec<Option<usize>> = vec![None; l * m];
     for (i, c) in curves.iter().enumerate() {
         let s = c.channel * m + c.reference;
