@@ -355,6 +355,21 @@ fn identify_user_poles_pick_the_nearest() {
         assert!((g / want - 1.0).abs() < 2e-3, "{got:?}");
     }
     assert_eq!(id.doublets.len(), 1);
+    // One pole asked of three: the others join as background, and the one
+    // asked for keeps its place.
+    let one = Options {
+        poles_hz: Some(vec![141.0]),
+        ..Options::default()
+    };
+    let id = identify::identify(&frf, &ang, &one, &same).unwrap();
+    assert_eq!(id.modes.len(), 1);
+    assert!(
+        (id.modes[0].freq_hz / 140.0 - 1.0).abs() < 2e-3
+            && (id.modes[0].loss_factor - 0.07).abs() < 3e-3,
+        "{:?}",
+        id.modes[0]
+    );
+    assert!(id.choice.contains("background"), "{}", id.choice);
     let far = Options {
         poles_hz: Some(vec![250.0]),
         ..Options::default()
@@ -377,6 +392,7 @@ fn identify_refuses_what_it_cannot_identify() {
     );
     let err = |frf: &FrfSet, ang: &[f64], o: &Options| {
         identify::identify(frf, ang, o, &same)
+            .map(|_| ())
             .unwrap_err()
             .to_string()
     };
@@ -485,6 +501,23 @@ fn identify_refuses_what_it_cannot_identify() {
         let e = err(&frf, &ang, &o);
         assert!(e.contains(key), "{key}: {e}");
     }
+    // Angles on a partial arc cannot tell the orders apart.
+    let arc: Vec<f64> = (0..6).map(|j| 5.0 * j as f64).collect();
+    let e = err(&frf, &arc, &d);
+    assert!(e.contains("cannot tell orders"), "{e}");
+    // Magnitudes beyond any mobility, and an FRF that is zero everywhere.
+    let mut huge = frf.data.clone();
+    huge[5] = Complex64::new(1e300, 0.0);
+    let e = FrfSet::new(freqs.clone(), 6, 1, huge)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("above 1e100"), "{e}");
+    let mut zero = frf.data.clone();
+    zero[400..800].fill(Complex64::ZERO);
+    let e = FrfSet::new(freqs.clone(), 6, 1, zero)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("FRF 1 (response 1, reference 0) is zero"), "{e}");
     // Not finite data.
     let mut bad = frf.data.clone();
     bad[17] = Complex64::new(f64::NAN, 0.0);
@@ -632,6 +665,7 @@ fn identify_refuses_mixed_files_cleanly() {
         std::fs::write(p(name), s).unwrap();
         p(name)
     };
+    let a2 = csv("a2.csv", 50.0);
     let (a, b, c) = (csv("a.csv", 50.0), csv("b.csv", 50.0), csv("c.csv", 51.0));
     refused(
         &[
@@ -647,7 +681,7 @@ fn identify_refuses_mixed_files_cleanly() {
         "not those of",
     );
     refused(
-        &["identify", &a, &b, &b, "--angles", "0,120", "--out", &out],
+        &["identify", &a, &b, &a2, "--angles", "0,120", "--out", &out],
         "--angles",
     );
     refused(
@@ -655,11 +689,13 @@ fn identify_refuses_mixed_files_cleanly() {
         "1 response FRF",
     );
     refused(
-        &["identify", &a, &b, &a, "--angles", "0,90,90", "--out", &out],
+        &[
+            "identify", &a, &b, &a2, "--angles", "0,90,90", "--out", &out,
+        ],
         "repeats the angle",
     );
     refused(
-        &["identify", &a, &b, &b, "--angles", "0,x,9", "--out", &out],
+        &["identify", &a, &b, &a2, "--angles", "0,x,9", "--out", &out],
         "neither a list of degrees nor an existing file",
     );
     // UFF files of different references.
@@ -702,6 +738,28 @@ fn identify_refuses_mixed_files_cleanly() {
         ],
         "has no FRF for reference",
     );
+    refused(
+        &[
+            "identify", &a, &b, &a, "--angles", "0,90,180", "--out", &out,
+        ],
+        "is given twice",
+    );
+    std::fs::write(p("nan.toml"), "[points]\nring_drive_deg = nan\n").unwrap();
+    refused(
+        &[
+            "identify",
+            &a,
+            &b,
+            &c,
+            "--angles",
+            "0,90,180",
+            "--params",
+            &p("nan.toml"),
+            "--out",
+            &out,
+        ],
+        "ring_drive_deg",
+    );
     // An angle file by node: node 4 has none.
     std::fs::write(p("ang.csv"), "node,angle_deg\n2,0\n3,120\n").unwrap();
     let u4 = write("u4.uff", 4, 1);
@@ -717,5 +775,19 @@ fn identify_refuses_mixed_files_cleanly() {
             &out,
         ],
         "no angle for node 4",
+    );
+    std::fs::write(p("ang2.csv"), "node,angle_deg\n2,0\n3,nan\n4,240\n").unwrap();
+    refused(
+        &[
+            "identify",
+            &u1,
+            &u2,
+            &u4,
+            "--angles",
+            &p("ang2.csv"),
+            "--out",
+            &out,
+        ],
+        "line 3",
     );
 }

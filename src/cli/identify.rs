@@ -29,7 +29,7 @@ pub struct IdentifyArgs {
     /// the response channels (files as given, then datasets), measured as
     /// the ring's `ring_resp_deg`; or a CSV file with columns `node,angle_deg`
     /// giving the angle of each UFF response node.
-    #[arg(long, value_name = "DEG,...|FILE", allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG,...|FILE", allow_hyphen_values = true)]
     angles: String,
     /// Lowest frequency of the band, Hz (default: the first bin above 0 Hz).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
@@ -158,6 +158,12 @@ fn angles(arg: &str, channels: &[Channel]) -> Result<Vec<f64>> {
                 i + 1
             );
         };
+        if !a.is_finite() {
+            bail!(
+                "{name}, line {}: angle {a} is not a finite number of degrees",
+                i + 1
+            );
+        }
         if by_node.insert(n, a).is_some() {
             bail!("{name}, line {}: node {n} appears twice", i + 1);
         }
@@ -204,9 +210,28 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
         mac_min: a.mac_min,
     };
     let drive_deg = match &a.params {
-        Some(p) => Some(crate::io::load_config(p)?.points.ring_drive_deg),
+        Some(p) => {
+            let c = crate::io::load_config(p)?;
+            c.validate()
+                .with_context(|| format!("parameter file {}", p.display()))?;
+            Some(c.points.ring_drive_deg)
+        }
         None => None,
     };
+    for (i, p) in a.frfs.iter().enumerate() {
+        let key = std::fs::canonicalize(p).unwrap_or_else(|_| p.clone());
+        if let Some(j) = a.frfs[..i]
+            .iter()
+            .position(|q| std::fs::canonicalize(q).unwrap_or_else(|_| q.clone()) == key)
+        {
+            bail!(
+                "FRF file {} is given twice (arguments {} and {}): each response once",
+                p.display(),
+                j + 1,
+                i + 1
+            );
+        }
+    }
     let (frf, channels, refs) = frfset::load(
         &paths,
         Convert {
@@ -241,6 +266,13 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
     let id = id?;
     let seconds = t0.elapsed().as_secs_f64();
     let in_table = id.table_rows();
+    if in_table.iter().all(Option::is_some) {
+        bail!(
+            "identify: none of the {} modes found has a circumferential order its shape shows clearly (an order share of at least {}): no modal table; check --angles and the band",
+            id.modes.len(),
+            identify::TABLE_SHARE_MIN
+        );
+    }
     let mac_model: Vec<Option<f64>> = id
         .modes
         .iter()

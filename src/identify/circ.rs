@@ -3,10 +3,14 @@
 //!
 //! The complex shape `ψ_j` at angles `φ_j` is fitted by least squares with
 //! `c_0 + Σ_{n=1}^{N} (a_n cos nφ + b_n sin nφ)` (complex coefficients),
-//! `N = ⌊(J − 1)/2⌋` for `J` distinct angles unless asked lower. The share
-//! of order n is `‖ψ̂_n‖² / ‖ψ‖²`, `ψ̂_n` the fitted part of that order; the
-//! order with the largest share labels the mode, and that share is its
-//! quality. For `n ≥ 1` the pair `(a_n, b_n)` traces an ellipse in time:
+//! `N = ⌊(J − 1)/2⌋` for `J` distinct angles unless asked lower, refused
+//! when the angles cannot tell the orders apart (the basis' singular values
+//! spread by more than 1000: a partial arc, angles bunched together). The
+//! share of order n is `‖P_n ψ‖² / ‖ψ‖²`, `P_n` the least-squares projection
+//! onto that order's columns alone: at most 1, and for equally spaced
+//! angles (orthogonal columns) the shares of all orders and the misfit sum
+//! to 1. The order with the largest share labels the mode, and that share
+//! is its quality. For `n ≥ 1` the pair `(a_n, b_n)` traces an ellipse in time:
 //! its axes' ratio (0 for a standing wave `cos n(φ − φ_0)`, 1 for a
 //! travelling wave) is the shape's ellipticity, and its major axis the
 //! standing wave's orientation `φ_0` (modulo 180°/n).
@@ -37,7 +41,6 @@ pub struct Label {
 #[derive(Debug, Clone)]
 pub struct Projector {
     basis: DMatrix<f64>,
-    pinv: DMatrix<f64>,
     n_max: usize,
 }
 
@@ -62,11 +65,10 @@ impl Projector {
         });
         let svd = SVD::try_new(basis.clone(), true, true, f64::EPSILON, 10_000)?;
         let smax = svd.singular_values.max();
-        if svd.singular_values.min() < 1e-9 * smax {
+        if svd.singular_values.min() < 1e-3 * smax {
             return None;
         }
-        let pinv = svd.pseudo_inverse(0.0).ok()?;
-        Some(Projector { basis, pinv, n_max })
+        Some(Projector { basis, n_max })
     }
 
     /// The highest order.
@@ -77,57 +79,65 @@ impl Projector {
     /// The label of a shape (one value per angle).
     pub fn label(&self, shape: &[Complex64]) -> Label {
         let j = shape.len();
-        let re = DMatrix::from_fn(j, 1, |r, _| shape[r].re);
-        let im = DMatrix::from_fn(j, 1, |r, _| shape[r].im);
-        let cr = &self.pinv * re;
-        let ci = &self.pinv * im;
-        let c = |k: usize| Complex64::new(cr[k], ci[k]);
-        let total: f64 = shape.iter().map(|v| v.norm_sqr()).sum();
-        let part = |cols: &[usize]| -> f64 {
-            (0..j)
-                .map(|r| {
-                    cols.iter()
-                        .map(|&k| c(k) * self.basis[(r, k)])
-                        .sum::<Complex64>()
-                        .norm_sqr()
-                })
-                .sum::<f64>()
-        };
-        let shares: Vec<f64> = (0..=self.n_max)
-            .map(|n| {
-                let e = if n == 0 {
-                    part(&[0])
-                } else {
-                    part(&[2 * n - 1, 2 * n])
-                };
-                if total > 0.0 {
-                    e / total
-                } else {
-                    0.0
-                }
-            })
+        // Scaled to magnitude 1 first: the sums of squares stay finite
+        // whatever the data's units.
+        let big = shape.iter().fold(0.0_f64, |a, v| a.max(v.norm()));
+        let unit: Vec<Complex64> = shape
+            .iter()
+            .map(|v| if big > 0.0 { v / big } else { *v })
             .collect();
+        let total: f64 = unit.iter().map(|v| v.norm_sqr()).sum();
+        // Order n alone: its one or two columns, fitted by least squares.
+        let fit_order = |n: usize| -> (Complex64, Complex64, f64) {
+            let cols: Vec<usize> = if n == 0 {
+                vec![0]
+            } else {
+                vec![2 * n - 1, 2 * n]
+            };
+            let b = DMatrix::from_fn(j, cols.len(), |r, c| self.basis[(r, cols[c])]);
+            let rhs = DMatrix::from_fn(j, 2, |r, c| if c == 0 { unit[r].re } else { unit[r].im });
+            let Some(x) = b.clone().svd(true, true).solve(&rhs, 1e-12).ok() else {
+                return (Complex64::ZERO, Complex64::ZERO, 0.0);
+            };
+            let fitted = &b * &x;
+            let e: f64 = (0..j)
+                .map(|r| fitted[(r, 0)].powi(2) + fitted[(r, 1)].powi(2))
+                .sum();
+            let c = |k: usize| Complex64::new(x[(k, 0)], x[(k, 1)]) * big;
+            let share = if total > 0.0 {
+                (e / total).min(1.0)
+            } else {
+                0.0
+            };
+            if n == 0 {
+                (c(0), Complex64::ZERO, share)
+            } else {
+                (c(0), c(1), share)
+            }
+        };
+        let fits: Vec<(Complex64, Complex64, f64)> = (0..=self.n_max).map(fit_order).collect();
+        let shares: Vec<f64> = fits.iter().map(|f| f.2).collect();
         let order = (0..shares.len())
             .max_by(|&a, &b| shares[a].total_cmp(&shares[b]))
             .unwrap_or(0);
+        let (a, b, share) = fits[order];
         if order == 0 {
             return Label {
                 order,
-                share: shares[0],
+                share,
                 shares,
                 ellipticity: 0.0,
                 orientation_deg: 0.0,
-                coefficients: (c(0), Complex64::ZERO),
+                coefficients: (a, Complex64::ZERO),
             };
         }
-        let (a, b) = (c(2 * order - 1), c(2 * order));
         let (ellipticity, axis) = ellipse(a, b);
         let n = order as f64;
         let period = 180.0 / n;
         let orientation_deg = (axis.1.atan2(axis.0).to_degrees() / n).rem_euclid(period);
         Label {
             order,
-            share: shares[order],
+            share,
             shares,
             ellipticity,
             orientation_deg,

@@ -82,6 +82,32 @@ impl FrfSet {
                 ),
             ));
         }
+        if let Some(k) = data.iter().position(|v| v.norm() > MAX_FRF) {
+            return Err(invalid(
+                "frf",
+                format!("{:e}", data[k].norm()),
+                &format!(
+                    "FRF {} is above {:e} in magnitude at {} Hz: not a measured mobility",
+                    k / nf,
+                    MAX_FRF,
+                    freqs_hz[k % nf]
+                ),
+            ));
+        }
+        if let Some(c) = data
+            .chunks(nf)
+            .position(|c| c.iter().all(|v| *v == Complex64::ZERO))
+        {
+            return Err(invalid(
+                "frf",
+                format!("FRF {c}"),
+                &format!(
+                    "FRF {c} (response {}, reference {}) is zero at every frequency: no measurement",
+                    c / n_ref,
+                    c % n_ref
+                ),
+            ));
+        }
         Ok(FrfSet {
             freqs_hz,
             n_resp,
@@ -143,6 +169,15 @@ impl Default for Options {
 
 /// The most model orders asked at once.
 pub const MAX_MODEL_ORDER: usize = 400;
+
+/// The largest FRF magnitude taken, in the data's units: far beyond any
+/// tire's mobility (about 1e-3 m/(N s)), far inside f64 once squared and
+/// summed. Measured files are read against the same bound.
+pub const MAX_FRF: f64 = 1e100;
+
+/// The largest angle magnitude taken, degrees (beyond it `φ mod 360` has
+/// lost its fractions of a degree).
+pub const MAX_ANGLE_DEG: f64 = 1e6;
 
 /// A user's pole near this (relative) of its frequency is taken.
 pub const POLE_WINDOW: f64 = 0.05;
@@ -207,7 +242,9 @@ pub struct Identification {
     pub modes: Vec<Mode>,
     /// Doublets.
     pub doublets: Vec<Doublet>,
-    /// The LSFD fit.
+    /// The LSFD fit (with the user's poles, its residues include the
+    /// automatic choice's other modes, fitted as background and not
+    /// reported; `synthesised` and `error` are of the whole fit).
     pub fit: lsfd::Fit,
     /// Highest circumferential order the angles resolve (and the
     /// projection used).
@@ -280,11 +317,16 @@ pub fn identify(
             &format!("one angle per response: {} responses", frf.n_resp),
         ));
     }
-    if let Some(a) = angles_deg.iter().find(|a| !a.is_finite()) {
+    if let Some(a) = angles_deg
+        .iter()
+        .find(|a| !(a.is_finite() && a.abs() <= MAX_ANGLE_DEG))
+    {
         return Err(bad(
             "angles_deg",
-            a,
-            "angles must be finite numbers of degrees",
+            &format!("{a:e}"),
+            &format!(
+                "angles must be finite numbers of degrees, at most {MAX_ANGLE_DEG:e} in magnitude"
+            ),
         ));
     }
     for i in 0..angles_deg.len() {
@@ -337,6 +379,12 @@ pub fn identify(
     }
     let freqs = &frf.freqs_hz;
     let nf = freqs.len();
+    if freqs.iter().filter(|&&f| f > 0.0).count() < 2 {
+        return Err(Error::Identification(format!(
+            "the FRFs hold {} frequencies above 0 Hz: a band needs many",
+            freqs.iter().filter(|&&f| f > 0.0).count()
+        )));
+    }
     let first = freqs.iter().copied().find(|&f| f > 0.0).unwrap_or(freqs[0]);
     let fmin = opts.fmin_hz.unwrap_or(first);
     let fmax = opts.fmax_hz.unwrap_or(freqs[nf - 1]);
@@ -471,8 +519,26 @@ pub fn identify(
             band.f_hi
         )));
     }
-    let mut chosen = chosen;
-    chosen.dedup_by(|a, b| a.order == b.order && a.index == b.index);
+    // With the user's poles, the automatic choice's other modes join the
+    // refinement and LSFD as background (so that the modes the user left
+    // out do not pull the ones asked for), and are not reported.
+    let f_of = |c: &stab::Chosen| stab::freq_loss(orders[c.order - 1][c.index].s).0;
+    let mut chosen: Vec<(stab::Chosen, bool)> = chosen.into_iter().map(|c| (c, true)).collect();
+    if opts.poles_hz.is_some() {
+        for b in stab::select(&orders, &classes, c, min_stable) {
+            let fb = f_of(&b);
+            if chosen
+                .iter()
+                .all(|(u, _)| (f_of(u) - fb).abs() > c.freq_rel * fb)
+            {
+                chosen.push((b, false));
+            }
+        }
+    }
+    chosen.sort_by(|a, b| f_of(&a.0).total_cmp(&f_of(&b.0)));
+    chosen.dedup_by(|a, b| a.0.order == b.0.order && a.0.index == b.0.index);
+    let reported: Vec<bool> = chosen.iter().map(|c| c.1).collect();
+    let chosen: Vec<stab::Chosen> = chosen.into_iter().map(|c| c.0).collect();
     let poles: Vec<&plscf::Pole> = chosen
         .iter()
         .map(|c| &orders[c.order - 1][c.index])
@@ -493,6 +559,12 @@ pub fn identify(
     } else {
         (start, 0)
     };
+    let background = reported.iter().filter(|r| !**r).count();
+    let choice = if background > 0 {
+        format!("{choice}, with {background} other stable mode(s) of the automatic choice fitted as background, not reported")
+    } else {
+        choice
+    };
     let choice = if opts.refine {
         format!("{choice}; refined by output error ({iterations} iterations)")
     } else {
@@ -501,6 +573,9 @@ pub fn identify(
     let fit = lsfd::fit(frf, lo, hi, &lambdas)?;
     let mut modes = Vec::with_capacity(poles.len());
     for (r, ch) in chosen.iter().enumerate() {
+        if !reported[r] {
+            continue;
+        }
         let lambda = lambdas[r];
         // s = i√Λ: the stable pole of positive frequency.
         let s = Complex64::I * lambda.sqrt();
@@ -554,6 +629,31 @@ pub fn identify(
                 n_angles
             ));
         }
+    }
+    for (r, m) in modes.iter().enumerate() {
+        let numbers = [
+            m.freq_hz,
+            m.loss_factor,
+            m.viscous_freq_hz,
+            m.damping_ratio,
+            m.circ.share,
+            m.circ.ellipticity,
+            m.circ.orientation_deg,
+        ];
+        if !numbers.iter().chain(&m.circ.shares).all(|v| v.is_finite())
+            || !m.shape.iter().all(|v| v.is_finite())
+        {
+            return Err(Error::Identification(format!(
+                "mode {} ({} Hz): a figure of it is not a finite number",
+                r + 1,
+                m.freq_hz
+            )));
+        }
+    }
+    if let Some(k) = fit.error.iter().position(|e| !e.is_finite()) {
+        return Err(Error::Identification(format!(
+            "the LSFD fit error of FRF {k} is not a finite number"
+        )));
     }
     Ok(Identification {
         bins: (lo, hi),

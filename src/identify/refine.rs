@@ -56,9 +56,20 @@ pub fn refine(
         (2.0 * std::f64::consts::PI * frf.freqs_hz[lo]).powi(2),
         (2.0 * std::f64::consts::PI * frf.freqs_hz[hi - 1]).powi(2),
     );
+    // A step stays in the band, keeps each frequency within
+    // `POLE_WINDOW` of its start and each loss factor within a factor 2
+    // (or 0.01) of it: the refinement polishes the poles it was given; it
+    // does not wander to a mode the choice left out.
     let admissible = |l: &[Complex64]| {
-        l.iter()
-            .all(|l| l.re >= w_lo && l.re <= w_hi && l.im >= 0.0)
+        l.iter().zip(start).all(|(l, s0)| {
+            let (f, eta) = (l.re.max(0.0).sqrt(), l.im / l.re);
+            let (f0, eta0) = (s0.re.max(0.0).sqrt(), s0.im / s0.re);
+            l.re >= w_lo
+                && l.re <= w_hi
+                && l.im >= 0.0
+                && (f / f0 - 1.0).abs() <= super::POLE_WINDOW
+                && (eta - eta0).abs() <= eta0.abs().max(0.01)
+        })
     };
     let Some((mut c0, mut r0)) = cost(frf, lo, hi, &to_lambda(&p)) else {
         return Ok((start.to_vec(), 0));

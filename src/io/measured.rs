@@ -457,7 +457,7 @@ pub fn load_modal_table(path: &Path) -> Result<Vec<MeasuredMode>> {
 /// The largest magnitude a measured FRF value may have, in its file's
 /// units: far beyond any receptance, mobility or accelerance of a tire
 /// (about 1e-3 m/(N s)), far inside f64 once squared and summed.
-pub const MAX_MOBILITY: f64 = 1e100;
+pub const MAX_MOBILITY: f64 = crate::identify::MAX_FRF;
 
 /// The largest loss factor a measured mode may have (a damping ratio of
 /// 5): beyond it a peak is no resonance a modal analysis identifies.
