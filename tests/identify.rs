@@ -791,3 +791,121 @@ fn identify_refuses_mixed_files_cleanly() {
         "line 3",
     );
 }
+
+/// The doublet of [`doublet`] driven at two references, 0° and 25°
+/// (`H_oi = iω Σ_r R_r ψ_r(φ_o) ψ_r(θ_i) / (Λ_r − ω²)`).
+fn doublet_two_references(split: f64) -> (FrfSet, Vec<f64>) {
+    let freqs = grid(100.0, 300.0, 1200);
+    let ang = angles(24);
+    let a = 10f64.to_radians();
+    let shapes: [(Complex64, &dyn Fn(f64) -> f64); 3] = [
+        (lambda(180.0, 0.08), &|phi: f64| (3.0 * (phi - a)).cos()),
+        (lambda(180.0 * (1.0 + split), 0.08), &|phi: f64| {
+            (3.0 * (phi - a)).sin()
+        }),
+        (lambda(140.0, 0.07), &|phi: f64| phi.cos()),
+    ];
+    let refs = [0f64.to_radians(), 25f64.to_radians()];
+    let mut data = Vec::new();
+    for &o in &ang {
+        for &t in &refs {
+            for &f in &freqs {
+                let w = 2.0 * PI * f;
+                let y: Complex64 = shapes
+                    .iter()
+                    .map(|(lam, psi)| {
+                        Complex64::I * w * 0.02 * psi(o.to_radians()) * psi(t) / (lam - w * w)
+                    })
+                    .sum();
+                data.push(y);
+            }
+        }
+    }
+    let mut frf = FrfSet::new(freqs, ang.len(), 2, data).unwrap();
+    add_noise(&mut frf.data, 0.01, &mut rng(22));
+    (frf, ang)
+}
+
+#[test]
+fn identify_two_references_resolve_a_doublet_one_cannot() {
+    // Split by 0.5 %: one reference shows one pole (see above); two
+    // references, whose participation vectors differ between the members,
+    // resolve both, each within the tolerances, in quadrature.
+    let (frf, ang) = doublet_two_references(0.005);
+    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    assert_eq!(
+        id.doublets.len(),
+        1,
+        "{:?}",
+        id.modes
+            .iter()
+            .map(|m| (m.freq_hz, m.circ.order))
+            .collect::<Vec<_>>()
+    );
+    let d = id.doublets[0];
+    for (m, f) in [(&id.modes[d.lower], 180.0), (&id.modes[d.upper], 180.9)] {
+        assert_eq!(m.circ.order, 3);
+        assert!(
+            (m.freq_hz / f - 1.0).abs() < 2e-3,
+            "{} against {f}",
+            m.freq_hz
+        );
+        assert!((m.loss_factor - 0.08).abs() < 3e-3, "{}", m.loss_factor);
+    }
+    assert!(d.quadrature < 0.1, "{}", d.quadrature);
+    let one = id.modes.iter().find(|m| m.circ.order == 1).unwrap();
+    assert!((one.freq_hz / 140.0 - 1.0).abs() < 2e-3 && (one.loss_factor - 0.07).abs() < 3e-3);
+    assert!(id.notes.iter().all(|n| !n.contains("one reference")));
+}
+
+#[test]
+fn identify_command_reads_two_references_per_file() {
+    use tiresweep::io::uff::{self, Dataset58, Dof, Encoding, Header};
+    let (frf, ang) = doublet_two_references(0.005);
+    let dir = tempfile::tempdir().unwrap();
+    let mut files = Vec::new();
+    for (o, a) in ang.iter().enumerate() {
+        let mut bytes = Vec::new();
+        for i in 0..2 {
+            let h = Header {
+                id_lines: Default::default(),
+                response: Dof {
+                    node: 100 + o as i64,
+                    direction: 3,
+                },
+                reference: Dof {
+                    node: 1 + i as i64,
+                    direction: 3,
+                },
+            };
+            let ds = Dataset58::mobility(&h, &frf.freqs_hz, frf.curve(o, i));
+            bytes.extend(uff::write(&ds, Encoding::Binary).unwrap());
+        }
+        let path = dir.path().join(format!("r{a}.uff"));
+        std::fs::write(&path, bytes).unwrap();
+        files.push(path.display().to_string());
+    }
+    let angles: Vec<String> = ang.iter().map(|a| a.to_string()).collect();
+    let angles = angles.join(",");
+    let out = dir.path().join("id").display().to_string();
+    let mut args: Vec<&str> = vec!["identify"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend(["--angles", &angles, "--out", &out, "-q"]);
+    let o = tiresweep(&args);
+    let report = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        report.contains("24 response channel(s) x 2 reference(s)"),
+        "{report}"
+    );
+    assert!(report.contains("participation vectors"), "{report}");
+    let rows =
+        tiresweep::io::measured::load_modal_table(&dir.path().join("id/modes-identified.csv"))
+            .unwrap();
+    let of3: Vec<_> = rows.iter().filter(|r| r.circ_order == 3).collect();
+    assert_eq!(of3.len(), 2, "{rows:?}");
+    assert!(
+        (of3[0].freq_hz / 180.0 - 1.0).abs() < 2e-3 && (of3[1].freq_hz / 180.9 - 1.0).abs() < 2e-3,
+        "{of3:?}"
+    );
+}
