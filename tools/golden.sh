@@ -71,6 +71,10 @@ EOF
     printf 'time_s,force_n\n0,0\n0.000125,1\n0.00025,2\n0.000375,1\n0.0005,0\n' >"$out/force.csv"
     run transient-file $t transient --model ring --force ../force.csv --duration 0.02 $B --out .
     run transient-hann $t transient --model plate --force hann:0.001 --duration 0.02 --rate 8000 --m-max 30 --n-max 6 $B --uff-binary --out .
+    for a in 0 60 120 180 240 300; do
+        run "sweep-resp-$a" $t sweep --model ring --resp-theta "$a" --fmin 100 --fmax 430 --bins 400 $B --uff --out .
+    done
+    run identify $t identify ../sweep-resp-{0,60,120,180,240,300}/ring.uff --angles 0,60,120,180,240,300 --out .
     run fit-ring $t fit --model ring --measured-modes ../table.csv --starts 4 --out .
     run fit-modes $t fit --model ring --measured-modes ../modal-table.csv --starts 4 --no-profile --out .
     run fit-frf $t fit --model ring --measured-frf "$uff" --fmin 50 --fmax 700 --starts 2 --free d_nm,eta_d --no-profile --out .

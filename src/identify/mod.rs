@@ -596,7 +596,15 @@ pub fn identify(
             doublet: None,
         });
     }
-    let mut notes = Vec::new();
+    let mut notes = vec![format!(
+        "{n_angles} angles resolve circumferential orders 0 to {circ_max}{}: a mode of a higher order n shows as a lower one ({})",
+        if opts.max_circ_order.is_some() { " as asked" } else { "" },
+        if is_uniform(angles_deg) {
+            format!("equally spaced, order n looks like |n − {n_angles}k|, k the nearest whole number to n/{n_angles}")
+        } else {
+            "the angles are not equally spaced: how it aliases depends on them".to_string()
+        }
+    )];
     let doublets = pair_doublets(&mut modes, opts.doublet_window);
     let single: Vec<String> = modes
         .iter()
@@ -667,6 +675,16 @@ pub fn identify(
         choice,
         notes,
     })
+}
+
+/// Whether the angles are equally spaced around the circle (to 1e-6°).
+fn is_uniform(angles_deg: &[f64]) -> bool {
+    let mut a: Vec<f64> = angles_deg.iter().map(|x| x.rem_euclid(360.0)).collect();
+    a.sort_by(f64::total_cmp);
+    let step = 360.0 / a.len() as f64;
+    a.iter()
+        .enumerate()
+        .all(|(k, x)| ((x - a[0]) - step * k as f64).abs() < 1e-6)
 }
 
 fn join(v: &[f64]) -> String {
