@@ -121,6 +121,20 @@ impl PyConfig {
         from_params(model, params)
     }
 
+    /// A parameter file's text (what `to_toml` writes), checked as a file
+    /// is; `source` says where it came from. Pickling goes through it.
+    #[staticmethod]
+    fn from_toml(text: &str, source: String) -> PyResult<Self> {
+        let config = Config::from_toml(text).map_err(|e| {
+            pyo3::exceptions::PyValueError::new_err(format!(
+                "parameter text of {source}: {}",
+                e.message()
+            ))
+        })?;
+        validate(&config)?;
+        Ok(PyConfig { config, source })
+    }
+
     /// Where the parameters came from.
     #[getter]
     fn source(&self) -> String {

@@ -256,3 +256,24 @@ def test_bad_modal_sets():
     # An undamped resonance on a bin is not finite: named, not NaN.
     with pytest.raises(ValueError, match=r"modal sum mobility.*not finite at bin 1"):
         tiresweep.modal_sum([1e6], [1.0], [0.5, 1000.0], backend="cpu")
+
+
+def test_models_pickle_copy_and_compare_by_their_parameters():
+    import copy
+    import pickle
+
+    p = tiresweep.Plate({"tx_n_m": 61234.5678901234, "eta_s": 0.123456789012345})
+    back = pickle.loads(pickle.dumps(p))
+    assert back == p and hash(back) == hash(p)
+    assert back.params == p.params and back.source == p.source
+    assert copy.deepcopy(p) == p and copy.copy(p) == p
+    f = np.array([100.0, 250.0, 400.0])
+    assert np.array_equal(back.mobility(f), p.mobility(f))
+    r = tiresweep.Ring({"p0_pa": 2.2e5})
+    assert pickle.loads(pickle.dumps(r)) == r
+    assert r != tiresweep.Ring() and r != p
+    # The repr shows what differs from the reference tire.
+    assert "p0_pa=220000.0" in repr(r), repr(r)
+    assert repr(tiresweep.Ring()) == "Ring(built-in reference tire)"
+    with pytest.raises(ValueError, match="parameter text"):
+        tiresweep.Ring().__setstate__({"toml": "[ring]\nnope = 1\n", "source": "x"})

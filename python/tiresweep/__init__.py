@@ -360,7 +360,29 @@ class _Model:
         return self._config.to_toml()
 
     def __repr__(self) -> str:
-        return f"{type(self).__name__}({self.source})"
+        # The parameters that differ from the reference tire's, then where
+        # the set came from.
+        reference = _native._Config.reference().params(self._kind)
+        changed = ", ".join(
+            f"{k}={v!r}" for k, v in self.params.items() if reference.get(k) != v
+        )
+        return f"{type(self).__name__}({changed + '; ' if changed else ''}{self.source})"
+
+    # Pickling and copying go through the parameter file's text, exact for
+    # every f64 (shortest round-trip digits): a model crosses to Dask,
+    # joblib or a process pool as itself.
+    def __getstate__(self) -> Dict[str, str]:
+        return {"toml": self.to_toml(), "source": self.source}
+
+    def __setstate__(self, state: Dict[str, str]) -> None:
+        self._config = _native._Config.from_toml(state["toml"], state["source"])
+
+    def __eq__(self, other: object) -> bool:
+        """Equal when of one kind with the same whole parameter set."""
+        return type(self) is type(other) and self.to_toml() == other.to_toml()  # type: ignore[attr-defined]
+
+    def __hash__(self) -> int:
+        return hash((type(self).__name__, self.to_toml()))
 
     def fit(
         self,
