@@ -151,6 +151,15 @@ fn assert_found(
         let of_n: Vec<&identify::Mode> = id.modes.iter().filter(|m| m.circ.order == n).collect();
         assert_eq!(of_n.len(), 1, "order {n}: {} modes labelled n", of_n.len());
         let m = of_n[0];
+        // The figures measured (`-- --nocapture`).
+        eprintln!(
+            "order {n}: {:.4} Hz against {f:.4} ({:+.4} %), loss factor {:.5} against {eta:.5} ({:+.5}), share {:.4}",
+            m.freq_hz,
+            100.0 * (m.freq_hz / f - 1.0),
+            m.loss_factor,
+            m.loss_factor - eta,
+            m.circ.share
+        );
         assert!(
             (m.freq_hz / f - 1.0).abs() < 2e-3,
             "order {n}: {} Hz against {f}",
@@ -184,6 +193,11 @@ fn identify_single_hysteretic_mode_loss_factor_exact() {
         let id = identify::identify(&frf, &ang, &opts, &same).unwrap();
         assert_eq!(id.modes.len(), 1, "{:?}", id.modes);
         let m = &id.modes[0];
+        eprintln!(
+            "order {order}, refine {refine}: loss factor error {:e}, frequency error {:e} (relative)",
+            m.loss_factor - 0.05,
+            m.freq_hz / 150.0 - 1.0
+        );
         assert!(
             (m.loss_factor - 0.05).abs() < tol,
             "order {order}: eta {}",
@@ -307,6 +321,13 @@ fn identify_doublet_split_by_3_percent_paired() {
     let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
     assert_eq!(id.doublets.len(), 1, "{:?}", id.modes);
     let d = id.doublets[0];
+    for m in [&id.modes[d.lower], &id.modes[d.upper]] {
+        eprintln!(
+            "doublet member: {:.4} Hz, loss factor {:.5}, order {}, orientation {:.2} deg",
+            m.freq_hz, m.loss_factor, m.circ.order, m.circ.orientation_deg
+        );
+    }
+    eprintln!("split {:.5}, quadrature {:.4}", d.split, d.quadrature);
     let (lo, hi) = (&id.modes[d.lower], &id.modes[d.upper]);
     assert_eq!((lo.circ.order, hi.circ.order), (3, 3));
     for (m, f) in [(lo, 180.0), (hi, 180.0 * 1.03)] {
@@ -517,14 +538,17 @@ fn identify_refuses_what_it_cannot_identify() {
     let e = FrfSet::new(freqs.clone(), 6, 1, zero)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("FRF 1 (response 1, reference 0) is zero"), "{e}");
+    assert!(
+        e.contains("FRF 1 (response 1, reference 0): zero at every frequency"),
+        "{e}"
+    );
     // Not finite data.
     let mut bad = frf.data.clone();
     bad[17] = Complex64::new(f64::NAN, 0.0);
     let e = FrfSet::new(freqs.clone(), 6, 1, bad)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("not finite"), "{e}");
+    assert!(e.contains("not a finite number"), "{e}");
 }
 
 // ---------------------------------------------------------------- command line
@@ -630,6 +654,10 @@ fn identify_sweep_frfs_at_24_angles_give_a_table_fit_accepts_and_fits_back() {
         ("kr_n_m3", fitted.ring.kr_n_m3, r0.kr_n_m3),
         ("ktheta_n_m3", fitted.ring.ktheta_n_m3, r0.ktheta_n_m3),
     ] {
+        eprintln!(
+            "fitted {key}: {got} against {want} ({:+.3} %)",
+            100.0 * (got / want - 1.0)
+        );
         assert!(
             (got / want - 1.0).abs() < 0.01,
             "{key}: {got} against {want}"
@@ -843,6 +871,13 @@ fn identify_two_references_resolve_a_doublet_one_cannot() {
             .collect::<Vec<_>>()
     );
     let d = id.doublets[0];
+    for m in [&id.modes[d.lower], &id.modes[d.upper]] {
+        eprintln!(
+            "doublet member: {:.4} Hz, loss factor {:.5}, order {}, orientation {:.2} deg",
+            m.freq_hz, m.loss_factor, m.circ.order, m.circ.orientation_deg
+        );
+    }
+    eprintln!("split {:.5}, quadrature {:.4}", d.split, d.quadrature);
     for (m, f) in [(&id.modes[d.lower], 180.0), (&id.modes[d.upper], 180.9)] {
         assert_eq!(m.circ.order, 3);
         assert!(

@@ -288,30 +288,32 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
         })
         .collect();
 
-    let meta = |what: &str| -> String {
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "# tiresweep: {} identify, {what}",
-            env!("CARGO_PKG_VERSION")
-        );
-        let _ = writeln!(
-            s,
-            "# frfs: {} responses x {} references, {} bins in {}-{} Hz",
-            frf.n_resp,
-            frf.n_ref,
-            id.bins.1 - id.bins.0,
-            id.band_hz.0,
-            id.band_hz.1
-        );
-        let _ = writeln!(s, "# units: freq_hz in Hz (sqrt(Re Lambda)/2pi, Lambda = -s^2); loss_factor = Im Lambda / Re Lambda, 1 (hysteretic, exact from the pole)");
-        let _ = writeln!(s, "# poles: {}", id.choice);
-        s
+    // The CSVs as the project writes them (`io::csv`): `# key: value`
+    // metadata, one header row, numbers in shortest round-trip form.
+    let meta = |what: &str, units: &str| -> String {
+        crate::io::csv::metadata(&[
+            ("tiresweep".into(), format!("{} identify, {what}", env!("CARGO_PKG_VERSION"))),
+            (
+                "frfs".into(),
+                format!(
+                    "{} responses x {} references, {} bins in {}-{} Hz",
+                    frf.n_resp,
+                    frf.n_ref,
+                    id.bins.1 - id.bins.0,
+                    id.band_hz.0,
+                    id.band_hz.1
+                ),
+            ),
+            ("units".into(), format!("freq_hz in Hz (sqrt(Re Lambda)/2pi, Lambda = -s^2); loss_factor = Im Lambda / Re Lambda, 1 (hysteretic, exact from the pole){units}")),
+            ("poles".into(), id.choice.clone()),
+        ])
     };
-    let mut table = meta("modal table (read by fit --measured-modes and modes --measured-modes)");
+    let mut table = meta(
+        "modal table (read by fit --measured-modes and modes --measured-modes)",
+        "",
+    );
     table.push_str("circ_order,freq_hz,loss_factor\n");
-    let mut quality = meta("quality of each identified mode");
-    let _ = writeln!(quality, "# viscous_freq_hz = |s|/2pi, Hz; damping_ratio = -Re s/|s|, 1; order_share: share of the labelled circumferential order in the shape, 0 to 1; ellipticity: 0 standing wave, 1 travelling; orientation_deg: phi_0 of cos n(phi - phi_0), degrees; share_N: share of order N");
+    let mut quality = meta("quality of each identified mode", "; viscous_freq_hz = |s|/2pi, Hz; damping_ratio = -Re s/|s|, 1; order_share: share of the labelled circumferential order in the shape, 0 to 1; ellipticity: 0 standing wave, 1 travelling; orientation_deg: phi_0 of cos n(phi - phi_0), degrees; share_N: share of order N, 0 to 1");
     let _ = write!(quality, "mode,freq_hz,loss_factor,viscous_freq_hz,damping_ratio,circ_order,order_share,ellipticity,orientation_deg,stable_orders,from_model_order,doublet_with,in_table,mac_model");
     for n in 0..=id.circ_max {
         let _ = write!(quality, ",share_{n}");
@@ -319,15 +321,11 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
     quality.push('\n');
     for (r, m) in id.modes.iter().enumerate() {
         if in_table[r].is_none() {
-            let _ = writeln!(
-                table,
-                "{},{:.6},{:.6}",
-                m.circ.order, m.freq_hz, m.loss_factor
-            );
+            let _ = writeln!(table, "{},{},{}", m.circ.order, m.freq_hz, m.loss_factor);
         }
         let _ = write!(
             quality,
-            "{},{:.6},{:.6},{:.6},{:.6},{},{:.4},{:.4},{:.2},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r + 1,
             m.freq_hz,
             m.loss_factor,
@@ -341,10 +339,10 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
             m.from_order,
             m.doublet.map_or(String::new(), |d| (d + 1).to_string()),
             in_table[r].map_or("yes".to_string(), |why| format!("no: {why}")),
-            mac_model[r].map_or(String::new(), |v| format!("{v:.4}")),
+            mac_model[r].map_or(String::new(), |v| v.to_string()),
         );
         for s in &m.circ.shares {
-            let _ = write!(quality, ",{s:.4}");
+            let _ = write!(quality, ",{s}");
         }
         quality.push('\n');
     }

@@ -40,8 +40,9 @@ pub struct Label {
 /// The least-squares projector onto orders `0..=n_max` at the given angles.
 #[derive(Debug, Clone)]
 pub struct Projector {
-    basis: DMatrix<f64>,
-    n_max: usize,
+    /// Per order n = 0..=n_max: its columns (`1`, or `cos nφ`, `sin nφ`)
+    /// and their pseudo-inverse, made once for every shape.
+    orders: Vec<(DMatrix<f64>, DMatrix<f64>)>,
 }
 
 impl Projector {
@@ -68,12 +69,19 @@ impl Projector {
         if svd.singular_values.min() < 1e-3 * smax {
             return None;
         }
-        Some(Projector { basis, n_max })
-    }
-
-    /// The highest order.
-    pub fn n_max(&self) -> usize {
-        self.n_max
+        let orders = (0..=n_max)
+            .map(|n| {
+                let cols: Vec<usize> = if n == 0 {
+                    vec![0]
+                } else {
+                    vec![2 * n - 1, 2 * n]
+                };
+                let b = DMatrix::from_fn(j, cols.len(), |r, c| basis[(r, cols[c])]);
+                let pinv = b.clone().pseudo_inverse(1e-12).ok()?;
+                Some((b, pinv))
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some(Projector { orders })
     }
 
     /// The label of a shape (one value per angle).
@@ -87,22 +95,12 @@ impl Projector {
             .map(|v| if big > 0.0 { v / big } else { *v })
             .collect();
         let total: f64 = unit.iter().map(|v| v.norm_sqr()).sum();
+        let rhs = DMatrix::from_fn(j, 2, |r, c| if c == 0 { unit[r].re } else { unit[r].im });
         // Order n alone: its one or two columns, fitted by least squares.
-        let fit_order = |n: usize| -> (Complex64, Complex64, f64) {
-            let cols: Vec<usize> = if n == 0 {
-                vec![0]
-            } else {
-                vec![2 * n - 1, 2 * n]
-            };
-            let b = DMatrix::from_fn(j, cols.len(), |r, c| self.basis[(r, cols[c])]);
-            let rhs = DMatrix::from_fn(j, 2, |r, c| if c == 0 { unit[r].re } else { unit[r].im });
-            let Some(x) = b.clone().svd(true, true).solve(&rhs, 1e-12).ok() else {
-                return (Complex64::ZERO, Complex64::ZERO, 0.0);
-            };
-            let fitted = &b * &x;
-            let e: f64 = (0..j)
-                .map(|r| fitted[(r, 0)].powi(2) + fitted[(r, 1)].powi(2))
-                .sum();
+        let fit_order = |(n, (b, pinv)): (usize, &(DMatrix<f64>, DMatrix<f64>))| {
+            let x = pinv * &rhs;
+            let fitted = b * &x;
+            let e: f64 = fitted.iter().map(|v| v * v).sum();
             let c = |k: usize| Complex64::new(x[(k, 0)], x[(k, 1)]) * big;
             let share = if total > 0.0 {
                 (e / total).min(1.0)
@@ -115,7 +113,8 @@ impl Projector {
                 (c(0), c(1), share)
             }
         };
-        let fits: Vec<(Complex64, Complex64, f64)> = (0..=self.n_max).map(fit_order).collect();
+        let fits: Vec<(Complex64, Complex64, f64)> =
+            self.orders.iter().enumerate().map(fit_order).collect();
         let shares: Vec<f64> = fits.iter().map(|f| f.2).collect();
         let order = (0..shares.len())
             .max_by(|&a, &b| shares[a].total_cmp(&shares[b]))

@@ -69,44 +69,28 @@ impl FrfSet {
                 "frequencies must be finite and ≥ 0",
             ));
         }
-        if let Some(k) = data.iter().position(|v| !v.is_finite()) {
+        if let Some(f) = freqs_hz.last().filter(|f| **f > crate::grid::MAX_FREQ_HZ) {
             return Err(invalid(
-                "frf",
-                data[k],
+                "freq_hz",
+                f,
                 &format!(
-                    "FRF {} (response {}, reference {}) is not finite at {} Hz",
-                    k / nf,
-                    k / nf / n_ref,
-                    k / nf % n_ref,
-                    freqs_hz[k % nf]
+                    "frequencies must be at most {:e} Hz",
+                    crate::grid::MAX_FREQ_HZ
                 ),
             ));
         }
-        if let Some(k) = data.iter().position(|v| v.norm() > MAX_FRF) {
-            return Err(invalid(
-                "frf",
-                format!("{:e}", data[k].norm()),
-                &format!(
-                    "FRF {} is above {:e} in magnitude at {} Hz: not a measured mobility",
-                    k / nf,
-                    MAX_FRF,
-                    freqs_hz[k % nf]
-                ),
-            ));
-        }
-        if let Some(c) = data
-            .chunks(nf)
-            .position(|c| c.iter().all(|v| *v == Complex64::ZERO))
-        {
-            return Err(invalid(
-                "frf",
-                format!("FRF {c}"),
-                &format!(
-                    "FRF {c} (response {}, reference {}) is zero at every frequency: no measurement",
-                    c / n_ref,
-                    c % n_ref
-                ),
-            ));
+        for (c, curve) in data.chunks(nf).enumerate() {
+            if let Some(why) = curve_problem(&freqs_hz, curve) {
+                return Err(invalid(
+                    "frf",
+                    format!("FRF {c}"),
+                    &format!(
+                        "FRF {c} (response {}, reference {}): {why}",
+                        c / n_ref,
+                        c % n_ref
+                    ),
+                ));
+            }
         }
         Ok(FrfSet {
             freqs_hz,
@@ -122,6 +106,24 @@ impl FrfSet {
         let s = (o * self.n_ref + i) * nf;
         &self.data[s..s + nf]
     }
+}
+
+/// What is wrong with one measured curve on `freqs_hz`, if anything: a
+/// value not finite or above [`MAX_FRF`] in magnitude, or zero at every
+/// frequency. The one check of a curve, for the library and for the
+/// readers of files, which name the file instead of the FRF's index.
+pub fn curve_problem(freqs_hz: &[f64], curve: &[Complex64]) -> Option<String> {
+    if let Some(k) = curve.iter().position(|v| !(v.norm() <= MAX_FRF)) {
+        return Some(format!(
+            "the value at {} Hz is a magnitude of {}, above {MAX_FRF:e} or not a finite number",
+            freqs_hz[k],
+            crate::error::num(curve[k].norm())
+        ));
+    }
+    if curve.iter().all(|v| *v == Complex64::ZERO) {
+        return Some("zero at every frequency: no measurement".into());
+    }
+    None
 }
 
 /// What to identify, and how.
@@ -490,7 +492,7 @@ pub fn identify(
     let classes = stab::classify(&orders, c);
     let (chosen, choice) = match &opts.poles_hz {
         Some(p) => {
-            let ch = stab::nearest(&orders, &classes, p, POLE_WINDOW).map_err(|f| {
+            let ch = stab::nearest(&orders, &classes, p, POLE_WINDOW, c).map_err(|f| {
                 Error::Identification(format!(
                     "no pole within {} % of {f} Hz at any model order up to {}",
                     POLE_WINDOW * 100.0,
@@ -626,15 +628,6 @@ pub fn identify(
                 m.freq_hz,
                 m.circ.order,
                 m.circ.ellipticity
-            ));
-        }
-        if m.circ.order == circ_max {
-            notes.push(format!(
-                "mode {} ({:.2} Hz): order {} is the highest {} angles resolve; a higher order aliases onto it",
-                r + 1,
-                m.freq_hz,
-                m.circ.order,
-                n_angles
             ));
         }
     }

@@ -70,7 +70,6 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
         )));
     }
     let nd = 2 * p_max + 1;
-    // e[d][k] = exp(i phase_k (d − p_max)).
     // The band's data, scaled: h[(o * m + i)][k].
     let h: Vec<Vec<Complex64>> = (0..l * m)
         .map(|c| {
@@ -150,10 +149,16 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
         let a = big.view((0, 0), (n, n)).into_owned();
         let b = big.view((0, n), (n, m)).into_owned();
         let Some(svd) = SVD::try_new(a, true, true, f64::EPSILON, 10_000) else {
+            // No poles at this order: the entry stays, so that
+            // entry p − 1 is always order p.
+            out.push(Vec::new());
             continue;
         };
         let tol = svd.singular_values.max() * 1e-14;
         let Ok(sol) = svd.solve(&(-b), tol) else {
+            // No poles at this order: the entry stays, so that
+            // entry p − 1 is always order p.
+            out.push(Vec::new());
             continue;
         };
         // theta = [α_0; …; α_{p−1}; I].
@@ -172,6 +177,9 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
             }
         }
         let Some(schur) = Schur::try_new(comp, f64::EPSILON, 10_000) else {
+            // No poles at this order: the entry stays, so that
+            // entry p − 1 is always order p.
+            out.push(Vec::new());
             continue;
         };
         let zs = schur.complex_eigenvalues();

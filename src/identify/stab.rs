@@ -188,12 +188,14 @@ pub fn select(
 
 /// The poles nearest to the user's approximate frequencies: for each, the
 /// pole nearest to it at the highest model order that has a pole within
-/// `window` (relative) of it; `Err(f)` names a frequency with none.
+/// `window` (relative) of it, with the stable poles within the criteria's
+/// frequency tolerance of it counted; `Err(f)` names a frequency with none.
 pub fn nearest(
     orders: &[Vec<Pole>],
     classes: &[Vec<Class>],
     freqs_hz: &[f64],
     window: f64,
+    c: &Criteria,
 ) -> std::result::Result<Vec<Chosen>, f64> {
     let mut out = Vec::with_capacity(freqs_hz.len());
     for &f in freqs_hz {
@@ -209,13 +211,14 @@ pub fn nearest(
         let Some((p, i)) = found else {
             return Err(f);
         };
+        let f_pole = freq_loss(orders[p][i].s).0;
         let stable_count = classes
             .iter()
             .enumerate()
             .flat_map(|(q, cl)| cl.iter().enumerate().map(move |(j, &k)| (q, j, k)))
             .filter(|&(q, j, k)| {
                 k == Class::Stable
-                    && (freq_loss(orders[q][j].s).0 - freq_loss(orders[p][i].s).0).abs() <= 0.01 * f
+                    && (freq_loss(orders[q][j].s).0 - f_pole).abs() <= c.freq_rel * f_pole
             })
             .count();
         out.push(Chosen {

@@ -115,27 +115,8 @@ pub fn load(paths: &[&Path], opts: Convert) -> Result<(FrfSet, Vec<Channel>, Vec
         }
     }
     for c in &curves {
-        if let Some(k) =
-            c.y.iter()
-                .position(|v| !(v.norm() <= crate::identify::MAX_FRF))
-        {
-            return Err(error::file(
-                &c.at,
-                None,
-                format!(
-                    "the value at {} Hz is a magnitude of {}, above {:e} (in the file's units) or not a finite number",
-                    c.freqs[k],
-                    error::num(c.y[k].norm()),
-                    crate::identify::MAX_FRF
-                ),
-            ));
-        }
-        if c.y.iter().all(|v| *v == Complex64::ZERO) {
-            return Err(error::file(
-                &c.at,
-                None,
-                "the FRF is zero at every frequency: no measurement",
-            ));
+        if let Some(why) = crate::identify::curve_problem(&c.freqs, &c.y) {
+            return Err(error::file(&c.at, None, why));
         }
     }
     let grid = curves[0].freqs.clone();

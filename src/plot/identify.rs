@@ -7,7 +7,7 @@
 use super::axis::finite_range;
 use super::canvas::{canvas, finish, title, Canvas};
 use super::frf::{db, db_window, magnitude_panel, magnitude_points};
-use super::panel::{panel, Entry, Look, Panel};
+use super::panel::{panel, Entry, Look};
 use super::{style, Axis, Shape};
 use crate::identify::Class;
 use anyhow::Result;
@@ -199,7 +199,7 @@ pub struct IdShape {
 /// `identify-shapes.png`: each mode shape around the circumference: the
 /// undeformed circle (grey), the shape at the response angles (black
 /// markers, radial displacement drawn outwards) and its fitted harmonic
-/// (the order's colour line).
+/// (a blue line).
 pub fn identified_shapes(path: &Path, title_text: &str, shapes: &[IdShape]) -> Result<()> {
     let cols = shapes.len().clamp(1, 5);
     let rows = shapes.len().div_ceil(cols).max(1);
@@ -231,20 +231,11 @@ fn shape_panel(area: &Canvas, s: &IdShape) -> Result<()> {
         style::model("ring"),
         style::CURVE_PX,
     )?;
-    draw_points(&pan, s)
-}
-
-fn draw_points(pan: &Panel, s: &IdShape) -> Result<()> {
-    let pts: Vec<(f64, f64)> = s
+    let pts = s
         .angles_deg
         .iter()
         .zip(&s.values)
-        .map(|(a, v)| {
-            let phi = a.to_radians();
-            let r = 1.0 + 0.35 * v;
-            (r * phi.cos(), r * phi.sin())
-        })
-        .collect();
+        .map(|(a, v)| polar(a.to_radians(), *v));
     pan.markers(pts, Shape::Circle, style::MEASURED, 3, true)?;
     Ok(())
 }
