@@ -433,6 +433,32 @@ impl Model {
         }
     }
 
+    /// The mobility at every bin of `omegas_rad_s`, exact in the
+    /// circumferential order, m/(N s): the vector paths, sequential (callers
+    /// hand blocks of bins to threads; [`Model::exact_mobilities_par`]).
+    pub fn exact_mobilities(&self, omegas_rad_s: &[f64]) -> Result<Vec<Complex64>> {
+        match self {
+            Model::Plate(p) => exact::plate_mobilities_orders(
+                &p.params,
+                1..=p.n_max,
+                p.basis,
+                p.drive,
+                p.resp,
+                omegas_rad_s,
+            ),
+            Model::Ring(r) => exact::ring_mobilities(&r.params, r.form, r.points, omegas_rad_s),
+        }
+    }
+
+    /// [`Model::exact_mobilities`] over blocks of bins in parallel.
+    pub fn exact_mobilities_par(
+        &self,
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<Complex64>> {
+        crate::sweep::cpu::map_blocks(omegas_rad_s, progress, |ws| self.exact_mobilities(ws))
+    }
+
     /// The static flexibility `lim_{ω→0} Y / (iω)`, exact in the
     /// circumferential order, m/N.
     pub fn exact_static(&self) -> Result<Complex64> {
@@ -500,9 +526,7 @@ impl Problem {
         }
         let y = match &self.set {
             Some(set) => backend.evaluate(set, omegas_rad_s, progress)?,
-            None => crate::sweep::cpu::map_bins(omegas_rad_s, progress, |w| {
-                self.model.exact_mobility(w)
-            })?,
+            None => self.model.exact_mobilities_par(omegas_rad_s, progress)?,
         };
         check_finite(self.model.name(), omegas_rad_s, &y)?;
         Ok(y)

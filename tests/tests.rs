@@ -5,6 +5,7 @@ mod common;
 mod cli;
 mod cpu;
 mod exact;
+mod exact_lanes;
 mod fit;
 mod fit_profile;
 mod fuzz;

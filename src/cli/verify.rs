@@ -130,7 +130,7 @@ pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
                 Model::Plate(pp) => pp.m_max = Order::Exact,
                 Model::Ring(rr) => rr.n_max = Order::Exact,
             }
-            crate::sweep::cpu::map_bins(&omegas, &|_| {}, |w| m.exact_mobility(w))?
+            m.exact_mobilities_par(&omegas, &|_| {})?
         };
         let trunc_rel: Vec<f64> = y_ref
             .iter()

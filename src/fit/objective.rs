@@ -475,10 +475,7 @@ impl Objective {
     fn frf_values(&self, model: &Model, omegas: &[f64], split: Option<usize>) -> Result<Vec<C>> {
         match (model, split) {
             (Model::Plate(p), Some(n_split)) if self.fast => plate_frf(p, omegas, n_split),
-            _ => omegas
-                .par_iter()
-                .map(|&w| model.exact_mobility(w))
-                .collect(),
+            _ => model.exact_mobilities_par(omegas, &|_| {}),
         }
     }
 }
@@ -513,13 +510,16 @@ pub fn plate_frf(
     omegas: &[f64],
     n_split: usize,
 ) -> Result<Vec<C>> {
-    use crate::model::exact::plate_mobility_orders;
-    let near = |w: f64| -> Result<C> {
-        if n_split <= 1 {
-            return Ok(C::new(0.0, 0.0));
+    use crate::model::exact::{plate_mobilities_orders, plate_mobility_orders};
+    let orders = |range: std::ops::RangeInclusive<usize>, ws: &[f64]| -> Result<Vec<C>> {
+        if range.is_empty() {
+            return Ok(vec![C::new(0.0, 0.0); ws.len()]);
         }
-        plate_mobility_orders(&p.params, 1..=n_split - 1, p.basis, p.drive, p.resp, w)
+        crate::sweep::cpu::map_blocks(ws, &|_| {}, |b| {
+            plate_mobilities_orders(&p.params, range.clone(), p.basis, p.drive, p.resp, b)
+        })
     };
+    let near = orders(1..=n_split.saturating_sub(1), omegas)?;
     let far = |w: f64| -> Result<C> {
         plate_mobility_orders(&p.params, n_split..=p.n_max, p.basis, p.drive, p.resp, w)
     };
@@ -527,17 +527,8 @@ pub fn plate_frf(
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), &w| (a.min(w), b.max(w)));
     if n_split > p.n_max || omegas.len() <= FAR_NODES || !(hi > lo && lo > 0.0) {
-        return omegas
-            .par_iter()
-            .map(|&w| {
-                Ok(near(w)?
-                    + if n_split > p.n_max {
-                        C::new(0.0, 0.0)
-                    } else {
-                        far(w)?
-                    })
-            })
-            .collect();
+        let far = orders(n_split..=p.n_max, omegas)?;
+        return Ok(near.iter().zip(far).map(|(a, b)| a + b).collect());
     }
     let (a, b) = (lo * lo, hi * hi);
     let k = FAR_NODES;
@@ -562,7 +553,8 @@ pub fn plate_frf(
         .collect::<Result<_>>()?;
     omegas
         .par_iter()
-        .map(|&w| {
+        .zip(&near)
+        .map(|(&w, near)| {
             let x = w * w;
             let (mut num, mut den) = (C::new(0.0, 0.0), 0.0);
             let mut exact = None;
@@ -576,7 +568,7 @@ pub fn plate_frf(
                 den += weights[j] / d;
             }
             let f = exact.unwrap_or(num / den);
-            Ok(near(w)? + C::new(0.0, w) * f)
+            Ok(near + C::new(0.0, w) * f)
         })
         .collect()
 }
@@ -844,19 +836,16 @@ fn plate_orders(
     let Model::Plate(p) = model else {
         return Ok(vec![C::new(0.0, 0.0); omegas.len()]);
     };
-    omegas
-        .par_iter()
-        .map(|&w| {
-            crate::model::exact::plate_mobility_orders(
-                &p.params,
-                orders.clone(),
-                p.basis,
-                p.drive,
-                p.resp,
-                w,
-            )
-        })
-        .collect()
+    crate::sweep::cpu::map_blocks(omegas, &|_| {}, |ws| {
+        crate::model::exact::plate_mobilities_orders(
+            &p.params,
+            orders.clone(),
+            p.basis,
+            p.drive,
+            p.resp,
+            ws,
+        )
+    })
 }
 
 /// The largest transverse truncation [`plate_truncation`] tries.

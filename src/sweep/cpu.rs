@@ -31,9 +31,10 @@ impl Backend for CpuBackend {
 
     fn describe(&self) -> String {
         format!(
-            "cpu-f64 (rayon, {} threads, {})",
+            "cpu-f64 (rayon, {} threads, modal sums {}, closed forms {})",
             rayon::current_num_threads(),
-            if has_avx512() { "avx512" } else { "portable" }
+            if has_avx512() { "avx512" } else { "portable" },
+            crate::model::exact::isa().name()
         )
     }
 
@@ -107,6 +108,40 @@ where
         .par_chunks(BIN_BLOCK)
         .map(|ws| {
             let out = ws.iter().map(|&w| f(w)).collect();
+            progress(ws.len() as u64);
+            out
+        })
+        .collect();
+    let mut out = Vec::with_capacity(omegas_rad_s.len());
+    for b in blocks {
+        out.extend(b?);
+    }
+    Ok(out)
+}
+
+/// `f(ω-block)` over blocks of bins in parallel (rayon), for evaluations
+/// that take many bins at once (the closed forms' vector paths); blocks are
+/// multiples of the vector kernels' lane count, small enough to share the
+/// work out. The first error is returned; `progress` as in [`evaluate`].
+pub fn map_blocks<F>(
+    omegas_rad_s: &[f64],
+    progress: &(dyn Fn(u64) + Sync),
+    f: F,
+) -> crate::error::Result<Vec<Complex64>>
+where
+    F: Fn(&[f64]) -> crate::error::Result<Vec<Complex64>> + Sync,
+{
+    let lanes = crate::model::exact::LANES;
+    let share = omegas_rad_s
+        .len()
+        .div_ceil(8 * rayon::current_num_threads())
+        .div_ceil(lanes)
+        * lanes;
+    let block = share.clamp(lanes, 32 * lanes);
+    let blocks: Vec<crate::error::Result<Vec<Complex64>>> = omegas_rad_s
+        .par_chunks(block)
+        .map(|ws| {
+            let out = f(ws);
             progress(ws.len() as u64);
             out
         })

@@ -12,7 +12,8 @@
 //! the infinite line's Green's function plus its periodic images summed as a
 //! geometric series. Every exponential is bounded by 1 in modulus, so the
 //! form is stable for strongly evanescent orders (large `Im κ`); the
-//! denominator is `−expm1(iκL)`, accurate for small `|κL|`.
+//! denominator is `−expm1(iκL)`, accurate for small `|κL|` and near the
+//! lattice points (an undamped resonance), where `1 − e^{iκL}` cancels.
 //!
 //! A series `Σ_{m∈Z} e^{i k_m ξ} N(k_m²) / D(k_m²)` with polynomials
 //! `deg N < deg D = d`, `D(u) = lead Π_j (u − u_j)`, is by partial fractions
@@ -44,6 +45,15 @@
 //! (tested against cubics with known roots). Without damping the lattice
 //! points are poles: a root on one is reported as an undamped resonance, never
 //! as a silent NaN.
+
+mod blocks;
+pub mod lanes;
+
+pub use blocks::Isa;
+
+/// Lanes per chunk of the vector paths: blocks of bins handed to them are
+/// best a multiple of this.
+pub const LANES: usize = blocks::W;
 
 use super::damped;
 use super::plate::{Basis, PlateParams, PlatePoint};
@@ -108,7 +118,7 @@ fn parts(u: C, xi: f64, l: f64) -> Option<Parts> {
     if xi >= l {
         xi = 0.0;
     }
-    let mut kappa = u.sqrt();
+    let mut kappa = lanes::sqrt(u);
     if kappa.im < 0.0 || (kappa.im == 0.0 && kappa.re < 0.0) {
         kappa = -kappa;
     }
@@ -118,14 +128,12 @@ fn parts(u: C, xi: f64, l: f64) -> Option<Parts> {
         (I * kappa * xi).exp()
     };
     let e2 = (I * kappa * (l - xi)).exp();
-    // q = e^{iκξ} e^{iκ(L−ξ)}; D by expm1 where |κL| is small.
+    // q = e^{iκξ} e^{iκ(L−ξ)}; D = 1 − q by expm1 (its real part as
+    // `expm1(−Im κL) cos(Re κL) − 2 sin²(Re κL / 2)`), free of the
+    // cancellation `1 − q` suffers near a lattice point.
     let q = e1 * e2;
     let kl = kappa * l;
-    let d = if kl.norm() < 0.5 {
-        -expm1(I * kl)
-    } else {
-        ONE - q
-    };
+    let d = -expm1(I * kl);
     // 1 − e^{iκL} vanishes on the lattice. Within 1e-10 of a lattice point
     // (relative to κL) the sum is dominated by one undamped pole whose
     // position f64 rounding alone moves by more than the distance: that is a
@@ -318,8 +326,9 @@ pub fn quadratic_roots(a: C, b: C, c: C) -> std::result::Result<Vec<C>, ExactFai
         }
         return Ok(vec![-c / b]);
     }
-    let mut s = (b * b - a * c * 4.0).sqrt();
-    if (b.conj() * s).re < 0.0 {
+    // The same operations as the vector path's lanes (blocks::plate_lane).
+    let mut s = lanes::sqrt(b * b - a * c * 4.0);
+    if b.re * s.re + b.im * s.im < 0.0 {
         s = -s;
     }
     let q = -(b + s) * 0.5;
@@ -327,7 +336,7 @@ pub fn quadratic_roots(a: C, b: C, c: C) -> std::result::Result<Vec<C>, ExactFai
         // b = 0 and c = 0: a double root at 0.
         return Ok(vec![ZERO, ZERO]);
     }
-    Ok(vec![q / a, c / q])
+    Ok(vec![lanes::div(q, a), lanes::div(c, q)])
 }
 
 /// The three roots of `c3 u³ + c2 u² + c1 u + c0` (`c3 ≠ 0`): Cardano's
@@ -423,6 +432,18 @@ fn degenerate_error(model: &str) -> error::Error {
     )
 }
 
+/// `P_n`'s coefficients `(bx, b1, c0)`: `P_n(u) = bx u² + b1 u + c0 − ρhω²`.
+fn plate_coefs(p: &PlateParams, n: usize) -> (C, C, C) {
+    let kn = p.k_n(n);
+    let kn2 = kn * kn;
+    let bx = damped(p.bx_nm, p.eta_bx);
+    let b1 = damped(p.tx_n_m, p.eta_tx) + damped(p.bxy_nm, p.eta_bxy) * (2.0 * kn2);
+    let c0 = damped(p.ty_n_m, p.eta_ty) * kn2
+        + damped(p.by_nm, p.eta_by) * (kn2 * kn2)
+        + damped(p.s_n_m3, p.eta_s);
+    (bx, b1, c0)
+}
+
 /// The denominator `P_n` (ascending coefficients, `ρh (Λ_mn − ω²)` as a
 /// polynomial in `u = k_m²`) and its roots, for transverse order n.
 fn plate_order(
@@ -430,14 +451,8 @@ fn plate_order(
     n: usize,
     omega_rad_s: f64,
 ) -> std::result::Result<(Vec<C>, Vec<C>), ExactFailure> {
-    let kn = p.k_n(n);
-    let kn2 = kn * kn;
-    let bx = damped(p.bx_nm, p.eta_bx);
-    let b1 = damped(p.tx_n_m, p.eta_tx) + damped(p.bxy_nm, p.eta_bxy) * (2.0 * kn2);
-    let b0 = damped(p.ty_n_m, p.eta_ty) * kn2
-        + damped(p.by_nm, p.eta_by) * (kn2 * kn2)
-        + damped(p.s_n_m3, p.eta_s)
-        - p.rho_h_kg_m2 * omega_rad_s * omega_rad_s;
+    let (bx, b1, c0) = plate_coefs(p, n);
+    let b0 = c0 - p.rho_h_kg_m2 * omega_rad_s * omega_rad_s;
     let roots = quadratic_roots(bx, b1, b0)?;
     let den = if bx == ZERO {
         vec![b0, b1]
@@ -625,6 +640,7 @@ pub fn plate_order_lines(
 ) -> Result<()> {
     let scale = super::plate::residue_scale(p) * p.rho_h_kg_m2;
     let mut line = vec![ZERO; xs.len()];
+    let mut seps = Vec::with_capacity(xs.len());
     for n in 1..=n_max {
         let sy0 = super::sin_pi(n as f64 * (drive.y_m / p.ly_m));
         if sy0 == 0.0 || !wanted(n) {
@@ -632,18 +648,19 @@ pub fn plate_order_lines(
         }
         let fail = |e: ExactFailure| plate_failure(e, n, omega_rad_s);
         let (den, roots) = plate_order(p, n, omega_rad_s).map_err(fail)?;
-        for (v, &x) in line.iter_mut().zip(xs) {
-            let s = match basis {
-                Basis::Full => rational_lattice_sum(&[ONE], &den, &roots, x - drive.x_m, p.lx_m),
-                Basis::Cos => rational_lattice_sum(&[ONE], &den, &roots, x - drive.x_m, p.lx_m)
-                    .and_then(|a| {
-                        rational_lattice_sum(&[ONE], &den, &roots, x + drive.x_m, p.lx_m)
-                            .map(|b| (a + b) * 0.5)
-                    }),
+        line.iter_mut().for_each(|v| *v = ZERO);
+        for (sign, weight) in match basis {
+            Basis::Full => &[(-1.0, 1.0)][..],
+            Basis::Cos => &[(-1.0, 0.5), (1.0, 0.5)][..],
+        } {
+            seps.clear();
+            seps.extend(xs.iter().map(|&x| x + sign * drive.x_m));
+            let s = line_sums(&[ONE], &den, &roots, &seps, p.lx_m).map_err(fail)?;
+            for (v, s) in line.iter_mut().zip(s) {
+                *v += s * weight;
             }
-            .map_err(fail)?;
-            *v = s * (scale * sy0);
         }
+        line.iter_mut().for_each(|v| *v *= scale * sy0);
         each(n, &line);
     }
     Ok(())
@@ -694,12 +711,203 @@ pub fn ring_line(
     let (num, den) = ring_rational(p, form, omega_rad_s);
     let roots = cubic_roots(den[3], den[2], den[1], den[0]);
     let f = I * (omega_rad_s * super::ring::residue_scale(p) * p.rho_h_kg_m2);
-    thetas
+    let seps: Vec<f64> = thetas.iter().map(|&t| t - drive_rad).collect();
+    let s = line_sums(&num, &den, &roots, &seps, 2.0 * PI)
+        .map_err(|e| ring_failure(e, omega_rad_s))?;
+    Ok(s.into_iter().map(|v| v * f).collect())
+}
+
+// ---------------------------------------------------------------------------
+// The vector paths: the same sums over many bins or points at once
+// (`blocks`), each flagged lane recomputed by the scalar form above.
+
+/// `ξ` reduced to `[0, l)`, as the scalar form reduces it.
+fn reduce(xi: f64, l: f64) -> f64 {
+    let r = xi.rem_euclid(l);
+    if r >= l {
+        0.0
+    } else {
+        r
+    }
+}
+
+/// The separations of the plate's series for a response at circumferential
+/// position `x_m`, each with its weight (the cosine basis averages two).
+fn plate_separations(basis: Basis, drive: PlatePoint, x_m: f64) -> Vec<(f64, f64)> {
+    match basis {
+        Basis::Full => vec![(x_m - drive.x_m, 1.0)],
+        Basis::Cos => vec![(x_m - drive.x_m, 0.5), (x_m + drive.x_m, 0.5)],
+    }
+}
+
+/// The instruction set the vector paths use here.
+pub fn isa() -> Isa {
+    Isa::detect()
+}
+
+/// The plate's `Σ_{n ∈ orders} sin(k_n y) sin(k_n y0) S_n` per bin, vector
+/// path: `(2 / l_x l_y)` times it is [`plate_flexibility`] at every bin.
+fn plate_order_sums(
+    p: &PlateParams,
+    orders: std::ops::RangeInclusive<usize>,
+    basis: Basis,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    omegas_rad_s: &[f64],
+) -> Result<Vec<C>> {
+    let isa = isa();
+    let seps = plate_separations(basis, drive, resp.x_m);
+    let mut terms = Vec::new();
+    for n in orders {
+        let nf = n as f64;
+        let t = super::sin_pi(nf * (resp.y_m / p.ly_m)) * super::sin_pi(nf * (drive.y_m / p.ly_m));
+        if t == 0.0 {
+            continue;
+        }
+        let (bx, b1, c0) = plate_coefs(p, n);
+        let quad = blocks::Quadratic {
+            bx: [bx.re, bx.im],
+            b1: [b1.re, b1.im],
+            c0: [c0.re, c0.im],
+        };
+        terms.push((n, t, quad));
+    }
+    let linear = p.bx_nm == 0.0;
+    let mut out = Vec::with_capacity(omegas_rad_s.len());
+    let mut lanes = blocks::Out::default();
+    for ws in omegas_rad_s.chunks(blocks::W) {
+        let mut mu = [0.0; blocks::W];
+        for (m, &w) in mu.iter_mut().zip(ws) {
+            *m = p.rho_h_kg_m2 * w * w;
+        }
+        let mut acc = [ZERO; blocks::W];
+        for &(xi, weight) in &seps {
+            let xi = reduce(xi, p.lx_m);
+            for &(n, t, quad) in &terms {
+                let tw = t * weight;
+                if !linear {
+                    blocks::plate_sums(isa, &quad, &mu, xi, p.lx_m, &mut lanes);
+                }
+                for (i, (a, &w)) in acc.iter_mut().zip(ws).enumerate() {
+                    let s = if !linear && lanes.ok[i] {
+                        blocks::lane(&lanes, i)
+                    } else {
+                        plate_order_sum(p, n, w, xi).map_err(|e| plate_failure(e, n, w))?
+                    };
+                    *a += s * tw;
+                }
+            }
+        }
+        out.extend_from_slice(&acc[..ws.len()]);
+    }
+    Ok(out)
+}
+
+/// The part of the plate's mobility from the transverse orders `orders` at
+/// every bin, exact in m, m/(N s): the vector path of
+/// [`plate_mobility_orders`], equal to it to rounding.
+pub fn plate_mobilities_orders(
+    p: &PlateParams,
+    orders: std::ops::RangeInclusive<usize>,
+    basis: Basis,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    omegas_rad_s: &[f64],
+) -> Result<Vec<C>> {
+    let scale = super::plate::residue_scale(p) * p.rho_h_kg_m2;
+    let sums = plate_order_sums(p, orders, basis, drive, resp, omegas_rad_s)?;
+    Ok(sums
         .iter()
-        .map(|&t| {
-            rational_lattice_sum(&num, &den, &roots, t - drive_rad, 2.0 * PI)
-                .map(|s| s * f)
-                .map_err(|e| ring_failure(e, omega_rad_s))
-        })
-        .collect()
+        .zip(omegas_rad_s)
+        .map(|(s, &w)| I * w * (s * scale))
+        .collect())
+}
+
+/// The ring's radial mobility at every bin, exact in n, m/(N s): the vector
+/// path of [`ring_mobility`] (the cubic's roots per bin by the scalar
+/// formula, the lattice sums in lanes).
+pub fn ring_mobilities(
+    p: &RingParams,
+    form: PressureForm,
+    pts: RingPoints,
+    omegas_rad_s: &[f64],
+) -> Result<Vec<C>> {
+    let isa = isa();
+    let l = 2.0 * PI;
+    let xi = reduce(pts.resp_rad - pts.drive_rad, l);
+    let scale = super::ring::residue_scale(p) * p.rho_h_kg_m2;
+    let mut out = Vec::with_capacity(omegas_rad_s.len());
+    let mut lanes = blocks::Out::default();
+    let mut a = blocks::Rational {
+        count: 3,
+        ..Default::default()
+    };
+    a.xi = [xi; blocks::W];
+    for ws in omegas_rad_s.chunks(blocks::W) {
+        for (i, &w) in ws.iter().enumerate() {
+            let (num, den) = ring_rational(p, form, w);
+            let roots = cubic_roots(den[3], den[2], den[1], den[0]);
+            for (j, r) in roots.iter().enumerate() {
+                a.roots[j][0][i] = r.re;
+                a.roots[j][1][i] = r.im;
+            }
+            (a.n0[0][i], a.n0[1][i]) = (num[0].re, num[0].im);
+            (a.n1[0][i], a.n1[1][i]) = (num[1].re, num[1].im);
+            (a.lead[0][i], a.lead[1][i]) = (den[3].re, den[3].im);
+        }
+        blocks::rational_lanes(isa, &a, l, &mut lanes);
+        for (i, &w) in ws.iter().enumerate() {
+            let f = if lanes.ok[i] {
+                blocks::lane(&lanes, i) * scale
+            } else {
+                ring_flexibility(p, form, pts, w)?
+            };
+            out.push(I * w * f);
+        }
+    }
+    Ok(out)
+}
+
+/// `Σ_{m∈Z} e^{i k_m ξ_j} N(k_m²) / D(k_m²)` at every separation `xis`, one
+/// denominator (roots found once), vector path of [`rational_lattice_sum`].
+fn line_sums(
+    num: &[C],
+    den: &[C],
+    roots: &[C],
+    xis: &[f64],
+    period: f64,
+) -> std::result::Result<Vec<C>, ExactFailure> {
+    let isa = isa();
+    let lead = *den.last().ok_or(ExactFailure::Degenerate)?;
+    let n1 = num.get(1).copied().unwrap_or(ZERO);
+    let n0 = num.first().copied().ok_or(ExactFailure::Degenerate)?;
+    let mut a = blocks::Rational {
+        count: roots.len(),
+        ..Default::default()
+    };
+    if !(1..=3).contains(&roots.len()) || num.len() > 2 {
+        return Err(ExactFailure::Degenerate);
+    }
+    for (j, r) in roots.iter().enumerate() {
+        a.roots[j] = [[r.re; blocks::W], [r.im; blocks::W]];
+    }
+    a.n0 = [[n0.re; blocks::W], [n0.im; blocks::W]];
+    a.n1 = [[n1.re; blocks::W], [n1.im; blocks::W]];
+    a.lead = [[lead.re; blocks::W], [lead.im; blocks::W]];
+    let mut lanes = blocks::Out::default();
+    let mut out = Vec::with_capacity(xis.len());
+    for chunk in xis.chunks(blocks::W) {
+        for (v, &x) in a.xi.iter_mut().zip(chunk) {
+            *v = reduce(x, period);
+        }
+        blocks::rational_lanes(isa, &a, period, &mut lanes);
+        for (i, &x) in chunk.iter().enumerate() {
+            out.push(if lanes.ok[i] {
+                blocks::lane(&lanes, i)
+            } else {
+                rational_lattice_sum(num, den, roots, x, period)?
+            });
+        }
+    }
+    Ok(out)
 }
