@@ -655,6 +655,7 @@ fn bench_fit(c: &mut Criterion) {
         params: PlateParams::reference(),
         m_max: Order::Exact,
         n_max: 40,
+        n_tol: None,
         basis: Basis::Full,
         drive: quarter,
         resp: quarter,

@@ -199,6 +199,7 @@ pub fn check_line_model(
                     ),
                 ));
             }
+            crate::problem::refuse_converged_n(c, "a map", spell)?;
             match c.truncation.plate_m_max {
                 Order::Exact => crate::problem::refuse_gpu_for_exact("plate", gpu_requested, spell),
                 Order::Finite(_) => budget::check_plate_set(
@@ -246,7 +247,10 @@ pub fn line_model(
             match c.truncation.plate_m_max {
                 Order::Exact => LineModel::ExactPlate {
                     params: c.plate,
-                    n_max: c.truncation.plate_n_max,
+                    n_max: c
+                        .truncation
+                        .plate_n_max
+                        .finite_or(crate::model::exact::N_CAP),
                     basis: c.truncation.basis,
                     drive,
                     y_m: y,

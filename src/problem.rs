@@ -87,8 +87,12 @@ pub struct PlateProblem {
     pub params: PlateParams,
     /// Circumferential orders `m = 0..=m_max`, or every m.
     pub m_max: Order,
-    /// Transverse orders `n = 1..=n_max`.
+    /// Transverse orders `n = 1..=n_max`; with `n_tol`, the most a
+    /// converged sum may take.
     pub n_max: usize,
+    /// `Some(tol)`: the transverse series summed until its estimated tail is
+    /// at most `tol` of each bin's condition scale (exact in m only).
+    pub n_tol: Option<f64>,
     /// Circumferential basis.
     pub basis: Basis,
     /// Force point.
@@ -159,6 +163,23 @@ pub fn refuse_gpu_for_exact(model: &str, gpu_requested: bool, spell: Spell) -> R
         "gpu",
         &format!(
             "the {model} is summed exactly in closed form ({order} inf), which runs on the CPU in f64 only: use {backend} cpu or auto, or a finite {order} on the GPU"
+        ),
+    ))
+}
+
+/// `plate_n_max = inf` (the transverse series converged to a tolerance) is
+/// for point FRFs; `what` (a map, a truncation study) takes a finite count,
+/// and says so by name. `spell` names the options as the user wrote them.
+pub fn refuse_converged_n(c: &crate::params::Config, what: &str, spell: Spell) -> Result<()> {
+    if c.truncation.plate_n_max != Order::Exact {
+        return Ok(());
+    }
+    Err(error::invalid(
+        &spell("plate_n_max"),
+        "inf",
+        &format!(
+            "{what} takes a finite number of transverse orders: the converged sum (tail estimate below {}) is built for point FRFs (sweep, verify, fit, the binding's mobility)",
+            spell("plate_n_tol")
         ),
     ))
 }
@@ -279,6 +300,7 @@ impl Model {
     /// A short label for legends: the number of terms, or "exact in m".
     pub fn label(&self) -> String {
         match (self, self.n_terms()) {
+            (Model::Plate(p), None) if p.n_tol.is_some() => "plate (exact in m and n)".into(),
             (Model::Plate(p), None) => format!("plate (exact in m, n = 1..{})", p.n_max),
             (Model::Ring(_), None) => "ring (exact in n)".into(),
             (Model::Plate(_), Some(t)) => format!("plate ({} (m, n) pairs)", thousands(t)),
@@ -301,11 +323,17 @@ impl Model {
                             (m as u128 + 1) * p.n_max as u128,
                             basis_words(p.basis)
                         ),
-                        Order::Exact => format!(
-                            "exact in m (every circumferential order, closed form), n = 1..{}, basis {}",
-                            p.n_max,
-                            basis_words(p.basis)
-                        ),
+                        Order::Exact => match p.n_tol {
+                            Some(tol) => format!(
+                                "exact in m (every circumferential order, closed form), n = 1..inf (orders doubled until the estimated tail is at most {tol:e} of each bin's condition scale omega sum_n |term_n|), basis {}",
+                                basis_words(p.basis)
+                            ),
+                            None => format!(
+                                "exact in m (every circumferential order, closed form), n = 1..{}, basis {}",
+                                p.n_max,
+                                basis_words(p.basis)
+                            ),
+                        },
                     },
                 ),
                 kv("drive", format!("x0 = {} m, y0 = {} m", p.drive.x_m, p.drive.y_m)),
@@ -438,6 +466,20 @@ impl Model {
     /// hand blocks of bins to threads; [`Model::exact_mobilities_par`]).
     pub fn exact_mobilities(&self, omegas_rad_s: &[f64]) -> Result<Vec<Complex64>> {
         match self {
+            Model::Plate(p) if p.n_tol.is_some() => {
+                let tails = exact::TailSums::new(&p.params, p.drive, p.resp);
+                let tol = p.n_tol.unwrap_or(1e-6);
+                exact::plate_converged(
+                    &p.params,
+                    p.basis,
+                    p.drive,
+                    p.resp,
+                    omegas_rad_s,
+                    tol,
+                    &tails,
+                )
+                .map(|(y, _)| y)
+            }
             Model::Plate(p) => exact::plate_mobilities_orders(
                 &p.params,
                 1..=p.n_max,
@@ -456,7 +498,41 @@ impl Model {
         omegas_rad_s: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<Complex64>> {
-        crate::sweep::cpu::map_blocks(omegas_rad_s, progress, |ws| self.exact_mobilities(ws))
+        Ok(self.exact_mobilities_reported(omegas_rad_s, progress)?.0)
+    }
+
+    /// [`Model::exact_mobilities_par`] with, for a plate whose transverse
+    /// series converges to a tolerance, the report of orders used and
+    /// estimated error (the worst over the blocks of bins).
+    pub fn exact_mobilities_reported(
+        &self,
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<(Vec<Complex64>, Option<exact::Convergence>)> {
+        match self {
+            Model::Plate(p) if p.n_tol.is_some() => {
+                let tol = p.n_tol.unwrap_or(1e-6);
+                let tails = exact::TailSums::new(&p.params, p.drive, p.resp);
+                let report = std::sync::Mutex::new(None::<exact::Convergence>);
+                let y = crate::sweep::cpu::map_blocks(omegas_rad_s, progress, |ws| {
+                    let (y, r) = exact::plate_converged(
+                        &p.params, p.basis, p.drive, p.resp, ws, tol, &tails,
+                    )?;
+                    if let Ok(mut g) = report.lock() {
+                        *g = Some(g.map_or(r, |old| old.merge(r)));
+                    }
+                    Ok(y)
+                })?;
+                let report = report.into_inner().ok().flatten();
+                Ok((y, report))
+            }
+            _ => Ok((
+                crate::sweep::cpu::map_blocks(omegas_rad_s, progress, |ws| {
+                    self.exact_mobilities(ws)
+                })?,
+                None,
+            )),
+        }
     }
 
     /// The static flexibility `lim_{ω→0} Y / (iω)`, exact in the
@@ -511,6 +587,17 @@ impl Problem {
         omegas_rad_s: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<Complex64>> {
+        Ok(self.evaluate_reported(backend, omegas_rad_s, progress)?.0)
+    }
+
+    /// [`Problem::evaluate`] with the report of a converged transverse
+    /// series (orders used, estimated error), where there is one.
+    pub fn evaluate_reported(
+        &self,
+        backend: &mut dyn Backend,
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<(Vec<Complex64>, Option<exact::Convergence>)> {
         // A rigid-body mode (Λ = 0, a ring without foundation) has an
         // infinite response at 0 Hz: say so rather than write NaN.
         if let Some(set) = &self.set {
@@ -524,12 +611,14 @@ impl Problem {
                 }
             }
         }
-        let y = match &self.set {
-            Some(set) => backend.evaluate(set, omegas_rad_s, progress)?,
-            None => self.model.exact_mobilities_par(omegas_rad_s, progress)?,
+        let (y, report) = match &self.set {
+            Some(set) => (backend.evaluate(set, omegas_rad_s, progress)?, None),
+            None => self
+                .model
+                .exact_mobilities_reported(omegas_rad_s, progress)?,
         };
         check_finite(self.model.name(), omegas_rad_s, &y)?;
-        Ok(y)
+        Ok((y, report))
     }
 }
 

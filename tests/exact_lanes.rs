@@ -229,8 +229,13 @@ proptest! {
 #[test]
 fn the_reference_sweep_runs_in_lanes() {
     let p = PlateParams::reference();
-    let drive = PlatePoint { x_m: 0.0, y_m: p.ly_m / 2.0 };
-    let ws: Vec<f64> = (1..=512).map(|k| omega(k as f64 * 3000.0 / 512.0)).collect();
+    let drive = PlatePoint {
+        x_m: 0.0,
+        y_m: p.ly_m / 2.0,
+    };
+    let ws: Vec<f64> = (1..=512)
+        .map(|k| omega(k as f64 * 3000.0 / 512.0))
+        .collect();
     let (v, s) = (
         exact::plate_mobilities_orders(&p, 1..=200, Basis::Full, drive, drive, &ws).unwrap(),
         ws.iter()
@@ -242,6 +247,87 @@ fn the_reference_sweep_runs_in_lanes() {
         .zip(&s)
         .map(|(a, b)| (a - b).norm() / b.norm())
         .fold(0.0, f64::max);
-    println!("reference sweep, 512 bins, N = 200: vector against scalar {worst:.2e} relative; isa {}", exact::isa().name());
+    println!(
+        "reference sweep, 512 bins, N = 200: vector against scalar {worst:.2e} relative; isa {}",
+        exact::isa().name()
+    );
     assert!(worst < 1e-13, "{worst:e}");
+}
+
+/// `--n-max inf`: the converged transverse series against transverse
+/// orders 1..10⁵ (the closed form in m, itself checked against brute force
+/// with 10⁵ orders in tests/exact.rs), 256 bins to 3 kHz: within 1e-6 of
+/// |Y| at the drive point (belt centre) and of the condition scale at a
+/// transfer point (y = l_y/4, x = l_x/8), with fewer orders than the plain
+/// N = 400 sum, which misses by more.
+#[test]
+fn converged_transverse_series_meets_its_tolerance() {
+    let p = PlateParams::reference();
+    let ws: Vec<f64> = (0..256)
+        .map(|k| omega(1.0 + k as f64 * 3000.0 / 256.0))
+        .collect();
+    let centre = PlatePoint {
+        x_m: 0.0,
+        y_m: p.ly_m / 2.0,
+    };
+    let off = PlatePoint {
+        x_m: p.lx_m / 8.0,
+        y_m: p.ly_m / 4.0,
+    };
+    for (name, drive, resp, cos) in [
+        ("drive point", centre, centre, false),
+        ("transfer point", centre, off, false),
+        ("drive point, cosine basis", off, off, true),
+    ] {
+        let basis = if cos { Basis::Cos } else { Basis::Full };
+        let tails = exact::TailSums::new(&p, drive, resp);
+        let t = std::time::Instant::now();
+        let (y, report) =
+            exact::plate_converged(&p, basis, drive, resp, &ws, 1e-6, &tails).unwrap();
+        let secs = t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        let y400 = exact::plate_mobilities_orders(&p, 1..=400, basis, drive, resp, &ws).unwrap();
+        let secs400 = t.elapsed().as_secs_f64();
+        let reference = tiresweep::sweep::cpu::map_blocks(&ws, &|_| {}, |b| {
+            exact::plate_mobilities_orders(&p, 1..=100_000, basis, drive, resp, b)
+        })
+        .unwrap();
+        let scale: Vec<f64> = if resp == drive {
+            reference.iter().map(|v| v.norm()).collect()
+        } else {
+            let mut s = vec![0.0; ws.len()];
+            for n in 1..=2000 {
+                let term =
+                    exact::plate_mobilities_orders(&p, n..=n, basis, drive, resp, &ws).unwrap();
+                s.iter_mut().zip(term).for_each(|(a, b)| *a += b.norm());
+            }
+            s
+        };
+        let err = |v: &[C]| {
+            v.iter()
+                .zip(&reference)
+                .zip(&scale)
+                .map(|((a, b), s)| (a - b).norm() / s)
+                .fold(0.0, f64::max)
+        };
+        let (e, e400) = (err(&y), err(&y400));
+        println!(
+            "{name}: {} orders, estimated {:.1e}, error {e:.1e} ({secs:.4} s); N = 400: error {e400:.1e} ({secs400:.4} s)",
+            report.orders, report.est_rel
+        );
+        assert!(report.met(), "{name}: {report:?}");
+        assert!(e <= 1e-6, "{name}: error {e:e}");
+        // The estimate is an upper bound here, by a margin.
+        assert!(
+            e <= report.est_rel.max(1e-12) * 10.0,
+            "{name}: error {e:e} above its estimate"
+        );
+        assert!(report.orders <= 128, "{name}: {} orders", report.orders);
+        if resp == drive {
+            assert!(
+                e400 > 10.0 * e,
+                "{name}: N = 400 should miss by more ({e400:e})"
+            );
+        }
+    }
 }

@@ -39,6 +39,7 @@ fn plate_model(params: PlateParams, basis: Basis, drive: PlatePoint, resp: Plate
         params,
         m_max: Order::Exact,
         n_max: 40,
+        n_tol: None,
         basis,
         drive,
         resp,

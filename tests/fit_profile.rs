@@ -40,6 +40,7 @@ fn plate_model(params: PlateParams) -> Model {
         params,
         m_max: Order::Exact,
         n_max: 40,
+        n_tol: None,
         basis: Basis::Full,
         drive: c,
         resp: c,

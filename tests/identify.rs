@@ -99,6 +99,7 @@ fn plate_at(drive_deg: f64) -> impl Fn(f64) -> Model {
             params: p,
             m_max: Order::Exact,
             n_max: 40,
+            n_tol: None,
             basis: Basis::Full,
             drive: PlatePoint {
                 x_m: drive_deg / 360.0 * p.lx_m,

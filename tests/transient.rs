@@ -28,6 +28,7 @@ fn plate_model(p: PlateParams, m_max: usize, n_max: usize) -> Model {
         params: p,
         m_max: Order::Finite(m_max),
         n_max,
+        n_tol: None,
         basis: Basis::Full,
         drive: centre(&p),
         resp: centre(&p),

@@ -147,17 +147,6 @@ pub(crate) fn order_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<Order> {
     ))
 }
 
-pub(crate) fn count_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
-    match order_arg(name, v)? {
-        Order::Finite(n) => Ok(n),
-        Order::Exact => Err(invalid(
-            name,
-            "inf",
-            "must be a whole number (no closed form in this order)",
-        )),
-    }
-}
-
 pub(crate) fn point_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
     v.extract::<(f64, f64)>()
         .map_err(|_| bad_value(name, v, "must be a pair (x_m, y_m)"))
@@ -219,6 +208,7 @@ pub(crate) fn spell(param: &str) -> String {
     match param {
         "plate_m_max" => "m_max".into(),
         "plate_n_max" | "ring_n_max" => "n_max".into(),
+        "plate_n_tol" => "n_tol".into(),
         "y" => "y_m".into(),
         other => other.into(),
     }

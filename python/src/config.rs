@@ -4,8 +4,7 @@
 //! of its subject.
 
 use crate::args::{
-    bad_value, count_arg, float_arg, kind_arg, named, order_arg, point_arg, toml_scalar,
-    toml_to_py, Kind,
+    bad_value, float_arg, kind_arg, named, order_arg, point_arg, toml_scalar, toml_to_py, Kind,
 };
 use crate::errors::{invalid, lib_err};
 use crate::sweep::ComplexPair;
@@ -44,7 +43,10 @@ impl PyConfig {
                 match (kind, key.as_str()) {
                     (Kind::Plate, "m_max") => c.truncation.plate_m_max = order_arg("m_max", &v)?,
                     (Kind::Plate, "n_max") => {
-                        c.truncation.plate_n_max = count_arg("n_max", &v)?;
+                        c.truncation.plate_n_max = order_arg("n_max", &v)?;
+                    }
+                    (Kind::Plate, "n_tol") => {
+                        c.truncation.plate_n_tol = float_arg("n_tol", &v)?;
                     }
                     (Kind::Plate, "basis") => c.truncation.basis = named::<Basis>("basis", &v)?,
                     (Kind::Plate, "drive") => {

@@ -140,6 +140,8 @@ pub(crate) fn surface_map<'py>(
     }
     let synth = line_synth(nx)?;
     let m = model_of(&c, Kind::Plate);
+    tiresweep::problem::refuse_converged_n(&c, "a surface map", &crate::args::spell)
+        .map_err(lib_err)?;
     refuse_gpu_for_exact(&m, engine)?;
     m.check_budget(tiresweep::budget::memory_limit_bytes())
         .map_err(lib_err)?;

@@ -255,7 +255,7 @@ pub(crate) fn _bench_native(
     }
     let mut c = Config::default();
     c.truncation.plate_m_max = Order::Finite(n_modes / n_max - 1);
-    c.truncation.plate_n_max = n_max;
+    c.truncation.plate_n_max = Order::Finite(n_max);
     let model = c.plate_model();
     let freqs: Vec<f64> = (0..n_bins)
         .map(|i| 2000.0 * i as f64 / (n_bins.max(2) - 1) as f64)

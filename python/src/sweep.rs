@@ -45,6 +45,7 @@ pub(crate) fn evaluate_problem(
     // transverse order, the ring: ~0.5 µs).
     let n = match (&problem.set, &problem.model) {
         (Some(s), _) => s.len(),
+        (None, Model::Plate(p)) if p.n_tol.is_some() => 512 * 128,
         (None, Model::Plate(p)) => 512 * p.n_max,
         (None, Model::Ring(_)) => 2048,
     };

@@ -585,20 +585,24 @@ class Plate(_Model):
         freq_hz: Any,
         *,
         m_max: Union[int, float, str, None] = None,
-        n_max: Optional[int] = None,
+        n_max: Union[int, float, str, None] = None,
         basis: Optional[str] = None,
         drive: Optional[Tuple[float, float]] = None,
         resp: Optional[Tuple[float, float]] = None,
         backend: str = "auto",
         precision: str = "f32",
+        n_tol: Optional[float] = None,
     ) -> np.ndarray:
         """Radial point or transfer mobility ``Y = v/F`` in m/(N s) at
         ``freq_hz`` (Hz, any shape); complex128 of ``freq_hz``'s shape.
 
         ``backend`` and ``precision`` as for :meth:`Ring.mobility`; with
-        ``m_max=inf`` the closed form runs on the CPU in f64.
+        ``m_max=inf`` the closed form runs on the CPU in f64. With
+        ``m_max=inf`` and ``n_max=inf`` the transverse orders are summed until
+        the estimated tail is below ``n_tol`` (default 1e-6) of each bin's
+        condition scale ``omega sum_n |term_n|``.
         """
-        opts = _opts(m_max=m_max, n_max=n_max, basis=basis, drive=drive, resp=resp)
+        opts = _opts(m_max=m_max, n_max=n_max, basis=basis, drive=drive, resp=resp, n_tol=n_tol)
         return self._mobility(freq_hz, opts, backend, precision)
 
     def modal_set(

@@ -183,12 +183,13 @@ class Plate:
         freq_hz: _ArrayLike,
         *,
         m_max: Optional[_Order] = None,
-        n_max: Optional[int] = None,
+        n_max: Optional[_Order] = None,
         basis: Optional[str] = None,
         drive: Optional[_Point] = None,
         resp: Optional[_Point] = None,
         backend: str = "auto",
         precision: str = "f32",
+        n_tol: Optional[float] = None,
     ) -> _ComplexArray: ...
     def modal_set(
         self,

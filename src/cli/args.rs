@@ -109,6 +109,7 @@ pub(super) fn refuse_unused(m: &ModelArgs, d: &DriveArgs, r: &RespArgs, uses: Us
     };
     flag(m.m_max.is_some(), uses.plate_truncation, "--m-max");
     flag(m.n_max.is_some(), uses.plate_truncation, "--n-max");
+    flag(m.n_tol.is_some(), uses.plate_truncation, "--n-tol");
     flag(m.basis.is_some(), uses.plate, "--basis");
     flag(d.drive_x.is_some(), uses.plate, "--drive-x");
     flag(d.drive_y.is_some(), uses.plate, "--drive-y");
@@ -140,9 +141,15 @@ pub(super) struct ModelArgs {
     /// 10000000), or `inf`: every order, summed in closed form (exact in m).
     #[arg(long, value_name = "M", value_parser = crate::problem::Order::parse)]
     pub(super) m_max: Option<crate::problem::Order>,
-    /// Plate: highest transverse order n (n = 1..N, N at most 10000000).
-    #[arg(long, value_name = "N")]
-    pub(super) n_max: Option<usize>,
+    /// Plate: highest transverse order n (n = 1..N, N at most 10000000),
+    /// or `inf` (with `--m-max inf`): orders summed until the estimated
+    /// tail is below `--n-tol` of each bin's condition scale.
+    #[arg(long, value_name = "N", value_parser = crate::problem::Order::parse)]
+    pub(super) n_max: Option<crate::problem::Order>,
+    /// Plate, `--n-max inf`: the tail tolerance, a fraction of each bin's
+    /// condition scale `ω Σ_n |term_n|` (default 1e-6).
+    #[arg(long, value_name = "TOL")]
+    pub(super) n_tol: Option<f64>,
     /// Ring: highest circumferential wavenumber (n = 0..N, N at most
     /// 10000000), or `inf`: every wavenumber, summed in closed form (exact
     /// in n).
@@ -334,6 +341,7 @@ impl ModelArgs {
         let t = &mut config.truncation;
         t.plate_m_max = self.m_max.unwrap_or(t.plate_m_max);
         t.plate_n_max = self.n_max.unwrap_or(t.plate_n_max);
+        t.plate_n_tol = self.n_tol.unwrap_or(t.plate_n_tol);
         t.ring_n_max = self.ring_n_max.unwrap_or(t.ring_n_max);
         t.basis = self.basis.map_or(t.basis, Into::into);
         t.pressure = self.pressure.map_or(t.pressure, Into::into);
@@ -368,6 +376,7 @@ pub(super) fn with_source(e: Error, source: &str) -> anyhow::Error {
             "truncation.plate_m_max" => Some("--m-max"),
             "truncation.plate_n_max" => Some("--n-max"),
             "truncation.ring_n_max" => Some("--ring-n-max"),
+            "truncation.plate_n_tol" => Some("--n-tol"),
             _ => None,
         },
         _ => None,
@@ -413,6 +422,7 @@ pub fn spell(param: &str) -> String {
     match param {
         "plate_m_max" => "--m-max".into(),
         "plate_n_max" => "--n-max".into(),
+        "plate_n_tol" => "--n-tol".into(),
         other => format!("--{}", other.replace('_', "-")),
     }
 }

@@ -296,7 +296,10 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
         spec.bounds = p.config.fit.bounds.clone();
         spec.noise = noise;
         spec.weights = weights;
-        spec.plate_n_max = a.common.n_max;
+        spec.plate_n_max = match a.common.n_max {
+            Some(crate::problem::Order::Finite(n)) => Some(n),
+            _ => None,
+        };
         spec.starts = a.starts;
         spec.max_iter = a.max_iter;
         spec.profile = match (a.profile, a.no_profile) {

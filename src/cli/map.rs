@@ -147,7 +147,11 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
             let p = &c.plate;
             let w_top = 2.0 * PI * f_top;
             let k_free = crate::model::plate::free_wavenumber(p, 1, w_top).unwrap_or(0.0);
-            let cut_ons = (1..=c.truncation.plate_n_max)
+            let n_max = c
+                .truncation
+                .plate_n_max
+                .finite_or(crate::model::exact::N_CAP);
+            let cut_ons = (1..=n_max)
                 .map(|n| (n, p.cut_on_hz(n)))
                 .take_while(|&(_, fc)| fc <= f_top)
                 .take(8)
@@ -162,14 +166,10 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
                 .collect();
             let basis = crate::problem::basis_words(c.truncation.basis);
             let truncation = match c.truncation.plate_m_max {
-                Order::Exact => format!(
-                    "exact in m (closed form), n = 1..{}, basis {basis}",
-                    c.truncation.plate_n_max
-                ),
+                Order::Exact => format!("exact in m (closed form), n = 1..{n_max}, basis {basis}"),
                 Order::Finite(m) => format!(
-                    "m = 0..{m}, n = 1..{}, {} (m, n) pairs, basis {basis}",
-                    c.truncation.plate_n_max,
-                    crate::problem::thousands((m as u128 + 1) * c.truncation.plate_n_max as u128)
+                    "m = 0..{m}, n = 1..{n_max}, {} (m, n) pairs, basis {basis}",
+                    crate::problem::thousands((m as u128 + 1) * n_max as u128)
                 ),
             };
             Ok(Some(LineJob {

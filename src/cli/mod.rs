@@ -164,6 +164,7 @@ mod tests {
             params: None,
             m_max: Some(crate::problem::Order::Finite(3)),
             n_max: None,
+            n_tol: None,
             ring_n_max: None,
             basis: None,
             pressure: Some(PressureArg::Follower),

@@ -66,12 +66,42 @@ pub fn evaluate(
     omegas: &[f64],
     quiet: bool,
 ) -> Result<(Vec<Complex64>, f64)> {
+    let (y, secs, _) = evaluate_reported(backend, problem, omegas, quiet)?;
+    Ok((y, secs))
+}
+
+/// [`evaluate`] with the report of a converged transverse series.
+pub fn evaluate_reported(
+    backend: &mut dyn Backend,
+    problem: &Problem,
+    omegas: &[f64],
+    quiet: bool,
+) -> Result<(
+    Vec<Complex64>,
+    f64,
+    Option<crate::model::exact::Convergence>,
+)> {
     let bar = progress_bar(omegas.len() as u64, problem.model.name(), quiet);
     let t0 = Instant::now();
-    let y = problem.evaluate(backend, omegas, &|n| bar.inc(n))?;
+    let (y, report) = problem.evaluate_reported(backend, omegas, &|n| bar.inc(n))?;
     let secs = t0.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    Ok((y, secs))
+    Ok((y, secs, report))
+}
+
+/// Metadata words of a converged transverse series.
+pub fn convergence_words(r: &crate::model::exact::Convergence) -> String {
+    format!(
+        "orders n = 1..{} (the most any bin took), estimated tail error {:.2e} of the condition scale (tolerance {:e}){}",
+        r.orders,
+        r.est_rel,
+        r.tol,
+        if r.met() {
+            ""
+        } else {
+            "; NOT MET within the order cap"
+        }
+    )
 }
 
 /// Where a problem was evaluated, for metadata.
@@ -218,8 +248,20 @@ pub(super) fn run(
     let mut backend = plan.backend.open(plan.quiet)?;
     let backend_desc = backend.describe();
     let mut results = Vec::new();
+    let mut reports = Vec::new();
     for p in &problems {
-        let (y, secs) = evaluate(backend.as_mut(), p, &omegas, plan.quiet)?;
+        let (y, secs, report) = evaluate_reported(backend.as_mut(), p, &omegas, plan.quiet)?;
+        reports.push(report);
+        if let Some(r) = &report {
+            if !r.met() {
+                eprintln!(
+                    "warning: {}: the transverse series did not meet its tolerance within {} orders: {}",
+                    p.model.name(),
+                    r.orders,
+                    convergence_words(r)
+                );
+            }
+        }
         if !plan.quiet {
             match &p.set {
                 Some(set) => {
@@ -244,13 +286,16 @@ pub(super) fn run(
         results.push(y);
     }
 
-    for (p, y) in problems.iter().zip(&results) {
+    for ((p, y), report) in problems.iter().zip(&results).zip(&reports) {
         let mut meta = vec![
             kv("tiresweep", format!("{} sweep", env!("CARGO_PKG_VERSION"))),
             kv("quantity", "radial mobility Y = v/F (velocity per unit force), time dependence e^{+i omega t}, hysteretic damping"),
             kv("units", csv::SWEEP_UNITS),
         ];
         meta.extend(p.model.describe());
+        if let Some(r) = report {
+            meta.push(kv("transverse_series", convergence_words(r)));
+        }
         meta.push(kv("grid", &grid_words));
         meta.push(kv("backend", evaluated_on(p, &backend_desc)));
         meta.push(kv("params_source", &plan.params_source));

@@ -58,7 +58,7 @@ pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
     let mut point = args.common.clone();
     let m = &mut point.model;
     m.m_max = m.m_max.or(Some(Order::Finite(2499)));
-    m.n_max = m.n_max.or(Some(40));
+    m.n_max = m.n_max.or(Some(Order::Finite(40)));
     m.ring_n_max = m.ring_n_max.or(Some(Order::Finite(1000)));
     point.grid.bins = point.grid.bins.or(Some(4096));
     let plan = point.plan(

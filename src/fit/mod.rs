@@ -514,7 +514,10 @@ pub fn fit(spec: &FitSpec, progress: &dyn Fn(&Event)) -> Result<FitResult> {
     let t0 = Instant::now();
     let mut obj = objective(spec)?;
     let name = spec.model.name();
-    let is_plate_frf = obj.frf.is_some() && matches!(spec.model, Model::Plate(_));
+    // A plate whose transverse series converges to a tolerance
+    // (plate_n_max = inf) needs no truncation chosen or checked here.
+    let is_plate_frf =
+        obj.frf.is_some() && matches!(spec.model, Model::Plate(p) if p.n_tol.is_none());
     let chosen_n = is_plate_frf && spec.plate_n_max.is_none();
     if let Some(n) = spec.plate_n_max {
         obj = obj.with_plate_n_max(n);

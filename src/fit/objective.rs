@@ -494,6 +494,10 @@ fn plate_split(model: &Model, omegas: &[f64]) -> Option<usize> {
     let Model::Plate(p) = model else {
         return None;
     };
+    if p.n_tol.is_some() {
+        // Converged: the orders are chosen per bin, not split.
+        return None;
+    }
     let top = omegas.iter().copied().fold(0.0, f64::max);
     (1..=p.n_max).find(|&n| p.params.cut_on_rad_s(n) > FAR_ORDER * top)
 }

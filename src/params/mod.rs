@@ -55,8 +55,13 @@ pub struct TruncationConfig {
     /// Plate: highest circumferential order m, or `"inf"` (every order,
     /// summed in closed form).
     pub plate_m_max: Order,
-    /// Plate: highest transverse order n.
-    pub plate_n_max: usize,
+    /// Plate: highest transverse order n, or `"inf"` (orders summed until
+    /// the estimated tail is below `plate_n_tol`; with `plate_m_max = "inf"`
+    /// only).
+    pub plate_n_max: Order,
+    /// Plate, `plate_n_max = "inf"`: the tolerance on the transverse tail, a
+    /// fraction of each bin's condition scale `ω Σ_n |term_n|`.
+    pub plate_n_tol: f64,
     /// Ring: highest circumferential wavenumber n, or `"inf"` (every
     /// wavenumber, summed in closed form).
     pub ring_n_max: Order,
@@ -99,7 +104,8 @@ impl Default for TruncationConfig {
     fn default() -> Self {
         Self {
             plate_m_max: Order::Finite(1000),
-            plate_n_max: 40,
+            plate_n_max: Order::Finite(40),
+            plate_n_tol: 1e-6,
             ring_n_max: Order::Finite(100),
             basis: Basis::Full,
             pressure: PressureForm::Prestress,
@@ -152,7 +158,7 @@ impl Config {
         self.plate.validate()?;
         self.fit.validate()?;
         self.grid()?;
-        if self.truncation.plate_n_max == 0 {
+        if self.truncation.plate_n_max == Order::Finite(0) {
             return Err(error::invalid(
                 "truncation.plate_n_max",
                 0,
@@ -160,9 +166,23 @@ impl Config {
             ));
         }
         let t = &self.truncation;
+        if !(t.plate_n_tol >= 1e-10 && t.plate_n_tol <= 0.1) {
+            return Err(error::invalid(
+                "truncation.plate_n_tol",
+                error::num(t.plate_n_tol),
+                "must lie between 1e-10 and 0.1 (the tail sums are exact to about 1e-11)",
+            ));
+        }
+        if t.plate_n_max == Order::Exact && t.plate_m_max != Order::Exact {
+            return Err(error::invalid(
+                "truncation.plate_n_max",
+                "inf",
+                "needs truncation.plate_m_max = \"inf\" as well: the transverse series is converged for the closed form in m (a modal set cannot hold every order)",
+            ));
+        }
         for (name, n) in [
             ("truncation.plate_m_max", t.plate_m_max.finite_or(0)),
-            ("truncation.plate_n_max", t.plate_n_max),
+            ("truncation.plate_n_max", t.plate_n_max.finite_or(0)),
             ("truncation.ring_n_max", t.ring_n_max.finite_or(0)),
         ] {
             if n > MAX_ORDER {
@@ -214,7 +234,10 @@ impl Config {
     pub fn plate_truncation_or(&self, exact_m_max: usize) -> Truncation {
         Truncation {
             m_max: self.truncation.plate_m_max.finite_or(exact_m_max),
-            n_max: self.truncation.plate_n_max,
+            n_max: self
+                .truncation
+                .plate_n_max
+                .finite_or(crate::model::exact::N_CAP),
         }
     }
 
@@ -224,7 +247,12 @@ impl Config {
         Model::Plate(PlateProblem {
             params: self.plate,
             m_max: self.truncation.plate_m_max,
-            n_max: self.truncation.plate_n_max,
+            n_max: self
+                .truncation
+                .plate_n_max
+                .finite_or(crate::model::exact::N_CAP),
+            n_tol: (self.truncation.plate_n_max == Order::Exact)
+                .then_some(self.truncation.plate_n_tol),
             basis: self.truncation.basis,
             drive,
             resp,
@@ -322,7 +350,8 @@ log = {}                   # logarithmic spacing (needs fmin_hz > 0)
 
 [truncation]
 plate_m_max = {}             # plate: circumferential orders m = 0..plate_m_max ("inf": every m, closed form)
-plate_n_max = {}               # plate: transverse orders n = 1..plate_n_max
+plate_n_max = {}               # plate: transverse orders n = 1..plate_n_max ("inf": until the tail estimate is below plate_n_tol; needs plate_m_max = "inf")
+plate_n_tol = {:e}           # plate, plate_n_max = "inf": tail tolerance, fraction of each bin's condition scale
 ring_n_max = {}               # ring: wavenumbers n = 0..ring_n_max ("inf": every n, closed form)
 basis = "{}"                # plate basis: "full" (cos + sin) or "cos" (the source's)
 pressure = "{}"        # ring pressure form: "prestress" (the source's) or "follower"
@@ -368,7 +397,8 @@ ring_drive_deg = 270.0        # ring force angle theta*, degrees
         s.bins,
         s.log,
         toml_order(t.plate_m_max),
-        t.plate_n_max,
+        toml_order(t.plate_n_max),
+        t.plate_n_tol,
         toml_order(t.ring_n_max),
         match t.basis {
             Basis::Full => "full",

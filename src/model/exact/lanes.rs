@@ -32,6 +32,53 @@ pub const TRIG_MAX: f64 = 1.6e6;
 const BIG: f64 = 1e140;
 const SMALL: f64 = 1e-140;
 
+/// `sin r = r + r z (S1 + z S2 + …)`, `z = r²`, on `[−π/4, π/4]`.
+const SIN: [f64; 6] = [
+    -1.66666666666666324348e-01,
+    8.33333333332248946124e-03,
+    -1.98412698298579493134e-04,
+    2.75573137070700676789e-06,
+    -2.50507602534068634195e-08,
+    1.58969099521155010221e-10,
+];
+
+/// `cos r = 1 − z/2 + z² (C1 + z C2 + …)`.
+const COS: [f64; 6] = [
+    4.16666666666666019037e-02,
+    -1.38888888888741095749e-03,
+    2.48015872894767294178e-05,
+    -2.75573143513906633035e-07,
+    2.08757232129817482790e-09,
+    -1.13596475577881948265e-11,
+];
+
+/// `(e^r − 1) / r = 1 + r/2! + r²/3! + … + r^12/13!`.
+const EXPM1: [f64; 13] = [
+    1.0,
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5040.0,
+    1.0 / 40320.0,
+    1.0 / 362880.0,
+    1.0 / 3628800.0,
+    1.0 / 39916800.0,
+    1.0 / 479001600.0,
+    1.0 / 6227020800.0,
+];
+
+/// `c[0] + x c[1] + x² c[2] + …` by Horner's rule (unrolled: `N` is fixed).
+#[inline(always)]
+fn horner<const N: usize>(x: f64, c: &[f64; N]) -> f64 {
+    let mut acc = c[N - 1];
+    for k in (0..N - 1).rev() {
+        acc = acc * x + c[k];
+    }
+    acc
+}
+
 #[inline(always)]
 fn select(c: bool, a: f64, b: f64) -> f64 {
     if c {
@@ -53,22 +100,8 @@ pub fn sincos(x: f64) -> (f64, f64) {
     let k = t - MAGIC;
     let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_2T;
     let z = r * r;
-    let s = r
-        + r * z
-            * (-1.66666666666666324348e-01
-                + z * (8.33333333332248946124e-03
-                    + z * (-1.98412698298579493134e-04
-                        + z * (2.75573137070700676789e-06
-                            + z * (-2.50507602534068634195e-08
-                                + z * 1.58969099521155010221e-10)))));
-    let c = 1.0 - 0.5 * z
-        + z * z
-            * (4.16666666666666019037e-02
-                + z * (-1.38888888888741095749e-03
-                    + z * (2.48015872894767294178e-05
-                        + z * (-2.75573143513906633035e-07
-                            + z * (2.08757232129817482790e-09
-                                + z * -1.13596475577881948265e-11)))));
+    let s = r + r * z * horner(z, &SIN);
+    let c = 1.0 - 0.5 * z + z * z * horner(z, &COS);
     // x = r + k π/2: quadrant k mod 4 swaps and negates.
     let swap = quad & 1 != 0;
     let (sv, cv) = (select(swap, c, s), select(swap, s, c));
@@ -89,20 +122,7 @@ pub fn exp_expm1(x: f64) -> (f64, f64) {
     let k = t - MAGIC;
     let r = (x - k * LN2_HI) - k * LN2_LO;
     // e^r − 1 = r + r²/2! + … + r^13/13!.
-    let p = r
-        * (1.0
-            + r * (1.0 / 2.0
-                + r * (1.0 / 6.0
-                    + r * (1.0 / 24.0
-                        + r * (1.0 / 120.0
-                            + r * (1.0 / 720.0
-                                + r * (1.0 / 5040.0
-                                    + r * (1.0 / 40320.0
-                                        + r * (1.0 / 362880.0
-                                            + r * (1.0 / 3628800.0
-                                                + r * (1.0 / 39916800.0
-                                                    + r * (1.0 / 479001600.0
-                                                        + r * (1.0 / 6227020800.0)))))))))))));
+    let p = r * horner(r, &EXPM1);
     // 2^k from its exponent bits: the low bits of t are k (two's complement).
     let two_k = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
     let e = two_k * (1.0 + p);
@@ -246,19 +266,39 @@ mod tests {
                 x = x * 1.01 - 0.1;
                 continue;
             }
-            assert!((e - re).abs() <= 4e-16 * re.max(1e-300), "exp({x}) {e:e} vs {re:e}");
-            assert!((m - rm).abs() <= 4e-16 * rm.abs(), "expm1({x}) {m:e} vs {rm:e}");
-            x = if x > -1e-3 { x * 1.7 - 1e-12 } else { x * 1.01 - 0.1 };
+            assert!(
+                (e - re).abs() <= 4e-16 * re.max(1e-300),
+                "exp({x}) {e:e} vs {re:e}"
+            );
+            assert!(
+                (m - rm).abs() <= 4e-16 * rm.abs(),
+                "expm1({x}) {m:e} vs {rm:e}"
+            );
+            x = if x > -1e-3 {
+                x * 1.7 - 1e-12
+            } else {
+                x * 1.01 - 0.1
+            };
         }
     }
 
     #[test]
     fn csqrt_matches_num_complex() {
-        for (a, b) in [(4.0, 0.0), (-4.0, 0.0), (-4.0, -0.0), (3.0, -4.0), (-3.0, 4.0), (1e-3, 1e9)] {
+        for (a, b) in [
+            (4.0, 0.0),
+            (-4.0, 0.0),
+            (-4.0, -0.0),
+            (3.0, -4.0),
+            (-3.0, 4.0),
+            (1e-3, 1e9),
+        ] {
             let (re, im, ok) = csqrt(a, b);
             let z = num_complex::Complex64::new(a, b).sqrt();
             assert!(ok);
-            assert!((re - z.re).abs() + (im - z.im).abs() <= 1e-15 * z.norm(), "√({a} + {b}i)");
+            assert!(
+                (re - z.re).abs() + (im - z.im).abs() <= 1e-15 * z.norm(),
+                "√({a} + {b}i)"
+            );
         }
     }
 }

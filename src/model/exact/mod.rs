@@ -48,6 +48,9 @@
 
 mod blocks;
 pub mod lanes;
+mod tail;
+
+pub use tail::{plate_converged, Convergence, TailSums, N_CAP};
 
 pub use blocks::Isa;
 
@@ -712,8 +715,8 @@ pub fn ring_line(
     let roots = cubic_roots(den[3], den[2], den[1], den[0]);
     let f = I * (omega_rad_s * super::ring::residue_scale(p) * p.rho_h_kg_m2);
     let seps: Vec<f64> = thetas.iter().map(|&t| t - drive_rad).collect();
-    let s = line_sums(&num, &den, &roots, &seps, 2.0 * PI)
-        .map_err(|e| ring_failure(e, omega_rad_s))?;
+    let s =
+        line_sums(&num, &den, &roots, &seps, 2.0 * PI).map_err(|e| ring_failure(e, omega_rad_s))?;
     Ok(s.into_iter().map(|v| v * f).collect())
 }
 
@@ -745,22 +748,28 @@ pub fn isa() -> Isa {
     Isa::detect()
 }
 
-/// The plate's `Σ_{n ∈ orders} sin(k_n y) sin(k_n y0) S_n` per bin, vector
-/// path: `(2 / l_x l_y)` times it is [`plate_flexibility`] at every bin.
+/// The transverse factor `sin(k_n y) sin(k_n y0)` of order n.
+fn trans_factor(p: &PlateParams, n: usize, drive: PlatePoint, resp: PlatePoint) -> f64 {
+    let nf = n as f64;
+    super::sin_pi(nf * (resp.y_m / p.ly_m)) * super::sin_pi(nf * (drive.y_m / p.ly_m))
+}
+
+/// The plate's `Σ_{n ∈ orders} w_n S_n` per bin, vector path, with the sum
+/// of `|w_n S_n|` beside it; `w_n = sin(k_n y) sin(k_n y0)` gives
+/// `(l_x l_y / 2)` times [`plate_flexibility`]. Orders with `w_n = 0` cost
+/// nothing.
 fn plate_order_sums(
     p: &PlateParams,
-    orders: std::ops::RangeInclusive<usize>,
+    orders: &mut dyn Iterator<Item = (usize, f64)>,
     basis: Basis,
     drive: PlatePoint,
     resp: PlatePoint,
     omegas_rad_s: &[f64],
-) -> Result<Vec<C>> {
+) -> Result<(Vec<C>, Vec<f64>)> {
     let isa = isa();
     let seps = plate_separations(basis, drive, resp.x_m);
     let mut terms = Vec::new();
-    for n in orders {
-        let nf = n as f64;
-        let t = super::sin_pi(nf * (resp.y_m / p.ly_m)) * super::sin_pi(nf * (drive.y_m / p.ly_m));
+    for (n, t) in orders {
         if t == 0.0 {
             continue;
         }
@@ -774,6 +783,7 @@ fn plate_order_sums(
     }
     let linear = p.bx_nm == 0.0;
     let mut out = Vec::with_capacity(omegas_rad_s.len());
+    let mut abs = Vec::with_capacity(omegas_rad_s.len());
     let mut lanes = blocks::Out::default();
     for ws in omegas_rad_s.chunks(blocks::W) {
         let mut mu = [0.0; blocks::W];
@@ -781,14 +791,16 @@ fn plate_order_sums(
             *m = p.rho_h_kg_m2 * w * w;
         }
         let mut acc = [ZERO; blocks::W];
-        for &(xi, weight) in &seps {
-            let xi = reduce(xi, p.lx_m);
-            for &(n, t, quad) in &terms {
+        let mut size = [0.0; blocks::W];
+        for &(n, t, quad) in &terms {
+            let mut term = [ZERO; blocks::W];
+            for &(xi, weight) in &seps {
+                let xi = reduce(xi, p.lx_m);
                 let tw = t * weight;
                 if !linear {
                     blocks::plate_sums(isa, &quad, &mu, xi, p.lx_m, &mut lanes);
                 }
-                for (i, (a, &w)) in acc.iter_mut().zip(ws).enumerate() {
+                for (i, (a, &w)) in term.iter_mut().zip(ws).enumerate() {
                     let s = if !linear && lanes.ok[i] {
                         blocks::lane(&lanes, i)
                     } else {
@@ -797,10 +809,15 @@ fn plate_order_sums(
                     *a += s * tw;
                 }
             }
+            for ((a, z), v) in acc.iter_mut().zip(size.iter_mut()).zip(term) {
+                *a += v;
+                *z += v.norm();
+            }
         }
         out.extend_from_slice(&acc[..ws.len()]);
+        abs.extend_from_slice(&size[..ws.len()]);
     }
-    Ok(out)
+    Ok((out, abs))
 }
 
 /// The part of the plate's mobility from the transverse orders `orders` at
@@ -815,7 +832,8 @@ pub fn plate_mobilities_orders(
     omegas_rad_s: &[f64],
 ) -> Result<Vec<C>> {
     let scale = super::plate::residue_scale(p) * p.rho_h_kg_m2;
-    let sums = plate_order_sums(p, orders, basis, drive, resp, omegas_rad_s)?;
+    let mut weights = orders.map(|n| (n, trans_factor(p, n, drive, resp)));
+    let (sums, _) = plate_order_sums(p, &mut weights, basis, drive, resp, omegas_rad_s)?;
     Ok(sums
         .iter()
         .zip(omegas_rad_s)
