@@ -11,7 +11,7 @@ is ``(g(u1) - g(u2)) / (Bx (u1 - u2))`` (docs/model.md, section 6). Both give
 the same numbers (checked here to 1e-12 of the largest value).
 
 The runs alternate (A B, B A, ...) so that a drift of the machine's speed
-cancels; the script prints the median times and their ratio for the
+cancels, each timing repeated to last at least 50 ms; the script prints the median times and their ratio for the
 binding on every core, on one thread (a second process with
 RAYON_NUM_THREADS=1), and for the whole command (``tiresweep sweep``,
 writing its CSV and picture) against the numpy computation alone. Run on
@@ -72,21 +72,28 @@ def numpy_plate(p, n_max, freq_hz, x0, y0, x, y):
     return 1j * w * total * 2 / (lx * ly)
 
 
-def timed(f):
+def timed(f, inner=1):
     t = time.perf_counter()
-    f()
-    return time.perf_counter() - t
+    for _ in range(inner):
+        f()
+    return (time.perf_counter() - t) / inner
+
+
+def inner_for(f):
+    """Repetitions per timing so that each lasts at least 50 ms."""
+    return max(1, int(0.05 / max(timed(f), 1e-6)))
 
 
 def alternate(a, b, reps):
+    ia, ib = inner_for(a), inner_for(b)
     ta, tb = [], []
     for r in range(reps):
         if r % 2 == 0:
-            ta.append(timed(a))
-            tb.append(timed(b))
+            ta.append(timed(a, ia))
+            tb.append(timed(b, ib))
         else:
-            tb.append(timed(b))
-            ta.append(timed(a))
+            tb.append(timed(b, ib))
+            ta.append(timed(a, ia))
     return statistics.median(ta), statistics.median(tb)
 
 
@@ -96,9 +103,11 @@ def one_thread(bins, n, reps):
         "import time, statistics, numpy as np, tiresweep\n"
         f"f = np.linspace(1.0, 3000.0, {bins}); p = tiresweep.Plate(); ly = p.params['ly_m']\n"
         f"run = lambda: p.mobility(f, m_max='inf', n_max={n}, drive=(0.0, ly / 2), resp=(0.0, ly / 2), backend='cpu')\n"
-        "run(); ts = []\n"
+        "run(); t = time.perf_counter(); run(); k = max(1, int(0.05 / (time.perf_counter() - t))); ts = []\n"
         f"for _ in range({reps}):\n"
-        "    t = time.perf_counter(); run(); ts.append(time.perf_counter() - t)\n"
+        "    t = time.perf_counter()\n"
+        "    for _ in range(k): run()\n"
+        "    ts.append((time.perf_counter() - t) / k)\n"
         "print(statistics.median(ts))\n"
     )
     env = dict(os.environ, RAYON_NUM_THREADS="1")

@@ -348,7 +348,10 @@ fn bench_truncation(c: &mut Criterion) {
 /// brute-force modal sum: the reference plate's 4096-bin point mobility,
 /// exact in m with N = 200, against (M, N) = (4000, 200); the ring exact at
 /// 4096 bins. Accuracy of both plate results against an N = 10⁵ closed form
-/// on every 16th bin (the reference itself takes seconds).
+/// on every 16th bin (the reference itself takes seconds). The closed forms
+/// run on their vector path with the instruction set detected here (run
+/// again with `TIRESWEEP_PORTABLE=1` for the portable one); the scalar form
+/// and the converged transverse series (`--n-max inf`) beside them.
 fn bench_exact(c: &mut Criterion) {
     use num_complex::Complex64;
     use tiresweep::model::exact;
@@ -362,6 +365,12 @@ fn bench_exact(c: &mut Criterion) {
         .unwrap()
         .omegas_rad_s();
     let exact_plate = |n: usize, w: &[f64]| {
+        cpu::map_blocks(w, &|_| {}, |w| {
+            exact::plate_mobilities_orders(&p, 1..=n, Basis::Full, pt, pt, w)
+        })
+        .unwrap()
+    };
+    let scalar_plate = |n: usize, w: &[f64]| {
         cpu::map_bins(w, &|_| {}, |w| {
             exact::plate_mobility(&p, n, Basis::Full, pt, pt, w)
         })
@@ -380,6 +389,42 @@ fn bench_exact(c: &mut Criterion) {
             }
             let el = t0.elapsed();
             t_exact = el.as_secs_f64() / iters as f64;
+            el
+        })
+    });
+    let mut t_scalar = f64::NAN;
+    g.bench_function("plate_exact_in_m_scalar_N200_4096bins", |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                std::hint::black_box(scalar_plate(200, &omegas));
+            }
+            let el = t0.elapsed();
+            t_scalar = el.as_secs_f64() / iters as f64;
+            el
+        })
+    });
+    let mut t_conv = f64::NAN;
+    let conv = std::sync::Mutex::new(None);
+    g.bench_function("plate_exact_in_m_and_n_tol1e-6_4096bins", |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                let tails = exact::TailSums::new(&p, pt, pt);
+                let out = cpu::map_blocks(&omegas, &|_| {}, |w| {
+                    exact::plate_converged(&p, Basis::Full, pt, pt, w, 1e-6, &tails).map(
+                        |(y, r)| {
+                            if let Ok(mut c) = conv.lock() {
+                                *c = Some(r);
+                            }
+                            y
+                        },
+                    )
+                });
+                std::hint::black_box(out.unwrap());
+            }
+            let el = t0.elapsed();
+            t_conv = el.as_secs_f64() / iters as f64;
             el
         })
     });
@@ -416,8 +461,8 @@ fn bench_exact(c: &mut Criterion) {
             let t0 = std::time::Instant::now();
             for _ in 0..iters {
                 std::hint::black_box(
-                    cpu::map_bins(&omegas, &|_| {}, |w| {
-                        exact::ring_mobility(&r, PressureForm::Prestress, rp, w)
+                    cpu::map_blocks(&omegas, &|_| {}, |w| {
+                        exact::ring_mobilities(&r, PressureForm::Prestress, rp, w)
                     })
                     .unwrap(),
                 );
@@ -461,6 +506,20 @@ fn bench_exact(c: &mut Criterion) {
         t_brute / t_exact,
         e_exact_1e4,
         t_ring * 1e3
+    );
+    // The centre line's even orders vanish: 100 of the 200 are evaluated.
+    let pairs = 100.0 * omegas.len() as f64;
+    println!(
+        "closed form, {} ({} threads): vector path {:.2} ms ({:.3e} order-bin pairs/s, {:.1} ns per pair and thread), scalar form {:.2} ms ({:.1}x slower); converged in n (tol 1e-6): {:.2} ms, {:?}",
+        exact::isa().name(),
+        rayon::current_num_threads(),
+        t_exact * 1e3,
+        pairs / t_exact,
+        t_exact / pairs * 1e9 * rayon::current_num_threads() as f64,
+        t_scalar * 1e3,
+        t_scalar / t_exact,
+        t_conv * 1e3,
+        conv.lock().ok().and_then(|c| *c)
     );
 }
 

@@ -185,7 +185,8 @@ def test_bad_frequencies(freq, exc, match):
         ({"m_max": 2.5}, r"`m_max` = 2.5"),
         ({"m_max": "lots"}, r"`m_max`.*neither a whole number"),
         ({"n_max": 0}, r"`truncation.plate_n_max` = 0: must be at least 1"),
-        ({"n_max": math.inf}, r"`n_max` = inf"),
+        ({"n_max": math.inf}, r"`truncation.plate_n_max` = inf: needs truncation.plate_m_max = \"inf\""),
+        ({"m_max": "inf", "n_max": "inf", "n_tol": 1e-12}, r"`truncation.plate_n_tol` = 1e-12: must lie between"),
         ({"basis": "sin"}, r"`basis` = \"sin\".*unknown variant"),
         ({"drive": (0.0, 1.0)}, r"points.plate_drive"),
         ({"drive": 0.5}, r"`drive`.*pair"),
@@ -277,3 +278,19 @@ def test_models_pickle_copy_and_compare_by_their_parameters():
     assert repr(tiresweep.Ring()) == "Ring(built-in reference tire)"
     with pytest.raises(ValueError, match="parameter text"):
         tiresweep.Ring().__setstate__({"toml": "[ring]\nnope = 1\n", "source": "x"})
+
+
+def test_converged_transverse_series_matches_many_orders():
+    """``n_max=inf``: the transverse series summed to its tolerance equals a
+    sum of 20000 orders (whose own tail is below 1e-8 of |Y| here) within
+    1e-6 of |Y| at the belt centre, and a looser tolerance is looser."""
+    plate = tiresweep.Plate()
+    ly = plate.params["ly_m"]
+    centre = (0.0, ly / 2)
+    f = np.linspace(10.0, 3000.0, 64)
+    many = plate.mobility(f, m_max="inf", n_max=20000, drive=centre, resp=centre, backend="cpu")
+    conv = plate.mobility(f, m_max="inf", n_max="inf", drive=centre, resp=centre, backend="cpu")
+    loose = plate.mobility(f, m_max="inf", n_max="inf", n_tol=1e-2, drive=centre, resp=centre, backend="cpu")
+    err = np.max(np.abs(conv - many) / np.abs(many))
+    assert err < 1e-6, err
+    assert np.max(np.abs(loose - many) / np.abs(many)) < 1e-2

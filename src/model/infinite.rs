@@ -28,11 +28,27 @@ use std::f64::consts::PI;
 /// Number of trapezoidal points over `[0, 2π)`.
 pub const N_ANGLES: usize = 4096;
 
-fn angles() -> impl Iterator<Item = (f64, f64)> {
-    (0..N_ANGLES).map(|i| {
-        let phi = 2.0 * PI * i as f64 / N_ANGLES as f64;
-        (phi.cos().powi(2), phi.sin().powi(2))
-    })
+/// The trapezoidal rule's points `(cos²φ, sin²φ, weight)`: the integrands
+/// depend on φ through `cos²φ` and `sin²φ` only, which repeat with period π
+/// and mirror about π/2, so the `N_ANGLES` points over `[0, 2π)` reduce to
+/// the first quarter, `φ = 0..=π/2`, with weights 2 at its ends and 4
+/// inside (tabulated once).
+fn angles() -> impl Iterator<Item = (f64, f64, f64)> {
+    use std::sync::OnceLock;
+    static TABLE: OnceLock<Vec<(f64, f64, f64)>> = OnceLock::new();
+    let quarter = N_ANGLES / 4;
+    TABLE
+        .get_or_init(|| {
+            (0..=quarter)
+                .map(|i| {
+                    let phi = 2.0 * PI * i as f64 / N_ANGLES as f64;
+                    let w = if i == 0 || i == quarter { 2.0 } else { 4.0 };
+                    (phi.cos().powi(2), phi.sin().powi(2), w)
+                })
+                .collect()
+        })
+        .iter()
+        .copied()
 }
 
 const DPHI: f64 = 2.0 * PI / N_ANGLES as f64;
@@ -41,9 +57,9 @@ const DPHI: f64 = 2.0 * PI / N_ANGLES as f64;
 /// `(1 / 16π sqrt(ρh)) ∫ dφ / sqrt(F(φ))`, m/(N s).
 pub fn bending_quadrature(p: &PlateParams) -> f64 {
     let sum: f64 = angles()
-        .map(|(c2, s2)| {
+        .map(|(c2, s2, w)| {
             let f = p.bx_nm * c2 * c2 + 2.0 * p.bxy_nm * c2 * s2 + p.by_nm * s2 * s2;
-            1.0 / f.sqrt()
+            w / f.sqrt()
         })
         .sum();
     sum * DPHI / (16.0 * PI * p.rho_h_kg_m2.sqrt())
@@ -82,12 +98,12 @@ pub fn mobility_undamped(p: &PlateParams, omega_rad_s: f64) -> Option<Complex64>
         return None;
     }
     let (mut re, mut im) = (0.0, 0.0);
-    for (c2, s2) in angles() {
+    for (c2, s2, w) in angles() {
         let f = p.bx_nm * c2 * c2 + 2.0 * p.bxy_nm * c2 * s2 + p.by_nm * s2 * s2;
         let t = p.tx_n_m * c2 + p.ty_n_m * s2;
         let q = (t * t + 4.0 * f * c).sqrt();
-        re += 1.0 / q;
-        im += ((q + t) / (q - t)).ln() / q;
+        re += w / q;
+        im += w * ((q + t) / (q - t)).ln() / q;
     }
     Some(Complex64::new(
         omega_rad_s / (8.0 * PI) * re * DPHI,
@@ -106,13 +122,13 @@ pub fn mobility_damped(p: &PlateParams, omega_rad_s: f64) -> Complex64 {
     let c =
         Complex64::new(p.rho_h_kg_m2 * omega_rad_s * omega_rad_s, 0.0) - damped(p.s_n_m3, p.eta_s);
     let mut sum = Complex64::new(0.0, 0.0);
-    for (c2, s2) in angles() {
+    for (c2, s2, w) in angles() {
         let f = bx * (c2 * c2) + bxy * (2.0 * c2 * s2) + by * (s2 * s2);
         let t = tx * c2 + ty * s2;
         let q = (t * t + 4.0 * f * c).sqrt();
         let u_plus = (-t + q) / (2.0 * f);
         let u_minus = (-t - q) / (2.0 * f);
-        sum += ((-u_minus).ln() - (-u_plus).ln()) / q;
+        sum += ((-u_minus).ln() - (-u_plus).ln()) * w / q;
     }
     Complex64::new(0.0, omega_rad_s / (8.0 * PI * PI)) * sum * DPHI
 }

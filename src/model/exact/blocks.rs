@@ -104,15 +104,17 @@ macro_rules! kernel {
         mod $name {
             #[allow(unused_imports)]
             use super::*;
+            // `F`: fused multiply-adds in the polynomials (the AVX2 and
+            // AVX-512 builds; the baseline has no FMA instruction).
             #[inline(always)]
-            fn body($($arg: $ty),*) $body
-            pub fn portable($($arg: $ty),*) { body($($arg),*) }
+            fn body<const F: bool>($($arg: $ty),*) $body
+            pub fn portable($($arg: $ty),*) { body::<false>($($arg),*) }
             #[cfg(target_arch = "x86_64")]
             #[target_feature(enable = "avx2,fma")]
-            pub unsafe fn avx2($($arg: $ty),*) { body($($arg),*) }
+            pub unsafe fn avx2($($arg: $ty),*) { body::<true>($($arg),*) }
             #[cfg(target_arch = "x86_64")]
             #[target_feature(enable = "avx512f,avx512dq,avx2,fma")]
-            pub unsafe fn avx512($($arg: $ty),*) { body($($arg),*) }
+            pub unsafe fn avx512($($arg: $ty),*) { body::<true>($($arg),*) }
         }
     };
 }
@@ -154,7 +156,7 @@ impl Default for Out {
 /// `0 ≤ ξ < l`). The roots by the cancellation-free quadratic formula,
 /// `S = (F(u2) − F(u1)) / s` since `bx (u1 − u2) = −s`.
 #[inline(always)]
-fn plate_lane<const DRIVE: bool>(c: &Quadratic, mu: f64, xi: f64, l: f64) -> (f64, f64, bool) {
+fn plate_lane<const DRIVE: bool, const F: bool>(c: &Quadratic, mu: f64, xi: f64, l: f64) -> (f64, f64, bool) {
     let (b0r, b0i) = (c.c0[0] - mu, c.c0[1]);
     let [b1r, b1i] = c.b1;
     let [bxr, bxi] = c.bx;
@@ -168,8 +170,8 @@ fn plate_lane<const DRIVE: bool>(c: &Quadratic, mu: f64, xi: f64, l: f64) -> (f6
     let (qr, qi) = (-(b1r + sr) * 0.5, -(b1i + si) * 0.5);
     let (u1r, u1i) = cdiv(qr, qi, bxr, bxi);
     let (u2r, u2i) = cdiv(b0r, b0i, qr, qi);
-    let (g1r, g1i, ok1) = green::<DRIVE>(u1r, u1i, xi, l);
-    let (g2r, g2i, ok2) = green::<DRIVE>(u2r, u2i, xi, l);
+    let (g1r, g1i, ok1) = green::<DRIVE, F>(u1r, u1i, xi, l);
+    let (g2r, g2i, ok2) = green::<DRIVE, F>(u2r, u2i, xi, l);
     let (dr, di) = cdiv(g2r - g1r, g2i - g1i, sr, si);
     let (vr, vi) = (dr * (0.5 * l), di * (0.5 * l));
     // A confluent pair (|u1 − u2| ≤ 1e-5 |u1 + u2| / 2) takes the
@@ -184,14 +186,14 @@ fn plate_lane<const DRIVE: bool>(c: &Quadratic, mu: f64, xi: f64, l: f64) -> (f6
 kernel!(plate_kernel, fn(c: &Quadratic, mu: &[f64; W], xi: f64, l: f64, drive: bool, out: &mut Out) {
     if drive {
         for i in 0..W {
-            let (r, m, ok) = plate_lane::<true>(c, mu[i], xi, l);
+            let (r, m, ok) = plate_lane::<true, F>(c, mu[i], xi, l);
             out.re[i] = r;
             out.im[i] = m;
             out.ok[i] = ok;
         }
     } else {
         for i in 0..W {
-            let (r, m, ok) = plate_lane::<false>(c, mu[i], xi, l);
+            let (r, m, ok) = plate_lane::<false, F>(c, mu[i], xi, l);
             out.re[i] = r;
             out.im[i] = m;
             out.ok[i] = ok;
@@ -238,12 +240,12 @@ impl Default for Rational {
 }
 
 #[inline(always)]
-fn rational_lane<const R: usize>(a: &Rational, i: usize, l: f64) -> (f64, f64, bool) {
+fn rational_lane<const R: usize, const F: bool>(a: &Rational, i: usize, l: f64) -> (f64, f64, bool) {
     let mut f = [(0.0, 0.0); 3];
     let mut ok = true;
     for (j, fj) in f.iter_mut().enumerate().take(R) {
         let (ur, ui) = (a.roots[j][0][i], a.roots[j][1][i]);
-        let (gr, gi, okj) = green::<false>(ur, ui, a.xi[i], l);
+        let (gr, gi, okj) = green::<false, F>(ur, ui, a.xi[i], l);
         let (nr, ni) = cmul(a.n1[0][i], a.n1[1][i], ur, ui);
         let (nr, ni) = (nr + a.n0[0][i], ni + a.n0[1][i]);
         let (vr, vi) = cmul(nr, ni, gr, gi);
@@ -284,19 +286,19 @@ fn rational_lane<const R: usize>(a: &Rational, i: usize, l: f64) -> (f64, f64, b
 kernel!(rational_kernel, fn(a: &Rational, l: f64, out: &mut Out) {
     match a.count {
         1 => for i in 0..W {
-            let (r, m, ok) = rational_lane::<1>(a, i, l);
+            let (r, m, ok) = rational_lane::<1, F>(a, i, l);
             out.re[i] = r;
             out.im[i] = m;
             out.ok[i] = ok;
         },
         2 => for i in 0..W {
-            let (r, m, ok) = rational_lane::<2>(a, i, l);
+            let (r, m, ok) = rational_lane::<2, F>(a, i, l);
             out.re[i] = r;
             out.im[i] = m;
             out.ok[i] = ok;
         },
         _ => for i in 0..W {
-            let (r, m, ok) = rational_lane::<3>(a, i, l);
+            let (r, m, ok) = rational_lane::<3, F>(a, i, l);
             out.re[i] = r;
             out.im[i] = m;
             out.ok[i] = ok;

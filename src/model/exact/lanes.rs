@@ -69,12 +69,14 @@ const EXPM1: [f64; 13] = [
     1.0 / 6227020800.0,
 ];
 
-/// `c[0] + x c[1] + x² c[2] + …` by Horner's rule (unrolled: `N` is fixed).
+/// `c[0] + x c[1] + x² c[2] + …` by Horner's rule (unrolled: `N` is fixed),
+/// with fused multiply-adds where `F` (the AVX2 and AVX-512 kernels; the
+/// portable one has no FMA instruction).
 #[inline(always)]
-fn horner<const N: usize>(x: f64, c: &[f64; N]) -> f64 {
+fn horner<const F: bool, const N: usize>(x: f64, c: &[f64; N]) -> f64 {
     let mut acc = c[N - 1];
     for k in (0..N - 1).rev() {
-        acc = acc * x + c[k];
+        acc = if F { acc.mul_add(x, c[k]) } else { acc * x + c[k] };
     }
     acc
 }
@@ -90,7 +92,7 @@ fn select(c: bool, a: f64, b: f64) -> f64 {
 
 /// `(sin x, cos x)` for `|x| <` [`TRIG_MAX`].
 #[inline(always)]
-pub fn sincos(x: f64) -> (f64, f64) {
+pub fn sincos<const F: bool>(x: f64) -> (f64, f64) {
     const TWO_OVER_PI: f64 = 6.36619772367581382433e-01;
     const PIO2_1: f64 = 1.57079632673412561417e+00;
     const PIO2_2: f64 = 6.07710050630396597660e-11;
@@ -100,8 +102,8 @@ pub fn sincos(x: f64) -> (f64, f64) {
     let k = t - MAGIC;
     let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_2T;
     let z = r * r;
-    let s = r + r * z * horner(z, &SIN);
-    let c = 1.0 - 0.5 * z + z * z * horner(z, &COS);
+    let s = r + r * z * horner::<F, 6>(z, &SIN);
+    let c = 1.0 - 0.5 * z + z * z * horner::<F, 6>(z, &COS);
     // x = r + k π/2: quadrant k mod 4 swaps and negates.
     let swap = quad & 1 != 0;
     let (sv, cv) = (select(swap, c, s), select(swap, s, c));
@@ -112,7 +114,7 @@ pub fn sincos(x: f64) -> (f64, f64) {
 
 /// `(e^x, e^x − 1)` for `x ≤ 0`; below −700 they are `(0, −1)`.
 #[inline(always)]
-pub fn exp_expm1(x: f64) -> (f64, f64) {
+pub fn exp_expm1<const F: bool>(x: f64) -> (f64, f64) {
     const INV_LN2: f64 = 1.44269504088896338700e+00;
     const LN2_HI: f64 = 6.93147180369123816490e-01;
     const LN2_LO: f64 = 1.90821492927058770002e-10;
@@ -122,7 +124,7 @@ pub fn exp_expm1(x: f64) -> (f64, f64) {
     let k = t - MAGIC;
     let r = (x - k * LN2_HI) - k * LN2_LO;
     // e^r − 1 = r + r²/2! + … + r^13/13!.
-    let p = r * horner(r, &EXPM1);
+    let p = r * horner::<F, 13>(r, &EXPM1);
     // 2^k from its exponent bits: the low bits of t are k (two's complement).
     let two_k = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
     let e = two_k * (1.0 + p);
@@ -138,10 +140,11 @@ pub fn csqrt(a: f64, b: f64) -> (f64, f64, bool) {
     let ok = m > SMALL && m < BIG;
     let r = (a * a + b * b).sqrt();
     let t = (0.5 * (r + a.abs())).sqrt();
-    let other = b.abs() / (2.0 * t);
+    let half_inv = 0.5 / t;
+    let other = b.abs() * half_inv;
     let neg = a < 0.0;
     let re = select(neg, other, t);
-    let im = select(neg, t.copysign(b), b / (2.0 * t));
+    let im = select(neg, t.copysign(b), b * half_inv);
     (re, im, ok)
 }
 
@@ -193,14 +196,14 @@ pub fn cmul(a: f64, b: f64, c: f64, d: f64) -> (f64, f64) {
 /// decides whether it is an undamped resonance), a trigonometric argument
 /// beyond [`TRIG_MAX`], or a result not finite.
 #[inline(always)]
-pub fn green<const DRIVE: bool>(u_re: f64, u_im: f64, xi: f64, l: f64) -> (f64, f64, bool) {
+pub fn green<const DRIVE: bool, const F: bool>(u_re: f64, u_im: f64, xi: f64, l: f64) -> (f64, f64, bool) {
     let (kr, ki, ok_u) = csqrt(u_re, u_im);
     // Im κ ≥ 0: the decaying root.
     let flip = ki < 0.0 || (ki == 0.0 && kr < 0.0);
     let kr = select(flip, -kr, kr);
     let ki = select(flip, -ki, ki);
-    let (sh, ch) = sincos(kr * (0.5 * l));
-    let (e, em1) = exp_expm1(-ki * l);
+    let (sh, ch) = sincos::<F>(kr * (0.5 * l));
+    let (e, em1) = exp_expm1::<F>(-ki * l);
     // e^{iκL} = e (cos y + i sin y), y = Re κ L, from the half angle.
     let (cy, sy) = (1.0 - 2.0 * sh * sh, 2.0 * sh * ch);
     let d_re = -(em1 * cy) + 2.0 * sh * sh;
@@ -210,10 +213,10 @@ pub fn green<const DRIVE: bool>(u_re: f64, u_im: f64, xi: f64, l: f64) -> (f64, 
         (1.0 + e * cy, e * sy, true)
     } else {
         let (a1, a2) = (kr * xi, kr * (l - xi));
-        let (s1, c1) = sincos(a1);
-        let (s2, c2) = sincos(a2);
-        let (p1, _) = exp_expm1(-ki * xi);
-        let (p2, _) = exp_expm1(-ki * (l - xi));
+        let (s1, c1) = sincos::<F>(a1);
+        let (s2, c2) = sincos::<F>(a2);
+        let (p1, _) = exp_expm1::<F>(-ki * xi);
+        let (p2, _) = exp_expm1::<F>(-ki * (l - xi));
         (
             p1 * c1 + p2 * c2,
             p1 * s1 + p2 * s2,
@@ -246,7 +249,9 @@ mod tests {
         let mut x = -TRIG_MAX;
         while x < TRIG_MAX {
             for y in [x, x * 1e-3, x * 1e-6, x * 1e-9] {
-                let (s, c) = sincos(y);
+                let (s, c) = sincos::<false>(y);
+                let (sf, cf) = sincos::<true>(y);
+                worst = worst.max((sf - y.sin()).abs()).max((cf - y.cos()).abs());
                 worst = worst.max((s - y.sin()).abs()).max((c - y.cos()).abs());
             }
             x += 997.13;
@@ -258,7 +263,7 @@ mod tests {
     fn exp_and_expm1_match_libm() {
         let mut x = 0.0f64;
         while x > -720.0 {
-            let (e, m) = exp_expm1(x);
+            let (e, m) = exp_expm1::<false>(x);
             let (re, rm) = (x.exp(), x.exp_m1());
             if x < -700.0 {
                 // Flushed: e^x < 1e-304.
