@@ -156,7 +156,12 @@ impl Default for Out {
 /// `0 ≤ ξ < l`). The roots by the cancellation-free quadratic formula,
 /// `S = (F(u2) − F(u1)) / s` since `bx (u1 − u2) = −s`.
 #[inline(always)]
-fn plate_lane<const DRIVE: bool, const F: bool>(c: &Quadratic, mu: f64, xi: f64, l: f64) -> (f64, f64, bool) {
+fn plate_lane<const DRIVE: bool, const F: bool>(
+    c: &Quadratic,
+    mu: f64,
+    xi: f64,
+    l: f64,
+) -> (f64, f64, bool) {
     let (b0r, b0i) = (c.c0[0] - mu, c.c0[1]);
     let [b1r, b1i] = c.b1;
     let [bxr, bxi] = c.bx;
@@ -240,7 +245,11 @@ impl Default for Rational {
 }
 
 #[inline(always)]
-fn rational_lane<const R: usize, const F: bool>(a: &Rational, i: usize, l: f64) -> (f64, f64, bool) {
+fn rational_lane<const R: usize, const F: bool>(
+    a: &Rational,
+    i: usize,
+    l: f64,
+) -> (f64, f64, bool) {
     let mut f = [(0.0, 0.0); 3];
     let mut ok = true;
     for (j, fj) in f.iter_mut().enumerate().take(R) {

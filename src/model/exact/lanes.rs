@@ -76,7 +76,11 @@ const EXPM1: [f64; 13] = [
 fn horner<const F: bool, const N: usize>(x: f64, c: &[f64; N]) -> f64 {
     let mut acc = c[N - 1];
     for k in (0..N - 1).rev() {
-        acc = if F { acc.mul_add(x, c[k]) } else { acc * x + c[k] };
+        acc = if F {
+            acc.mul_add(x, c[k])
+        } else {
+            acc * x + c[k]
+        };
     }
     acc
 }
@@ -196,7 +200,12 @@ pub fn cmul(a: f64, b: f64, c: f64, d: f64) -> (f64, f64) {
 /// decides whether it is an undamped resonance), a trigonometric argument
 /// beyond [`TRIG_MAX`], or a result not finite.
 #[inline(always)]
-pub fn green<const DRIVE: bool, const F: bool>(u_re: f64, u_im: f64, xi: f64, l: f64) -> (f64, f64, bool) {
+pub fn green<const DRIVE: bool, const F: bool>(
+    u_re: f64,
+    u_im: f64,
+    xi: f64,
+    l: f64,
+) -> (f64, f64, bool) {
     let (kr, ki, ok_u) = csqrt(u_re, u_im);
     // Im κ ≥ 0: the decaying root.
     let flip = ki < 0.0 || (ki == 0.0 && kr < 0.0);
