@@ -331,3 +331,99 @@ fn converged_transverse_series_meets_its_tolerance() {
         }
     }
 }
+
+fn run_cli(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args(args)
+        .output()
+        .expect("run tiresweep")
+}
+
+/// `sweep --m-max inf --n-max inf`: the CSV equals transverse orders
+/// 1..20000 (whose own tail is below 1e-8 of |Y| at the belt centre) within
+/// 1e-6 of |Y|, and its metadata says how many orders and what error;
+/// combinations that cannot converge are refused by name, with no output.
+#[test]
+fn sweep_with_n_max_inf_converges_and_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = run_cli(&[
+        "sweep",
+        "--model",
+        "plate",
+        "--m-max",
+        "inf",
+        "--n-max",
+        "inf",
+        "--bins",
+        "97",
+        "--fmin",
+        "10",
+        "--fmax",
+        "3000",
+        "--backend",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("plate.csv")).unwrap();
+    let meta = csv
+        .lines()
+        .find(|l| l.starts_with("# transverse_series:"))
+        .expect("transverse_series metadata");
+    assert!(
+        meta.contains("orders n = 1..") && meta.contains("tolerance 1e-6"),
+        "{meta}"
+    );
+    let p = PlateParams::reference();
+    let centre = PlatePoint {
+        x_m: 0.0,
+        y_m: p.ly_m / 2.0,
+    };
+    let rows = tiresweep::io::csv::parse_sweep(&csv).unwrap();
+    let ws: Vec<f64> = rows.iter().map(|r| omega(r.0)).collect();
+    let many =
+        exact::plate_mobilities_orders(&p, 1..=20_000, Basis::Full, centre, centre, &ws).unwrap();
+    let worst = rows
+        .iter()
+        .zip(&many)
+        .map(|((_, y), m)| (y - m).norm() / m.norm())
+        .fold(0.0, f64::max);
+    println!("{meta}; against 20000 orders: {worst:.1e} of |Y|");
+    assert!(worst < 1e-6, "{worst:e}");
+
+    for (args, says) in [
+        (
+            vec![
+                "sweep", "--model", "plate", "--m-max", "100", "--n-max", "inf",
+            ],
+            "needs truncation.plate_m_max",
+        ),
+        (
+            vec![
+                "map", "line", "--model", "plate", "--m-max", "inf", "--n-max", "inf",
+            ],
+            "`--n-max` = inf: a map",
+        ),
+        (
+            vec!["map", "surface", "--m-max", "inf", "--n-max", "inf"],
+            "`--n-max` = inf: a surface map",
+        ),
+        (
+            vec![
+                "sweep", "--model", "plate", "--m-max", "inf", "--n-max", "inf", "--n-tol", "0",
+            ],
+            "plate_n_tol",
+        ),
+    ] {
+        let bad = dir.path().join("bad");
+        let mut a = args.clone();
+        a.extend(["--quiet", "--out", bad.to_str().unwrap()]);
+        let o = run_cli(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(says), "{args:?}: {err}");
+        assert!(!bad.exists(), "{args:?} left output");
+    }
+}

@@ -553,6 +553,7 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
         super::Uses::models(super::ModelChoice::Plate),
     )?;
     let c = &plan.config;
+    crate::problem::refuse_converged_n(c, "a surface map", &super::spell)?;
     if a.freqs.is_empty() {
         bail!(error::invalid(
             "freqs",

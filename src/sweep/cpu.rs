@@ -104,10 +104,26 @@ pub fn map_bins<F>(
 where
     F: Fn(f64) -> crate::error::Result<Complex64> + Sync,
 {
+    map_chunks(omegas_rad_s, BIN_BLOCK, progress, |ws| {
+        ws.iter().map(|&w| f(w)).collect()
+    })
+}
+
+/// `f` over chunks of `block` bins in parallel, results in order, the first
+/// error returned.
+fn map_chunks<F>(
+    omegas_rad_s: &[f64],
+    block: usize,
+    progress: &(dyn Fn(u64) + Sync),
+    f: F,
+) -> crate::error::Result<Vec<Complex64>>
+where
+    F: Fn(&[f64]) -> crate::error::Result<Vec<Complex64>> + Sync,
+{
     let blocks: Vec<crate::error::Result<Vec<Complex64>>> = omegas_rad_s
-        .par_chunks(BIN_BLOCK)
+        .par_chunks(block)
         .map(|ws| {
-            let out = ws.iter().map(|&w| f(w)).collect();
+            let out = f(ws);
             progress(ws.len() as u64);
             out
         })
@@ -137,20 +153,7 @@ where
         .div_ceil(8 * rayon::current_num_threads())
         .div_ceil(lanes)
         * lanes;
-    let block = share.clamp(lanes, 32 * lanes);
-    let blocks: Vec<crate::error::Result<Vec<Complex64>>> = omegas_rad_s
-        .par_chunks(block)
-        .map(|ws| {
-            let out = f(ws);
-            progress(ws.len() as u64);
-            out
-        })
-        .collect();
-    let mut out = Vec::with_capacity(omegas_rad_s.len());
-    for b in blocks {
-        out.extend(b?);
-    }
-    Ok(out)
+    map_chunks(omegas_rad_s, share.clamp(lanes, 32 * lanes), progress, f)
 }
 
 #[cfg(target_arch = "x86_64")]

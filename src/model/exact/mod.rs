@@ -487,19 +487,14 @@ fn plate_flexibility(
     resp: PlatePoint,
     omega_rad_s: f64,
 ) -> Result<C> {
-    let xis: &[f64] = match basis {
-        Basis::Full => &[resp.x_m - drive.x_m],
-        Basis::Cos => &[resp.x_m - drive.x_m, resp.x_m + drive.x_m],
-    };
-    let weight = 1.0 / xis.len() as f64;
+    let seps = plate_separations(basis, drive, resp.x_m);
     let mut sum = ZERO;
     for n in orders {
-        let nf = n as f64;
-        let t = super::sin_pi(nf * (resp.y_m / p.ly_m)) * super::sin_pi(nf * (drive.y_m / p.ly_m));
+        let t = trans_factor(p, n, drive, resp);
         if t == 0.0 {
             continue;
         }
-        for &xi in xis {
+        for &(xi, weight) in &seps {
             let s = plate_order_sum(p, n, omega_rad_s, xi)
                 .map_err(|e| plate_failure(e, n, omega_rad_s))?;
             sum += s * (t * weight);

@@ -123,11 +123,12 @@ impl Convergence {
     }
 }
 
-/// The plate's `(l_x l_y / 2) Σ_n w_n S_n` over every transverse order at
-/// every bin, exact in m: orders doubled from 32 until the estimated tail
-/// error is at most `tol` of each bin's condition scale, or [`N_CAP`]
+/// The plate's mobility at every bin, exact in m and converged in n, m/(N s),
+/// with the report of orders used and estimated error: `Σ_n w_n S_n` with
+/// orders doubled from 32 until the estimated tail error is at most `tol`
+/// of each bin's condition scale (see the module's notes), or [`N_CAP`]
 /// orders; the tail estimate added.
-pub(super) fn plate_converged_sums(
+pub fn plate_converged(
     p: &PlateParams,
     basis: Basis,
     drive: PlatePoint,
@@ -185,8 +186,9 @@ pub(super) fn plate_converged_sums(
             tails_now.push(tail3);
         }
         if worst <= tol || n >= N_CAP {
-            for (a, t) in y.iter_mut().zip(tails_now) {
-                *a += t;
+            let scale = super::super::plate::residue_scale(p) * p.rho_h_kg_m2;
+            for ((a, t), &w) in y.iter_mut().zip(tails_now).zip(omegas_rad_s) {
+                *a = C::new(0.0, w) * ((*a + t) * scale);
             }
             let report = Convergence {
                 orders: n,
@@ -213,26 +215,4 @@ pub(super) fn plate_converged_sums(
         }
         n *= 2;
     }
-}
-
-/// The plate's mobility at every bin, exact in m and converged in n to
-/// `tol` of each bin's condition scale (see the module's notes), m/(N s),
-/// with the report of orders used and estimated error.
-pub fn plate_converged(
-    p: &PlateParams,
-    basis: Basis,
-    drive: PlatePoint,
-    resp: PlatePoint,
-    omegas_rad_s: &[f64],
-    tol: f64,
-    tails: &TailSums,
-) -> Result<(Vec<C>, Convergence)> {
-    let scale = super::super::plate::residue_scale(p) * p.rho_h_kg_m2;
-    let (sums, report) = plate_converged_sums(p, basis, drive, resp, omegas_rad_s, tol, tails)?;
-    let y = sums
-        .iter()
-        .zip(omegas_rad_s)
-        .map(|(s, &w)| C::new(0.0, w) * (s * scale))
-        .collect();
-    Ok((y, report))
 }
