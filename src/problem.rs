@@ -366,6 +366,15 @@ impl Model {
     /// Refuses a modal set larger than `budget_bytes` (nothing to check for
     /// an exact sum).
     pub fn check_budget(&self, budget_bytes: u128) -> Result<()> {
+        if let Model::Plate(p) = self {
+            if p.n_tol.is_some() && p.m_max != Order::Exact {
+                return Err(error::invalid(
+                    "truncation.plate_n_max",
+                    "inf",
+                    "needs truncation.plate_m_max = \"inf\" as well: the transverse series is converged for the closed form in m (a modal set cannot hold every order)",
+                ));
+            }
+        }
         let Some(terms) = self.n_terms() else {
             return Ok(());
         };

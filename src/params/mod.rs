@@ -173,13 +173,6 @@ impl Config {
                 "must lie between 1e-10 and 0.1 (the tail sums are exact to about 1e-11)",
             ));
         }
-        if t.plate_n_max == Order::Exact && t.plate_m_max != Order::Exact {
-            return Err(error::invalid(
-                "truncation.plate_n_max",
-                "inf",
-                "needs truncation.plate_m_max = \"inf\" as well: the transverse series is converged for the closed form in m (a modal set cannot hold every order)",
-            ));
-        }
         for (name, n) in [
             ("truncation.plate_m_max", t.plate_m_max.finite_or(0)),
             ("truncation.plate_n_max", t.plate_n_max.finite_or(0)),
