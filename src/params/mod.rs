@@ -166,11 +166,11 @@ impl Config {
             ));
         }
         let t = &self.truncation;
-        if !(t.plate_n_tol >= 1e-10 && t.plate_n_tol <= 0.1) {
+        if !(t.plate_n_tol >= 1e-9 && t.plate_n_tol <= 0.1) {
             return Err(error::invalid(
                 "truncation.plate_n_tol",
                 error::num(t.plate_n_tol),
-                "must lie between 1e-10 and 0.1 (the tail sums are exact to about 1e-11)",
+                "must lie between 1e-9 and 0.1 (below 1e-9 the tail estimate's own rounding decides)",
             ));
         }
         for (name, n) in [
