@@ -516,7 +516,7 @@ fn static_flexibility_is_the_limit_of_the_mobility() {
     assert!(rel(rs, st) < 1e-9, "{rs} vs {st}");
 }
 
-fn run_cli(args: &[&str]) -> std::process::Output {
+pub(crate) fn run_cli(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
         .args(args)
         .output()

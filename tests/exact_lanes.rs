@@ -6,6 +6,7 @@
 //! tests/exact.rs).
 
 use crate::common::omega;
+use crate::exact::run_cli;
 use num_complex::Complex64;
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -330,13 +331,6 @@ fn converged_transverse_series_meets_its_tolerance() {
             );
         }
     }
-}
-
-fn run_cli(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
-        .args(args)
-        .output()
-        .expect("run tiresweep")
 }
 
 /// `sweep --m-max inf --n-max inf`: the CSV equals transverse orders
