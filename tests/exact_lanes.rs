@@ -120,14 +120,26 @@ proptest! {
             .iter()
             .map(|&w| exact::plate_mobility(&p, n_max, basis, drive, resp, w).map_err(|e| e.to_string()))
             .collect();
+        // The condition scale ω Σ_n |term_n|, each image of the cosine basis
+        // (the mean of the full basis' series at x − x0 and x + x0) a term
+        // of its own: on a light resonance the two can cancel.
+        let images: Vec<(PlatePoint, f64)> = match basis {
+            Basis::Full => vec![(drive, 1.0)],
+            Basis::Cos => vec![(drive, 0.5), (PlatePoint { x_m: -drive.x_m, ..drive }, 0.5)],
+        };
         let scale: Vec<f64> = ws
             .iter()
             .map(|&w| {
                 (1..=n_max)
                     .map(|n| {
-                        exact::plate_mobility_orders(&p, n..=n, basis, drive, resp, w)
-                            .map(|v| v.norm())
-                            .unwrap_or(0.0)
+                        images
+                            .iter()
+                            .map(|&(d, h)| {
+                                exact::plate_mobility_orders(&p, n..=n, Basis::Full, d, resp, w)
+                                    .map(|v| h * v.norm())
+                                    .unwrap_or(0.0)
+                            })
+                            .sum::<f64>()
                     })
                     .sum::<f64>()
                     .max(f64::MIN_POSITIVE)
