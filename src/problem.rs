@@ -179,8 +179,8 @@ pub fn refuse_gpu_for_exact(model: &str, gpu_requested: bool, spell: Spell) -> R
 }
 
 /// `plate_n_max = inf` (the transverse series converged to a tolerance) is
-/// for point FRFs; `what` (a map, a truncation study) takes a finite count,
-/// and says so by name. `spell` names the options as the user wrote them.
+/// for point FRFs; `what` (a line or surface map) takes a finite count, and
+/// says so by name. `spell` names the options as the user wrote them.
 pub fn refuse_converged_n(c: &crate::params::Config, what: &str, spell: Spell) -> Result<()> {
     if c.truncation.plate_n_max != Order::Exact {
         return Ok(());
@@ -482,37 +482,8 @@ impl Model {
     }
 
     /// The mobility at every bin of `omegas_rad_s`, exact in the
-    /// circumferential order, m/(N s): the vector paths, sequential (callers
-    /// hand blocks of bins to threads; [`Model::exact_mobilities_par`]).
-    pub fn exact_mobilities(&self, omegas_rad_s: &[f64]) -> Result<Vec<Complex64>> {
-        match self {
-            Model::Plate(p) if p.n_tol.is_some() => {
-                let tails = exact::TailSums::new(&p.params, p.drive, p.resp);
-                let tol = p.n_tol.unwrap_or(1e-6);
-                exact::plate_converged(
-                    &p.params,
-                    p.basis,
-                    p.drive,
-                    p.resp,
-                    omegas_rad_s,
-                    tol,
-                    &tails,
-                )
-                .map(|(y, _)| y)
-            }
-            Model::Plate(p) => exact::plate_mobilities_orders(
-                &p.params,
-                1..=p.n_max,
-                p.basis,
-                p.drive,
-                p.resp,
-                omegas_rad_s,
-            ),
-            Model::Ring(r) => exact::ring_mobilities(&r.params, r.form, r.points, omegas_rad_s),
-        }
-    }
-
-    /// [`Model::exact_mobilities`] over blocks of bins in parallel.
+    /// circumferential order, m/(N s): the vector paths over blocks of bins
+    /// in parallel.
     pub fn exact_mobilities_par(
         &self,
         omegas_rad_s: &[f64],
@@ -529,27 +500,41 @@ impl Model {
         omegas_rad_s: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<(Vec<Complex64>, Option<exact::Convergence>)> {
+        let blocks = |f: &(dyn Fn(&[f64]) -> Result<Vec<Complex64>> + Sync)| {
+            crate::sweep::cpu::map_blocks(omegas_rad_s, progress, f)
+        };
         match self {
-            Model::Plate(p) if p.n_tol.is_some() => {
-                let tol = p.n_tol.unwrap_or(1e-6);
-                let tails = exact::TailSums::new(&p.params, p.drive, p.resp);
-                let report = std::sync::Mutex::new(None::<exact::Convergence>);
-                let y = crate::sweep::cpu::map_blocks(omegas_rad_s, progress, |ws| {
-                    let (y, r) = exact::plate_converged(
-                        &p.params, p.basis, p.drive, p.resp, ws, tol, &tails,
-                    )?;
-                    if let Ok(mut g) = report.lock() {
-                        *g = Some(g.map_or(r, |old| old.merge(r)));
-                    }
-                    Ok(y)
-                })?;
-                let report = report.into_inner().ok().flatten();
-                Ok((y, report))
-            }
-            _ => Ok((
-                crate::sweep::cpu::map_blocks(omegas_rad_s, progress, |ws| {
-                    self.exact_mobilities(ws)
-                })?,
+            Model::Plate(p) => match p.n_tol {
+                Some(tol) => {
+                    let tails = exact::TailSums::new(&p.params, p.drive, p.resp);
+                    let report = std::sync::Mutex::new(None::<exact::Convergence>);
+                    let y = blocks(&|ws| {
+                        let (y, r) = exact::plate_converged(
+                            &p.params, p.basis, p.drive, p.resp, ws, tol, &tails,
+                        )?;
+                        if let Ok(mut g) = report.lock() {
+                            *g = Some(g.map_or(r, |old| old.merge(r)));
+                        }
+                        Ok(y)
+                    })?;
+                    Ok((y, report.into_inner().ok().flatten()))
+                }
+                None => Ok((
+                    blocks(&|ws| {
+                        exact::plate_mobilities_orders(
+                            &p.params,
+                            1..=p.n_max,
+                            p.basis,
+                            p.drive,
+                            p.resp,
+                            ws,
+                        )
+                    })?,
+                    None,
+                )),
+            },
+            Model::Ring(r) => Ok((
+                blocks(&|ws| exact::ring_mobilities(&r.params, r.form, r.points, ws))?,
                 None,
             )),
         }

@@ -236,11 +236,12 @@ proptest! {
     }
 }
 
-/// Every lane the vector path keeps agrees with the scalar form; count how
-/// many fall back, on the reference tire's sweep, so that a regression to
-/// the scalar path shows.
+/// The reference tire's sweep (512 bins to 3 kHz, N = 200, belt centre):
+/// the vector path against the scalar form, relative to |Y| itself (that
+/// its lanes are not quietly handed to the scalar form is a unit test of
+/// `model::exact::blocks`).
 #[test]
-fn the_reference_sweep_runs_in_lanes() {
+fn the_reference_sweep_agrees_with_the_scalar_form() {
     let p = PlateParams::reference();
     let drive = PlatePoint {
         x_m: 0.0,

@@ -514,16 +514,9 @@ pub fn plate_frf(
     omegas: &[f64],
     n_split: usize,
 ) -> Result<Vec<C>> {
-    use crate::model::exact::{plate_mobilities_orders, plate_mobility_orders};
-    let orders = |range: std::ops::RangeInclusive<usize>, ws: &[f64]| -> Result<Vec<C>> {
-        if range.is_empty() {
-            return Ok(vec![C::new(0.0, 0.0); ws.len()]);
-        }
-        crate::sweep::cpu::map_blocks(ws, &|_| {}, |b| {
-            plate_mobilities_orders(&p.params, range.clone(), p.basis, p.drive, p.resp, b)
-        })
-    };
-    let near = orders(1..=n_split.saturating_sub(1), omegas)?;
+    use crate::model::exact::plate_mobility_orders;
+    let model = Model::Plate(*p);
+    let near = plate_orders(&model, omegas, 1..=n_split.saturating_sub(1))?;
     let far = |w: f64| -> Result<C> {
         plate_mobility_orders(&p.params, n_split..=p.n_max, p.basis, p.drive, p.resp, w)
     };
@@ -531,7 +524,7 @@ pub fn plate_frf(
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), &w| (a.min(w), b.max(w)));
     if n_split > p.n_max || omegas.len() <= FAR_NODES || !(hi > lo && lo > 0.0) {
-        let far = orders(n_split..=p.n_max, omegas)?;
+        let far = plate_orders(&model, omegas, n_split..=p.n_max)?;
         return Ok(near.iter().zip(far).map(|(a, b)| a + b).collect());
     }
     let (a, b) = (lo * lo, hi * hi);
@@ -831,7 +824,8 @@ fn dy_dq(model: &Model, free: &Free, d: C) -> C {
     }
 }
 
-/// The plate's mobility per bin from transverse orders `orders`, exact in m.
+/// The plate's mobility per bin from transverse orders `orders`, exact in m
+/// (zero for an empty range).
 fn plate_orders(
     model: &Model,
     omegas: &[f64],

@@ -324,3 +324,63 @@ pub fn rational_lanes(isa: Isa, a: &Rational, l: f64, out: &mut Out) {
 pub fn lane(out: &Out, i: usize) -> C {
     C::new(out.re[i], out.im[i])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::plate::PlateParams;
+    use crate::model::ring::{PressureForm, RingParams};
+
+    /// On the reference tire (damped, no root near a lattice point) every
+    /// lane stays in the vector form: the plate's orders 1..200 over 512
+    /// bins to 3 kHz at the drive line and off it, and the ring's sum.
+    #[test]
+    fn the_reference_tire_keeps_every_lane() {
+        let isa = Isa::detect();
+        let p = PlateParams::reference();
+        let ws: Vec<f64> = (1..=512)
+            .map(|k| 2.0 * std::f64::consts::PI * (k as f64 * 3000.0 / 512.0))
+            .collect();
+        let mut out = Out::default();
+        let mut flagged = 0;
+        for n in 1..=200 {
+            let (bx, b1, c0) = super::super::plate_coefs(&p, n);
+            let quad = Quadratic {
+                bx: [bx.re, bx.im],
+                b1: [b1.re, b1.im],
+                c0: [c0.re, c0.im],
+            };
+            for chunk in ws.chunks(W) {
+                let mut mu = [0.0; W];
+                for (m, &w) in mu.iter_mut().zip(chunk) {
+                    *m = p.rho_h_kg_m2 * w * w;
+                }
+                for xi in [0.0, p.lx_m / 8.0] {
+                    plate_sums(isa, &quad, &mu, xi, p.lx_m, &mut out);
+                    flagged += out.ok.iter().filter(|&&ok| !ok).count();
+                }
+            }
+        }
+        assert_eq!(flagged, 0, "plate lanes handed to the scalar form");
+        let r = RingParams::reference();
+        let mut a = Rational {
+            count: 3,
+            ..Default::default()
+        };
+        for chunk in ws.chunks(W) {
+            for (i, &w) in chunk.iter().enumerate() {
+                let (num, den) = super::super::ring_rational(&r, PressureForm::Prestress, w);
+                let roots = super::super::cubic_roots(den[3], den[2], den[1], den[0]);
+                for (j, u) in roots.iter().enumerate() {
+                    (a.roots[j][0][i], a.roots[j][1][i]) = (u.re, u.im);
+                }
+                (a.n0[0][i], a.n0[1][i]) = (num[0].re, num[0].im);
+                (a.n1[0][i], a.n1[1][i]) = (num[1].re, num[1].im);
+                (a.lead[0][i], a.lead[1][i]) = (den[3].re, den[3].im);
+            }
+            rational_lanes(isa, &a, 2.0 * std::f64::consts::PI, &mut out);
+            flagged += out.ok.iter().filter(|&&ok| !ok).count();
+        }
+        assert_eq!(flagged, 0, "ring lanes handed to the scalar form");
+    }
+}

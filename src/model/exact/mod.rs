@@ -117,10 +117,7 @@ struct Parts {
 }
 
 fn parts(u: C, xi: f64, l: f64) -> Option<Parts> {
-    let mut xi = xi.rem_euclid(l);
-    if xi >= l {
-        xi = 0.0;
-    }
+    let xi = reduce(xi, l);
     let mut kappa = lanes::sqrt(u);
     if kappa.im < 0.0 || (kappa.im == 0.0 && kappa.re < 0.0) {
         kappa = -kappa;
@@ -719,7 +716,7 @@ pub fn ring_line(
 // The vector paths: the same sums over many bins or points at once
 // (`blocks`), each flagged lane recomputed by the scalar form above.
 
-/// `ξ` reduced to `[0, l)`, as the scalar form reduces it.
+/// `ξ` reduced to `[0, l)` (a remainder that rounds up to `l` is 0).
 fn reduce(xi: f64, l: f64) -> f64 {
     let r = xi.rem_euclid(l);
     if r >= l {
@@ -762,7 +759,10 @@ fn plate_order_sums(
     omegas_rad_s: &[f64],
 ) -> Result<(Vec<C>, Vec<f64>)> {
     let isa = isa();
-    let seps = plate_separations(basis, drive, resp.x_m);
+    let seps: Vec<(f64, f64)> = plate_separations(basis, drive, resp.x_m)
+        .into_iter()
+        .map(|(xi, weight)| (reduce(xi, p.lx_m), weight))
+        .collect();
     let mut terms = Vec::new();
     for (n, t) in orders {
         if t == 0.0 {
@@ -790,7 +790,6 @@ fn plate_order_sums(
         for &(n, t, quad) in &terms {
             let mut term = [ZERO; blocks::W];
             for &(xi, weight) in &seps {
-                let xi = reduce(xi, p.lx_m);
                 let tw = t * weight;
                 if !linear {
                     blocks::plate_sums(isa, &quad, &mu, xi, p.lx_m, &mut lanes);
