@@ -21,6 +21,8 @@ pub(crate) enum Fail {
     Lib(Error),
     /// Ctrl-C (or another signal handler raising) while the work ran.
     Interrupted(PyErr),
+    /// The library's error for item `.0` of a batch.
+    Batch(usize, Error),
 }
 
 impl From<Error> for Fail {
@@ -51,7 +53,23 @@ fn fail_err(f: Fail) -> PyErr {
     match f {
         Fail::Lib(e) => lib_err(e),
         Fail::Interrupted(e) => e,
+        Fail::Batch(i, e) => item_err(lib_err(e), i),
     }
+}
+
+/// `e` with its message prefixed by the batch item it concerns, of the
+/// same exception type.
+pub(crate) fn item_err(e: PyErr, i: usize) -> PyErr {
+    Python::attach(|py| {
+        let msg = format!("parameter set {i}: {}", e.value(py));
+        if e.is_instance_of::<PyMemoryError>(py) {
+            PyMemoryError::new_err(msg)
+        } else if e.is_instance_of::<GpuError>(py) {
+            GpuError::new_err(msg)
+        } else {
+            PyValueError::new_err(msg)
+        }
+    })
 }
 
 /// The library's invalid-parameter error (`ValueError`) naming `name`.

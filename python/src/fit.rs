@@ -14,14 +14,118 @@ use tiresweep::fit::{self, FitSpec, FrfTarget, ModalTarget, Noise};
 use tiresweep::io::measured;
 use tiresweep::problem::Model;
 
+/// A measured file for the fit or a reader: a path (with a UFF selection,
+/// as `--measured-frf` takes it), or the text of a CSV file made from
+/// arrays or a data frame by the Python package, named for messages.
+#[derive(FromPyObject)]
+pub(crate) enum Target {
+    /// `(text, name)`: the file's contents, and what to call it.
+    Text(String, String),
+    /// A path.
+    Path(PathBuf),
+}
+
+/// `FileNotFoundError` unless `path` exists (as for a parameter file).
+fn exists(path: &std::path::Path, what: &str) -> PyResult<()> {
+    if path.exists() {
+        return Ok(());
+    }
+    Err(pyo3::exceptions::PyFileNotFoundError::new_err(format!(
+        "{what} {} does not exist",
+        path.display()
+    )))
+}
+
+/// A modal table (the library's reader), and where it came from.
+pub(crate) fn read_modes(t: Target) -> PyResult<(Vec<measured::MeasuredMode>, String)> {
+    match t {
+        Target::Path(path) => {
+            exists(&path, "measured modal table")?;
+            Ok((
+                measured::load_modal_table(&path).map_err(lib_err)?,
+                path.display().to_string(),
+            ))
+        }
+        Target::Text(text, name) => Ok((
+            measured::read_modal_table(&text, &name).map_err(lib_err)?,
+            name,
+        )),
+    }
+}
+
+/// A measured FRF as mobility (the library's reader: CSV or UFF, a UFF
+/// selection after the path), and where it came from.
+pub(crate) fn read_frf(t: Target) -> PyResult<(measured::MeasuredFrf, String)> {
+    let convert = tiresweep::io::uff::Convert { conjugate: false };
+    match t {
+        Target::Path(arg) => {
+            let arg = arg.to_string_lossy();
+            let (path, selection) = tiresweep::io::uff::parse_source(&arg).map_err(lib_err)?;
+            exists(std::path::Path::new(&path), "measured FRF file")?;
+            let frf = measured::load_frf(std::path::Path::new(&path), selection, convert)
+                .map_err(lib_err)?;
+            Ok((frf, path))
+        }
+        Target::Text(text, name) => {
+            let selection = tiresweep::io::uff::Selection::Only;
+            let frf = measured::read_frf(text.as_bytes(), &name, selection, convert)
+                .map_err(lib_err)?;
+            Ok((frf, name))
+        }
+    }
+}
+
+/// `read_modal_table(source)`: a modal table's columns as numpy arrays.
+#[pyfunction]
+pub(crate) fn read_modal_table<'py>(
+    py: Python<'py>,
+    source: Target,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (modes, name) = read_modes(source)?;
+    let d = PyDict::new(py);
+    let col = |f: &dyn Fn(&measured::MeasuredMode) -> f64| -> Vec<f64> { modes.iter().map(f).collect() };
+    d.set_item(
+        "circ_order",
+        modes.iter().map(|m| m.circ_order as i64).collect::<Vec<_>>().into_pyarray(py),
+    )?;
+    d.set_item(
+        "trans_order",
+        modes.iter().map(|m| m.trans_order as i64).collect::<Vec<_>>().into_pyarray(py),
+    )?;
+    d.set_item("freq_hz", col(&|m| m.freq_hz).into_pyarray(py))?;
+    d.set_item("loss_factor", col(&|m| m.loss_factor).into_pyarray(py))?;
+    d.set_item(
+        "doublet",
+        modes.iter().map(|m| m.doublet.is_some()).collect::<Vec<_>>().into_pyarray(py),
+    )?;
+    d.set_item("source", name)?;
+    Ok(d)
+}
+
+/// `read_measured_frf(source)`: a measured FRF as mobility, numpy arrays.
+#[pyfunction]
+pub(crate) fn read_measured_frf<'py>(
+    py: Python<'py>,
+    source: Target,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (frf, name) = read_frf(source)?;
+    let d = PyDict::new(py);
+    d.set_item("freq_hz", frf.freqs_hz.into_pyarray(py))?;
+    d.set_item("mobility", c_array(py, frf.mobility))?;
+    d.set_item("coherence", frf.coherence.map(|c| c.into_pyarray(py)))?;
+    d.set_item("dropped_zero_hz", frf.dropped_zero_hz)?;
+    d.set_item("source", format!("{name} ({})", frf.source))?;
+    Ok(d)
+}
+
 /// `PyConfig::fit`: the fit, and its result as a dict.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn fit<'py>(
     cfg: &PyConfig,
     py: Python<'py>,
     model: &str,
-    measured_modes: Option<PathBuf>,
-    measured_frf: Option<String>,
+    measured_modes: Option<Target>,
+    measured_frf: Option<Target>,
     free: Option<Vec<String>>,
     fmin: Option<f64>,
     fmax: Option<f64>,
@@ -40,7 +144,7 @@ pub(crate) fn fit<'py>(
         ));
     }
     if measured_frf.is_none() {
-        for (name, v) in [("fmin", fmin), ("fmax", fmax)] {
+        for (name, v) in [("fmin_hz", fmin), ("fmax_hz", fmax)] {
             if let Some(v) = v {
                 return Err(invalid(
                     name,
@@ -51,27 +155,18 @@ pub(crate) fn fit<'py>(
         }
     }
     let modal = measured_modes
-        .map(|path| -> PyResult<ModalTarget> {
-            let modes = measured::load_modal_table(&path).map_err(lib_err)?;
-            Ok(ModalTarget {
-                modes,
-                source: path.display().to_string(),
-            })
+        .map(|t| -> PyResult<ModalTarget> {
+            let (modes, source) = read_modes(t)?;
+            Ok(ModalTarget { modes, source })
         })
         .transpose()?;
     let frf = measured_frf
-        .map(|arg| -> PyResult<FrfTarget> {
-            let (path, selection) = tiresweep::io::uff::parse_source(&arg).map_err(lib_err)?;
-            let frf = measured::load_frf(
-                std::path::Path::new(&path),
-                selection,
-                tiresweep::io::uff::Convert { conjugate: false },
-            )
-            .map_err(lib_err)?;
+        .map(|t| -> PyResult<FrfTarget> {
+            let (frf, source) = read_frf(t)?;
             if frf.freqs_hz.is_empty() {
                 return Err(invalid(
                     "measured_frf",
-                    format!("{path:?}"),
+                    format!("{source:?}"),
                     "holds no frequency bin",
                 ));
             }
@@ -81,7 +176,7 @@ pub(crate) fn fit<'py>(
                 None,
                 fmin,
                 fmax,
-                format!("{path} ({})", frf.source),
+                format!("{source} ({})", frf.source),
             ))
         })
         .transpose()?;

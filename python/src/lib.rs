@@ -36,6 +36,9 @@ fn _tiresweep(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(modal::modal_sum, m)?)?;
     m.add_function(wrap_pyfunction!(modal::default_toml, m)?)?;
     m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
+    m.add_function(wrap_pyfunction!(fit::read_modal_table, m)?)?;
+    m.add_function(wrap_pyfunction!(fit::read_measured_frf, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::mobility_batch, m)?)?;
     m.add_function(wrap_pyfunction!(engine::backend_info, m)?)?;
     m.add_function(wrap_pyfunction!(engine::gpu_available, m)?)?;
     m.add_function(wrap_pyfunction!(modal::_bench_native, m)?)?;

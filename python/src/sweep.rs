@@ -10,7 +10,7 @@
 use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, Kind};
 use crate::config::{model_of, PyConfig};
 use crate::engine::{parse_engine, refuse_gpu_for_exact, with_backend};
-use crate::errors::{invalid, run_detached, Cancel, Fail};
+use crate::errors::{invalid, item_err, run_detached, Cancel, Fail};
 use crate::C;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -171,4 +171,63 @@ pub(crate) fn infinite_plate<'py>(
         })
         .collect();
     Ok(c_array(py, y))
+}
+
+/// `mobility_batch`: `Y(2πf)` of many parameter sets of one model at one
+/// frequency grid, on the CPU, the sets spread over rayon's threads (each
+/// set's own bins stay on its thread when there are sets enough). Rows
+/// follow `configs`; a set's error names its index.
+#[pyfunction]
+#[pyo3(signature = (configs, model, freq_hz, opts = None))]
+pub(crate) fn mobility_batch<'py>(
+    py: Python<'py>,
+    configs: Vec<PyRef<'py, PyConfig>>,
+    model: &str,
+    freq_hz: PyReadonlyArray1<'py, f64>,
+    opts: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, numpy::PyArray2<C>>> {
+    use rayon::prelude::*;
+    let kind = kind_arg(model)?;
+    let freqs = f64s(&freq_hz);
+    check_freqs("freq_hz", &freqs)?;
+    let models = configs
+        .iter()
+        .enumerate()
+        .map(|(i, cfg)| {
+            cfg.with(kind, opts)
+                .map(|c| model_of(&c, kind))
+                .map_err(|e| item_err(e, i))
+        })
+        .collect::<PyResult<Vec<Model>>>()?;
+    let omegas = omegas_of(&freqs);
+    let bins = omegas.len();
+    let budget = tiresweep::budget::memory_limit_bytes();
+    // Sets go in groups of a few per thread: between groups the calling
+    // thread checks for Ctrl-C.
+    let group = 4 * rayon::current_num_threads().max(1);
+    let rows = run_detached(py, |cancel| {
+        let mut rows: Vec<Vec<C>> = Vec::with_capacity(models.len());
+        for (g, chunk) in models.chunks(group).enumerate() {
+            cancel.check()?;
+            let done = chunk
+                .par_iter()
+                .enumerate()
+                .map(|(j, m)| {
+                    let at = g * group + j;
+                    Problem::new(m.clone(), budget)
+                        .and_then(|p| p.evaluate(&mut CpuBackend, &omegas, &|_| {}))
+                        .map_err(|e| (at, e))
+                })
+                .collect::<Result<Vec<_>, _>>();
+            match done {
+                Ok(r) => rows.extend(r),
+                Err((at, e)) => return Err(Fail::Batch(at, e)),
+            }
+        }
+        Ok(rows)
+    })?;
+    let flat: Vec<C> = rows.into_iter().flatten().collect();
+    let a = numpy::ndarray::Array2::from_shape_vec((models.len(), bins), flat)
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+    Ok(numpy::IntoPyArray::into_pyarray(a, py))
 }

@@ -84,10 +84,10 @@ def test_fit_refuses_bad_inputs(tmp_path):
         tiresweep.Ring().fit(measured_modes=table, free=["not_a_key"])
     with pytest.raises(ValueError, match="target"):
         tiresweep.Plate().fit()
-    with pytest.raises(ValueError, match="fmin"):
-        tiresweep.Ring().fit(measured_modes=table, fmin=10.0)
+    with pytest.raises(ValueError, match="fmin_hz"):
+        tiresweep.Ring().fit(measured_modes=table, fmin_hz=10.0)
     missing = tmp_path / "missing.csv"
-    with pytest.raises(ValueError):
+    with pytest.raises(FileNotFoundError, match="missing.csv"):
         tiresweep.Ring().fit(measured_modes=missing)
 
 

@@ -245,6 +245,7 @@ def instances(tmp_path_factory):
         ],
         "SurfaceMap": [plate.surface_map([100.0], nx=8, ny=2, **small)],
         "TruncationStudy": [plate.truncation([100.0, 200.0], m=[3], n=[2], backend="cpu")],
+        "MeasuredFrf": [tiresweep.MeasuredFrf([1.0, 2.0], [1j, 2j], [0.9, 0.8])],
         "FitResult": [ring.fit(measured_modes=table, free=["rho_h_kg_m2"], starts=1, profile=False)],
     }
 

@@ -36,7 +36,8 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Any, Dict, Iterable, Optional, Sequence, Tuple, Union
+from collections.abc import Mapping as _MappingABC
+from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -56,6 +57,10 @@ __all__ = [
     "ema_to_modal",
     "modal_to_ema",
     "identify",
+    "mobility_batch",
+    "read_modal_table",
+    "read_measured_frf",
+    "MeasuredFrf",
     "default_toml",
     "backend_info",
     "gpu_available",
@@ -67,7 +72,9 @@ __all__ = [
 #: Nominal octave-band centre frequencies of the truncation study, Hz.
 OCTAVES_HZ: Tuple[float, ...] = tuple(_native.OCTAVES_HZ)
 
-Params = Union[None, Dict[str, Any], str, "os.PathLike[str]"]
+Params = Union[None, Mapping[str, Any], str, "os.PathLike[str]"]
+Backend = Literal["auto", "cpu", "gpu"]
+Precision = Literal["f32", "f64"]
 
 
 # ---------------------------------------------------------------------------
@@ -97,9 +104,12 @@ def _complex_array(x: Any, name: str) -> np.ndarray:
 
 
 def _order(v: Any) -> Any:
-    """``math.inf`` and ``"inf"`` pass through; numpy integers become int."""
+    """``math.inf`` and ``"inf"`` (any case, or ``"infinity"``) pass
+    through as the library spells them; numpy integers become int."""
     if isinstance(v, np.integer):
         return int(v)
+    if isinstance(v, str) and v.strip().lower() in ("inf", "+inf", "infinity"):
+        return "inf"
     return v
 
 
@@ -132,7 +142,10 @@ class Modes:
         self.model = model
         self.circ_order: np.ndarray = np.asarray(data["circ_order"], dtype=np.int64)
         self.trans_order: np.ndarray = np.asarray(data["trans_order"], dtype=np.int64)
-        self.branch: np.ndarray = np.asarray(data["branch"], dtype="<U11")
+        branch = data.get("branch")
+        if branch is None:
+            branch = ["-"] * len(data["freq_hz"])
+        self.branch: np.ndarray = np.asarray(branch, dtype="<U11")
         self.freq_hz: np.ndarray = np.asarray(data["freq_hz"], dtype=np.float64)
         self.loss_factor: np.ndarray = np.asarray(data["loss_factor"], dtype=np.float64)
 
@@ -268,7 +281,8 @@ class TruncationStudy:
 
     def __repr__(self) -> str:
         return (
-            f"TruncationStudy(m={list(self.m)}, n={list(self.n)}, bins={len(self.freq_hz)}, "
+            f"TruncationStudy(m={[int(v) for v in self.m]}, n={[int(v) for v in self.n]}, "
+            f"bins={len(self.freq_hz)}, "
             f"reference n = 1..{self.reference_n_max})"
         )
 
@@ -335,8 +349,8 @@ class _Model:
     def __init__(self, params: Params = None):
         if params is None:
             self._config = _native._Config.reference()
-        elif isinstance(params, dict):
-            self._config = _native._Config.from_params(self._kind, params)
+        elif isinstance(params, _MappingABC):
+            self._config = _native._Config.from_params(self._kind, dict(params))
         elif isinstance(params, (str, os.PathLike)):
             self._config = _native._Config.from_file(os.fspath(params))
         else:
@@ -386,58 +400,92 @@ class _Model:
 
     def fit(
         self,
-        measured_modes: Union[None, str, "os.PathLike[str]"] = None,
-        measured_frf: Union[None, str, "os.PathLike[str]"] = None,
-        free: Optional[Iterable[str]] = None,
-        fmin: Optional[float] = None,
-        fmax: Optional[float] = None,
+        measured_modes: _ModesArg = None,
+        measured_frf: _FrfArg = None,
+        free: Union[None, str, Iterable[str]] = None,
+        fmin_hz: Optional[float] = None,
+        fmax_hz: Optional[float] = None,
         starts: Optional[int] = None,
         noise: bool = False,
         profile: Optional[bool] = None,
     ) -> "FitResult":
-        """Model updating, as ``tiresweep fit --model ring|plate``: this
-        model's parameters fitted to a measured modal table, a measured FRF
-        or both, starting from this model's values (docs/model.md §8).
+        """Fit this model's parameters to measured modes, a measured FRF or both.
 
-        ``measured_modes``: a modal table (CSV: ``circ_order``, optional
-        ``trans_order``, ``freq_hz``, and ``loss_factor`` or
-        ``damping_ratio``, optionally with ``_pct``); for the ring a row is
-        the flexural mode of order n. ``measured_frf``: a measured FRF file
-        as ``--measured-frf`` takes it, with ``fmin``/``fmax`` (Hz) the band
-        fitted (default: the file's bins above 0 Hz); for the plate the
-        transverse truncation is chosen as on the command line. ``free``:
-        the free parameters by their parameter-file keys (default: the
-        command line's set for the model and target). ``starts``:
-        Levenberg-Marquardt runs (default 24 for a modal table, more with
-        an FRF as on the command line). ``noise``: the residual scales
-        (1 % in frequency, 1 point in loss factor, 0.05 per FRF bin) are the
-        measurement's known noise, so standard errors use them as they are.
-        ``profile``: profile-likelihood 95 % intervals for every free
-        parameter (``None``: on for a modal table alone, where they take
-        milliseconds; off with an FRF unless asked, as ``--profile``).
-        Bounds come from the parameter file's ``[fit.bounds]``.
+        Model updating as ``tiresweep fit --model ring|plate`` does it,
+        starting from this model's values, within the bounds of the
+        parameter file's ``[fit.bounds]`` (see *Model › Model updating* in
+        the documentation).
 
-        Returns a :class:`FitResult` (``result.params``, ``result.se``,
-        ``result.ci95``, ``result.warnings``, ``result.modes``,
-        ``result.cost``, ``result.model``, the fitted model). Bad targets,
-        keys or bounds raise ``ValueError`` with the library's message. The
-        GIL is released while it runs.
+        Parameters
+        ----------
+        measured_modes : path, pandas.DataFrame, Modes or mapping, optional
+            A modal table: the path of a CSV file, or its columns as a
+            ``pandas.DataFrame``, a :class:`Modes` (from
+            :func:`read_modal_table`) or a mapping of column name to array.
+            Columns: ``circ_order``, optional ``trans_order``, ``freq_hz``
+            (Hz) and one damping column, ``loss_factor``,
+            ``loss_factor_pct``, ``damping_ratio`` or ``damping_ratio_pct``;
+            other columns of a frame are ignored. For the ring a row is the
+            flexural mode of order n. Arrays are read by the same reader as
+            the file, so a frame fits exactly like the CSV it came from.
+        measured_frf : path, MeasuredFrf, tuple or mapping, optional
+            A measured FRF: a path as ``--measured-frf`` takes it (CSV or
+            UFF 58, with a UFF selection ``FILE#K`` or
+            ``FILE@resp:dir,ref:dir``), a :class:`MeasuredFrf` (from
+            :func:`read_measured_frf`), a tuple ``(freq_hz, mobility)`` or a
+            mapping with ``freq_hz``, ``mobility`` and optionally
+            ``coherence``. Mobility in m/(N s), time dependence e^{+iωt}.
+        free : str or iterable of str, optional
+            The free parameters by their parameter-file keys (a list, or
+            one comma-separated string). Default: the command line's set
+            for the model and the target.
+        fmin_hz, fmax_hz : float, optional
+            The FRF band fitted, Hz (default: the bins above 0 Hz). Only
+            with ``measured_frf``.
+        starts : int, optional
+            Levenberg-Marquardt runs from spread starts (default 24 for a
+            modal table, more with an FRF, as on the command line).
+        noise : bool, default False
+            The residual scales (1 % in frequency, 1 point in loss factor,
+            0.05 per FRF bin) are the measurement's known noise, so standard
+            errors use them as they are instead of the residuals' spread.
+        profile : bool, optional
+            Profile-likelihood 95 % intervals for every free parameter.
+            Default: on for a modal table alone (milliseconds), off with an
+            FRF.
+
+        Returns
+        -------
+        FitResult
+            Fitted values, standard errors, intervals, verdicts, per-mode
+            residuals and the fitted model (``result.model``).
+
+        Raises
+        ------
+        FileNotFoundError
+            A file that does not exist.
+        ValueError
+            A bad target, key or bound, with the library's message naming
+            it.
+
+        Notes
+        -----
+        The GIL is released while the fit runs.
         """
-        modes_path = None if measured_modes is None else os.fspath(measured_modes)
-        frf_path = None if measured_frf is None else os.fspath(measured_frf)
+        free_keys: Optional[List[str]]
         if isinstance(free, str):
-            free_keys: Optional[list] = [k for k in free.split(",")]
+            free_keys = [k for k in free.split(",")]
         elif free is None:
             free_keys = None
         else:
             free_keys = [str(k) for k in free]
         data = self._config.fit(
             self._kind,
-            modes_path,
-            frf_path,
+            _modes_target(measured_modes),
+            _frf_target(measured_frf),
             free_keys,
-            fmin,
-            fmax,
+            fmin_hz,
+            fmax_hz,
             starts,
             bool(noise),
             None if profile is None else bool(profile),
@@ -927,6 +975,266 @@ def identify(
 
 
 # ---------------------------------------------------------------------------
+# Measured data
+
+
+class MeasuredFrf:
+    """A measured frequency response, as mobility.
+
+    Returned by :func:`read_measured_frf`; :meth:`Ring.fit` and
+    :meth:`Plate.fit` take it as ``measured_frf``.
+
+    Attributes
+    ----------
+    freq_hz : numpy.ndarray
+        Frequencies, Hz, float64, strictly increasing, ``>= 0``.
+    mobility : numpy.ndarray
+        Mobility, m/(N s), complex128, time dependence e^{+iωt} (receptance
+        and accelerance files are converted).
+    coherence : numpy.ndarray or None
+        Coherence per bin (0 to 1), where the file holds one.
+    source : str
+        What was read: the file and its columns or dataset.
+    """
+
+    def __init__(
+        self,
+        freq_hz: Any,
+        mobility: Any,
+        coherence: Any = None,
+        source: str = "arrays",
+    ) -> None:
+        self.freq_hz: np.ndarray = _real_array(freq_hz, "freq_hz").reshape(-1)
+        self.mobility: np.ndarray = _complex_array(mobility, "mobility")
+        self.coherence: Optional[np.ndarray] = (
+            None if coherence is None else _real_array(coherence, "coherence").reshape(-1)
+        )
+        self.source = source
+
+    def __len__(self) -> int:
+        return len(self.freq_hz)
+
+    def to_pandas(self) -> Any:
+        """The FRF as a ``pandas.DataFrame`` with columns ``freq_hz``,
+        ``re``, ``im`` (m/(N s)) and, where present, ``coherence``."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("MeasuredFrf.to_pandas needs pandas (pip install pandas)") from e
+        cols: Dict[str, Any] = {
+            "freq_hz": self.freq_hz,
+            "re": self.mobility.real,
+            "im": self.mobility.imag,
+        }
+        if self.coherence is not None:
+            cols["coherence"] = self.coherence
+        return pd.DataFrame(cols)
+
+    def __repr__(self) -> str:
+        band = f"{self.freq_hz[0]:g}..{self.freq_hz[-1]:g} Hz" if len(self) else "empty"
+        return f"MeasuredFrf({len(self)} bins, {band}, {self.source})"
+
+
+_ModesArg = Union[None, str, "os.PathLike[str]", Modes, Mapping[str, Any], Any]
+_FrfArg = Union[
+    None, str, "os.PathLike[str]", MeasuredFrf, Tuple[Any, Any], Mapping[str, Any]
+]
+
+#: Columns of a modal table, in the reader's spelling.
+_MODE_COLUMNS = (
+    "circ_order",
+    "trans_order",
+    "freq_hz",
+    "loss_factor",
+    "loss_factor_pct",
+    "damping_ratio",
+    "damping_ratio_pct",
+)
+
+
+def _csv_text(columns: Dict[str, np.ndarray]) -> str:
+    """CSV text of equal-length columns; floats in shortest round-trip
+    form (the reader gets exactly the values given)."""
+    names = list(columns)
+    n = {len(v) for v in columns.values()}
+    if len(n) > 1:
+        lengths = ", ".join(f"{k}: {len(v)}" for k, v in columns.items())
+        raise ValueError(f"the columns must be of one length ({lengths})")
+    lines = [",".join(names)]
+    cells = [
+        [str(int(x)) if v.dtype.kind in "iub" else repr(float(x)) for x in v]
+        for v in columns.values()
+    ]
+    lines.extend(",".join(row) for row in zip(*cells))
+    return "\n".join(lines) + "\n"
+
+
+def _modes_target(src: _ModesArg) -> Any:
+    """A path for the library's reader, or ``(csv text, name)``."""
+    if src is None or isinstance(src, (str, os.PathLike)):
+        return None if src is None else os.fspath(src)
+    if isinstance(src, Modes):
+        cols = {c: getattr(src, c) for c in ("circ_order", "trans_order", "freq_hz", "loss_factor")}
+        return (_csv_text(cols), "measured_modes (Modes)")
+    kind = type(src).__name__
+    if not hasattr(src, "keys"):
+        raise TypeError(
+            "measured_modes must be a path, a pandas.DataFrame, a Modes or a mapping of "
+            f"columns, not {kind}"
+        )
+    known = [c for c in _MODE_COLUMNS if c in src.keys()]
+    cols = {}
+    for c in known:
+        a = np.asarray(src[c])
+        if a.dtype.kind not in "iuf":
+            raise TypeError(f"measured_modes column {c!r} must be numbers, not {a.dtype}")
+        cols[c] = a.reshape(-1)
+    return (_csv_text(cols), f"measured_modes ({kind})")
+
+
+def _frf_target(src: _FrfArg) -> Any:
+    """A path (with its UFF selection) for the library's reader, or
+    ``(csv text, name)``."""
+    if src is None or isinstance(src, (str, os.PathLike)):
+        return None if src is None else os.fspath(src)
+    if isinstance(src, MeasuredFrf):
+        f, y, coh, kind = src.freq_hz, src.mobility, src.coherence, "MeasuredFrf"
+    elif isinstance(src, tuple) and len(src) == 2:
+        f, y, coh, kind = src[0], src[1], None, "tuple"
+    elif hasattr(src, "keys") and "freq_hz" in src.keys():
+        if "mobility" in src.keys():
+            y = src["mobility"]
+        elif "re" in src.keys() and "im" in src.keys():
+            y = np.asarray(src["re"]) + 1j * np.asarray(src["im"])
+        else:
+            raise ValueError("measured_frf needs a column `mobility`, or `re` and `im`, beside `freq_hz`")
+        f = src["freq_hz"]
+        coh = src["coherence"] if "coherence" in src.keys() else None
+        kind = type(src).__name__
+    else:
+        raise TypeError(
+            "measured_frf must be a path, a MeasuredFrf, a tuple (freq_hz, mobility) or a "
+            f"mapping with freq_hz and mobility, not {type(src).__name__}"
+        )
+    fa = _real_array(f, "measured_frf freq_hz").reshape(-1)
+    ya = _complex_array(np.asarray(y).reshape(-1), "measured_frf mobility")
+    cols = {"freq_hz": fa, "re": ya.real.copy(), "im": ya.imag.copy()}
+    if coh is not None:
+        cols["coherence"] = _real_array(coh, "measured_frf coherence").reshape(-1)
+    return (_csv_text(cols), f"measured_frf ({kind}).csv")
+
+
+def read_modal_table(path: Union[str, "os.PathLike[str]"]) -> Modes:
+    """Read a measured modal table, as ``tiresweep fit --measured-modes`` does.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A CSV file with ``#`` comments and a header row: ``circ_order``,
+        optional ``trans_order`` (default 1), ``freq_hz`` (Hz) and one
+        damping column (``loss_factor``, ``loss_factor_pct``,
+        ``damping_ratio`` or ``damping_ratio_pct``, read as the loss factor
+        η = 2ζ).
+
+    Returns
+    -------
+    Modes
+        The rows in the file's order, ``model == "measured"``, ``branch``
+        ``"-"``; loss factors (η), whatever the file's damping column.
+
+    Raises
+    ------
+    FileNotFoundError
+        No such file.
+    ValueError
+        A malformed file, with the message naming the line and column.
+    """
+    data = _native.read_modal_table(os.fspath(path))
+    return Modes("measured", data)
+
+
+def read_measured_frf(path: Union[str, "os.PathLike[str]"]) -> MeasuredFrf:
+    """Read a measured FRF as mobility, as ``--measured-frf`` does.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A CSV file (``freq_hz`` and ``re, im`` in m/(N s) or ``mag_db``
+        in dB re 1 m/(N s) with ``phase_deg``, optional ``coherence``) or a
+        UFF file of dataset 58 FRFs, with a selection ``FILE#K`` (the K-th
+        dataset 58) or ``FILE@resp:dir,ref:dir`` where it holds several.
+        Receptance and accelerance are converted to mobility.
+
+    Returns
+    -------
+    MeasuredFrf
+        Frequencies (Hz), mobility (m/(N s), e^{+iωt}) and coherence.
+
+    Raises
+    ------
+    FileNotFoundError
+        No such file.
+    ValueError
+        A malformed file or selection, with the message naming it.
+    """
+    d = _native.read_measured_frf(os.fspath(path))
+    return MeasuredFrf(d["freq_hz"], d["mobility"], d["coherence"], d["source"])
+
+
+# ---------------------------------------------------------------------------
+# Batches
+
+
+def mobility_batch(models: Sequence["_Model"], freq_hz: Any, **options: Any) -> np.ndarray:
+    """The mobility of many parameter sets of one model at one frequency grid.
+
+    A parameter study on one machine: the sets are spread over every core
+    (rayon's threads; ``RAYON_NUM_THREADS`` sets their number), on the CPU
+    in f64.
+
+    Parameters
+    ----------
+    models : sequence of Ring, or sequence of Plate
+        The parameter sets, all of one kind.
+    freq_hz : array_like
+        Frequencies, Hz (``>= 0``), one-dimensional or any shape.
+    **options
+        The options of :meth:`Ring.mobility` or :meth:`Plate.mobility`
+        (``n_max``, ``m_max``, ``drive``, ...), the same for every set;
+        ``backend`` and ``precision`` are not taken.
+
+    Returns
+    -------
+    numpy.ndarray
+        complex128 of shape ``(len(models),) + freq_hz.shape``, m/(N s);
+        row ``i`` equals ``models[i].mobility(freq_hz, backend="cpu",
+        **options)``.
+
+    Raises
+    ------
+    ValueError
+        A bad option, or a set whose evaluation fails; the message starts
+        with ``parameter set i:``.
+    TypeError
+        Models of two kinds, or something that is not a model.
+    """
+    ms = list(models)
+    if not ms:
+        raise ValueError("models must hold at least one Ring or Plate")
+    kinds = {type(m) for m in ms}
+    if len(kinds) != 1 or not issubclass(next(iter(kinds)), _Model):
+        names = ", ".join(sorted(k.__name__ for k in kinds))
+        raise TypeError(f"models must all be Ring or all be Plate, not {names}")
+    for bad in ("backend", "precision"):
+        if bad in options:
+            raise TypeError(f"mobility_batch runs on the CPU and takes no {bad}=")
+    f = _real_array(freq_hz, "freq_hz")
+    kind = ms[0]._kind
+    y = _native.mobility_batch([m._config for m in ms], kind, f.reshape(-1), _opts(**options))
+    return y.reshape((len(ms),) + f.shape)
+
+
+# ---------------------------------------------------------------------------
 # Odds and ends
 
 
@@ -949,4 +1257,9 @@ def gpu_available(precision: str = "f32") -> bool:
     return _native.gpu_available(precision)
 
 
-del math, Sequence
+def __dir__() -> List[str]:
+    """The public names (not the modules and typing helpers imported)."""
+    return sorted(__all__)
+
+
+del math

@@ -4,7 +4,7 @@ own type aliases, absent from the package at runtime;
 ``tests/test_stubs.py`` holds every other name to the runtime's signature."""
 
 import os
-from typing import Any, Dict, Iterable, List, Optional, Tuple, Union
+from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -15,11 +15,16 @@ OCTAVES_HZ: Tuple[float, ...]
 _Order = Union[int, float, str]
 """A truncation: a whole number, or ``math.inf`` / ``"inf"`` for the closed form."""
 _Point = Tuple[float, float]
-Params = Union[None, Dict[str, Any], str, "os.PathLike[str]"]
+Params = Union[None, Mapping[str, Any], str, "os.PathLike[str]"]
+Backend = Literal["auto", "cpu", "gpu"]
+Precision = Literal["f32", "f64"]
 _FloatArray = npt.NDArray[np.float64]
 _ComplexArray = npt.NDArray[np.complex128]
 _IntArray = npt.NDArray[np.int64]
 _ArrayLike = npt.ArrayLike
+
+_DataFrame = Any
+"""A ``pandas.DataFrame`` (pandas is optional)."""
 
 class GpuError(RuntimeError): ...
 
@@ -115,6 +120,22 @@ class FitResult:
     corr: _FloatArray
     def __init__(self, model: Union[Ring, Plate], data: Dict[str, Any]) -> None: ...
 
+class MeasuredFrf:
+    freq_hz: _FloatArray
+    mobility: _ComplexArray
+    coherence: Optional[_FloatArray]
+    source: str
+    def __init__(
+        self, freq_hz: _ArrayLike, mobility: _ArrayLike, coherence: Optional[_ArrayLike] = None, source: str = "arrays"
+    ) -> None: ...
+    def __len__(self) -> int: ...
+    def to_pandas(self) -> _DataFrame: ...
+
+_ModesSource = Union[None, str, "os.PathLike[str]", Modes, Mapping[str, _ArrayLike], _DataFrame]
+_FrfSource = Union[
+    None, str, "os.PathLike[str]", MeasuredFrf, Tuple[_ArrayLike, _ArrayLike], Mapping[str, _ArrayLike], _DataFrame
+]
+
 class Ring:
     def __init__(self, params: Params = None) -> None: ...
     @property
@@ -133,8 +154,8 @@ class Ring:
         pressure: Optional[str] = None,
         drive_deg: Optional[float] = None,
         resp_deg: Optional[float] = None,
-        backend: str = "auto",
-        precision: str = "f32",
+        backend: Backend = "auto",
+        precision: Precision = "f32",
     ) -> _ComplexArray: ...
     def modal_set(
         self,
@@ -152,17 +173,17 @@ class Ring:
         n_max: Optional[_Order] = None,
         pressure: Optional[str] = None,
         drive_deg: Optional[float] = None,
-        backend: str = "auto",
-        precision: str = "f32",
+        backend: Backend = "auto",
+        precision: Precision = "f32",
     ) -> LineMap: ...
     def describe(self, **options: Any) -> Dict[str, str]: ...
     def fit(
         self,
-        measured_modes: Union[None, str, "os.PathLike[str]"] = None,
-        measured_frf: Union[None, str, "os.PathLike[str]"] = None,
+        measured_modes: _ModesSource = None,
+        measured_frf: _FrfSource = None,
         free: Optional[Union[str, Iterable[str]]] = None,
-        fmin: Optional[float] = None,
-        fmax: Optional[float] = None,
+        fmin_hz: Optional[float] = None,
+        fmax_hz: Optional[float] = None,
         starts: Optional[int] = None,
         noise: bool = False,
         profile: Optional[bool] = None,
@@ -187,8 +208,8 @@ class Plate:
         basis: Optional[str] = None,
         drive: Optional[_Point] = None,
         resp: Optional[_Point] = None,
-        backend: str = "auto",
-        precision: str = "f32",
+        backend: Backend = "auto",
+        precision: Precision = "f32",
         n_tol: Optional[float] = None,
     ) -> _ComplexArray: ...
     def modal_set(
@@ -210,8 +231,8 @@ class Plate:
         n_max: Optional[int] = None,
         basis: Optional[str] = None,
         drive: Optional[_Point] = None,
-        backend: str = "auto",
-        precision: str = "f32",
+        backend: Backend = "auto",
+        precision: Precision = "f32",
     ) -> LineMap: ...
     def surface_map(
         self,
@@ -223,8 +244,8 @@ class Plate:
         n_max: Optional[int] = None,
         basis: Optional[str] = None,
         drive: Optional[_Point] = None,
-        backend: str = "auto",
-        precision: str = "f32",
+        backend: Backend = "auto",
+        precision: Precision = "f32",
     ) -> SurfaceMap: ...
     def truncation(
         self,
@@ -235,17 +256,17 @@ class Plate:
         basis: Optional[str] = None,
         drive: Optional[_Point] = None,
         resp: Optional[_Point] = None,
-        backend: str = "auto",
-        precision: str = "f32",
+        backend: Backend = "auto",
+        precision: Precision = "f32",
     ) -> TruncationStudy: ...
     def describe(self, **options: Any) -> Dict[str, str]: ...
     def fit(
         self,
-        measured_modes: Union[None, str, "os.PathLike[str]"] = None,
-        measured_frf: Union[None, str, "os.PathLike[str]"] = None,
+        measured_modes: _ModesSource = None,
+        measured_frf: _FrfSource = None,
         free: Optional[Union[str, Iterable[str]]] = None,
-        fmin: Optional[float] = None,
-        fmax: Optional[float] = None,
+        fmin_hz: Optional[float] = None,
+        fmax_hz: Optional[float] = None,
         starts: Optional[int] = None,
         noise: bool = False,
         profile: Optional[bool] = None,
@@ -254,10 +275,10 @@ class Plate:
     def infinite_bending_level(self) -> float: ...
 
 def modal_sum(
-    poles: _ArrayLike, residues: _ArrayLike, omega: _ArrayLike, *, backend: str = "auto", precision: str = "f32"
+    poles: _ArrayLike, residues: _ArrayLike, omega: _ArrayLike, *, backend: Backend = "auto", precision: Precision = "f32"
 ) -> _ComplexArray: ...
 def modal_mobility(
-    poles: _ArrayLike, residues: _ArrayLike, omega: _ArrayLike, *, backend: str = "auto", precision: str = "f32"
+    poles: _ArrayLike, residues: _ArrayLike, omega: _ArrayLike, *, backend: Backend = "auto", precision: Precision = "f32"
 ) -> _ComplexArray: ...
 def ema_to_modal(s: _ArrayLike, residues: _ArrayLike, *, frf: str = "receptance") -> Tuple[_ComplexArray, _ComplexArray]: ...
 def modal_to_ema(poles: _ArrayLike, residues: _ArrayLike) -> Tuple[_ComplexArray, _ComplexArray]: ...
@@ -278,6 +299,9 @@ def identify(
     doublet_window: float = 0.1,
     refine: bool = True,
 ) -> Dict[str, Any]: ...
+def read_modal_table(path: Union[str, "os.PathLike[str]"]) -> Modes: ...
+def read_measured_frf(path: Union[str, "os.PathLike[str]"]) -> MeasuredFrf: ...
+def mobility_batch(models: Union[Sequence[Ring], Sequence[Plate]], freq_hz: _ArrayLike, **options: Any) -> _ComplexArray: ...
 def default_toml() -> str: ...
-def backend_info(backend: str = "auto", precision: str = "f32") -> str: ...
-def gpu_available(precision: str = "f32") -> bool: ...
+def backend_info(backend: Backend = "auto", precision: Precision = "f32") -> str: ...
+def gpu_available(precision: Precision = "f32") -> bool: ...

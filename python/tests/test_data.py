@@ -1,0 +1,175 @@
+"""Measured data from Python: the readers of the files the command line
+reads, fits from data frames and arrays against fits from the files they
+came from, the batch call against one call per model, and the package's
+small conventions (names, case, errors, typing aliases)."""
+
+from __future__ import annotations
+
+import math
+import types
+from pathlib import Path
+from typing import Callable, List, Tuple
+
+import numpy as np
+import pytest
+
+import tiresweep
+from conftest import csv_columns, need_module
+
+RunCli = Callable[..., Path]
+
+
+def write_ring_table(path: Path) -> List[Tuple[int, float, float]]:
+    """The reference ring's flexural modes n = 1..6, frequencies times 1.02,
+    damping ratios (ζ = η/2) in percent: a table in the command line's
+    form."""
+    m = tiresweep.Ring().modes(2000.0)
+    rows = []
+    for n in range(1, 7):
+        i = np.flatnonzero((m.circ_order == n) & (m.branch == "flexural"))
+        rows.append((n, float(1.02 * m.freq_hz[i[0]]), float(50.0 * m.loss_factor[i[0]])))
+    path.write_text(
+        "# a measured table\ncirc_order,freq_hz,damping_ratio_pct\n"
+        + "".join(f"{n},{f!r},{z!r}\n" for n, f, z in rows)
+    )
+    return rows
+
+
+def test_read_modal_table_gives_the_file_values_as_loss_factors(tmp_path: Path) -> None:
+    table = tmp_path / "modes.csv"
+    rows = write_ring_table(table)
+    modes = tiresweep.read_modal_table(table)
+    assert isinstance(modes, tiresweep.Modes) and modes.model == "measured"
+    assert list(modes.circ_order) == [n for n, _, _ in rows]
+    assert list(modes.trans_order) == [1] * len(rows)
+    np.testing.assert_array_equal(modes.freq_hz, [f for _, f, _ in rows])
+    # A damping ratio in percent is the loss factor η = 2ζ.
+    np.testing.assert_allclose(modes.loss_factor, [2 * z / 100 for _, _, z in rows], rtol=1e-15)
+
+
+def test_a_data_frame_of_modes_fits_like_the_csv_it_came_from(tmp_path: Path) -> None:
+    pd = need_module("pandas")
+    table = tmp_path / "modes.csv"
+    write_ring_table(table)
+    free = ["rho_h_kg_m2", "d_nm"]
+    from_file = tiresweep.Ring().fit(measured_modes=table, free=free)
+    frame = pd.read_csv(table, comment="#")
+    from_frame = tiresweep.Ring().fit(measured_modes=frame, free=free)
+    from_modes = tiresweep.Ring().fit(measured_modes=tiresweep.read_modal_table(table), free=free)
+    from_dict = tiresweep.Ring().fit(measured_modes={c: frame[c].to_numpy() for c in frame.columns}, free=free)
+    for r in (from_frame, from_modes, from_dict):
+        assert r.params == from_file.params
+        assert r.se == from_file.se
+        assert r.cost == from_file.cost
+    # Other columns of a frame are ignored, a bad value is named.
+    frame["comment"] = "x"
+    assert tiresweep.Ring().fit(measured_modes=frame, free=free).params == from_file.params
+    frame.loc[2, "freq_hz"] = -1.0
+    with pytest.raises(ValueError, match="freq_hz"):
+        tiresweep.Ring().fit(measured_modes=frame, free=free)
+
+
+def test_read_measured_frf_and_fit_from_arrays(tmp_path: Path, run_cli: RunCli) -> None:
+    out = run_cli("sweep", "--model", "ring", "--backend", "cpu", "--fmin", "20", "--fmax", "300",
+                  "--bins", "141", "--uff")
+    csv = out / "ring.csv"
+    frf = tiresweep.read_measured_frf(csv)
+    cols = csv_columns(csv)
+    np.testing.assert_array_equal(frf.freq_hz, cols["freq_hz"])
+    np.testing.assert_array_equal(frf.mobility, cols["re"] + 1j * cols["im"])
+    assert frf.coherence is None and len(frf) == 141
+    # The same curve from the model, and from the UFF file (dataset 58,
+    # velocity over force), agree with the CSV.
+    y = tiresweep.Ring().mobility(frf.freq_hz, backend="cpu")
+    np.testing.assert_allclose(frf.mobility, y, rtol=1e-15, atol=0)
+    uff = tiresweep.read_measured_frf(out / "ring.uff")
+    np.testing.assert_allclose(uff.freq_hz, frf.freq_hz, rtol=1e-12)
+    np.testing.assert_allclose(uff.mobility, frf.mobility, rtol=1e-6)
+    # A fit from the file, from the arrays and from the reader's object:
+    # one answer.
+    kw = dict(free=["d_nm"], fmin_hz=30.0, fmax_hz=250.0, starts=2)
+    a = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=csv, **kw)  # type: ignore[arg-type]
+    b = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=(frf.freq_hz, frf.mobility), **kw)  # type: ignore[arg-type]
+    c = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=frf, **kw)  # type: ignore[arg-type]
+    d = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=frf.to_pandas(), **kw)  # type: ignore[arg-type]
+    assert a.params == b.params == c.params == d.params
+    assert a.params["d_nm"] == pytest.approx(tiresweep.Ring().params["d_nm"], rel=1e-3)
+
+
+def test_missing_files_are_file_not_found(tmp_path: Path) -> None:
+    missing = tmp_path / "nope.csv"
+    for call in (
+        lambda: tiresweep.Ring().fit(measured_modes=missing),
+        lambda: tiresweep.Ring().fit(measured_frf=missing),
+        lambda: tiresweep.Ring().fit(measured_frf=f"{missing}#2"),
+        lambda: tiresweep.read_modal_table(missing),
+        lambda: tiresweep.read_measured_frf(missing),
+        lambda: tiresweep.Plate(missing),
+    ):
+        with pytest.raises(FileNotFoundError, match="nope.csv"):
+            call()
+
+
+def test_bad_data_arguments_are_named(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="one length"):
+        tiresweep.Ring().fit(measured_modes={"circ_order": [1, 2], "freq_hz": [20.0], "loss_factor": [0.1]})
+    with pytest.raises(TypeError, match="measured_frf"):
+        tiresweep.Ring().fit(measured_frf=42)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="measured_modes"):
+        tiresweep.Ring().fit(measured_modes=3.5)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("circ_order,freq_hz,loss_factor\n1,abc,0.1\n")
+    with pytest.raises(ValueError, match="line 2"):
+        tiresweep.read_modal_table(bad)
+
+
+def test_mobility_batch_equals_one_call_per_model() -> None:
+    f = np.linspace(0.0, 1500.0, 301)
+    plates = [tiresweep.Plate({"rho_h_kg_m2": 9.0 + 0.5 * k, "tx_n_m": 4.0e4 + 1e3 * k}) for k in range(7)]
+    y = tiresweep.mobility_batch(plates, f, m_max=200, n_max=12)
+    assert y.shape == (7, 301) and y.dtype == np.complex128
+    for k, p in enumerate(plates):
+        np.testing.assert_array_equal(y[k], p.mobility(f, m_max=200, n_max=12, backend="cpu"))
+    rings = [tiresweep.Ring({"p0_pa": 1.8e5 + 1e4 * k}) for k in range(3)]
+    grid = f[:300].reshape(20, 15)
+    yr = tiresweep.mobility_batch(rings, grid, n_max="inf")
+    assert yr.shape == (3, 20, 15)
+    for k, r in enumerate(rings):
+        np.testing.assert_array_equal(yr[k], r.mobility(grid, n_max="inf", backend="cpu"))
+
+
+def test_mobility_batch_refuses_what_it_cannot_do() -> None:
+    f = [100.0, 200.0]
+    with pytest.raises(TypeError, match="all be Ring or all be Plate"):
+        tiresweep.mobility_batch([tiresweep.Ring(), tiresweep.Plate()], f)  # type: ignore[list-item]
+    with pytest.raises(ValueError, match="at least one"):
+        tiresweep.mobility_batch([], f)
+    with pytest.raises(TypeError, match="backend"):
+        tiresweep.mobility_batch([tiresweep.Ring()], f, backend="gpu")
+    with pytest.raises(ValueError, match="n_max"):
+        tiresweep.mobility_batch([tiresweep.Plate()], f, n_max=-3)
+
+
+def test_orders_accept_any_spelling_of_infinity() -> None:
+    f = np.array([50.0, 400.0, 1200.0])
+    p = tiresweep.Plate()
+    ref = p.mobility(f, m_max="inf", n_max=20)
+    for spelling in ("Inf", "INF", " inf", "infinity", math.inf):
+        np.testing.assert_array_equal(p.mobility(f, m_max=spelling, n_max=20), ref)
+
+
+def test_parameters_from_any_mapping() -> None:
+    p = {"tx_n_m": 60000.0}
+    frozen = types.MappingProxyType(p)
+    assert tiresweep.Plate(frozen) == tiresweep.Plate(p)
+    assert "tx_n_m=60000.0" in repr(tiresweep.Plate(frozen))
+
+
+def test_the_namespace_and_reprs_are_clean() -> None:
+    names = dir(tiresweep)
+    for private in ("np", "os", "Dict", "Any", "math", "Optional"):
+        assert private not in names
+    for public in tiresweep.__all__:
+        assert public in names and hasattr(tiresweep, public)
+    study = tiresweep.Plate().truncation([100.0, 900.0], m=[10, 40], n=[2, 4])
+    assert "np.int64" not in repr(study) and "m=[10, 40]" in repr(study)
