@@ -1,0 +1,277 @@
+#!/usr/bin/env python3
+"""Builds the documentation site (mkdocs, strict: any warning fails).
+
+The site is made from the repository and nothing else:
+
+* the hand-written pages of ``docs/site/`` (home, getting started, the
+  measured-data workflow, the Python API page that mkdocstrings fills from
+  the package's numpy-style docstrings and type stubs);
+* the model, ``docs/model.md``, cut into one page per numbered section;
+* the command-line reference, generated here from the binary's own
+  ``--help`` of every command and subcommand (clap's definitions, so it
+  cannot drift from the program);
+* the tutorials, the notebooks of ``examples/notebooks/``, executed here
+  (nbconvert with nbclient; a cell that raises fails the build) and
+  rendered with their output;
+* the pictures of ``docs/img/``.
+
+Then it checks the built site: every command and every public Python name
+(``tiresweep.__all__``) has its place in it.
+
+Usage (from the repository root, with the venv that has the package, mkdocs
+and nbconvert installed, ``tests/requirements.txt``)::
+
+    target/venv/bin/python tools/docs.py [--bin target/release/tiresweep]
+
+writes the site to ``target/site/`` (open ``target/site/index.html``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import html
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Dict, List, Tuple
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+WORK = ROOT / "target" / "docs"
+SRC = WORK / "src"
+SITE = ROOT / "target" / "site"
+
+
+def fail(msg: str) -> None:
+    print(f"tools/docs.py: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+# ---------------------------------------------------------------------------
+# The command-line reference
+
+
+def subcommands(help_text: str) -> List[str]:
+    """The subcommands a clap ``--help`` lists under ``Commands:``."""
+    out: List[str] = []
+    inside = False
+    for line in help_text.splitlines():
+        if line.strip() == "Commands:":
+            inside = True
+            continue
+        if inside:
+            m = re.match(r"^  (\S+)", line)
+            if not line.strip() or not line.startswith(" "):
+                break
+            if m and m.group(1) != "help":
+                out.append(m.group(1))
+    return out
+
+
+def help_of(binary: Path, path: List[str]) -> str:
+    r = subprocess.run([str(binary), *path, "--help"], capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"`tiresweep {' '.join(path)} --help` failed: {r.stderr}")
+    return r.stdout
+
+
+def commands(binary: Path) -> List[Tuple[List[str], str]]:
+    """Every command path (``[]``, ``["sweep"]``, ``["map", "line"]``, ...)
+    with its ``--help``."""
+    found: List[Tuple[List[str], str]] = []
+    todo: List[List[str]] = [[]]
+    while todo:
+        path = todo.pop(0)
+        text = help_of(binary, path)
+        found.append((path, text))
+        todo.extend(path + [c] for c in subcommands(text))
+    return found
+
+
+def cli_page(cmds: List[Tuple[List[str], str]]) -> str:
+    lines = [
+        "# Command-line reference",
+        "",
+        "Generated from the program's own `--help` (its clap definitions) when",
+        "the site is built, so it always matches the binary. Every command",
+        "writes into `--out DIR` (default `tiresweep-out`), shows progress on",
+        "a terminal and is quiet with `--quiet` or when output is not a",
+        "terminal.",
+        "",
+    ]
+    for path, text in cmds:
+        title = " ".join(["tiresweep", *path])
+        lines += [f"## `{title}`", "", "```text", text.rstrip(), "```", ""]
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------
+# The model, one page per section
+
+
+def model_pages(text: str) -> List[Tuple[str, str, str]]:
+    """``(file, title, markdown)`` per numbered ``## N.`` section of
+    docs/model.md, the text before the first as the model's index page."""
+    parts = re.split(r"(?m)^## ", text)
+    head = parts[0]
+    pages = [("index.md", "The model", head.replace("# The tiresweep model", "# The model", 1))]
+    for part in parts[1:]:
+        title_line, _, body = part.partition("\n")
+        m = re.match(r"(\d+)\.\s+(.*)", title_line.strip())
+        if not m:
+            fail(f"docs/model.md: a section `## {title_line}` without its number")
+        num, title = m.group(1), m.group(2)
+        # One file per section number (the numbering is fixed), so links
+        # of the form model/s02.md stay valid when a title changes.
+        pages.append((f"s{int(num):02d}.md", f"{num}. {title}", f"# {num}. {title}\n{body}"))
+    return pages
+
+
+def fix_links(md: str, depth: int) -> str:
+    """Links of a page moved from docs/ (or the root) into the site: the
+    pictures stay under img/, links to files outside the site become plain
+    text (the site must stand alone)."""
+    up = "../" * depth
+    md = re.sub(r"\]\((?:docs/)?img/", f"]({up}img/", md)
+
+    def plain(m: "re.Match[str]") -> str:
+        target = m.group(2)
+        if target.startswith(("http://", "https://", "#", up + "img/")) or target.endswith(".md"):
+            return m.group(0)
+        return m.group(1)
+
+    return re.sub(r"\[([^\]]+)\]\(([^)]+)\)", plain, md)
+
+
+# ---------------------------------------------------------------------------
+# Notebooks
+
+
+def run_notebooks(python: Path, out: Path) -> List[Tuple[str, str]]:
+    """Executes every notebook into Markdown under ``out``; ``(file, title)``."""
+    out.mkdir(parents=True, exist_ok=True)
+    done: List[Tuple[str, str]] = []
+    for nb in sorted((ROOT / "examples" / "notebooks").glob("*.ipynb")):
+        t0 = time.perf_counter()
+        r = subprocess.run(
+            [
+                str(python), "-m", "nbconvert", "--to", "markdown", "--execute",
+                "--ExecutePreprocessor.timeout=600", "--output-dir", str(out), str(nb),
+            ],
+            capture_output=True,
+            text=True,
+            cwd=nb.parent,
+        )
+        if r.returncode != 0:
+            fail(f"notebook {nb.relative_to(ROOT)} failed:\n{r.stderr[-6000:]}")
+        md = out / (nb.stem + ".md")
+        text = md.read_text()
+        m = re.search(r"(?m)^# (.+)$", text)
+        if not m:
+            fail(f"notebook {nb.name} has no `# title` in its first cell")
+        done.append((md.name, m.group(1).strip()))
+        print(f"tools/docs.py: executed {nb.relative_to(ROOT)} in {time.perf_counter() - t0:.1f} s")
+    if not done:
+        fail("no notebook under examples/notebooks/")
+    return done
+
+
+# ---------------------------------------------------------------------------
+# The build
+
+
+def build(binary: Path, notebooks: bool) -> None:
+    if WORK.exists():
+        shutil.rmtree(WORK)
+    SRC.mkdir(parents=True)
+    shutil.copytree(ROOT / "docs" / "img", SRC / "img")
+    for page in sorted((ROOT / "docs" / "site").glob("*.md")):
+        (SRC / page.name).write_text(fix_links(page.read_text(), 0))
+
+    cmds = commands(binary)
+    (SRC / "cli.md").write_text(cli_page(cmds))
+
+    (SRC / "model").mkdir()
+    model_nav: List[Dict[str, str]] = []
+    for name, title, md in model_pages((ROOT / "docs" / "model.md").read_text()):
+        (SRC / "model" / name).write_text(fix_links(md, 1))
+        model_nav.append({title: f"model/{name}"})
+
+    tutorials: List[Dict[str, str]] = []
+    if notebooks:
+        for name, title in run_notebooks(Path(sys.executable), SRC / "tutorials"):
+            tutorials.append({title: f"tutorials/{name}"})
+
+    config = yaml.safe_load((ROOT / "docs" / "mkdocs.yml").read_text())
+    config["docs_dir"] = str(SRC)
+    config["site_dir"] = str(SITE)
+    nav: List[object] = [
+        {"Home": "index.md"},
+        {"Getting started": "getting-started.md"},
+        {"Measured data and fitting": "measured-data.md"},
+    ]
+    if tutorials:
+        nav.append({"Tutorials": tutorials})
+    nav += [
+        {"Python API": "python-api.md"},
+        {"Command-line reference": "cli.md"},
+        {"Model": model_nav},
+    ]
+    config["nav"] = nav
+    cfg = WORK / "mkdocs.yml"
+    cfg.write_text(yaml.safe_dump(config, sort_keys=False, allow_unicode=True))
+
+    t0 = time.perf_counter()
+    r = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "-q", "-f", str(cfg)],
+        capture_output=True,
+        text=True,
+    )
+    sys.stderr.write(r.stderr)
+    if r.returncode != 0 or "WARNING" in r.stderr:
+        fail("mkdocs build --strict failed (a warning is a failure)")
+    print(f"tools/docs.py: mkdocs built {SITE} in {time.perf_counter() - t0:.1f} s")
+    check(cmds)
+
+
+def check(cmds: List[Tuple[List[str], str]]) -> None:
+    """Every command has its section, every public Python name its entry."""
+    import tiresweep
+
+    cli_html = (SITE / "cli" / "index.html").read_text()
+    missing = [
+        " ".join(["tiresweep", *p]) for p, _ in cmds
+        if html.escape(" ".join(["tiresweep", *p])) not in cli_html
+    ]
+    if missing:
+        fail(f"commands missing from the command-line reference: {missing}")
+    api_html = (SITE / "python-api" / "index.html").read_text()
+    absent = [n for n in tiresweep.__all__ if f'id="tiresweep.{n}"' not in api_html]
+    if absent:
+        fail(f"public Python names missing from the API page: {absent}")
+    print(
+        f"tools/docs.py: {len(cmds)} commands and {len(tiresweep.__all__)} public Python "
+        "names are in the site"
+    )
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--bin", type=Path, default=Path(os.environ.get(
+        "TIRESWEEP_BIN", ROOT / "target" / "release" / "tiresweep")),
+        help="the tiresweep binary whose --help makes the command-line reference")
+    ap.add_argument("--no-notebooks", action="store_true",
+                    help="leave the tutorials out (quicker, for editing pages)")
+    a = ap.parse_args()
+    if not a.bin.is_file():
+        fail(f"no tiresweep binary at {a.bin}: cargo build --release")
+    build(a.bin.resolve(), not a.no_notebooks)
+
+
+if __name__ == "__main__":
+    main()
