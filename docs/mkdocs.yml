@@ -43,7 +43,7 @@ plugins:
             show_symbol_type_toc: true
             filters: ["!^_"]
             show_if_no_docstring: false
-            inherited_members: false
+            inherited_members: true
 validation:
   omitted_files: warn
   absolute_links: warn

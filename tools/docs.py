@@ -138,6 +138,7 @@ def fix_links(md: str, depth: int) -> str:
     text (the site must stand alone)."""
     up = "../" * depth
     md = re.sub(r"\]\((?:docs/)?img/", f"]({up}img/", md)
+    md = md.replace("](docs/model.md)", f"]({up}model/index.md)")
 
     def plain(m: "re.Match[str]") -> str:
         target = m.group(2)
@@ -146,6 +147,54 @@ def fix_links(md: str, depth: int) -> str:
         return m.group(1)
 
     return re.sub(r"\[([^\]]+)\]\(([^)]+)\)", plain, md)
+
+
+# ---------------------------------------------------------------------------
+# Sections of the README, included where a page asks for them
+
+
+def readme_section(readme: str, heading: str, intro: bool = False) -> str:
+    """The README's section under ``heading`` (a whole heading line, such
+    as ``### Model updating: `fit```), up to the next heading of its level
+    or above, its headings raised to the page's (``##``) level and its
+    in-page links made plain text (the README's anchors are not the
+    site's)."""
+    lines = readme.splitlines()
+    try:
+        start = lines.index(heading)
+    except ValueError:
+        fail(f"README.md has no heading `{heading}` (asked for by a page of docs/site)")
+    level = len(heading) - len(heading.lstrip("#"))
+    end = len(lines)
+    fence = False
+    for i in range(start + 1, len(lines)):
+        if lines[i].startswith("```"):
+            fence = not fence
+        if not fence and re.match(r"^#{1,%d} " % (6 if intro else level), lines[i]):
+            end = i
+            break
+    shift = level - 2
+    out = []
+    fence = False
+    for line in lines[start:end]:
+        if line.startswith("```"):
+            fence = not fence
+        if not fence and re.match(r"^#{2,6} ", line):
+            line = line[shift:]
+        out.append(line)
+    text = "\n".join(out)
+    return re.sub(r"\[([^\]]+)\]\(#[^)]*\)", r"\1", text)
+
+
+def include_readme(md: str, readme: str) -> str:
+    """``<!-- readme: HEADING -->`` becomes the README's section under
+    HEADING with its subsections; ``<!-- readme-intro: HEADING -->`` the
+    section's text before its first subsection."""
+    return re.sub(
+        r"(?m)^<!-- readme(-intro)?: (.+) -->$",
+        lambda m: readme_section(readme, m.group(2).strip(), intro=bool(m.group(1))),
+        md,
+    )
 
 
 # ---------------------------------------------------------------------------
@@ -190,19 +239,21 @@ def build(binary: Path, notebooks: bool) -> None:
         shutil.rmtree(WORK)
     SRC.mkdir(parents=True)
     shutil.copytree(ROOT / "docs" / "img", SRC / "img")
+    readme = (ROOT / "README.md").read_text()
     for page in sorted((ROOT / "docs" / "site").glob("*.md")):
-        (SRC / page.name).write_text(fix_links(page.read_text(), 0))
+        (SRC / page.name).write_text(fix_links(include_readme(page.read_text(), readme), 0))
 
     cmds = commands(binary)
     (SRC / "cli.md").write_text(cli_page(cmds))
 
     (SRC / "model").mkdir()
-    model_nav: List[Dict[str, str]] = []
+    model_nav: List[object] = []
     for name, title, md in model_pages((ROOT / "docs" / "model.md").read_text()):
         (SRC / "model" / name).write_text(fix_links(md, 1))
-        model_nav.append({title: f"model/{name}"})
+        model_nav.append(f"model/{name}" if name == "index.md" else {title: f"model/{name}"})
 
     tutorials: List[Dict[str, str]] = []
+    os.environ["TIRESWEEP_BIN"] = str(binary)
     if notebooks:
         for name, title in run_notebooks(Path(sys.executable), SRC / "tutorials"):
             tutorials.append({title: f"tutorials/{name}"})
@@ -213,11 +264,13 @@ def build(binary: Path, notebooks: bool) -> None:
     nav: List[object] = [
         {"Home": "index.md"},
         {"Getting started": "getting-started.md"},
+        {"User guide": "guide.md"},
         {"Measured data and fitting": "measured-data.md"},
     ]
     if tutorials:
         nav.append({"Tutorials": tutorials})
     nav += [
+        {"Python guide": "python.md"},
         {"Python API": "python-api.md"},
         {"Command-line reference": "cli.md"},
         {"Model": model_nav},
@@ -231,6 +284,9 @@ def build(binary: Path, notebooks: bool) -> None:
         [sys.executable, "-m", "mkdocs", "build", "--strict", "-q", "-f", str(cfg)],
         capture_output=True,
         text=True,
+        # The theme's notice about its successor is advice, not a warning
+        # about this site.
+        env={**os.environ, "NO_MKDOCS_2_WARNING": "1"},
     )
     sys.stderr.write(r.stderr)
     if r.returncode != 0 or "WARNING" in r.stderr:
@@ -251,7 +307,11 @@ def check(cmds: List[Tuple[List[str], str]]) -> None:
     if missing:
         fail(f"commands missing from the command-line reference: {missing}")
     api_html = (SITE / "python-api" / "index.html").read_text()
-    absent = [n for n in tiresweep.__all__ if f'id="tiresweep.{n}"' not in api_html]
+    # Dunder names (``__version__``) are named in the page's text.
+    absent = [
+        n for n in tiresweep.__all__
+        if f'id="tiresweep.{n}"' not in api_html and not (n.startswith("__") and n in api_html)
+    ]
     if absent:
         fail(f"public Python names missing from the API page: {absent}")
     print(
