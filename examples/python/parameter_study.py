@@ -36,12 +36,21 @@ from __future__ import annotations
 import argparse
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING, Dict, List, Literal, Optional, Sequence, Tuple, TypedDict
 
 import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from dask.distributed import Client
+
+    import tiresweep
+
+FloatArray = npt.NDArray[np.float64]
 
 FACTORS = ("mass", "pressure", "bending", "membrane", "foundation", "damping")
 
-RING_KEYS = {
+RING_KEYS: Dict[str, List[str]] = {
     "mass": ["rho_h_kg_m2"],
     "pressure": ["p0_pa"],
     "bending": ["d_nm"],
@@ -49,7 +58,7 @@ RING_KEYS = {
     "foundation": ["kr_n_m3", "ktheta_n_m3"],
     "damping": ["eta_d", "eta_k", "eta_p0", "eta_kr", "eta_ktheta"],
 }
-PLATE_KEYS = {
+PLATE_KEYS: Dict[str, List[str]] = {
     "mass": ["rho_h_kg_m2"],
     "pressure": ["tx_n_m", "ty_n_m"],
     "bending": ["bx_nm", "by_nm", "bxy_nm"],
@@ -59,7 +68,29 @@ PLATE_KEYS = {
 }
 
 
-def variant_params(base: dict, keys: dict, factors: np.ndarray) -> dict:
+class PlateOptions(TypedDict):
+    """The plate's truncation: m = 0..m_max, n = 1..n_max."""
+
+    m_max: int
+    n_max: int
+
+
+class RingOptions(TypedDict):
+    """The ring's truncation: n = 0..n_max."""
+
+    n_max: int
+
+
+class StudyResult(TypedDict):
+    """What the study writes to ``parameter-study.npz``."""
+
+    factors: FloatArray  # [variants, 6], the factor of each quantity
+    freq_hz: FloatArray  # [bins]
+    plate_db: FloatArray  # [variants, bins]
+    ring_db: FloatArray  # [variants, bins]
+
+
+def variant_params(base: Dict[str, float], keys: Dict[str, List[str]], factors: FloatArray) -> Dict[str, float]:
     """``base`` with each quantity's keys scaled by its factor."""
     p = dict(base)
     for name, f in zip(FACTORS, factors):
@@ -68,8 +99,14 @@ def variant_params(base: dict, keys: dict, factors: np.ndarray) -> dict:
     return p
 
 
-def run_batch(factors: np.ndarray, freq_hz: np.ndarray, plate_opts: dict, ring_opts: dict, backend: str):
-    """Levels (dB re 1 m/(N s)) of the plate and the ring of each variant of
+def run_batch(
+    factors: FloatArray,
+    freq_hz: FloatArray,
+    plate_opts: PlateOptions,
+    ring_opts: RingOptions,
+    backend: tiresweep.Backend,
+) -> Tuple[FloatArray, FloatArray]:
+    """FloatArray (dB re 1 m/(N s)) of the plate and the ring of each variant of
     the batch: two arrays ``[variants, bins]``. Runs on a worker."""
     import tiresweep
 
@@ -84,13 +121,13 @@ def run_batch(factors: np.ndarray, freq_hz: np.ndarray, plate_opts: dict, ring_o
     return plate_db, ring_db
 
 
-def study(client, args) -> dict:
+def study(client: Client, args: argparse.Namespace) -> StudyResult:
     """Samples the variants, maps the batches over the cluster, gathers."""
     rng = np.random.default_rng(args.seed)
     factors = 1.0 + args.spread * rng.uniform(-1.0, 1.0, size=(args.variants, len(FACTORS)))
     freq_hz = np.linspace(args.fmin, args.fmax, args.bins)
-    plate_opts = {"m_max": args.m_max, "n_max": args.n_max}
-    ring_opts = {"n_max": args.ring_n_max}
+    plate_opts: PlateOptions = {"m_max": args.m_max, "n_max": args.n_max}
+    ring_opts: RingOptions = {"n_max": args.ring_n_max}
     batches = np.array_split(factors, max(1, -(-args.variants // args.batch)))
     f_future = client.scatter(freq_hz, broadcast=True)
     futures = client.map(
@@ -106,7 +143,7 @@ def study(client, args) -> dict:
     }
 
 
-def plot(result: dict, path: Path, title: str) -> None:
+def plot(result: StudyResult, path: Path, title: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -116,6 +153,7 @@ def plot(result: dict, path: Path, title: str) -> None:
     fig, ax = plt.subplots(figsize=(9, 5), dpi=110)
     # The models' colours of the tool's own pictures (plot::style::PLATE and
     # plot::style::RING), so that a model looks the same in every picture.
+    key: Literal["plate_db", "ring_db"]
     for key, label, colour in (("plate_db", "plate", "#d62728"), ("ring_db", "ring", "#1f77b4")):
         lo, med, hi = np.percentile(result[key], [5, 50, 95], axis=0)
         ax.fill_between(f, lo, hi, color=colour, alpha=0.25, lw=0, label=f"{label}, 5-95 %")
@@ -130,7 +168,7 @@ def plot(result: dict, path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def parse(argv=None):
+def parse(argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
     a = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     a.add_argument("--variants", type=int, default=1000, help="number of tire variants (default 1000)")
     a.add_argument("--spread", type=float, default=0.10, help="relative spread of each factor (default 0.10: ±10 %%)")
@@ -149,7 +187,7 @@ def parse(argv=None):
     return a.parse_args(argv)
 
 
-def main(argv=None) -> dict:
+def main(argv: Optional[Sequence[str]] = None) -> StudyResult:
     args = parse(argv)
     from dask.distributed import Client, LocalCluster
 

@@ -23,9 +23,12 @@ shape.
 from __future__ import annotations
 
 import argparse
+import types
 from pathlib import Path
+from typing import Optional, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 import tiresweep
 
@@ -36,12 +39,12 @@ RING = "#1f77b4"
 PLATE = "#d62728"
 
 
-def db(y):
+def db(y: npt.ArrayLike) -> npt.NDArray[np.float64]:
     with np.errstate(divide="ignore"):
         return 20 * np.log10(np.abs(y))
 
 
-def mobility(plt, out: Path, bins: int) -> None:
+def mobility(plt: types.ModuleType, out: Path, bins: int) -> None:
     f = np.linspace(0.0, 2000.0, bins)
     ring, plate = tiresweep.Ring(), tiresweep.Plate()
     y_ring = ring.mobility(f)
@@ -68,7 +71,7 @@ def mobility(plt, out: Path, bins: int) -> None:
     plt.close(fig)
 
 
-def dispersion(plt, out: Path, bins: int, nx: int) -> None:
+def dispersion(plt: types.ModuleType, out: Path, bins: int, nx: int) -> None:
     plate = tiresweep.Plate()
     y0 = plate.params["ly_m"] / 4
     f = np.linspace(0.0, 2000.0, bins)
@@ -89,7 +92,7 @@ def dispersion(plt, out: Path, bins: int, nx: int) -> None:
     plt.close(fig)
 
 
-def surface(plt, out: Path, nx: int, ny: int) -> None:
+def surface(plt: types.ModuleType, out: Path, nx: int, ny: int) -> None:
     plate = tiresweep.Plate()
     s = plate.surface_map([400.0], nx=nx, ny=ny)
     level = db(s.y[0])
@@ -105,7 +108,7 @@ def surface(plt, out: Path, nx: int, ny: int) -> None:
     plt.close(fig)
 
 
-def convergence(plt, out: Path, bins: int, quick: bool) -> None:
+def convergence(plt: types.ModuleType, out: Path, bins: int, quick: bool) -> None:
     ms = [10, 30, 100, 300, 1000] if quick else [10, 19, 35, 66, 125, 236, 446, 843, 1594, 4000]
     ns = [1, 5, 20] if quick else [1, 2, 5, 10, 20, 50, 100, 200]
     t = tiresweep.Plate().truncation(np.linspace(0.0, 2000.0, bins), m=ms, n=ns)
@@ -123,7 +126,7 @@ def convergence(plt, out: Path, bins: int, quick: bool) -> None:
     plt.close(fig)
 
 
-def main(argv=None) -> None:
+def main(argv: Optional[Sequence[str]] = None) -> None:
     a = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     a.add_argument("--out", type=Path, default=Path("tiresweep-out/python"))
     a.add_argument("--quick", action="store_true", help="coarser grids (for tests)")

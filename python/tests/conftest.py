@@ -6,14 +6,25 @@ instead when ``TIRESWEEP_REQUIRE_PYTHON=1`` (CI). A GPU test skips without
 an adapter and fails instead when ``TIRESWEEP_REQUIRE_GPU=1``.
 """
 
+from __future__ import annotations
+
 import os
 import subprocess
+import types
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Tuple
 
 import numpy as np
+import numpy.typing as npt
 import pytest
 
+if TYPE_CHECKING:
+    import tiresweep
+
 ROOT = Path(__file__).resolve().parents[2]
+
+#: The ``run_cli`` fixture: ``run_cli(*args)`` runs the command line, returns its output folder.
+RunCli = Callable[..., Path]
 
 
 def required() -> bool:
@@ -29,11 +40,12 @@ def need(ok: bool, why: str) -> None:
     pytest.skip(why)
 
 
-def need_module(name: str):
+def need_module(name: str) -> types.ModuleType:
     try:
         return __import__(name)
     except ImportError as e:
         need(False, f"{name} is not installed ({e}): pip install -r tests/requirements.txt")
+        raise  # not reached: need(False, ...) skips or fails
 
 
 @pytest.fixture(scope="session")
@@ -46,7 +58,7 @@ def cli() -> Path:
 
 
 @pytest.fixture
-def run_cli(cli, tmp_path):
+def run_cli(cli: Path, tmp_path: Path) -> RunCli:
     """Runs ``tiresweep ARGS --out DIR -q`` and returns DIR."""
 
     def run(*args: str) -> Path:
@@ -59,7 +71,7 @@ def run_cli(cli, tmp_path):
     return run
 
 
-def read_csv(path: Path):
+def read_csv(path: Path) -> Tuple[List[str], List[List[str]]]:
     """``(header, rows)`` of a tiresweep CSV (``#`` metadata lines skipped);
     numbers are parsed as float, empty cells as NaN."""
     lines = [l for l in path.read_text().splitlines() if not l.startswith("#")]
@@ -68,9 +80,11 @@ def read_csv(path: Path):
     return header, rows
 
 
-def csv_columns(path: Path):
+def csv_columns(path: Path) -> Dict[str, npt.NDArray[Any]]:
+    """``{name: column}``: float64 where every cell is a number (or empty),
+    else the cells as strings."""
     header, rows = read_csv(path)
-    cols = {}
+    cols: Dict[str, npt.NDArray[Any]] = {}
     for i, h in enumerate(header):
         vals = [r[i] for r in rows]
         try:
@@ -80,7 +94,7 @@ def csv_columns(path: Path):
     return cols
 
 
-def gpu_or_skip(precision: str = "f32") -> None:
+def gpu_or_skip(precision: tiresweep.Precision = "f32") -> None:
     """Skips without a GPU adapter running ``precision`` (fails instead with
     ``TIRESWEEP_REQUIRE_GPU=1``, as CI sets it with lavapipe)."""
     import tiresweep

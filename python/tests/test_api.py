@@ -1,9 +1,13 @@
 """Shapes, dtypes, the structured results, parameters in and out, and every
 bad input raising the right exception with the library's message."""
 
+from __future__ import annotations
+
 import math
 import subprocess
 import sys
+from pathlib import Path
+from typing import Any, Dict, Tuple, Type, cast
 
 import numpy as np
 import pytest
@@ -15,14 +19,14 @@ from conftest import need_module
 # --- shapes and dtypes ------------------------------------------------------
 
 
-def test_readme_one_liner():
+def test_readme_one_liner() -> None:
     y = tiresweep.Plate().mobility([100, 500, 1000])
     assert y.dtype == np.complex128 and y.shape == (3,)
     assert np.all(np.isfinite(y)) and np.all(np.abs(y) > 0)
 
 
 @pytest.mark.parametrize("shape", [(), (1,), (5,), (2, 3)])
-def test_mobility_keeps_the_shape_of_freq(shape):
+def test_mobility_keeps_the_shape_of_freq(shape: Tuple[int, ...]) -> None:
     f = np.full(shape, 250.0)
     for model in (tiresweep.Ring(), tiresweep.Plate()):
         y = model.mobility(f, backend="cpu")
@@ -30,7 +34,7 @@ def test_mobility_keeps_the_shape_of_freq(shape):
         assert np.all(y == model.mobility([250.0], backend="cpu")[0])
 
 
-def test_integer_float32_and_strided_frequencies():
+def test_integer_float32_and_strided_frequencies() -> None:
     p = tiresweep.Plate()
     base = p.mobility(np.array([100.0, 300.0, 500.0]), backend="cpu")
     assert np.array_equal(p.mobility(np.array([100, 300, 500], dtype=np.int32), backend="cpu"), base)
@@ -38,7 +42,7 @@ def test_integer_float32_and_strided_frequencies():
     assert np.array_equal(p.mobility(np.array([100, 300, 500], dtype=np.float32), backend="cpu"), base)
 
 
-def test_modes_is_a_table():
+def test_modes_is_a_table() -> None:
     m = tiresweep.Ring().modes(400)
     assert len(m) > 3 and m.freq_hz.dtype == np.float64 and m.circ_order.dtype == np.int64
     assert np.all(np.diff(m.freq_hz) >= 0) and m.freq_hz.max() <= 400
@@ -53,7 +57,7 @@ def test_modes_is_a_table():
     assert "Modes(ring" in repr(m)
 
 
-def test_modes_to_pandas():
+def test_modes_to_pandas() -> None:
     pd = need_module("pandas")
     df = tiresweep.Plate().modes(500).to_pandas()
     assert isinstance(df, pd.DataFrame) and list(df.columns) == list(tiresweep.Modes.columns)
@@ -62,7 +66,7 @@ def test_modes_to_pandas():
     assert len(frame) == 4 and "octave_31.5hz_rms_db" in frame.columns
 
 
-def test_modes_work_without_pandas():
+def test_modes_work_without_pandas() -> None:
     code = (
         "import sys; sys.modules['pandas'] = None\n"
         "import tiresweep\n"
@@ -75,7 +79,7 @@ def test_modes_work_without_pandas():
     assert "no pandas: Modes.to_pandas needs pandas" in r.stdout
 
 
-def test_params_round_trip_and_defaults():
+def test_params_round_trip_and_defaults() -> None:
     p = tiresweep.Plate()
     params = p.params
     assert params["rho_h_kg_m2"] > 0 and "lx_m" in params
@@ -90,20 +94,20 @@ def test_params_round_trip_and_defaults():
     assert "exact in n" in tiresweep.Ring().describe(n_max="inf")["truncation"]
 
 
-def test_numpy_scalars_as_parameters_and_orders():
+def test_numpy_scalars_as_parameters_and_orders() -> None:
     y1 = tiresweep.Plate({"eta_s": np.float64(0.2)}).mobility([200.0], m_max=np.int64(100), n_max=np.int32(5))
     y2 = tiresweep.Plate({"eta_s": 0.2}).mobility([200.0], m_max=100, n_max=5)
     assert np.array_equal(y1, y2)
 
 
-def test_exact_in_m_approaches_a_large_truncation():
+def test_exact_in_m_approaches_a_large_truncation() -> None:
     f = np.array([150.0, 700.0, 1500.0])
     exact = tiresweep.Plate().mobility(f, m_max=math.inf, n_max=10)
     big = tiresweep.Plate().mobility(f, m_max=20000, n_max=10, backend="cpu")
     assert np.max(np.abs(exact - big) / np.abs(exact)) < 1e-3
 
 
-def test_line_and_surface_axes():
+def test_line_and_surface_axes() -> None:
     m = tiresweep.Plate().line_map([100, 200], nx=16, m_max=30, n_max=4, backend="cpu")
     assert m.y.shape == (2, 16) and m.position.shape == (16,) and m.wavenumber.shape == (16,)
     assert m.x_m[0] == 0 and "orders" in m.truncation
@@ -115,7 +119,7 @@ def test_line_and_surface_axes():
     assert np.all(s.y[:, 0, :] == 0) and np.all(s.y[:, -1, :] == 0)
 
 
-def test_backend_info_names_the_cpu():
+def test_backend_info_names_the_cpu() -> None:
     assert tiresweep.backend_info("cpu").startswith("cpu-f64")
     assert isinstance(tiresweep.gpu_available(), bool)
 
@@ -123,14 +127,14 @@ def test_backend_info_names_the_cpu():
 # --- bad input ---------------------------------------------------------------
 
 
-def test_unknown_key_names_it():
+def test_unknown_key_names_it() -> None:
     with pytest.raises(ValueError, match="unknown field `rho`"):
         tiresweep.Plate({"rho": 1.0})
     with pytest.raises(ValueError, match="ring: unknown field `a`"):
         tiresweep.Ring({"a": 0.3})
 
 
-def test_bad_values_name_the_parameter():
+def test_bad_values_name_the_parameter() -> None:
     with pytest.raises(ValueError, match=r"parameter `plate.rho_h_kg_m2` = -1: must be a finite number > 0"):
         tiresweep.Plate({"rho_h_kg_m2": -1})
     with pytest.raises(ValueError, match=r"plate.lx_m.*finite"):
@@ -145,7 +149,7 @@ def test_bad_values_name_the_parameter():
         tiresweep.Ring({"d_nm": 1e308})
 
 
-def test_parameter_files(tmp_path):
+def test_parameter_files(tmp_path: Path) -> None:
     with pytest.raises(FileNotFoundError, match="does not exist"):
         tiresweep.Plate(tmp_path / "missing.toml")
     bad = tmp_path / "bad.toml"
@@ -157,7 +161,7 @@ def test_parameter_files(tmp_path):
     with pytest.raises(ValueError, match=r"`ring.b_m` = -0.1"):
         tiresweep.Ring(neg)
     with pytest.raises(TypeError, match="params must be"):
-        tiresweep.Plate(3)
+        tiresweep.Plate(cast(Any, 3))  # a wrong type on purpose
 
 
 @pytest.mark.parametrize(
@@ -173,7 +177,7 @@ def test_parameter_files(tmp_path):
         ([True], TypeError, r"freq_hz must be real numbers"),
     ],
 )
-def test_bad_frequencies(freq, exc, match):
+def test_bad_frequencies(freq: list[float | complex | str | bool], exc: Type[Exception], match: str) -> None:
     with pytest.raises(exc, match=match):
         tiresweep.Plate().mobility(freq)
 
@@ -195,12 +199,12 @@ def test_bad_frequencies(freq, exc, match):
         ({"m_max": math.inf, "backend": "gpu"}, r"closed form.*CPU in f64 only"),
     ],
 )
-def test_bad_plate_options(kwargs, match):
+def test_bad_plate_options(kwargs: Dict[str, Any], match: str) -> None:
     with pytest.raises(ValueError, match=match):
         tiresweep.Plate().mobility([100.0], **kwargs)
 
 
-def test_bad_ring_options():
+def test_bad_ring_options() -> None:
     with pytest.raises(ValueError, match=r"`pressure` = \"inside\""):
         tiresweep.Ring().mobility([100.0], pressure="inside")
     with pytest.raises(ValueError, match=r"`points.ring_drive_deg`|`drive_deg`"):
@@ -208,10 +212,11 @@ def test_bad_ring_options():
     with pytest.raises(ValueError, match=r"closed form"):
         tiresweep.Ring().mobility([100.0], n_max="inf", backend="gpu")
     with pytest.raises(ValueError, match=r"`y_m`"):
-        tiresweep.Ring()._config.line_map("ring", np.array([1.0]), 0.1, 8, None, "cpu", "f32")
+        # ``_config`` is private: not in the stub.
+        cast(Any, tiresweep.Ring())._config.line_map("ring", np.array([1.0]), 0.1, 8, None, "cpu", "f32")
 
 
-def test_too_large_is_a_memory_error():
+def test_too_large_is_a_memory_error() -> None:
     with pytest.raises(MemoryError, match="reduce m_max or n_max"):
         tiresweep.Plate().mobility([100.0], m_max=10**7, n_max=1000)
     with pytest.raises(MemoryError):
@@ -221,10 +226,10 @@ def test_too_large_is_a_memory_error():
         tiresweep.Plate().mobility([100.0], m_max=10**13, n_max=1000)
 
 
-def test_bad_map_and_study_inputs():
+def test_bad_map_and_study_inputs() -> None:
     p = tiresweep.Plate()
     with pytest.raises(ValueError, match="inf: a modal set is a finite truncation"):
-        p.modal_set(m_max=math.inf)
+        p.modal_set(m_max=cast(Any, math.inf))  # a wrong type on purpose
     with pytest.raises(ValueError, match=r"`freq_hz` = 150: is given twice"):
         p.surface_map([150, 150], m_max=10, n_max=2)
     with pytest.raises(ValueError, match=r"`ny` = 1"):
@@ -239,7 +244,7 @@ def test_bad_map_and_study_inputs():
         p.truncation([100.0], m=[], n=[1])
 
 
-def test_bad_modal_sets():
+def test_bad_modal_sets() -> None:
     with pytest.raises(ValueError, match="as many terms as poles"):
         tiresweep.modal_sum([1e6], [1.0, 2.0], [1.0])
     with pytest.raises(ValueError, match=r"`term 1` = Lambda = NaN"):
@@ -259,7 +264,7 @@ def test_bad_modal_sets():
         tiresweep.modal_sum([1e6], [1.0], [0.5, 1000.0], backend="cpu")
 
 
-def test_models_pickle_copy_and_compare_by_their_parameters():
+def test_models_pickle_copy_and_compare_by_their_parameters() -> None:
     import copy
     import pickle
 
@@ -280,7 +285,7 @@ def test_models_pickle_copy_and_compare_by_their_parameters():
         tiresweep.Ring().__setstate__({"toml": "[ring]\nnope = 1\n", "source": "x"})
 
 
-def test_converged_transverse_series_matches_many_orders():
+def test_converged_transverse_series_matches_many_orders() -> None:
     """``n_max=inf``: the transverse series summed to its tolerance equals a
     sum of 20000 orders (whose own tail is below 1e-8 of |Y| here) within
     1e-6 of |Y| at the belt centre, and a looser tolerance is looser."""

@@ -3,35 +3,42 @@ plate, exact sums, parameter files), the modes table, line and surface maps
 (.npy) and truncation studies (CSV). Both run the same library code on the
 CPU in f64, so they agree bit for bit (the CSV numbers are round-trip)."""
 
+from __future__ import annotations
+
 import math
+from pathlib import Path
+from typing import List, Tuple
 
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 import tiresweep
-from conftest import csv_columns
+from conftest import RunCli, csv_columns
 
 GRID = ["--fmin", "0", "--fmax", "2000", "--bins", "129", "--backend", "cpu"]
 GRID1 = ["--fmin", "1", "--fmax", "2000", "--bins", "129", "--backend", "cpu"]
 
 
-def sweep(run_cli, model, *extra, grid=GRID):
+def sweep(
+    run_cli: RunCli, model: str, *extra: str, grid: List[str] = GRID
+) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.complex128]]:
     out = run_cli("sweep", "--model", model, *grid, *extra)
     c = csv_columns(out / f"{model}.csv")
     return c["freq_hz"], c["re"] + 1j * c["im"]
 
 
-def test_ring_sweep_equals_cli(run_cli):
+def test_ring_sweep_equals_cli(run_cli: RunCli) -> None:
     f, y = sweep(run_cli, "ring")
     assert np.array_equal(tiresweep.Ring().mobility(f, backend="cpu"), y)
 
 
-def test_plate_sweep_equals_cli(run_cli):
+def test_plate_sweep_equals_cli(run_cli: RunCli) -> None:
     f, y = sweep(run_cli, "plate")
     assert np.array_equal(tiresweep.Plate().mobility(f, backend="cpu"), y)
 
 
-def test_plate_transfer_cos_basis_equals_cli(run_cli):
+def test_plate_transfer_cos_basis_equals_cli(run_cli: RunCli) -> None:
     f, y = sweep(
         run_cli, "plate", "--m-max", "300", "--n-max", "12", "--basis", "cos",
         "--drive-x", "0.3", "--drive-y", "0.04", "--resp-x", "1.1", "--resp-y", "0.12",
@@ -42,7 +49,7 @@ def test_plate_transfer_cos_basis_equals_cli(run_cli):
     assert np.array_equal(got, y)
 
 
-def test_ring_transfer_follower_equals_cli(run_cli):
+def test_ring_transfer_follower_equals_cli(run_cli: RunCli) -> None:
     f, y = sweep(
         run_cli, "ring", "--ring-n-max", "40", "--pressure", "follower",
         "--drive-theta", "10", "--resp-theta", "100",
@@ -53,14 +60,14 @@ def test_ring_transfer_follower_equals_cli(run_cli):
     assert np.array_equal(got, y)
 
 
-def test_exact_sums_equal_cli(run_cli):
+def test_exact_sums_equal_cli(run_cli: RunCli) -> None:
     f, y = sweep(run_cli, "plate", "--m-max", "inf", "--n-max", "30", grid=GRID1)
     assert np.array_equal(tiresweep.Plate().mobility(f, m_max=math.inf, n_max=30), y)
     f, y = sweep(run_cli, "ring", "--ring-n-max", "inf", grid=GRID1)
     assert np.array_equal(tiresweep.Ring().mobility(f, n_max="inf"), y)
 
 
-def test_parameter_file_and_dict_equal_cli(run_cli, tmp_path):
+def test_parameter_file_and_dict_equal_cli(run_cli: RunCli, tmp_path: Path) -> None:
     toml = tmp_path / "t.toml"
     toml.write_text(
         "[plate]\nrho_h_kg_m2 = 11.5\neta_s = 0.2\n[ring]\np0_pa = 2.2e5\n"
@@ -76,7 +83,7 @@ def test_parameter_file_and_dict_equal_cli(run_cli, tmp_path):
     assert np.array_equal(tiresweep.Ring({"p0_pa": 2.2e5}).mobility(f, n_max=30, backend="cpu"), y)
 
 
-def test_modal_set_is_the_sweep(run_cli):
+def test_modal_set_is_the_sweep(run_cli: RunCli) -> None:
     f, y = sweep(run_cli, "plate", "--m-max", "200", "--n-max", "10")
     poles, residues = tiresweep.Plate().modal_set(m_max=200, n_max=10)
     assert poles.dtype == residues.dtype == np.complex128
@@ -89,7 +96,7 @@ def test_modal_set_is_the_sweep(run_cli):
     assert np.array_equal(tiresweep.modal_mobility(poles, residues, 2 * np.pi * f, backend="cpu"), y)
 
 
-def test_modes_equal_cli(run_cli):
+def test_modes_equal_cli(run_cli: RunCli) -> None:
     out = run_cli("modes", "--fmax", "1200")
     c = csv_columns(out / "modes.csv")
     for model, cls in (("ring", tiresweep.Ring), ("plate", tiresweep.Plate)):
@@ -103,7 +110,7 @@ def test_modes_equal_cli(run_cli):
         assert np.array_equal(m.loss_factor, c["loss_factor"][sel])
 
 
-def test_exact_ring_modes_list_until_fmax(run_cli):
+def test_exact_ring_modes_list_until_fmax(run_cli: RunCli) -> None:
     out = run_cli("modes", "--fmax", "900", "--ring-n-max", "inf")
     c = csv_columns(out / "modes.csv")
     sel = c["model"] == "ring"
@@ -112,7 +119,7 @@ def test_exact_ring_modes_list_until_fmax(run_cli):
 
 
 @pytest.mark.parametrize("exact", [False, True])
-def test_plate_line_map_equals_cli(run_cli, exact):
+def test_plate_line_map_equals_cli(run_cli: RunCli, exact: bool) -> None:
     extra = ["--m-max", "inf", "--n-max", "20"] if exact else ["--m-max", "150", "--n-max", "12"]
     out = run_cli("map", "line", "--fmin", "50", "--fmax", "1500", "--bins", "17", "--nx", "64",
                   "--y", "0.0475", "--drive-y", "0.0475", "--backend", "cpu", *extra)
@@ -128,7 +135,7 @@ def test_plate_line_map_equals_cli(run_cli, exact):
     assert np.array_equal(m.k_rad_m, np.load(out / "map-line-plate-k_rad_m.npy"))
 
 
-def test_ring_line_map_equals_cli(run_cli):
+def test_ring_line_map_equals_cli(run_cli: RunCli) -> None:
     out = run_cli("map", "line", "--model", "ring", "--fmin", "20", "--fmax", "400", "--bins", "9",
                   "--nx", "32", "--ring-n-max", "50", "--backend", "cpu")
     f = np.load(out / "map-line-ring-freq_hz.npy")
@@ -139,7 +146,7 @@ def test_ring_line_map_equals_cli(run_cli):
 
 
 @pytest.mark.parametrize("exact", [False, True])
-def test_surface_map_equals_cli(run_cli, exact):
+def test_surface_map_equals_cli(run_cli: RunCli, exact: bool) -> None:
     extra = ["--m-max", "inf", "--n-max", "15"] if exact else ["--m-max", "120", "--n-max", "15"]
     out = run_cli("map", "surface", "--freqs", "150,400,880", "--nx", "32", "--ny", "9",
                   "--backend", "cpu", *extra)
@@ -152,7 +159,7 @@ def test_surface_map_equals_cli(run_cli, exact):
     assert np.array_equal(s.y_m, np.load(out / "map-surface-y_m.npy"))
 
 
-def test_truncation_equals_cli(run_cli):
+def test_truncation_equals_cli(run_cli: RunCli) -> None:
     out = run_cli("truncation", "--m", "10,50,200", "--n", "1,5,20", "--bins", "65", "--backend", "cpu")
     c = csv_columns(out / "truncation.csv")
     f = np.linspace(0.0, 2000.0, 65)

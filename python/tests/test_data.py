@@ -8,15 +8,20 @@ from __future__ import annotations
 import math
 import types
 from pathlib import Path
-from typing import Callable, List, Tuple
+from typing import Any, List, Sequence, Tuple, TypedDict, cast
 
 import numpy as np
 import pytest
 
 import tiresweep
-from conftest import csv_columns, need_module
+from conftest import RunCli, csv_columns, need_module
 
-RunCli = Callable[..., Path]
+
+class FitOptions(TypedDict):
+    free: List[str]
+    fmin_hz: float
+    fmax_hz: float
+    starts: int
 
 
 def write_ring_table(path: Path) -> List[Tuple[int, float, float]]:
@@ -87,11 +92,11 @@ def test_read_measured_frf_and_fit_from_arrays(tmp_path: Path, run_cli: RunCli) 
     np.testing.assert_allclose(uff.mobility, frf.mobility, rtol=1e-6)
     # A fit from the file, from the arrays and from the reader's object:
     # one answer.
-    kw = dict(free=["d_nm"], fmin_hz=30.0, fmax_hz=250.0, starts=2)
-    a = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=csv, **kw)  # type: ignore[arg-type]
-    b = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=(frf.freq_hz, frf.mobility), **kw)  # type: ignore[arg-type]
-    c = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=frf, **kw)  # type: ignore[arg-type]
-    d = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=frf.to_pandas(), **kw)  # type: ignore[arg-type]
+    kw = FitOptions(free=["d_nm"], fmin_hz=30.0, fmax_hz=250.0, starts=2)
+    a = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=csv, **kw)
+    b = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=(frf.freq_hz, frf.mobility), **kw)
+    c = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=frf, **kw)
+    d = tiresweep.Ring({"d_nm": 30.0}).fit(measured_frf=frf.to_pandas(), **kw)
     assert a.params == b.params == c.params == d.params
     assert a.params["d_nm"] == pytest.approx(tiresweep.Ring().params["d_nm"], rel=1e-3)
 
@@ -114,7 +119,7 @@ def test_bad_data_arguments_are_named(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="one length"):
         tiresweep.Ring().fit(measured_modes={"circ_order": [1, 2], "freq_hz": [20.0], "loss_factor": [0.1]})
     with pytest.raises(TypeError, match="measured_frf"):
-        tiresweep.Ring().fit(measured_frf=42)  # type: ignore[arg-type]
+        tiresweep.Ring().fit(measured_frf=42)
     with pytest.raises(TypeError, match="measured_modes"):
         tiresweep.Ring().fit(measured_modes=3.5)
     bad = tmp_path / "bad.csv"
@@ -141,7 +146,8 @@ def test_mobility_batch_equals_one_call_per_model() -> None:
 def test_mobility_batch_refuses_what_it_cannot_do() -> None:
     f = [100.0, 200.0]
     with pytest.raises(TypeError, match="all be Ring or all be Plate"):
-        tiresweep.mobility_batch([tiresweep.Ring(), tiresweep.Plate()], f)  # type: ignore[list-item]
+        # Two kinds on purpose: not a sequence of one model.
+        tiresweep.mobility_batch(cast(Sequence[Any], [tiresweep.Ring(), tiresweep.Plate()]), f)
     with pytest.raises(ValueError, match="at least one"):
         tiresweep.mobility_batch([], f)
     with pytest.raises(TypeError, match="backend"):

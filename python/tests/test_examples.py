@@ -3,13 +3,14 @@ workers and 20 variants, and the README pictures (coarse grids)."""
 
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 
 from conftest import ROOT, need_module
 
 
-def test_parameter_study_on_a_local_cluster(tmp_path):
+def test_parameter_study_on_a_local_cluster(tmp_path: Path) -> None:
     need_module("dask.distributed")
     need_module("matplotlib")
     script = ROOT / "examples/python/parameter_study.py"
@@ -38,7 +39,7 @@ def test_parameter_study_on_a_local_cluster(tmp_path):
     assert (tmp_path / "parameter-study.png").stat().st_size > 10_000
 
 
-def test_readme_pictures(tmp_path):
+def test_readme_pictures(tmp_path: Path) -> None:
     need_module("matplotlib")
     r = subprocess.run(
         [sys.executable, str(ROOT / "examples/python/readme_pictures.py"), "--quick", "--out", str(tmp_path)],

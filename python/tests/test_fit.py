@@ -2,16 +2,19 @@
 own modes and against ``tiresweep fit`` on the same modal table."""
 
 import tomllib
+from pathlib import Path
+from typing import List, Tuple
 
 import numpy as np
 import pytest
 
 import tiresweep
+from conftest import RunCli
 
 SCALE = 1.03
 
 
-def ring_table(path):
+def ring_table(path: Path) -> List[Tuple[int, float, float]]:
     """The reference ring's flexural modes n = 1..7, frequencies times
     ``SCALE``, loss factors as they are, as a modal-table CSV."""
     m = tiresweep.Ring().modes(2000.0)
@@ -27,7 +30,7 @@ def ring_table(path):
     return rows
 
 
-def test_ring_fit_reproduces_a_scaled_table_and_matches_the_cli(tmp_path, run_cli):
+def test_ring_fit_reproduces_a_scaled_table_and_matches_the_cli(tmp_path: Path, run_cli: RunCli) -> None:
     table = tmp_path / "modes.csv"
     rows = ring_table(table)
     # Frequencies times SCALE are the mass over SCALE²: the fit must find
@@ -77,7 +80,7 @@ def test_ring_fit_reproduces_a_scaled_table_and_matches_the_cli(tmp_path, run_cl
             assert fitted[k] == pytest.approx(ref[k], rel=1e-12), k
 
 
-def test_fit_refuses_bad_inputs(tmp_path):
+def test_fit_refuses_bad_inputs(tmp_path: Path) -> None:
     table = tmp_path / "modes.csv"
     ring_table(table)
     with pytest.raises(ValueError, match="not_a_key"):
@@ -91,7 +94,7 @@ def test_fit_refuses_bad_inputs(tmp_path):
         tiresweep.Ring().fit(measured_modes=missing)
 
 
-def test_fit_profiles_and_verdicts_match_the_cli(run_cli):
+def test_fit_profiles_and_verdicts_match_the_cli(run_cli: RunCli) -> None:
     """Profile intervals, their limits and points, and the rule's verdicts
     on the example table, as ``fit.txt`` reports them; profiles change what
     is reported, never the fitted values."""
@@ -101,18 +104,21 @@ def test_fit_profiles_and_verdicts_match_the_cli(run_cli):
     r = tiresweep.Ring().fit(measured_modes=table)
     assert r.profiled and "profile interval" in r.rule
     for k in r.free:
-        lo, hi = r.profile_ci95[k]
+        # Profiled: none of the profile's entries is None.
+        ci, limits, pts = r.profile_ci95[k], r.profile_limits[k], r.profile_points[k]
+        assert ci is not None and limits is not None and pts is not None, k
+        lo, hi = ci
         assert lo <= r.params[k] <= hi, k
-        limits = r.profile_limits[k]
         assert set(limits) <= {"data", "bound"}, limits
-        pts = r.profile_points[k]
         assert pts.ndim == 2 and pts.shape[1] == 2
         assert np.all(np.diff(pts[:, 0]) >= 0)
         # The optimum is on the profile with no cost rise; where the data
         # limit a side, the profile has been followed past its threshold.
         assert np.min(np.abs(pts[:, 0] - r.params[k])) == 0.0
         if limits == ("data", "data"):
-            assert np.max(pts[:, 1]) >= 0.9 * r.profile_threshold[k], k
+            threshold = r.profile_threshold[k]
+            assert threshold is not None, k
+            assert np.max(pts[:, 1]) >= 0.9 * threshold, k
         assert r.verdict[k] in ("identified", "poorly determined", "not identified")
         assert r.identified[k] == (r.verdict[k] == "identified")
         if "bound" in limits:
@@ -126,7 +132,7 @@ def test_fit_profiles_and_verdicts_match_the_cli(run_cli):
     assert wald.params == r.params
 
 
-def test_counts_are_bounded_before_they_are_used():
+def test_counts_are_bounded_before_they_are_used() -> None:
     """A count a user gives is bounded with the bound in the message, and
     the interpreter survives: ``starts`` of a fit, ``nx`` of a line map
     (the FFT planner's memory is checked against the budget first)."""

@@ -9,7 +9,10 @@ it: near an anti-resonance a per-bin relative error measures cancellation,
 not arithmetic. f32 keeps it within 5e-6 (verify's default tolerance; a few
 1e-7 is typical), f64 within 1e-12."""
 
+from typing import Any, Dict, List, Tuple, TypedDict, Union
+
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 import tiresweep
@@ -19,18 +22,35 @@ F32_TOL_COND = 5e-6
 F64_TOL = 1e-12
 
 
-def cond_err(y, ref, poles, residues, omega):
+class LineMapOptions(TypedDict):
+    nx: int
+    m_max: int
+    n_max: int
+
+
+def cond_err(
+    y: npt.NDArray[np.inexact[Any]],
+    ref: npt.NDArray[np.inexact[Any]],
+    poles: npt.NDArray[np.inexact[Any]],
+    residues: npt.NDArray[np.inexact[Any]],
+    omega: npt.NDArray[np.float64],
+) -> float:
     s = (np.abs(residues)[None, :] / np.abs(poles[None, :] - omega[:, None] ** 2)).sum(axis=1)
     scale = np.where(omega > 0, omega, 1.0) * s
-    return np.max(np.abs(y - ref) / scale)
+    return float(np.max(np.abs(y - ref) / scale))
 
 
 @pytest.mark.parametrize("precision, tol", [("f32", F32_TOL_COND), ("f64", F64_TOL)])
-def test_models_on_gpu_match_cpu(precision, tol):
+def test_models_on_gpu_match_cpu(precision: tiresweep.Precision, tol: float) -> None:
     gpu_or_skip(precision)
     f = np.linspace(0.0, 2000.0, 301)
     w = 2 * np.pi * f
-    for model, opts in ((tiresweep.Plate(), dict(m_max=999, n_max=20)), (tiresweep.Ring(), dict(n_max=300))):
+    # Each model with its orders (keywords that differ by model).
+    cases: List[Tuple[Union[tiresweep.Plate, tiresweep.Ring], Dict[str, Any]]] = [
+        (tiresweep.Plate(), dict(m_max=999, n_max=20)),
+        (tiresweep.Ring(), dict(n_max=300)),
+    ]
+    for model, opts in cases:
         poles, residues = model.modal_set(**opts)
         y = model.mobility(f, backend="gpu", precision=precision, **opts)
         ref = model.mobility(f, backend="cpu", **opts)
@@ -38,7 +58,7 @@ def test_models_on_gpu_match_cpu(precision, tol):
         assert cond_err(y, ref, poles, residues, w) < tol
 
 
-def test_user_modal_set_on_gpu():
+def test_user_modal_set_on_gpu() -> None:
     gpu_or_skip("f32")
     rng = np.random.default_rng(11)
     n = 5000
@@ -53,10 +73,10 @@ def test_user_modal_set_on_gpu():
     np.testing.assert_allclose(h * 1j * omega, y, rtol=1e-15)
 
 
-def test_line_map_and_truncation_on_gpu():
+def test_line_map_and_truncation_on_gpu() -> None:
     gpu_or_skip("f32")
     f = np.linspace(20.0, 1500.0, 17)
-    kw = dict(nx=64, m_max=200, n_max=10)
+    kw = LineMapOptions(nx=64, m_max=200, n_max=10)
     g = tiresweep.Plate().line_map(f, backend="gpu", **kw)
     c = tiresweep.Plate().line_map(f, backend="cpu", **kw)
     assert np.max(np.abs(g.y - c.y)) < 1e-5 * np.max(np.abs(c.y))
@@ -68,7 +88,7 @@ def test_line_map_and_truncation_on_gpu():
     assert np.max(np.abs(s_gpu.y - s_cpu.y)) < 1e-5 * np.max(np.abs(s_cpu.y))
 
 
-def test_gpu_describes_its_adapter_and_refuses_f64_maps():
+def test_gpu_describes_its_adapter_and_refuses_f64_maps() -> None:
     gpu_or_skip("f32")
     assert tiresweep.backend_info("gpu").startswith("gpu-f32 on ")
     if tiresweep.gpu_available("f64"):
@@ -76,7 +96,7 @@ def test_gpu_describes_its_adapter_and_refuses_f64_maps():
             tiresweep.Plate().line_map([100.0], nx=8, m_max=10, n_max=2, backend="gpu", precision="f64")
 
 
-def test_no_adapter_is_a_gpu_error():
+def test_no_adapter_is_a_gpu_error() -> None:
     """With no adapter at all (WGPU_ADAPTER_NAME matching nothing), "gpu"
     raises GpuError naming the variable and "auto" falls back to the CPU."""
     import subprocess

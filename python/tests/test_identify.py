@@ -3,7 +3,10 @@ model's own FRFs at 24 angles around the circumference with 1 % complex
 noise, its hostile inputs, and the same FRFs identified by sdypy-EMA
 (an independent LSCF implementation)."""
 
+from typing import Any, Callable, Dict, Tuple
+
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 import tiresweep
@@ -18,8 +21,17 @@ DRIVE_DEG = 270.0
 NOISE = 0.01
 ORDERS = range(1, 8)
 
+FloatArray = npt.NDArray[np.float64]
+ComplexArray = npt.NDArray[np.complex128]
+#: ``(freq_hz, frf, angles_deg)``, as :func:`small` returns them.
+Inputs = Tuple[FloatArray, ComplexArray, FloatArray]
+#: ``(freq_hz, frf, angles_deg, keywords)`` of ``identify``.
+Call = Tuple[FloatArray, ComplexArray, FloatArray, Dict[str, Any]]
 
-def ring_frfs(freqs=FREQS, angles=ANGLES, noise=NOISE, seed=19):
+
+def ring_frfs(
+    freqs: FloatArray = FREQS, angles: FloatArray = ANGLES, noise: float = NOISE, seed: int = 19
+) -> ComplexArray:
     """The ring's mobility (closed form, every n) at each response angle,
     force at ``DRIVE_DEG``, times ``1 + noise (g1 + i g2)/√2`` (g standard
     normal, seeded): shape ``(len(angles), len(freqs))``, m/(N s)."""
@@ -29,10 +41,11 @@ def ring_frfs(freqs=FREQS, angles=ANGLES, noise=NOISE, seed=19):
     )
     rng = np.random.default_rng(seed)
     g = rng.standard_normal(y.shape) + 1j * rng.standard_normal(y.shape)
-    return y * (1.0 + noise * g / np.sqrt(2.0))
+    noisy: ComplexArray = y * (1.0 + noise * g / np.sqrt(2.0))
+    return noisy
 
 
-def model_modes():
+def model_modes() -> Dict[int, Tuple[float, float]]:
     """``{n: (freq_hz, loss_factor)}`` of the ring's flexural modes n = 1..7."""
     m = tiresweep.Ring().modes(2000.0)
     out = {}
@@ -43,7 +56,7 @@ def model_modes():
     return out
 
 
-def viscous(f_hz, eta):
+def viscous(f_hz: float, eta: float) -> Tuple[float, float]:
     """The viscous natural frequency ``|s|/2π`` (Hz) and damping ratio
     ``−Re s/|s|`` of the pole ``s = i√Λ``, ``Λ = ω²(1 + iη)``."""
     s = 1j * np.sqrt((2 * np.pi * f_hz) ** 2 * (1 + 1j * eta))
@@ -51,18 +64,18 @@ def viscous(f_hz, eta):
 
 
 @pytest.fixture(scope="module")
-def frfs():
+def frfs() -> ComplexArray:
     y = ring_frfs()
     assert all(f0 < F1 and f0 > F0 for f0, _ in model_modes().values()), "a flexural mode outside the band"
     return y
 
 
 @pytest.fixture(scope="module")
-def ours(frfs):
+def ours(frfs: ComplexArray) -> Dict[str, Any]:
     return tiresweep.identify(FREQS, frfs, ANGLES)
 
 
-def found(result):
+def found(result: Dict[str, Any]) -> Dict[int, int]:
     """``{n: row}`` of the table's row of each order n = 1..7 in the modal
     table (the first, by frequency)."""
     t = result["table"]
@@ -74,7 +87,7 @@ def found(result):
     return rows
 
 
-def test_identify_finds_the_ring_flexural_orders_1_to_7(ours):
+def test_identify_finds_the_ring_flexural_orders_1_to_7(ours: Dict[str, Any]) -> None:
     t = ours["table"]
     rows = found(ours)
     for n, (f, eta) in model_modes().items():
@@ -88,7 +101,7 @@ def test_identify_finds_the_ring_flexural_orders_1_to_7(ours):
         assert abs(t["damping_ratio"][r] - zeta) < 1.5e-3
 
 
-def test_identify_result_arrays(ours, frfs):
+def test_identify_result_arrays(ours: Dict[str, Any], frfs: ComplexArray) -> None:
     t = ours["table"]
     n = len(t["mode"])
     assert np.array_equal(t["mode"], np.arange(n))
@@ -117,7 +130,7 @@ def test_identify_result_arrays(ours, frfs):
     assert isinstance(ours["notes"], list) and all(isinstance(s, str) for s in ours["notes"])
 
 
-def test_identify_table_as_a_dataframe(ours):
+def test_identify_table_as_a_dataframe(ours: Dict[str, Any]) -> None:
     pd = need_module("pandas")
     df = pd.DataFrame(ours["table"])
     assert list(df.columns)[:3] == ["mode", "circ_order", "freq_hz"]
@@ -127,7 +140,7 @@ def test_identify_table_as_a_dataframe(ours):
     assert modal.groupby("circ_order").size().max() <= 2
 
 
-def test_identify_three_axes_and_given_poles(frfs):
+def test_identify_three_axes_and_given_poles(frfs: ComplexArray) -> None:
     # One reference as (n_resp, 1, n_bins) is the same identification.
     a = tiresweep.identify(FREQS, frfs[:, None, :], ANGLES, max_model_order=24)
     b = tiresweep.identify(FREQS, frfs, ANGLES, max_model_order=24)
@@ -145,7 +158,7 @@ def test_identify_three_axes_and_given_poles(frfs):
 # Hostile input
 
 
-def small():
+def small() -> Inputs:
     """Two modes at 8 angles, 400 bins: cheap FRFs for the refusals."""
     f = np.linspace(50.0, 250.0, 400)
     w = 2 * np.pi * f
@@ -185,13 +198,15 @@ def small():
         (lambda f, y, a: (f, y, a, {"poles_hz": [[120.0]]}), "poles_hz"),
     ],
 )
-def test_identify_refusals_name_the_keyword(change, keyword):
+def test_identify_refusals_name_the_keyword(
+    change: Callable[[FloatArray, ComplexArray, FloatArray], Call], keyword: str
+) -> None:
     f, y, a, kw = change(*small())
     with pytest.raises(ValueError, match=f"`{keyword}`"):
         tiresweep.identify(f, y, a, **kw)
 
 
-def test_identify_refuses_too_few_responses_and_non_numbers():
+def test_identify_refuses_too_few_responses_and_non_numbers() -> None:
     f, y, a = small()
     with pytest.raises(ValueError, match="3 or more angles"):
         tiresweep.identify(f, y[:2], a[:2])
@@ -199,7 +214,7 @@ def test_identify_refuses_too_few_responses_and_non_numbers():
         tiresweep.identify(f, y.astype(str), a)
 
 
-def test_identify_small_set_works(ours):
+def test_identify_small_set_works(ours: Dict[str, Any]) -> None:
     # The refusals' FRFs are themselves fine: the two modes, orders 2 and 3.
     f, y, a = small()
     r = tiresweep.identify(f, y, a, max_model_order=20)
@@ -213,7 +228,7 @@ def test_identify_small_set_works(ours):
 # Against sdypy-EMA
 
 
-def test_identify_agrees_with_sdypy_ema(frfs, ours):
+def test_identify_agrees_with_sdypy_ema(frfs: ComplexArray, ours: Dict[str, Any]) -> None:
     need_module("sdypy.EMA")
     from sdypy import EMA
 

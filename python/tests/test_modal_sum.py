@@ -2,13 +2,20 @@
 set, the static limit, and the conversion of experimental (s-plane) modal
 parameters."""
 
+from typing import Any, Tuple
+
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 import tiresweep
 
+FloatArray = npt.NDArray[np.float64]
+#: Poles and residues: complex128 (numpy's stubs type some complex products as float64).
+Terms = npt.NDArray[np.inexact[Any]]
 
-def random_set(rng, n_modes):
+
+def random_set(rng: np.random.Generator, n_modes: int) -> Tuple[Terms, Terms]:
     """Poles spread over 10..3000 Hz with loss factors 0.005..0.2, complex
     residues of both signs."""
     f = rng.uniform(10.0, 3000.0, n_modes)
@@ -19,7 +26,7 @@ def random_set(rng, n_modes):
     return poles, residues
 
 
-def double_loop(poles, residues, omega):
+def double_loop(poles: Terms, residues: Terms, omega: FloatArray) -> npt.NDArray[np.complex128]:
     """The definition, term by term, bin by bin."""
     out = np.zeros(len(omega), dtype=np.complex128)
     for i, w in enumerate(omega):
@@ -30,13 +37,14 @@ def double_loop(poles, residues, omega):
     return out
 
 
-def scale(poles, residues, omega):
+def scale(poles: Terms, residues: Terms, omega: FloatArray) -> FloatArray:
     """Σ |R| / |Λ − ω²|: what errors of the sum are measured against."""
-    return (np.abs(residues)[None, :] / np.abs(poles[None, :] - omega[:, None] ** 2)).sum(axis=1)
+    s: FloatArray = (np.abs(residues)[None, :] / np.abs(poles[None, :] - omega[:, None] ** 2)).sum(axis=1)
+    return s
 
 
 @pytest.mark.parametrize("seed", [0, 1])
-def test_modal_sum_matches_double_loop(seed):
+def test_modal_sum_matches_double_loop(seed: int) -> None:
     rng = np.random.default_rng(seed)
     poles, residues = random_set(rng, 400)
     omega = 2 * np.pi * np.sort(rng.uniform(0.0, 3500.0, 77))
@@ -50,7 +58,7 @@ def test_modal_sum_matches_double_loop(seed):
     assert err.max() < 1e-13
 
 
-def test_modal_sum_at_zero_is_the_static_sum():
+def test_modal_sum_at_zero_is_the_static_sum() -> None:
     rng = np.random.default_rng(3)
     poles, residues = random_set(rng, 50)
     got = tiresweep.modal_sum(poles, residues, [0.0, 10.0], backend="cpu")
@@ -58,14 +66,14 @@ def test_modal_sum_at_zero_is_the_static_sum():
     assert tiresweep.modal_mobility(poles, residues, [0.0], backend="cpu")[0] == 0
 
 
-def test_modal_sum_accepts_lists_and_shapes():
+def test_modal_sum_accepts_lists_and_shapes() -> None:
     got = tiresweep.modal_sum([1e6 + 1e4j], [2.0], [[0.0, 100.0], [200.0, 300.0]], backend="cpu")
     assert got.shape == (2, 2)
     w = np.array([[0.0, 100.0], [200.0, 300.0]])
     np.testing.assert_allclose(got, 2.0 / (1e6 + 1e4j - w**2), rtol=1e-15)
 
 
-def test_ema_conversion_is_the_mirrored_pair_exactly():
+def test_ema_conversion_is_the_mirrored_pair_exactly() -> None:
     """R/(Λ − ω²) = A/(iω − s) − A/(iω + s) for Λ = −s², R = 2 s A."""
     rng = np.random.default_rng(7)
     wd = 2 * np.pi * rng.uniform(50, 1500, 30)
@@ -84,7 +92,7 @@ def test_ema_conversion_is_the_mirrored_pair_exactly():
     np.testing.assert_allclose(a2, a, rtol=1e-13)
 
 
-def test_ema_conversion_of_real_modes_matches_the_conjugate_pairs():
+def test_ema_conversion_of_real_modes_matches_the_conjugate_pairs() -> None:
     """Proportionally damped modes (imaginary A_r): the converted set gives
     the EMA receptance Σ A/(iω − s) + A*/(iω − s*) within 2ζ of the sum of
     absolute terms (and of the level near the peaks), and exactly at the
@@ -118,7 +126,7 @@ def test_ema_conversion_of_real_modes_matches_the_conjugate_pairs():
         np.testing.assert_allclose(r3, residues, rtol=1e-14)
 
 
-def test_plate_set_through_the_s_plane_and_back():
+def test_plate_set_through_the_s_plane_and_back() -> None:
     poles, residues = tiresweep.Plate().modal_set(m_max=50, n_max=4)
     s, a = tiresweep.modal_to_ema(poles, residues)
     assert (s.imag > 0).all() and (s.real < 0).all()
@@ -127,7 +135,7 @@ def test_plate_set_through_the_s_plane_and_back():
     np.testing.assert_allclose(r2, residues, rtol=1e-13, atol=1e-13 * np.abs(residues).max())
 
 
-def test_ema_refuses_lower_half_plane_poles():
+def test_ema_refuses_lower_half_plane_poles() -> None:
     with pytest.raises(ValueError, match=r"`s\[1\]`.*Im s_r > 0"):
         tiresweep.ema_to_modal([-1 + 10j, -1 - 10j], [1j, 1j])
     with pytest.raises(ValueError, match="frf"):

@@ -9,6 +9,7 @@ survives every case.
 """
 
 import math
+from typing import List, Type, Union
 
 import numpy as np
 import pytest
@@ -20,6 +21,7 @@ hypothesis = need_module("hypothesis")
 from hypothesis import given, settings, strategies as st  # noqa: E402
 
 REFUSALS = (ValueError, TypeError, OverflowError, MemoryError)
+Model = Union[Type[tiresweep.Ring], Type[tiresweep.Plate]]
 
 ANY_VALUE = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
@@ -47,7 +49,7 @@ def refused(e: BaseException) -> None:
         max_size=3,
     ),
 )
-def test_models_from_any_parameter_dict(kind, params):
+def test_models_from_any_parameter_dict(kind: Model, params: dict[str, object]) -> None:
     try:
         m = kind(params)
     except REFUSALS as e:
@@ -61,7 +63,7 @@ def test_models_from_any_parameter_dict(kind, params):
     freqs=st.lists(st.floats(allow_nan=True, allow_infinity=True, width=64), max_size=12),
     kind=st.sampled_from([tiresweep.Ring, tiresweep.Plate]),
 )
-def test_mobility_from_any_frequencies(freqs, kind):
+def test_mobility_from_any_frequencies(freqs: List[float], kind: Model) -> None:
     try:
         y = kind().mobility(freqs, backend="cpu", precision="f64")
     except REFUSALS as e:
@@ -77,7 +79,7 @@ def test_mobility_from_any_frequencies(freqs, kind):
     nx=st.one_of(st.integers(-5, 64), st.integers(10**9, 10**20)),
     freqs=st.lists(st.floats(1.0, 2000.0), min_size=1, max_size=3),
 )
-def test_line_map_of_any_size(nx, freqs):
+def test_line_map_of_any_size(nx: int, freqs: List[float]) -> None:
     try:
         m = tiresweep.Plate().line_map(freqs, nx=nx, backend="cpu")
     except REFUSALS as e:
@@ -88,7 +90,7 @@ def test_line_map_of_any_size(nx, freqs):
 
 @SETTINGS
 @given(starts=st.one_of(st.integers(-5, 6), st.integers(10_001, 10**20)))
-def test_fit_starts_of_any_size(starts):
+def test_fit_starts_of_any_size(starts: int) -> None:
     from conftest import ROOT
 
     table = ROOT / "docs" / "examples" / "modal-table.csv"

@@ -19,9 +19,12 @@ Names of the stub that begin with ``_`` are its own helpers (type aliases
 that exist for the type checker only) and need not exist at runtime.
 """
 
+from __future__ import annotations
+
 import ast
 import inspect
 from pathlib import Path
+from typing import Any, Callable, Dict, List, Optional, Set, Tuple, TypedDict
 
 import pytest
 
@@ -38,6 +41,9 @@ STUB = SOURCE_TREE / "__init__.pyi"
 DUNDERS = {"__init__", "__len__", "__getitem__", "__iter__", "__call__"}
 
 _EMPTY = inspect.Parameter.empty
+
+#: ``(name, kind, default)`` of one parameter.
+Param = Tuple[str, inspect._ParameterKind, object]
 
 
 # ---------------------------------------------------------------------------
@@ -56,14 +62,14 @@ def _stub_kind(fn: ast.FunctionDef) -> str:
     return "function"
 
 
-def _stub_params(fn: ast.FunctionDef):
+def _stub_params(fn: ast.FunctionDef) -> List[Param]:
     """``[(name, kind, default)]`` of a stub's ``def``; a default is the
     value (``ast.literal_eval``), its source text where it is no literal,
     ``...`` for the stub's "some default", or ``_EMPTY``."""
     P = inspect.Parameter
     a = fn.args
 
-    def default(node):
+    def default(node: Optional[ast.expr]) -> object:
         if node is None:
             return _EMPTY
         if isinstance(node, ast.Constant) and node.value is Ellipsis:
@@ -77,7 +83,7 @@ def _stub_params(fn: ast.FunctionDef):
         (x, P.POSITIONAL_OR_KEYWORD) for x in a.args
     ]
     defaults = [None] * (len(positional) - len(a.defaults)) + list(a.defaults)
-    out = [(x.arg, kind, default(d)) for (x, kind), d in zip(positional, defaults)]
+    out: List[Param] = [(x.arg, kind, default(d)) for (x, kind), d in zip(positional, defaults)]
     if a.vararg:
         out.append((a.vararg.arg, P.VAR_POSITIONAL, _EMPTY))
     out += [(x.arg, P.KEYWORD_ONLY, default(d)) for x, d in zip(a.kwonlyargs, a.kw_defaults)]
@@ -86,15 +92,15 @@ def _stub_params(fn: ast.FunctionDef):
     return out
 
 
-def _runtime_params(obj):
+def _runtime_params(obj: Callable[..., Any]) -> List[Param]:
     return [(p.name, p.kind, p.default) for p in inspect.signature(obj).parameters.values()]
 
 
 class StubClass:
-    def __init__(self, node: ast.ClassDef):
+    def __init__(self, node: ast.ClassDef) -> None:
         self.bases = [_norm(b) for b in node.bases]
-        self.functions = {}  # name -> ast.FunctionDef
-        self.attributes = {}  # name -> annotation text (None: a plain assignment)
+        self.functions: Dict[str, ast.FunctionDef] = {}
+        self.attributes: Dict[str, Optional[str]] = {}  # annotation text (None: a plain assignment)
         for item in node.body:
             if isinstance(item, ast.FunctionDef):
                 self.functions[item.name] = item
@@ -105,20 +111,20 @@ class StubClass:
                     if isinstance(t, ast.Name):
                         self.attributes[t.id] = None
 
-    def names(self):
+    def names(self) -> Set[str]:
         return set(self.functions) | set(self.attributes)
 
 
 class Stub:
     """The top level of a ``.pyi`` (or, for its aliases, of a ``.py``)."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path) -> None:
         tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
-        self.functions = {}
-        self.classes = {}
-        self.aliases = {}  # name = <type expression>
-        self.variables = {}  # name: <annotation>
-        self.imported = set()
+        self.functions: Dict[str, ast.FunctionDef] = {}
+        self.classes: Dict[str, StubClass] = {}
+        self.aliases: Dict[str, str] = {}  # name = <type expression>
+        self.variables: Dict[str, str] = {}  # name: <annotation>
+        self.imported: Set[str] = set()
         for node in tree.body:
             if isinstance(node, ast.FunctionDef):
                 self.functions[node.name] = node
@@ -134,7 +140,7 @@ class Stub:
                 for a in node.names:
                     self.imported.add((a.asname or a.name).split(".")[0])
 
-    def names(self):
+    def names(self) -> Set[str]:
         return set(self.functions) | set(self.classes) | set(self.aliases) | set(self.variables)
 
 
@@ -144,10 +150,10 @@ def stub() -> Stub:
     return Stub(STUB)
 
 
-def _own_members(cls):
+def _own_members(cls: type) -> Dict[str, object]:
     """``{name: raw attribute}`` of ``cls`` and its bases, builtins left
     out, public names and :data:`DUNDERS` only."""
-    out = {}
+    out: Dict[str, object] = {}
     for klass in reversed(cls.__mro__):
         if klass.__module__ == "builtins":
             continue
@@ -158,7 +164,7 @@ def _own_members(cls):
     return out
 
 
-def _runtime_kind(raw) -> str:
+def _runtime_kind(raw: object) -> str:
     if isinstance(raw, property):
         return "property"
     if isinstance(raw, staticmethod):
@@ -170,7 +176,8 @@ def _runtime_kind(raw) -> str:
     return "data"
 
 
-def _callable_of(raw):
+def _callable_of(raw: object) -> Any:
+    """The function behind a raw class attribute (whatever it holds)."""
     if isinstance(raw, property):
         return raw.fget
     if isinstance(raw, (staticmethod, classmethod)):
@@ -178,7 +185,7 @@ def _callable_of(raw):
     return raw
 
 
-def _same_default(stub_default, runtime_default) -> bool:
+def _same_default(stub_default: object, runtime_default: object) -> bool:
     if stub_default is ...:
         return runtime_default is not _EMPTY
     if stub_default is _EMPTY or runtime_default is _EMPTY:
@@ -188,7 +195,7 @@ def _same_default(stub_default, runtime_default) -> bool:
     return type(stub_default) is type(runtime_default) and stub_default == runtime_default
 
 
-def signature_drift(where: str, fn: ast.FunctionDef, runtime) -> list:
+def signature_drift(where: str, fn: ast.FunctionDef, runtime: Callable[..., Any]) -> List[str]:
     """What differs between a stub's ``def`` and the runtime callable."""
     try:
         rt = _runtime_params(runtime)
@@ -208,7 +215,7 @@ def signature_drift(where: str, fn: ast.FunctionDef, runtime) -> list:
                 f"{r_kind.description} at runtime"
             )
         if not _same_default(s_def, r_def):
-            show = lambda d: "no default" if d is _EMPTY else f"default {d!r}"  # noqa: E731
+            show: Callable[[object], str] = lambda d: "no default" if d is _EMPTY else f"default {d!r}"  # noqa: E731
             problems.append(f"{where}: `{name}` has {show(s_def)} in the stub, {show(r_def)} at runtime")
     return problems
 
@@ -228,12 +235,18 @@ def _ring_table(path: Path) -> Path:
     return path
 
 
+class SmallOptions(TypedDict):
+    m_max: int
+    n_max: int
+    backend: tiresweep.Backend
+
+
 @pytest.fixture(scope="module")
-def instances(tmp_path_factory):
+def instances(tmp_path_factory: pytest.TempPathFactory) -> Dict[str, List[object]]:
     """A few small instances of each class the package returns (both
     models where the attributes depend on the model)."""
     ring, plate = tiresweep.Ring(), tiresweep.Plate()
-    small = dict(m_max=3, n_max=2, backend="cpu")
+    small = SmallOptions(m_max=3, n_max=2, backend="cpu")
     table = _ring_table(tmp_path_factory.mktemp("stubs") / "modes.csv")
     return {
         "Ring": [ring],
@@ -254,7 +267,7 @@ def instances(tmp_path_factory):
 # The tests
 
 
-def test_installed_package_is_this_tree():
+def test_installed_package_is_this_tree() -> None:
     """The package imported is this checkout's, stub included (else the
     runtime compared below is another version: reinstall it,
     ``pip install ./python``)."""
@@ -269,7 +282,7 @@ def test_installed_package_is_this_tree():
         )
 
 
-def test_every_public_name_has_a_stub_and_every_stub_name_exists(stub):
+def test_every_public_name_has_a_stub_and_every_stub_name_exists(stub: Stub) -> None:
     public = set(tiresweep.__all__)
     missing = sorted(public - stub.names())
     assert not missing, f"public names without a stub: {missing}"
@@ -281,7 +294,7 @@ def test_every_public_name_has_a_stub_and_every_stub_name_exists(stub):
     )
 
 
-def test_functions_match(stub):
+def test_functions_match(stub: Stub) -> None:
     problems = []
     for name in sorted(tiresweep.__all__):
         obj = getattr(tiresweep, name)
@@ -295,7 +308,7 @@ def test_functions_match(stub):
     assert not problems, "\n".join(problems)
 
 
-def test_classes_match(stub, instances):
+def test_classes_match(stub: Stub, instances: Dict[str, List[object]]) -> None:
     problems = []
     classes = [n for n in sorted(tiresweep.__all__) if inspect.isclass(getattr(tiresweep, n))]
     assert classes, "no public class"
@@ -350,8 +363,10 @@ def test_classes_match(stub, instances):
     assert not problems, "\n".join(problems)
 
 
-def test_type_aliases_and_variables_match(stub):
-    runtime = Stub(Path(inspect.getsourcefile(tiresweep)))
+def test_type_aliases_and_variables_match(stub: Stub) -> None:
+    source = inspect.getsourcefile(tiresweep)
+    assert source is not None, "the package has no source file"
+    runtime = Stub(Path(source))
     both = sorted(set(stub.aliases) & set(runtime.aliases) - {"__all__"})
     assert "Params" in both, "Params is no longer an alias of both files"
     problems = [
@@ -368,15 +383,17 @@ def test_type_aliases_and_variables_match(stub):
     assert not problems, "\n".join(problems)
 
 
-def test_the_check_sees_a_changed_default():
+def test_the_check_sees_a_changed_default() -> None:
     """The comparison itself: a default, a name or a kind changed in a
     stub's ``def`` is reported."""
 
-    def f(a, b=2, *, c="x"):
+    def f(a: object, b: int = 2, *, c: str = "x") -> None:
         pass
 
-    def parse(src):
-        return ast.parse(src).body[0]
+    def parse(src: str) -> ast.FunctionDef:
+        node = ast.parse(src).body[0]
+        assert isinstance(node, ast.FunctionDef)
+        return node
 
     assert signature_drift("f", parse("def f(a, b=2, *, c='x'): ..."), f) == []
     assert signature_drift("f", parse("def f(a, b=..., *, c='x'): ..."), f) == []

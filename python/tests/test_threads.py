@@ -7,21 +7,29 @@ import subprocess
 import sys
 import threading
 import time
+from typing import List, TypedDict
 
 import numpy as np
 
 import tiresweep
 
+
+class LongCall(TypedDict):
+    m_max: int
+    n_max: int
+    backend: tiresweep.Backend
+
+
 # About 1 s of CPU work: 4e5 modes x 8192 bins.
-LONG = dict(m_max=9999, n_max=40, backend="cpu")
+LONG = LongCall(m_max=9999, n_max=40, backend="cpu")
 FREQS = np.linspace(0.0, 2000.0, 8192)
 
 
-def test_gil_is_released_during_a_long_call():
-    ticks = []
+def test_gil_is_released_during_a_long_call() -> None:
+    ticks: List[float] = []
     stop = threading.Event()
 
-    def spin():
+    def spin() -> None:
         while not stop.is_set():
             ticks.append(time.perf_counter())
             time.sleep(0.001)
@@ -44,7 +52,7 @@ def test_gil_is_released_during_a_long_call():
     assert len(during) >= (end - start) / 0.05, (len(during), end - start)
 
 
-def test_ctrl_c_interrupts_a_long_call():
+def test_ctrl_c_interrupts_a_long_call() -> None:
     code = (
         "import sys, time, numpy as np, tiresweep\n"
         "f = np.linspace(0.0, 2000.0, 8192)\n"
@@ -58,6 +66,7 @@ def test_ctrl_c_interrupts_a_long_call():
         "    print('interrupted after %.2f s' % (time.perf_counter() - t0), flush=True)\n"
     )
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout is not None  # stdout=PIPE
     assert p.stdout.readline().strip() == "ready"
     time.sleep(1.0)
     sent = time.perf_counter()

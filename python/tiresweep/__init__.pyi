@@ -9,11 +9,36 @@ from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequen
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "Ring",
+    "Plate",
+    "Modes",
+    "LineMap",
+    "SurfaceMap",
+    "TruncationStudy",
+    "FitResult",
+    "modal_sum",
+    "modal_mobility",
+    "ema_to_modal",
+    "modal_to_ema",
+    "identify",
+    "mobility_batch",
+    "read_modal_table",
+    "read_measured_frf",
+    "MeasuredFrf",
+    "default_toml",
+    "backend_info",
+    "gpu_available",
+    "GpuError",
+    "OCTAVES_HZ",
+    "__version__",
+]
+
 __version__: str
 OCTAVES_HZ: Tuple[float, ...]
 
-_Order = Union[int, float, str]
-"""A truncation: a whole number, or ``math.inf`` / ``"inf"`` for the closed form."""
+_Order = Union[int, np.integer[Any], float, str]
+"""A truncation: a whole number (numpy integers too), or ``math.inf`` / ``"inf"`` for the closed form."""
 _Point = Tuple[float, float]
 Params = Union[None, Mapping[str, Any], str, "os.PathLike[str]"]
 Backend = Literal["auto", "cpu", "gpu"]
@@ -26,7 +51,9 @@ _ArrayLike = npt.ArrayLike
 _DataFrame = Any
 """A ``pandas.DataFrame`` (pandas is optional)."""
 
-class GpuError(RuntimeError): ...
+class GpuError(RuntimeError):
+    """The GPU backend is missing or failed (a ``RuntimeError``): no adapter,
+    no ``SHADER_F64`` for ``precision="f64"``, device or pipeline errors."""
 
 class Modes:
     columns: Tuple[str, ...]
@@ -138,6 +165,10 @@ _FrfSource = Union[
 
 class Ring:
     def __init__(self, params: Params = None) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __getstate__(self) -> Dict[str, str]: ...
+    def __setstate__(self, state: Dict[str, str]) -> None: ...
     @property
     def params(self) -> Dict[str, float]: ...
     @property
@@ -191,6 +222,10 @@ class Ring:
 
 class Plate:
     def __init__(self, params: Params = None) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __getstate__(self) -> Dict[str, str]: ...
+    def __setstate__(self, state: Dict[str, str]) -> None: ...
     @property
     def params(self) -> Dict[str, float]: ...
     @property
