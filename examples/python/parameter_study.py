@@ -99,36 +99,53 @@ def variant_params(base: Dict[str, float], keys: Dict[str, List[str]], factors: 
     return p
 
 
+def make_models(factors: FloatArray) -> List[Tuple[tiresweep.Plate, tiresweep.Ring]]:
+    """The plate and the ring of each variant, built on the client: the
+    models themselves go to the workers (they pickle through their
+    parameter file, exact for every number)."""
+    import tiresweep
+
+    ring0, plate0 = tiresweep.Ring().params, tiresweep.Plate().params
+    return [
+        (tiresweep.Plate(variant_params(plate0, PLATE_KEYS, f)), tiresweep.Ring(variant_params(ring0, RING_KEYS, f)))
+        for f in factors
+    ]
+
+
 def run_batch(
-    factors: FloatArray,
+    models: List[Tuple[tiresweep.Plate, tiresweep.Ring]],
     freq_hz: FloatArray,
     plate_opts: PlateOptions,
     ring_opts: RingOptions,
     backend: tiresweep.Backend,
 ) -> Tuple[FloatArray, FloatArray]:
-    """FloatArray (dB re 1 m/(N s)) of the plate and the ring of each variant of
-    the batch: two arrays ``[variants, bins]``. Runs on a worker."""
+    """Levels (dB re 1 m/(N s)) of the plate and the ring of each variant of
+    the batch: two arrays ``[variants, bins]``. Runs on a worker: on the CPU
+    one ``mobility_batch`` per model spreads the batch over the worker's
+    cores; on the GPU the variants go one by one."""
     import tiresweep
 
-    ring0, plate0 = tiresweep.Ring().params, tiresweep.Plate().params
-    plate_db = np.empty((len(factors), len(freq_hz)))
-    ring_db = np.empty_like(plate_db)
-    for i, f in enumerate(factors):
-        plate = tiresweep.Plate(variant_params(plate0, PLATE_KEYS, f))
-        ring = tiresweep.Ring(variant_params(ring0, RING_KEYS, f))
-        plate_db[i] = 20 * np.log10(np.abs(plate.mobility(freq_hz, backend=backend, **plate_opts)))
-        ring_db[i] = 20 * np.log10(np.abs(ring.mobility(freq_hz, backend=backend, **ring_opts)))
-    return plate_db, ring_db
+    plates = [p for p, _ in models]
+    rings = [r for _, r in models]
+    if backend == "gpu":
+        y_plate = np.array([p.mobility(freq_hz, backend="gpu", **plate_opts) for p in plates])
+        y_ring = np.array([r.mobility(freq_hz, backend="gpu", **ring_opts) for r in rings])
+    else:
+        y_plate = tiresweep.mobility_batch(plates, freq_hz, **plate_opts)
+        y_ring = tiresweep.mobility_batch(rings, freq_hz, **ring_opts)
+    return 20 * np.log10(np.abs(y_plate)), 20 * np.log10(np.abs(y_ring))
 
 
 def study(client: Client, args: argparse.Namespace) -> StudyResult:
-    """Samples the variants, maps the batches over the cluster, gathers."""
+    """Samples the variants, maps the batches of models over the cluster,
+    gathers."""
     rng = np.random.default_rng(args.seed)
     factors = 1.0 + args.spread * rng.uniform(-1.0, 1.0, size=(args.variants, len(FACTORS)))
     freq_hz = np.linspace(args.fmin, args.fmax, args.bins)
     plate_opts: PlateOptions = {"m_max": args.m_max, "n_max": args.n_max}
     ring_opts: RingOptions = {"n_max": args.ring_n_max}
-    batches = np.array_split(factors, max(1, -(-args.variants // args.batch)))
+    models = make_models(factors)
+    batches = [models[i : i + args.batch] for i in range(0, len(models), args.batch)]
     f_future = client.scatter(freq_hz, broadcast=True)
     futures = client.map(
         run_batch, batches, freq_hz=f_future, plate_opts=plate_opts, ring_opts=ring_opts,

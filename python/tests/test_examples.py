@@ -33,9 +33,14 @@ def test_parameter_study_on_a_local_cluster(tmp_path: Path) -> None:
         import parameter_study as ps
     finally:
         sys.path.pop(0)
-    plate_db, ring_db = ps.run_batch(d["factors"][3:4], d["freq_hz"], {"m_max": 200, "n_max": 10}, {"n_max": 100}, "cpu")
-    np.testing.assert_array_equal(plate_db[0], d["plate_db"][3])
-    np.testing.assert_array_equal(ring_db[0], d["ring_db"][3])
+    # Variant 3, built here and evaluated by one call per model, is the
+    # study's row 3 (the workers got the models themselves, in batches).
+    (plate, ring), = ps.make_models(d["factors"][3:4])
+    f = d["freq_hz"]
+    np.testing.assert_array_equal(
+        20 * np.log10(np.abs(plate.mobility(f, m_max=200, n_max=10, backend="cpu"))), d["plate_db"][3]
+    )
+    np.testing.assert_array_equal(20 * np.log10(np.abs(ring.mobility(f, n_max=100, backend="cpu"))), d["ring_db"][3])
     assert (tmp_path / "parameter-study.png").stat().st_size > 10_000
 
 
