@@ -9,30 +9,9 @@ from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequen
 import numpy as np
 import numpy.typing as npt
 
-__all__ = [
-    "Ring",
-    "Plate",
-    "Modes",
-    "LineMap",
-    "SurfaceMap",
-    "TruncationStudy",
-    "FitResult",
-    "modal_sum",
-    "modal_mobility",
-    "ema_to_modal",
-    "modal_to_ema",
-    "identify",
-    "mobility_batch",
-    "read_modal_table",
-    "read_measured_frf",
-    "MeasuredFrf",
-    "default_toml",
-    "backend_info",
-    "gpu_available",
-    "GpuError",
-    "OCTAVES_HZ",
-    "__version__",
-]
+__all__: List[str]
+"""The public names (the runtime's list; `tests/test_stubs.py` checks that
+every one of them has a stub)."""
 
 __version__: str
 OCTAVES_HZ: Tuple[float, ...]
