@@ -35,6 +35,7 @@ import re
 import shutil
 import subprocess
 import sys
+import textwrap
 import time
 from pathlib import Path
 from typing import Dict, List, Tuple
@@ -93,6 +94,25 @@ def commands(binary: Path) -> List[Tuple[List[str], str]]:
     return found
 
 
+def wrap_help(text: str, width: int = 88) -> str:
+    """Long lines of a help text wrapped at ``width``, each continuation at
+    its line's own indentation (clap prints a paragraph as one line)."""
+    out: List[str] = []
+    for line in text.rstrip().splitlines():
+        if len(line) <= width:
+            out.append(line)
+            continue
+        body = line.lstrip()
+        indent = line[: len(line) - len(body)]
+        # A description beside its name (`  -q, --quiet  Text`, `  sweep
+        # Text`) continues under the text, not under the name.
+        m = re.match(r"(\s*\S+(?:,? \S+)*\s{2,})(\S.*)$", line)
+        hang = " " * len(m.group(1)) if m else indent
+        out.extend(textwrap.wrap(body, width=width, initial_indent=indent, subsequent_indent=hang,
+                                 break_long_words=False, break_on_hyphens=False))
+    return "\n".join(out)
+
+
 def cli_page(cmds: List[Tuple[List[str], str]]) -> str:
     lines = [
         "# Command-line reference",
@@ -106,7 +126,7 @@ def cli_page(cmds: List[Tuple[List[str], str]]) -> str:
     ]
     for path, text in cmds:
         title = " ".join(["tiresweep", *path])
-        lines += [f"## `{title}`", "", "```text", text.rstrip(), "```", ""]
+        lines += [f"## `{title}`", "", "```text", wrap_help(text), "```", ""]
     return "\n".join(lines)
 
 
