@@ -33,11 +33,13 @@ impl Order {
         }
     }
 
-    /// Parses `inf` (or `exact`) or a whole number.
+    /// Parses `inf` (or `infinity`, `infinite`, `exact`, in any case) or a
+    /// whole number.
     pub fn parse(s: &str) -> std::result::Result<Self, String> {
-        match s.trim() {
-            "inf" | "infinite" | "exact" => Ok(Order::Exact),
-            t => t
+        let t = s.trim();
+        match t.to_ascii_lowercase().as_str() {
+            "inf" | "+inf" | "infinity" | "infinite" | "exact" => Ok(Order::Exact),
+            _ => t
                 .parse::<usize>()
                 .map(Order::Finite)
                 .map_err(|_| format!("`{t}` is neither a whole number >= 0 nor `inf`")),
@@ -657,4 +659,21 @@ pub fn thousands(n: u128) -> String {
         out.push(ch);
     }
     out
+}
+
+#[cfg(test)]
+mod order_tests {
+    use super::Order;
+
+    #[test]
+    fn infinity_is_read_in_any_case_and_numbers_as_they_are() {
+        for s in ["inf", "Inf", "INF", " inf ", "+inf", "Infinity", "exact"] {
+            assert_eq!(Order::parse(s), Ok(Order::Exact), "{s:?}");
+        }
+        assert_eq!(Order::parse(" 40 "), Ok(Order::Finite(40)));
+        let e = Order::parse("-3").unwrap_err();
+        assert!(e.contains("`-3`") && e.contains("whole number"), "{e}");
+        let e = Order::parse("Infx").unwrap_err();
+        assert!(e.contains("`Infx`"), "{e}");
+    }
 }

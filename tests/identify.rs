@@ -113,27 +113,6 @@ fn plate_at(drive_deg: f64) -> impl Fn(f64) -> Model {
     }
 }
 
-fn show(id: &Identification) {
-    for (r, m) in id.modes.iter().enumerate() {
-        eprintln!(
-            "mode {r}: {:.3} Hz eta {:.5} order {} share {:.3} ell {:.3} orient {:.1} stable {} from {}",
-            m.freq_hz, m.loss_factor, m.circ.order, m.circ.share, m.circ.ellipticity, m.circ.orientation_deg,
-            m.stable_orders, m.from_order
-        );
-    }
-    for n in &id.notes {
-        eprintln!("note: {n}");
-    }
-}
-
-/// The identified mode nearest `f`.
-fn near(id: &Identification, f: f64) -> &identify::Mode {
-    id.modes
-        .iter()
-        .min_by(|a, b| (a.freq_hz - f).abs().total_cmp(&(b.freq_hz - f).abs()))
-        .unwrap()
-}
-
 /// The model's mode of orders (circ, trans) (ring: the flexural branch):
 /// frequency (Hz) and loss factor.
 fn model_mode(model: &Model, circ: usize, trans: usize) -> (f64, f64) {

@@ -205,12 +205,17 @@ impl Kind {
 /// A parameter of the library as its keyword (see
 /// [`tiresweep::error::Spell`]).
 pub(crate) fn spell(param: &str) -> String {
-    match param {
+    // A truncation option as the parameter file's table names it
+    // (`truncation.plate_n_max`) is the same keyword.
+    let key = param.strip_prefix("truncation.").unwrap_or(param);
+    match key {
         "plate_m_max" => "m_max".into(),
         "plate_n_max" | "ring_n_max" => "n_max".into(),
         "plate_n_tol" => "n_tol".into(),
+        "m_list" => "m".into(),
+        "n_list" => "n".into(),
         "y" => "y_m".into(),
-        other => other.into(),
+        _ => param.into(),
     }
 }
 

@@ -31,12 +31,30 @@ impl From<Error> for Fail {
     }
 }
 
+/// The parameter file's truncation keys, each a keyword of the calls.
+const TRUNCATION_KEYS: [&str; 4] = ["plate_m_max", "plate_n_max", "plate_n_tol", "ring_n_max"];
+
 /// The Python exception of a library error: `ValueError` for bad
 /// parameters and inputs (data modal identification cannot work on
 /// included), `MemoryError` for problems too large for this machine,
 /// `GpuError` (a `RuntimeError`) for the GPU. The message is the library's.
 pub(crate) fn lib_err(e: Error) -> PyErr {
-    let e = e.respelled(&crate::args::spell);
+    let e = match e.respelled(&crate::args::spell) {
+        // A truncation key of the parameter file (`truncation.plate_n_max`)
+        // is a keyword of the call (`n_max`), in the name and the reason.
+        Error::InvalidParameter {
+            name,
+            value,
+            reason,
+        } => Error::InvalidParameter {
+            name: crate::args::spell(&name),
+            value,
+            reason: TRUNCATION_KEYS.iter().fold(reason, |r, k| {
+                r.replace(&format!("truncation.{k}"), &crate::args::spell(k))
+            }),
+        },
+        e => e,
+    };
     let msg = e.to_string();
     match e {
         Error::InvalidParameter { .. }

@@ -68,8 +68,8 @@ pub(crate) fn read_frf(t: Target) -> PyResult<(measured::MeasuredFrf, String)> {
         }
         Target::Text(text, name) => {
             let selection = tiresweep::io::uff::Selection::Only;
-            let frf = measured::read_frf(text.as_bytes(), &name, selection, convert)
-                .map_err(lib_err)?;
+            let frf =
+                measured::read_frf(text.as_bytes(), &name, selection, convert).map_err(lib_err)?;
             Ok((frf, name))
         }
     }
@@ -83,20 +83,33 @@ pub(crate) fn read_modal_table<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let (modes, name) = read_modes(source)?;
     let d = PyDict::new(py);
-    let col = |f: &dyn Fn(&measured::MeasuredMode) -> f64| -> Vec<f64> { modes.iter().map(f).collect() };
+    let col =
+        |f: &dyn Fn(&measured::MeasuredMode) -> f64| -> Vec<f64> { modes.iter().map(f).collect() };
     d.set_item(
         "circ_order",
-        modes.iter().map(|m| m.circ_order as i64).collect::<Vec<_>>().into_pyarray(py),
+        modes
+            .iter()
+            .map(|m| m.circ_order as i64)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
     )?;
     d.set_item(
         "trans_order",
-        modes.iter().map(|m| m.trans_order as i64).collect::<Vec<_>>().into_pyarray(py),
+        modes
+            .iter()
+            .map(|m| m.trans_order as i64)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
     )?;
     d.set_item("freq_hz", col(&|m| m.freq_hz).into_pyarray(py))?;
     d.set_item("loss_factor", col(&|m| m.loss_factor).into_pyarray(py))?;
     d.set_item(
         "doublet",
-        modes.iter().map(|m| m.doublet.is_some()).collect::<Vec<_>>().into_pyarray(py),
+        modes
+            .iter()
+            .map(|m| m.doublet.is_some())
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
     )?;
     d.set_item("source", name)?;
     Ok(d)

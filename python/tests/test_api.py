@@ -188,9 +188,9 @@ def test_bad_frequencies(freq: list[float | complex | str | bool], exc: Type[Exc
         ({"m_max": -3}, r"`m_max` = -3"),
         ({"m_max": 2.5}, r"`m_max` = 2.5"),
         ({"m_max": "lots"}, r"`m_max`.*neither a whole number"),
-        ({"n_max": 0}, r"`truncation.plate_n_max` = 0: must be at least 1"),
-        ({"n_max": math.inf}, r"`truncation.plate_n_max` = inf: needs truncation.plate_m_max = \"inf\""),
-        ({"m_max": "inf", "n_max": "inf", "n_tol": 1e-12}, r"`truncation.plate_n_tol` = 1e-12: must lie between"),
+        ({"n_max": 0}, r"`n_max` = 0: must be at least 1"),
+        ({"n_max": math.inf}, r"`n_max` = inf: needs m_max = \"inf\""),
+        ({"m_max": "inf", "n_max": "inf", "n_tol": 1e-12}, r"`n_tol` = 1e-12: must lie between"),
         ({"basis": "sin"}, r"`basis` = \"sin\".*unknown variant"),
         ({"drive": (0.0, 1.0)}, r"points.plate_drive"),
         ({"drive": 0.5}, r"`drive`.*pair"),
@@ -238,9 +238,9 @@ def test_bad_map_and_study_inputs() -> None:
         p.line_map([150], nx=0, m_max=10, n_max=2)
     with pytest.raises(ValueError, match=r"`y_m` = 0.5: the line must lie on the plate"):
         p.line_map([150], y_m=0.5, m_max=10, n_max=2)
-    with pytest.raises(ValueError, match=r"`n_list`"):
+    with pytest.raises(ValueError, match=r"`n`"):
         p.truncation([100.0], m=[10], n=[0])
-    with pytest.raises(ValueError, match=r"`m_list`"):
+    with pytest.raises(ValueError, match=r"`m`"):
         p.truncation([100.0], m=[], n=[1])
 
 

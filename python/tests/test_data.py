@@ -179,3 +179,16 @@ def test_the_namespace_and_reprs_are_clean() -> None:
         assert public in names and hasattr(tiresweep, public)
     study = tiresweep.Plate().truncation([100.0, 900.0], m=[10, 40], n=[2, 4])
     assert "np.int64" not in repr(study) and "m=[10, 40]" in repr(study)
+
+
+def test_errors_name_the_keywords_of_the_call() -> None:
+    f = [100.0, 200.0]
+    with pytest.raises(ValueError, match="`m`"):
+        tiresweep.Plate().truncation(f, m=[-1], n=[2])
+    with pytest.raises(ValueError, match="`n`"):
+        tiresweep.Plate().truncation(f, m=[4], n=cast(Any, [2.5]))
+    # A converged transverse series needs the exact sum in m: the message
+    # names the keyword, not the parameter file's key.
+    with pytest.raises(ValueError, match="n_max") as e:
+        tiresweep.Plate().mobility(f, n_max="inf")
+    assert "truncation." not in str(e.value)

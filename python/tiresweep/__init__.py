@@ -1,35 +1,45 @@
-"""tiresweep: radial mobility of a car tire, m/(N s), from Python.
+"""Radial mobility of a car tire, m/(N s), from a ring model and a plate model.
 
-Two analytical models of the tire, both reduced to a modal sum
-(docs/model.md §1)::
+Two analytical models of the tire, both reduced to one modal sum
+(documentation: Model, §1 Conventions and the common modal form):
 
-    Y(ω) = iω Σ_r R_r / (Λ_r − ω²)        [m/(N s)],  time dependence e^{+iωt}
+```text
+Y(ω) = iω Σ_r R_r / (Λ_r − ω²)        [m/(N s)],  time dependence e^{+iωt}
+```
 
-with complex poles ``Λ_r = ω_r² (1 + iη_r)`` in rad²/s² and complex
-residues ``R_r`` in 1/kg:
+with complex poles `Λ_r = ω_r² (1 + iη_r)` in rad²/s² and complex residues
+`R_r` in 1/kg:
 
-* :class:`Ring`, a 2D ring on an elastic foundation (valid up to ~400 Hz);
-* :class:`Plate`, a 3D orthotropic plate under tension on a Winkler
-  foundation (valid over the whole band).
+* [Ring][tiresweep.Ring], a 2D ring on an elastic foundation (valid up to
+  about 400 Hz);
+* [Plate][tiresweep.Plate], a 3D orthotropic plate under tension on a
+  Winkler foundation (valid over the whole band).
 
-Every number comes from the Rust library (the same code as the
-``tiresweep`` command line): this package converts arguments and results.
-Arrays go in and out as numpy arrays: float64 for frequencies (Hz) and
-angular frequencies (rad/s), complex128 for mobilities, poles and
-residues. Long calls release the GIL and can be interrupted with Ctrl-C.
+Every number comes from the Rust library (the same code as the `tiresweep`
+command line): this package converts arguments and results. Arrays go in
+and out as numpy arrays: float64 for frequencies (Hz) and angular
+frequencies (rad/s), complex128 for mobilities (m/(N s)), poles (rad²/s²)
+and residues (1/kg). Long calls release the GIL and can be interrupted with
+Ctrl-C.
 
-Quick start::
+Notes
+-----
+Errors are the same throughout the package:
 
-    >>> import tiresweep
-    >>> tiresweep.Plate().mobility([100, 500, 1000])
-    array([...])                                # complex128, m/(N s)
+* bad parameters and inputs raise `ValueError` with the library's message,
+  which names the parameter (``parameter `plate.rho_h_kg_m2` = -1: must be
+  a finite number > 0``);
+* problems too large for this machine's memory raise `MemoryError`;
+* a missing or failing GPU raises [GpuError][tiresweep.GpuError] (a
+  `RuntimeError`);
+* arrays of the wrong kind (strings, objects) raise `TypeError`.
 
-Errors: bad parameters and inputs raise ``ValueError`` with the library's
-message, which names the parameter (``parameter `plate.rho_h_kg_m2` = -1:
-must be a finite number > 0``); problems too large for this machine's
-memory raise ``MemoryError``; a missing or failing GPU raises
-:class:`GpuError` (a ``RuntimeError``); arrays of the wrong kind raise
-``TypeError``.
+Examples
+--------
+>>> import tiresweep
+>>> tiresweep.Plate().mobility([100, 500, 1000])  # complex128, m/(N s)
+array([0.00080975+0.0060431j , 0.00497536+0.00097981j,
+       0.01018712-0.00134224j])
 """
 
 from __future__ import annotations
@@ -42,7 +52,11 @@ from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequen
 import numpy as np
 
 from . import _tiresweep as _native
-from ._tiresweep import GpuError, __version__
+from ._tiresweep import __version__
+
+GpuError = _native.GpuError
+"""The GPU backend is missing or failed (a ``RuntimeError``): no adapter,
+no ``SHADER_F64`` for ``precision="f64"``, device or pipeline errors."""
 
 __all__ = [
     "Ring",
@@ -69,8 +83,9 @@ __all__ = [
     "__version__",
 ]
 
-#: Nominal octave-band centre frequencies of the truncation study, Hz.
 OCTAVES_HZ: Tuple[float, ...] = tuple(_native.OCTAVES_HZ)
+"""Nominal octave-band centre frequencies of the truncation study, Hz
+(``TruncationStudy.octave_rms_db`` has one column per band)."""
 
 Params = Union[None, Mapping[str, Any], str, "os.PathLike[str]"]
 Backend = Literal["auto", "cpu", "gpu"]
@@ -113,6 +128,16 @@ def _order(v: Any) -> Any:
     return v
 
 
+def _whole_numbers(values: Iterable[Any], name: str) -> List[int]:
+    """``values`` as ints ``>= 0``; ``ValueError`` naming ``name`` otherwise."""
+    out = []
+    for v in values:
+        if isinstance(v, (bool, np.bool_)) or not float(v).is_integer() or v < 0:
+            raise ValueError(f"parameter `{name}` holds {v!r}: must be whole numbers >= 0")
+        out.append(int(v))
+    return out
+
+
 def _opts(**kw: Any) -> Dict[str, Any]:
     return {k: _order(v) for k, v in kw.items() if v is not None}
 
@@ -122,18 +147,49 @@ def _opts(**kw: Any) -> Dict[str, Any]:
 
 
 class Modes:
-    """Natural frequencies and modal loss factors of one model.
+    """Natural frequencies and modal loss factors of one model, a table of modes.
 
-    Columns (numpy arrays of equal length, sorted by frequency within each
-    model): ``circ_order`` (int64: n for the ring, m for the plate),
-    ``trans_order`` (int64: 0 for the ring, n for the plate), ``branch``
-    (str: ``flexural``, ``extensional``, ``rotation``, ``breathing`` for
-    the ring, ``-`` for the plate), ``freq_hz`` (float64, Hz:
-    ``sqrt(Re Λ)/2π``) and ``loss_factor`` (float64: ``Im Λ / Re Λ``).
+    Returned by [Ring.modes][tiresweep.Ring.modes],
+    [Plate.modes][tiresweep.Plate.modes] and
+    [read_modal_table][tiresweep.read_modal_table]; built by the package,
+    not by users. The columns are numpy arrays of equal length, one row per
+    mode, sorted by frequency within each model (a table read from a file
+    keeps the file's order).
 
-    ``modes["freq_hz"]`` gives a column, ``len(modes)`` the number of rows,
-    :meth:`to_records` a numpy structured array and :meth:`to_pandas` a
-    ``pandas.DataFrame`` (pandas is needed for that one only).
+    `modes["freq_hz"]` gives a column (a `KeyError` names the columns for
+    any other name), `len(modes)` the number of rows,
+    [to_records][tiresweep.Modes.to_records] a numpy structured array and
+    [to_pandas][tiresweep.Modes.to_pandas] a `pandas.DataFrame` (pandas is
+    needed for that one only).
+
+    Attributes
+    ----------
+    model : str
+        Whose modes: `"ring"`, `"plate"`, or `"measured"` for a table read
+        by [read_modal_table][tiresweep.read_modal_table].
+    circ_order : numpy.ndarray
+        Circumferential order, int64: n for the ring, m for the plate.
+    trans_order : numpy.ndarray
+        Transverse order, int64: 0 for the ring, n for the plate.
+    branch : numpy.ndarray
+        Branch, str (`<U11`): `"flexural"`, `"extensional"`, `"rotation"`
+        or `"breathing"` for the ring, `"-"` for the plate and for a
+        measured table.
+    freq_hz : numpy.ndarray
+        Natural frequency, Hz, float64: `sqrt(Re Λ) / 2π`.
+    loss_factor : numpy.ndarray
+        Modal loss factor, dimensionless, float64: `Im Λ / Re Λ`.
+    columns : tuple of str
+        The column names, in order: `("circ_order", "trans_order",
+        "branch", "freq_hz", "loss_factor")`.
+
+    Examples
+    --------
+    >>> modes = tiresweep.Ring().modes(200)  # the ring's modes up to 200 Hz
+    >>> modes
+    Modes(ring, 4 modes, freq_hz=[127.2, 142.3, 162.9, 188.2])
+    >>> modes["circ_order"], modes["branch"][:2]
+    (array([0, 1, 2, 3]), array(['rotation', 'flexural'], dtype='<U11'))
     """
 
     columns = ("circ_order", "trans_order", "branch", "freq_hz", "loss_factor")
@@ -158,7 +214,16 @@ class Modes:
         return getattr(self, column)
 
     def to_records(self) -> np.ndarray:
-        """The table as a numpy structured array, one record per mode."""
+        """The table as a numpy structured array, one record per mode.
+
+        Returns
+        -------
+        numpy.ndarray
+            A structured array of `len(self)` records with the fields
+            `circ_order` (int64), `trans_order` (int64), `branch` (`<U11`),
+            `freq_hz` (float64, Hz) and `loss_factor` (float64,
+            dimensionless), in the table's order.
+        """
         out = np.empty(
             len(self),
             dtype=[
@@ -174,7 +239,20 @@ class Modes:
         return out
 
     def to_pandas(self):
-        """The table as a ``pandas.DataFrame`` (needs pandas)."""
+        """The table as a `pandas.DataFrame`, one row per mode.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The columns `circ_order`, `trans_order`, `branch`, `freq_hz`
+            (Hz) and `loss_factor` (dimensionless), in the table's order.
+
+        Raises
+        ------
+        ImportError
+            pandas is not installed (`pip install pandas`); only this method
+            needs it.
+        """
         try:
             import pandas as pd
         except ImportError as e:  # pragma: no cover - depends on the environment
@@ -188,17 +266,45 @@ class Modes:
 
 
 class LineMap:
-    """A line map: the mobility along the circumference at every bin.
+    """A line map: the mobility along the circumference at every frequency.
 
-    Attributes: ``y`` (complex128 ``[bins, nx]``, m/(N s)) at
-    ``(freq_hz[b], position[j])``; ``k`` (complex128 ``[bins, nx]``), its
-    circumferential transform ``K_q = (1/nx) Σ_j Y_j e^{−2πi q j/nx}``, q
-    from ``−nx/2`` (fftshifted); ``freq_hz`` (``[bins]``, Hz);
-    ``position`` (``[nx]``: x in m for the plate, θ in rad for the ring);
-    ``wavenumber`` (``[nx]``: k in rad/m for the plate, the order n for the
-    ring); ``truncation`` (words). ``x_m``/``k_rad_m`` (plate) and
-    ``theta_rad``/``order`` (ring) name the same arrays as the ``.npy``
-    files of ``tiresweep map line`` do.
+    Returned by [Ring.line_map][tiresweep.Ring.line_map] and
+    [Plate.line_map][tiresweep.Plate.line_map]; built by the package, not by
+    users. It holds the mobility from the drive to every point of a line
+    around the tire, at every bin, and its transform over the
+    circumferential order, as `tiresweep map line` writes them.
+
+    Attributes
+    ----------
+    model : str
+        `"ring"` or `"plate"`.
+    y : numpy.ndarray
+        Mobility, m/(N s), complex128 of shape `[bins, nx]`: `y[b, j]` at
+        `(freq_hz[b], position[j])`.
+    k : numpy.ndarray
+        Its circumferential transform, m/(N s), complex128 of shape
+        `[bins, nx]`: `K_q = (1/nx) Σ_j Y_j e^{−2πi q j/nx}`, q from
+        `−nx/2` (fftshifted), `k[b, q]` at `wavenumber[q]`.
+    freq_hz : numpy.ndarray
+        Frequencies, Hz, float64 of shape `[bins]`.
+    position : numpy.ndarray
+        The points of the line, float64 of shape `[nx]`: x in m
+        (`x_j = j l_x / nx`) for the plate, θ in rad (`θ_j = 2π j / nx`)
+        for the ring.
+    wavenumber : numpy.ndarray
+        The transform's axis, float64 of shape `[nx]`: k in rad/m for the
+        plate, the order n for the ring.
+    truncation : str
+        The truncation, in words (`"1001 orders (40040 terms)"`).
+    x_m : numpy.ndarray
+        Plate only: `position`, m (the name of the `.npy` file of
+        `tiresweep map line`).
+    k_rad_m : numpy.ndarray
+        Plate only: `wavenumber`, rad/m.
+    theta_rad : numpy.ndarray
+        Ring only: `position`, rad.
+    order : numpy.ndarray
+        Ring only: `wavenumber`, the circumferential order n (float64).
     """
 
     def __init__(self, model: str, data: Dict[str, Any]):
@@ -221,9 +327,23 @@ class LineMap:
 class SurfaceMap:
     """The plate's mobility over the tread at chosen frequencies.
 
-    Attributes: ``y`` (complex128 ``[freqs, ny, nx]``, m/(N s)) at
-    ``(freq_hz[f], y_m[l], x_m[j])``; ``freq_hz`` (Hz), ``x_m`` (``[nx]``,
-    ``j l_x / nx``), ``y_m`` (``[ny]``, edge to edge), all float64.
+    Returned by [Plate.surface_map][tiresweep.Plate.surface_map]; built by
+    the package, not by users. The operating deflection shapes over the
+    whole tread, as `tiresweep map surface` computes them.
+
+    Attributes
+    ----------
+    y : numpy.ndarray
+        Mobility from the drive, m/(N s), complex128 of shape
+        `[freqs, ny, nx]`: `y[f, l, j]` at `(freq_hz[f], y_m[l], x_m[j])`.
+    freq_hz : numpy.ndarray
+        Frequencies, Hz, float64 of shape `[freqs]`, in the order given.
+    x_m : numpy.ndarray
+        Circumferential positions, m, float64 of shape `[nx]`:
+        `x_j = j l_x / nx`.
+    y_m : numpy.ndarray
+        Transverse positions, m, float64 of shape `[ny]`, edge to edge:
+        `y_l = l l_y / (ny − 1)`.
     """
 
     def __init__(self, data: Dict[str, Any]):
@@ -237,21 +357,64 @@ class SurfaceMap:
 
 
 class TruncationStudy:
-    """Every truncation (M_i, N_j) of a grid, and its error against the
-    exact answer.
+    """Every truncation (M_i, N_j) of a grid, and its error against the exact answer.
 
-    Axes: ``m`` (``[I]``, M_i), ``n`` (``[J]``, N_j), ``freq_hz``
-    (``[bins]``). Arrays: ``y`` (complex128 ``[I, J, bins]``, m/(N s)),
-    ``statics`` (``[I, J]``, m/N: ``Σ R/Λ`` of each truncation),
-    ``reference`` (``[bins]``: exact in m with transverse orders
-    ``1..reference_n_max``), ``reference_statics`` (m/N),
-    ``reference_est_rms_db`` (the reference's own estimated error, dB) and
-    ``target_db`` (1 % of the smallest error in the table); level errors
-    ``20 log10 |Y_MN| − 20 log10 |Y_ref|`` in dB: ``max_db``, ``rms_db``
-    (``[I, J]``), ``octave_rms_db`` (``[I, J, 8]``, NaN where a band holds
-    no bin; bands ``octaves_hz``), and with the static residual
-    ``max_db_residual``, ``rms_db_residual``. :meth:`to_pandas` gives the
-    rows of ``truncation.csv``.
+    Returned by [Plate.truncation][tiresweep.Plate.truncation]; built by the
+    package, not by users. Truncation (M, N) keeps the circumferential
+    orders m = 0..M and the transverse orders n = 1..N. Level errors are
+    `20 log10 |Y_MN| − 20 log10 |Y_ref|`, in dB, over the bins above 0 Hz;
+    the variants `*_residual` add the static residual of the left-out modes
+    (documentation: Model, §5 Numerical notes).
+    [to_pandas][tiresweep.TruncationStudy.to_pandas] gives the rows of
+    `truncation.csv`.
+
+    Attributes
+    ----------
+    m : numpy.ndarray
+        The circumferential truncations M_i, int64 of shape `[I]`, sorted,
+        without duplicates.
+    n : numpy.ndarray
+        The transverse truncations N_j, int64 of shape `[J]`, sorted,
+        without duplicates.
+    freq_hz : numpy.ndarray
+        Frequencies, Hz, float64 of shape `[bins]`.
+    y : numpy.ndarray
+        Mobility of every truncation, m/(N s), complex128 of shape
+        `[I, J, bins]`.
+    statics : numpy.ndarray
+        Static sum `Σ R/Λ` of every truncation, m/N, complex128 of shape
+        `[I, J]`.
+    reference : numpy.ndarray
+        The reference, m/(N s), complex128 of shape `[bins]`: exact in m
+        (every circumferential order, closed form) with transverse orders
+        `1..reference_n_max`.
+    reference_n_max : int
+        Transverse orders of the reference: doubled from 4 N (N the largest
+        of `n`) until its own estimated error is at most `target_db`,
+        capped at 2¹⁷.
+    reference_statics : complex
+        Static sum of the reference, m/N.
+    reference_est_rms_db : float
+        The reference's own estimated rms level error, dB (a third of its
+        change over the last doubling of its transverse orders).
+    target_db : float
+        The reference's accuracy target, dB: 1 % of the smallest rms error
+        (`rms_db`) in the table.
+    max_db : numpy.ndarray
+        Largest absolute level error over the bins, dB, float64 of shape
+        `[I, J]`.
+    rms_db : numpy.ndarray
+        Rms level error over the bins, dB, float64 of shape `[I, J]`.
+    octave_rms_db : numpy.ndarray
+        Rms level error per octave band (`fc/√2 <= f < fc √2`), dB, float64
+        of shape `[I, J, 8]`; NaN where a band holds no bin.
+    octaves_hz : numpy.ndarray
+        The octave bands' nominal centre frequencies, Hz, float64 of shape
+        `[8]` (as [OCTAVES_HZ][tiresweep.OCTAVES_HZ]).
+    max_db_residual : numpy.ndarray
+        `max_db` with the static residual added, dB, shape `[I, J]`.
+    rms_db_residual : numpy.ndarray
+        `rms_db` with the static residual added, dB, shape `[I, J]`.
     """
 
     def __init__(self, data: Dict[str, Any]):
@@ -259,8 +422,28 @@ class TruncationStudy:
             setattr(self, k, v)
 
     def to_pandas(self):
-        """The rows of ``truncation.csv`` as a ``pandas.DataFrame`` (needs pandas)."""
-        import pandas as pd
+        """The rows of `truncation.csv` as a `pandas.DataFrame`.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per truncation (M, N), M-major: `m_max`, `n_max`,
+            `n_pairs` (`(M + 1) N`, the (m, n) pairs kept), `max_db_err` and
+            `rms_db_err` (dB), one column `octave_<fc>hz_rms_db` per octave
+            band (dB; `fc` in Hz, from `octaves_hz`), and
+            `max_db_err_residual`, `rms_db_err_residual` (dB, with the
+            static residual).
+
+        Raises
+        ------
+        ImportError
+            pandas is not installed (`pip install pandas`); only this method
+            needs it.
+        """
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("TruncationStudy.to_pandas needs pandas (pip install pandas)") from e
 
         rows = []
         for i, m in enumerate(self.m):
@@ -288,42 +471,112 @@ class TruncationStudy:
 
 
 class FitResult:
-    """The result of :meth:`Ring.fit` / :meth:`Plate.fit` (model updating,
-    ``tiresweep fit``, docs/model.md §8), one model's.
+    """The result of a model update: fitted values, uncertainties, residuals.
 
-    By parameter-file key of each free parameter (dicts, in the fit's
-    order ``free``): ``params`` (fitted values), ``start``, ``se``
-    (standard errors in the parameter's unit), ``rel_se``, ``ci95`` (95 %
-    intervals ``(lower, upper)``, clipped to the bounds), ``bounds``,
-    ``units``, ``verdict`` (``"identified"``, ``"poorly determined"`` or
-    ``"not identified"``, by the rule stated in ``rule``), ``reason`` (why,
-    in words), ``identified`` (bool: the verdict is ``"identified"``) and
-    ``flags`` (a value on a bound, a correlation beyond ±0.99). ``ci95`` is
-    the Wald interval. Where profiles were computed (``profiled``):
-    ``profile_ci95`` (the 95 % profile-likelihood interval),
-    ``profile_limits`` (what sets each end, ``"data"`` or ``"bound"``),
-    ``profile_points`` (an ``(n, 2)`` array of value and cost rise) and
-    ``profile_threshold`` (the cost rise at the interval's ends); each
-    ``None`` where not. ``warnings`` (list of str): everything a reader must know,
-    as ``fit.txt`` lists it; ``combinations``: ``(text, value, rel_se)`` of
-    the combinations the data pin down.
+    Returned by `Ring.fit` and `Plate.fit` (the `fit` method of
+    [Ring][tiresweep.Ring] and [Plate][tiresweep.Plate]: model updating, as
+    `tiresweep fit` does it; documentation: Model, §8 Model updating), one
+    model's; built by the package, not by users. The per-parameter
+    attributes are dicts by parameter-file key of each free parameter, in
+    the fit's order (`free`).
 
-    ``modes``: per measured mode, numpy arrays ``circ_order``,
-    ``trans_order``, ``measured_freq_hz``, ``measured_loss_factor``,
-    ``start_freq_hz``, ``start_loss_factor``, ``freq_hz`` and
-    ``loss_factor`` (fitted), and the residuals ``df_hz``, ``df_pct``
-    (percent) and ``deta_pts`` (percentage points); ``mode_errors``:
-    ``(rms_df_pct, max_df_pct, rms_deta_pts, max_deta_pts)``. ``frf``:
-    ``None`` without a measured FRF, else a dict of arrays ``freq_hz``,
-    ``measured``, ``start``, ``fitted``, ``weights``, ``level_error_db``,
-    ``phase_error_deg``.
-
-    ``cost`` and ``start_cost`` (sums of squared scaled residuals),
-    ``residuals``, ``dof``, ``noise_factor``, ``noise_estimated``, ``t95``,
-    ``runs`` (LM runs), ``seconds``, ``corr`` (correlation matrix of the
-    free parameters, fit scales) and ``model``: the fitted model, a new
-    :class:`Ring` or :class:`Plate` (the rest of the parameter set as
-    the model that was fitted).
+    Attributes
+    ----------
+    model : Ring or Plate
+        The fitted model, a new [Ring][tiresweep.Ring] or
+        [Plate][tiresweep.Plate]: the fitted values, and the rest of the
+        parameter set as the model that was fitted.
+    free : list of str
+        The free parameters' keys, in the fit's order.
+    params : dict of str to float
+        Fitted values, in each parameter's unit (`units`).
+    start : dict of str to float
+        Start values (those of the model that was fitted), in each
+        parameter's unit.
+    se : dict of str to float
+        Standard errors, in each parameter's unit.
+    rel_se : dict of str to float
+        Relative standard errors, dimensionless (the standard error on the
+        fit's log scale for a parameter fitted on a log scale, `se / |η|`
+        for a loss factor, fitted on a linear scale).
+    ci95 : dict of str to tuple of float
+        95 % Wald intervals `(lower, upper)`, in each parameter's unit,
+        clipped to the bounds.
+    bounds : dict of str to tuple of float
+        The bounds `(lower, upper)` of the fit (the parameter file's
+        `[fit.bounds]`), in each parameter's unit.
+    units : dict of str to str
+        Each parameter's unit, as text (`"Pa"`, `"N m"`, `"kg/m^2"`; `"1"`
+        for a loss factor).
+    verdict : dict of str to str
+        `"identified"`, `"poorly determined"` or `"not identified"`, by the
+        rule stated in `rule`.
+    reason : dict of str to str
+        Why, in words.
+    identified : dict of str to bool
+        True where the verdict is `"identified"`.
+    flags : dict of str to list of str
+        A value on a bound, a correlation beyond ±0.99.
+    rule : str
+        The identifiability rule applied, in words.
+    profiled : bool
+        True where profile-likelihood intervals were computed (the verdicts
+        then read them; else the Wald intervals).
+    profile_ci95 : dict of str to tuple of float or None
+        The 95 % profile-likelihood interval `(lower, upper)`, in each
+        parameter's unit; `None` where not profiled.
+    profile_limits : dict of str to tuple of str or None
+        What sets each end of the profile interval, `"data"` or `"bound"`;
+        `None` where not profiled.
+    profile_points : dict of str to numpy.ndarray or None
+        An `(n, 2)` array of the profile: value (parameter's unit) and cost
+        rise (dimensionless), by increasing value; `None` where not
+        profiled.
+    profile_threshold : dict of str to float or None
+        The cost rise at the profile interval's ends, dimensionless; `None`
+        where not profiled.
+    warnings : list of str
+        Everything a reader must know, as `fit.txt` lists it.
+    combinations : list of tuple
+        `(text, value, rel_se)` of the combinations of parameters the data
+        pin down (`value` may be `None`; `rel_se` dimensionless).
+    modes : dict of str to numpy.ndarray
+        Per measured mode: `circ_order`, `trans_order`, `measured_freq_hz`
+        (Hz), `measured_loss_factor`, `start_freq_hz` (Hz),
+        `start_loss_factor`, `freq_hz` and `loss_factor` (fitted; Hz and
+        dimensionless), and the residuals `df_hz` (Hz), `df_pct` (percent)
+        and `deta_pts` (percentage points).
+    mode_errors : tuple of float
+        `(rms_df_pct, max_df_pct, rms_deta_pts, max_deta_pts)`: rms and
+        largest frequency error (percent) and loss-factor error (percentage
+        points) over the modes.
+    frf : dict of str to numpy.ndarray or None
+        `None` without a measured FRF; else the arrays `freq_hz` (Hz),
+        `measured`, `start`, `fitted` (mobilities, m/(N s), complex128),
+        `weights`, `level_error_db` (dB) and `phase_error_deg` (degrees).
+    cost : float
+        Sum of squared scaled residuals at the fit, dimensionless.
+    start_cost : float
+        Sum of squared scaled residuals at the start, dimensionless.
+    residuals : int
+        Number of residuals.
+    dof : int
+        Degrees of freedom: residuals minus free parameters.
+    noise_factor : float
+        The noise scale factor (1: the residual scales as they are),
+        estimated or known.
+    noise_estimated : bool
+        True where the noise factor was estimated from the residuals (not
+        `noise=True`).
+    t95 : float
+        The two-sided 95 % quantile used for the intervals.
+    runs : int
+        Number of Levenberg-Marquardt runs.
+    seconds : float
+        Wall time of the fit, s (profiles included).
+    corr : numpy.ndarray
+        Correlation matrix of the free parameters (fit scales), float64 of
+        shape `(len(free), len(free))`.
     """
 
     def __init__(self, model: "_Model", data: Dict[str, Any]):
@@ -361,16 +614,42 @@ class _Model:
 
     @property
     def params(self) -> Dict[str, Any]:
-        """This model's parameters (the ``[ring]`` or ``[plate]`` table), a new dict."""
+        """This model's parameters: the `[ring]` or `[plate]` table, as a dict.
+
+        A new dict at each access (changing it does not change the model):
+        parameter-file key to value, in SI units, the unit in the key's name
+        (`p0_pa` in Pa, `rho_h_kg_m2` in kg/m², `d_nm` in N m, loss factors
+        `eta_*` dimensionless; [default_toml][tiresweep.default_toml] gives
+        every key with its unit).
+        """
         return self._config.params(self._kind)
 
     @property
     def source(self) -> str:
-        """Where the parameters came from."""
+        """Where the parameters came from, in words.
+
+        `"built-in reference tire"`, `"Python dict over the built-in
+        reference tire"`, the path of the parameter file, or for the model
+        of a [FitResult][tiresweep.FitResult] `"fitted by tiresweep fit
+        from ..."`.
+        """
         return self._config.source
 
     def to_toml(self) -> str:
-        """The whole parameter set as a parameter file (TOML)."""
+        """The whole parameter set as the text of a parameter file (TOML).
+
+        Every table of the set, not only this model's (the other model's
+        parameters, `[sweep]`, `[truncation]`, `[points]`, ...), each value
+        in shortest round-trip form: written to a file, it reads back as
+        exactly this set (`Ring(path)`). Pickling and copying go through
+        this text.
+
+        Returns
+        -------
+        str
+            The parameter file, SI units (the units of the keys as in
+            [default_toml][tiresweep.default_toml]).
+        """
         return self._config.to_toml()
 
     def __repr__(self) -> str:
@@ -411,37 +690,39 @@ class _Model:
     ) -> "FitResult":
         """Fit this model's parameters to measured modes, a measured FRF or both.
 
-        Model updating as ``tiresweep fit --model ring|plate`` does it,
+        Model updating as `tiresweep fit --model ring|plate` does it,
         starting from this model's values, within the bounds of the
-        parameter file's ``[fit.bounds]`` (see *Model › Model updating* in
-        the documentation).
+        parameter file's `[fit.bounds]` (documentation: Model, §8 Model
+        updating).
 
         Parameters
         ----------
         measured_modes : path, pandas.DataFrame, Modes or mapping, optional
             A modal table: the path of a CSV file, or its columns as a
-            ``pandas.DataFrame``, a :class:`Modes` (from
-            :func:`read_modal_table`) or a mapping of column name to array.
-            Columns: ``circ_order``, optional ``trans_order``, ``freq_hz``
-            (Hz) and one damping column, ``loss_factor``,
-            ``loss_factor_pct``, ``damping_ratio`` or ``damping_ratio_pct``;
+            `pandas.DataFrame`, a [Modes][tiresweep.Modes] (from
+            [read_modal_table][tiresweep.read_modal_table]) or a mapping of
+            column name to array. Columns: `circ_order`, optional
+            `trans_order`, `freq_hz` (Hz) and one damping column,
+            `loss_factor`, `loss_factor_pct`, `damping_ratio` or
+            `damping_ratio_pct` (dimensionless or percent);
             other columns of a frame are ignored. For the ring a row is the
             flexural mode of order n. Arrays are read by the same reader as
             the file, so a frame fits exactly like the CSV it came from.
         measured_frf : path, MeasuredFrf, tuple or mapping, optional
-            A measured FRF: a path as ``--measured-frf`` takes it (CSV or
-            UFF 58, with a UFF selection ``FILE#K`` or
-            ``FILE@resp:dir,ref:dir``), a :class:`MeasuredFrf` (from
-            :func:`read_measured_frf`), a tuple ``(freq_hz, mobility)`` or a
-            mapping with ``freq_hz``, ``mobility`` and optionally
-            ``coherence``. Mobility in m/(N s), time dependence e^{+iωt}.
+            A measured FRF: a path as `--measured-frf` takes it (CSV or
+            UFF 58, with a UFF selection `FILE#K` or
+            `FILE@resp:dir,ref:dir`), a [MeasuredFrf][tiresweep.MeasuredFrf]
+            (from [read_measured_frf][tiresweep.read_measured_frf]), a tuple
+            `(freq_hz, mobility)` or a mapping with `freq_hz`, `mobility`
+            and optionally `coherence`. Frequencies in Hz, mobility in
+            m/(N s), time dependence e^{+iωt}.
         free : str or iterable of str, optional
             The free parameters by their parameter-file keys (a list, or
             one comma-separated string). Default: the command line's set
             for the model and the target.
         fmin_hz, fmax_hz : float, optional
             The FRF band fitted, Hz (default: the bins above 0 Hz). Only
-            with ``measured_frf``.
+            with `measured_frf`.
         starts : int, optional
             Levenberg-Marquardt runs from spread starts (default 24 for a
             modal table, more with an FRF, as on the command line).
@@ -458,7 +739,8 @@ class _Model:
         -------
         FitResult
             Fitted values, standard errors, intervals, verdicts, per-mode
-            residuals and the fitted model (``result.model``).
+            residuals and the fitted model (`result.model`); see
+            [FitResult][tiresweep.FitResult].
 
         Raises
         ------
@@ -467,6 +749,9 @@ class _Model:
         ValueError
             A bad target, key or bound, with the library's message naming
             it.
+        TypeError
+            A `measured_modes` or `measured_frf` of another type, or
+            columns that are not numbers.
 
         Notes
         -----
@@ -500,21 +785,70 @@ class _Model:
 
 
 class Ring(_Model):
-    """The 2D ring on an elastic foundation (docs/model.md §3).
+    """The 2D ring on an elastic foundation.
 
-    ``params``: ``None`` (the reference tire of docs/model.md §4), a dict of
-    ring parameters replacing the reference's (``{"p0_pa": 2.2e5}``; keys
-    as in the ``[ring]`` table of ``tiresweep params``), or the path of a
-    parameter file (TOML; its ``[truncation]`` and ``[points]`` give the
-    defaults of the ring's options). Unknown keys and bad values raise
-    ``ValueError`` naming the parameter; an unstable ring is refused.
+    The belt is a thin circular ring, the sidewalls a foundation of radial
+    and tangential springs, and the inflation pressure acts on the ring
+    (documentation: Model, §3 Ring on an elastic foundation). The model has
+    no coordinate across the tread, so it holds while the tread moves as one
+    across its width, up to about 400 Hz. Each circumferential order n has
+    two branches, two terms of the modal sum.
 
-    Options of the methods (each defaults to the parameter file's value,
-    else the reference's): ``n_max`` (wavenumbers n = 0..n_max, two
-    branches each, default 100; ``math.inf`` or ``"inf"``: every n, summed
-    in closed form, on the CPU in f64), ``pressure`` (``"prestress"``, the
-    source's, or ``"follower"``), ``drive_deg`` (force angle θ*, degrees,
-    default 270) and ``resp_deg`` (response angle, default the drive's).
+    Each option of the methods (`n_max`, `pressure`, `drive_deg`,
+    `resp_deg`) defaults to the parameter file's value, else the reference
+    tire's: n = 0..100, the prestress form of the pressure, the force at
+    270 degrees and the response at the force.
+
+    Parameters
+    ----------
+    params : None, mapping or path, optional
+        `None` (the default): the reference tire (documentation: Model, §4
+        Reference tire). A dict (any mapping) of ring parameters replacing
+        the reference's, `{"p0_pa": 2.2e5}`: keys as in the `[ring]` table
+        of [default_toml][tiresweep.default_toml], values in the units the
+        keys name (m, kg/m², N m, N/m, Pa, N/m³; loss factors
+        dimensionless). Or the path (str or os.PathLike) of a parameter file
+        (TOML), whose `[truncation]` and `[points]` tables also give the
+        defaults of the ring's options.
+
+    Attributes
+    ----------
+    params : dict of str to float
+        The ring's parameters, the `[ring]` table, a new dict at each access.
+    source : str
+        Where the parameters came from, in words.
+
+    Raises
+    ------
+    ValueError
+        An unknown key or a bad value, the message naming the parameter
+        (``parameter `ring.p0_pa` = -1: must be a finite number >= 0``); a
+        malformed parameter file, naming its line and key; an unstable ring.
+    FileNotFoundError
+        A parameter file that does not exist.
+    TypeError
+        `params` of any other type.
+
+    Notes
+    -----
+    Besides the methods below, a ring has those common to both models:
+    `fit(...)`, model updating against measured modes or a measured FRF,
+    which returns a [FitResult][tiresweep.FitResult] (see
+    `help(tiresweep.Ring.fit)`), and `to_toml()`, the whole parameter set as
+    the text of a parameter file.
+
+    Two models are equal when of one kind with the same whole parameter set
+    (`to_toml()`), and hash alike. Pickling and copying go through the
+    parameter file's text, exact for every value, so a model crosses to
+    Dask, joblib or a process pool as itself.
+
+    Examples
+    --------
+    >>> ring = tiresweep.Ring({"p0_pa": 2.2e5})  # 2.2 bar
+    >>> ring
+    Ring(p0_pa=220000.0; Python dict over the built-in reference tire)
+    >>> ring.mobility([100.0, 200.0], n_max=50)  # m/(N s)
+    array([0.00039408+0.00351528j, 0.00546431-0.00249368j])
     """
 
     _kind = "ring"
@@ -526,9 +860,41 @@ class Ring(_Model):
         n_max: Union[int, float, str, None] = None,
         pressure: Optional[str] = None,
     ) -> Modes:
-        """Both branches of every n = 0..n_max with natural frequency up to
-        ``fmax_hz`` (default: the parameter file's ``sweep.fmax_hz``, 2000 Hz),
-        sorted by frequency, as ``tiresweep modes`` lists them."""
+        """Natural frequencies and loss factors of the ring's modes.
+
+        As `tiresweep modes` lists them: both branches of every circumferential order n = 0..`n_max` with a
+        natural frequency up to `fmax_hz`, sorted by frequency.
+
+        Parameters
+        ----------
+        fmax_hz : float, optional
+            Highest natural frequency listed, Hz, `>= 0` (default: the parameter
+            file's `sweep.fmax_hz`, 2000 Hz for the reference).
+        n_max : int, float or str, optional
+            Highest circumferential order: n = 0..n_max (default: the parameter
+            file's, 100 for the reference). `math.inf` or `"inf"`: every n, until
+            the flexural branch has passed `fmax_hz`.
+        pressure : {"prestress", "follower"}, optional
+            The form of the inflation pressure: `"prestress"` (the source's, the
+            reference's) or `"follower"`.
+
+        Returns
+        -------
+        Modes
+            One row per mode: `circ_order` n, `trans_order` 0, `branch`
+            (`"flexural"`, `"extensional"`, `"rotation"` or `"breathing"`),
+            `freq_hz` (Hz) and `loss_factor` (dimensionless).
+
+        Raises
+        ------
+        ValueError
+            A bad option or a negative `fmax_hz`, the message naming it.
+
+        Examples
+        --------
+        >>> tiresweep.Ring().modes(200)
+        Modes(ring, 4 modes, freq_hz=[127.2, 142.3, 162.9, 188.2])
+        """
         return Modes("ring", self._config.modes("ring", fmax_hz, _opts(n_max=n_max, pressure=pressure)))
 
     def mobility(
@@ -542,15 +908,71 @@ class Ring(_Model):
         backend: str = "auto",
         precision: str = "f32",
     ) -> np.ndarray:
-        """Radial mobility ``Y = v/F`` in m/(N s) at ``freq_hz`` (Hz, any shape).
+        """Radial mobility `Y = v/F` of the ring, m/(N s), at frequencies in Hz.
 
-        Returns complex128 of ``freq_hz``'s shape. ``backend``: ``"auto"``
-        (a hardware GPU adapter when there is one, else the CPU), ``"cpu"``
-        (the f64 reference) or ``"gpu"`` (any adapter, software ones
-        included; :class:`GpuError` without one). ``precision``: the GPU's
-        arithmetic, ``"f32"`` (compensated) or ``"f64"`` (needs the adapter's
-        SHADER_F64); the CPU always runs f64. With ``n_max=inf`` the closed
-        form runs on the CPU (``backend="gpu"`` is refused).
+        The point mobility (response at the force) or, with `resp_deg`, the
+        transfer mobility between two angles, from the modal sum over n =
+        0..`n_max` or, with `n_max=inf`, from its closed form.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies, Hz, any shape, each finite and `>= 0` (converted to
+            float64).
+        n_max : int, float or str, optional
+            Highest circumferential order: n = 0..n_max, two branches each
+            (default: the parameter file's, 100 for the reference).
+            `math.inf` or `"inf"`: every n, summed in closed form, on the CPU in
+            f64 (documentation: Model, §6 Exact sums over the circumferential
+            order).
+        pressure : {"prestress", "follower"}, optional
+            The form of the inflation pressure: `"prestress"` (the source's, the
+            reference's) or `"follower"` (the pressure follows the deforming
+            surface; documentation: Model, §3 Ring on an elastic foundation).
+        drive_deg : float, optional
+            Angle of the force θ*, degrees (default: the parameter file's, 270).
+        resp_deg : float, optional
+            Angle of the response θ, degrees (default: the drive's).
+        backend : {"auto", "cpu", "gpu"}, default "auto"
+            Where the modal sums run: `"auto"`, a hardware GPU adapter when there
+            is one, else the CPU; `"cpu"`, the f64 reference; `"gpu"`, any
+            adapter, software ones included ([GpuError][tiresweep.GpuError]
+            without one).
+        precision : {"f32", "f64"}, default "f32"
+            The GPU's arithmetic: `"f32"` (compensated) or `"f64"` (needs the
+            adapter's `SHADER_F64`). The CPU always runs f64.
+
+        Returns
+        -------
+        numpy.ndarray
+            The mobility, m/(N s), complex128 of `freq_hz`'s shape, time
+            dependence e^{+iωt}.
+
+        Raises
+        ------
+        ValueError
+            A bad option or frequency, the message naming it; `backend="gpu"`
+            with `n_max=inf` (the closed form runs on the CPU only); a result
+            that is not finite, naming the bin.
+        GpuError
+            `backend="gpu"` without an adapter, `precision="f64"` on an adapter
+            without `SHADER_F64`, or a device or pipeline error.
+        MemoryError
+            A problem too large for this machine's memory.
+        TypeError
+            `freq_hz` that is not real numbers.
+
+        Notes
+        -----
+        The GIL is released while the sum runs, and Ctrl-C stops it.
+
+        Examples
+        --------
+        >>> ring = tiresweep.Ring({"p0_pa": 2.2e5})
+        >>> ring.mobility([100.0, 200.0], n_max=50)  # m/(N s)
+        array([0.00039408+0.00351528j, 0.00546431-0.00249368j])
+        >>> ring.mobility([100.0, 200.0], n_max="inf")  # every n, closed form
+        array([0.00039503+0.00351856j, 0.00546621-0.00248713j])
         """
         opts = _opts(n_max=n_max, pressure=pressure, drive_deg=drive_deg, resp_deg=resp_deg)
         return self._mobility(freq_hz, opts, backend, precision)
@@ -563,9 +985,50 @@ class Ring(_Model):
         drive_deg: Optional[float] = None,
         resp_deg: Optional[float] = None,
     ) -> Tuple[np.ndarray, np.ndarray]:
-        """``(poles, residues)``, complex128, two terms per n = 0..n_max
-        (lower branch first): ``Λ_r`` in rad²/s², ``R_r`` in 1/kg, so that
-        ``modal_mobility(poles, residues, ω)`` is :meth:`mobility`."""
+        """The ring's modal set: the poles and residues of a finite truncation.
+
+        Two terms per circumferential order n = 0..`n_max`, n-major, the
+        lower branch first (terms `2n` and `2n + 1`), so that
+        `modal_mobility(poles, residues, 2πf)` (see
+        [modal_mobility][tiresweep.modal_mobility]) is `mobility(f)` (see
+        [Ring.mobility][tiresweep.Ring.mobility]) with the same options
+        (documentation: Model, §1 Conventions and the common modal form).
+
+        Parameters
+        ----------
+        n_max : int, optional
+            Highest circumferential order: n = 0..n_max (default: the parameter
+            file's, 100 for the reference). A whole number: `inf` is refused.
+        pressure : {"prestress", "follower"}, optional
+            The form of the inflation pressure: `"prestress"` (the source's, the
+            reference's) or `"follower"`.
+        drive_deg : float, optional
+            Angle of the force θ*, degrees (default: the parameter file's, 270).
+        resp_deg : float, optional
+            Angle of the response θ, degrees (default: the drive's).
+
+        Returns
+        -------
+        poles : numpy.ndarray
+            `Λ_r = ω_r² (1 + iη_r)`, rad²/s², complex128 of length
+            `2 (n_max + 1)`.
+        residues : numpy.ndarray
+            `R_r`, 1/kg, complex128 of the same length.
+
+        Raises
+        ------
+        ValueError
+            A bad option, the message naming it; `n_max=inf` (a modal set is a
+            finite truncation).
+        MemoryError
+            A set too large for this machine's memory.
+
+        Examples
+        --------
+        >>> poles, residues = tiresweep.Ring().modal_set(n_max=3)
+        >>> poles.shape, residues.dtype
+        ((8,), dtype('complex128'))
+        """
         opts = _opts(n_max=n_max, pressure=pressure, drive_deg=drive_deg, resp_deg=resp_deg)
         return self._config.modal_set("ring", opts)
 
@@ -580,38 +1043,171 @@ class Ring(_Model):
         backend: str = "auto",
         precision: str = "f32",
     ) -> LineMap:
-        """The mobility over θ_j = 2π j / nx for every frequency (1-D
-        ``freq_hz``), and its transform over the order n, as
-        ``tiresweep map line --model ring``. On the GPU the grouped sums run
-        in f32 only."""
+        """The ring's mobility around the circumference, and its transform over n.
+
+        For every frequency, the transfer mobility from the force at
+        `drive_deg` to the responses at `θ_j = 2π j / nx`, j = 0..nx − 1, and its
+        transform over the circumferential order, as
+        `tiresweep map line --model ring` computes them.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies, Hz, one-dimensional, each finite and `>= 0`.
+        nx : int, default 1024
+            Number of points around the circumference, `>= 1`.
+        n_max : int, float or str, optional
+            Highest circumferential order: n = 0..n_max, two branches each
+            (default: the parameter file's, 100 for the reference).
+            `math.inf` or `"inf"`: every n, summed in closed form, on the CPU in
+            f64 (documentation: Model, §6 Exact sums over the circumferential
+            order).
+        pressure : {"prestress", "follower"}, optional
+            The form of the inflation pressure: `"prestress"` (the source's, the
+            reference's) or `"follower"` (the pressure follows the deforming
+            surface; documentation: Model, §3 Ring on an elastic foundation).
+        drive_deg : float, optional
+            Angle of the force θ*, degrees (default: the parameter file's, 270).
+        backend : {"auto", "cpu", "gpu"}, default "auto"
+            Where the modal sums run: `"auto"`, a hardware GPU adapter when there
+            is one, else the CPU; `"cpu"`, the f64 reference; `"gpu"`, any
+            adapter, software ones included ([GpuError][tiresweep.GpuError]
+            without one).
+        precision : {"f32", "f64"}, default "f32"
+            The GPU's arithmetic: `"f32"` (compensated) or `"f64"` (needs the
+            adapter's `SHADER_F64`). The CPU always runs f64.
+
+        Returns
+        -------
+        LineMap
+            `y` and `k`, `[bins, nx]`, m/(N s); `position` θ_j in rad
+            (`theta_rad`), `wavenumber` the order n (`order`); see
+            [LineMap][tiresweep.LineMap].
+
+        Raises
+        ------
+        ValueError
+            A bad option, frequency or `nx`, the message naming it;
+            `backend="gpu"` with `n_max=inf`; a line that is not finite, naming
+            the bin; on the GPU, `precision="f64"` on an adapter that has
+            `SHADER_F64` (the grouped sums of a map run in f32 only there).
+        GpuError
+            `backend="gpu"` without an adapter, `precision="f64"` on an adapter
+            without `SHADER_F64`, or a device or pipeline error.
+        MemoryError
+            A map too large for this machine's memory.
+        TypeError
+            `freq_hz` that is not real numbers.
+
+        Notes
+        -----
+        The GIL is released while the map is computed, and Ctrl-C stops it.
+        """
         f = _real_array(freq_hz, "freq_hz").reshape(-1)
         opts = _opts(n_max=n_max, pressure=pressure, drive_deg=drive_deg)
         return LineMap("ring", self._config.line_map("ring", f, None, nx, opts, backend, precision))
 
     def describe(self, **options: Any) -> Dict[str, str]:
-        """The metadata of the problem a call with ``options`` builds
-        (model, truncation, drive, response, parameters), as the CSV files'
-        ``#`` lines hold them."""
+        """The metadata of the problem a call with `options` builds.
+
+        The model, its truncation, the drive, the response and the
+        parameters, in words, as the `#` lines of the command line's CSV
+        files hold them.
+
+        Parameters
+        ----------
+        **options
+            The options of [Ring.mobility][tiresweep.Ring.mobility]: `n_max`,
+            `pressure`, `drive_deg` (degrees) and `resp_deg` (degrees); each
+            defaults as there. `backend` and `precision` are not taken.
+
+        Returns
+        -------
+        dict of str to str
+            `model`, `truncation`, `drive`, `response` and `params`, in words
+            (angles in degrees, parameters in the units their keys name).
+
+        Raises
+        ------
+        ValueError
+            An option that is not one of the ring's, or a bad value.
+
+        Examples
+        --------
+        >>> tiresweep.Ring().describe(n_max=50)["truncation"]
+        'n = 0..50, two branches per n, 102 terms, pressure form prestress'
+        """
         return dict(self._config.describe("ring", _opts(**options)))
 
 
 class Plate(_Model):
-    """The 3D orthotropic plate under tension on a Winkler foundation
-    (docs/model.md §2).
+    """The 3D orthotropic plate under tension on a Winkler foundation.
 
-    ``params``: ``None`` (the reference tire), a dict of plate parameters
-    replacing the reference's (``{"rho_h_kg_m2": 12.0}``; keys as in the
-    ``[plate]`` table of ``tiresweep params``) or the path of a parameter
-    file (TOML). Unknown keys and bad values raise ``ValueError`` naming the
-    parameter.
+    The belt unrolled into a thin orthotropic plate, periodic around the
+    circumference (length `l_x`) and simply supported across the tread (width
+    `l_y`), tensioned by the inflation pressure and resting on a Winkler
+    foundation (documentation: Model, §2 Orthotropic plate under tension on a
+    Winkler foundation). It has circumferential orders m and transverse
+    orders n and holds over the whole band; far above its first resonances
+    it tends to the infinite plate
+    ([infinite_mobility][tiresweep.Plate.infinite_mobility]).
 
-    Options of the methods (each defaults to the parameter file's value,
-    else the reference's): ``m_max`` (circumferential orders m = 0..m_max,
-    default 1000; ``math.inf`` or ``"inf"``: every m, summed in closed form
-    on the CPU in f64), ``n_max`` (transverse orders n = 1..n_max, default
-    40), ``basis`` (``"full"``, cos + sin, or ``"cos"``, the source's
-    family), ``drive`` (force point ``(x_m, y_m)``, default ``(0, l_y/2)``)
-    and ``resp`` (response point, default the drive).
+    Each option of the methods (`m_max`, `n_max`, `n_tol`, `basis`,
+    `drive`, `resp`) defaults to the parameter file's value, else the
+    reference tire's: m = 0..1000, n = 1..40, the full basis, the force at
+    `(0, l_y/2)` and the response at the force.
+
+    Parameters
+    ----------
+    params : None, mapping or path, optional
+        `None` (the default): the reference tire (documentation: Model, §4
+        Reference tire). A dict (any mapping) of plate parameters replacing
+        the reference's, `{"rho_h_kg_m2": 12.0}`: keys as in the `[plate]`
+        table of [default_toml][tiresweep.default_toml], values in the units
+        the keys name (m, kg/m², N/m, N m, N/m³; loss factors
+        dimensionless). Or the path (str or os.PathLike) of a parameter file
+        (TOML), whose `[truncation]` and `[points]` tables also give the
+        defaults of the plate's options.
+
+    Attributes
+    ----------
+    params : dict of str to float
+        The plate's parameters, the `[plate]` table, a new dict at each
+        access.
+    source : str
+        Where the parameters came from, in words.
+
+    Raises
+    ------
+    ValueError
+        An unknown key or a bad value, the message naming the parameter
+        (``parameter `plate.rho_h_kg_m2` = -1: must be a finite number >
+        0``); a malformed parameter file, naming its line and key.
+    FileNotFoundError
+        A parameter file that does not exist.
+    TypeError
+        `params` of any other type.
+
+    Notes
+    -----
+    Besides the methods below, a plate has those common to both models:
+    `fit(...)`, model updating against measured modes or a measured FRF,
+    which returns a [FitResult][tiresweep.FitResult] (see
+    `help(tiresweep.Plate.fit)`), and `to_toml()`, the whole parameter set
+    as the text of a parameter file.
+
+    Two models are equal when of one kind with the same whole parameter set
+    (`to_toml()`), and hash alike. Pickling and copying go through the
+    parameter file's text, exact for every value, so a model crosses to
+    Dask, joblib or a process pool as itself.
+
+    Examples
+    --------
+    >>> plate = tiresweep.Plate()  # the reference tire
+    >>> plate.mobility([100.0, 1000.0])  # point mobility at the belt centre, m/(N s)
+    array([0.00080975+0.0060431j , 0.01018712-0.00134224j])
+    >>> plate.mobility([100.0, 1000.0], m_max="inf", n_max="inf")  # converged
+    array([0.00080987+0.00604459j, 0.01018831-0.00132737j])
     """
 
     _kind = "plate"
@@ -623,9 +1219,40 @@ class Plate(_Model):
         m_max: Union[int, float, str, None] = None,
         n_max: Optional[int] = None,
     ) -> Modes:
-        """Every (m, n) of the truncation with natural frequency up to
-        ``fmax_hz`` (default 2000 Hz), sorted by frequency, as ``tiresweep
-        modes`` lists them (``m_max=inf``: every m)."""
+        """Natural frequencies and loss factors of the plate's modes.
+
+        As `tiresweep modes` lists them: every (m, n) of the truncation with a natural frequency up to
+        `fmax_hz`, sorted by frequency.
+
+        Parameters
+        ----------
+        fmax_hz : float, optional
+            Highest natural frequency listed, Hz, `>= 0` (default: the parameter
+            file's `sweep.fmax_hz`, 2000 Hz for the reference).
+        m_max : int, float or str, optional
+            Highest circumferential order: m = 0..m_max (default: the parameter
+            file's, 1000 for the reference). `math.inf` or `"inf"`: every m up to
+            `fmax_hz`.
+        n_max : int, optional
+            Highest transverse order: n = 1..n_max, `>= 1` (default: the
+            parameter file's, 40 for the reference).
+
+        Returns
+        -------
+        Modes
+            One row per mode: `circ_order` m, `trans_order` n, `branch` `"-"`,
+            `freq_hz` (Hz) and `loss_factor` (dimensionless).
+
+        Raises
+        ------
+        ValueError
+            A bad option or a negative `fmax_hz`, the message naming it.
+
+        Examples
+        --------
+        >>> tiresweep.Plate().modes(200)
+        Modes(plate, 4 modes, freq_hz=[136.5, 143.5, 162.9, 191.3])
+        """
         return Modes("plate", self._config.modes("plate", fmax_hz, _opts(m_max=m_max, n_max=n_max)))
 
     def mobility(
@@ -641,14 +1268,86 @@ class Plate(_Model):
         precision: str = "f32",
         n_tol: Optional[float] = None,
     ) -> np.ndarray:
-        """Radial point or transfer mobility ``Y = v/F`` in m/(N s) at
-        ``freq_hz`` (Hz, any shape); complex128 of ``freq_hz``'s shape.
+        """Radial point or transfer mobility `Y = v/F` of the plate, m/(N s).
 
-        ``backend`` and ``precision`` as for :meth:`Ring.mobility`; with
-        ``m_max=inf`` the closed form runs on the CPU in f64. With
-        ``m_max=inf`` and ``n_max=inf`` the transverse orders are summed until
-        the estimated tail is below ``n_tol`` (default 1e-6) of each bin's
-        condition scale ``omega sum_n |term_n|``.
+        The mobility from the force at `drive` to the response at `resp`, from
+        the modal sum over m = 0..`m_max`, n = 1..`n_max`; with `m_max=inf`,
+        from the closed form in m (on the CPU in f64), and with `m_max=inf` and
+        `n_max=inf` as well, converged in n: the transverse orders are summed
+        until the estimated tail is below `n_tol` (default 1e-6) of each bin's
+        condition scale `ω Σ_n |term_n|`.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies, Hz, any shape, each finite and `>= 0` (converted to
+            float64).
+        m_max : int, float or str, optional
+            Highest circumferential order: m = 0..m_max (default: the parameter
+            file's, 1000 for the reference). `math.inf` or `"inf"`: every m,
+            summed in closed form, on the CPU in f64 (documentation: Model, §6
+            Exact sums over the circumferential order).
+        n_max : int, float or str, optional
+            Highest transverse order: n = 1..n_max, `>= 1` (default: the
+            parameter file's, 40 for the reference). `math.inf` or `"inf"`, with
+            `m_max=inf` only: the transverse orders are summed until the
+            estimated tail is below `n_tol`.
+        basis : {"full", "cos"}, optional
+            The circumferential shapes: `"full"` (cos + sin, the default,
+            rotation invariant) or `"cos"` (the source's family, equal to the
+            full basis for a force at `x = 0`; documentation: Model, §2
+            Orthotropic plate under tension on a Winkler foundation).
+        drive : tuple of float, optional
+            The force point `(x_m, y_m)`, m: circumferential and transverse
+            position (default: the parameter file's, `(0, l_y/2)`, the belt
+            centre).
+        resp : tuple of float, optional
+            The response point `(x_m, y_m)`, m (default: the drive).
+        backend : {"auto", "cpu", "gpu"}, default "auto"
+            Where the modal sums run: `"auto"`, a hardware GPU adapter when there
+            is one, else the CPU; `"cpu"`, the f64 reference; `"gpu"`, any
+            adapter, software ones included ([GpuError][tiresweep.GpuError]
+            without one).
+        precision : {"f32", "f64"}, default "f32"
+            The GPU's arithmetic: `"f32"` (compensated) or `"f64"` (needs the
+            adapter's `SHADER_F64`). The CPU always runs f64.
+        n_tol : float, optional
+            With `m_max=inf` and `n_max=inf`: the tolerance of the tail in n, a
+            fraction (dimensionless, 1e-9 to 0.1) of each bin's condition scale
+            `ω Σ_n |term_n|` (default: the parameter file's, 1e-6).
+
+        Returns
+        -------
+        numpy.ndarray
+            The mobility, m/(N s), complex128 of `freq_hz`'s shape, time
+            dependence e^{+iωt}.
+
+        Raises
+        ------
+        ValueError
+            A bad option or frequency, the message naming it; `n_max=inf`
+            without `m_max=inf`; `backend="gpu"` with `m_max=inf` (the closed
+            form runs on the CPU only); a result that is not finite, naming the
+            bin.
+        GpuError
+            `backend="gpu"` without an adapter, `precision="f64"` on an adapter
+            without `SHADER_F64`, or a device or pipeline error.
+        MemoryError
+            A problem too large for this machine's memory.
+        TypeError
+            `freq_hz` that is not real numbers.
+
+        Notes
+        -----
+        The GIL is released while the sum runs, and Ctrl-C stops it.
+
+        Examples
+        --------
+        >>> plate = tiresweep.Plate()
+        >>> plate.mobility([100.0, 1000.0])  # m = 0..1000, n = 1..40
+        array([0.00080975+0.0060431j , 0.01018712-0.00134224j])
+        >>> plate.mobility([100.0, 1000.0], drive=(0.0, 0.05), resp=(0.2, 0.05))
+        array([0.00012078+0.00068206j, 0.00053522+0.00271794j])
         """
         opts = _opts(m_max=m_max, n_max=n_max, basis=basis, drive=drive, resp=resp, n_tol=n_tol)
         return self._mobility(freq_hz, opts, backend, precision)
@@ -662,9 +1361,56 @@ class Plate(_Model):
         drive: Optional[Tuple[float, float]] = None,
         resp: Optional[Tuple[float, float]] = None,
     ) -> Tuple[np.ndarray, np.ndarray]:
-        """``(poles, residues)``, complex128, ``(m_max + 1) n_max`` terms,
-        n-major (term ``(n − 1)(m_max + 1) + m``): ``Λ_mn`` in rad²/s², ``R_mn``
-        in 1/kg."""
+        """The plate's modal set: the poles and residues of a finite truncation.
+
+        `(m_max + 1) n_max` terms, n-major: term `(n − 1)(m_max + 1) + m` is the
+        mode (m, n), so that `modal_mobility(poles, residues, 2πf)` (see
+        [modal_mobility][tiresweep.modal_mobility]) is `mobility(f)` (see
+        [Plate.mobility][tiresweep.Plate.mobility]) with the same options
+        (documentation: Model, §1 Conventions and the common modal form).
+
+        Parameters
+        ----------
+        m_max : int, optional
+            Highest circumferential order: m = 0..m_max (default: the parameter
+            file's, 1000 for the reference). A whole number: `inf` is refused.
+        n_max : int, optional
+            Highest transverse order: n = 1..n_max, `>= 1` (default: the
+            parameter file's, 40 for the reference).
+        basis : {"full", "cos"}, optional
+            The circumferential shapes: `"full"` (cos + sin, the default,
+            rotation invariant) or `"cos"` (the source's family, equal to the
+            full basis for a force at `x = 0`; documentation: Model, §2
+            Orthotropic plate under tension on a Winkler foundation).
+        drive : tuple of float, optional
+            The force point `(x_m, y_m)`, m: circumferential and transverse
+            position (default: the parameter file's, `(0, l_y/2)`, the belt
+            centre).
+        resp : tuple of float, optional
+            The response point `(x_m, y_m)`, m (default: the drive).
+
+        Returns
+        -------
+        poles : numpy.ndarray
+            `Λ_mn = ω_mn² (1 + iη_mn)`, rad²/s², complex128 of length
+            `(m_max + 1) n_max`.
+        residues : numpy.ndarray
+            `R_mn`, 1/kg, complex128 of the same length.
+
+        Raises
+        ------
+        ValueError
+            A bad option, the message naming it; `m_max=inf` (a modal set is a
+            finite truncation).
+        MemoryError
+            A set too large for this machine's memory.
+
+        Examples
+        --------
+        >>> poles, residues = tiresweep.Plate().modal_set(m_max=2, n_max=3)
+        >>> poles.shape
+        (9,)
+        """
         opts = _opts(m_max=m_max, n_max=n_max, basis=basis, drive=drive, resp=resp)
         return self._config.modal_set("plate", opts)
 
@@ -681,9 +1427,75 @@ class Plate(_Model):
         backend: str = "auto",
         precision: str = "f32",
     ) -> LineMap:
-        """The mobility along x_j = j l_x / nx at transverse position ``y_m``
-        (default the belt centre) for every frequency (1-D ``freq_hz``), and
-        its wavenumber transform, as ``tiresweep map line``."""
+        """The plate's mobility along the circumference, and its wavenumber transform.
+
+        For every frequency, the transfer mobility from the force at `drive` to
+        the responses at `x_j = j l_x / nx`, j = 0..nx − 1, at the transverse
+        position `y_m`, and its transform over the circumferential wavenumber,
+        as `tiresweep map line` computes them.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies, Hz, one-dimensional, each finite and `>= 0`.
+        y_m : float, optional
+            Transverse position of the line, m, `0 <= y_m <= l_y` (default: the
+            belt centre, `l_y/2`).
+        nx : int, default 1024
+            Number of points around the circumference, `>= 1`.
+        m_max : int, float or str, optional
+            Highest circumferential order: m = 0..m_max (default: the parameter
+            file's, 1000 for the reference). `math.inf` or `"inf"`: every m,
+            summed in closed form, on the CPU in f64 (documentation: Model, §6
+            Exact sums over the circumferential order).
+        n_max : int, optional
+            Highest transverse order: n = 1..n_max, `>= 1` (default: the
+            parameter file's, 40 for the reference).
+        basis : {"full", "cos"}, optional
+            The circumferential shapes: `"full"` (cos + sin, the default,
+            rotation invariant) or `"cos"` (the source's family, equal to the
+            full basis for a force at `x = 0`; documentation: Model, §2
+            Orthotropic plate under tension on a Winkler foundation).
+        drive : tuple of float, optional
+            The force point `(x_m, y_m)`, m: circumferential and transverse
+            position (default: the parameter file's, `(0, l_y/2)`, the belt
+            centre).
+        backend : {"auto", "cpu", "gpu"}, default "auto"
+            Where the modal sums run: `"auto"`, a hardware GPU adapter when there
+            is one, else the CPU; `"cpu"`, the f64 reference; `"gpu"`, any
+            adapter, software ones included ([GpuError][tiresweep.GpuError]
+            without one).
+        precision : {"f32", "f64"}, default "f32"
+            The GPU's arithmetic; the grouped sums of maps and truncation studies
+            run in `"f32"` only there. The CPU always runs f64.
+
+        Returns
+        -------
+        LineMap
+            `y` and `k`, `[bins, nx]`, m/(N s); `position` x_j in m (`x_m`),
+            `wavenumber` k in rad/m (`k_rad_m`); see [LineMap][tiresweep.LineMap].
+
+        Raises
+        ------
+        ValueError
+            A bad option, frequency, `nx` or `y_m`, the message naming it;
+            `n_max=inf` (a map takes a finite number of transverse orders);
+            `backend="gpu"` with `m_max=inf`; a line that is not finite, naming
+            the bin.
+            On the GPU, `precision="f64"` on an adapter that has `SHADER_F64`
+            (the grouped sums run in f32 only there).
+        GpuError
+            `backend="gpu"` without an adapter, `precision="f64"` on an adapter
+            without `SHADER_F64`, or a device or pipeline error.
+        MemoryError
+            A map too large for this machine's memory.
+        TypeError
+            `freq_hz` that is not real numbers.
+
+        Notes
+        -----
+        The GIL is released while the map is computed, and Ctrl-C stops it.
+        """
         f = _real_array(freq_hz, "freq_hz").reshape(-1)
         opts = _opts(m_max=m_max, n_max=n_max, basis=basis, drive=drive)
         return LineMap("plate", self._config.line_map("plate", f, y_m, nx, opts, backend, precision))
@@ -701,8 +1513,80 @@ class Plate(_Model):
         backend: str = "auto",
         precision: str = "f32",
     ) -> SurfaceMap:
-        """The operating deflection shapes over the tread, ``[freqs, ny,
-        nx]``, as ``tiresweep map surface`` (each frequency once)."""
+        """The operating deflection shapes of the plate over the tread.
+
+        As `tiresweep map surface` computes them: for every frequency, the transfer mobility from the force at `drive` to
+        every point of the grid `x_j = j l_x / nx`, `y_l = l l_y / (ny − 1)`
+        (edge to edge).
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies, Hz, one-dimensional, each finite and `>= 0`, each given
+            once.
+        nx : int, default 256
+            Number of points around the circumference, `>= 1`.
+        ny : int, default 48
+            Number of points across the tread, `>= 2`.
+        m_max : int, float or str, optional
+            Highest circumferential order: m = 0..m_max (default: the parameter
+            file's, 1000 for the reference). `math.inf` or `"inf"`: every m,
+            summed in closed form, on the CPU in f64 (documentation: Model, §6
+            Exact sums over the circumferential order).
+        n_max : int, optional
+            Highest transverse order: n = 1..n_max, `>= 1` (default: the
+            parameter file's, 40 for the reference).
+        basis : {"full", "cos"}, optional
+            The circumferential shapes: `"full"` (cos + sin, the default,
+            rotation invariant) or `"cos"` (the source's family, equal to the
+            full basis for a force at `x = 0`; documentation: Model, §2
+            Orthotropic plate under tension on a Winkler foundation).
+        drive : tuple of float, optional
+            The force point `(x_m, y_m)`, m: circumferential and transverse
+            position (default: the parameter file's, `(0, l_y/2)`, the belt
+            centre).
+        backend : {"auto", "cpu", "gpu"}, default "auto"
+            Where the modal sums run: `"auto"`, a hardware GPU adapter when there
+            is one, else the CPU; `"cpu"`, the f64 reference; `"gpu"`, any
+            adapter, software ones included ([GpuError][tiresweep.GpuError]
+            without one).
+        precision : {"f32", "f64"}, default "f32"
+            The GPU's arithmetic; the grouped sums of maps and truncation studies
+            run in `"f32"` only there. The CPU always runs f64.
+
+        Returns
+        -------
+        SurfaceMap
+            `y`, `[freqs, ny, nx]`, m/(N s), with the axes `freq_hz` (Hz), `y_m`
+            and `x_m` (m); see [SurfaceMap][tiresweep.SurfaceMap].
+
+        Raises
+        ------
+        ValueError
+            A bad option, frequency, `nx` or `ny`, the message naming it; a
+            frequency given twice; `n_max=inf` (a surface map takes a finite
+            number of transverse orders); `backend="gpu"` with `m_max=inf`; a
+            result that is not finite.
+            On the GPU, `precision="f64"` on an adapter that has `SHADER_F64`
+            (the grouped sums run in f32 only there).
+        GpuError
+            `backend="gpu"` without an adapter, `precision="f64"` on an adapter
+            without `SHADER_F64`, or a device or pipeline error.
+        MemoryError
+            Surfaces too large for this machine's memory.
+        TypeError
+            `freq_hz` that is not real numbers.
+
+        Notes
+        -----
+        The GIL is released while the map is computed, and Ctrl-C stops it.
+
+        Examples
+        --------
+        >>> surf = tiresweep.Plate().surface_map([100.0, 500.0], nx=64, ny=8)
+        >>> surf.y.shape  # [freqs, ny, nx]
+        (2, 8, 64)
+        """
         f = _real_array(freq_hz, "freq_hz").reshape(-1)
         opts = _opts(m_max=m_max, n_max=n_max, basis=basis, drive=drive)
         return SurfaceMap(self._config.surface_map(f, nx, ny, opts, backend, precision))
@@ -719,32 +1603,173 @@ class Plate(_Model):
         backend: str = "auto",
         precision: str = "f32",
     ) -> TruncationStudy:
-        """Every truncation (M, N) for M in ``m`` and N in ``n`` (sorted,
-        deduplicated) in one pass over the modes of the largest, with its
-        level errors against the exact answer, as ``tiresweep truncation``.
-        On the GPU the grouped sums run in f32 only."""
+        """A truncation study: every truncation (M, N) of a grid, and its error.
+
+        Every (M, N) for M in `m` and N in `n` (each sorted and deduplicated),
+        keeping m = 0..M and n = 1..N, in one pass over the modes of the largest,
+        with its level error against the exact answer, as `tiresweep
+        truncation` computes it. The reference is exact in m
+        (closed form), its transverse orders doubled until its own estimated
+        error is below 1 % of the smallest error in the table.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies, Hz, one-dimensional, each finite and `>= 0` (the errors
+            are taken over the bins above 0 Hz).
+        m : iterable of int
+            The circumferential truncations M, whole numbers `>= 0`, one or more.
+        n : iterable of int
+            The transverse truncations N, whole numbers `>= 1`, one or more.
+        basis : {"full", "cos"}, optional
+            The circumferential shapes: `"full"` (cos + sin, the default,
+            rotation invariant) or `"cos"` (the source's family, equal to the
+            full basis for a force at `x = 0`; documentation: Model, §2
+            Orthotropic plate under tension on a Winkler foundation).
+        drive : tuple of float, optional
+            The force point `(x_m, y_m)`, m: circumferential and transverse
+            position (default: the parameter file's, `(0, l_y/2)`, the belt
+            centre).
+        resp : tuple of float, optional
+            The response point `(x_m, y_m)`, m (default: the drive).
+        backend : {"auto", "cpu", "gpu"}, default "auto"
+            Where the modal sums run: `"auto"`, a hardware GPU adapter when there
+            is one, else the CPU; `"cpu"`, the f64 reference; `"gpu"`, any
+            adapter, software ones included ([GpuError][tiresweep.GpuError]
+            without one).
+        precision : {"f32", "f64"}, default "f32"
+            The GPU's arithmetic; the grouped sums of maps and truncation studies
+            run in `"f32"` only there. The CPU always runs f64.
+
+        Returns
+        -------
+        TruncationStudy
+            The mobility of every truncation, `[I, J, bins]`, m/(N s), the
+            reference, and the level errors (dB) overall, per octave band and
+            with the static residual; see
+            [TruncationStudy][tiresweep.TruncationStudy].
+
+        Raises
+        ------
+        ValueError
+            A bad option or frequency, an empty `m` or `n`, or N = 0, the message
+            naming it.
+            On the GPU, `precision="f64"` on an adapter that has `SHADER_F64`
+            (the grouped sums run in f32 only there).
+        GpuError
+            `backend="gpu"` without an adapter, `precision="f64"` on an adapter
+            without `SHADER_F64`, or a device or pipeline error.
+        MemoryError
+            A study too large for this machine's memory.
+        TypeError
+            `freq_hz` that is not real numbers.
+
+        Notes
+        -----
+        The GIL is released while the study runs, and Ctrl-C stops it.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> study = tiresweep.Plate().truncation(np.linspace(10, 2000, 200), m=[100, 400], n=[10, 40])
+        >>> study
+        TruncationStudy(m=[100, 400], n=[10, 40], bins=200, reference n = 1..640)
+        >>> study.rms_db.shape  # [I, J], dB
+        (2, 2)
+        """
         f = _real_array(freq_hz, "freq_hz").reshape(-1)
-        ms = [int(v) for v in m]
-        ns = [int(v) for v in n]
+        ms = _whole_numbers(m, "m")
+        ns = _whole_numbers(n, "n")
         opts = _opts(basis=basis, drive=drive, resp=resp)
         return TruncationStudy(self._config.truncation(f, ms, ns, opts, backend, precision))
 
     def describe(self, **options: Any) -> Dict[str, str]:
-        """The metadata of the problem a call with ``options`` builds."""
+        """The metadata of the problem a call with `options` builds.
+
+        The model, its truncation, the drive, the response and the
+        parameters, in words, as the `#` lines of the command line's CSV
+        files hold them.
+
+        Parameters
+        ----------
+        **options
+            The options of [Plate.mobility][tiresweep.Plate.mobility]: `m_max`,
+            `n_max`, `n_tol`, `basis`, `drive` and `resp` (points in m); each
+            defaults as there. `backend` and `precision` are not taken.
+
+        Returns
+        -------
+        dict of str to str
+            `model`, `truncation`, `drive`, `response` and `params`, in words
+            (positions in m, parameters in the units their keys name).
+
+        Raises
+        ------
+        ValueError
+            An option that is not one of the plate's, or a bad value.
+
+        Examples
+        --------
+        >>> tiresweep.Plate().describe(m_max=200)["truncation"]
+        'm = 0..200, n = 1..40, 8040 (m, n) pairs, basis full (cos + sin)'
+        """
         return dict(self._config.describe("plate", _opts(**options)))
 
     def infinite_mobility(self, freq_hz: Any, *, damped: bool = False) -> np.ndarray:
-        """The point mobility of the infinite plate with these parameters
-        (docs/model.md §2.1), m/(N s), complex128 of ``freq_hz``'s shape: the
-        level the finite plate tends to at high frequency. Undamped, it is
-        NaN below the foundation's cut-on ``sqrt(s/ρh)`` where it is not
-        defined; ``damped=True`` uses the loss factors."""
+        """The point mobility of the infinite plate with these parameters, m/(N s).
+
+        The level the finite plate tends to at high frequency (documentation:
+        Model, §2.1 Infinite plate (high-frequency reference)): an infinite
+        plate with the same parameters.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies, Hz, any shape, each finite and `>= 0`.
+        damped : bool, default False
+            Use the loss factors. Undamped, the mobility is NaN at and below the
+            foundation's cut-on, `ω = sqrt(s/ρh)` in rad/s, where no wave
+            propagates and it is not defined.
+
+        Returns
+        -------
+        numpy.ndarray
+            The mobility, m/(N s), complex128 of `freq_hz`'s shape.
+
+        Raises
+        ------
+        ValueError
+            A bad frequency, the message naming it.
+        TypeError
+            `freq_hz` that is not real numbers.
+
+        Examples
+        --------
+        >>> tiresweep.Plate().infinite_mobility([50.0, 1000.0])  # NaN below the cut-on
+        array([       nan       +nanj, 0.00696346+0.00083407j])
+        """
         f = _real_array(freq_hz, "freq_hz")
         return self._config.infinite_plate(f.reshape(-1), damped).reshape(f.shape)
 
     def infinite_bending_level(self) -> float:
-        """The infinite plate's mobility in pure bending (no tension, no
-        foundation), m/(N s), independent of frequency."""
+        """The infinite plate's mobility in pure bending, m/(N s).
+
+        Independent of frequency: the orthotropic plate with these bending stiffnesses and mass, without
+        tension or foundation (documentation: Model, §2.1 Infinite plate
+        (high-frequency reference)): `K(μ) / (4π sqrt(ρh) (B_x B_y)^{1/4})`, K
+        the complete elliptic integral of the first kind, of parameter
+        `μ = (1 − λ)/2`, `λ = B_xy / sqrt(B_x B_y)`.
+
+        Returns
+        -------
+        float
+            The mobility, m/(N s), real.
+
+        Examples
+        --------
+        >>> tiresweep.Plate().infinite_bending_level()  # m/(N s)
+        0.00711767...
+        """
         return self._config.infinite_bending()
 
 
@@ -760,26 +1785,73 @@ def modal_sum(
     backend: str = "auto",
     precision: str = "f32",
 ) -> np.ndarray:
-    """The modal sum ``H(ω) = Σ_r R_r / (Λ_r − ω²)`` of any modal set.
+    """The modal sum `H(ω) = Σ_r R_r / (Λ_r − ω²)` of any modal set: a receptance, m/N.
 
-    Convention (docs/model.md §1): poles ``Λ_r`` in the ω² plane, rad²/s²
-    (``Λ_r = ω_r² (1 + iη_r)``, ``Re Λ_r = ω_r²``, ``Im Λ_r = η_r ω_r²``;
-    hysteretic damping, time dependence e^{+iωt}); residues ``R_r`` (for a
-    receptance in m/N, 1/kg: the product of mass-normalised mode shapes at
-    response and drive); ``omega`` angular frequencies in rad/s (any shape,
-    each ``>= 0``). The result, complex128 of ``omega``'s shape, is the
-    receptance (m/N); :func:`modal_mobility` multiplies it by ``iω``.
+    The convention of the models (documentation: Model, §1 Conventions and
+    the common modal form): poles in the ω² plane, hysteretic damping, time
+    dependence e^{+iωt}. The set runs on the engine the models use, with its
+    chunking, accuracy and checks. Poles and residues from experimental modal
+    analysis (s-plane poles `s_r` with their conjugates) convert with
+    [ema_to_modal][tiresweep.ema_to_modal];
+    [modal_mobility][tiresweep.modal_mobility] gives the mobility, `iω`
+    times this sum.
 
-    The set runs on the engine the models use, with its chunking, accuracy
-    and checks: ``backend`` ``"auto"``, ``"cpu"`` (f64) or ``"gpu"``
-    (``precision`` ``"f32"`` or ``"f64"``); every term must be finite
-    (``ValueError`` naming the term), a pole ``Λ = 0`` with ``ω = 0`` is
-    refused (infinite), and a result that is not finite is an error naming
-    the bin. Internally the engine evaluates ``iω Σ`` and this divides by
-    ``iω``; at ``ω = 0`` the sum is ``Σ R_r / Λ_r``, in f64 on the CPU.
+    Parameters
+    ----------
+    poles : array_like
+        The poles `Λ_r` in the ω² plane, rad²/s², one-dimensional (converted
+        to complex128): `Λ_r = ω_r² (1 + iη_r)`, `Re Λ_r = ω_r²`,
+        `Im Λ_r = η_r ω_r²`.
+    residues : array_like
+        The residues `R_r`, 1/kg, one-dimensional, as many as `poles`
+        (converted to complex128): for a receptance in m/N, the product of the
+        mass-normalised mode shapes at response and drive.
+    omega : array_like
+        Angular frequencies, rad/s, any shape, each `>= 0` and at most
+        `2π · 1e9` (converted to float64).
+    backend : {"auto", "cpu", "gpu"}, default "auto"
+        Where the sum runs: `"auto"`, a hardware GPU adapter when there is
+        one, else the CPU; `"cpu"`, the f64 reference; `"gpu"`, any adapter,
+        software ones included ([GpuError][tiresweep.GpuError] without one).
+    precision : {"f32", "f64"}, default "f32"
+        The GPU's arithmetic: `"f32"` (compensated) or `"f64"` (needs the
+        adapter's `SHADER_F64`). The CPU always runs f64.
 
-    Poles and residues from experimental modal analysis (s-plane poles
-    ``s_r`` with their conjugates) convert with :func:`ema_to_modal`.
+    Returns
+    -------
+    numpy.ndarray
+        The receptance `H(ω)`, m/N, complex128 of `omega`'s shape.
+
+    Raises
+    ------
+    ValueError
+        `poles` and `residues` of different lengths, empty or not
+        one-dimensional; a term that is not finite (the message names the
+        term); a bad `omega`; a pole `Λ = 0` with `ω = 0` (the sum is
+        infinite there); a result that is not finite, naming the bin.
+    GpuError
+        `backend="gpu"` without an adapter, `precision="f64"` on an adapter
+        without `SHADER_F64`, or a device or pipeline error.
+    MemoryError
+        An `omega` too long for this machine's memory.
+    TypeError
+        Arrays that are not numbers.
+
+    Notes
+    -----
+    Internally the engine evaluates `iω Σ` and this divides by `iω`; at
+    `ω = 0` the sum is the static `Σ R_r / Λ_r`, in f64 on the CPU. The GIL
+    is released while the sum runs, and Ctrl-C stops it.
+
+    Examples
+    --------
+    One mode at 100 Hz with a loss factor of 5 %, unit modal mass:
+
+    >>> import numpy as np
+    >>> poles = np.array([(2 * np.pi * 100) ** 2 * (1 + 0.05j)])  # rad²/s²
+    >>> residues = np.array([1.0 + 0j])  # 1/kg
+    >>> tiresweep.modal_sum(poles, residues, [0.0, 2 * np.pi * 100])  # m/N
+    array([2.52671281e-06-1.26335640e-07j, 0.00000000e+00-5.06605918e-05j])
     """
     return _modal(poles, residues, omega, backend, precision, False)
 
@@ -792,8 +1864,70 @@ def modal_mobility(
     backend: str = "auto",
     precision: str = "f32",
 ) -> np.ndarray:
-    """The mobility ``Y(ω) = iω Σ_r R_r / (Λ_r − ω²)`` in m/(N s) of any
-    modal set: :func:`modal_sum` times ``iω`` (the engine's own product)."""
+    """The mobility `Y(ω) = iω Σ_r R_r / (Λ_r − ω²)` of any modal set, m/(N s).
+
+    [modal_sum][tiresweep.modal_sum] times `iω`, the engine's own product:
+    the form of [Ring.mobility][tiresweep.Ring.mobility] and
+    [Plate.mobility][tiresweep.Plate.mobility], so that the sets of
+    `modal_set` give the models' mobilities back (documentation: Model, §1
+    Conventions and the common modal form).
+
+    Parameters
+    ----------
+    poles : array_like
+        The poles `Λ_r` in the ω² plane, rad²/s², one-dimensional (converted
+        to complex128): `Λ_r = ω_r² (1 + iη_r)`, `Re Λ_r = ω_r²`,
+        `Im Λ_r = η_r ω_r²`.
+    residues : array_like
+        The residues `R_r`, 1/kg, one-dimensional, as many as `poles`
+        (converted to complex128): for a receptance in m/N, the product of the
+        mass-normalised mode shapes at response and drive.
+    omega : array_like
+        Angular frequencies, rad/s, any shape, each `>= 0` and at most
+        `2π · 1e9` (converted to float64).
+    backend : {"auto", "cpu", "gpu"}, default "auto"
+        Where the sum runs: `"auto"`, a hardware GPU adapter when there is
+        one, else the CPU; `"cpu"`, the f64 reference; `"gpu"`, any adapter,
+        software ones included ([GpuError][tiresweep.GpuError] without one).
+    precision : {"f32", "f64"}, default "f32"
+        The GPU's arithmetic: `"f32"` (compensated) or `"f64"` (needs the
+        adapter's `SHADER_F64`). The CPU always runs f64.
+
+    Returns
+    -------
+    numpy.ndarray
+        The mobility `Y(ω)`, m/(N s), complex128 of `omega`'s shape, time
+        dependence e^{+iωt}.
+
+    Raises
+    ------
+    ValueError
+        `poles` and `residues` of different lengths, empty or not
+        one-dimensional; a term that is not finite (the message names the
+        term); a bad `omega`; a pole `Λ = 0` with `ω = 0` (the sum is
+        infinite there); a result that is not finite, naming the bin.
+    GpuError
+        `backend="gpu"` without an adapter, `precision="f64"` on an adapter
+        without `SHADER_F64`, or a device or pipeline error.
+    MemoryError
+        An `omega` too long for this machine's memory.
+    TypeError
+        Arrays that are not numbers.
+
+    Notes
+    -----
+    The GIL is released while the sum runs, and Ctrl-C stops it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ring = tiresweep.Ring()
+    >>> poles, residues = ring.modal_set(n_max=3)
+    >>> f = np.array([100.0, 200.0])  # Hz
+    >>> np.allclose(tiresweep.modal_mobility(poles, residues, 2 * np.pi * f),
+    ...             ring.mobility(f, n_max=3, backend="cpu"))
+    True
+    """
     return _modal(poles, residues, omega, backend, precision, True)
 
 
@@ -806,31 +1940,75 @@ def _modal(poles, residues, omega, backend, precision, times_i_omega):
 
 
 def ema_to_modal(s: Any, residues: Any, *, frf: str = "receptance") -> Tuple[np.ndarray, np.ndarray]:
-    """Converts s-plane poles and residues of experimental modal analysis
-    into the ω²-plane form of :func:`modal_sum`.
+    """Convert the s-plane poles and residues of modal analysis to the ω² plane.
+
+    From the form of experimental modal analysis (EMA) to that of
+    [modal_sum][tiresweep.modal_sum].
 
     EMA tools describe a receptance (displacement over force, e^{+iωt},
-    ``s = iω``) as pairs of conjugate poles::
+    `s = iω`) as pairs of conjugate poles:
 
-        H(ω) = Σ_r [ A_r / (iω − s_r) + A_r* / (iω − s_r*) ],   s_r = −σ_r + iω_dr
+    ```text
+    H(ω) = Σ_r [ A_r / (iω − s_r) + A_r* / (iω − s_r*) ],   s_r = −σ_r + iω_dr
+    ```
 
-    Pass one pole of each pair, the one with ``Im s_r > 0`` (rad/s), and its
-    residue ``A_r``; the conjugates are implied. ``frf="mobility"`` takes
-    residues ``B_r = s_r A_r`` of a mobility fit instead, ``"accelerance"``
-    residues ``s_r² A_r`` (the constant terms those forms add are dropped).
+    Pass one pole of each pair, the one with `Im s_r > 0`, and its residue
+    `A_r`; the conjugates are implied. The result is the input of
+    [modal_sum][tiresweep.modal_sum] and
+    [modal_mobility][tiresweep.modal_mobility].
 
-    Returns ``(poles, residues)`` with ``Λ_r = −s_r²`` and ``R_r = 2 s_r A_r``.
-    The identity behind it, exact for every ω::
+    Parameters
+    ----------
+    s : array_like
+        The poles `s_r = −σ_r + iω_dr`, rad/s, one-dimensional, each with
+        `Im s_r > 0` (converted to complex128).
+    residues : array_like
+        Their residues, as many as `s` (converted to complex128): `A_r` of a
+        receptance, m/(N s) (= s/kg); with `frf="mobility"` the residues
+        `B_r = s_r A_r` of a mobility fit, 1/kg; with `frf="accelerance"`
+        the residues `s_r² A_r`, 1/(kg s).
+    frf : {"receptance", "mobility", "accelerance"}, default "receptance"
+        The FRF the residues were fitted to (the constant terms the mobility
+        and accelerance forms add are dropped).
 
-        R_r / (Λ_r − ω²) = A_r / (iω − s_r) − A_r / (iω + s_r)
+    Returns
+    -------
+    poles : numpy.ndarray
+        `Λ_r = −s_r²`, rad²/s², complex128.
+    residues : numpy.ndarray
+        `R_r = 2 s_r A_r`, 1/kg, complex128.
 
-    so each term keeps the resonant half of the pair exactly and replaces
-    the non-resonant conjugate ``A_r*/(iω − s_r*)`` by ``−A_r/(iω + s_r)``,
-    its mirror: the two are equal for undamped modes with imaginary
-    residues (real modes, ``A_r = −i φ_r(x) φ_r(x0) / (2 ω_r)``), and differ
-    by O(ζ_r) off resonance otherwise. ``Λ_r = ω_dr² − σ_r² + 2iσ_rω_dr``:
-    natural frequency ``|s_r|`` within O(ζ²), loss factor ``η_r ≈ 2ζ_r``
-    (viscous damping becomes hysteretic at the resonance).
+    Raises
+    ------
+    ValueError
+        `s` and `residues` of different lengths or not one-dimensional; a
+        pole with `Im s_r <= 0` (the message names it); a bad `frf`.
+    TypeError
+        Arrays that are not numbers.
+
+    Notes
+    -----
+    The identity behind it, exact for every ω:
+
+    ```text
+    R_r / (Λ_r − ω²) = A_r / (iω − s_r) − A_r / (iω + s_r)
+    ```
+
+    so each term keeps the resonant half of the pair exactly and replaces the
+    non-resonant conjugate `A_r*/(iω − s_r*)` by `−A_r/(iω + s_r)`, its
+    mirror: the two are equal for undamped modes with imaginary residues
+    (real modes, `A_r = −i φ_r(x) φ_r(x0) / (2 ω_r)`), and differ by O(ζ_r)
+    off resonance otherwise. `Λ_r = ω_dr² − σ_r² + 2iσ_rω_dr`: natural
+    frequency `|s_r|` within O(ζ²), loss factor `η_r ≈ 2ζ_r` (viscous
+    damping becomes hysteretic at the resonance).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = np.array([-2 * np.pi * 1.0 + 2j * np.pi * 100.0])  # rad/s: 100 Hz, ζ = 1 %
+    >>> poles, residues = tiresweep.ema_to_modal(s, np.array([-0.01j]))
+    >>> np.sqrt(poles.real) / (2 * np.pi)  # natural frequency, Hz
+    array([99.99499987])
     """
     sv = _complex_array(s, "s")
     a = _complex_array(residues, "residues")
@@ -859,8 +2037,36 @@ def ema_to_modal(s: Any, residues: Any, *, frf: str = "receptance") -> Tuple[np.
 
 
 def modal_to_ema(poles: Any, residues: Any) -> Tuple[np.ndarray, np.ndarray]:
-    """The inverse of :func:`ema_to_modal` (receptance residues):
-    ``s_r = i √Λ_r`` (the root with ``Im s_r > 0``) and ``A_r = R_r / (2 s_r)``."""
+    """Convert ω²-plane poles and residues to s-plane poles and residues.
+
+    The inverse of [ema_to_modal][tiresweep.ema_to_modal] with
+    `frf="receptance"`: `s_r = i √Λ_r`, the root with `Im s_r > 0`, and
+    `A_r = R_r / (2 s_r)`.
+
+    Parameters
+    ----------
+    poles : array_like
+        The poles `Λ_r`, rad²/s², one-dimensional (converted to complex128).
+    residues : array_like
+        The residues `R_r`, 1/kg, as many as `poles` (converted to
+        complex128).
+
+    Returns
+    -------
+    s : numpy.ndarray
+        The s-plane poles `s_r`, rad/s, complex128, one of each conjugate
+        pair: the one with `Im s_r > 0` (`Im s_r = 0` for a real
+        `Λ_r <= 0`).
+    residues : numpy.ndarray
+        The receptance residues `A_r`, m/(N s) (= s/kg), complex128.
+
+    Raises
+    ------
+    ValueError
+        `poles` and `residues` of different lengths or not one-dimensional.
+    TypeError
+        Arrays that are not numbers.
+    """
     p = _complex_array(poles, "poles")
     r = _complex_array(residues, "residues")
     if p.shape != r.shape:
@@ -892,62 +2098,97 @@ def identify(
     doublet_window: float = 0.1,
     refine: bool = True,
 ) -> Dict[str, Any]:
-    """Modal identification from measured FRFs around the circumference,
-    as ``tiresweep identify`` does it (docs/model.md §11): poles by PolyMAX
-    over model orders 1..``max_model_order``, the stable ones chosen from
-    the stabilisation diagram (or those nearest ``poles_hz``), refined by
-    output error (``refine``), residues and shapes by LSFD with lower and
-    upper residual terms, and each shape's circumferential order from the
-    response angles, with doublets paired.
+    """Modal identification from measured FRFs around the circumference.
 
-    ``freq_hz``: the frequency grid, Hz, strictly increasing, ``>= 0``.
-    ``frf``: mobilities in m/(N s), time dependence e^{+iωt} (complex), of
-    shape ``(n_resp, n_bins)`` (one reference) or ``(n_resp, n_ref,
-    n_bins)``, ``n_bins = len(freq_hz)``. ``angles_deg``: the angle of each
-    response around the circumference, degrees (as the ring's
-    ``resp_deg``), one per response, distinct modulo 360; 3 or more.
+    As `tiresweep identify` does it: poles by PolyMAX over model orders 1..`max_model_order`, the stable ones
+    chosen from the stabilisation diagram (or those nearest `poles_hz`),
+    refined by output error (`refine`), residues and shapes by LSFD with
+    lower and upper residual terms, and each shape's circumferential order
+    from the response angles, with doublets paired (documentation: Model,
+    §11 Modal identification from measured FRFs).
 
-    ``fmin_hz``/``fmax_hz``: the band, Hz (default: the first bin above
-    0 Hz to the last); it needs ``2 (max_model_order + 1)`` bins or more.
-    Stability between successive model orders: frequency within
-    ``freq_tol`` (relative), loss factor within ``damp_tol`` (relative),
-    MAC above ``mac_min``. A pole stable at ``min_stable`` orders or more
-    (default: a quarter of ``max_model_order``, rounded up) is a mode.
-    ``poles_hz``: approximate natural frequencies, Hz, in place of the
-    automatic choice (the pole nearest each, within 5 %).
-    ``max_circ_order``: highest circumferential order of the projection
-    (default: all the angles resolve, ``(J − 1) // 2`` for J angles).
-    ``doublet_window``: two modes of one order closer than this (relative)
-    are a doublet.
+    Parameters
+    ----------
+    freq_hz : array_like
+        The frequency grid, Hz, one-dimensional, strictly increasing, `>= 0`.
+    frf : array_like
+        Mobilities, m/(N s), time dependence e^{+iωt} (converted to
+        complex128), of shape `(n_resp, n_bins)` (one reference) or
+        `(n_resp, n_ref, n_bins)`, `n_bins = len(freq_hz)`.
+    angles_deg : array_like
+        The angle of each response around the circumference, degrees (as the
+        ring's `resp_deg`), one per response, distinct modulo 360; 3 or
+        more.
+    fmin_hz, fmax_hz : float, optional
+        The band, Hz (default: the first bin above 0 Hz to the last); it
+        needs `2 (max_model_order + 1)` bins or more.
+    max_model_order : int, default 40
+        The highest PolyMAX model order.
+    min_stable : int, optional
+        A pole stable at `min_stable` model orders or more is a mode
+        (default: a quarter of `max_model_order`, rounded up).
+    freq_tol : float, default 0.01
+        Stability between successive model orders: natural frequency within
+        this, relative (dimensionless).
+    damp_tol : float, default 0.05
+        Stability: loss factor within this, relative (dimensionless).
+    mac_min : float, default 0.98
+        Stability: MAC above this (dimensionless, 0 to 1).
+    poles_hz : array_like, optional
+        Approximate natural frequencies, Hz, in place of the automatic
+        choice: the pole nearest each, within 5 %.
+    max_circ_order : int, optional
+        The highest circumferential order of the projection (default: all
+        the angles resolve, `(J − 1) // 2` for J angles).
+    doublet_window : float, default 0.1
+        Two modes of one order closer than this (relative frequency
+        difference, dimensionless) are a doublet.
+    refine : bool, default True
+        Refine the chosen poles by output error.
 
-    Returns a dict:
+    Returns
+    -------
+    dict
+        The identification:
 
-    * ``table``: dict of numpy arrays, one row per mode by frequency
-      (``pandas.DataFrame(result["table"])``): ``mode`` (row index, 0-based),
-      ``circ_order`` (n), ``freq_hz`` (Hz, ``√Re Λ / 2π``, ``Λ = −s²``),
-      ``loss_factor`` (``Im Λ / Re Λ``, hysteretic), ``viscous_freq_hz`` (Hz,
-      ``|s| / 2π``), ``damping_ratio`` (``−Re s / |s|``, viscous),
-      ``order_share`` (share of the labelled order in the shape, 0 to 1),
-      ``ellipticity`` (0 standing wave, 1 travelling), ``orientation_deg``
-      (φ₀ of ``cos n(φ − φ₀)``, degrees), ``stable_orders`` (model orders at
-      which the pole is stable), ``from_model_order``, ``doublet_with`` (row
-      of its doublet partner, -1 if none) and ``in_table`` (bool: the mode
-      goes into the modal table that ``fit(measured_modes=...)`` reads, an
-      order share of 0.5 or more and at most two modes per order);
-    * ``shapes``: complex128 ``(n_modes, n_resp)``, residues in 1/kg of the
-      best-driven reference direction;
-    * ``shares``: ``(n_modes, circ_max + 1)``, the share of every order
-      0..``circ_max``;
-    * ``fit_error``: relative rms error of the LSFD fit over the band, per
-      FRF (``n_resp * n_ref``, response-major);
-    * ``synthesised``: complex128 ``(n_resp * n_ref, n_band_bins)``, the
-      fitted FRFs, m/(N s), at ``band_freq_hz`` (Hz, the bins of the band);
-    * ``band_hz`` (the band's first and last bin, Hz), ``circ_max``,
-      ``notes`` (list of str: unresolved doublets, orders at the resolution
-      limit), ``choice`` (str: how the poles were chosen).
+        * `table`: dict of numpy arrays, one row per mode by frequency
+          (`pandas.DataFrame(result["table"])`): `mode` (row index,
+          0-based), `circ_order` (n), `freq_hz` (Hz, `√Re Λ / 2π`,
+          `Λ = −s²`), `loss_factor` (`Im Λ / Re Λ`, hysteretic,
+          dimensionless), `viscous_freq_hz` (Hz, `|s| / 2π`),
+          `damping_ratio` (`−Re s / |s|`, viscous, dimensionless),
+          `order_share` (share of the labelled order in the shape, 0 to 1),
+          `ellipticity` (0 standing wave, 1 travelling), `orientation_deg`
+          (φ₀ of `cos n(φ − φ₀)`, degrees), `stable_orders` (model orders at
+          which the pole is stable), `from_model_order`, `doublet_with` (row
+          of its doublet partner, -1 if none) and `in_table` (bool: the mode
+          goes into the modal table that `fit(measured_modes=...)` reads, an
+          order share of 0.5 or more and at most two modes per order);
+        * `shapes`: complex128 `(n_modes, n_resp)`, residues in 1/kg of the
+          best-driven reference direction;
+        * `shares`: `(n_modes, circ_max + 1)`, the share of every order
+          0..`circ_max` (0 to 1);
+        * `fit_error`: relative rms error of the LSFD fit over the band
+          (dimensionless), per FRF (`n_resp * n_ref`, response-major);
+        * `synthesised`: complex128 `(n_resp * n_ref, n_band_bins)`, the
+          fitted FRFs, m/(N s), at `band_freq_hz`;
+        * `band_freq_hz`: the bins of the band, Hz;
+        * `band_hz` (the band's first and last bin, Hz), `circ_max` (the
+          highest order projected), `notes` (list of str: unresolved
+          doublets, orders at the resolution limit), `choice` (str: how the
+          poles were chosen).
 
-    Bad arguments raise ``ValueError`` naming the keyword; FRFs in which no
-    pole is stable raise ``ValueError`` too. Runs with the GIL released.
+    Raises
+    ------
+    ValueError
+        Bad arguments, the message naming the keyword; FRFs in which no pole
+        is stable.
+    TypeError
+        Arrays that are not numbers.
+
+    Notes
+    -----
+    The GIL is released while the identification runs.
     """
     f = _real_array(freq_hz, "freq_hz")
     y = np.asarray(frf)
@@ -981,18 +2222,19 @@ def identify(
 class MeasuredFrf:
     """A measured frequency response, as mobility.
 
-    Returned by :func:`read_measured_frf`; :meth:`Ring.fit` and
-    :meth:`Plate.fit` take it as ``measured_frf``.
+    Returned by [read_measured_frf][tiresweep.read_measured_frf]; the `fit`
+    method of [Ring][tiresweep.Ring] and [Plate][tiresweep.Plate] takes it
+    as `measured_frf`.
 
     Attributes
     ----------
     freq_hz : numpy.ndarray
-        Frequencies, Hz, float64, strictly increasing, ``>= 0``.
+        Frequencies, Hz, float64, strictly increasing, `>= 0`.
     mobility : numpy.ndarray
         Mobility, m/(N s), complex128, time dependence e^{+iωt} (receptance
         and accelerance files are converted).
     coherence : numpy.ndarray or None
-        Coherence per bin (0 to 1), where the file holds one.
+        Coherence per bin (dimensionless, 0 to 1), where the file holds one.
     source : str
         What was read: the file and its columns or dataset.
     """
@@ -1015,8 +2257,21 @@ class MeasuredFrf:
         return len(self.freq_hz)
 
     def to_pandas(self) -> Any:
-        """The FRF as a ``pandas.DataFrame`` with columns ``freq_hz``,
-        ``re``, ``im`` (m/(N s)) and, where present, ``coherence``."""
+        """The FRF as a `pandas.DataFrame`, one row per bin.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The columns `freq_hz` (Hz), `re` and `im` (the mobility's real and
+            imaginary parts, m/(N s)) and, where present, `coherence`
+            (dimensionless): the columns of a measured-FRF CSV file.
+
+        Raises
+        ------
+        ImportError
+            pandas is not installed (`pip install pandas`); only this method
+            needs it.
+        """
         try:
             import pandas as pd
         except ImportError as e:  # pragma: no cover - depends on the environment
@@ -1189,7 +2444,7 @@ def mobility_batch(models: Sequence["_Model"], freq_hz: Any, **options: Any) -> 
     """The mobility of many parameter sets of one model at one frequency grid.
 
     A parameter study on one machine: the sets are spread over every core
-    (rayon's threads; ``RAYON_NUM_THREADS`` sets their number), on the CPU
+    (rayon's threads; `RAYON_NUM_THREADS` sets their number), on the CPU
     in f64.
 
     Parameters
@@ -1197,26 +2452,28 @@ def mobility_batch(models: Sequence["_Model"], freq_hz: Any, **options: Any) -> 
     models : sequence of Ring, or sequence of Plate
         The parameter sets, all of one kind.
     freq_hz : array_like
-        Frequencies, Hz (``>= 0``), one-dimensional or any shape.
+        Frequencies, Hz (`>= 0`), one-dimensional or any shape.
     **options
-        The options of :meth:`Ring.mobility` or :meth:`Plate.mobility`
-        (``n_max``, ``m_max``, ``drive``, ...), the same for every set;
-        ``backend`` and ``precision`` are not taken.
+        The options of [Ring.mobility][tiresweep.Ring.mobility] or
+        [Plate.mobility][tiresweep.Plate.mobility] (`n_max`, `m_max`,
+        `drive`, ...), the same for every set; `backend` and `precision`
+        are not taken.
 
     Returns
     -------
     numpy.ndarray
-        complex128 of shape ``(len(models),) + freq_hz.shape``, m/(N s);
-        row ``i`` equals ``models[i].mobility(freq_hz, backend="cpu",
-        **options)``.
+        The mobilities, m/(N s), complex128 of shape
+        `(len(models),) + freq_hz.shape`; row `i` equals
+        `models[i].mobility(freq_hz, backend="cpu", **options)`.
 
     Raises
     ------
     ValueError
-        A bad option, or a set whose evaluation fails; the message starts
-        with ``parameter set i:``.
+        A bad option, no model, or a set whose evaluation fails; the
+        message starts with `parameter set i:` for set i.
     TypeError
-        Models of two kinds, or something that is not a model.
+        Models of two kinds, something that is not a model, or a
+        `backend` or `precision` option.
     """
     ms = list(models)
     if not ms:
@@ -1239,21 +2496,98 @@ def mobility_batch(models: Sequence["_Model"], freq_hz: Any, **options: Any) -> 
 
 
 def default_toml() -> str:
-    """The default parameter file (the reference tire), units in comments,
-    as ``tiresweep params`` prints it."""
+    """The default parameter file: the reference tire, units in comments.
+
+    The text the command line prints with `tiresweep params`: every table
+    (`[ring]`, `[plate]`, `[sweep]`, `[truncation]`, `[points]`) with every
+    key at its reference value (the optional points commented out) and its
+    unit and meaning in a comment. Every key is optional, a missing key
+    keeping the value shown, and unknown keys are refused; such a file,
+    edited, is a parameter file for [Ring][tiresweep.Ring] and
+    [Plate][tiresweep.Plate].
+
+    Returns
+    -------
+    str
+        The parameter file (TOML), SI units.
+
+    Examples
+    --------
+    >>> print(tiresweep.default_toml().splitlines()[5])
+    a_m = 0.265                   # mean belt radius, m
+    """
     return _native.default_toml()
 
 
 def backend_info(backend: str = "auto", precision: str = "f32") -> str:
-    """What ``backend``/``precision`` runs on: ``cpu-f64 (rayon, ...)`` or
-    ``gpu-f32 on <adapter> (...)``. Opens the GPU if needed (GPU backends
-    are opened once per process and kept)."""
+    """What a `backend`/`precision` pair runs on, in words.
+
+    `"cpu-f64 (rayon, ...)"` or `"gpu-f32 on <adapter> (...)"`: the backend
+    the models' methods and [modal_sum][tiresweep.modal_sum] would use with
+    these arguments (`"auto"` shows whether a hardware GPU adapter is
+    taken).
+
+    Parameters
+    ----------
+    backend : {"auto", "cpu", "gpu"}, default "auto"
+        `"auto"`, a hardware GPU adapter when there is one, else the CPU;
+        `"cpu"`, the f64 reference; `"gpu"`, any adapter, software ones
+        included.
+    precision : {"f32", "f64"}, default "f32"
+        The GPU's arithmetic (`"f64"` needs the adapter's `SHADER_F64`); the
+        CPU always runs f64.
+
+    Returns
+    -------
+    str
+        The backend, its precision and, for the GPU, the adapter.
+
+    Raises
+    ------
+    ValueError
+        A `backend` or `precision` that is not one of those above.
+    GpuError
+        `backend="gpu"` without an adapter, `precision="f64"` on an adapter
+        without `SHADER_F64`, or a device error.
+
+    Notes
+    -----
+    This opens the GPU if needed: GPU backends are opened once per process
+    and kept.
+
+    Examples
+    --------
+    >>> tiresweep.backend_info("cpu")  # on a 16-core machine
+    'cpu-f64 (rayon, 16 threads, modal sums portable, closed forms avx2)'
+    """
     return _native.backend_info(backend, precision)
 
 
 def gpu_available(precision: str = "f32") -> bool:
-    """True when a GPU adapter of any kind (software ones included) runs
-    ``precision``."""
+    """Whether a GPU adapter of any kind, software ones included, runs `precision`.
+
+    What `backend="gpu"` needs; never raises for a missing adapter.
+
+    Parameters
+    ----------
+    precision : {"f32", "f64"}, default "f32"
+        The GPU's arithmetic asked for (`"f64"` needs the adapter's
+        `SHADER_F64`).
+
+    Returns
+    -------
+    bool
+        True when an adapter opens with this precision.
+
+    Raises
+    ------
+    ValueError
+        A `precision` that is not `"f32"` or `"f64"`.
+
+    Notes
+    -----
+    This opens the GPU: GPU backends are opened once per process and kept.
+    """
     return _native.gpu_available(precision)
 
 
