@@ -31,6 +31,36 @@ impl From<Error> for Fail {
     }
 }
 
+/// A parameter as the call's keyword where it is one: the truncation keys
+/// ([`crate::args::spell`]), the fit's options (`fit.starts` is `starts`)
+/// and the points (`points.plate_drive.y_m` is `drive`); other names (the
+/// models' parameters, `plate.rho_h_kg_m2`) as they are.
+fn keyword(name: &str) -> String {
+    let spelled = crate::args::spell(name);
+    if spelled != name {
+        return spelled;
+    }
+    if let Some(k) = name.strip_prefix("fit.") {
+        if ["free", "starts", "fmin_hz", "fmax_hz"].contains(&k) {
+            return k.to_string();
+        }
+    }
+    if let Some(point) = name.strip_prefix("points.") {
+        let head = point.split('.').next().unwrap_or(point);
+        let word = match head {
+            "plate_drive" => Some("drive"),
+            "plate_resp" => Some("resp"),
+            "ring_drive_deg" => Some("drive_deg"),
+            "ring_resp_deg" => Some("resp_deg"),
+            _ => None,
+        };
+        if let Some(w) = word {
+            return w.to_string();
+        }
+    }
+    name.to_string()
+}
+
 /// The parameter file's truncation keys, each a keyword of the calls.
 const TRUNCATION_KEYS: [&str; 4] = ["plate_m_max", "plate_n_max", "plate_n_tol", "ring_n_max"];
 
@@ -47,7 +77,7 @@ pub(crate) fn lib_err(e: Error) -> PyErr {
             value,
             reason,
         } => Error::InvalidParameter {
-            name: crate::args::spell(&name),
+            name: keyword(&name),
             value,
             reason: TRUNCATION_KEYS.iter().fold(reason, |r, k| {
                 r.replace(&format!("truncation.{k}"), &crate::args::spell(k))

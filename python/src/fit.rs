@@ -60,7 +60,13 @@ pub(crate) fn read_frf(t: Target) -> PyResult<(measured::MeasuredFrf, String)> {
     match t {
         Target::Path(arg) => {
             let arg = arg.to_string_lossy();
-            let (path, selection) = tiresweep::io::uff::parse_source(&arg).map_err(lib_err)?;
+            // A file whose own name holds `#` or `@` is that file, not a
+            // selection within another.
+            let (path, selection) = if std::path::Path::new(arg.as_ref()).is_file() {
+                (arg.to_string(), tiresweep::io::uff::Selection::Only)
+            } else {
+                tiresweep::io::uff::parse_source(&arg).map_err(lib_err)?
+            };
             exists(std::path::Path::new(&path), "measured FRF file")?;
             let frf = measured::load_frf(std::path::Path::new(&path), selection, convert)
                 .map_err(lib_err)?;

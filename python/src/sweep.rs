@@ -174,9 +174,12 @@ pub(crate) fn infinite_plate<'py>(
 }
 
 /// `mobility_batch`: `Y(2πf)` of many parameter sets of one model at one
-/// frequency grid, on the CPU, the sets spread over rayon's threads (each
-/// set's own bins stay on its thread when there are sets enough). Rows
-/// follow `configs`; a set's error names its index.
+/// frequency grid, on the CPU. The sets go in groups of one per rayon
+/// thread, each set of a group built with its share of the memory budget
+/// (so that a group together stays within it), and each group's bins in
+/// pieces of about [`PIECE_PAIRS`] mode-bin pairs over the whole group:
+/// between pieces the calling thread checks for Ctrl-C. Rows follow
+/// `configs`; a set's error names its index.
 #[pyfunction]
 #[pyo3(signature = (configs, model, freq_hz, opts = None))]
 pub(crate) fn mobility_batch<'py>(
@@ -201,32 +204,57 @@ pub(crate) fn mobility_batch<'py>(
         .collect::<PyResult<Vec<Model>>>()?;
     let omegas = omegas_of(&freqs);
     let bins = omegas.len();
-    let budget = tiresweep::budget::memory_limit_bytes();
-    // Sets go in groups of a few per thread: between groups the calling
-    // thread checks for Ctrl-C.
-    let group = 4 * rayon::current_num_threads().max(1);
-    let rows = run_detached(py, |cancel| {
-        let mut rows: Vec<Vec<C>> = Vec::with_capacity(models.len());
-        for (g, chunk) in models.chunks(group).enumerate() {
+    // The result, sets × bins complex values, within the budget first.
+    let out_bytes = (models.len() as u128)
+        .checked_mul(bins as u128)
+        .and_then(|n| n.checked_mul(std::mem::size_of::<C>() as u128));
+    tiresweep::budget::check(
+        "the batch's mobilities (sets x bins)",
+        out_bytes,
+        "fewer parameter sets per call or fewer bins",
+    )
+    .map_err(crate::errors::lib_err)?;
+    let threads = rayon::current_num_threads().max(1);
+    let share = tiresweep::budget::memory_limit_bytes() / threads as u128;
+    let mut flat: Vec<C> = vec![C::new(0.0, 0.0); models.len() * bins];
+    run_detached(py, |cancel| {
+        for (g, (group, rows)) in models
+            .chunks(threads)
+            .zip(flat.chunks_mut(threads * bins.max(1)))
+            .enumerate()
+        {
             cancel.check()?;
-            let done = chunk
+            let problems = group
                 .par_iter()
                 .enumerate()
-                .map(|(j, m)| {
-                    let at = g * group + j;
-                    Problem::new(m.clone(), budget)
-                        .and_then(|p| p.evaluate(&mut CpuBackend, &omegas, &|_| {}))
-                        .map_err(|e| (at, e))
-                })
-                .collect::<Result<Vec<_>, _>>();
-            match done {
-                Ok(r) => rows.extend(r),
-                Err((at, e)) => return Err(Fail::Batch(at, e)),
+                .map(|(j, m)| Problem::new(m.clone(), share).map_err(|e| (g * threads + j, e)))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|(at, e)| Fail::Batch(at, e))?;
+            let per_bin = problems
+                .iter()
+                .map(|p| p.set.as_ref().map_or(2048, |s| s.len()))
+                .sum::<usize>();
+            let piece = piece_bins(per_bin);
+            for start in (0..bins).step_by(piece.max(1)) {
+                cancel.check()?;
+                let end = (start + piece).min(bins);
+                let w = &omegas[start..end];
+                let done = problems
+                    .par_iter()
+                    .enumerate()
+                    .map(|(j, p)| {
+                        p.evaluate(&mut CpuBackend, w, &|_| {})
+                            .map_err(|e| (g * threads + j, rebase_bin(e, &omegas, w)))
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(|(at, e)| Fail::Batch(at, e))?;
+                for (j, y) in done.into_iter().enumerate() {
+                    rows[j * bins + start..j * bins + end].copy_from_slice(&y);
+                }
             }
         }
-        Ok(rows)
+        Ok(())
     })?;
-    let flat: Vec<C> = rows.into_iter().flatten().collect();
     let a = numpy::ndarray::Array2::from_shape_vec((models.len(), bins), flat)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
     Ok(numpy::IntoPyArray::into_pyarray(a, py))

@@ -192,7 +192,7 @@ def test_bad_frequencies(freq: list[float | complex | str | bool], exc: Type[Exc
         ({"n_max": math.inf}, r"`n_max` = inf: needs m_max = \"inf\""),
         ({"m_max": "inf", "n_max": "inf", "n_tol": 1e-12}, r"`n_tol` = 1e-12: must lie between"),
         ({"basis": "sin"}, r"`basis` = \"sin\".*unknown variant"),
-        ({"drive": (0.0, 1.0)}, r"points.plate_drive"),
+        ({"drive": (0.0, 1.0)}, r"`drive`"),
         ({"drive": 0.5}, r"`drive`.*pair"),
         ({"backend": "tpu"}, r"`backend` = \"tpu\""),
         ({"precision": "f16"}, r"`precision` = \"f16\""),
@@ -207,7 +207,7 @@ def test_bad_plate_options(kwargs: Dict[str, Any], match: str) -> None:
 def test_bad_ring_options() -> None:
     with pytest.raises(ValueError, match=r"`pressure` = \"inside\""):
         tiresweep.Ring().mobility([100.0], pressure="inside")
-    with pytest.raises(ValueError, match=r"`points.ring_drive_deg`|`drive_deg`"):
+    with pytest.raises(ValueError, match=r"`drive_deg`"):
         tiresweep.Ring().mobility([100.0], drive_deg=float("nan"))
     with pytest.raises(ValueError, match=r"closed form"):
         tiresweep.Ring().mobility([100.0], n_max="inf", backend="gpu")

@@ -6,6 +6,7 @@ small conventions (names, case, errors, typing aliases)."""
 from __future__ import annotations
 
 import math
+import os
 import types
 from pathlib import Path
 from typing import Any, List, Sequence, Tuple, TypedDict, cast
@@ -66,9 +67,13 @@ def test_a_data_frame_of_modes_fits_like_the_csv_it_came_from(tmp_path: Path) ->
         assert r.params == from_file.params
         assert r.se == from_file.se
         assert r.cost == from_file.cost
-    # Other columns of a frame are ignored, a bad value is named.
-    frame["comment"] = "x"
-    assert tiresweep.Ring().fit(measured_modes=frame, free=free).params == from_file.params
+    # Orders as floats (a frame read with NaN somewhere) are orders; an
+    # unknown column (a misspelt `trans_order`) is refused by name; a bad
+    # value is named.
+    floats = frame.astype({"circ_order": float})
+    assert tiresweep.Ring().fit(measured_modes=floats, free=free).params == from_file.params
+    with pytest.raises(ValueError, match="trans_ord"):
+        tiresweep.Ring().fit(measured_modes=frame.assign(trans_ord=1), free=free)
     frame.loc[2, "freq_hz"] = -1.0
     with pytest.raises(ValueError, match="freq_hz"):
         tiresweep.Ring().fit(measured_modes=frame, free=free)
@@ -192,3 +197,57 @@ def test_errors_name_the_keywords_of_the_call() -> None:
     with pytest.raises(ValueError, match="n_max") as e:
         tiresweep.Plate().mobility(f, n_max="inf")
     assert "truncation." not in str(e.value)
+
+
+def test_a_models_own_modes_are_a_modal_table() -> None:
+    """The ring's modes as its table lists them (flexural, order n): the
+    reference ring fitted to its own modes stays where it is."""
+    ring = tiresweep.Ring()
+    r = ring.fit(measured_modes=ring.modes(300.0), free=["d_nm", "kr_n_m3"])
+    assert r.params["d_nm"] == pytest.approx(ring.params["d_nm"], rel=1e-6)
+    assert r.params["kr_n_m3"] == pytest.approx(ring.params["kr_n_m3"], rel=1e-6)
+
+
+def test_measured_frf_arrays_are_checked_where_they_are_made(tmp_path: Path) -> None:
+    f = np.array([10.0, 20.0, 30.0])
+    y = np.array([1e-4j, 2e-4j, 3e-4j])
+    with pytest.raises(ValueError, match="one value per frequency"):
+        tiresweep.MeasuredFrf(f, y[:2])
+    with pytest.raises(ValueError, match="strictly increasing"):
+        tiresweep.MeasuredFrf(f[::-1], y)
+    with pytest.raises(ValueError, match="one value per frequency"):
+        tiresweep.MeasuredFrf(f, y, [0.9])
+    with pytest.raises(TypeError, match="`re`"):
+        tiresweep.Ring().fit(measured_frf={"freq_hz": f, "re": y.real.astype(str), "im": y.imag})
+    with pytest.raises(ValueError, match="freq_hz"):
+        tiresweep.Ring().fit(measured_frf={"f": f, "mobility": y})
+    # A file whose own name holds `#` is that file; a bytes path is a path.
+    odd = tmp_path / "run#1.csv"
+    odd.write_text("freq_hz,re,im\n10,0,1e-4\n20,0,2e-4\n")
+    assert len(tiresweep.read_measured_frf(odd)) == 2
+    assert len(tiresweep.read_measured_frf(os.fsencode(odd))) == 2
+
+
+def test_fit_arguments_are_checked_by_name(tmp_path: Path) -> None:
+    table = tmp_path / "modes.csv"
+    write_ring_table(table)
+    ring = tiresweep.Ring()
+    with pytest.raises(ValueError, match="`starts`"):
+        ring.fit(measured_modes=table, starts=-1)
+    with pytest.raises(TypeError, match="fmin_hz"):
+        ring.fit(measured_modes=table, fmin_hz=cast(Any, "10"))
+    with pytest.raises(TypeError, match="noise"):
+        ring.fit(measured_modes=table, noise=cast(Any, "false"))
+    with pytest.raises(TypeError, match="profile"):
+        ring.fit(measured_modes=table, profile=cast(Any, "no"))
+    with pytest.raises(ValueError, match="`drive`"):
+        tiresweep.Plate().mobility([100.0], drive=(0.0, 1.0))
+
+
+def test_mobility_batch_names_its_options() -> None:
+    with pytest.raises(TypeError, match="does not take"):
+        tiresweep.mobility_batch([tiresweep.Plate()], [100.0], n_maxx=3)
+    # An option bad for every set is the option's error, not set 0's.
+    with pytest.raises(ValueError) as e:
+        tiresweep.mobility_batch([tiresweep.Plate(), tiresweep.Plate()], [100.0], n_max=0)
+    assert "parameter set" not in str(e.value) and "n_max" in str(e.value)

@@ -139,7 +139,7 @@ def test_counts_are_bounded_before_they_are_used() -> None:
     from conftest import ROOT
 
     table = ROOT / "docs" / "examples" / "modal-table.csv"
-    with pytest.raises(ValueError, match="fit.starts.*must be 1 to 10000"):
+    with pytest.raises(ValueError, match="`starts`.*must be 1 to 10000"):
         tiresweep.Ring().fit(measured_modes=table, starts=10**9)
     with pytest.raises(MemoryError, match="FFT plans"):
         tiresweep.Plate().line_map([100.0] * 10, nx=10**10)

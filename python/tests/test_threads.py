@@ -78,3 +78,31 @@ def test_ctrl_c_interrupts_a_long_call() -> None:
     # The call stops at the next piece (about 30 ms of work), not at the end
     # of the 100 calls (a minute or more).
     assert waited < 5.0, waited
+
+
+def test_ctrl_c_interrupts_a_batch() -> None:
+    """A batch of large sets stops at the next piece of bins, not at the end
+    of a set (a whole set here is several seconds of work)."""
+    code = (
+        "import time, numpy as np, tiresweep\n"
+        "f = np.linspace(0.0, 2000.0, 16384)\n"
+        "plates = [tiresweep.Plate({'tx_n_m': 5e4 + 1e3 * k}) for k in range(8)]\n"
+        "print('ready', flush=True)\n"
+        "t0 = time.perf_counter()\n"
+        "try:\n"
+        "    tiresweep.mobility_batch(plates, f, m_max=9999, n_max=40)\n"
+        "    print('not interrupted', flush=True)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted after %.2f s' % (time.perf_counter() - t0), flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout is not None  # stdout=PIPE
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    waited = time.perf_counter() - sent
+    assert p.returncode == 0, err
+    assert out.startswith("interrupted after"), out + err
+    assert waited < 5.0, waited

@@ -44,6 +44,7 @@ array([0.00080975+0.0060431j , 0.00497536+0.00097981j,
 
 from __future__ import annotations
 
+import inspect
 import math
 import os
 from collections.abc import Mapping as _MappingABC
@@ -128,11 +129,24 @@ def _order(v: Any) -> Any:
     return v
 
 
+def _opt_number(v: Any, name: str) -> Optional[float]:
+    """``None``, or ``v`` as a float; ``TypeError`` naming ``name`` unless a
+    real number."""
+    if v is None:
+        return None
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a number (Hz), not {v!r}")
+    return float(v)
+
+
 def _whole_numbers(values: Iterable[Any], name: str) -> List[int]:
-    """``values`` as ints ``>= 0``; ``ValueError`` naming ``name`` otherwise."""
+    """``values`` as ints ``>= 0``; ``ValueError`` naming ``name`` otherwise
+    (``TypeError`` for what is not a number)."""
     out = []
     for v in values:
-        if isinstance(v, (bool, np.bool_)) or not float(v).is_integer() or v < 0:
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise TypeError(f"parameter `{name}` holds {v!r}: must be whole numbers >= 0")
+        if not float(v).is_integer() or v < 0:
             raise ValueError(f"parameter `{name}` holds {v!r}: must be whole numbers >= 0")
         out.append(int(v))
     return out
@@ -704,10 +718,14 @@ class _Model:
             column name to array. Columns: `circ_order`, optional
             `trans_order`, `freq_hz` (Hz) and one damping column,
             `loss_factor`, `loss_factor_pct`, `damping_ratio` or
-            `damping_ratio_pct` (dimensionless or percent);
-            other columns of a frame are ignored. For the ring a row is the
-            flexural mode of order n. Arrays are read by the same reader as
-            the file, so a frame fits exactly like the CSV it came from.
+            `damping_ratio_pct` (dimensionless or percent); any other
+            column is refused by name (but `branch`, a
+            [Modes][tiresweep.Modes] column), since a misspelt one would
+            change the fit. Orders may be floats with whole values. For the
+            ring a row is the flexural mode of order n, and a ring's own
+            [Modes][tiresweep.Modes] give their flexural rows. Arrays are
+            read by the same reader as the file, so a frame fits exactly
+            like the CSV it came from; an error's line 2 is the first row.
         measured_frf : path, MeasuredFrf, tuple or mapping, optional
             A measured FRF: a path as `--measured-frf` takes it (CSV or
             UFF 58, with a UFF selection `FILE#K` or
@@ -757,6 +775,13 @@ class _Model:
         -----
         The GIL is released while the fit runs.
         """
+        fmin_hz = _opt_number(fmin_hz, "fmin_hz")
+        fmax_hz = _opt_number(fmax_hz, "fmax_hz")
+        if starts is not None:
+            starts = _whole_numbers([starts], "starts")[0]
+        for name, flag in (("noise", noise), ("profile", profile)):
+            if flag is not None and not isinstance(flag, (bool, np.bool_)):
+                raise TypeError(f"{name} must be True or False, not {flag!r}")
         free_keys: Optional[List[str]]
         if isinstance(free, str):
             free_keys = [k for k in free.split(",")]
@@ -2246,11 +2271,20 @@ class MeasuredFrf:
         coherence: Any = None,
         source: str = "arrays",
     ) -> None:
-        self.freq_hz: np.ndarray = _real_array(freq_hz, "freq_hz").reshape(-1)
+        self.freq_hz: np.ndarray = _real_array(freq_hz, "freq_hz")
         self.mobility: np.ndarray = _complex_array(mobility, "mobility")
         self.coherence: Optional[np.ndarray] = (
-            None if coherence is None else _real_array(coherence, "coherence").reshape(-1)
+            None if coherence is None else _real_array(coherence, "coherence")
         )
+        if self.freq_hz.ndim != 1:
+            raise ValueError(f"freq_hz must be one-dimensional, not of shape {self.freq_hz.shape}")
+        for name, a in (("mobility", self.mobility), ("coherence", self.coherence)):
+            if a is not None and a.shape != self.freq_hz.shape:
+                raise ValueError(
+                    f"{name} must have one value per frequency ({len(a)} against {len(self.freq_hz)})"
+                )
+        if not np.all(np.diff(self.freq_hz) > 0):
+            raise ValueError("freq_hz must be strictly increasing")
         self.source = source
 
     def __len__(self) -> int:
@@ -2307,15 +2341,18 @@ _MODE_COLUMNS = (
 )
 
 
-def _csv_text(columns: Dict[str, np.ndarray]) -> str:
-    """CSV text of equal-length columns; floats in shortest round-trip
-    form (the reader gets exactly the values given)."""
-    names = list(columns)
+def _csv_text(columns: Dict[str, np.ndarray], what: str) -> str:
+    """CSV text of equal-length one-dimensional columns; floats in shortest
+    round-trip form (the reader gets exactly the values given), whole
+    numbers as integers."""
+    for k, v in columns.items():
+        if v.ndim != 1:
+            raise ValueError(f"{what} column `{k}` must be one-dimensional, not of shape {v.shape}")
     n = {len(v) for v in columns.values()}
     if len(n) > 1:
         lengths = ", ".join(f"{k}: {len(v)}" for k, v in columns.items())
-        raise ValueError(f"the columns must be of one length ({lengths})")
-    lines = [",".join(names)]
+        raise ValueError(f"{what}: the columns must be of one length ({lengths})")
+    lines = [",".join(columns)]
     cells = [
         [str(int(x)) if v.dtype.kind in "iub" else repr(float(x)) for x in v]
         for v in columns.values()
@@ -2324,62 +2361,107 @@ def _csv_text(columns: Dict[str, np.ndarray]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _numbers(a: Any, what: str) -> np.ndarray:
+    """``a`` as a real array; ``TypeError`` naming ``what`` unless real."""
+    v = np.asarray(a)
+    if v.dtype.kind not in "iuf":
+        raise TypeError(f"{what} must be real numbers, not an array of dtype {v.dtype}")
+    return v
+
+
+#: The name under which rows of arrays reach the reader: line 2 is the
+#: first row (line 1 is the header).
+_ROWS = "rows as lines from 2"
+
+
 def _modes_target(src: _ModesArg) -> Any:
     """A path for the library's reader, or ``(csv text, name)``."""
-    if src is None or isinstance(src, (str, os.PathLike)):
-        return None if src is None else os.fspath(src)
+    if src is None or isinstance(src, (str, bytes, os.PathLike)):
+        return None if src is None else os.fsdecode(src)
     if isinstance(src, Modes):
-        cols = {c: getattr(src, c) for c in ("circ_order", "trans_order", "freq_hz", "loss_factor")}
-        return (_csv_text(cols), "measured_modes (Modes)")
+        keep = np.ones(len(src), dtype=bool)
+        trans = src.trans_order
+        if src.model == "ring":
+            # A ring's modal table lists its flexural modes, order n with
+            # transverse order 1 (the ring has one transverse shape).
+            keep = src.branch == "flexural"
+            trans = np.ones(len(src), dtype=np.int64)
+        cols = {
+            "circ_order": src.circ_order[keep],
+            "trans_order": trans[keep],
+            "freq_hz": src.freq_hz[keep],
+            "loss_factor": src.loss_factor[keep],
+        }
+        return (_csv_text(cols, "measured_modes"), f"measured_modes (Modes, {_ROWS})")
     kind = type(src).__name__
     if not hasattr(src, "keys"):
         raise TypeError(
             "measured_modes must be a path, a pandas.DataFrame, a Modes or a mapping of "
             f"columns, not {kind}"
         )
-    known = [c for c in _MODE_COLUMNS if c in src.keys()]
-    cols = {}
-    for c in known:
-        a = np.asarray(src[c])
-        if a.dtype.kind not in "iuf":
-            raise TypeError(f"measured_modes column {c!r} must be numbers, not {a.dtype}")
-        cols[c] = a.reshape(-1)
-    return (_csv_text(cols), f"measured_modes ({kind})")
+    names = [str(c) for c in src.keys()]
+    # `branch` is the column of a Modes table; anything else unknown is
+    # refused, since a misspelt column would otherwise change the fit.
+    unknown = [c for c in names if c not in _MODE_COLUMNS and c != "branch"]
+    if unknown:
+        raise ValueError(
+            f"measured_modes has columns {unknown} that a modal table does not take; columns: "
+            f"{', '.join(_MODE_COLUMNS)} (select them first, e.g. frame[[...]])"
+        )
+    cols: Dict[str, np.ndarray] = {}
+    for c in _MODE_COLUMNS:
+        if c not in names:
+            continue
+        a = _numbers(src[c], f"measured_modes column `{c}`")
+        if c.endswith("_order") and a.dtype.kind == "f" and np.all(np.isfinite(a)) and np.all(a == np.round(a)):
+            a = a.astype(np.int64)
+        cols[c] = a
+    return (_csv_text(cols, "measured_modes"), f"measured_modes ({kind}, {_ROWS})")
 
 
 def _frf_target(src: _FrfArg) -> Any:
     """A path (with its UFF selection) for the library's reader, or
     ``(csv text, name)``."""
-    if src is None or isinstance(src, (str, os.PathLike)):
-        return None if src is None else os.fspath(src)
+    if src is None or isinstance(src, (str, bytes, os.PathLike)):
+        return None if src is None else os.fsdecode(src)
     if isinstance(src, MeasuredFrf):
         f, y, coh, kind = src.freq_hz, src.mobility, src.coherence, "MeasuredFrf"
     elif isinstance(src, tuple) and len(src) == 2:
         f, y, coh, kind = src[0], src[1], None, "tuple"
-    elif hasattr(src, "keys") and "freq_hz" in src.keys():
-        if "mobility" in src.keys():
+    elif hasattr(src, "keys"):
+        keys = [str(k) for k in src.keys()]
+        if "freq_hz" not in keys:
+            raise ValueError(f"measured_frf needs a column `freq_hz` (Hz); it has {keys}")
+        if "mobility" in keys:
             y = src["mobility"]
-        elif "re" in src.keys() and "im" in src.keys():
-            y = np.asarray(src["re"]) + 1j * np.asarray(src["im"])
+        elif "re" in keys and "im" in keys:
+            y = _numbers(src["re"], "measured_frf column `re`") + 1j * _numbers(
+                src["im"], "measured_frf column `im`"
+            )
         else:
-            raise ValueError("measured_frf needs a column `mobility`, or `re` and `im`, beside `freq_hz`")
+            raise ValueError(
+                f"measured_frf needs a column `mobility`, or `re` and `im` (m/(N s)), beside `freq_hz`; it has {keys}"
+            )
         f = src["freq_hz"]
-        coh = src["coherence"] if "coherence" in src.keys() else None
+        coh = src["coherence"] if "coherence" in keys else None
         kind = type(src).__name__
     else:
         raise TypeError(
             "measured_frf must be a path, a MeasuredFrf, a tuple (freq_hz, mobility) or a "
             f"mapping with freq_hz and mobility, not {type(src).__name__}"
         )
-    fa = _real_array(f, "measured_frf freq_hz").reshape(-1)
-    ya = _complex_array(np.asarray(y).reshape(-1), "measured_frf mobility")
+    fa = _numbers(f, "measured_frf freq_hz").astype(np.float64)
+    ya = np.asarray(y)
+    if ya.dtype.kind not in "iufc":
+        raise TypeError(f"measured_frf mobility must be numbers, not an array of dtype {ya.dtype}")
+    ya = ya.astype(np.complex128)
     cols = {"freq_hz": fa, "re": ya.real.copy(), "im": ya.imag.copy()}
     if coh is not None:
-        cols["coherence"] = _real_array(coh, "measured_frf coherence").reshape(-1)
-    return (_csv_text(cols), f"measured_frf ({kind}).csv")
+        cols["coherence"] = _numbers(coh, "measured_frf coherence").astype(np.float64)
+    return (_csv_text(cols, "measured_frf"), f"measured_frf ({kind}, {_ROWS}).csv")
 
 
-def read_modal_table(path: Union[str, "os.PathLike[str]"]) -> Modes:
+def read_modal_table(path: Union[str, bytes, "os.PathLike[str]", "os.PathLike[bytes]"]) -> Modes:
     """Read a measured modal table, as ``tiresweep fit --measured-modes`` does.
 
     Parameters
@@ -2404,11 +2486,11 @@ def read_modal_table(path: Union[str, "os.PathLike[str]"]) -> Modes:
     ValueError
         A malformed file, with the message naming the line and column.
     """
-    data = _native.read_modal_table(os.fspath(path))
+    data = _native.read_modal_table(os.fsdecode(path))
     return Modes("measured", data)
 
 
-def read_measured_frf(path: Union[str, "os.PathLike[str]"]) -> MeasuredFrf:
+def read_measured_frf(path: Union[str, bytes, "os.PathLike[str]", "os.PathLike[bytes]"]) -> MeasuredFrf:
     """Read a measured FRF as mobility, as ``--measured-frf`` does.
 
     Parameters
@@ -2432,7 +2514,7 @@ def read_measured_frf(path: Union[str, "os.PathLike[str]"]) -> MeasuredFrf:
     ValueError
         A malformed file or selection, with the message naming it.
     """
-    d = _native.read_measured_frf(os.fspath(path))
+    d = _native.read_measured_frf(os.fsdecode(path))
     return MeasuredFrf(d["freq_hz"], d["mobility"], d["coherence"], d["source"])
 
 
@@ -2485,6 +2567,17 @@ def mobility_batch(models: Sequence["_Model"], freq_hz: Any, **options: Any) -> 
     for bad in ("backend", "precision"):
         if bad in options:
             raise TypeError(f"mobility_batch runs on the CPU and takes no {bad}=")
+    model_cls = next(iter(kinds))
+    taken = set(inspect.signature(model_cls.mobility).parameters) - {"self", "freq_hz", "backend", "precision"}
+    unknown = sorted(set(options) - taken)
+    if unknown:
+        raise TypeError(
+            f"mobility_batch got options {unknown} that {model_cls.__name__}.mobility does not take "
+            f"(it takes {', '.join(sorted(taken))})"
+        )
+    # The options once, on the first set: an error there is the options'
+    # own, not one set's.
+    ms[0].describe(**options)
     f = _real_array(freq_hz, "freq_hz")
     kind = ms[0]._kind
     y = _native.mobility_batch([m._config for m in ms], kind, f.reshape(-1), _opts(**options))
@@ -2592,8 +2685,9 @@ def gpu_available(precision: str = "f32") -> bool:
 
 
 def __dir__() -> List[str]:
-    """The public names (not the modules and typing helpers imported)."""
-    return sorted(__all__)
+    """The public names and the type aliases of the signatures (not the
+    modules and typing helpers imported)."""
+    return sorted(__all__ + ["Params", "Backend", "Precision"])
 
 
 del math
