@@ -1,7 +1,12 @@
 """Model updating from Python (``Ring.fit`` / ``Plate.fit``) against its
 own modes and against ``tiresweep fit`` on the same modal table."""
 
-import tomllib
+import sys
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.9 and 3.10 (pip install tomli)
+    import tomli as tomllib
 from pathlib import Path
 from typing import List, Tuple
 
