@@ -20,5 +20,6 @@ mod plate;
 mod python;
 mod reliability;
 mod ring;
+mod rolling;
 mod transient;
 mod uff;

@@ -8,6 +8,7 @@ pub mod exact;
 pub mod infinite;
 pub mod plate;
 pub mod ring;
+pub mod rolling;
 pub mod transient;
 
 use num_complex::Complex64;

@@ -110,7 +110,7 @@ impl RingParams {
     }
 
     /// Damped `d = D*/a⁴, k = K*/a², p = p0*/a, k_r*, k_θ*`.
-    fn terms(&self) -> (C, C, C, C, C) {
+    pub(crate) fn terms(&self) -> (C, C, C, C, C) {
         let a = self.a_m;
         (
             damped(self.d_nm, self.eta_d) / a.powi(4),

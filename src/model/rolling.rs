@@ -1,0 +1,527 @@
+//! The rolling tire (docs/model.md §9): both models turning at `Ω`, seen
+//! from the ground, where a fixed force and a fixed sensor make the
+//! response stationary.
+//!
+//! A ground harmonic `e^{iωt} e^{inφ}` is, on the material, the rotating-
+//! frame harmonic of frequency `ω' = ω + nΩ`. Each signed order is its own
+//! problem; hysteretic loss belongs to the material, so every loss factor
+//! takes the sign of `ω'` ([`signed_loss`]). The centrifugal load is carried
+//! by a rise of the hoop tension, `N_c = χ ρh a² Ω²`, which enters as the
+//! ring's prestress pattern `χ ρh Ω² P_n`.
+//!
+//! Ring, per signed n (`w = W e^{inθ}`, `v = −iV e^{inθ}`, so that `S_12`
+//! is odd in n):
+//!
+//! ```text
+//! A_n(ω) = S_n(ω') + χ ρh Ω² P_n − ρh (ω'² + Ω²) I − 2 ρh Ω ω' J
+//! P_n = [[n² + 1, 2n], [2n, n² + 1]],  J = [[0, 1], [1, 0]]
+//! Y(φ; φ*; ω) = (iω / 2πab) Σ_{n∈Z} [A_n(ω)⁻¹]_11 e^{in(φ − φ*)}
+//! ```
+//!
+//! Plate (full basis), per signed m and n ≥ 1:
+//!
+//! ```text
+//! D_mn(ω) = ρh Λ_mn(ω') + χ ρh Ω² (m² + 1) − ρh (ω'² + Ω²),  ω' = ω + mΩ
+//! Y = (2iω / (l_x l_y)) Σ_{m∈Z} Σ_{n≥1} e^{ik_m(x − x0)} sin(k_n y) sin(k_n y0) / D_mn(ω)
+//! ```
+//!
+//! This module is the direct (truncated) evaluation, the natural
+//! frequencies at speed and the critical speed: the reference every faster
+//! path is held to. At `Ω = 0` each sum folds into the at-rest model's.
+
+use super::plate::{PlateParams, PlatePoint};
+use super::ring::{self, PressureForm, RingParams, RingPoints};
+use crate::error::{self, Result};
+use nalgebra::{Matrix4, Schur};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// The rotation of the tire: its angular speed and the share of the
+/// centrifugal load its hoop tension carries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rotation {
+    /// `Ω`, rad/s; positive turns the tire in the direction of increasing
+    /// ground angle φ (and plate x).
+    pub omega_rad_s: f64,
+    /// `χ`, the hoop-tension fraction: 1 for the classical rotating ring.
+    pub hoop_fraction: f64,
+}
+
+impl Rotation {
+    /// At rest.
+    pub const REST: Rotation = Rotation {
+        omega_rad_s: 0.0,
+        hoop_fraction: 1.0,
+    };
+
+    /// A road speed in km/h on a belt of radius `radius_m`: `Ω = V / a`.
+    pub fn from_speed(speed_km_h: f64, radius_m: f64, hoop_fraction: f64) -> Self {
+        Rotation {
+            omega_rad_s: speed_km_h / 3.6 / radius_m,
+            hoop_fraction,
+        }
+    }
+
+    /// Checks the speed and the fraction; the errors name
+    /// `rolling.speed_km_h` and `rolling.hoop_fraction`.
+    pub fn validate(&self) -> Result<()> {
+        if !self.omega_rad_s.is_finite() {
+            return Err(error::invalid(
+                "rolling.speed_km_h",
+                error::num(self.omega_rad_s),
+                "must be a finite number",
+            ));
+        }
+        if !(self.hoop_fraction.is_finite() && (0.0..=1.0).contains(&self.hoop_fraction)) {
+            return Err(error::invalid(
+                "rolling.hoop_fraction",
+                error::num(self.hoop_fraction),
+                "must lie between 0 and 1 (the share of the centrifugal load the hoop tension carries)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The ring's static-equilibrium hoop fraction `χ = (K/a²) / (K/a² + k_r)`:
+/// the share of the centrifugal load the belt's tension carries when the
+/// sidewalls' radial springs take the rest.
+pub fn ring_static_hoop_fraction(p: &RingParams) -> f64 {
+    let k = p.k_n_m / (p.a_m * p.a_m);
+    k / (k + p.kr_n_m3)
+}
+
+/// A damped quantity with its loss signed by the rotating-frame frequency
+/// `w_rot` (rad/s): as it is for `w_rot > 0`, conjugated for `w_rot < 0`,
+/// without loss at `w_rot = 0`. Every stiffness here is real-linear in the
+/// loss factors, so conjugation flips each of them.
+pub fn signed_loss(x: C, w_rot: f64) -> C {
+    if w_rot > 0.0 {
+        x
+    } else if w_rot < 0.0 {
+        x.conj()
+    } else {
+        C::new(x.re, 0.0)
+    }
+}
+
+/// Which way a ground-frame wave travels against the material.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// Travels with the rotation: `n Ω < 0` for the harmonic
+    /// `e^{i(ωt + nφ)}`; the higher ground frequency of a pair.
+    Forward,
+    /// Travels against the rotation: `n Ω > 0`; the lower one.
+    Backward,
+    /// `n = 0` or `Ω = 0`.
+    Standing,
+}
+
+impl Direction {
+    /// The direction of the signed order `n` at speed `omega_rad_s`.
+    pub fn of(n: i64, omega_rad_s: f64) -> Self {
+        let s = n as f64 * omega_rad_s;
+        if s > 0.0 {
+            Direction::Backward
+        } else if s < 0.0 {
+            Direction::Forward
+        } else {
+            Direction::Standing
+        }
+    }
+
+    /// Name used in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::Forward => "forward",
+            Direction::Backward => "backward",
+            Direction::Standing => "standing",
+        }
+    }
+}
+
+/// One natural frequency of the turning tire.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RollingMode {
+    /// The signed order (ring: n, plate: m) of the harmonic `e^{inφ}`.
+    pub order: i64,
+    /// Lower (0) or upper (1) branch of the ring's order; 0 for the plate.
+    pub branch: usize,
+    /// `ω_g = λ − nΩ`, the complex ground-frame frequency, rad/s.
+    pub ground: C,
+    /// `λ`, the complex rotating-frame frequency, rad/s.
+    pub rotating: C,
+    /// Forward, backward or standing.
+    pub direction: Direction,
+}
+
+impl RollingMode {
+    /// Ground-frame natural frequency `√(Re ω_g²) / 2π`, Hz.
+    pub fn ground_hz(&self) -> f64 {
+        (self.ground * self.ground).re.max(0.0).sqrt() / (2.0 * PI)
+    }
+
+    /// Ground-frame loss factor `Im ω_g² / Re ω_g²`.
+    pub fn loss_factor(&self) -> f64 {
+        let g2 = self.ground * self.ground;
+        if g2.re != 0.0 {
+            g2.im / g2.re
+        } else {
+            0.0
+        }
+    }
+
+    /// Rotating-frame natural frequency `|Re λ| / 2π`, Hz.
+    pub fn rotating_hz(&self) -> f64 {
+        self.rotating.re.abs() / (2.0 * PI)
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Ring
+
+/// `S_n` of the signed order `n` (`S_12` odd in n), its loss signed by
+/// `w_rot`, as `[S_11, S_12, S_22]`, N/m³.
+fn ring_signed_stiffness(p: &RingParams, form: PressureForm, n: i64, w_rot: f64) -> [C; 3] {
+    let [s11, s12, s22] = ring::stiffness(p, form, n.unsigned_abs() as usize);
+    let sign = if n < 0 { -1.0 } else { 1.0 };
+    [
+        signed_loss(s11, w_rot),
+        signed_loss(s12 * sign, w_rot),
+        signed_loss(s22, w_rot),
+    ]
+}
+
+/// The membrane term `k = K*/a²` of `S_n` (in `S_11`, `n k` in `S_12`,
+/// `n² k` in `S_22`), its loss signed by `w_rot`.
+fn ring_membrane(p: &RingParams, w_rot: f64) -> C {
+    signed_loss(p.terms().1, w_rot)
+}
+
+/// `det A_n` for a rotating-frame frequency `lambda` (complex: a root
+/// search), with the loss signed by `w_rot`, and its derivative in
+/// `lambda`. The membrane stiffness `k` enters `A_n` as `k [[1, n], [n,
+/// n²]]`, a matrix of rank one, so `det A_n = k B + det A'_n` with `A'_n`
+/// the matrix without `k` and `B = A'_22 + n² A'_11 − 2n A'_12`: no `k²`
+/// appears, and an extensible ring as stiff as `K = 10¹³` keeps its
+/// flexural root to full precision.
+fn ring_det(
+    p: &RingParams,
+    form: PressureForm,
+    n: i64,
+    rot: Rotation,
+    lambda: C,
+    w_rot: f64,
+) -> (C, C) {
+    let [s11, s12, s22] = ring_signed_stiffness(p, form, n, w_rot);
+    let k = ring_membrane(p, w_rot);
+    let nf = n as f64;
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let chi = rot.hoop_fraction;
+    let q = lambda * lambda + om * om;
+    let cent = chi * rho * om * om;
+    let a11 = s11 - k + cent * (nf * nf + 1.0) - q * rho;
+    let a22 = s22 - k * (nf * nf) + cent * (nf * nf + 1.0) - q * rho;
+    let a12 = s12 - k * nf + cent * (2.0 * nf) - lambda * (2.0 * rho * om);
+    let b = a22 + a11 * (nf * nf) - a12 * (2.0 * nf);
+    let det = k * b + a11 * a22 - a12 * a12;
+    // d/dλ: A'_11 and A'_22 change by −2ρhλ, A'_12 by −2ρhΩ.
+    let d11 = lambda * (-2.0 * rho);
+    let d12 = C::new(-2.0 * rho * om, 0.0);
+    let db = d11 + d11 * (nf * nf) - d12 * (2.0 * nf);
+    let ddet = k * db + d11 * a22 + a11 * d11 - a12 * d12 * 2.0;
+    (det, ddet)
+}
+
+/// `[A_n(ω)⁻¹]_11` of the signed order n at ground frequency `omega_rad_s`,
+/// m³/N: `A_22 / det A_n`.
+pub fn ring_g(p: &RingParams, form: PressureForm, n: i64, rot: Rotation, omega_rad_s: f64) -> C {
+    let w_rot = omega_rad_s + n as f64 * rot.omega_rad_s;
+    let [_, _, s22] = ring_signed_stiffness(p, form, n, w_rot);
+    let nf = n as f64;
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let a22 =
+        s22 + rot.hoop_fraction * rho * om * om * (nf * nf + 1.0) - rho * (w_rot * w_rot + om * om);
+    let (det, _) = ring_det(p, form, n, rot, C::new(w_rot, 0.0), w_rot);
+    a22 / det
+}
+
+/// The ring's ground-frame radial mobility, m/(N s), summed directly over
+/// the signed orders `−n_max..=n_max`: the velocity a sensor fixed at the
+/// ground angle `pts.resp_rad` sees under a force fixed at
+/// `pts.drive_rad`.
+pub fn ring_mobility(
+    p: &RingParams,
+    form: PressureForm,
+    n_max: usize,
+    pts: RingPoints,
+    rot: Rotation,
+    omega_rad_s: f64,
+) -> C {
+    let psi = pts.resp_rad - pts.drive_rad;
+    let n_max = n_max as i64;
+    let sum: C = (-n_max..=n_max)
+        .map(|n| ring_g(p, form, n, rot, omega_rad_s) * C::from_polar(1.0, n as f64 * psi))
+        .sum();
+    C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum
+}
+
+/// The power a unit force fixed at the drive point puts into harmonic n of
+/// the ring (per unit force amplitude squared, W/N², up to the common
+/// factor `1 / (4π a b)`): `Re[i ω' G_n]`, the material velocity under the
+/// force times the force. With the loss signed by `ω'` it is `≥ 0` for every
+/// harmonic; `signed = false` uses the loss of `ω' > 0` throughout (what a
+/// model that ignored the sign would compute).
+pub fn ring_harmonic_power(
+    p: &RingParams,
+    form: PressureForm,
+    n: i64,
+    rot: Rotation,
+    omega_rad_s: f64,
+    signed: bool,
+) -> f64 {
+    let w_rot = omega_rad_s + n as f64 * rot.omega_rad_s;
+    let loss = if signed {
+        w_rot
+    } else {
+        w_rot.abs().max(f64::MIN_POSITIVE)
+    };
+    let [_, _, s22] = ring_signed_stiffness(p, form, n, loss);
+    let nf = n as f64;
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let a22 =
+        s22 + rot.hoop_fraction * rho * om * om * (nf * nf + 1.0) - rho * (w_rot * w_rot + om * om);
+    let (det, _) = ring_det(p, form, n, rot, C::new(w_rot, 0.0), loss);
+    (C::new(0.0, w_rot) * a22 / det).re
+}
+
+/// Newton's method on `det A_n(λ) = 0` from `start`, the loss signed by
+/// `w_rot`: a root to full precision.
+fn ring_polish(
+    p: &RingParams,
+    form: PressureForm,
+    n: i64,
+    rot: Rotation,
+    start: C,
+    w_rot: f64,
+) -> C {
+    let mut x = start;
+    for _ in 0..50 {
+        let (f, df) = ring_det(p, form, n, rot, x, w_rot);
+        if df.norm() == 0.0 {
+            break;
+        }
+        let step = f / df;
+        x -= step;
+        if step.norm() <= 1e-15 * x.norm() {
+            break;
+        }
+    }
+    x
+}
+
+/// The four roots `λ` of `det(S̃_n − ρh(λ² + Ω²) I − 2ρhΩλ J) = 0` (the
+/// quadratic eigenproblem of §9, `S̃_n` with the centrifugal prestress),
+/// the loss signed by `w_rot`, from the companion linearisation, each
+/// polished by Newton.
+fn ring_roots(p: &RingParams, form: PressureForm, n: i64, rot: Rotation, w_rot: f64) -> [C; 4] {
+    let [s11, s12, s22] = ring_signed_stiffness(p, form, n, w_rot);
+    let nf = n as f64;
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let cent = rot.hoop_fraction * om * om;
+    // M λ² + G λ − S̃ = 0 with M = ρh I, G = 2ρhΩJ:
+    // [x, λx]' = [[0, I], [S̃/ρh, −2ΩJ]] [x, λx].
+    let t11 = s11 / rho + cent * (nf * nf + 1.0) - om * om;
+    let t22 = s22 / rho + cent * (nf * nf + 1.0) - om * om;
+    let t12 = s12 / rho + cent * (2.0 * nf);
+    let z = C::new(0.0, 0.0);
+    let one = C::new(1.0, 0.0);
+    let g = C::new(-2.0 * om, 0.0);
+    let m = Matrix4::new(
+        z, z, one, z, //
+        z, z, z, one, //
+        t11, t12, z, g, //
+        t12, t22, g, z,
+    );
+    let eig = Schur::new(m)
+        .eigenvalues()
+        .map(|v| [v[0], v[1], v[2], v[3]]);
+    let start = eig.unwrap_or([z; 4]);
+    start.map(|s| ring_polish(p, form, n, rot, s, w_rot))
+}
+
+/// The ring's two natural frequencies of the signed order n at speed, lower
+/// ground frequency first: the roots of the quadratic eigenproblem with a
+/// positive ground frequency `ω_g = λ − nΩ`, each from the problem whose
+/// loss is signed by its own rotating-frame frequency `Re λ`. At `Ω = 0`
+/// these are the at-rest eigenvalues: `ω_g² = Λ`.
+pub fn ring_modes(p: &RingParams, form: PressureForm, n: i64, rot: Rotation) -> Vec<RollingMode> {
+    let shift = n as f64 * rot.omega_rad_s;
+    let mut found: Vec<RollingMode> = Vec::with_capacity(2);
+    for sign in [1.0, -1.0] {
+        for lambda in ring_roots(p, form, n, rot, sign) {
+            let ground = lambda - shift;
+            let own = if lambda.re >= 0.0 { 1.0 } else { -1.0 };
+            if ground.re > 0.0 && own == sign {
+                found.push(RollingMode {
+                    order: n,
+                    branch: 0,
+                    ground,
+                    rotating: lambda,
+                    direction: Direction::of(n, rot.omega_rad_s),
+                });
+            }
+        }
+    }
+    found.sort_by(|a, b| a.ground.re.total_cmp(&b.ground.re));
+    for (i, m) in found.iter_mut().enumerate() {
+        m.branch = i;
+    }
+    found
+}
+
+/// Orders searched for the critical speed: past them bending outgrows any
+/// centrifugal softening.
+pub const CRITICAL_ORDERS: usize = 200;
+
+/// The lowest speed (rad/s, `Ω > 0`) at which a ground-frame natural
+/// frequency of the ring reaches zero, or `None` (`χ = 1`: never). A
+/// ground frequency 0 means `λ = nΩ`; there `χρhΩ²P_n − ρh(n²+1)Ω² I −
+/// 2ρhnΩ² J = −(1 − χ)ρhΩ² P_n`, so the speed solves `det(S_n − c P_n) =
+/// 0` with `c = (1 − χ) ρh Ω²` (undamped `S_n`).
+pub fn ring_critical_speed(p: &RingParams, form: PressureForm, chi: f64) -> Option<(f64, usize)> {
+    if chi >= 1.0 {
+        return None;
+    }
+    let mut best: Option<(f64, usize)> = None;
+    for n in 0..=CRITICAL_ORDERS {
+        let [s11, s12, s22] = ring::stiffness(p, form, n).map(|s| s.re);
+        let nf = n as f64;
+        let (p11, p12) = (nf * nf + 1.0, 2.0 * nf);
+        // det(S − cP) = det P c² − (s11 p22 + s22 p11 − 2 s12 p12) c + det S.
+        let a = p11 * p11 - p12 * p12;
+        let b = -(s11 * p11 + s22 * p11 - 2.0 * s12 * p12);
+        let c0 = ring::determinant(p, form, n).re;
+        let c = if a.abs() <= 1e-12 * p11 * p11 {
+            -c0 / b
+        } else {
+            // The smaller positive root, without cancellation.
+            let disc = (b * b - 4.0 * a * c0).max(0.0).sqrt();
+            let q = -0.5 * (b + b.signum() * disc);
+            let r = [q / a, c0 / q];
+            r.into_iter()
+                .filter(|x| *x > 0.0 && x.is_finite())
+                .fold(f64::INFINITY, f64::min)
+        };
+        if c > 0.0 && c.is_finite() {
+            let om = (c / ((1.0 - chi) * p.rho_h_kg_m2)).sqrt();
+            if best.is_none_or(|(b, _)| om < b) {
+                best = Some((om, n));
+            }
+        }
+    }
+    best
+}
+
+// ---------------------------------------------------------------------------
+// Plate
+
+/// `D_mn(ω)` of the signed order m, N/m³.
+fn plate_denominator(p: &PlateParams, m: i64, n: usize, rot: Rotation, omega_rad_s: f64) -> C {
+    let w_rot = omega_rad_s + m as f64 * rot.omega_rad_s;
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let mf = m as f64;
+    let s = signed_loss(
+        p.stiffness(p.k_m(m.unsigned_abs() as usize), p.k_n(n)),
+        w_rot,
+    );
+    s + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0) - rho * (w_rot * w_rot + om * om)
+}
+
+/// The plate's ground-frame radial mobility, m/(N s), summed directly over
+/// `m = −m_max..=m_max` and `n = 1..=n_max` (full basis): the velocity at
+/// the point `resp` fixed in space under a force fixed at `drive`.
+pub fn plate_mobility(
+    p: &PlateParams,
+    m_max: usize,
+    n_max: usize,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    rot: Rotation,
+    omega_rad_s: f64,
+) -> C {
+    let mut sum = C::new(0.0, 0.0);
+    let m_max = m_max as i64;
+    for n in 1..=n_max {
+        let kn = p.k_n(n);
+        let shape_y = (kn * resp.y_m).sin() * (kn * drive.y_m).sin();
+        for m in -m_max..=m_max {
+            let km = 2.0 * PI * m as f64 / p.lx_m;
+            let shape_x = C::from_polar(1.0, km * (resp.x_m - drive.x_m));
+            sum += shape_x * shape_y / plate_denominator(p, m, n, rot, omega_rad_s);
+        }
+    }
+    C::new(0.0, 2.0 * omega_rad_s / (p.lx_m * p.ly_m)) * sum
+}
+
+/// The plate's natural frequency of the signed order m and transverse order
+/// n at speed: `ω'² = Λ_mn + Ω² (χ (m² + 1) − 1)` with the loss signed by
+/// the root, ground `ω_g = ω' − mΩ > 0` (of the two roots, the one with a
+/// positive ground frequency; at `Ω = 0`, `ω_g² = Λ_mn`).
+pub fn plate_mode(p: &PlateParams, m: i64, n: usize, rot: Rotation) -> Option<RollingMode> {
+    let om = rot.omega_rad_s;
+    let mf = m as f64;
+    let lam = p.eigenvalue(m.unsigned_abs() as usize, n);
+    let extra = om * om * (rot.hoop_fraction * (mf * mf + 1.0) - 1.0);
+    let mut best: Option<RollingMode> = None;
+    for sign in [1.0, -1.0] {
+        let l = signed_loss(lam, sign) + extra;
+        let root = l.sqrt();
+        for w in [root, -root] {
+            let own = if w.re >= 0.0 { 1.0 } else { -1.0 };
+            let ground = w - mf * om;
+            if own == sign && ground.re > 0.0 && best.is_none_or(|b| ground.re < b.ground.re) {
+                best = Some(RollingMode {
+                    order: m,
+                    branch: 0,
+                    ground,
+                    rotating: w,
+                    direction: Direction::of(m, om),
+                });
+            }
+        }
+    }
+    best
+}
+
+/// The lowest speed (rad/s) at which a plate's ground frequency reaches
+/// zero, with its orders `(m, n)`, or `None` (`χ = 1`): `ω_g = 0` means
+/// `ω' = mΩ`, so `Re Λ_mn = (1 − χ)(m² + 1) Ω²`.
+pub fn plate_critical_speed(
+    p: &PlateParams,
+    chi: f64,
+    n_max: usize,
+) -> Option<(f64, usize, usize)> {
+    if chi >= 1.0 {
+        return None;
+    }
+    let mut best: Option<(f64, usize, usize)> = None;
+    for n in 1..=n_max.max(1) {
+        for m in 0..=CRITICAL_ORDERS {
+            let lam = p.eigenvalue(m, n).re;
+            let mf = m as f64;
+            let om = (lam / ((1.0 - chi) * (mf * mf + 1.0))).sqrt();
+            if om.is_finite() && best.is_none_or(|(b, _, _)| om < b) {
+                best = Some((om, m, n));
+            }
+        }
+    }
+    best
+}

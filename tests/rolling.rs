@@ -1,0 +1,383 @@
+//! The rolling tire (docs/model.md §9), the direct evaluation: the limits,
+//! closed forms and identities that pin it down.
+
+use num_complex::Complex64;
+use tiresweep::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
+use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
+use tiresweep::model::rolling::{self, Direction, Rotation};
+
+const TAU: f64 = 2.0 * std::f64::consts::PI;
+
+fn rot(omega: f64, chi: f64) -> Rotation {
+    Rotation {
+        omega_rad_s: omega,
+        hoop_fraction: chi,
+    }
+}
+
+fn rel(a: Complex64, b: Complex64) -> f64 {
+    (a - b).norm() / b.norm()
+}
+
+/// The reference ring, inextensible (`K = 10¹³`), with or without loss.
+fn stiff_ring(loss: bool) -> RingParams {
+    let mut p = RingParams::reference();
+    p.k_n_m = 1e13;
+    if !loss {
+        p.eta_d = 0.0;
+        p.eta_k = 0.0;
+        p.eta_p0 = 0.0;
+        p.eta_kr = 0.0;
+        p.eta_ktheta = 0.0;
+    }
+    p
+}
+
+#[test]
+fn at_rest_the_sums_are_the_models_at_rest() {
+    let p = RingParams::reference();
+    let pts = RingPoints {
+        drive_rad: 1.2,
+        resp_rad: 4.0,
+    };
+    for f in [3.0, 90.0, 142.4, 300.0, 1100.0] {
+        let w = TAU * f;
+        let at_rest = ring::mobility_direct(&p, PressureForm::Prestress, 80, pts, w);
+        let y = rolling::ring_mobility(&p, PressureForm::Prestress, 80, pts, Rotation::REST, w);
+        assert!(
+            rel(y, at_rest) < 1e-12,
+            "ring at {f} Hz: {y} against {at_rest}"
+        );
+    }
+    let q = PlateParams::reference();
+    let drive = PlatePoint {
+        x_m: 0.1,
+        y_m: 0.05,
+    };
+    let resp = PlatePoint {
+        x_m: 0.7,
+        y_m: 0.12,
+    };
+    let trunc = Truncation {
+        m_max: 60,
+        n_max: 6,
+    };
+    for f in [5.0, 140.0, 600.0, 1500.0] {
+        let w = TAU * f;
+        let at_rest = plate::mobility_direct(&q, trunc, Basis::Full, drive, resp, w);
+        let y = rolling::plate_mobility(&q, 60, 6, drive, resp, Rotation::REST, w);
+        assert!(
+            rel(y, at_rest) < 1e-12,
+            "plate at {f} Hz: {y} against {at_rest}"
+        );
+    }
+    // A small speed is a small change.
+    let w = TAU * 200.0;
+    let y0 = rolling::ring_mobility(&p, PressureForm::Prestress, 80, pts, Rotation::REST, w);
+    let y1 = rolling::ring_mobility(&p, PressureForm::Prestress, 80, pts, rot(1e-6, 1.0), w);
+    assert!(rel(y1, y0) < 1e-6, "{y1} against {y0}");
+}
+
+#[test]
+fn at_rest_the_modes_are_the_eigenvalues() {
+    let p = RingParams::reference();
+    for n in 0..=12 {
+        let at_rest = ring::eigenpairs(&p, PressureForm::Prestress, n);
+        for signed in [n as i64, -(n as i64)] {
+            let modes = rolling::ring_modes(&p, PressureForm::Prestress, signed, Rotation::REST);
+            assert_eq!(modes.len(), 2, "n = {signed}: {modes:?}");
+            for (m, e) in modes.iter().zip(at_rest.iter()) {
+                let g2 = m.ground * m.ground;
+                assert!(
+                    rel(g2, e.eigenvalue) < 1e-10,
+                    "n = {signed}: {g2} against {}",
+                    e.eigenvalue
+                );
+                assert_eq!(m.direction, Direction::Standing);
+            }
+        }
+    }
+}
+
+/// The inextensible closed form of §9: `(n² + 1) λ² − 4nΩλ − K̂_n = 0`,
+/// `K̂_n = (n² + 1) ω_n² + Ω² [χ (n² − 1)² − (n² + 1)]`, ground `λ − nΩ`:
+/// the positive ground root.
+fn inextensible_ground(p: &RingParams, n: i64, omega: f64, chi: f64) -> f64 {
+    let nf = n as f64;
+    let n2 = nf * nf;
+    let wn2 = ring::inextensional_eigenvalue(p, PressureForm::Prestress, n.unsigned_abs() as usize);
+    let k_hat = (n2 + 1.0) * wn2 + omega * omega * (chi * (n2 - 1.0).powi(2) - (n2 + 1.0));
+    let (a, b, c) = (n2 + 1.0, -4.0 * nf * omega, -k_hat);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    [(-b + disc) / (2.0 * a), (-b - disc) / (2.0 * a)]
+        .into_iter()
+        .map(|l| l - nf * omega)
+        .filter(|g| *g > 0.0)
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn inextensible_ring_matches_the_closed_form() {
+    let p = stiff_ring(false);
+    for chi in [1.0, 0.9] {
+        for omega in [30.0, 100.0, 180.0] {
+            for n in 1..=10i64 {
+                for signed in [n, -n] {
+                    let modes =
+                        rolling::ring_modes(&p, PressureForm::Prestress, signed, rot(omega, chi));
+                    let got = modes[0].ground.re;
+                    let want = inextensible_ground(&p, signed, omega, chi);
+                    assert!(
+                        (got - want).abs() <= 1e-6 * want,
+                        "n = {signed}, Ω = {omega}, χ = {chi}: {got} against {want}"
+                    );
+                }
+            }
+            // The rigid translation keeps its frequency at any speed.
+            let rest = ring::inextensional_eigenvalue(&p, PressureForm::Prestress, 1).sqrt();
+            for signed in [1, -1] {
+                let g = rolling::ring_modes(&p, PressureForm::Prestress, signed, rot(omega, chi))
+                    [0]
+                .ground
+                .re;
+                assert!(
+                    (g - rest).abs() <= 1e-6 * rest,
+                    "n = {signed}: {g} against {rest}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_frames_sign_is_pinned() {
+    // Ω > 0: the harmonic e^{i(ωt + 2φ)} travels against the rotation and
+    // is the lower of the n = 2 pair, 145.0 Hz; e^{i(ωt − 2φ)} the higher,
+    // 183.2 Hz (163.0 at rest). A code with ω − nΩ would swap them.
+    let p = stiff_ring(false);
+    let r = rot(100.0, 1.0);
+    let back = rolling::ring_modes(&p, PressureForm::Prestress, 2, r)[0];
+    let fwd = rolling::ring_modes(&p, PressureForm::Prestress, -2, r)[0];
+    assert_eq!(back.direction, Direction::Backward);
+    assert_eq!(fwd.direction, Direction::Forward);
+    assert!(
+        (back.ground_hz() - 145.0).abs() < 0.05,
+        "{}",
+        back.ground_hz()
+    );
+    assert!(
+        (fwd.ground_hz() - 183.2).abs() < 0.05,
+        "{}",
+        fwd.ground_hz()
+    );
+    let n7 = rolling::ring_modes(&p, PressureForm::Prestress, 7, r)[0].ground_hz();
+    let n7f = rolling::ring_modes(&p, PressureForm::Prestress, -7, r)[0].ground_hz();
+    assert!(
+        (n7 - 260.2).abs() < 0.05 && (n7f - 474.1).abs() < 0.05,
+        "{n7} {n7f}"
+    );
+    // Turning the other way swaps the directions.
+    let back_neg = rolling::ring_modes(&p, PressureForm::Prestress, -2, rot(-100.0, 1.0))[0];
+    assert_eq!(back_neg.direction, Direction::Backward);
+    assert!((back_neg.ground_hz() - back.ground_hz()).abs() < 1e-9);
+}
+
+#[test]
+fn harmonic_peaks_sit_at_the_modes_at_speed() {
+    // Light loss: the peak of |G_n(ω)| of each signed harmonic lies at its
+    // ground-frame natural frequency.
+    let mut p = RingParams::reference();
+    for eta in [&mut p.eta_d, &mut p.eta_k, &mut p.eta_kr, &mut p.eta_ktheta] {
+        *eta = 1e-3;
+    }
+    let r = rot(120.0, 0.96);
+    for n in [-5i64, -2, 2, 3, 6] {
+        let mode = rolling::ring_modes(&p, PressureForm::Prestress, n, r)[0];
+        let f0 = mode.ground_hz();
+        let peak = (0..=4000)
+            .map(|i| f0 * (0.99 + 0.02 * i as f64 / 4000.0))
+            .max_by(|a, b| {
+                let g = |f: f64| rolling::ring_g(&p, PressureForm::Prestress, n, r, TAU * f).norm();
+                g(*a).total_cmp(&g(*b))
+            })
+            .unwrap();
+        assert!(
+            (peak - f0).abs() < 2e-4 * f0,
+            "n = {n}: peak {peak} Hz, mode {f0} Hz"
+        );
+        assert!(
+            mode.loss_factor() > 0.0 && mode.loss_factor() < 1e-2,
+            "{}",
+            mode.loss_factor()
+        );
+    }
+}
+
+#[test]
+fn reciprocity_with_rotation_reverses_the_speed() {
+    let p = RingParams::reference();
+    let (a, b) = (0.5, 4.4);
+    for f in [40.0, 150.0, 333.0] {
+        let w = TAU * f;
+        let ab = rolling::ring_mobility(
+            &p,
+            PressureForm::Prestress,
+            60,
+            RingPoints {
+                drive_rad: b,
+                resp_rad: a,
+            },
+            rot(90.0, 0.96),
+            w,
+        );
+        let ba = rolling::ring_mobility(
+            &p,
+            PressureForm::Prestress,
+            60,
+            RingPoints {
+                drive_rad: a,
+                resp_rad: b,
+            },
+            rot(-90.0, 0.96),
+            w,
+        );
+        let same_speed = rolling::ring_mobility(
+            &p,
+            PressureForm::Prestress,
+            60,
+            RingPoints {
+                drive_rad: a,
+                resp_rad: b,
+            },
+            rot(90.0, 0.96),
+            w,
+        );
+        assert!(rel(ab, ba) < 1e-12, "{f} Hz: {ab} against {ba}");
+        assert!(
+            rel(same_speed, ab) > 1e-3,
+            "rotation must break the symmetry at {f} Hz"
+        );
+    }
+    let q = PlateParams::reference();
+    let pa = PlatePoint {
+        x_m: 0.2,
+        y_m: 0.06,
+    };
+    let pb = PlatePoint {
+        x_m: 1.1,
+        y_m: 0.11,
+    };
+    for f in [120.0, 700.0] {
+        let w = TAU * f;
+        let ab = rolling::plate_mobility(&q, 80, 5, pb, pa, rot(70.0, 1.0), w);
+        let ba = rolling::plate_mobility(&q, 80, 5, pa, pb, rot(-70.0, 1.0), w);
+        assert!(rel(ab, ba) < 1e-12, "plate {f} Hz: {ab} against {ba}");
+    }
+}
+
+#[test]
+fn the_signed_loss_keeps_every_harmonics_power_positive() {
+    let p = RingParams::reference();
+    let r = rot(100.0, 1.0);
+    let mut negative_without = 0;
+    for f in [5.0, 20.0, 50.0, 120.0, 300.0] {
+        for n in -80..=80i64 {
+            let w = TAU * f;
+            let with = rolling::ring_harmonic_power(&p, PressureForm::Prestress, n, r, w, true);
+            assert!(with >= 0.0, "n = {n}, {f} Hz: power {with}");
+            let without = rolling::ring_harmonic_power(&p, PressureForm::Prestress, n, r, w, false);
+            if without < 0.0 {
+                negative_without += 1;
+            }
+        }
+    }
+    assert!(
+        negative_without > 0,
+        "without the sign some backward harmonic must hand power back"
+    );
+}
+
+#[test]
+fn the_point_mobility_at_low_frequency_takes_the_signed_loss() {
+    // §9: the reference ring at Ω = 100 rad/s, 50 Hz: Re Y = 7.05e-5 m/(N s).
+    let p = RingParams::reference();
+    let pts = RingPoints {
+        drive_rad: 1.5 * std::f64::consts::PI,
+        resp_rad: 1.5 * std::f64::consts::PI,
+    };
+    let y = rolling::ring_mobility(
+        &p,
+        PressureForm::Prestress,
+        2000,
+        pts,
+        rot(100.0, 1.0),
+        TAU * 50.0,
+    );
+    assert!((y.re - 7.05e-5).abs() < 0.005e-5, "Re Y = {}", y.re);
+}
+
+#[test]
+fn a_critical_speed_exists_only_below_a_full_hoop_fraction() {
+    let p = RingParams::reference();
+    assert_eq!(
+        rolling::ring_critical_speed(&p, PressureForm::Prestress, 1.0),
+        None
+    );
+    let (om, n) = rolling::ring_critical_speed(&p, PressureForm::Prestress, 0.5).expect("χ = 0.5");
+    // There, the order's ground frequency is 0: det A_n(λ = nΩ) = 0.
+    let just_below =
+        rolling::ring_modes(&p, PressureForm::Prestress, n as i64, rot(0.999 * om, 0.5));
+    let well_below = rolling::ring_modes(&p, PressureForm::Prestress, n as i64, rot(0.5 * om, 0.5));
+    assert!(
+        just_below[0].ground.re < 0.1 * well_below[0].ground.re,
+        "n = {n}: {} rad/s just below {om} rad/s against {}",
+        just_below[0].ground.re,
+        well_below[0].ground.re
+    );
+    // With the ring's own static fraction it lies near 1,500 km/h.
+    let chi = rolling::ring_static_hoop_fraction(&p);
+    assert!((chi - 0.957).abs() < 1e-3, "{chi}");
+    let (om, _) = rolling::ring_critical_speed(&p, PressureForm::Prestress, chi).expect("χ < 1");
+    let kmh = om * p.a_m * 3.6;
+    assert!((1000.0..2000.0).contains(&kmh), "{kmh} km/h");
+    // The plate's: Re Λ_mn = (1 − χ)(m² + 1) Ω² at the lowest.
+    let q = PlateParams::reference();
+    let (om, m, n) = rolling::plate_critical_speed(&q, 0.5, 4).expect("χ = 0.5");
+    let mode = rolling::plate_mode(&q, m as i64, n, rot(0.999 * om, 0.5)).expect("a mode");
+    let rest = rolling::plate_mode(&q, m as i64, n, rot(0.5 * om, 0.5)).expect("a mode");
+    assert!(mode.ground.re < 0.1 * rest.ground.re, "{mode:?}");
+}
+
+#[test]
+fn the_plates_modes_at_speed_follow_the_closed_form() {
+    // χ = 1, undamped: ground frequencies √(ω_mn² + m²Ω²) ∓ |m|Ω.
+    let mut q = PlateParams::reference();
+    for eta in [
+        &mut q.eta_tx,
+        &mut q.eta_ty,
+        &mut q.eta_bx,
+        &mut q.eta_by,
+        &mut q.eta_bxy,
+        &mut q.eta_s,
+    ] {
+        *eta = 0.0;
+    }
+    let om = 80.0;
+    for n in 1..=3 {
+        for m in 0..=20i64 {
+            let w0 = q.eigenvalue(m as usize, n).re.sqrt();
+            let base = (w0 * w0 + (m * m) as f64 * om * om).sqrt();
+            let back = rolling::plate_mode(&q, m, n, rot(om, 1.0)).unwrap();
+            let fwd = rolling::plate_mode(&q, -m, n, rot(om, 1.0)).unwrap();
+            let mf = m as f64;
+            assert!(
+                (back.ground.re - (base - mf * om)).abs() < 1e-9 * base,
+                "m = {m}, n = {n}"
+            );
+            assert!(
+                (fwd.ground.re - (base + mf * om)).abs() < 1e-9 * base,
+                "m = -{m}, n = {n}"
+            );
+        }
+    }
+}
