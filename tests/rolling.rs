@@ -381,3 +381,45 @@ fn the_plates_modes_at_speed_follow_the_closed_form() {
         }
     }
 }
+
+#[test]
+fn the_ring_summed_over_every_order_at_speed_matches_brute_force() {
+    let p = RingParams::reference();
+    let n_brute = 100_000;
+    let mut worst: f64 = 0.0;
+    for (omega, chi) in [(0.0, 1.0), (100.0, 1.0), (-60.0, 0.96), (150.0, 0.5)] {
+        for (drive, resp) in [(4.712, 4.712), (0.3, 2.0)] {
+            let pts = RingPoints {
+                drive_rad: drive,
+                resp_rad: resp,
+            };
+            for f in [2.0, 50.0, 141.0, 260.0, 433.3, 900.0] {
+                let w = TAU * f;
+                let exact = rolling::ring_mobility_exact(
+                    &p,
+                    PressureForm::Prestress,
+                    pts,
+                    rot(omega, chi),
+                    w,
+                )
+                .unwrap();
+                let brute = rolling::ring_mobility(
+                    &p,
+                    PressureForm::Prestress,
+                    n_brute,
+                    pts,
+                    rot(omega, chi),
+                    w,
+                );
+                let e = rel(exact, brute);
+                worst = worst.max(e);
+                assert!(
+                    e < 1e-9,
+                    "Ω = {omega}, χ = {chi}, ψ = {}, {f} Hz: {exact} against {brute} ({e:.1e})",
+                    resp - drive
+                );
+            }
+        }
+    }
+    eprintln!("rolling ring, exact against 1e5 orders: worst {worst:.1e}");
+}

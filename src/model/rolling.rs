@@ -525,3 +525,250 @@ pub fn plate_critical_speed(
     }
     best
 }
+
+// ---------------------------------------------------------------------------
+// The ring's exact sum at speed
+
+/// A polynomial in the signed order n, `c[i]` the coefficient of `nⁱ`.
+type Poly = Vec<C>;
+
+fn poly_add(a: &[C], b: &[C]) -> Poly {
+    (0..a.len().max(b.len()))
+        .map(|i| a.get(i).copied().unwrap_or_default() + b.get(i).copied().unwrap_or_default())
+        .collect()
+}
+
+fn poly_mul(a: &[C], b: &[C]) -> Poly {
+    let mut out = vec![C::new(0.0, 0.0); a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+fn poly_scale(a: &[C], s: C) -> Poly {
+    a.iter().map(|x| x * s).collect()
+}
+
+/// `(p(x), p'(x))` by Horner's rule.
+fn poly_eval(a: &[C], x: C) -> (C, C) {
+    let mut v = C::new(0.0, 0.0);
+    let mut d = C::new(0.0, 0.0);
+    for c in a.iter().rev() {
+        d = d * x + v;
+        v = v * x + c;
+    }
+    (v, d)
+}
+
+/// `det A_n` and `[A_n]_22` of the ring at ground frequency `omega` as
+/// polynomials in the signed order n, with the loss of `ω' > 0`. The
+/// bending `d` and membrane `k` stiffnesses enter `A_n` as the rank-one
+/// matrices `d v vᵀ` (`v = (n², n)`) and `k u uᵀ` (`u = (1, n)`), so with
+/// `A''` the rest,
+/// `det A_n = det A'' + k uᵀ adj(A'') u + d vᵀ adj(A'') v + k d n² (n² − 1)²`:
+/// no product of two stiffnesses that cancels (`d²`, `k²`) is ever formed.
+fn ring_polys(p: &RingParams, form: PressureForm, rot: Rotation, omega: f64) -> (Poly, Poly) {
+    let (d, k, pr, kr, kt) = p.terms();
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let c = C::new(rot.hoop_fraction * rho * om * om, 0.0);
+    let r = |x: f64| C::new(x, 0.0);
+    // ρh (ω'² + Ω²) = ρh (ω² + Ω² + 2ωΩ n + Ω² n²).
+    let inertia = vec![
+        r(rho * (omega * omega + om * om)),
+        r(2.0 * rho * omega * om),
+        r(rho * om * om),
+    ];
+    let minus = |a: Poly| poly_add(&a, &poly_scale(&inertia, r(-1.0)));
+    let (p11, p22, p12) = match form {
+        PressureForm::Prestress => (
+            vec![pr + kr + c, C::default(), pr + c],
+            vec![pr + kt + c, C::default(), pr + c],
+            vec![C::default(), pr * 2.0 + c * 2.0],
+        ),
+        PressureForm::Follower => (
+            vec![kr - pr + c, C::default(), pr + c],
+            vec![kt + c, C::default(), c],
+            vec![C::default(), c * 2.0],
+        ),
+    };
+    let a11 = minus(p11);
+    let a22 = minus(p22);
+    // A''_12 = (pressure and centrifugal part) − 2ρhΩ ω' = ... − 2ρhΩ(ω + Ωn).
+    let a12 = poly_add(&p12, &[r(-2.0 * rho * om * omega), r(-2.0 * rho * om * om)]);
+    let n1 = [C::default(), r(1.0)];
+    let n2 = [C::default(), C::default(), r(1.0)];
+    let det0 = poly_add(
+        &poly_mul(&a11, &a22),
+        &poly_scale(&poly_mul(&a12, &a12), r(-1.0)),
+    );
+    // uᵀ adj(A'') u = A''_22 − 2n A''_12 + n² A''_11.
+    let uu = poly_add(
+        &poly_add(&a22, &poly_scale(&poly_mul(&n1, &a12), r(-2.0))),
+        &poly_mul(&n2, &a11),
+    );
+    // vᵀ adj(A'') v = n⁴ A''_22 − 2n³ A''_12 + n² A''_11.
+    let n3 = poly_mul(&n2, &n1);
+    let n4 = poly_mul(&n2, &n2);
+    let vv = poly_add(
+        &poly_add(
+            &poly_mul(&n4, &a22),
+            &poly_scale(&poly_mul(&n3, &a12), r(-2.0)),
+        ),
+        &poly_mul(&n2, &a11),
+    );
+    // n² (n² − 1)² = n⁶ − 2n⁴ + n².
+    let kd = vec![
+        C::default(),
+        C::default(),
+        r(1.0),
+        C::default(),
+        r(-2.0),
+        C::default(),
+        r(1.0),
+    ];
+    let det = poly_add(
+        &poly_add(&det0, &poly_scale(&uu, k)),
+        &poly_add(&poly_scale(&vv, d), &poly_scale(&kd, k * d)),
+    );
+    let a22_full = poly_add(&a22, &poly_scale(&n2, k + d));
+    (det, a22_full)
+}
+
+/// The roots of a polynomial (leading coefficient non-zero), from the
+/// companion matrix's complex Schur form, each polished by Newton.
+fn poly_roots(a: &[C]) -> Vec<C> {
+    let deg = a.len() - 1;
+    let lead = a[deg];
+    let mut m = nalgebra::DMatrix::<C>::zeros(deg, deg);
+    for i in 1..deg {
+        m[(i, i - 1)] = C::new(1.0, 0.0);
+    }
+    for i in 0..deg {
+        m[(i, deg - 1)] = -a[i] / lead;
+    }
+    let start: Vec<C> = Schur::new(m)
+        .eigenvalues()
+        .map(|v| v.iter().copied().collect())
+        .unwrap_or_default();
+    start
+        .into_iter()
+        .map(|mut x| {
+            for _ in 0..50 {
+                let (f, df) = poly_eval(a, x);
+                if df.norm() == 0.0 {
+                    break;
+                }
+                let step = f / df;
+                x -= step;
+                if step.norm() <= 1e-16 * x.norm().max(1.0) {
+                    break;
+                }
+            }
+            x
+        })
+        .collect()
+}
+
+/// `Σ_{n∈Z} e^{inψ} / (n − r)` for `0 < ψ < 2π`, and the symmetric sum
+/// `−π cot(πr)` at `ψ = 0`, in forms whose exponentials are bounded.
+fn lattice(r: C, psi: f64) -> C {
+    let i = C::new(0.0, 1.0);
+    let two_pi_i = C::new(0.0, 2.0 * PI);
+    if psi == 0.0 {
+        // −π cot(πr) = πi (1 + e^{2πir}) / (1 − e^{2πir}), with |e^{±2πir}| ≤ 1.
+        let (e, s) = if r.im >= 0.0 {
+            ((two_pi_i * r).exp(), 1.0)
+        } else {
+            ((-two_pi_i * r).exp(), -1.0)
+        };
+        return C::new(0.0, PI * s) * (C::new(1.0, 0.0) + e) / (C::new(1.0, 0.0) - e);
+    }
+    if r.im >= 0.0 {
+        two_pi_i * (i * r * psi).exp() / (C::new(1.0, 0.0) - (two_pi_i * r).exp())
+    } else {
+        -two_pi_i * (i * r * (psi - 2.0 * PI)).exp() / (C::new(1.0, 0.0) - (-two_pi_i * r).exp())
+    }
+}
+
+/// Signed orders past the last one with `ω' ≤ 0` that the correction of
+/// [`ring_mobility_exact`] sums directly; beyond them its terms, falling
+/// like `η n⁻⁴`, are below 1e-13 of the sum for every band of interest.
+pub const BACKWARD_TERMS: i64 = 1 << 16;
+
+/// The ring's ground-frame radial mobility at speed, m/(N s), summed over
+/// every signed order: partial fractions over the six roots of `det A_n`
+/// (a sextic in n with the loss of `ω' > 0`) and the lattice sums
+/// `Σ e^{inψ}/(n − r)`, then the correction `Σ (G_σ(n) − G_+(n)) e^{inψ}`
+/// over the harmonics whose rotating-frame frequency is negative (the
+/// conjugate loss) or zero (none), summed directly over
+/// [`BACKWARD_TERMS`] orders past the first. At `Ω = 0` the correction is
+/// empty.
+pub fn ring_mobility_exact(
+    p: &RingParams,
+    form: PressureForm,
+    pts: RingPoints,
+    rot: Rotation,
+    omega_rad_s: f64,
+) -> Result<C> {
+    let psi = (pts.resp_rad - pts.drive_rad).rem_euclid(2.0 * PI);
+    let (det, a22) = ring_polys(p, form, rot, omega_rad_s);
+    let mut sum = C::new(0.0, 0.0);
+    for r in poly_roots(&det) {
+        let (_, ddet) = poly_eval(&det, r);
+        let (num, _) = poly_eval(&a22, r);
+        let term = num / ddet * lattice(r, psi);
+        if !(term.re.is_finite() && term.im.is_finite()) {
+            return Err(error::invalid(
+                "ring",
+                format!(
+                    "a root n = {r} of det A_n at {} Hz",
+                    omega_rad_s / (2.0 * PI)
+                ),
+                "lies on an order: an undamped resonance on this bin",
+            ));
+        }
+        sum += term;
+    }
+    let om = rot.omega_rad_s;
+    if om != 0.0 {
+        // The orders with ω' = ω + nΩ ≤ 0: n ≤ −ω/Ω for Ω > 0, n ≥ −ω/Ω
+        // for Ω < 0, walked away from the boundary.
+        let edge = -omega_rad_s / om;
+        let (first, step) = if om > 0.0 {
+            (edge.floor() as i64, -1i64)
+        } else {
+            (edge.ceil() as i64, 1i64)
+        };
+        let at = |n: i64, loss: f64| -> C {
+            let w_rot = omega_rad_s + n as f64 * om;
+            let [_, _, s22] = ring_signed_stiffness(p, form, n, loss);
+            let nf = n as f64;
+            let rho = p.rho_h_kg_m2;
+            let a = s22 + rot.hoop_fraction * rho * om * om * (nf * nf + 1.0)
+                - rho * (w_rot * w_rot + om * om);
+            let (dt, _) = ring_det(p, form, n, rot, C::new(w_rot, 0.0), loss);
+            a / dt
+        };
+        let mut corr = C::new(0.0, 0.0);
+        for j in 0..BACKWARD_TERMS {
+            let n = first + step * j;
+            let w_rot = omega_rad_s + n as f64 * om;
+            let term = (at(n, w_rot) - at(n, 1.0)) * C::from_polar(1.0, n as f64 * psi);
+            corr += term;
+        }
+        sum += corr;
+    }
+    let y = C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum;
+    if !(y.re.is_finite() && y.im.is_finite()) {
+        return Err(error::invalid(
+            "ring",
+            format!("{} Hz", omega_rad_s / (2.0 * PI)),
+            "gives a mobility that is not finite",
+        ));
+    }
+    Ok(y)
+}
