@@ -423,3 +423,38 @@ fn the_ring_summed_over_every_order_at_speed_matches_brute_force() {
     }
     eprintln!("rolling ring, exact against 1e5 orders: worst {worst:.1e}");
 }
+
+#[test]
+fn the_plate_summed_over_every_order_at_speed_matches_brute_force() {
+    let q = PlateParams::reference();
+    let m_brute = 100_000;
+    let n_max = 3;
+    let mut worst: f64 = 0.0;
+    let centre = PlatePoint {
+        x_m: 0.0,
+        y_m: q.ly_m / 2.0,
+    };
+    let off = PlatePoint {
+        x_m: 0.4,
+        y_m: 0.05,
+    };
+    for (omega, chi) in [(0.0, 1.0), (100.0, 1.0), (-60.0, 0.96)] {
+        for (drive, resp) in [(centre, centre), (centre, off)] {
+            for f in [3.0, 60.0, 140.0, 480.0, 1300.0] {
+                let w = TAU * f;
+                let exact =
+                    rolling::plate_mobility_exact(&q, n_max, drive, resp, rot(omega, chi), w)
+                        .unwrap();
+                let brute =
+                    rolling::plate_mobility(&q, m_brute, n_max, drive, resp, rot(omega, chi), w);
+                let e = rel(exact, brute);
+                worst = worst.max(e);
+                assert!(
+                    e < 1e-9,
+                    "Ω = {omega}, χ = {chi}, {f} Hz: {exact} against {brute} ({e:.1e})"
+                );
+            }
+        }
+    }
+    eprintln!("rolling plate, exact in m against 1e5 orders: worst {worst:.1e}");
+}

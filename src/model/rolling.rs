@@ -772,3 +772,109 @@ pub fn ring_mobility_exact(
     }
     Ok(y)
 }
+
+// ---------------------------------------------------------------------------
+// The plate's exact sum at speed
+
+/// `D_mn(ω)` of transverse order n as a polynomial in the signed order m
+/// (`k_m = 2πm / l_x`), with the loss of `ω' > 0`: a quartic (a quadratic
+/// where `B_x = 0`).
+fn plate_poly(p: &PlateParams, n: usize, rot: Rotation, omega: f64) -> Poly {
+    use super::damped;
+    let g = 2.0 * PI / p.lx_m;
+    let ky2 = p.k_n(n).powi(2);
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let c = rot.hoop_fraction * rho * om * om;
+    let r = |x: f64| C::new(x, 0.0);
+    let c0 = damped(p.ty_n_m, p.eta_ty) * ky2
+        + damped(p.by_nm, p.eta_by) * (ky2 * ky2)
+        + damped(p.s_n_m3, p.eta_s);
+    let c2 = (damped(p.tx_n_m, p.eta_tx) + damped(p.bxy_nm, p.eta_bxy) * (2.0 * ky2)) * (g * g);
+    let c4 = damped(p.bx_nm, p.eta_bx) * g.powi(4);
+    let mut d = vec![
+        c0 + r(c - rho * (omega * omega + om * om)),
+        r(-2.0 * rho * omega * om),
+        c2 + r(c - rho * om * om),
+        C::default(),
+        c4,
+    ];
+    while d.len() > 1 && d.last().is_some_and(|x| *x == C::default()) {
+        d.pop();
+    }
+    d
+}
+
+/// The plate's ground-frame radial mobility at speed, m/(N s), summed over
+/// every signed circumferential order and transverse orders `1..=n_max`
+/// (full basis): per n, partial fractions over the roots of the quartic
+/// `D_mn` in m and the lattice sums, then the direct correction over the
+/// orders with `ω' ≤ 0`, as for the ring ([`ring_mobility_exact`]).
+pub fn plate_mobility_exact(
+    p: &PlateParams,
+    n_max: usize,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    rot: Rotation,
+    omega_rad_s: f64,
+) -> Result<C> {
+    let psi = (2.0 * PI * (resp.x_m - drive.x_m) / p.lx_m).rem_euclid(2.0 * PI);
+    let om = rot.omega_rad_s;
+    let mut total = C::new(0.0, 0.0);
+    for n in 1..=n_max {
+        let kn = p.k_n(n);
+        let shape_y = (kn * resp.y_m).sin() * (kn * drive.y_m).sin();
+        if shape_y == 0.0 {
+            continue;
+        }
+        let d = plate_poly(p, n, rot, omega_rad_s);
+        let mut sum = C::new(0.0, 0.0);
+        for r in poly_roots(&d) {
+            let (_, dd) = poly_eval(&d, r);
+            let term = lattice(r, psi) / dd;
+            if !(term.re.is_finite() && term.im.is_finite()) {
+                return Err(error::invalid(
+                    "plate",
+                    format!(
+                        "a root m = {r} of D_mn, n = {n}, at {} Hz",
+                        omega_rad_s / (2.0 * PI)
+                    ),
+                    "lies on an order: an undamped resonance on this bin",
+                ));
+            }
+            sum += term;
+        }
+        if om != 0.0 {
+            let edge = -omega_rad_s / om;
+            let (first, step) = if om > 0.0 {
+                (edge.floor() as i64, -1i64)
+            } else {
+                (edge.ceil() as i64, 1i64)
+            };
+            let rho = p.rho_h_kg_m2;
+            let at = |m: i64, loss: f64| -> C {
+                let w_rot = omega_rad_s + m as f64 * om;
+                let mf = m as f64;
+                let s = signed_loss(p.stiffness(p.k_m(m.unsigned_abs() as usize), kn), loss);
+                C::new(1.0, 0.0)
+                    / (s + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0)
+                        - rho * (w_rot * w_rot + om * om))
+            };
+            for j in 0..BACKWARD_TERMS {
+                let m = first + step * j;
+                let w_rot = omega_rad_s + m as f64 * om;
+                sum += (at(m, w_rot) - at(m, 1.0)) * C::from_polar(1.0, m as f64 * psi);
+            }
+        }
+        total += sum * shape_y;
+    }
+    let y = C::new(0.0, 2.0 * omega_rad_s / (p.lx_m * p.ly_m)) * total;
+    if !(y.re.is_finite() && y.im.is_finite()) {
+        return Err(error::invalid(
+            "plate",
+            format!("{} Hz", omega_rad_s / (2.0 * PI)),
+            "gives a mobility that is not finite",
+        ));
+    }
+    Ok(y)
+}
