@@ -2,6 +2,7 @@
 //! closed forms and identities that pin it down.
 
 use num_complex::Complex64;
+use std::path::Path;
 use tiresweep::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
 use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
 use tiresweep::model::rolling::{self, Direction, Rotation};
@@ -457,4 +458,110 @@ fn the_plate_summed_over_every_order_at_speed_matches_brute_force() {
         }
     }
     eprintln!("rolling plate, exact in m against 1e5 orders: worst {worst:.1e}");
+}
+
+fn tiresweep(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args(args)
+        .output()
+        .expect("run tiresweep")
+}
+
+#[test]
+fn modes_at_speed_lists_the_split_pairs_and_refuses_a_critical_speed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    // At rest, `--speed 0` changes nothing, byte for byte.
+    let (a, b) = (out("rest"), out("zero"));
+    assert!(tiresweep(&["modes", "--fmax", "400", "--out", &a, "-q"])
+        .status
+        .success());
+    assert!(
+        tiresweep(&["modes", "--fmax", "400", "--speed", "0", "--out", &b, "-q"])
+            .status
+            .success()
+    );
+    let read = |d: &str| std::fs::read_to_string(Path::new(d).join("modes.csv")).unwrap();
+    assert_eq!(read(&a), read(&b));
+    // 95.4 km/h on the reference ring (a = 0.265 m): Ω = 100 rad/s.
+    let s = out("speed");
+    let o = tiresweep(&[
+        "modes", "--fmax", "400", "--speed", "95.4", "--out", &s, "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = read(&s);
+    assert!(
+        text.contains("# rolling: speed 95.4 km/h, hoop fraction 1"),
+        "{text}"
+    );
+    let rows: Vec<Vec<String>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    let find = |model: &str, order: &str, dir: &str| -> f64 {
+        rows.iter()
+            .find(|r| {
+                r[0] == model
+                    && r[1] == order
+                    && r[2] == dir
+                    && (r[4] == "flexural" || r[4] == "-")
+                    && (model == "ring" || r[3] == "1")
+            })
+            .unwrap_or_else(|| panic!("no {model} {order} {dir} row in\n{text}"))[5]
+            .parse()
+            .unwrap()
+    };
+    let p = RingParams::reference();
+    let r = rot(95.4 / 3.6 / p.a_m, 1.0);
+    for n in [2i64, 5] {
+        let back = rolling::ring_modes(&p, PressureForm::Prestress, n, r)[0].ground_hz();
+        let fwd = rolling::ring_modes(&p, PressureForm::Prestress, -n, r)[0].ground_hz();
+        assert_eq!(find("ring", &n.to_string(), "backward"), back);
+        assert_eq!(find("ring", &n.to_string(), "forward"), fwd);
+        assert!(back < fwd);
+    }
+    // The plate's pair of (m, n) = (3, 1) from the closed form's library
+    // routine, and the standing m = 0.
+    let q = PlateParams::reference();
+    let rq = rot(95.4 / 3.6 / (q.lx_m / TAU), 1.0);
+    let back = rolling::plate_mode(&q, 3, 1, rq).unwrap().ground_hz();
+    assert_eq!(find("plate", "3", "backward"), back);
+    assert!(find("plate", "0", "standing") > 0.0);
+    // Past the critical speed of χ = 0.9577 (about 1,505 km/h): refused by name.
+    let o = tiresweep(&[
+        "modes",
+        "--speed",
+        "3000",
+        "--hoop-fraction",
+        "0.9577",
+        "--out",
+        &out("crit"),
+        "-q",
+    ]);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("--speed 3000") && e.contains("critical speed"),
+        "{e}"
+    );
+    assert!(!Path::new(&out("crit")).exists(), "nothing may be written");
+    for bad in [["--hoop-fraction", "1.5"], ["--hoop-fraction", "nan"]] {
+        let o = tiresweep(&[
+            "modes",
+            "--speed",
+            "50",
+            bad[0],
+            bad[1],
+            "--out",
+            &out("bad"),
+            "-q",
+        ]);
+        assert!(
+            !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--hoop-fraction")
+        );
+    }
+    let o = tiresweep(&["modes", "--speed", "inf", "--out", &out("bad"), "-q"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--speed"));
 }

@@ -300,6 +300,21 @@ pub(super) struct ModesArgs {
     /// 2000 Hz for the reference tire).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub(super) fmax: Option<f64>,
+    /// Road speed, km/h: the rolling tire's ground-frame natural frequencies
+    /// (each order split into a backward and a forward wave) with their
+    /// rotating-frame frequencies; negative turns the tire the other way
+    #[arg(long, value_name = "KMH", allow_negative_numbers = true)]
+    pub(super) speed: Option<f64>,
+    /// With `--speed`: the share of the centrifugal load the hoop tension
+    /// carries, 0 to 1 (default 1, the classical rotating ring; the ring's
+    /// static equilibrium gives K/(K + k_r a²))
+    #[arg(
+        long,
+        value_name = "CHI",
+        allow_negative_numbers = true,
+        requires = "speed"
+    )]
+    pub(super) hoop_fraction: Option<f64>,
 }
 
 /// A validated configuration with the output options: what the commands

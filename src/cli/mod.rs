@@ -140,7 +140,8 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
             if dry {
                 return Ok(());
             }
-            modes::run(&plan, a.measured_modes.as_deref())
+            let rolling = modes::rolling_of(a.speed, a.hoop_fraction, a.measured_modes.is_some())?;
+            modes::run(&plan, a.measured_modes.as_deref(), rolling)
         }
         Command::Verify(a) => verify::run(a, dry),
         Command::Map(m) => map::run(m, dry),

@@ -45,7 +45,41 @@ pub fn mode_rows(plan: &Plan) -> Vec<csv::ModeRow> {
     rows
 }
 
-pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Result<()> {
+/// `--speed` and `--hoop-fraction`, checked: `None` at rest (no speed, or
+/// 0), so that every output is as without them.
+pub(super) fn rolling_of(
+    speed_km_h: Option<f64>,
+    hoop_fraction: Option<f64>,
+    measured: bool,
+) -> Result<Option<(f64, f64)>> {
+    let Some(v) = speed_km_h.filter(|v| *v != 0.0) else {
+        return Ok(None);
+    };
+    if !v.is_finite() {
+        anyhow::bail!("--speed {v}: must be a finite number of km/h");
+    }
+    let chi = hoop_fraction.unwrap_or(1.0);
+    if !(chi.is_finite() && (0.0..=1.0).contains(&chi)) {
+        anyhow::bail!(
+            "--hoop-fraction {chi}: must lie between 0 and 1 (the share of the centrifugal load the hoop tension carries)"
+        );
+    }
+    if measured {
+        anyhow::bail!(
+            "--measured-modes with --speed: a measured table at speed needs a direction column, which the comparison does not read yet"
+        );
+    }
+    Ok(Some((v, chi)))
+}
+
+pub(super) fn run(
+    plan: &Plan,
+    measured_modes: Option<&std::path::Path>,
+    rolling: Option<(f64, f64)>,
+) -> Result<()> {
+    if let Some((v, chi)) = rolling {
+        return run_at_speed(plan, v, chi);
+    }
     let c = &plan.config;
     let rows = mode_rows(plan);
     let mut table = String::new();
@@ -176,6 +210,185 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
     }
     // The table first: a full device fails the command before any file is
     // committed (a closed pipe is a normal end).
+    super::print_stdout(&table)?;
+    super::commit(out, plan.quiet)?;
+    Ok(())
+}
+
+/// One mode of the turning tire for the table.
+struct SpeedRow {
+    model: &'static str,
+    order: usize,
+    direction: &'static str,
+    trans_order: usize,
+    branch: &'static str,
+    freq_hz: f64,
+    loss_factor: f64,
+    rotating_hz: f64,
+    rest_hz: f64,
+}
+
+/// The header of `modes.csv` at speed.
+const SPEED_HEADER: &str =
+    "model,circ_order,direction,trans_order,branch,freq_hz,loss_factor,rotating_freq_hz,rest_freq_hz";
+
+/// `tiresweep modes --speed`: both models' ground-frame natural frequencies
+/// and loss factors at the road speed `speed_km_h` (docs/model.md §9), each
+/// order's backward and forward waves, with their rotating-frame
+/// frequencies and the frequency at rest; refused at or past a critical
+/// speed.
+fn run_at_speed(plan: &Plan, speed_km_h: f64, chi: f64) -> Result<()> {
+    use crate::model::rolling::{self, Rotation};
+    let c = &plan.config;
+    let fmax = c.sweep.fmax_hz;
+    let form = c.truncation.pressure;
+    let ring_rot = Rotation::from_speed(speed_km_h, c.ring.a_m, chi);
+    let plate_radius = c.plate.lx_m / (2.0 * std::f64::consts::PI);
+    let plate_rot = Rotation::from_speed(speed_km_h, plate_radius, chi);
+    let n_plate = c.truncation.plate_n_max.finite_or(40);
+    let km_h = |om: f64, radius: f64| om * radius * 3.6;
+    if let Some((om, n)) = rolling::ring_critical_speed(&c.ring, form, chi) {
+        if ring_rot.omega_rad_s.abs() >= om {
+            anyhow::bail!(
+                "--speed {speed_km_h}: at or past the ring's critical speed, {:.1} km/h (order n = {n}, hoop fraction {chi}), where a ground-frame natural frequency reaches 0",
+                km_h(om, c.ring.a_m)
+            );
+        }
+    }
+    if let Some((om, m, n)) = rolling::plate_critical_speed(&c.plate, chi, n_plate) {
+        if plate_rot.omega_rad_s.abs() >= om {
+            anyhow::bail!(
+                "--speed {speed_km_h}: at or past the plate's critical speed, {:.1} km/h (orders (m, n) = ({m}, {n}), hoop fraction {chi}), where a ground-frame natural frequency reaches 0",
+                km_h(om, plate_radius)
+            );
+        }
+    }
+    let mut rows: Vec<SpeedRow> = Vec::new();
+    // The ring: every order whose at-rest flexural branch lies below fmax,
+    // and a margin (at speed the backward wave falls).
+    let ring_n_max = match c.truncation.ring_n_max {
+        Order::Finite(n) => Some(n),
+        Order::Exact => None,
+    };
+    let rest = ring::modes_below(&c.ring, form, ring_n_max, fmax);
+    let n_ring = rest.iter().map(|(n, _)| *n).max().unwrap_or(0) + 2;
+    for n in 0..=n_ring {
+        let at_rest = ring::eigenpairs(&c.ring, form, n);
+        let signs: &[i64] = if n == 0 { &[0] } else { &[1, -1] };
+        for &s in signs {
+            let signed = s * n as i64;
+            for (j, m) in rolling::ring_modes(&c.ring, form, signed, ring_rot)
+                .iter()
+                .enumerate()
+            {
+                let f = m.ground_hz();
+                if f > fmax {
+                    continue;
+                }
+                let rest_mode = at_rest[j.min(1)];
+                rows.push(SpeedRow {
+                    model: "ring",
+                    order: n,
+                    direction: m.direction.name(),
+                    trans_order: 0,
+                    branch: rest_mode.branch.name(),
+                    freq_hz: f,
+                    loss_factor: m.loss_factor(),
+                    rotating_hz: m.rotating_hz(),
+                    rest_hz: freq_and_loss(rest_mode.eigenvalue).0,
+                });
+            }
+        }
+    }
+    let m_plate = c.truncation.plate_m_max.finite_or(1000);
+    for n in 1..=n_plate {
+        for m in 0..=m_plate {
+            let rest_hz = freq_and_loss(c.plate.eigenvalue(m, n)).0;
+            let signs: &[i64] = if m == 0 { &[0] } else { &[1, -1] };
+            for &s in signs {
+                if let Some(mode) = rolling::plate_mode(&c.plate, s * m as i64, n, plate_rot) {
+                    let f = mode.ground_hz();
+                    if f <= fmax {
+                        rows.push(SpeedRow {
+                            model: "plate",
+                            order: m,
+                            direction: mode.direction.name(),
+                            trans_order: n,
+                            branch: "-",
+                            freq_hz: f,
+                            loss_factor: mode.loss_factor(),
+                            rotating_hz: mode.rotating_hz(),
+                            rest_hz,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    rows.sort_by(|a, b| {
+        (a.model != "ring")
+            .cmp(&(b.model != "ring"))
+            .then(a.freq_hz.total_cmp(&b.freq_hz))
+    });
+    let mut table = String::new();
+    let _ = writeln!(
+        table,
+        "{:<6} {:>10} {:<9} {:>11} {:<12} {:>12} {:>11} {:>15} {:>14}",
+        "model",
+        "circ_order",
+        "direction",
+        "trans_order",
+        "branch",
+        "freq (Hz)",
+        "loss factor",
+        "rotating (Hz)",
+        "at rest (Hz)"
+    );
+    let meta = vec![
+        ("tiresweep".to_string(), format!("{} modes at speed", env!("CARGO_PKG_VERSION"))),
+        ("units".to_string(), "freq_hz in Hz, the ground-frame natural frequency sqrt(Re w_g^2)/2pi; loss_factor = Im w_g^2 / Re w_g^2, 1; rotating_freq_hz = |Re lambda|/2pi, Hz, the frequency the material vibrates at; rest_freq_hz the order's frequency at rest, Hz".to_string()),
+        ("rolling".to_string(), format!(
+            "speed {speed_km_h} km/h, hoop fraction {chi}: ring Omega = {:.4} rad/s (a = {} m), plate Omega = {:.4} rad/s (l_x / 2pi = {:.6} m); direction: backward travels against the rotation (the lower of a pair), forward with it",
+            ring_rot.omega_rad_s, c.ring.a_m, plate_rot.omega_rad_s, plate_radius
+        )),
+        ("ring".to_string(), format!("pressure form {}, n = 0..{n_ring}", form.name())),
+        ("plate".to_string(), format!("m = 0..{m_plate}, n = 1..{n_plate}")),
+        ("fmax_hz".to_string(), fmax.to_string()),
+        ("params_source".to_string(), plan.params_source.clone()),
+    ];
+    let mut csv_text = csv::metadata(&meta);
+    csv_text.push_str(SPEED_HEADER);
+    csv_text.push('\n');
+    for r in &rows {
+        let _ = writeln!(
+            table,
+            "{:<6} {:>10} {:<9} {:>11} {:<12} {:>12.2} {:>11.4} {:>15.2} {:>14.2}",
+            r.model,
+            r.order,
+            r.direction,
+            r.trans_order,
+            r.branch,
+            r.freq_hz,
+            r.loss_factor,
+            r.rotating_hz,
+            r.rest_hz
+        );
+        let _ = writeln!(
+            csv_text,
+            "{},{},{},{},{},{},{},{},{}",
+            r.model,
+            r.order,
+            r.direction,
+            r.trans_order,
+            r.branch,
+            r.freq_hz,
+            r.loss_factor,
+            r.rotating_hz,
+            r.rest_hz
+        );
+    }
+    let mut out = Staged::new(&plan.out, "modes")?;
+    out.write("modes.csv", csv_text.as_bytes())?;
     super::print_stdout(&table)?;
     super::commit(out, plan.quiet)?;
     Ok(())
