@@ -389,6 +389,53 @@ fn run_at_speed(plan: &Plan, speed_km_h: f64, chi: f64) -> Result<()> {
     }
     let mut out = Staged::new(&plan.out, "modes")?;
     out.write("modes.csv", csv_text.as_bytes())?;
+    // The Campbell diagram: the ring's flexural n = 1..8 and the plate's
+    // n = 1 family m = 1..8, from rest to the speed, both directions.
+    const STEPS: usize = 60;
+    let speeds: Vec<f64> = (0..=STEPS)
+        .map(|i| speed_km_h * i as f64 / STEPS as f64)
+        .collect();
+    let axis: Vec<f64> = speeds.iter().map(|v| v.abs()).collect();
+    let mut curves = Vec::new();
+    for order in 1..=8i64 {
+        for (sign, backward) in [(1i64, true), (-1, false)] {
+            let at = |v: f64, model: &str| -> f64 {
+                if model == "ring" {
+                    let r = Rotation::from_speed(v, c.ring.a_m, chi);
+                    rolling::ring_modes(&c.ring, form, sign * order, r)
+                        .first()
+                        .map_or(f64::NAN, |m| m.ground_hz())
+                } else {
+                    let r = Rotation::from_speed(v, plate_radius, chi);
+                    rolling::plate_mode(&c.plate, sign * order, 1, r)
+                        .map_or(f64::NAN, |m| m.ground_hz())
+                }
+            };
+            for model in ["ring", "plate"] {
+                curves.push(plot::CampbellCurve {
+                    model,
+                    backward,
+                    speeds_km_h: axis.clone(),
+                    freqs_hz: speeds.iter().map(|v| at(*v, model)).collect(),
+                });
+            }
+        }
+    }
+    let critical = match rolling::ring_critical_speed(&c.ring, form, chi) {
+        Some((om, n)) => format!(
+            "; the ring's critical speed {:.0} km/h (n = {n})",
+            km_h(om, c.ring.a_m)
+        ),
+        None => String::new(),
+    };
+    let png = out.temp_path("modes.png")?;
+    plot::campbell(
+        &png,
+        &format!(
+            "Campbell diagram: ring flexural n = 1..8, plate n = 1, m = 1..8; hoop fraction {chi}{critical}"
+        ),
+        &curves,
+    )?;
     super::print_stdout(&table)?;
     super::commit(out, plan.quiet)?;
     Ok(())

@@ -54,7 +54,10 @@ pub use identify::{
     Stabilisation,
 };
 pub use map::{finite_max, heatmap, Decimated, Heatmap};
-pub use modes::{mode_shapes, modes_compare, ModeCurve, ModePoints, PlateShape, RingShape};
+pub use modes::{
+    campbell, mode_shapes, modes_compare, CampbellCurve, ModeCurve, ModePoints, PlateShape,
+    RingShape,
+};
 pub use panel::Shape;
 pub use profiles::{fit_profiles, FitProfiles, ProfilePanel};
 pub use style::diverging;

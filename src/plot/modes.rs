@@ -270,6 +270,69 @@ pub(super) fn order_panels(
     finish(&root, path)
 }
 
+/// One branch of a Campbell diagram: a ground-frame natural frequency
+/// against the road speed.
+pub struct CampbellCurve {
+    /// `ring` or `plate` (its colour, [`style::model`]).
+    pub model: &'static str,
+    /// Backward (solid) or forward (dashed).
+    pub backward: bool,
+    /// Road speeds, km/h.
+    pub speeds_km_h: Vec<f64>,
+    /// Ground-frame natural frequencies, Hz.
+    pub freqs_hz: Vec<f64>,
+}
+
+/// The Campbell diagram: ground-frame natural frequency (Hz) against road
+/// speed (km/h), each model's colour, backward waves solid and forward ones
+/// dashed, one legend entry per model and direction.
+pub fn campbell(path: &Path, title_text: &str, curves: &[CampbellCurve]) -> Result<()> {
+    let root = canvas(path, style::MODES_COMPARE_PX)?;
+    let body = title(&root, title_text, style::TITLE_PX)?;
+    let (x_lo, x_hi) = finite_range(curves.iter().flat_map(|c| c.speeds_km_h.iter().copied()))
+        .unwrap_or((0.0, 1.0));
+    let (_, y_hi) =
+        finite_range(curves.iter().flat_map(|c| c.freqs_hz.iter().copied())).unwrap_or((0.0, 1.0));
+    let xa = Axis::linear(x_lo.min(0.0), x_hi.max(x_lo + 1.0), 11);
+    let ya = Axis::linear(0.0, y_hi * 1.05, 11);
+    let pan = panel(
+        &body,
+        xa,
+        ya,
+        None,
+        ("road speed (km/h)", "ground-frame natural frequency (Hz)"),
+        true,
+    )?;
+    let mut entries = Vec::new();
+    let mut shown: Vec<(&str, bool)> = Vec::new();
+    for c in curves {
+        let pts: Vec<(f64, f64)> = c
+            .speeds_km_h
+            .iter()
+            .copied()
+            .zip(c.freqs_hz.iter().copied())
+            .collect();
+        let colour = style::model(c.model);
+        let look = if c.backward {
+            Look::line(colour, style::CURVE_PX)
+        } else {
+            Look::dashed(colour, style::CURVE_PX, (10.0, 6.0))
+        };
+        let label = format!(
+            "{}, {}",
+            c.model,
+            if c.backward { "backward" } else { "forward" }
+        );
+        let entry = pan.curve(&label, &pts, look)?;
+        if !shown.contains(&(c.model, c.backward)) {
+            shown.push((c.model, c.backward));
+            entries.push(entry);
+        }
+    }
+    pan.legend(&entries, &style::ORDER_CORNERS)?;
+    finish(&root, path)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
