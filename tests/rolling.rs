@@ -496,7 +496,11 @@ fn modes_at_speed_lists_the_split_pairs_and_refuses_a_critical_speed() {
     );
     // The Campbell diagram replaces the shapes' picture.
     let png = std::fs::read(Path::new(&s).join("modes.png")).unwrap();
-    assert!(png.starts_with(b"\x89PNG") && png.len() > 20_000, "{}", png.len());
+    assert!(
+        png.starts_with(b"\x89PNG") && png.len() > 20_000,
+        "{}",
+        png.len()
+    );
     let rows: Vec<Vec<String>> = text
         .lines()
         .filter(|l| !l.starts_with('#'))

@@ -240,13 +240,27 @@ fn ring_det(
 /// m³/N: `A_22 / det A_n`.
 pub fn ring_g(p: &RingParams, form: PressureForm, n: i64, rot: Rotation, omega_rad_s: f64) -> C {
     let w_rot = omega_rad_s + n as f64 * rot.omega_rad_s;
-    let [_, _, s22] = ring_signed_stiffness(p, form, n, w_rot);
+    ring_g_loss(p, form, n, rot, omega_rad_s, w_rot)
+}
+
+/// [`ring_g`] with the loss signed by `loss` instead of by `ω'` (the
+/// correction of the exact sum, and the power without the sign).
+fn ring_g_loss(
+    p: &RingParams,
+    form: PressureForm,
+    n: i64,
+    rot: Rotation,
+    omega_rad_s: f64,
+    loss: f64,
+) -> C {
+    let w_rot = omega_rad_s + n as f64 * rot.omega_rad_s;
+    let [_, _, s22] = ring_signed_stiffness(p, form, n, loss);
     let nf = n as f64;
     let rho = p.rho_h_kg_m2;
     let om = rot.omega_rad_s;
     let a22 =
         s22 + rot.hoop_fraction * rho * om * om * (nf * nf + 1.0) - rho * (w_rot * w_rot + om * om);
-    let (det, _) = ring_det(p, form, n, rot, C::new(w_rot, 0.0), w_rot);
+    let (det, _) = ring_det(p, form, n, rot, C::new(w_rot, 0.0), loss);
     a22 / det
 }
 
@@ -290,14 +304,7 @@ pub fn ring_harmonic_power(
     } else {
         w_rot.abs().max(f64::MIN_POSITIVE)
     };
-    let [_, _, s22] = ring_signed_stiffness(p, form, n, loss);
-    let nf = n as f64;
-    let rho = p.rho_h_kg_m2;
-    let om = rot.omega_rad_s;
-    let a22 =
-        s22 + rot.hoop_fraction * rho * om * om * (nf * nf + 1.0) - rho * (w_rot * w_rot + om * om);
-    let (det, _) = ring_det(p, form, n, rot, C::new(w_rot, 0.0), loss);
-    (C::new(0.0, w_rot) * a22 / det).re
+    (C::new(0.0, w_rot) * ring_g_loss(p, form, n, rot, omega_rad_s, loss)).re
 }
 
 /// Newton's method on `det A_n(λ) = 0` from `start`, the loss signed by
@@ -435,12 +442,25 @@ pub fn ring_critical_speed(p: &RingParams, form: PressureForm, chi: f64) -> Opti
 /// `D_mn(ω)` of the signed order m, N/m³.
 fn plate_denominator(p: &PlateParams, m: i64, n: usize, rot: Rotation, omega_rad_s: f64) -> C {
     let w_rot = omega_rad_s + m as f64 * rot.omega_rad_s;
+    plate_denominator_loss(p, m, n, rot, omega_rad_s, w_rot)
+}
+
+/// [`plate_denominator`] with the loss signed by `loss` instead of by `ω'`.
+fn plate_denominator_loss(
+    p: &PlateParams,
+    m: i64,
+    n: usize,
+    rot: Rotation,
+    omega_rad_s: f64,
+    loss: f64,
+) -> C {
+    let w_rot = omega_rad_s + m as f64 * rot.omega_rad_s;
     let rho = p.rho_h_kg_m2;
     let om = rot.omega_rad_s;
     let mf = m as f64;
     let s = signed_loss(
         p.stiffness(p.k_m(m.unsigned_abs() as usize), p.k_n(n)),
-        w_rot,
+        loss,
     );
     s + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0) - rho * (w_rot * w_rot + om * om)
 }
@@ -694,6 +714,31 @@ fn lattice(r: C, psi: f64) -> C {
     }
 }
 
+/// The correction of the exact sums for the harmonics whose rotating-frame
+/// frequency `ω' = ω + nΩ` is negative (conjugate loss) or zero (none):
+/// `Σ (G_σ(n) − G_+(n)) e^{inψ}` over `n ≤ −ω/Ω` (`Ω > 0`; `n ≥ −ω/Ω` for
+/// `Ω < 0`), walked from the boundary over [`BACKWARD_TERMS`] orders;
+/// `g(n, loss)` is the order's term with the loss signed by `loss`. Empty
+/// at rest.
+fn backward_correction(omega: f64, om: f64, psi: f64, g: impl Fn(i64, f64) -> C) -> C {
+    if om == 0.0 {
+        return C::new(0.0, 0.0);
+    }
+    let edge = -omega / om;
+    let (first, step) = if om > 0.0 {
+        (edge.floor() as i64, -1i64)
+    } else {
+        (edge.ceil() as i64, 1i64)
+    };
+    (0..BACKWARD_TERMS)
+        .map(|j| {
+            let n = first + step * j;
+            let w_rot = omega + n as f64 * om;
+            (g(n, w_rot) - g(n, 1.0)) * C::from_polar(1.0, n as f64 * psi)
+        })
+        .sum()
+}
+
 /// Signed orders past the last one with `ω' ≤ 0` that the correction of
 /// [`ring_mobility_exact`] sums directly; beyond them its terms, falling
 /// like `η n⁻⁴`, are below 1e-13 of the sum for every band of interest.
@@ -733,35 +778,9 @@ pub fn ring_mobility_exact(
         }
         sum += term;
     }
-    let om = rot.omega_rad_s;
-    if om != 0.0 {
-        // The orders with ω' = ω + nΩ ≤ 0: n ≤ −ω/Ω for Ω > 0, n ≥ −ω/Ω
-        // for Ω < 0, walked away from the boundary.
-        let edge = -omega_rad_s / om;
-        let (first, step) = if om > 0.0 {
-            (edge.floor() as i64, -1i64)
-        } else {
-            (edge.ceil() as i64, 1i64)
-        };
-        let at = |n: i64, loss: f64| -> C {
-            let w_rot = omega_rad_s + n as f64 * om;
-            let [_, _, s22] = ring_signed_stiffness(p, form, n, loss);
-            let nf = n as f64;
-            let rho = p.rho_h_kg_m2;
-            let a = s22 + rot.hoop_fraction * rho * om * om * (nf * nf + 1.0)
-                - rho * (w_rot * w_rot + om * om);
-            let (dt, _) = ring_det(p, form, n, rot, C::new(w_rot, 0.0), loss);
-            a / dt
-        };
-        let mut corr = C::new(0.0, 0.0);
-        for j in 0..BACKWARD_TERMS {
-            let n = first + step * j;
-            let w_rot = omega_rad_s + n as f64 * om;
-            let term = (at(n, w_rot) - at(n, 1.0)) * C::from_polar(1.0, n as f64 * psi);
-            corr += term;
-        }
-        sum += corr;
-    }
+    sum += backward_correction(omega_rad_s, rot.omega_rad_s, psi, |n, loss| {
+        ring_g_loss(p, form, n, rot, omega_rad_s, loss)
+    });
     let y = C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum;
     if !(y.re.is_finite() && y.im.is_finite()) {
         return Err(error::invalid(
@@ -844,28 +863,9 @@ pub fn plate_mobility_exact(
             }
             sum += term;
         }
-        if om != 0.0 {
-            let edge = -omega_rad_s / om;
-            let (first, step) = if om > 0.0 {
-                (edge.floor() as i64, -1i64)
-            } else {
-                (edge.ceil() as i64, 1i64)
-            };
-            let rho = p.rho_h_kg_m2;
-            let at = |m: i64, loss: f64| -> C {
-                let w_rot = omega_rad_s + m as f64 * om;
-                let mf = m as f64;
-                let s = signed_loss(p.stiffness(p.k_m(m.unsigned_abs() as usize), kn), loss);
-                C::new(1.0, 0.0)
-                    / (s + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0)
-                        - rho * (w_rot * w_rot + om * om))
-            };
-            for j in 0..BACKWARD_TERMS {
-                let m = first + step * j;
-                let w_rot = omega_rad_s + m as f64 * om;
-                sum += (at(m, w_rot) - at(m, 1.0)) * C::from_polar(1.0, m as f64 * psi);
-            }
-        }
+        sum += backward_correction(omega_rad_s, om, psi, |m, loss| {
+            C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
+        });
         total += sum * shape_y;
     }
     let y = C::new(0.0, 2.0 * omega_rad_s / (p.lx_m * p.ly_m)) * total;
