@@ -63,26 +63,6 @@ impl Rotation {
             hoop_fraction,
         }
     }
-
-    /// Checks the speed and the fraction; the errors name
-    /// `rolling.speed_km_h` and `rolling.hoop_fraction`.
-    pub fn validate(&self) -> Result<()> {
-        if !self.omega_rad_s.is_finite() {
-            return Err(error::invalid(
-                "rolling.speed_km_h",
-                error::num(self.omega_rad_s),
-                "must be a finite number",
-            ));
-        }
-        if !(self.hoop_fraction.is_finite() && (0.0..=1.0).contains(&self.hoop_fraction)) {
-            return Err(error::invalid(
-                "rolling.hoop_fraction",
-                error::num(self.hoop_fraction),
-                "must lie between 0 and 1 (the share of the centrifugal load the hoop tension carries)",
-            ));
-        }
-        Ok(())
-    }
 }
 
 /// The ring's static-equilibrium hoop fraction `χ = (K/a²) / (K/a² + k_r)`:
