@@ -572,3 +572,68 @@ fn modes_at_speed_lists_the_split_pairs_and_refuses_a_critical_speed() {
     let o = tiresweep(&["modes", "--speed", "inf", "--out", &out("bad"), "-q"]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--speed"));
 }
+
+#[test]
+fn the_block_paths_at_speed_match_the_per_bin_forms() {
+    // The exact sums followed from bin to bin (roots continued by Aberth's
+    // iteration) against each bin alone (Schur), and the precomputed
+    // truncated sets against the direct sums, on a dense grid through
+    // resonances, both turning directions.
+    let p = RingParams::reference();
+    let q = PlateParams::reference();
+    let omegas: Vec<f64> = (0..400).map(|i| TAU * (0.5 + 3.0 * i as f64)).collect();
+    for om in [90.0, -90.0] {
+        let r = rot(om, 1.0);
+        let pts = RingPoints {
+            drive_rad: 4.712,
+            resp_rad: 1.0,
+        };
+        let block =
+            rolling::ring_mobilities_exact(&p, PressureForm::Prestress, pts, r, &omegas).unwrap();
+        let set = rolling::RingRollingSet::new(&p, PressureForm::Prestress, 60, pts, r);
+        let set_y = set.evaluate(&omegas);
+        for (i, &w) in omegas.iter().enumerate() {
+            let single = rolling::ring_mobility_exact(&p, PressureForm::Prestress, pts, r, w).unwrap();
+            assert!(rel(block[i], single) < 1e-12, "ring {w}: {} vs {single}", block[i]);
+            let direct = rolling::ring_mobility(&p, PressureForm::Prestress, 60, pts, r, w);
+            assert!(rel(set_y[i], direct) < 1e-12, "ring set {w}: {} vs {direct}", set_y[i]);
+        }
+        let drive = PlatePoint {
+            x_m: 0.1,
+            y_m: q.ly_m / 2.0,
+        };
+        let resp = PlatePoint {
+            x_m: 0.5,
+            y_m: 0.04,
+        };
+        let block = rolling::plate_mobilities_exact(&q, 8, drive, resp, r, &omegas).unwrap();
+        let set = rolling::PlateRollingSet::new(&q, 300, 8, drive, resp, r);
+        let set_y = set.evaluate(&omegas);
+        for (i, &w) in omegas.iter().enumerate() {
+            let single = rolling::plate_mobility_exact(&q, 8, drive, resp, r, w).unwrap();
+            assert!(rel(block[i], single) < 1e-12, "plate {w}: {} vs {single}", block[i]);
+            let direct = rolling::plate_mobility(&q, 300, 8, drive, resp, r, w);
+            assert!(rel(set_y[i], direct) < 1e-12, "plate set {w}: {} vs {direct}", set_y[i]);
+        }
+    }
+}
+
+#[test]
+fn the_exact_sum_at_speed_holds_for_a_sensor_beside_the_force() {
+    // ψ = 1e-4 rad: too near 0 for the half-lattice series, so the
+    // correction walks the orders; ψ = 0.02: the series with a long shift.
+    let p = RingParams::reference();
+    for psi in [1e-4, 0.02] {
+        let pts = RingPoints {
+            drive_rad: 1.0,
+            resp_rad: 1.0 + psi,
+        };
+        for f in [40.0, 300.0] {
+            let w = TAU * f;
+            let r = rot(120.0, 1.0);
+            let exact = rolling::ring_mobility_exact(&p, PressureForm::Prestress, pts, r, w).unwrap();
+            let brute = rolling::ring_mobility(&p, PressureForm::Prestress, 100_000, pts, r, w);
+            assert!(rel(exact, brute) < 1e-9, "ψ = {psi}, {f} Hz: {exact} vs {brute}");
+        }
+    }
+}

@@ -31,8 +31,14 @@
 
 use super::plate::{PlateParams, PlatePoint};
 use super::ring::{self, PressureForm, RingParams, RingPoints};
-use crate::error::{self, Result};
 use nalgebra::{Matrix4, Schur};
+
+mod direct;
+mod exact;
+mod lerch;
+
+pub use direct::{PlateRollingSet, RingRollingSet};
+pub use exact::{plate_mobilities_exact, plate_mobility_exact, ring_mobilities_exact, ring_mobility_exact, BACKWARD_TERMS};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -162,43 +168,31 @@ impl RollingMode {
 // ---------------------------------------------------------------------------
 // Ring
 
-/// `S_n` of the signed order `n` (`S_12` odd in n), its loss signed by
-/// `w_rot`, as `[S_11, S_12, S_22]`, N/m³.
-fn ring_signed_stiffness(p: &RingParams, form: PressureForm, n: i64, w_rot: f64) -> [C; 3] {
+/// The stiffness terms of the signed order n with the loss of `ω' > 0`:
+/// `[S_11, S_12, S_22, k]` (`S_12` odd in n, `k = K*/a²` the membrane
+/// term), N/m³. [`signed_terms`] gives them for any loss sign.
+pub(crate) fn ring_terms(p: &RingParams, form: PressureForm, n: i64) -> [C; 4] {
     let [s11, s12, s22] = ring::stiffness(p, form, n.unsigned_abs() as usize);
     let sign = if n < 0 { -1.0 } else { 1.0 };
-    [
-        signed_loss(s11, w_rot),
-        signed_loss(s12 * sign, w_rot),
-        signed_loss(s22, w_rot),
-    ]
+    [s11, s12 * sign, s22, p.terms().1]
 }
 
-/// The membrane term `k = K*/a²` of `S_n` (in `S_11`, `n k` in `S_12`,
-/// `n² k` in `S_22`), its loss signed by `w_rot`.
-fn ring_membrane(p: &RingParams, w_rot: f64) -> C {
-    signed_loss(p.terms().1, w_rot)
+/// `terms` with their loss signed by `loss` ([`signed_loss`]).
+pub(crate) fn signed_terms(terms: &[C; 4], loss: f64) -> [C; 4] {
+    terms.map(|x| signed_loss(x, loss))
 }
 
 /// `det A_n` for a rotating-frame frequency `lambda` (complex: a root
-/// search), with the loss signed by `w_rot`, and its derivative in
-/// `lambda`. The membrane stiffness `k` enters `A_n` as `k [[1, n], [n,
-/// n²]]`, a matrix of rank one, so `det A_n = k B + det A'_n` with `A'_n`
-/// the matrix without `k` and `B = A'_22 + n² A'_11 − 2n A'_12`: no `k²`
-/// appears, and an extensible ring as stiff as `K = 10¹³` keeps its
-/// flexural root to full precision.
-fn ring_det(
-    p: &RingParams,
-    form: PressureForm,
-    n: i64,
-    rot: Rotation,
-    lambda: C,
-    w_rot: f64,
-) -> (C, C) {
-    let [s11, s12, s22] = ring_signed_stiffness(p, form, n, w_rot);
-    let k = ring_membrane(p, w_rot);
+/// search), from the stiffness terms `st` of [`ring_terms`] with their
+/// loss already signed, and its derivative in `lambda`. The membrane
+/// stiffness `k` enters `A_n` as `k [[1, n], [n, n²]]`, a matrix of rank
+/// one, so `det A_n = k B + det A'_n` with `A'_n` the matrix without `k`
+/// and `B = A'_22 + n² A'_11 − 2n A'_12`: no `k²` appears, and an
+/// extensible ring as stiff as `K = 10¹³` keeps its flexural root to full
+/// precision. Also returns `A_22`.
+pub(crate) fn ring_det_terms(st: &[C; 4], n: i64, rho: f64, rot: Rotation, lambda: C) -> (C, C, C) {
+    let [s11, s12, s22, k] = *st;
     let nf = n as f64;
-    let rho = p.rho_h_kg_m2;
     let om = rot.omega_rad_s;
     let chi = rot.hoop_fraction;
     let q = lambda * lambda + om * om;
@@ -213,6 +207,20 @@ fn ring_det(
     let d12 = C::new(-2.0 * rho * om, 0.0);
     let db = d11 + d11 * (nf * nf) - d12 * (2.0 * nf);
     let ddet = k * db + d11 * a22 + a11 * d11 - a12 * d12 * 2.0;
+    (det, ddet, a22 + k * (nf * nf))
+}
+
+/// [`ring_det_terms`] of the ring's order n, the loss signed by `w_rot`.
+fn ring_det(
+    p: &RingParams,
+    form: PressureForm,
+    n: i64,
+    rot: Rotation,
+    lambda: C,
+    w_rot: f64,
+) -> (C, C) {
+    let st = signed_terms(&ring_terms(p, form, n), w_rot);
+    let (det, ddet, _) = ring_det_terms(&st, n, p.rho_h_kg_m2, rot, lambda);
     (det, ddet)
 }
 
@@ -225,7 +233,7 @@ pub fn ring_g(p: &RingParams, form: PressureForm, n: i64, rot: Rotation, omega_r
 
 /// [`ring_g`] with the loss signed by `loss` instead of by `ω'` (the
 /// correction of the exact sum, and the power without the sign).
-fn ring_g_loss(
+pub(crate) fn ring_g_loss(
     p: &RingParams,
     form: PressureForm,
     n: i64,
@@ -234,13 +242,8 @@ fn ring_g_loss(
     loss: f64,
 ) -> C {
     let w_rot = omega_rad_s + n as f64 * rot.omega_rad_s;
-    let [_, _, s22] = ring_signed_stiffness(p, form, n, loss);
-    let nf = n as f64;
-    let rho = p.rho_h_kg_m2;
-    let om = rot.omega_rad_s;
-    let a22 =
-        s22 + rot.hoop_fraction * rho * om * om * (nf * nf + 1.0) - rho * (w_rot * w_rot + om * om);
-    let (det, _) = ring_det(p, form, n, rot, C::new(w_rot, 0.0), loss);
+    let st = signed_terms(&ring_terms(p, form, n), loss);
+    let (det, _, a22) = ring_det_terms(&st, n, p.rho_h_kg_m2, rot, C::new(w_rot, 0.0));
     a22 / det
 }
 
@@ -317,7 +320,7 @@ fn ring_polish(
 /// the loss signed by `w_rot`, from the companion linearisation, each
 /// polished by Newton.
 fn ring_roots(p: &RingParams, form: PressureForm, n: i64, rot: Rotation, w_rot: f64) -> [C; 4] {
-    let [s11, s12, s22] = ring_signed_stiffness(p, form, n, w_rot);
+    let [s11, s12, s22, _] = signed_terms(&ring_terms(p, form, n), w_rot);
     let nf = n as f64;
     let rho = p.rho_h_kg_m2;
     let om = rot.omega_rad_s;
@@ -426,7 +429,7 @@ fn plate_denominator(p: &PlateParams, m: i64, n: usize, rot: Rotation, omega_rad
 }
 
 /// [`plate_denominator`] with the loss signed by `loss` instead of by `ω'`.
-fn plate_denominator_loss(
+pub(crate) fn plate_denominator_loss(
     p: &PlateParams,
     m: i64,
     n: usize,
@@ -526,335 +529,3 @@ pub fn plate_critical_speed(
     best
 }
 
-// ---------------------------------------------------------------------------
-// The ring's exact sum at speed
-
-/// A polynomial in the signed order n, `c[i]` the coefficient of `nⁱ`.
-type Poly = Vec<C>;
-
-fn poly_add(a: &[C], b: &[C]) -> Poly {
-    (0..a.len().max(b.len()))
-        .map(|i| a.get(i).copied().unwrap_or_default() + b.get(i).copied().unwrap_or_default())
-        .collect()
-}
-
-fn poly_mul(a: &[C], b: &[C]) -> Poly {
-    let mut out = vec![C::new(0.0, 0.0); a.len() + b.len() - 1];
-    for (i, x) in a.iter().enumerate() {
-        for (j, y) in b.iter().enumerate() {
-            out[i + j] += x * y;
-        }
-    }
-    out
-}
-
-fn poly_scale(a: &[C], s: C) -> Poly {
-    a.iter().map(|x| x * s).collect()
-}
-
-/// `(p(x), p'(x))` by Horner's rule.
-fn poly_eval(a: &[C], x: C) -> (C, C) {
-    let mut v = C::new(0.0, 0.0);
-    let mut d = C::new(0.0, 0.0);
-    for c in a.iter().rev() {
-        d = d * x + v;
-        v = v * x + c;
-    }
-    (v, d)
-}
-
-/// `det A_n` and `[A_n]_22` of the ring at ground frequency `omega` as
-/// polynomials in the signed order n, with the loss of `ω' > 0`. The
-/// bending `d` and membrane `k` stiffnesses enter `A_n` as the rank-one
-/// matrices `d v vᵀ` (`v = (n², n)`) and `k u uᵀ` (`u = (1, n)`), so with
-/// `A''` the rest,
-/// `det A_n = det A'' + k uᵀ adj(A'') u + d vᵀ adj(A'') v + k d n² (n² − 1)²`:
-/// no product of two stiffnesses that cancels (`d²`, `k²`) is ever formed.
-fn ring_polys(p: &RingParams, form: PressureForm, rot: Rotation, omega: f64) -> (Poly, Poly) {
-    let (d, k, pr, kr, kt) = p.terms();
-    let rho = p.rho_h_kg_m2;
-    let om = rot.omega_rad_s;
-    let c = C::new(rot.hoop_fraction * rho * om * om, 0.0);
-    let r = |x: f64| C::new(x, 0.0);
-    // ρh (ω'² + Ω²) = ρh (ω² + Ω² + 2ωΩ n + Ω² n²).
-    let inertia = vec![
-        r(rho * (omega * omega + om * om)),
-        r(2.0 * rho * omega * om),
-        r(rho * om * om),
-    ];
-    let minus = |a: Poly| poly_add(&a, &poly_scale(&inertia, r(-1.0)));
-    let (p11, p22, p12) = match form {
-        PressureForm::Prestress => (
-            vec![pr + kr + c, C::default(), pr + c],
-            vec![pr + kt + c, C::default(), pr + c],
-            vec![C::default(), pr * 2.0 + c * 2.0],
-        ),
-        PressureForm::Follower => (
-            vec![kr - pr + c, C::default(), pr + c],
-            vec![kt + c, C::default(), c],
-            vec![C::default(), c * 2.0],
-        ),
-    };
-    let a11 = minus(p11);
-    let a22 = minus(p22);
-    // A''_12 = (pressure and centrifugal part) − 2ρhΩ ω' = ... − 2ρhΩ(ω + Ωn).
-    let a12 = poly_add(&p12, &[r(-2.0 * rho * om * omega), r(-2.0 * rho * om * om)]);
-    let n1 = [C::default(), r(1.0)];
-    let n2 = [C::default(), C::default(), r(1.0)];
-    let det0 = poly_add(
-        &poly_mul(&a11, &a22),
-        &poly_scale(&poly_mul(&a12, &a12), r(-1.0)),
-    );
-    // uᵀ adj(A'') u = A''_22 − 2n A''_12 + n² A''_11.
-    let uu = poly_add(
-        &poly_add(&a22, &poly_scale(&poly_mul(&n1, &a12), r(-2.0))),
-        &poly_mul(&n2, &a11),
-    );
-    // vᵀ adj(A'') v = n⁴ A''_22 − 2n³ A''_12 + n² A''_11.
-    let n3 = poly_mul(&n2, &n1);
-    let n4 = poly_mul(&n2, &n2);
-    let vv = poly_add(
-        &poly_add(
-            &poly_mul(&n4, &a22),
-            &poly_scale(&poly_mul(&n3, &a12), r(-2.0)),
-        ),
-        &poly_mul(&n2, &a11),
-    );
-    // n² (n² − 1)² = n⁶ − 2n⁴ + n².
-    let kd = vec![
-        C::default(),
-        C::default(),
-        r(1.0),
-        C::default(),
-        r(-2.0),
-        C::default(),
-        r(1.0),
-    ];
-    let det = poly_add(
-        &poly_add(&det0, &poly_scale(&uu, k)),
-        &poly_add(&poly_scale(&vv, d), &poly_scale(&kd, k * d)),
-    );
-    let a22_full = poly_add(&a22, &poly_scale(&n2, k + d));
-    (det, a22_full)
-}
-
-/// The roots of a polynomial (leading coefficient non-zero), from the
-/// companion matrix's complex Schur form, each polished by Newton.
-fn poly_roots(a: &[C]) -> Vec<C> {
-    let deg = a.len() - 1;
-    let lead = a[deg];
-    let mut m = nalgebra::DMatrix::<C>::zeros(deg, deg);
-    for i in 1..deg {
-        m[(i, i - 1)] = C::new(1.0, 0.0);
-    }
-    for i in 0..deg {
-        m[(i, deg - 1)] = -a[i] / lead;
-    }
-    let start: Vec<C> = Schur::new(m)
-        .eigenvalues()
-        .map(|v| v.iter().copied().collect())
-        .unwrap_or_default();
-    start
-        .into_iter()
-        .map(|mut x| {
-            for _ in 0..50 {
-                let (f, df) = poly_eval(a, x);
-                if df.norm() == 0.0 {
-                    break;
-                }
-                let step = f / df;
-                x -= step;
-                if step.norm() <= 1e-16 * x.norm().max(1.0) {
-                    break;
-                }
-            }
-            x
-        })
-        .collect()
-}
-
-/// `Σ_{n∈Z} e^{inψ} / (n − r)` for `0 < ψ < 2π`, and the symmetric sum
-/// `−π cot(πr)` at `ψ = 0`, in forms whose exponentials are bounded.
-fn lattice(r: C, psi: f64) -> C {
-    let i = C::new(0.0, 1.0);
-    let two_pi_i = C::new(0.0, 2.0 * PI);
-    if psi == 0.0 {
-        // −π cot(πr) = πi (1 + e^{2πir}) / (1 − e^{2πir}), with |e^{±2πir}| ≤ 1.
-        let (e, s) = if r.im >= 0.0 {
-            ((two_pi_i * r).exp(), 1.0)
-        } else {
-            ((-two_pi_i * r).exp(), -1.0)
-        };
-        return C::new(0.0, PI * s) * (C::new(1.0, 0.0) + e) / (C::new(1.0, 0.0) - e);
-    }
-    if r.im >= 0.0 {
-        two_pi_i * (i * r * psi).exp() / (C::new(1.0, 0.0) - (two_pi_i * r).exp())
-    } else {
-        -two_pi_i * (i * r * (psi - 2.0 * PI)).exp() / (C::new(1.0, 0.0) - (-two_pi_i * r).exp())
-    }
-}
-
-/// The correction of the exact sums for the harmonics whose rotating-frame
-/// frequency `ω' = ω + nΩ` is negative (conjugate loss) or zero (none):
-/// `Σ (G_σ(n) − G_+(n)) e^{inψ}` over `n ≤ −ω/Ω` (`Ω > 0`; `n ≥ −ω/Ω` for
-/// `Ω < 0`), walked from the boundary over [`BACKWARD_TERMS`] orders;
-/// `g(n, loss)` is the order's term with the loss signed by `loss`. Empty
-/// at rest.
-fn backward_correction(omega: f64, om: f64, psi: f64, g: impl Fn(i64, f64) -> C) -> C {
-    if om == 0.0 {
-        return C::new(0.0, 0.0);
-    }
-    let edge = -omega / om;
-    let (first, step) = if om > 0.0 {
-        (edge.floor() as i64, -1i64)
-    } else {
-        (edge.ceil() as i64, 1i64)
-    };
-    (0..BACKWARD_TERMS)
-        .map(|j| {
-            let n = first + step * j;
-            let w_rot = omega + n as f64 * om;
-            (g(n, w_rot) - g(n, 1.0)) * C::from_polar(1.0, n as f64 * psi)
-        })
-        .sum()
-}
-
-/// Signed orders past the last one with `ω' ≤ 0` that the correction of
-/// [`ring_mobility_exact`] sums directly; beyond them its terms, falling
-/// like `η n⁻⁴`, are below 1e-13 of the sum for every band of interest.
-pub const BACKWARD_TERMS: i64 = 1 << 16;
-
-/// The ring's ground-frame radial mobility at speed, m/(N s), summed over
-/// every signed order: partial fractions over the six roots of `det A_n`
-/// (a sextic in n with the loss of `ω' > 0`) and the lattice sums
-/// `Σ e^{inψ}/(n − r)`, then the correction `Σ (G_σ(n) − G_+(n)) e^{inψ}`
-/// over the harmonics whose rotating-frame frequency is negative (the
-/// conjugate loss) or zero (none), summed directly over
-/// [`BACKWARD_TERMS`] orders past the first. At `Ω = 0` the correction is
-/// empty.
-pub fn ring_mobility_exact(
-    p: &RingParams,
-    form: PressureForm,
-    pts: RingPoints,
-    rot: Rotation,
-    omega_rad_s: f64,
-) -> Result<C> {
-    let psi = (pts.resp_rad - pts.drive_rad).rem_euclid(2.0 * PI);
-    let (det, a22) = ring_polys(p, form, rot, omega_rad_s);
-    let mut sum = C::new(0.0, 0.0);
-    for r in poly_roots(&det) {
-        let (_, ddet) = poly_eval(&det, r);
-        let (num, _) = poly_eval(&a22, r);
-        let term = num / ddet * lattice(r, psi);
-        if !(term.re.is_finite() && term.im.is_finite()) {
-            return Err(error::invalid(
-                "ring",
-                format!(
-                    "a root n = {r} of det A_n at {} Hz",
-                    omega_rad_s / (2.0 * PI)
-                ),
-                "lies on an order: an undamped resonance on this bin",
-            ));
-        }
-        sum += term;
-    }
-    sum += backward_correction(omega_rad_s, rot.omega_rad_s, psi, |n, loss| {
-        ring_g_loss(p, form, n, rot, omega_rad_s, loss)
-    });
-    let y = C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum;
-    if !(y.re.is_finite() && y.im.is_finite()) {
-        return Err(error::invalid(
-            "ring",
-            format!("{} Hz", omega_rad_s / (2.0 * PI)),
-            "gives a mobility that is not finite",
-        ));
-    }
-    Ok(y)
-}
-
-// ---------------------------------------------------------------------------
-// The plate's exact sum at speed
-
-/// `D_mn(ω)` of transverse order n as a polynomial in the signed order m
-/// (`k_m = 2πm / l_x`), with the loss of `ω' > 0`: a quartic (a quadratic
-/// where `B_x = 0`).
-fn plate_poly(p: &PlateParams, n: usize, rot: Rotation, omega: f64) -> Poly {
-    use super::damped;
-    let g = 2.0 * PI / p.lx_m;
-    let ky2 = p.k_n(n).powi(2);
-    let rho = p.rho_h_kg_m2;
-    let om = rot.omega_rad_s;
-    let c = rot.hoop_fraction * rho * om * om;
-    let r = |x: f64| C::new(x, 0.0);
-    let c0 = damped(p.ty_n_m, p.eta_ty) * ky2
-        + damped(p.by_nm, p.eta_by) * (ky2 * ky2)
-        + damped(p.s_n_m3, p.eta_s);
-    let c2 = (damped(p.tx_n_m, p.eta_tx) + damped(p.bxy_nm, p.eta_bxy) * (2.0 * ky2)) * (g * g);
-    let c4 = damped(p.bx_nm, p.eta_bx) * g.powi(4);
-    let mut d = vec![
-        c0 + r(c - rho * (omega * omega + om * om)),
-        r(-2.0 * rho * omega * om),
-        c2 + r(c - rho * om * om),
-        C::default(),
-        c4,
-    ];
-    while d.len() > 1 && d.last().is_some_and(|x| *x == C::default()) {
-        d.pop();
-    }
-    d
-}
-
-/// The plate's ground-frame radial mobility at speed, m/(N s), summed over
-/// every signed circumferential order and transverse orders `1..=n_max`
-/// (full basis): per n, partial fractions over the roots of the quartic
-/// `D_mn` in m and the lattice sums, then the direct correction over the
-/// orders with `ω' ≤ 0`, as for the ring ([`ring_mobility_exact`]).
-pub fn plate_mobility_exact(
-    p: &PlateParams,
-    n_max: usize,
-    drive: PlatePoint,
-    resp: PlatePoint,
-    rot: Rotation,
-    omega_rad_s: f64,
-) -> Result<C> {
-    let psi = (2.0 * PI * (resp.x_m - drive.x_m) / p.lx_m).rem_euclid(2.0 * PI);
-    let om = rot.omega_rad_s;
-    let mut total = C::new(0.0, 0.0);
-    for n in 1..=n_max {
-        let kn = p.k_n(n);
-        let shape_y = (kn * resp.y_m).sin() * (kn * drive.y_m).sin();
-        if shape_y == 0.0 {
-            continue;
-        }
-        let d = plate_poly(p, n, rot, omega_rad_s);
-        let mut sum = C::new(0.0, 0.0);
-        for r in poly_roots(&d) {
-            let (_, dd) = poly_eval(&d, r);
-            let term = lattice(r, psi) / dd;
-            if !(term.re.is_finite() && term.im.is_finite()) {
-                return Err(error::invalid(
-                    "plate",
-                    format!(
-                        "a root m = {r} of D_mn, n = {n}, at {} Hz",
-                        omega_rad_s / (2.0 * PI)
-                    ),
-                    "lies on an order: an undamped resonance on this bin",
-                ));
-            }
-            sum += term;
-        }
-        sum += backward_correction(omega_rad_s, om, psi, |m, loss| {
-            C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
-        });
-        total += sum * shape_y;
-    }
-    let y = C::new(0.0, 2.0 * omega_rad_s / (p.lx_m * p.ly_m)) * total;
-    if !(y.re.is_finite() && y.im.is_finite()) {
-        return Err(error::invalid(
-            "plate",
-            format!("{} Hz", omega_rad_s / (2.0 * PI)),
-            "gives a mobility that is not finite",
-        ));
-    }
-    Ok(y)
-}

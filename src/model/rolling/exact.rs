@@ -1,0 +1,491 @@
+//! The exact sums at speed: every signed circumferential order at once.
+//!
+//! Per bin the sum over the signed order is a rational function of the
+//! order, so it is partial fractions over its roots and lattice sums
+//! `Σ_{n∈Z} e^{inψ} / (n − r)` in closed form, with the loss of `ω' > 0`
+//! throughout; the harmonics whose rotating-frame frequency is negative
+//! carry the conjugate loss instead, and their correction is a half-lattice
+//! sum of the same roots, conjugated ([`super::lerch`]). Roots are followed
+//! from bin to bin over a block of bins (Aberth's iteration from the last
+//! bin's roots), the companion matrix's Schur form where that fails.
+
+use super::lerch::HalfSum;
+use super::{plate_denominator_loss, ring_g_loss, Rotation};
+use crate::error::{self, Result};
+use crate::model::plate::{PlateParams, PlatePoint};
+use crate::model::ring::{PressureForm, RingParams, RingPoints};
+use nalgebra::Schur;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+// ---------------------------------------------------------------------------
+// The ring's exact sum at speed
+
+/// A polynomial in the signed order n, `c[i]` the coefficient of `nⁱ`.
+type Poly = Vec<C>;
+
+fn poly_add(a: &[C], b: &[C]) -> Poly {
+    (0..a.len().max(b.len()))
+        .map(|i| a.get(i).copied().unwrap_or_default() + b.get(i).copied().unwrap_or_default())
+        .collect()
+}
+
+fn poly_mul(a: &[C], b: &[C]) -> Poly {
+    let mut out = vec![C::new(0.0, 0.0); a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+fn poly_scale(a: &[C], s: C) -> Poly {
+    a.iter().map(|x| x * s).collect()
+}
+
+/// `(p(x), p'(x))` by Horner's rule.
+fn poly_eval(a: &[C], x: C) -> (C, C) {
+    let mut v = C::new(0.0, 0.0);
+    let mut d = C::new(0.0, 0.0);
+    for c in a.iter().rev() {
+        d = d * x + v;
+        v = v * x + c;
+    }
+    (v, d)
+}
+
+/// `det A_n` and `[A_n]_22` of the ring at ground frequency `omega` as
+/// polynomials in the signed order n, with the loss of `ω' > 0`. The
+/// bending `d` and membrane `k` stiffnesses enter `A_n` as the rank-one
+/// matrices `d v vᵀ` (`v = (n², n)`) and `k u uᵀ` (`u = (1, n)`), so with
+/// `A''` the rest,
+/// `det A_n = det A'' + k uᵀ adj(A'') u + d vᵀ adj(A'') v + k d n² (n² − 1)²`:
+/// no product of two stiffnesses that cancels (`d²`, `k²`) is ever formed.
+fn ring_polys(p: &RingParams, form: PressureForm, rot: Rotation, omega: f64) -> (Poly, Poly) {
+    let (d, k, pr, kr, kt) = p.terms();
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let c = C::new(rot.hoop_fraction * rho * om * om, 0.0);
+    let r = |x: f64| C::new(x, 0.0);
+    // ρh (ω'² + Ω²) = ρh (ω² + Ω² + 2ωΩ n + Ω² n²).
+    let inertia = vec![
+        r(rho * (omega * omega + om * om)),
+        r(2.0 * rho * omega * om),
+        r(rho * om * om),
+    ];
+    let minus = |a: Poly| poly_add(&a, &poly_scale(&inertia, r(-1.0)));
+    let (p11, p22, p12) = match form {
+        PressureForm::Prestress => (
+            vec![pr + kr + c, C::default(), pr + c],
+            vec![pr + kt + c, C::default(), pr + c],
+            vec![C::default(), pr * 2.0 + c * 2.0],
+        ),
+        PressureForm::Follower => (
+            vec![kr - pr + c, C::default(), pr + c],
+            vec![kt + c, C::default(), c],
+            vec![C::default(), c * 2.0],
+        ),
+    };
+    let a11 = minus(p11);
+    let a22 = minus(p22);
+    // A''_12 = (pressure and centrifugal part) − 2ρhΩ ω' = ... − 2ρhΩ(ω + Ωn).
+    let a12 = poly_add(&p12, &[r(-2.0 * rho * om * omega), r(-2.0 * rho * om * om)]);
+    let n1 = [C::default(), r(1.0)];
+    let n2 = [C::default(), C::default(), r(1.0)];
+    let det0 = poly_add(
+        &poly_mul(&a11, &a22),
+        &poly_scale(&poly_mul(&a12, &a12), r(-1.0)),
+    );
+    // uᵀ adj(A'') u = A''_22 − 2n A''_12 + n² A''_11.
+    let uu = poly_add(
+        &poly_add(&a22, &poly_scale(&poly_mul(&n1, &a12), r(-2.0))),
+        &poly_mul(&n2, &a11),
+    );
+    // vᵀ adj(A'') v = n⁴ A''_22 − 2n³ A''_12 + n² A''_11.
+    let n3 = poly_mul(&n2, &n1);
+    let n4 = poly_mul(&n2, &n2);
+    let vv = poly_add(
+        &poly_add(
+            &poly_mul(&n4, &a22),
+            &poly_scale(&poly_mul(&n3, &a12), r(-2.0)),
+        ),
+        &poly_mul(&n2, &a11),
+    );
+    // n² (n² − 1)² = n⁶ − 2n⁴ + n².
+    let kd = vec![
+        C::default(),
+        C::default(),
+        r(1.0),
+        C::default(),
+        r(-2.0),
+        C::default(),
+        r(1.0),
+    ];
+    let det = poly_add(
+        &poly_add(&det0, &poly_scale(&uu, k)),
+        &poly_add(&poly_scale(&vv, d), &poly_scale(&kd, k * d)),
+    );
+    let a22_full = poly_add(&a22, &poly_scale(&n2, k + d));
+    (det, a22_full)
+}
+
+/// The roots of a polynomial (leading coefficient non-zero), from the
+/// companion matrix's complex Schur form, each polished by Newton.
+fn poly_roots(a: &[C]) -> Vec<C> {
+    let deg = a.len() - 1;
+    let lead = a[deg];
+    let mut m = nalgebra::DMatrix::<C>::zeros(deg, deg);
+    for i in 1..deg {
+        m[(i, i - 1)] = C::new(1.0, 0.0);
+    }
+    for i in 0..deg {
+        m[(i, deg - 1)] = -a[i] / lead;
+    }
+    let start: Vec<C> = Schur::new(m)
+        .eigenvalues()
+        .map(|v| v.iter().copied().collect())
+        .unwrap_or_default();
+    start
+        .into_iter()
+        .map(|mut x| {
+            for _ in 0..50 {
+                let (f, df) = poly_eval(a, x);
+                if df.norm() == 0.0 {
+                    break;
+                }
+                let step = f / df;
+                x -= step;
+                if step.norm() <= 1e-16 * x.norm().max(1.0) {
+                    break;
+                }
+            }
+            x
+        })
+        .collect()
+}
+
+/// The roots of `a` followed from `guess` (the roots of a nearby
+/// polynomial, the last bin's) by Aberth's simultaneous iteration; where
+/// it does not settle in a few steps on distinct roots, [`poly_roots`].
+fn roots_from(a: &[C], guess: Option<&[C]>) -> Vec<C> {
+    let deg = a.len() - 1;
+    let Some(g) = guess.filter(|g| g.len() == deg) else {
+        return poly_roots(a);
+    };
+    let mut z = g.to_vec();
+    for _ in 0..12 {
+        let mut worst = 0.0f64;
+        for k in 0..deg {
+            let (f, df) = poly_eval(a, z[k]);
+            if f == C::default() {
+                continue;
+            }
+            let ratio = f / df;
+            let mut s = C::new(0.0, 0.0);
+            for j in 0..deg {
+                if j != k {
+                    s += C::new(1.0, 0.0) / (z[k] - z[j]);
+                }
+            }
+            let step = ratio / (C::new(1.0, 0.0) - ratio * s);
+            z[k] -= step;
+            worst = worst.max(step.norm() / z[k].norm().max(1.0));
+        }
+        if !worst.is_finite() {
+            break;
+        }
+        if worst <= 1e-15 {
+            let scale = z.iter().fold(1.0f64, |m, x| m.max(x.norm()));
+            let distinct = (0..deg).all(|i| (i + 1..deg).all(|j| (z[i] - z[j]).norm() > 1e-6 * scale));
+            if distinct {
+                return z;
+            }
+            break;
+        }
+    }
+    poly_roots(a)
+}
+
+/// `Σ_{n∈Z} e^{inψ} / (n − r)` for `0 < ψ < 2π`, and the symmetric sum
+/// `−π cot(πr)` at `ψ = 0`, in forms whose exponentials are bounded.
+fn lattice(r: C, psi: f64) -> C {
+    let i = C::new(0.0, 1.0);
+    let two_pi_i = C::new(0.0, 2.0 * PI);
+    if psi == 0.0 {
+        // −π cot(πr) = πi (1 + e^{2πir}) / (1 − e^{2πir}), with |e^{±2πir}| ≤ 1.
+        let (e, s) = if r.im >= 0.0 {
+            ((two_pi_i * r).exp(), 1.0)
+        } else {
+            ((-two_pi_i * r).exp(), -1.0)
+        };
+        return C::new(0.0, PI * s) * (C::new(1.0, 0.0) + e) / (C::new(1.0, 0.0) - e);
+    }
+    if r.im >= 0.0 {
+        two_pi_i * (i * r * psi).exp() / (C::new(1.0, 0.0) - (two_pi_i * r).exp())
+    } else {
+        -two_pi_i * (i * r * (psi - 2.0 * PI)).exp() / (C::new(1.0, 0.0) - (-two_pi_i * r).exp())
+    }
+}
+
+/// The correction of the exact sums for the harmonics whose rotating-frame
+/// frequency `ω' = ω + nΩ` is negative (conjugate loss) or zero (none):
+/// `Σ (G_σ(n) − G_+(n)) e^{inψ}` over `n ≤ −ω/Ω` (`Ω > 0`; `n ≥ −ω/Ω` for
+/// `Ω < 0`). `G_+(n) = Σ_r c_r / (n − r)` over the roots `roots` with
+/// residues `res`; with every loss conjugated `G_−(n) = conj G_+(n)` for
+/// real n, so the half-lattice sums of the roots and of their conjugates
+/// give it in closed form. An order exactly at `ω' = 0` is `g(n, 0)`
+/// directly; `g(n, loss)` is the order's term with the loss signed by
+/// `loss`. Empty at rest. For `ψ` so near (not at) 0 that the half-lattice
+/// series would take too many terms, the orders are walked instead.
+fn backward_correction(
+    omega: f64,
+    om: f64,
+    psi: f64,
+    roots: &[C],
+    res: &[C],
+    g: impl Fn(i64, f64) -> C,
+) -> C {
+    if om == 0.0 {
+        return C::new(0.0, 0.0);
+    }
+    let edge = -omega / om;
+    let forward = om > 0.0;
+    let half = HalfSum::new(if forward { -psi } else { psi });
+    if !half.usable() {
+        return backward_walked(omega, om, psi, g);
+    }
+    let mut out = C::new(0.0, 0.0);
+    let mut n0 = if forward { edge.floor() } else { edge.ceil() };
+    if n0 == edge {
+        let n = n0 as i64;
+        out += (g(n, 0.0) - g(n, 1.0)) * C::from_polar(1.0, n0 * psi);
+        n0 += if forward { -1.0 } else { 1.0 };
+    }
+    let zn0 = C::from_polar(1.0, (n0 * psi).rem_euclid(2.0 * PI));
+    let mut s = C::new(0.0, 0.0);
+    for (&r, &c) in roots.iter().zip(res) {
+        let rc = r.conj();
+        if forward {
+            // Σ_{n≤n0} z^n/(n − r) = −z^{n0} S_{1/z}(r − n0).
+            s -= c.conj() * half.eval(rc - n0) - c * half.eval(r - n0);
+        } else {
+            // Σ_{n≥n0} z^n/(n − r) = z^{n0} S_z(n0 − r).
+            s += c.conj() * half.eval(-(rc - n0)) - c * half.eval(-(r - n0));
+        }
+    }
+    out + zn0 * s
+}
+
+/// The correction of the exact sums for the harmonics whose rotating-frame
+/// frequency `ω' = ω + nΩ` is negative (conjugate loss) or zero (none):
+/// `Σ (G_σ(n) − G_+(n)) e^{inψ}` over `n ≤ −ω/Ω` (`Ω > 0`; `n ≥ −ω/Ω` for
+/// `Ω < 0`), walked from the boundary over [`BACKWARD_TERMS`] orders;
+/// `g(n, loss)` is the order's term with the loss signed by `loss`. Empty
+/// at rest.
+fn backward_walked(omega: f64, om: f64, psi: f64, g: impl Fn(i64, f64) -> C) -> C {
+    if om == 0.0 {
+        return C::new(0.0, 0.0);
+    }
+    let edge = -omega / om;
+    let (first, step) = if om > 0.0 {
+        (edge.floor() as i64, -1i64)
+    } else {
+        (edge.ceil() as i64, 1i64)
+    };
+    (0..BACKWARD_TERMS)
+        .map(|j| {
+            let n = first + step * j;
+            let w_rot = omega + n as f64 * om;
+            (g(n, w_rot) - g(n, 1.0)) * C::from_polar(1.0, n as f64 * psi)
+        })
+        .sum()
+}
+
+/// Signed orders past the last one with `ω' ≤ 0` that the correction of
+/// [`ring_mobility_exact`] sums directly; beyond them its terms, falling
+/// like `η n⁻⁴`, are below 1e-13 of the sum for every band of interest.
+pub const BACKWARD_TERMS: i64 = 1 << 16;
+
+/// The ring's ground-frame radial mobility at speed, m/(N s), summed over
+/// every signed order: partial fractions over the six roots of `det A_n`
+/// (a sextic in n with the loss of `ω' > 0`) and the lattice sums
+/// `Σ e^{inψ}/(n − r)`, then the correction for the harmonics whose
+/// rotating-frame frequency is negative (the conjugate loss) or zero
+/// (none), in closed form over the same roots ([`backward_correction`]).
+/// At `Ω = 0` the correction is empty.
+pub fn ring_mobility_exact(
+    p: &RingParams,
+    form: PressureForm,
+    pts: RingPoints,
+    rot: Rotation,
+    omega_rad_s: f64,
+) -> Result<C> {
+    Ok(ring_mobilities_exact(p, form, pts, rot, &[omega_rad_s])?[0])
+}
+
+/// [`ring_mobility_exact`] at every bin of `omegas_rad_s`, the roots
+/// followed from bin to bin.
+pub fn ring_mobilities_exact(
+    p: &RingParams,
+    form: PressureForm,
+    pts: RingPoints,
+    rot: Rotation,
+    omegas_rad_s: &[f64],
+) -> Result<Vec<C>> {
+    let psi = (pts.resp_rad - pts.drive_rad).rem_euclid(2.0 * PI);
+    let mut last: Option<Vec<C>> = None;
+    let mut out = Vec::with_capacity(omegas_rad_s.len());
+    for &omega_rad_s in omegas_rad_s {
+        let (det, a22) = ring_polys(p, form, rot, omega_rad_s);
+        let roots = roots_from(&det, last.as_deref());
+        let mut sum = C::new(0.0, 0.0);
+        let mut res = Vec::with_capacity(roots.len());
+        for &r in &roots {
+            let (_, ddet) = poly_eval(&det, r);
+            let (num, _) = poly_eval(&a22, r);
+            let c = num / ddet;
+            let term = c * lattice(r, psi);
+            if !(term.re.is_finite() && term.im.is_finite()) {
+                return Err(error::invalid(
+                    "ring",
+                    format!(
+                        "a root n = {r} of det A_n at {} Hz",
+                        omega_rad_s / (2.0 * PI)
+                    ),
+                    "lies on an order: an undamped resonance on this bin",
+                ));
+            }
+            sum += term;
+            res.push(c);
+        }
+        sum += backward_correction(omega_rad_s, rot.omega_rad_s, psi, &roots, &res, |n, loss| {
+            ring_g_loss(p, form, n, rot, omega_rad_s, loss)
+        });
+        let y = C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum;
+        if !(y.re.is_finite() && y.im.is_finite()) {
+            return Err(error::invalid(
+                "ring",
+                format!("{} Hz", omega_rad_s / (2.0 * PI)),
+                "gives a mobility that is not finite",
+            ));
+        }
+        out.push(y);
+        last = Some(roots);
+    }
+    Ok(out)
+}
+
+// ---------------------------------------------------------------------------
+// The plate's exact sum at speed
+
+/// `D_mn(ω)` of transverse order n as a polynomial in the signed order m
+/// (`k_m = 2πm / l_x`), with the loss of `ω' > 0`: a quartic (a quadratic
+/// where `B_x = 0`).
+fn plate_poly(p: &PlateParams, n: usize, rot: Rotation, omega: f64) -> Poly {
+    use crate::model::damped;
+    let g = 2.0 * PI / p.lx_m;
+    let ky2 = p.k_n(n).powi(2);
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let c = rot.hoop_fraction * rho * om * om;
+    let r = |x: f64| C::new(x, 0.0);
+    let c0 = damped(p.ty_n_m, p.eta_ty) * ky2
+        + damped(p.by_nm, p.eta_by) * (ky2 * ky2)
+        + damped(p.s_n_m3, p.eta_s);
+    let c2 = (damped(p.tx_n_m, p.eta_tx) + damped(p.bxy_nm, p.eta_bxy) * (2.0 * ky2)) * (g * g);
+    let c4 = damped(p.bx_nm, p.eta_bx) * g.powi(4);
+    let mut d = vec![
+        c0 + r(c - rho * (omega * omega + om * om)),
+        r(-2.0 * rho * omega * om),
+        c2 + r(c - rho * om * om),
+        C::default(),
+        c4,
+    ];
+    while d.len() > 1 && d.last().is_some_and(|x| *x == C::default()) {
+        d.pop();
+    }
+    d
+}
+
+/// The plate's ground-frame radial mobility at speed, m/(N s), summed over
+/// every signed circumferential order and transverse orders `1..=n_max`
+/// (full basis): per n, partial fractions over the roots of the quartic
+/// `D_mn` in m and the lattice sums, then the correction for the orders
+/// with `ω' ≤ 0`, as for the ring ([`ring_mobility_exact`]).
+pub fn plate_mobility_exact(
+    p: &PlateParams,
+    n_max: usize,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    rot: Rotation,
+    omega_rad_s: f64,
+) -> Result<C> {
+    Ok(plate_mobilities_exact(p, n_max, drive, resp, rot, &[omega_rad_s])?[0])
+}
+
+/// [`plate_mobility_exact`] at every bin of `omegas_rad_s`, each order's
+/// roots followed from bin to bin.
+pub fn plate_mobilities_exact(
+    p: &PlateParams,
+    n_max: usize,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    rot: Rotation,
+    omegas_rad_s: &[f64],
+) -> Result<Vec<C>> {
+    let psi = (2.0 * PI * (resp.x_m - drive.x_m) / p.lx_m).rem_euclid(2.0 * PI);
+    let om = rot.omega_rad_s;
+    let mut total = vec![C::new(0.0, 0.0); omegas_rad_s.len()];
+    for n in 1..=n_max {
+        let kn = p.k_n(n);
+        let shape_y = (kn * resp.y_m).sin() * (kn * drive.y_m).sin();
+        if shape_y == 0.0 {
+            continue;
+        }
+        let mut last: Option<Vec<C>> = None;
+        for (t, &omega_rad_s) in total.iter_mut().zip(omegas_rad_s) {
+            let d = plate_poly(p, n, rot, omega_rad_s);
+            let roots = roots_from(&d, last.as_deref());
+            let mut sum = C::new(0.0, 0.0);
+            let mut res = Vec::with_capacity(roots.len());
+            for &r in &roots {
+                let (_, dd) = poly_eval(&d, r);
+                let c = C::new(1.0, 0.0) / dd;
+                let term = c * lattice(r, psi);
+                if !(term.re.is_finite() && term.im.is_finite()) {
+                    return Err(error::invalid(
+                        "plate",
+                        format!(
+                            "a root m = {r} of D_mn, n = {n}, at {} Hz",
+                            omega_rad_s / (2.0 * PI)
+                        ),
+                        "lies on an order: an undamped resonance on this bin",
+                    ));
+                }
+                sum += term;
+                res.push(c);
+            }
+            sum += backward_correction(omega_rad_s, om, psi, &roots, &res, |m, loss| {
+                C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
+            });
+            *t += sum * shape_y;
+            last = Some(roots);
+        }
+    }
+    let mut out = Vec::with_capacity(omegas_rad_s.len());
+    for (t, &omega_rad_s) in total.iter().zip(omegas_rad_s) {
+        let y = C::new(0.0, 2.0 * omega_rad_s / (p.lx_m * p.ly_m)) * t;
+        if !(y.re.is_finite() && y.im.is_finite()) {
+            return Err(error::invalid(
+                "plate",
+                format!("{} Hz", omega_rad_s / (2.0 * PI)),
+                "gives a mobility that is not finite",
+            ));
+        }
+        out.push(y);
+    }
+    Ok(out)
+}
