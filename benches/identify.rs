@@ -20,6 +20,7 @@ fn frfs(n_resp: usize, bins: usize) -> (FrfSet, Vec<f64>) {
     let mut data = Vec::with_capacity(n_resp * bins);
     for &a in &angles {
         let m = Model::Ring(RingProblem {
+            rotation: tiresweep::model::rolling::Rotation::REST,
             params: RingParams::reference(),
             form: PressureForm::Prestress,
             n_max: Order::Exact,

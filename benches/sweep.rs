@@ -634,6 +634,7 @@ fn bench_fit(c: &mut Criterion) {
         })
         .collect();
     let ring_model = Model::Ring(RingProblem {
+        rotation: tiresweep::model::rolling::Rotation::REST,
         params: rp,
         form: PressureForm::Prestress,
         n_max: Order::Exact,
@@ -711,6 +712,7 @@ fn bench_fit(c: &mut Criterion) {
         })
         .collect();
     let plate_model = Model::Plate(PlateProblem {
+        rotation: tiresweep::model::rolling::Rotation::REST,
         params: PlateParams::reference(),
         m_max: Order::Exact,
         n_max: 40,

@@ -10,9 +10,11 @@ use crate::modal::ModalSet;
 use crate::model::exact;
 use crate::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{self, PressureForm, RingParams, RingPoints};
+use crate::model::rolling::{self, PlateRollingSet, RingRollingSet, Rotation};
 use crate::sweep::Backend;
 use num_complex::Complex64;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::f64::consts::PI;
 
 /// The highest circumferential order of a truncation, or every order (the
 /// closed-form sum of docs/model.md §6).
@@ -112,6 +114,9 @@ pub struct PlateProblem {
     pub drive: PlatePoint,
     /// Response point.
     pub resp: PlatePoint,
+    /// The tire's rotation ([`Rotation::REST`] at rest): at speed the sum
+    /// runs over the signed orders in the ground frame (docs/model.md §9).
+    pub rotation: Rotation,
 }
 
 /// The ring problem.
@@ -123,8 +128,10 @@ pub struct RingProblem {
     pub form: PressureForm,
     /// Wavenumbers `n = 0..=n_max`, or every n.
     pub n_max: Order,
-    /// Force and response angles.
+    /// Force and response angles (ground angles φ at speed).
     pub points: RingPoints,
+    /// The tire's rotation ([`Rotation::REST`] at rest).
+    pub rotation: Rotation,
 }
 
 /// One model's problem.
@@ -214,6 +221,42 @@ impl Model {
         }
     }
 
+    /// The tire's rotation.
+    pub fn rotation(&self) -> Rotation {
+        match self {
+            Model::Plate(p) => p.rotation,
+            Model::Ring(r) => r.rotation,
+        }
+    }
+
+    /// True when the tire turns: the sum runs over the signed orders in the
+    /// ground frame, on the CPU in f64.
+    pub fn is_rolling(&self) -> bool {
+        self.rotation().omega_rad_s != 0.0
+    }
+
+    /// The road speed, km/h, of a turning model (0 at rest).
+    pub fn speed_km_h(&self) -> f64 {
+        let radius = match self {
+            Model::Plate(p) => p.params.lx_m / (2.0 * PI),
+            Model::Ring(r) => r.params.a_m,
+        };
+        self.rotation().omega_rad_s * radius * 3.6
+    }
+
+    /// Refuses what a turning model cannot do yet, naming `what` (the
+    /// command or call) and the speed's option (spelled by `spell`).
+    pub fn refuse_rolling(&self, what: &str, spell: Spell) -> Result<()> {
+        if !self.is_rolling() {
+            return Ok(());
+        }
+        Err(error::invalid(
+            &spell("speed"),
+            error::num(self.speed_km_h()),
+            &format!("{what} does not take the rolling tire yet: it runs at rest only (speed 0)"),
+        ))
+    }
+
     /// The mode a measured mode of orders `(circ, trans)` means: its
     /// eigenvalue `Λ` (rad²/s²) and, for the ring, its eigenvector. The
     /// ring's is [`ring::radial_mode`] of order `circ`; the plate's is
@@ -288,16 +331,45 @@ impl Model {
         Ok(())
     }
 
-    /// [`refuse_gpu_for_exact`] of this model.
+    /// [`refuse_gpu_for_exact`] of this model, and the GPU refused at
+    /// speed: a turning tire's terms are not the modal set's `R / (Λ − ω²)`
+    /// (each signed order has its own frequency `ω + nΩ` and loss sign), so
+    /// they are summed on the CPU in f64.
     pub fn check_backend(&self, gpu_requested: bool, spell: Spell) -> Result<()> {
         if self.is_exact() {
             refuse_gpu_for_exact(self.name(), gpu_requested, spell)?;
         }
+        if self.is_rolling() && gpu_requested {
+            let backend = spell("backend");
+            return Err(error::invalid(
+                &backend,
+                "gpu",
+                &format!(
+                    "the {} turns ({} {}): a rolling tire's ground-frame sum runs on the CPU in f64 only (each signed order has its own rotating-frame frequency and loss sign, which the GPU's modal set does not carry); use {backend} cpu or auto",
+                    self.name(),
+                    spell("speed"),
+                    error::num(self.speed_km_h())
+                ),
+            ));
+        }
         Ok(())
     }
 
-    /// Terms of the modal set (`None` when exact).
+    /// Terms of the modal set (`None` when exact); at speed the signed
+    /// orders' terms.
     pub fn n_terms(&self) -> Option<u128> {
+        if self.is_rolling() {
+            return match self {
+                Model::Plate(p) => match p.m_max {
+                    Order::Finite(m) => Some((2 * m as u128 + 1) * p.n_max as u128),
+                    Order::Exact => None,
+                },
+                Model::Ring(r) => match r.n_max {
+                    Order::Finite(n) => Some(2 * n as u128 + 1),
+                    Order::Exact => None,
+                },
+            };
+        }
         match self {
             Model::Plate(p) => match p.m_max {
                 Order::Finite(m) => Some((m as u128 + 1) * p.n_max as u128),
@@ -316,13 +388,47 @@ impl Model {
             (Model::Plate(p), None) if p.n_tol.is_some() => "plate (exact in m and n)".into(),
             (Model::Plate(p), None) => format!("plate (exact in m, n = 1..{})", p.n_max),
             (Model::Ring(_), None) => "ring (exact in n)".into(),
+            (Model::Plate(_), Some(t)) if self.is_rolling() => {
+                format!("plate ({} signed (m, n) terms)", thousands(t))
+            }
+            (Model::Ring(_), Some(t)) if self.is_rolling() => {
+                format!("ring ({} signed orders)", thousands(t))
+            }
             (Model::Plate(_), Some(t)) => format!("plate ({} (m, n) pairs)", thousands(t)),
             (Model::Ring(_), Some(t)) => format!("ring ({} terms)", thousands(t)),
         }
     }
 
-    /// Metadata lines: model, truncation, drive, response, parameters.
+    /// Metadata lines: model, truncation, drive, response, parameters, and
+    /// at speed the rotation.
     pub fn describe(&self) -> Vec<(String, String)> {
+        let mut lines = self.describe_at_rest();
+        if self.is_rolling() {
+            let rot = self.rotation();
+            let orders = match (self, self.n_terms()) {
+                (Model::Plate(p), Some(_)) => format!(
+                    "signed orders m = -{0}..{0}, n = 1..{1}, {2} terms",
+                    p.m_max,
+                    p.n_max,
+                    self.n_terms().map_or(String::new(), thousands)
+                ),
+                (Model::Ring(r), Some(_)) => format!("signed orders n = -{0}..{0}", r.n_max),
+                (_, None) => "every signed order".into(),
+            };
+            lines.push((
+                "rolling".to_string(),
+                format!(
+                    "speed {} km/h, Omega = {} rad/s, hoop fraction {}; ground frame (force and sensor fixed in space while the tire turns), {orders}, loss signed by each order's rotating-frame frequency",
+                    error::num(self.speed_km_h()),
+                    error::num(rot.omega_rad_s),
+                    error::num(rot.hoop_fraction)
+                ),
+            ));
+        }
+        lines
+    }
+
+    fn describe_at_rest(&self) -> Vec<(String, String)> {
         let kv = |k: &str, v: String| (k.to_string(), v);
         match self {
             Model::Plate(p) => vec![
@@ -391,7 +497,12 @@ impl Model {
         let Some(terms) = self.n_terms() else {
             return Ok(());
         };
-        let needed = terms.saturating_mul(ModalSet::BYTES_PER_MODE as u128);
+        let per_term = match (self, self.is_rolling()) {
+            (Model::Plate(_), true) => PlateRollingSet::BYTES_PER_TERM,
+            (Model::Ring(_), true) => RingRollingSet::BYTES_PER_TERM,
+            _ => ModalSet::BYTES_PER_MODE,
+        };
+        let needed = terms.saturating_mul(per_term as u128);
         if needed > budget_bytes {
             return Err(Error::TooLarge {
                 what: format!("{} modal set of {terms} terms", self.name()),
@@ -410,7 +521,7 @@ impl Model {
     /// first; `None` for an exact sum.
     pub fn modal_set(&self, budget_bytes: u128) -> Result<Option<ModalSet>> {
         self.check_budget(budget_bytes)?;
-        if self.is_exact() {
+        if self.is_exact() || self.is_rolling() {
             return Ok(None);
         }
         Ok(Some(match self {
@@ -505,6 +616,9 @@ impl Model {
         let blocks = |f: &(dyn Fn(&[f64]) -> Result<Vec<Complex64>> + Sync)| {
             crate::sweep::cpu::map_blocks(omegas_rad_s, progress, f)
         };
+        if self.is_rolling() {
+            return Ok((self.rolling_mobilities(omegas_rad_s, progress)?, None));
+        }
         match self {
             Model::Plate(p) => match p.n_tol {
                 Some(tol) => {
@@ -539,6 +653,56 @@ impl Model {
                 blocks(&|ws| exact::ring_mobilities(&r.params, r.form, r.points, ws))?,
                 None,
             )),
+        }
+    }
+
+    /// The ground-frame mobility of a turning model at every bin, m/(N s):
+    /// the truncated signed orders from their precomputed terms, or every
+    /// order in closed form, on the CPU in f64 over blocks of bins.
+    fn rolling_mobilities(
+        &self,
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<Complex64>> {
+        let blocks = |f: &(dyn Fn(&[f64]) -> Result<Vec<Complex64>> + Sync)| {
+            crate::sweep::cpu::map_blocks(omegas_rad_s, progress, f)
+        };
+        match self {
+            Model::Plate(p) => {
+                if p.n_tol.is_some() {
+                    return Err(error::invalid(
+                        "truncation.plate_n_max",
+                        "inf",
+                        "is for the tire at rest: at speed give a finite number of transverse orders (the converged transverse series does not take the rotation yet)",
+                    ));
+                }
+                match p.m_max {
+                    Order::Finite(m) => {
+                        let set = PlateRollingSet::new(
+                            &p.params, m, p.n_max, p.drive, p.resp, p.rotation,
+                        );
+                        blocks(&|ws| {
+                            rolling::plate_mobilities_truncated(
+                                &p.params, m, p.n_max, p.drive, p.resp, p.rotation, ws, &set,
+                            )
+                        })
+                    }
+                    Order::Exact => blocks(&|ws| {
+                        rolling::plate_mobilities_exact(
+                            &p.params, p.n_max, p.drive, p.resp, p.rotation, ws,
+                        )
+                    }),
+                }
+            }
+            Model::Ring(r) => match r.n_max {
+                Order::Finite(n) => {
+                    let set = RingRollingSet::new(&r.params, r.form, n, r.points, r.rotation);
+                    blocks(&|ws| Ok(set.evaluate(ws)))
+                }
+                Order::Exact => blocks(&|ws| {
+                    rolling::ring_mobilities_exact(&r.params, r.form, r.points, r.rotation, ws)
+                }),
+            },
         }
     }
 

@@ -24,6 +24,7 @@ pub(crate) fn normal(rng: &mut StdRng) -> f64 {
 
 fn ring_model(params: RingParams, form: PressureForm) -> Model {
     Model::Ring(RingProblem {
+        rotation: tiresweep::model::rolling::Rotation::REST,
         params,
         form,
         n_max: Order::Exact,
@@ -36,6 +37,7 @@ fn ring_model(params: RingParams, form: PressureForm) -> Model {
 
 fn plate_model(params: PlateParams, basis: Basis, drive: PlatePoint, resp: PlatePoint) -> Model {
     Model::Plate(PlateProblem {
+        rotation: tiresweep::model::rolling::Rotation::REST,
         params,
         m_max: Order::Exact,
         n_max: 40,

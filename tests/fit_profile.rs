@@ -21,6 +21,7 @@ use tiresweep::problem::{Model, Order, PlateProblem, RingProblem};
 
 fn ring_model(params: RingParams) -> Model {
     Model::Ring(RingProblem {
+        rotation: tiresweep::model::rolling::Rotation::REST,
         params,
         form: PressureForm::Prestress,
         n_max: Order::Exact,
@@ -37,6 +38,7 @@ fn plate_model(params: PlateParams) -> Model {
         y_m: 0.5 * params.ly_m,
     };
     Model::Plate(PlateProblem {
+        rotation: tiresweep::model::rolling::Rotation::REST,
         params,
         m_max: Order::Exact,
         n_max: 40,

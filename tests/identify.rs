@@ -80,6 +80,7 @@ pub(crate) fn model_frfs(
 pub(crate) fn ring_at(drive_deg: f64) -> impl Fn(f64) -> Model {
     move |a| {
         Model::Ring(RingProblem {
+            rotation: tiresweep::model::rolling::Rotation::REST,
             params: RingParams::reference(),
             form: PressureForm::Prestress,
             n_max: Order::Exact,
@@ -96,6 +97,7 @@ fn plate_at(drive_deg: f64) -> impl Fn(f64) -> Model {
         let p = PlateParams::reference();
         let y = 0.5 * p.ly_m;
         Model::Plate(PlateProblem {
+            rotation: tiresweep::model::rolling::Rotation::REST,
             params: p,
             m_max: Order::Exact,
             n_max: 40,

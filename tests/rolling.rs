@@ -550,7 +550,7 @@ fn modes_at_speed_lists_the_split_pairs_and_refuses_a_critical_speed() {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(
-        e.contains("--speed 3000") && e.contains("critical speed"),
+        e.contains("--speed") && e.contains("3000") && e.contains("critical speed"),
         "{e}"
     );
     assert!(!Path::new(&out("crit")).exists(), "nothing may be written");
@@ -593,10 +593,19 @@ fn the_block_paths_at_speed_match_the_per_bin_forms() {
         let set = rolling::RingRollingSet::new(&p, PressureForm::Prestress, 60, pts, r);
         let set_y = set.evaluate(&omegas);
         for (i, &w) in omegas.iter().enumerate() {
-            let single = rolling::ring_mobility_exact(&p, PressureForm::Prestress, pts, r, w).unwrap();
-            assert!(rel(block[i], single) < 1e-12, "ring {w}: {} vs {single}", block[i]);
+            let single =
+                rolling::ring_mobility_exact(&p, PressureForm::Prestress, pts, r, w).unwrap();
+            assert!(
+                rel(block[i], single) < 1e-12,
+                "ring {w}: {} vs {single}",
+                block[i]
+            );
             let direct = rolling::ring_mobility(&p, PressureForm::Prestress, 60, pts, r, w);
-            assert!(rel(set_y[i], direct) < 1e-12, "ring set {w}: {} vs {direct}", set_y[i]);
+            assert!(
+                rel(set_y[i], direct) < 1e-12,
+                "ring set {w}: {} vs {direct}",
+                set_y[i]
+            );
         }
         let drive = PlatePoint {
             x_m: 0.1,
@@ -607,13 +616,43 @@ fn the_block_paths_at_speed_match_the_per_bin_forms() {
             y_m: 0.04,
         };
         let block = rolling::plate_mobilities_exact(&q, 8, drive, resp, r, &omegas).unwrap();
-        let set = rolling::PlateRollingSet::new(&q, 300, 8, drive, resp, r);
-        let set_y = set.evaluate(&omegas);
         for (i, &w) in omegas.iter().enumerate() {
             let single = rolling::plate_mobility_exact(&q, 8, drive, resp, r, w).unwrap();
-            assert!(rel(block[i], single) < 1e-12, "plate {w}: {} vs {single}", block[i]);
-            let direct = rolling::plate_mobility(&q, 300, 8, drive, resp, r, w);
-            assert!(rel(set_y[i], direct) < 1e-12, "plate set {w}: {} vs {direct}", set_y[i]);
+            assert!(
+                rel(block[i], single) < 1e-12,
+                "plate {w}: {} vs {single}",
+                block[i]
+            );
+        }
+        // The truncated sum as the closed form less its tails, against the
+        // direct sum: a point and a transfer mobility; with m_max = 20 the
+        // bins above (m_max + 1)|Ω| (300 Hz) take the direct path.
+        let centre = PlatePoint {
+            x_m: 0.1,
+            y_m: q.ly_m / 2.0,
+        };
+        for (m_max, (d, s)) in [
+            (300, (drive, resp)),
+            (300, (centre, centre)),
+            (20, (drive, resp)),
+        ] {
+            let set = rolling::PlateRollingSet::new(&q, m_max, 8, d, s, r);
+            let set_y = set.evaluate(&omegas);
+            let cut =
+                rolling::plate_mobilities_truncated(&q, m_max, 8, d, s, r, &omegas, &set).unwrap();
+            for (i, &w) in omegas.iter().enumerate() {
+                let direct = rolling::plate_mobility(&q, m_max, 8, d, s, r, w);
+                assert!(
+                    rel(set_y[i], direct) < 1e-12,
+                    "plate set {w}: {} vs {direct}",
+                    set_y[i]
+                );
+                assert!(
+                    rel(cut[i], direct) < 1e-11,
+                    "plate truncated, m_max {m_max}, {w}: {} vs {direct}",
+                    cut[i]
+                );
+            }
         }
     }
 }
@@ -631,9 +670,13 @@ fn the_exact_sum_at_speed_holds_for_a_sensor_beside_the_force() {
         for f in [40.0, 300.0] {
             let w = TAU * f;
             let r = rot(120.0, 1.0);
-            let exact = rolling::ring_mobility_exact(&p, PressureForm::Prestress, pts, r, w).unwrap();
+            let exact =
+                rolling::ring_mobility_exact(&p, PressureForm::Prestress, pts, r, w).unwrap();
             let brute = rolling::ring_mobility(&p, PressureForm::Prestress, 100_000, pts, r, w);
-            assert!(rel(exact, brute) < 1e-9, "ψ = {psi}, {f} Hz: {exact} vs {brute}");
+            assert!(
+                rel(exact, brute) < 1e-9,
+                "ψ = {psi}, {f} Hz: {exact} vs {brute}"
+            );
         }
     }
 }

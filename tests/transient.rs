@@ -25,6 +25,7 @@ fn centre(p: &PlateParams) -> PlatePoint {
 
 fn plate_model(p: PlateParams, m_max: usize, n_max: usize) -> Model {
     Model::Plate(PlateProblem {
+        rotation: tiresweep::model::rolling::Rotation::REST,
         params: p,
         m_max: Order::Finite(m_max),
         n_max,
@@ -37,6 +38,7 @@ fn plate_model(p: PlateParams, m_max: usize, n_max: usize) -> Model {
 
 fn ring_model(p: RingParams, n_max: usize, resp_deg: f64) -> Model {
     Model::Ring(RingProblem {
+        rotation: tiresweep::model::rolling::Rotation::REST,
         params: p,
         form: PressureForm::Prestress,
         n_max: Order::Finite(n_max),

@@ -162,6 +162,16 @@ pub(super) struct ModelArgs {
     /// Ring pressure form: prestress (the source's, default) or follower.
     #[arg(long, value_enum)]
     pub(super) pressure: Option<PressureArg>,
+    /// Road speed, km/h (`[rolling] speed_km_h`): the rolling tire seen
+    /// from the ground, force and sensor fixed in space while it turns;
+    /// negative turns it the other way; 0 (the default) is the tire at rest
+    #[arg(long, value_name = "KMH", allow_negative_numbers = true)]
+    pub(super) speed: Option<f64>,
+    /// With a speed: the share of the centrifugal load the hoop tension
+    /// carries, 0 to 1 (`[rolling] hoop_fraction`; default 1, the classical
+    /// rotating ring; the ring's static equilibrium gives K/(K + k_r a²))
+    #[arg(long, value_name = "CHI", allow_negative_numbers = true)]
+    pub(super) hoop_fraction: Option<f64>,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "tiresweep-out")]
     pub(super) out: PathBuf,
@@ -300,21 +310,6 @@ pub(super) struct ModesArgs {
     /// 2000 Hz for the reference tire).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     pub(super) fmax: Option<f64>,
-    /// Road speed, km/h: the rolling tire's ground-frame natural frequencies
-    /// (each order split into a backward and a forward wave) with their
-    /// rotating-frame frequencies; negative turns the tire the other way
-    #[arg(long, value_name = "KMH", allow_negative_numbers = true)]
-    pub(super) speed: Option<f64>,
-    /// With `--speed`: the share of the centrifugal load the hoop tension
-    /// carries, 0 to 1 (default 1, the classical rotating ring; the ring's
-    /// static equilibrium gives K/(K + k_r a²))
-    #[arg(
-        long,
-        value_name = "CHI",
-        allow_negative_numbers = true,
-        requires = "speed"
-    )]
-    pub(super) hoop_fraction: Option<f64>,
 }
 
 /// A validated configuration with the output options: what the commands
@@ -360,6 +355,9 @@ impl ModelArgs {
         t.ring_n_max = self.ring_n_max.unwrap_or(t.ring_n_max);
         t.basis = self.basis.map_or(t.basis, Into::into);
         t.pressure = self.pressure.map_or(t.pressure, Into::into);
+        let r = &mut config.rolling;
+        r.speed_km_h = self.speed.unwrap_or(r.speed_km_h);
+        r.hoop_fraction = self.hoop_fraction.unwrap_or(r.hoop_fraction);
         let p = &mut config.points;
         p.plate_drive_x_m = drive.drive_x.unwrap_or(p.plate_drive_x_m);
         p.plate_drive_y_m = drive.drive_y.or(p.plate_drive_y_m);
@@ -392,6 +390,8 @@ pub(super) fn with_source(e: Error, source: &str) -> anyhow::Error {
             "truncation.plate_n_max" => Some("--n-max"),
             "truncation.ring_n_max" => Some("--ring-n-max"),
             "truncation.plate_n_tol" => Some("--n-tol"),
+            "rolling.speed_km_h" => Some("--speed"),
+            "rolling.hoop_fraction" => Some("--hoop-fraction"),
             _ => None,
         },
         _ => None,
@@ -450,6 +450,24 @@ pub fn refuse_gpu_for_exact(plan: &Plan, model: &str) -> Result<()> {
         plan.backend.choice == BackendChoice::Gpu,
         &spell,
     )?)
+}
+
+/// A model's backend checks with the flags: the exact sums and the
+/// rolling tire run on the CPU only ([`crate::problem::Model::check_backend`]).
+pub fn check_model_backend(plan: &Plan, m: &crate::problem::Model) -> Result<()> {
+    Ok(m.check_backend(plan.backend.choice == BackendChoice::Gpu, &spell)?)
+}
+
+/// Refuses a speed on a command that runs at rest only, naming it.
+pub fn refuse_rolling(plan: &Plan, command: &str) -> Result<()> {
+    let r = &plan.config.rolling;
+    if r.is_rest() {
+        return Ok(());
+    }
+    anyhow::bail!(
+        "--speed {} (rolling.speed_km_h): `tiresweep {command}` does not take the rolling tire yet and runs at rest only; `tiresweep sweep` and `tiresweep modes` take the speed",
+        crate::error::num(r.speed_km_h)
+    )
 }
 
 /// A library error about a model's size, with the flags that set it.

@@ -140,8 +140,7 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
             if dry {
                 return Ok(());
             }
-            let rolling = modes::rolling_of(a.speed, a.hoop_fraction, a.measured_modes.is_some())?;
-            modes::run(&plan, a.measured_modes.as_deref(), rolling)
+            modes::run(&plan, a.measured_modes.as_deref())
         }
         Command::Verify(a) => verify::run(a, dry),
         Command::Map(m) => map::run(m, dry),
@@ -169,6 +168,8 @@ mod tests {
             ring_n_max: None,
             basis: None,
             pressure: Some(PressureArg::Follower),
+            speed: None,
+            hoop_fraction: None,
             out: PathBuf::from("o"),
             quiet: true,
         };

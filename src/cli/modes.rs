@@ -45,40 +45,16 @@ pub fn mode_rows(plan: &Plan) -> Vec<csv::ModeRow> {
     rows
 }
 
-/// `--speed` and `--hoop-fraction`, checked: `None` at rest (no speed, or
-/// 0), so that every output is as without them.
-pub(super) fn rolling_of(
-    speed_km_h: Option<f64>,
-    hoop_fraction: Option<f64>,
-    measured: bool,
-) -> Result<Option<(f64, f64)>> {
-    let Some(v) = speed_km_h.filter(|v| *v != 0.0) else {
-        return Ok(None);
-    };
-    if !v.is_finite() {
-        anyhow::bail!("--speed {v}: must be a finite number of km/h");
-    }
-    let chi = hoop_fraction.unwrap_or(1.0);
-    if !(chi.is_finite() && (0.0..=1.0).contains(&chi)) {
-        anyhow::bail!(
-            "--hoop-fraction {chi}: must lie between 0 and 1 (the share of the centrifugal load the hoop tension carries)"
-        );
-    }
-    if measured {
-        anyhow::bail!(
-            "--measured-modes with --speed: a measured table at speed needs a direction column, which the comparison does not read yet"
-        );
-    }
-    Ok(Some((v, chi)))
-}
-
-pub(super) fn run(
-    plan: &Plan,
-    measured_modes: Option<&std::path::Path>,
-    rolling: Option<(f64, f64)>,
-) -> Result<()> {
-    if let Some((v, chi)) = rolling {
-        return run_at_speed(plan, v, chi);
+pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Result<()> {
+    let r = plan.config.rolling;
+    if !r.is_rest() {
+        if measured_modes.is_some() {
+            anyhow::bail!(
+                "--measured-modes with --speed {}: a measured table at speed needs a direction column, which the comparison does not read yet",
+                r.speed_km_h
+            );
+        }
+        return run_at_speed(plan, r.speed_km_h, r.hoop_fraction);
     }
     let c = &plan.config;
     let rows = mode_rows(plan);
@@ -246,23 +222,7 @@ fn run_at_speed(plan: &Plan, speed_km_h: f64, chi: f64) -> Result<()> {
     let plate_radius = c.plate.lx_m / (2.0 * std::f64::consts::PI);
     let plate_rot = Rotation::from_speed(speed_km_h, plate_radius, chi);
     let n_plate = c.truncation.plate_n_max.finite_or(40);
-    let km_h = |om: f64, radius: f64| om * radius * 3.6;
-    if let Some((om, n)) = rolling::ring_critical_speed(&c.ring, form, chi) {
-        if ring_rot.omega_rad_s.abs() >= om {
-            anyhow::bail!(
-                "--speed {speed_km_h}: at or past the ring's critical speed, {:.1} km/h (order n = {n}, hoop fraction {chi}), where a ground-frame natural frequency reaches 0",
-                km_h(om, c.ring.a_m)
-            );
-        }
-    }
-    if let Some((om, m, n)) = rolling::plate_critical_speed(&c.plate, chi, n_plate) {
-        if plate_rot.omega_rad_s.abs() >= om {
-            anyhow::bail!(
-                "--speed {speed_km_h}: at or past the plate's critical speed, {:.1} km/h (orders (m, n) = ({m}, {n}), hoop fraction {chi}), where a ground-frame natural frequency reaches 0",
-                km_h(om, plate_radius)
-            );
-        }
-    }
+    // The critical speeds were refused with the plan (Config::validate).
     let mut rows: Vec<SpeedRow> = Vec::new();
     // The ring: every order whose at-rest flexural branch lies below fmax,
     // and a margin (at speed the backward wave falls).
@@ -424,7 +384,7 @@ fn run_at_speed(plan: &Plan, speed_km_h: f64, chi: f64) -> Result<()> {
     let critical = match rolling::ring_critical_speed(&c.ring, form, chi) {
         Some((om, n)) => format!(
             "; the ring's critical speed {:.0} km/h (n = {n})",
-            km_h(om, c.ring.a_m)
+            om * c.ring.a_m * 3.6
         ),
         None => String::new(),
     };

@@ -6,6 +6,7 @@ use super::uff::UffArgs;
 use super::{check_memory, memory_limit_bytes, progress_bar, ModelChoice, Plan};
 use crate::io::uff::Encoding;
 use crate::io::{csv, Staged};
+use crate::model::rolling::Rotation;
 use crate::model::{infinite, plate};
 use crate::plot;
 use crate::problem::Problem;
@@ -35,9 +36,7 @@ fn models(model: ModelChoice, plan: &Plan) -> Vec<crate::problem::Model> {
 /// Every check [`problems`] makes, without building a modal set.
 pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
     for m in models(model, plan) {
-        if m.is_exact() {
-            super::refuse_gpu_for_exact(plan, m.name())?;
-        }
+        super::check_model_backend(plan, &m)?;
         m.check_budget(memory_limit_bytes())
             .map_err(super::flag_hint)?;
     }
@@ -50,9 +49,7 @@ pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
 pub fn problems(model: ModelChoice, plan: &Plan) -> Result<Vec<Problem>> {
     let mut out = Vec::new();
     for m in models(model, plan) {
-        if m.is_exact() {
-            super::refuse_gpu_for_exact(plan, m.name())?;
-        }
+        super::check_model_backend(plan, &m)?;
         out.push(Problem::new(m, memory_limit_bytes()).map_err(super::flag_hint)?);
     }
     Ok(out)
@@ -108,6 +105,16 @@ pub fn convergence_words(r: &crate::model::exact::Convergence) -> String {
 pub fn evaluated_on(problem: &Problem, backend_desc: &str) -> String {
     if problem.set.is_some() {
         backend_desc.to_string()
+    } else if problem.model.is_rolling() {
+        format!(
+            "cpu-f64 (rayon, {} threads), ground-frame sum over the signed orders{}",
+            rayon::current_num_threads(),
+            if problem.model.is_exact() {
+                ", closed form in the circumferential order"
+            } else {
+                ""
+            }
+        )
     } else {
         "cpu-f64, closed-form sum over the circumferential order".to_string()
     }
@@ -168,8 +175,22 @@ pub fn validity_cut_ons(
     out
 }
 
-/// The title of mobility.png: point or transfer mobility, and where.
+/// The title of mobility.png: point or transfer mobility, where, and at
+/// speed the speed.
 fn mobility_title(plan: &Plan) -> String {
+    let r = &plan.config.rolling;
+    let title = mobility_title_at_rest(plan);
+    if r.is_rest() {
+        title
+    } else {
+        format!(
+            "{title}, rolling at {} km/h (force and sensor fixed in space)",
+            crate::error::num(r.speed_km_h)
+        )
+    }
+}
+
+fn mobility_title_at_rest(plan: &Plan) -> String {
     let c = &plan.config;
     let (d, r) = c.plate_points();
     let ring = c.ring_points();
@@ -275,6 +296,13 @@ pub(super) fn run(
                         pairs / secs.max(1e-12)
                     );
                 }
+                None if p.model.is_rolling() => eprintln!(
+                    "{} at {} km/h: {} bins in {:.3} s",
+                    p.model.label(),
+                    crate::error::num(p.model.speed_km_h()),
+                    omegas.len(),
+                    secs
+                ),
                 None => eprintln!(
                     "{}: {} bins in {:.3} s",
                     p.model.label(),
@@ -284,6 +312,20 @@ pub(super) fn run(
             }
         }
         results.push(y);
+    }
+    // At speed, the same models at rest, for the picture.
+    let mut at_rest = Vec::new();
+    if problems.iter().any(|p| p.model.is_rolling()) {
+        for p in &problems {
+            let mut m = p.model;
+            match &mut m {
+                crate::problem::Model::Plate(q) => q.rotation = Rotation::REST,
+                crate::problem::Model::Ring(q) => q.rotation = Rotation::REST,
+            }
+            let rest = Problem::new(m, memory_limit_bytes()).map_err(super::flag_hint)?;
+            let (y, _) = evaluate(backend.as_mut(), &rest, &omegas, plan.quiet)?;
+            at_rest.push((rest, y));
+        }
     }
 
     for ((p, y), report) in problems.iter().zip(&results).zip(&reports) {
@@ -353,16 +395,34 @@ pub(super) fn run(
             }
         }
     }
-    let series: Vec<plot::Series> = problems
+    let mut series: Vec<plot::Series> = problems
         .iter()
         .zip(&results)
         .map(|(p, y)| plot::Series {
-            label: p.model.label(),
+            label: if p.model.is_rolling() {
+                format!(
+                    "{} at {} km/h, ground frame",
+                    p.model.label(),
+                    crate::error::num(c.rolling.speed_km_h)
+                )
+            } else {
+                p.model.label()
+            },
             colour: plot::style::model(p.model.name()),
             freqs_hz: &freqs,
             y,
+            dashed: false,
         })
         .collect();
+    for (p, y) in &at_rest {
+        series.push(plot::Series {
+            label: format!("{} at rest", p.model.label()),
+            colour: plot::style::model(p.model.name()),
+            freqs_hz: &freqs,
+            y,
+            dashed: true,
+        });
+    }
     let (tension, bending) = infinite_plate_refs(&c.plate, &freqs);
     let refs = vec![
         plot::Reference {

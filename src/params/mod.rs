@@ -12,6 +12,7 @@ use crate::error::{self, Result};
 use crate::grid::{FreqGrid, Spacing};
 use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{PressureForm, RingParams, RingPoints};
+use crate::model::rolling::Rotation;
 use crate::problem::{Model, Order, PlateProblem, RingProblem};
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +30,9 @@ pub struct Config {
     pub truncation: TruncationConfig,
     /// Drive and response points.
     pub points: PointsConfig,
+    /// `[rolling]`: the tire's road speed (written only when it turns).
+    #[serde(skip_serializing_if = "RollingConfig::is_rest")]
+    pub rolling: RollingConfig,
     /// `[fit]`: model updating (`[fit.bounds]`), read by `tiresweep fit`.
     #[serde(skip_serializing_if = "fit::FitConfig::is_empty")]
     pub fit: fit::FitConfig,
@@ -87,6 +91,38 @@ pub struct PointsConfig {
     pub ring_drive_deg: f64,
     /// Ring response angle θ, degrees (default: drive).
     pub ring_resp_deg: Option<f64>,
+}
+
+/// `[rolling]`: the rolling tire (docs/model.md §9). The ring's angles
+/// and the plate's x stay ground coordinates: the force and the sensor are
+/// fixed in space while the tire turns under them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RollingConfig {
+    /// Road speed, km/h (0: at rest, every output as without rotation);
+    /// negative turns the tire the other way. `Ω = V / a` on the ring's
+    /// radius, `V / (l_x / 2π)` on the plate's.
+    pub speed_km_h: f64,
+    /// `χ`, the share of the centrifugal load the hoop tension carries, 0
+    /// to 1: 1 is the classical rotating ring; the ring's static
+    /// equilibrium gives `K / (K + k_r a²)`.
+    pub hoop_fraction: f64,
+}
+
+impl Default for RollingConfig {
+    fn default() -> Self {
+        Self {
+            speed_km_h: 0.0,
+            hoop_fraction: 1.0,
+        }
+    }
+}
+
+impl RollingConfig {
+    /// True at speed 0 (the hoop fraction then changes nothing).
+    pub fn is_rest(&self) -> bool {
+        self.speed_km_h == 0.0
+    }
 }
 
 impl Default for SweepConfig {
@@ -193,7 +229,93 @@ impl Config {
         if let Some(v) = self.points.ring_resp_deg {
             error::finite("points.ring_resp_deg", v)?;
         }
+        self.validate_rolling()
+    }
+
+    /// The `[rolling]` table: a finite speed, `0 ≤ χ ≤ 1`, the full basis,
+    /// and a speed below both models' critical speeds.
+    fn validate_rolling(&self) -> Result<()> {
+        let r = &self.rolling;
+        error::finite("rolling.speed_km_h", r.speed_km_h)?;
+        if !(r.hoop_fraction.is_finite() && (0.0..=1.0).contains(&r.hoop_fraction)) {
+            return Err(error::invalid(
+                "rolling.hoop_fraction",
+                error::num(r.hoop_fraction),
+                "must lie between 0 and 1 (the share of the centrifugal load the hoop tension carries)",
+            ));
+        }
+        if r.is_rest() {
+            return Ok(());
+        }
+        if self.truncation.basis == Basis::Cos {
+            return Err(error::invalid(
+                "rolling.speed_km_h",
+                error::num(r.speed_km_h),
+                "needs the plate's full basis (truncation.basis = \"full\"): the cosine family alone is not invariant under rotation, and a turning tire carries its waves round into the sine family",
+            ));
+        }
+        self.check_critical_speed()
+    }
+
+    /// Refuses a speed at or past either model's critical speed, naming it.
+    pub fn check_critical_speed(&self) -> Result<()> {
+        use crate::model::rolling;
+        let r = &self.rolling;
+        let chi = r.hoop_fraction;
+        let km_h = |om: f64, radius: f64| om * radius * 3.6;
+        let ring = self.ring_rotation();
+        if let Some((om, n)) =
+            rolling::ring_critical_speed(&self.ring, self.truncation.pressure, chi)
+        {
+            if ring.omega_rad_s.abs() >= om {
+                return Err(error::invalid(
+                    "rolling.speed_km_h",
+                    error::num(r.speed_km_h),
+                    &format!(
+                        "is at or past the ring's critical speed, {:.1} km/h (order n = {n}, hoop fraction {chi}), where a ground-frame natural frequency reaches 0",
+                        km_h(om, self.ring.a_m)
+                    ),
+                ));
+            }
+        }
+        let n_plate = self.truncation.plate_n_max.finite_or(40);
+        if let Some((om, m, n)) = rolling::plate_critical_speed(&self.plate, chi, n_plate) {
+            if self.plate_rotation().omega_rad_s.abs() >= om {
+                return Err(error::invalid(
+                    "rolling.speed_km_h",
+                    error::num(r.speed_km_h),
+                    &format!(
+                        "is at or past the plate's critical speed, {:.1} km/h (orders (m, n) = ({m}, {n}), hoop fraction {chi}), where a ground-frame natural frequency reaches 0",
+                        km_h(om, self.plate_radius_m())
+                    ),
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// The plate's radius `l_x / 2π`, m: its speed is `Ω = V / radius`.
+    pub fn plate_radius_m(&self) -> f64 {
+        self.plate.lx_m / (2.0 * std::f64::consts::PI)
+    }
+
+    /// The ring's rotation ([`Rotation::REST`] at speed 0).
+    pub fn ring_rotation(&self) -> Rotation {
+        self.rotation_on(self.ring.a_m)
+    }
+
+    /// The plate's rotation ([`Rotation::REST`] at speed 0).
+    pub fn plate_rotation(&self) -> Rotation {
+        self.rotation_on(self.plate_radius_m())
+    }
+
+    fn rotation_on(&self, radius_m: f64) -> Rotation {
+        let r = &self.rolling;
+        if r.is_rest() {
+            Rotation::REST
+        } else {
+            Rotation::from_speed(r.speed_km_h, radius_m, r.hoop_fraction)
+        }
     }
 
     /// The ring's stability over the orders its truncation sums (all of
@@ -249,6 +371,7 @@ impl Config {
             basis: self.truncation.basis,
             drive,
             resp,
+            rotation: self.plate_rotation(),
         })
     }
 
@@ -259,6 +382,7 @@ impl Config {
             form: self.truncation.pressure,
             n_max: self.truncation.ring_n_max,
             points: self.ring_points(),
+            rotation: self.ring_rotation(),
         })
     }
 

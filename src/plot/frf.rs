@@ -23,6 +23,9 @@ pub struct Series<'a> {
     pub freqs_hz: &'a [f64],
     /// Mobility, m/(N s).
     pub y: &'a [Complex64],
+    /// Drawn dashed and thinner: a companion curve (the tire at rest beside
+    /// the rolling one).
+    pub dashed: bool,
 }
 
 /// A horizontal or frequency-dependent reference level, magnitude only,
@@ -178,7 +181,12 @@ pub fn frf(path: &Path, p: &Frf) -> Result<()> {
     let mut entries = Vec::new();
     for s in &p.series {
         let pts = magnitude_points(s.freqs_hz, s.y);
-        entries.push(mag.curve(&s.label, &pts, Look::line(s.colour, style::CURVE_PX))?);
+        let look = if s.dashed {
+            Look::dashed(s.colour, 1, (7.0, 4.0))
+        } else {
+            Look::line(s.colour, style::CURVE_PX)
+        };
+        entries.push(mag.curve(&s.label, &pts, look)?);
     }
     // Black, with markers where there are few points.
     let measured_look = |m: &Measured| {
@@ -214,7 +222,11 @@ pub fn frf(path: &Path, p: &Frf) -> Result<()> {
     let mut entries = Vec::new();
     for s in &p.series {
         // A thin line, listed as thick as in the magnitude panel.
-        let look = Look::line(s.colour, 1).shown_as(Glyph::Line(s.colour, style::CURVE_PX));
+        let look = if s.dashed {
+            Look::dashed(s.colour, 1, (7.0, 4.0))
+        } else {
+            Look::line(s.colour, 1).shown_as(Glyph::Line(s.colour, style::CURVE_PX))
+        };
         entries.push(ph.curve(&s.label, &phase_points(s.freqs_hz, s.y), look)?);
     }
     if let Some(m) = &p.measured {
@@ -329,6 +341,7 @@ mod tests {
                         colour: style::RING,
                         freqs_hz: &f,
                         y,
+                        dashed: false,
                     }],
                     refs: vec![Reference {
                         label: "level".into(),
@@ -383,6 +396,7 @@ mod tests {
                     colour: style::PLATE,
                     freqs_hz: &f,
                     y: &model,
+                    dashed: false,
                 }],
                 measured: Some(Measured {
                     label: "measured (test.uff)".into(),

@@ -4,7 +4,7 @@
 //! Plate: `D_mn(ω) = B_mn − ρh ω'²` with `B_mn = S_mn + χρhΩ²(m² + 1) −
 //! ρhΩ²` and `ω' = ω + mΩ`, the loss of `S_mn` signed by `ω'`, so a term is
 //! one complex division, as at rest; the signed orders `−M..M` make twice
-//! the terms of the at-rest full basis. Ring: the 2×2 determinant of
+//! the terms of the at-rest full basis, summed a pair `±m` at a time. Ring: the 2×2 determinant of
 //! [`super::ring_det_terms`] per signed order. The direct functions
 //! ([`super::plate_mobility`], [`super::ring_mobility`]) are the reference
 //! these are tested against.
@@ -18,12 +18,15 @@ use std::f64::consts::PI;
 type C = Complex64;
 
 /// Independent accumulators of the plate's inner loop (vector lanes).
-const LANES: usize = 8;
-/// Terms per tile: a tile's five arrays stay in L2 while a block of bins
+const LANES: usize = 16;
+/// Pairs per tile: a tile's five arrays stay in L2 while a block of bins
 /// runs over it.
 const TILE: usize = 2048;
 
-/// The plate's terms at speed, structure of arrays.
+/// The plate's terms at speed, structure of arrays, one entry per pair of
+/// signed orders `±m` (they share `B_mn`; their shapes are conjugate): per
+/// bin two divisions, `ω ± mΩ`. The entry of `m = 0` carries half its shape
+/// twice.
 #[derive(Debug, Clone)]
 pub struct PlateRollingSet {
     base_re: Vec<f64>,
@@ -33,11 +36,12 @@ pub struct PlateRollingSet {
     shape_im: Vec<f64>,
     rho: f64,
     scale: f64,
+    terms: usize,
 }
 
 impl PlateRollingSet {
-    /// Bytes per term.
-    pub const BYTES_PER_TERM: usize = 5 * 8;
+    /// Bytes per signed term (half a pair's five f64s).
+    pub const BYTES_PER_TERM: usize = 5 * 8 / 2 + 1;
 
     /// Terms of `m = −m_max..=m_max`, `n = 1..=n_max`, full basis.
     pub fn new(
@@ -50,7 +54,7 @@ impl PlateRollingSet {
     ) -> Self {
         let om = rot.omega_rad_s;
         let rho = p.rho_h_kg_m2;
-        let len = (2 * m_max + 1) * n_max;
+        let len = (m_max + 1) * n_max;
         let mut set = Self {
             base_re: Vec::with_capacity(len),
             base_im: Vec::with_capacity(len),
@@ -59,17 +63,18 @@ impl PlateRollingSet {
             shape_im: Vec::with_capacity(len),
             rho,
             scale: 2.0 / (p.lx_m * p.ly_m),
+            terms: (2 * m_max + 1) * n_max,
         };
-        let m_max = m_max as i64;
         for n in 1..=n_max {
             let kn = p.k_n(n);
             let shape_y = (kn * resp.y_m).sin() * (kn * drive.y_m).sin();
-            for m in -m_max..=m_max {
+            for m in 0..=m_max {
                 let mf = m as f64;
-                let s = p.stiffness(p.k_m(m.unsigned_abs() as usize), kn);
+                let s = p.stiffness(p.k_m(m), kn);
                 let base = s + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0) - rho * om * om;
-                let km = 2.0 * PI * mf / p.lx_m;
-                let shape = C::from_polar(1.0, km * (resp.x_m - drive.x_m)) * shape_y;
+                let km = p.k_m(m);
+                let half = if m == 0 { 0.5 } else { 1.0 };
+                let shape = C::from_polar(1.0, km * (resp.x_m - drive.x_m)) * (shape_y * half);
                 set.base_re.push(base.re);
                 set.base_im.push(base.im);
                 set.shift.push(mf * om);
@@ -80,22 +85,23 @@ impl PlateRollingSet {
         set
     }
 
-    /// Number of terms.
+    /// Number of signed terms.
     pub fn len(&self) -> usize {
-        self.base_re.len()
+        self.terms
     }
 
     /// True when there are no terms.
     pub fn is_empty(&self) -> bool {
-        self.base_re.is_empty()
+        self.terms == 0
     }
 
     /// The ground-frame mobility, m/(N s), at every bin of a block.
     pub fn evaluate(&self, omegas_rad_s: &[f64]) -> Vec<C> {
         let mut sums = vec![(0.0, 0.0); omegas_rad_s.len()];
+        let pairs = self.base_re.len();
         let mut start = 0;
-        while start < self.len() {
-            let end = (start + TILE).min(self.len());
+        while start < pairs {
+            let end = (start + TILE).min(pairs);
             for (s, &w) in sums.iter_mut().zip(omegas_rad_s) {
                 let (a, b) = self.tile(start, end, w);
                 s.0 += a;
@@ -109,7 +115,7 @@ impl PlateRollingSet {
             .collect()
     }
 
-    /// `Σ shape / D` over terms `start..end` at `ω`.
+    /// `Σ shape / D` over the pairs `start..end` at `ω`.
     #[inline(always)]
     fn tile(&self, start: usize, end: usize, w: f64) -> (f64, f64) {
         let mut acc_re = [0.0f64; LANES];
@@ -120,34 +126,43 @@ impl PlateRollingSet {
         let sr = &self.shape_re[start..end];
         let si = &self.shape_im[start..end];
         let rho = self.rho;
+        // One pair: `s / D(ω + mΩ) + conj(s) / D(ω − mΩ)`, the loss of each
+        // signed by its own rotating-frame frequency (none at 0).
+        let pair = |br: f64, bi: f64, sh: f64, sr: f64, si: f64| {
+            let (wa, wb) = (w + sh, w - sh);
+            let da = br - rho * wa * wa;
+            let db = br - rho * wb * wb;
+            let ia = if wa == 0.0 { 0.0 } else { bi.copysign(wa) };
+            let ib = if wb == 0.0 { 0.0 } else { bi.copysign(wb) };
+            let inva = 1.0 / (da * da + ia * ia);
+            let invb = 1.0 / (db * db + ib * ib);
+            // s conj(d_a) / |d_a|² + conj(s) conj(d_b) / |d_b|².
+            (
+                (sr * da + si * ia) * inva + (sr * db - si * ib) * invb,
+                (si * da - sr * ia) * inva - (si * db + sr * ib) * invb,
+            )
+        };
         let full = br.len() / LANES * LANES;
-        let mut k = 0;
-        while k < full {
-            for l in 0..LANES {
-                let j = k + l;
-                let wr = w + sh[j];
-                let sign = f64::from(u8::from(wr > 0.0)) - f64::from(u8::from(wr < 0.0));
-                let dr = br[j] - rho * wr * wr;
-                let di = sign * bi[j];
-                let inv = 1.0 / (dr * dr + di * di);
-                acc_re[l] += (sr[j] * dr + si[j] * di) * inv;
-                acc_im[l] += (si[j] * dr - sr[j] * di) * inv;
+        for base in (0..full).step_by(LANES) {
+            let b_r: &[f64; LANES] = br[base..base + LANES].try_into().unwrap();
+            let b_i: &[f64; LANES] = bi[base..base + LANES].try_into().unwrap();
+            let s_h: &[f64; LANES] = sh[base..base + LANES].try_into().unwrap();
+            let s_r: &[f64; LANES] = sr[base..base + LANES].try_into().unwrap();
+            let s_i: &[f64; LANES] = si[base..base + LANES].try_into().unwrap();
+            for j in 0..LANES {
+                let (a, b) = pair(b_r[j], b_i[j], s_h[j], s_r[j], s_i[j]);
+                acc_re[j] += a;
+                acc_im[j] += b;
             }
-            k += LANES;
         }
-        let (mut re, mut im) = (0.0, 0.0);
         for j in full..br.len() {
-            let wr = w + sh[j];
-            let sign = f64::from(u8::from(wr > 0.0)) - f64::from(u8::from(wr < 0.0));
-            let dr = br[j] - rho * wr * wr;
-            let di = sign * bi[j];
-            let inv = 1.0 / (dr * dr + di * di);
-            re += (sr[j] * dr + si[j] * di) * inv;
-            im += (si[j] * dr - sr[j] * di) * inv;
+            let (a, b) = pair(br[j], bi[j], sh[j], sr[j], si[j]);
+            acc_re[j - full] += a;
+            acc_im[j - full] += b;
         }
         (
-            re + acc_re.iter().sum::<f64>(),
-            im + acc_im.iter().sum::<f64>(),
+            crate::sweep::cpu::pairwise(&acc_re),
+            crate::sweep::cpu::pairwise(&acc_im),
         )
     }
 }

@@ -167,15 +167,34 @@ fn poly_roots(a: &[C]) -> Vec<C> {
         .collect()
 }
 
+/// Roots followed from bin to bin: the last bin's roots.
+#[derive(Default)]
+struct RootTrack {
+    last: Option<Vec<C>>,
+}
+
+impl RootTrack {
+    /// The roots of `a`, from the last bin's, or afresh.
+    fn roots(&mut self, a: &[C]) -> Vec<C> {
+        let (roots, _) = roots_from(a, self.last.as_deref());
+        self.last = Some(roots.clone());
+        roots
+    }
+}
+
 /// The roots of `a` followed from `guess` (the roots of a nearby
-/// polynomial, the last bin's) by Aberth's simultaneous iteration; where
-/// it does not settle in a few steps on distinct roots, [`poly_roots`].
-fn roots_from(a: &[C], guess: Option<&[C]>) -> Vec<C> {
+/// polynomial, the last bins') by Aberth's simultaneous iteration, and
+/// true; where it does not settle in a few steps on distinct roots,
+/// [`poly_roots`] and false.
+fn roots_from(a: &[C], guess: Option<&[C]>) -> (Vec<C>, bool) {
     let deg = a.len() - 1;
     let Some(g) = guess.filter(|g| g.len() == deg) else {
-        return poly_roots(a);
+        return (poly_roots(a), false);
     };
     let mut z = g.to_vec();
+    // Convergence is cubic: a sweep that moves no root by more than 1e-11
+    // of its size leaves errors of order (1e-11)³ over the roots'
+    // relative separation squared, far below rounding.
     for _ in 0..12 {
         let mut worst = 0.0f64;
         for k in 0..deg {
@@ -192,21 +211,23 @@ fn roots_from(a: &[C], guess: Option<&[C]>) -> Vec<C> {
             }
             let step = ratio / (C::new(1.0, 0.0) - ratio * s);
             z[k] -= step;
-            worst = worst.max(step.norm() / z[k].norm().max(1.0));
+            // L1 sizes: no square roots in the loop.
+            worst = worst.max(step.l1_norm() / z[k].l1_norm().max(1.0));
         }
         if !worst.is_finite() {
             break;
         }
-        if worst <= 1e-15 {
-            let scale = z.iter().fold(1.0f64, |m, x| m.max(x.norm()));
-            let distinct = (0..deg).all(|i| (i + 1..deg).all(|j| (z[i] - z[j]).norm() > 1e-6 * scale));
+        if worst <= 1e-11 {
+            let scale = z.iter().fold(1.0f64, |m, x| m.max(x.l1_norm()));
+            let distinct =
+                (0..deg).all(|i| (i + 1..deg).all(|j| (z[i] - z[j]).l1_norm() > 1e-6 * scale));
             if distinct {
-                return z;
+                return (z, true);
             }
             break;
         }
     }
-    poly_roots(a)
+    (poly_roots(a), false)
 }
 
 /// `Σ_{n∈Z} e^{inψ} / (n − r)` for `0 < ψ < 2π`, and the symmetric sum
@@ -238,12 +259,14 @@ fn lattice(r: C, psi: f64) -> C {
 /// real n, so the half-lattice sums of the roots and of their conjugates
 /// give it in closed form. An order exactly at `ω' = 0` is `g(n, 0)`
 /// directly; `g(n, loss)` is the order's term with the loss signed by
-/// `loss`. Empty at rest. For `ψ` so near (not at) 0 that the half-lattice
-/// series would take too many terms, the orders are walked instead.
+/// `loss`; `half` is [`half_sum`] of `ψ` and `Ω`. Empty at rest. For `ψ`
+/// so near (not at) 0 that the half-lattice series would take too many
+/// terms, the orders are walked instead.
 fn backward_correction(
     omega: f64,
     om: f64,
     psi: f64,
+    half: &HalfSum,
     roots: &[C],
     res: &[C],
     g: impl Fn(i64, f64) -> C,
@@ -253,7 +276,6 @@ fn backward_correction(
     }
     let edge = -omega / om;
     let forward = om > 0.0;
-    let half = HalfSum::new(if forward { -psi } else { psi });
     if !half.usable() {
         return backward_walked(omega, om, psi, g);
     }
@@ -268,6 +290,14 @@ fn backward_correction(
     let mut s = C::new(0.0, 0.0);
     for (&r, &c) in roots.iter().zip(res) {
         let rc = r.conj();
+        if half.is_unit() {
+            // At ψ = 0, S(conj a) = conj S(a): the pair is conj X − X.
+            let a = if forward { r - n0 } else { -(r - n0) };
+            let x = c * half.eval(a);
+            let pair = C::new(0.0, -2.0 * x.im);
+            s += if forward { -pair } else { pair };
+            continue;
+        }
         if forward {
             // Σ_{n≤n0} z^n/(n − r) = −z^{n0} S_{1/z}(r − n0).
             s -= c.conj() * half.eval(rc - n0) - c * half.eval(r - n0);
@@ -285,6 +315,12 @@ fn backward_correction(
 /// `Ω < 0`), walked from the boundary over [`BACKWARD_TERMS`] orders;
 /// `g(n, loss)` is the order's term with the loss signed by `loss`. Empty
 /// at rest.
+/// The half-lattice sums [`backward_correction`] takes: over `w = e^{−iψ}`
+/// for `Ω > 0` (orders below the edge), `e^{iψ}` for `Ω < 0`.
+fn half_sum(psi: f64, om: f64) -> HalfSum {
+    HalfSum::new(if om > 0.0 { -psi } else { psi })
+}
+
 fn backward_walked(omega: f64, om: f64, psi: f64, g: impl Fn(i64, f64) -> C) -> C {
     if om == 0.0 {
         return C::new(0.0, 0.0);
@@ -336,11 +372,12 @@ pub fn ring_mobilities_exact(
     omegas_rad_s: &[f64],
 ) -> Result<Vec<C>> {
     let psi = (pts.resp_rad - pts.drive_rad).rem_euclid(2.0 * PI);
-    let mut last: Option<Vec<C>> = None;
+    let half = half_sum(psi, rot.omega_rad_s);
+    let mut track = RootTrack::default();
     let mut out = Vec::with_capacity(omegas_rad_s.len());
     for &omega_rad_s in omegas_rad_s {
         let (det, a22) = ring_polys(p, form, rot, omega_rad_s);
-        let roots = roots_from(&det, last.as_deref());
+        let roots = track.roots(&det);
         let mut sum = C::new(0.0, 0.0);
         let mut res = Vec::with_capacity(roots.len());
         for &r in &roots {
@@ -361,9 +398,15 @@ pub fn ring_mobilities_exact(
             sum += term;
             res.push(c);
         }
-        sum += backward_correction(omega_rad_s, rot.omega_rad_s, psi, &roots, &res, |n, loss| {
-            ring_g_loss(p, form, n, rot, omega_rad_s, loss)
-        });
+        sum += backward_correction(
+            omega_rad_s,
+            rot.omega_rad_s,
+            psi,
+            &half,
+            &roots,
+            &res,
+            |n, loss| ring_g_loss(p, form, n, rot, omega_rad_s, loss),
+        );
         let y = C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum;
         if !(y.re.is_finite() && y.im.is_finite()) {
             return Err(error::invalid(
@@ -373,7 +416,6 @@ pub fn ring_mobilities_exact(
             ));
         }
         out.push(y);
-        last = Some(roots);
     }
     Ok(out)
 }
@@ -436,8 +478,102 @@ pub fn plate_mobilities_exact(
     rot: Rotation,
     omegas_rad_s: &[f64],
 ) -> Result<Vec<C>> {
-    let psi = (2.0 * PI * (resp.x_m - drive.x_m) / p.lx_m).rem_euclid(2.0 * PI);
+    plate_closed(p, n_max, drive, resp, rot, omegas_rad_s, None)
+}
+
+/// The plate's truncated ground-frame sum over `m = −m_max..=m_max` and
+/// `n = 1..=n_max`, m/(N s), at every bin: per n the closed form over every
+/// m less its two tails `|m| > m_max`, each a half-lattice sum of the same
+/// roots, where every order of a tail has one loss sign (`m_max + 1 >
+/// ω/|Ω|`); the other bins, and every bin of a sensor so near the force
+/// that the half-lattice series would be long, from `direct`, the same sum
+/// term by term. The same numbers as [`super::plate_mobility`] to rounding,
+/// at the cost of the exact sum.
+#[allow(clippy::too_many_arguments)]
+pub fn plate_mobilities_truncated(
+    p: &PlateParams,
+    m_max: usize,
+    n_max: usize,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    rot: Rotation,
+    omegas_rad_s: &[f64],
+    direct: &super::PlateRollingSet,
+) -> Result<Vec<C>> {
+    let psi = plate_psi(p, drive, resp);
+    let edge = (m_max + 1) as f64 * rot.omega_rad_s.abs();
+    let series = HalfSum::new(psi).usable();
+    let (fast, slow): (Vec<usize>, Vec<usize>) =
+        (0..omegas_rad_s.len()).partition(|&i| series && edge > omegas_rad_s[i].abs());
+    let pick = |idx: &[usize]| idx.iter().map(|&i| omegas_rad_s[i]).collect::<Vec<f64>>();
+    let mut out = vec![C::new(0.0, 0.0); omegas_rad_s.len()];
+    if !fast.is_empty() {
+        let y = plate_closed(p, n_max, drive, resp, rot, &pick(&fast), Some(m_max))?;
+        for (&i, v) in fast.iter().zip(y) {
+            out[i] = v;
+        }
+    }
+    if !slow.is_empty() {
+        for (&i, v) in slow.iter().zip(direct.evaluate(&pick(&slow))) {
+            out[i] = v;
+        }
+    }
+    Ok(out)
+}
+
+/// `ψ = 2π (x − x0) / l_x`, in `[0, 2π)`.
+fn plate_psi(p: &PlateParams, drive: PlatePoint, resp: PlatePoint) -> f64 {
+    (2.0 * PI * (resp.x_m - drive.x_m) / p.lx_m).rem_euclid(2.0 * PI)
+}
+
+/// The tails `Σ_{m > M} + Σ_{m < −M}` of the signed-order sum of `G_+ =
+/// Σ_r c_r / (m − r)` with `z^m`, the orders whose `ω' < 0` (all of one
+/// tail, by the caller's condition) with the conjugate loss: `ahead` and
+/// `behind` are the half-lattice sums of `z` and `1/z`.
+fn tails(
+    forward: bool,
+    cut: usize,
+    psi: f64,
+    ahead: &HalfSum,
+    behind: &HalfSum,
+    roots: &[C],
+    res: &[C],
+) -> C {
+    let m1 = (cut + 1) as f64;
+    let (mut hi, mut lo) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+    for (&r, &c) in roots.iter().zip(res) {
+        // The tail above takes the loss of ω' > 0 when Ω > 0, the one below
+        // the conjugate; the other way round when Ω < 0.
+        let (rh, ch, rl, cl) = if forward {
+            (r, c, r.conj(), c.conj())
+        } else {
+            (r.conj(), c.conj(), r, c)
+        };
+        // Σ_{m≥M+1} z^m/(m − r) = z^{M+1} S_z(M + 1 − r).
+        hi += ch * ahead.eval(C::new(m1, 0.0) - rh);
+        // Σ_{m≤−M−1} z^m/(m − r) = −z^{−M−1} S_{1/z}(M + 1 + r).
+        lo += cl * behind.eval(C::new(m1, 0.0) + rl);
+    }
+    let phase = (m1 * psi).rem_euclid(2.0 * PI);
+    C::from_polar(1.0, phase) * hi - C::from_polar(1.0, -phase) * lo
+}
+
+/// The plate's closed forms per transverse order over the bins: every
+/// signed m, or with `cut = Some(M)` every m less the tails `|m| > M`
+/// ([`tails`]; the caller sees to `M + 1 > ω/|Ω|`).
+fn plate_closed(
+    p: &PlateParams,
+    n_max: usize,
+    drive: PlatePoint,
+    resp: PlatePoint,
+    rot: Rotation,
+    omegas_rad_s: &[f64],
+    cut: Option<usize>,
+) -> Result<Vec<C>> {
+    let psi = plate_psi(p, drive, resp);
     let om = rot.omega_rad_s;
+    let half = half_sum(psi, om);
+    let (ahead, behind) = (HalfSum::new(psi), HalfSum::new(-psi));
     let mut total = vec![C::new(0.0, 0.0); omegas_rad_s.len()];
     for n in 1..=n_max {
         let kn = p.k_n(n);
@@ -445,10 +581,10 @@ pub fn plate_mobilities_exact(
         if shape_y == 0.0 {
             continue;
         }
-        let mut last: Option<Vec<C>> = None;
+        let mut track = RootTrack::default();
         for (t, &omega_rad_s) in total.iter_mut().zip(omegas_rad_s) {
             let d = plate_poly(p, n, rot, omega_rad_s);
-            let roots = roots_from(&d, last.as_deref());
+            let roots = track.roots(&d);
             let mut sum = C::new(0.0, 0.0);
             let mut res = Vec::with_capacity(roots.len());
             for &r in &roots {
@@ -468,11 +604,13 @@ pub fn plate_mobilities_exact(
                 sum += term;
                 res.push(c);
             }
-            sum += backward_correction(omega_rad_s, om, psi, &roots, &res, |m, loss| {
+            sum += backward_correction(omega_rad_s, om, psi, &half, &roots, &res, |m, loss| {
                 C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
             });
+            if let Some(m_cut) = cut {
+                sum -= tails(om > 0.0, m_cut, psi, &ahead, &behind, &roots, &res);
+            }
             *t += sum * shape_y;
-            last = Some(roots);
         }
     }
     let mut out = Vec::with_capacity(omegas_rad_s.len());

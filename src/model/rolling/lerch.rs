@@ -92,6 +92,12 @@ impl HalfSum {
         }
     }
 
+    /// True at `w = 1`, where `S` is real on the real line and
+    /// `S(conj a) = conj S(a)`.
+    pub fn is_unit(&self) -> bool {
+        self.unit
+    }
+
     /// False when `w` lies so near 1 (but not at it) that the shift would
     /// exceed its bound.
     pub fn usable(&self) -> bool {
@@ -130,10 +136,13 @@ impl HalfSum {
                 s += p * c;
                 p *= inv2;
             }
-            return -(b.ln() - inv * 0.5 - s);
+            // ln b without the square root of norm().
+            let ln = C::new(0.5 * b.norm_sqr().ln(), b.im.atan2(b.re));
+            return -(ln - inv * 0.5 - s);
         }
         // Optimal truncation: the terms fall while j < ρ|b|.
         let terms = ((self.rho * b.norm()) as usize).clamp(1, self.coef.len());
+        // Sizes in the L1 norm: no square roots in the loop.
         let mut p = inv;
         let mut sum = C::new(0.0, 0.0);
         let mut small = 0;
@@ -141,7 +150,11 @@ impl HalfSum {
             let t = c * p;
             sum += t;
             // Two terms in a row below rounding (some H_j vanish).
-            small = if t.norm() <= 1e-17 * sum.norm() { small + 1 } else { 0 };
+            small = if t.l1_norm() <= 1e-17 * sum.l1_norm() {
+                small + 1
+            } else {
+                0
+            };
             if small == 2 {
                 break;
             }
@@ -183,7 +196,10 @@ mod tests {
             ] {
                 let e = h.eval(a);
                 let r = brute(beta, a);
-                assert!((e - r).norm() <= 1e-11 * r.norm(), "beta {beta} a {a}: {e} vs {r}");
+                assert!(
+                    (e - r).norm() <= 1e-11 * r.norm(),
+                    "beta {beta} a {a}: {e} vs {r}"
+                );
             }
         }
     }

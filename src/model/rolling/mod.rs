@@ -38,7 +38,10 @@ mod exact;
 mod lerch;
 
 pub use direct::{PlateRollingSet, RingRollingSet};
-pub use exact::{plate_mobilities_exact, plate_mobility_exact, ring_mobilities_exact, ring_mobility_exact, BACKWARD_TERMS};
+pub use exact::{
+    plate_mobilities_exact, plate_mobilities_truncated, plate_mobility_exact,
+    ring_mobilities_exact, ring_mobility_exact, BACKWARD_TERMS,
+};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -528,4 +531,3 @@ pub fn plate_critical_speed(
     }
     best
 }
-
