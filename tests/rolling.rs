@@ -680,3 +680,359 @@ fn the_exact_sum_at_speed_holds_for_a_sensor_beside_the_force() {
         }
     }
 }
+
+/// One RK4 step of `q'' = (f(t) − (G + C) q' − K q) / m` for a vector
+/// state `(q, q')`, complex, any size.
+fn rk4_step(
+    q: &mut [Complex64],
+    v: &mut [Complex64],
+    t: f64,
+    dt: f64,
+    accel: &dyn Fn(f64, &[Complex64], &[Complex64]) -> Vec<Complex64>,
+) {
+    let n = q.len();
+    let add = |a: &[Complex64], b: &[Complex64], s: f64| -> Vec<Complex64> {
+        a.iter().zip(b).map(|(x, y)| x + y * s).collect()
+    };
+    let k1q = v.to_vec();
+    let k1v = accel(t, q, v);
+    let (q2, v2) = (add(q, &k1q, dt / 2.0), add(v, &k1v, dt / 2.0));
+    let k2q = v2.clone();
+    let k2v = accel(t + dt / 2.0, &q2, &v2);
+    let (q3, v3) = (add(q, &k2q, dt / 2.0), add(v, &k2v, dt / 2.0));
+    let k3q = v3.clone();
+    let k3v = accel(t + dt / 2.0, &q3, &v3);
+    let (q4, v4) = (add(q, &k3q, dt), add(v, &k3v, dt));
+    let k4q = v4.clone();
+    let k4v = accel(t + dt, &q4, &v4);
+    for i in 0..n {
+        q[i] += (k1q[i] + k2q[i] * 2.0 + k3q[i] * 2.0 + k4q[i]) * (dt / 6.0);
+        v[i] += (k1v[i] + k2v[i] * 2.0 + k3v[i] * 2.0 + k4v[i]) * (dt / 6.0);
+    }
+}
+
+#[test]
+fn a_time_integration_in_the_rotating_frame_gives_the_ground_frame_frf() {
+    // The ring turning at Ω under a force fixed in space, integrated in
+    // time in the rotating frame from rest: each material harmonic n is a
+    // 2-DOF system with the Coriolis coupling 2iρhΩJ d/dt and the
+    // centrifugal stiffness, driven by the force as it moves round the
+    // material (θ_F = φ* − Ωt), its loss a viscous damper C_n = Im S_n /
+    // |ω + nΩ| (dissipative whatever the sign of the forcing frequency).
+    // Sampled at a point fixed in space once the transients have died, the
+    // response at e^{iωt} is the ground-frame FRF summed over the same
+    // orders, with its signed loss.
+    let mut p = RingParams::reference();
+    p.eta_k = 0.2;
+    p.eta_kr = 0.2;
+    p.eta_ktheta = 0.2;
+    let form = PressureForm::Prestress;
+    let om = 100.0;
+    let r = rot(om, 0.9);
+    let n_max = 8i64;
+    let (phi_f, phi_s) = (0.4, 2.1);
+    let rho = p.rho_h_kg_m2;
+    // Both bins have harmonics turning backwards in the material frame
+    // (ω + nΩ < 0 for n ≤ −3 and n ≤ −5).
+    for f in [45.0, 70.0] {
+        let w = TAU * f;
+        // Per harmonic: K' (real), C (viscous), the fastest rotating-frame
+        // frequency for the step.
+        let mut fastest: f64 = w;
+        let blocks: Vec<(i64, [[f64; 2]; 2], [[f64; 2]; 2])> = (-n_max..=n_max)
+            .map(|n| {
+                let [s11, s12, s22] = ring::stiffness(&p, form, n.unsigned_abs() as usize);
+                let s12 = if n < 0 { -s12 } else { s12 };
+                let nf = n as f64;
+                let cent = r.hoop_fraction * rho * om * om;
+                let k = [
+                    [
+                        s11.re + cent * (nf * nf + 1.0) - rho * om * om,
+                        s12.re + cent * 2.0 * nf,
+                    ],
+                    [
+                        s12.re + cent * 2.0 * nf,
+                        s22.re + cent * (nf * nf + 1.0) - rho * om * om,
+                    ],
+                ];
+                let wr = (w + nf * om).abs();
+                let c = [[s11.im / wr, s12.im / wr], [s12.im / wr, s22.im / wr]];
+                // The fastest rate of this harmonic's first-order system
+                // [[0, I], [−K'/ρh, −(2iρhΩJ + C)/ρh]], damping included.
+                let z = Complex64::new(0.0, 0.0);
+                let one = Complex64::new(1.0, 0.0);
+                let re = |x: f64| Complex64::new(-x / rho, 0.0);
+                let g = Complex64::new(0.0, -2.0 * om);
+                let sys = nalgebra::Matrix4::new(
+                    z,
+                    z,
+                    one,
+                    z, //
+                    z,
+                    z,
+                    z,
+                    one, //
+                    re(k[0][0]),
+                    re(k[0][1]),
+                    re(c[0][0]),
+                    g + re(c[0][1]), //
+                    re(k[1][0]),
+                    re(k[1][1]),
+                    g + re(c[1][0]),
+                    re(c[1][1]),
+                );
+                if let Some(ev) = nalgebra::Schur::new(sys).eigenvalues() {
+                    for l in ev.iter() {
+                        fastest = fastest.max(l.norm());
+                    }
+                }
+                (n, k, c)
+            })
+            .collect();
+        let dt = 1.0 / fastest;
+        let t_end = 0.5;
+        let steps = (t_end / dt).ceil() as usize;
+        let dt = t_end / steps as f64;
+        let i = Complex64::new(0.0, 1.0);
+        let scale = 1.0 / (TAU * p.a_m * p.b_m);
+        let accel = |t: f64, q: &[Complex64], v: &[Complex64]| -> Vec<Complex64> {
+            let mut out = vec![Complex64::new(0.0, 0.0); q.len()];
+            for (j, (n, k, c)) in blocks.iter().enumerate() {
+                let nf = *n as f64;
+                let theta_f = phi_f - om * t;
+                let force = Complex64::from_polar(scale, w * t - nf * theta_f);
+                let (w0, v0) = (q[2 * j], q[2 * j + 1]);
+                let (dw, dv) = (v[2 * j], v[2 * j + 1]);
+                // ρh q'' = f − 2iρhΩ J q' − C q' − K' q.
+                let gyro = i * (2.0 * rho * om);
+                let a0 = force
+                    - gyro * dv
+                    - (dw * c[0][0] + dv * c[0][1])
+                    - (w0 * k[0][0] + v0 * k[0][1]);
+                let a1 = -gyro * dw - (dw * c[1][0] + dv * c[1][1]) - (w0 * k[1][0] + v0 * k[1][1]);
+                out[2 * j] = a0 / rho;
+                out[2 * j + 1] = a1 / rho;
+            }
+            out
+        };
+        let size = 2 * blocks.len();
+        let (mut q, mut v) = (
+            vec![Complex64::new(0.0, 0.0); size],
+            vec![Complex64::new(0.0, 0.0); size],
+        );
+        let sample = |t: f64, q: &[Complex64]| -> Complex64 {
+            let theta_s = phi_s - om * t;
+            let disp: Complex64 = blocks
+                .iter()
+                .enumerate()
+                .map(|(j, (n, _, _))| q[2 * j] * Complex64::from_polar(1.0, *n as f64 * theta_s))
+                .sum();
+            // Y = iω w / F at e^{iωt}.
+            i * w * disp * Complex64::from_polar(1.0, -w * t)
+        };
+        let mut t = 0.0;
+        let mut late = Vec::new();
+        for s in 0..steps {
+            rk4_step(&mut q, &mut v, t, dt, &accel);
+            t += dt;
+            if s + 200 >= steps {
+                late.push(sample(t, &q));
+            }
+        }
+        let y_time = late[late.len() - 1];
+        let drift = late.iter().map(|y| (y - y_time).norm()).fold(0.0, f64::max) / y_time.norm();
+        let pts = RingPoints {
+            drive_rad: phi_f,
+            resp_rad: phi_s,
+        };
+        let y_frf = rolling::ring_mobility(&p, form, n_max as usize, pts, r, w);
+        let e = rel(y_time, y_frf);
+        eprintln!("ring in time at {f} Hz, Ω = {om}: {y_time} against the FRF {y_frf} ({e:.1e}, drift {drift:.1e})");
+        assert!(drift < 1e-6, "transients left: {drift:.1e}");
+        assert!(e < 1e-5, "{f} Hz: {e:.1e}");
+    }
+}
+
+#[test]
+fn sweep_at_speed_writes_ground_frame_curves_and_speed_zero_changes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = |name: &str| dir.path().join(name).display().to_string();
+    let small = [
+        "--bins", "101", "--fmax", "500", "--m-max", "200", "--n-max", "6", "-q",
+    ];
+    let run = |extra: &[&str], name: &str| {
+        let mut args = vec!["sweep", "--out"];
+        let o = out(name);
+        args.push(&o);
+        args.extend_from_slice(&small);
+        args.extend_from_slice(extra);
+        let r = tiresweep(&args);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    };
+    run(&[], "rest");
+    run(&["--speed", "0"], "zero");
+    run(&["--speed", "100"], "speed");
+    for f in ["ring.csv", "plate.csv", "mobility.png"] {
+        let a = std::fs::read(dir.path().join("rest").join(f)).unwrap();
+        let b = std::fs::read(dir.path().join("zero").join(f)).unwrap();
+        assert!(a == b, "{f}: --speed 0 must be bit-identical to no speed");
+    }
+    // At speed: the rolling line in the metadata, and the values the direct
+    // ground-frame sums give (an independent evaluation, term by term).
+    let text = std::fs::read_to_string(dir.path().join("speed").join("plate.csv")).unwrap();
+    assert!(text.contains("# rolling: speed 100 km/h"), "{text:.600}");
+    let q = PlateParams::reference();
+    let rq = Rotation::from_speed(100.0, q.lx_m / TAU, 1.0);
+    let centre = PlatePoint {
+        x_m: 0.0,
+        y_m: q.ly_m / 2.0,
+    };
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("freq"))
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 101);
+    for row in rows.iter().skip(1).step_by(17) {
+        let y = Complex64::new(row[1], row[2]);
+        let direct = rolling::plate_mobility(&q, 200, 6, centre, centre, rq, TAU * row[0]);
+        assert!(rel(y, direct) < 1e-12, "{} Hz: {y} vs {direct}", row[0]);
+    }
+    let ring = std::fs::read_to_string(dir.path().join("speed").join("ring.csv")).unwrap();
+    assert!(
+        ring.contains("# rolling: speed 100 km/h") && ring.contains("signed orders n = -100..100")
+    );
+    assert!(dir.path().join("speed").join("mobility.png").exists());
+    // What runs at rest only refuses a speed by name, writing nothing.
+    for cmd in [
+        vec!["verify"],
+        vec!["map", "line"],
+        vec!["map", "surface"],
+        vec!["truncation"],
+        vec!["transient"],
+    ] {
+        let o = out("refused");
+        let mut args = cmd.clone();
+        args.extend_from_slice(&["--speed", "50", "-q", "--out", &o]);
+        let r = tiresweep(&args);
+        let e = String::from_utf8_lossy(&r.stderr);
+        assert!(
+            !r.status.success() && e.contains("--speed 50") && e.contains(cmd[0]),
+            "{cmd:?}: {e}"
+        );
+        assert!(!Path::new(&o).exists(), "{cmd:?} wrote output");
+    }
+    let o = out("gpu");
+    let r = tiresweep(&[
+        "sweep",
+        "--speed",
+        "50",
+        "--backend",
+        "gpu",
+        "-q",
+        "--out",
+        &o,
+    ]);
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        !r.status.success() && e.contains("--backend") && e.contains("CPU"),
+        "{e}"
+    );
+    let r = tiresweep(&[
+        "sweep", "--speed", "50", "--basis", "cos", "-q", "--out", &o,
+    ]);
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        !r.status.success() && e.contains("basis") && e.contains("rotation"),
+        "{e}"
+    );
+    let r = tiresweep(&["sweep", "--hoop-fraction", "0.5", "-q", "--out", &o]);
+    assert!(!r.status.success() && String::from_utf8_lossy(&r.stderr).contains("--hoop-fraction"));
+    assert!(!Path::new(&o).exists());
+}
+
+#[test]
+fn a_time_integration_of_the_turning_plate_gives_its_ground_frame_frf() {
+    // The plate's twin of the ring's time-domain check: per signed m and
+    // n a 1-DOF system in the rotating frame with the centrifugal terms,
+    // a viscous damper Im S_mn / |ω + mΩ|, driven by the force as it moves
+    // round the material (x_F = x* − RΩt, R = l_x / 2π), sampled at a point
+    // fixed in space.
+    let mut q = PlateParams::reference();
+    q.eta_s = 0.4;
+    q.eta_tx = 0.4;
+    q.eta_ty = 0.4;
+    let om = 80.0;
+    let r = rot(om, 0.8);
+    let (m_max, n_max) = (12i64, 3usize);
+    let drive = PlatePoint {
+        x_m: 0.2,
+        y_m: 0.07,
+    };
+    let sensor = PlatePoint {
+        x_m: 0.9,
+        y_m: 0.11,
+    };
+    let rho = q.rho_h_kg_m2;
+    let radius = q.lx_m / TAU;
+    let i = Complex64::new(0.0, 1.0);
+    for f in [60.0, 150.0] {
+        let w = TAU * f;
+        let mut terms = Vec::new();
+        let mut fastest: f64 = w;
+        for n in 1..=n_max {
+            for m in -m_max..=m_max {
+                let mf = m as f64;
+                let s = q.stiffness(q.k_m(m.unsigned_abs() as usize), q.k_n(n));
+                let k = s.re + r.hoop_fraction * rho * om * om * (mf * mf + 1.0) - rho * om * om;
+                let c = s.im / (w + mf * om).abs();
+                fastest = fastest.max((k / rho).abs().sqrt()).max(c / rho);
+                terms.push((m, n, k, c));
+            }
+        }
+        let t_end = 0.35;
+        let steps = (t_end * fastest).ceil() as usize;
+        let dt = t_end / steps as f64;
+        let scale = 2.0 / (q.lx_m * q.ly_m);
+        let accel = |t: f64, x: &[Complex64], v: &[Complex64]| -> Vec<Complex64> {
+            terms
+                .iter()
+                .enumerate()
+                .map(|(j, &(m, n, k, c))| {
+                    let km = TAU * m as f64 / q.lx_m;
+                    let x_f = drive.x_m - radius * om * t;
+                    let force = Complex64::from_polar(
+                        scale * (q.k_n(n) * drive.y_m).sin(),
+                        w * t - km * x_f,
+                    );
+                    (force - v[j] * c - x[j] * k) / rho
+                })
+                .collect()
+        };
+        let (mut x, mut v) = (
+            vec![Complex64::new(0.0, 0.0); terms.len()],
+            vec![Complex64::new(0.0, 0.0); terms.len()],
+        );
+        let mut t = 0.0;
+        for _ in 0..steps {
+            rk4_step(&mut x, &mut v, t, dt, &accel);
+            t += dt;
+        }
+        let x_s = sensor.x_m - radius * om * t;
+        let disp: Complex64 = terms
+            .iter()
+            .enumerate()
+            .map(|(j, &(m, n, _, _))| {
+                x[j] * Complex64::from_polar(
+                    (q.k_n(n) * sensor.y_m).sin(),
+                    TAU * m as f64 / q.lx_m * x_s,
+                )
+            })
+            .sum();
+        let y_time = i * w * disp * Complex64::from_polar(1.0, -w * t);
+        let y_frf = rolling::plate_mobility(&q, m_max as usize, n_max, drive, sensor, r, w);
+        let e = rel(y_time, y_frf);
+        eprintln!("plate in time at {f} Hz, Ω = {om}: {y_time} against the FRF {y_frf} ({e:.1e})");
+        assert!(e < 1e-6, "{f} Hz: {e:.1e}");
+    }
+}

@@ -215,6 +215,7 @@ pub(crate) fn spell(param: &str) -> String {
         "m_list" => "m".into(),
         "n_list" => "n".into(),
         "y" => "y_m".into(),
+        "speed" => "speed_km_h".into(),
         _ => param.into(),
     }
 }

@@ -69,6 +69,10 @@ impl PyConfig {
                     (Kind::Ring, "resp_deg") => {
                         c.points.ring_resp_deg = Some(float_arg("resp_deg", &v)?);
                     }
+                    (_, "speed_km_h") => c.rolling.speed_km_h = float_arg("speed_km_h", &v)?,
+                    (_, "hoop_fraction") => {
+                        c.rolling.hoop_fraction = float_arg("hoop_fraction", &v)?;
+                    }
                     _ => {
                         return Err(invalid(
                             &key,
@@ -80,6 +84,32 @@ impl PyConfig {
             }
         }
         validate(&c)?;
+        Ok(c)
+    }
+
+    /// [`PyConfig::with`] for a call that runs at rest only (`what`, its
+    /// name): a speed, from the call or the parameter file's `[rolling]`,
+    /// is refused by name.
+    pub(crate) fn with_at_rest(
+        &self,
+        kind: Kind,
+        opts: Option<&Bound<'_, PyDict>>,
+        what: &str,
+    ) -> PyResult<Config> {
+        let c = self.with(kind, opts)?;
+        if !c.rolling.is_rest() {
+            return Err(invalid(
+                "speed_km_h",
+                tiresweep::error::num(c.rolling.speed_km_h),
+                &format!(
+                    "{}.{what} does not take the rolling tire yet and runs at rest only; mobility and mobility_batch take the speed",
+                    match kind {
+                        Kind::Ring => "Ring",
+                        Kind::Plate => "Plate",
+                    }
+                ),
+            ));
+        }
         Ok(c)
     }
 }

@@ -154,7 +154,7 @@ pub(crate) fn fit<'py>(
     opts: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = kind_arg(model)?;
-    let c = cfg.with(kind, opts)?;
+    let c = cfg.with_at_rest(kind, opts, "fit")?;
     if measured_modes.is_none() && measured_frf.is_none() {
         return Err(invalid(
             "measured_modes",

@@ -33,7 +33,7 @@ pub(crate) fn line_map<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = kind_arg(model)?;
     let engine = parse_engine(backend, precision)?;
-    let c = cfg.with(kind, opts)?;
+    let c = cfg.with_at_rest(kind, opts, "line_map")?;
     let freqs = f64s(&freq_hz);
     check_freqs("freq_hz", &freqs)?;
     let synth = line_synth(nx)?;
@@ -119,7 +119,7 @@ pub(crate) fn surface_map<'py>(
     precision: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let engine = parse_engine(backend, precision)?;
-    let c = cfg.with(Kind::Plate, opts)?;
+    let c = cfg.with_at_rest(Kind::Plate, opts, "surface_map")?;
     let freqs = f64s(&freq_hz);
     check_freqs("freq_hz", &freqs)?;
     let mut sorted = freqs.clone();

@@ -29,7 +29,7 @@ pub(crate) fn modes<'py>(
     opts: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = kind_arg(model)?;
-    let c = cfg.with(kind, opts)?;
+    let c = cfg.with_at_rest(kind, opts, "modes")?;
     let fmax = fmax_hz.unwrap_or(c.sweep.fmax_hz);
     error::non_negative("fmax_hz", fmax).map_err(lib_err)?;
     let rows: Vec<(usize, usize, &'static str, f64, f64)> = run_detached(py, |_| {

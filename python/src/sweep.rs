@@ -126,7 +126,7 @@ pub(crate) fn modal_set<'py>(
     opts: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<ComplexPair<'py>> {
     let kind = kind_arg(model)?;
-    let c = cfg.with(kind, opts)?;
+    let c = cfg.with_at_rest(kind, opts, "modal_set")?;
     let m = model_of(&c, kind);
     if m.is_exact() {
         let arg = if kind == Kind::Plate {

@@ -38,7 +38,7 @@ pub(crate) fn study<'py>(
             }
         }
     }
-    let c = cfg.with(Kind::Plate, opts)?;
+    let c = cfg.with_at_rest(Kind::Plate, opts, "truncation")?;
     let freqs = f64s(&freq_hz);
     check_freqs("freq_hz", &freqs)?;
     let grid = Grid::new(ms, ns).map_err(lib_err)?;

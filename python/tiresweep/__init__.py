@@ -932,6 +932,8 @@ class Ring(_Model):
         resp_deg: Optional[float] = None,
         backend: str = "auto",
         precision: str = "f32",
+        speed_km_h: Optional[float] = None,
+        hoop_fraction: Optional[float] = None,
     ) -> np.ndarray:
         """Radial mobility `Y = v/F` of the ring, m/(N s), at frequencies in Hz.
 
@@ -966,6 +968,17 @@ class Ring(_Model):
         precision : {"f32", "f64"}, default "f32"
             The GPU's arithmetic: `"f32"` (compensated) or `"f64"` (needs the
             adapter's `SHADER_F64`). The CPU always runs f64.
+        speed_km_h : float, optional
+            Road speed, km/h (default: the parameter file's `[rolling]`, 0): the
+            rolling tire seen from the ground, the force and the sensor fixed in
+            space while it turns (angles and x are ground coordinates);
+            negative turns it the other way. At speed the sum runs over the
+            signed orders on the CPU in f64, each order's loss signed by its
+            rotating-frame frequency; `backend="gpu"` is refused
+            (documentation: Model, §9 The rolling tire).
+        hoop_fraction : float, optional
+            With a speed: the share χ of the centrifugal load the hoop tension
+            carries, 0 to 1 (default 1, the classical rotating ring).
 
         Returns
         -------
@@ -999,7 +1012,14 @@ class Ring(_Model):
         >>> ring.mobility([100.0, 200.0], n_max="inf")  # every n, closed form
         array([0.00039503+0.00351856j, 0.00546621-0.00248713j])
         """
-        opts = _opts(n_max=n_max, pressure=pressure, drive_deg=drive_deg, resp_deg=resp_deg)
+        opts = _opts(
+            n_max=n_max,
+            pressure=pressure,
+            drive_deg=drive_deg,
+            resp_deg=resp_deg,
+            speed_km_h=speed_km_h,
+            hoop_fraction=hoop_fraction,
+        )
         return self._mobility(freq_hz, opts, backend, precision)
 
     def modal_set(
@@ -1292,6 +1312,8 @@ class Plate(_Model):
         backend: str = "auto",
         precision: str = "f32",
         n_tol: Optional[float] = None,
+        speed_km_h: Optional[float] = None,
+        hoop_fraction: Optional[float] = None,
     ) -> np.ndarray:
         """Radial point or transfer mobility `Y = v/F` of the plate, m/(N s).
 
@@ -1339,7 +1361,19 @@ class Plate(_Model):
         n_tol : float, optional
             With `m_max=inf` and `n_max=inf`: the tolerance of the tail in n, a
             fraction (dimensionless, 1e-9 to 0.1) of each bin's condition scale
-            `ω Σ_n |term_n|` (default: the parameter file's, 1e-6).
+            `ω Σ_n |term_n|` (default: the parameter file's, 1e-6); at speed
+            a finite `n_max` is needed.
+        speed_km_h : float, optional
+            Road speed, km/h (default: the parameter file's `[rolling]`, 0): the
+            rolling tire seen from the ground, the force and the sensor fixed in
+            space while it turns (angles and x are ground coordinates);
+            negative turns it the other way. At speed the sum runs over the
+            signed orders on the CPU in f64, each order's loss signed by its
+            rotating-frame frequency; `backend="gpu"` is refused
+            (documentation: Model, §9 The rolling tire).
+        hoop_fraction : float, optional
+            With a speed: the share χ of the centrifugal load the hoop tension
+            carries, 0 to 1 (default 1, the classical rotating ring).
 
         Returns
         -------
@@ -1374,7 +1408,16 @@ class Plate(_Model):
         >>> plate.mobility([100.0, 1000.0], drive=(0.0, 0.05), resp=(0.2, 0.05))
         array([0.00012078+0.00068206j, 0.00053522+0.00271794j])
         """
-        opts = _opts(m_max=m_max, n_max=n_max, basis=basis, drive=drive, resp=resp, n_tol=n_tol)
+        opts = _opts(
+            m_max=m_max,
+            n_max=n_max,
+            basis=basis,
+            drive=drive,
+            resp=resp,
+            n_tol=n_tol,
+            speed_km_h=speed_km_h,
+            hoop_fraction=hoop_fraction,
+        )
         return self._mobility(freq_hz, opts, backend, precision)
 
     def modal_set(

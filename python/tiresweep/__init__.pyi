@@ -168,6 +168,8 @@ class Ring:
         resp_deg: Optional[float] = None,
         backend: Backend = "auto",
         precision: Precision = "f32",
+        speed_km_h: Optional[float] = None,
+        hoop_fraction: Optional[float] = None,
     ) -> _ComplexArray: ...
     def modal_set(
         self,
@@ -227,6 +229,8 @@ class Plate:
         backend: Backend = "auto",
         precision: Precision = "f32",
         n_tol: Optional[float] = None,
+        speed_km_h: Optional[float] = None,
+        hoop_fraction: Optional[float] = None,
     ) -> _ComplexArray: ...
     def modal_set(
         self,

@@ -358,6 +358,11 @@ impl ModelArgs {
         let r = &mut config.rolling;
         r.speed_km_h = self.speed.unwrap_or(r.speed_km_h);
         r.hoop_fraction = self.hoop_fraction.unwrap_or(r.hoop_fraction);
+        if self.hoop_fraction.is_some() && r.is_rest() {
+            anyhow::bail!(
+                "--hoop-fraction is not used at speed 0: it shares the centrifugal load of a turning tire (give --speed, or [rolling] speed_km_h)"
+            );
+        }
         let p = &mut config.points;
         p.plate_drive_x_m = drive.drive_x.unwrap_or(p.plate_drive_x_m);
         p.plate_drive_y_m = drive.drive_y.or(p.plate_drive_y_m);

@@ -271,6 +271,7 @@ fn plan(a: &FitArgs) -> Result<FitPlan> {
     let p = a
         .common
         .plan(&GridArgs::default(), &a.drive, &a.resp, backend, uses)?;
+    super::refuse_rolling(&p, "fit")?;
     let d = Noise::default();
     let noise = Noise {
         freq_rel: a.sigma_freq.map_or(d.freq_rel, |v| v / 100.0),

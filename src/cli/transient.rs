@@ -302,6 +302,7 @@ pub(super) fn run(a: TransientArgs, dry: bool) -> Result<()> {
         a.backend.plan(),
         Uses::models(a.model),
     )?;
+    super::refuse_rolling(&plan, "transient")?;
     let force = parse_force(&a.force)?;
     let rate = match (force.own_rate_hz(), a.rate) {
         (Some(_), Some(_)) => bail!(

@@ -83,6 +83,7 @@ pub(super) fn run(a: TruncationArgs, dry: bool) -> Result<()> {
         plate_truncation: false,
         ring: false,
     })?;
+    super::refuse_rolling(&plan, "truncation")?;
     let c = &plan.config;
     let grid = Grid::new(parse_orders("m", &a.m)?, parse_orders("n", &a.n)?)?;
     let big = grid.largest();

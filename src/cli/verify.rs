@@ -68,6 +68,7 @@ pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
         },
         super::Uses::ALL,
     )?;
+    super::refuse_rolling(&plan, "verify")?;
     let (tol_cond, tol_rms) = match plan.backend.precision {
         Precision::F32 => (
             args.tol_cond.unwrap_or(crate::verify::F32_TOL_COND),
