@@ -740,6 +740,102 @@ fn bench_fit(c: &mut Criterion) {
     );
 }
 
+/// The rolling tire at 100 km/h against the same plate at rest, one run:
+/// the at-rest modal set (1000 × 40, CPU f64), the truncated signed sum
+/// at speed (the closed form less its tails, `Problem`'s path), the same
+/// term by term, and the closed form in m at rest and at speed, 2001 bins.
+fn bench_rolling(c: &mut Criterion) {
+    use tiresweep::model::rolling::{self, PlateRollingSet, Rotation};
+    let p = PlateParams::reference();
+    let centre = PlatePoint {
+        x_m: 0.0,
+        y_m: p.ly_m / 2.0,
+    };
+    let rot = Rotation::from_speed(100.0, p.lx_m / std::f64::consts::TAU, 1.0);
+    let (m_max, n_max, bins) = (1000, 40, 2001);
+    let (set, omegas) = problem(m_max, n_max, bins);
+    let signed = PlateRollingSet::new(&p, m_max, n_max, centre, centre, rot);
+    let rest_pairs = set.len() as f64 * bins as f64;
+    let speed_pairs = signed.len() as f64 * bins as f64;
+    let mut g = c.benchmark_group("rolling");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(4))
+        .warm_up_time(Duration::from_secs(1));
+    // `pairs`: the terms times the bins of a truncation; a closed form
+    // has none, and prints its time per sweep.
+    let mut case = |name: &str, pairs: Option<f64>, f: &dyn Fn()| {
+        g.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let t0 = std::time::Instant::now();
+                for _ in 0..iters {
+                    f();
+                }
+                let el = t0.elapsed();
+                let secs = el.as_secs_f64() / iters as f64;
+                match pairs {
+                    Some(pairs) => report(&format!("rolling {name}"), pairs, secs),
+                    None => println!(
+                        "rolling {name}: {:.1} ms per sweep of {bins} bins, peak RSS {:.1} MiB",
+                        secs * 1e3,
+                        peak_rss_bytes() as f64 / (1 << 20) as f64
+                    ),
+                }
+                el
+            })
+        });
+    };
+    case("rest_modal_set_1000x40", Some(rest_pairs), &|| {
+        std::hint::black_box(cpu::evaluate(&set, &omegas, &|_| {}));
+    });
+    case(
+        "speed100_truncated_closed_form_less_tails",
+        Some(speed_pairs),
+        &|| {
+            std::hint::black_box(
+                cpu::map_blocks(&omegas, &|_| {}, |ws| {
+                    rolling::plate_mobilities_truncated(
+                        &p, m_max, n_max, centre, centre, rot, ws, &signed,
+                    )
+                })
+                .unwrap(),
+            );
+        },
+    );
+    case(
+        "speed100_truncated_term_by_term",
+        Some(speed_pairs),
+        &|| {
+            std::hint::black_box(
+                cpu::map_blocks(&omegas, &|_| {}, |ws| Ok(signed.evaluate(ws))).unwrap(),
+            );
+        },
+    );
+    case("rest_exact_in_m", None, &|| {
+        std::hint::black_box(
+            cpu::map_blocks(&omegas, &|_| {}, |ws| {
+                tiresweep::model::exact::plate_mobilities_orders(
+                    &p,
+                    1..=n_max,
+                    Basis::Full,
+                    centre,
+                    centre,
+                    ws,
+                )
+            })
+            .unwrap(),
+        );
+    });
+    case("speed100_exact_in_m", None, &|| {
+        std::hint::black_box(
+            cpu::map_blocks(&omegas, &|_| {}, |ws| {
+                rolling::plate_mobilities_exact(&p, n_max, centre, centre, rot, ws)
+            })
+            .unwrap(),
+        );
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     bench_fit,
@@ -748,6 +844,7 @@ criterion_group!(
     bench_map,
     bench_truncation,
     bench_exact,
+    bench_rolling,
     bench_transient
 );
 criterion_main!(benches);
