@@ -30,6 +30,7 @@ use crate::error::{self, Result, Spell};
 use crate::modal::ModalSet;
 use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{self, PressureForm, RingParams};
+use crate::model::rolling::{self, Rotation};
 use crate::model::{cos_pi, exact, sin_pi};
 use crate::params::Config;
 use crate::problem::Order;
@@ -164,6 +165,99 @@ pub enum LineModel {
         /// Force angle, rad.
         drive_rad: f64,
     },
+    /// The turning plate along the circumference at `y_m`, in the ground
+    /// frame, over the signed orders `−m_max..=m_max` ([`rolling_plate_coefficients`]).
+    RollingPlate {
+        /// Parameters.
+        params: PlateParams,
+        /// Truncation (`m_max` signed both ways).
+        trunc: Truncation,
+        /// Force point.
+        drive: PlatePoint,
+        /// Transverse position of the line, m.
+        y_m: f64,
+        /// Rotation.
+        rot: Rotation,
+    },
+    /// The turning ring over the ground angle φ, signed orders
+    /// `−n_max..=n_max`.
+    RollingRing {
+        /// Parameters.
+        params: RingParams,
+        /// Pressure form.
+        form: PressureForm,
+        /// Highest order, both signs.
+        n_max: usize,
+        /// Force angle, rad.
+        drive_rad: f64,
+        /// Rotation.
+        rot: Rotation,
+    },
+}
+
+/// The turning plate's line coefficients at one bin: `a_m = (2 / l_x l_y)
+/// Σ_n sin(k_n y) sin(k_n y0) e^{−ik_m x0} / D_mn(ω)` for the signed orders
+/// `m = −m_max..=m_max` (index `m + m_max`), so that `Y(x) = iω Σ_m a_m
+/// e^{ik_m x}` (docs/model.md §9). `y_m = None`: per transverse order
+/// instead, `sin(k_n y)` left out (the rows of a surface), `[n − 1][m + m_max]`.
+pub fn rolling_plate_coefficients(
+    p: &PlateParams,
+    trunc: Truncation,
+    drive: PlatePoint,
+    y_m: Option<f64>,
+    rot: Rotation,
+    omega_rad_s: f64,
+) -> Vec<Vec<C>> {
+    let scale = 2.0 / (p.lx_m * p.ly_m);
+    let m_max = trunc.m_max as i64;
+    let width = 2 * trunc.m_max + 1;
+    let mut rows = Vec::new();
+    let mut sum = vec![C::new(0.0, 0.0); width];
+    for n in 1..=trunc.n_max {
+        let sy0 = sin_pi(n as f64 * (drive.y_m / p.ly_m));
+        let f = scale * sy0 * y_m.map_or(1.0, |y| sin_pi(n as f64 * (y / p.ly_m)));
+        let mut row = vec![C::new(0.0, 0.0); width];
+        if f != 0.0 {
+            for m in -m_max..=m_max {
+                let phase = C::from_polar(
+                    f,
+                    -p.k_m(m.unsigned_abs() as usize) * m.signum() as f64 * drive.x_m,
+                );
+                row[(m + m_max) as usize] =
+                    phase / rolling::plate_denominator(p, m, n, rot, omega_rad_s);
+            }
+        }
+        if y_m.is_some() {
+            sum.iter_mut().zip(&row).for_each(|(s, r)| *s += r);
+        } else {
+            rows.push(row);
+        }
+    }
+    if y_m.is_some() {
+        vec![sum]
+    } else {
+        rows
+    }
+}
+
+/// The turning ring's line coefficients at one bin: `a_n = [A_n⁻¹]_11
+/// e^{−inφ*} / (2πab)`, `n = −n_max..=n_max` (index `n + n_max`).
+pub fn rolling_ring_coefficients(
+    p: &RingParams,
+    form: PressureForm,
+    n_max: usize,
+    drive_rad: f64,
+    rot: Rotation,
+    omega_rad_s: f64,
+) -> Vec<C> {
+    let scale = 1.0 / (2.0 * PI * p.a_m * p.b_m);
+    let n_max = n_max as i64;
+    (-n_max..=n_max)
+        .map(|n| {
+            rolling::ring_g(p, form, n, rot, omega_rad_s)
+                * C::from_polar(scale, -(n as f64) * drive_rad)
+        })
+        .collect()
 }
 
 /// Which model a line map runs along.
@@ -186,6 +280,37 @@ pub fn check_line_model(
     gpu_requested: bool,
     spell: Spell,
 ) -> Result<()> {
+    if !c.rolling.is_rest() {
+        let exact = match kind {
+            LineKind::Plate => c.truncation.plate_m_max == Order::Exact,
+            LineKind::Ring => c.truncation.ring_n_max == Order::Exact,
+        };
+        if exact {
+            return Err(error::invalid(
+                &spell(match kind {
+                    LineKind::Plate => "plate_m_max",
+                    LineKind::Ring => "ring_n_max",
+                }),
+                "inf",
+                &format!(
+                    "a map at speed ({} {}) takes a finite truncation: its signed orders are placed on the grid's transform",
+                    spell("speed"),
+                    error::num(c.rolling.speed_km_h)
+                ),
+            ));
+        }
+        if gpu_requested {
+            return Err(error::invalid(
+                &spell("backend"),
+                "gpu",
+                &format!(
+                    "a map at speed ({} {}) runs on the CPU in f64 only (a turning tire has no modal set)",
+                    spell("speed"),
+                    error::num(c.rolling.speed_km_h)
+                ),
+            ));
+        }
+    }
     match kind {
         LineKind::Plate => {
             let y = y_m.unwrap_or(0.5 * c.plate.ly_m);
@@ -240,6 +365,24 @@ pub fn line_model(
     spell: Spell,
 ) -> Result<LineModel> {
     check_line_model(c, kind, y_m, gpu_requested, spell)?;
+    if !c.rolling.is_rest() {
+        return Ok(match kind {
+            LineKind::Plate => LineModel::RollingPlate {
+                params: c.plate,
+                trunc: c.plate_truncation_or(0),
+                drive: c.plate_points().0,
+                y_m: y_m.unwrap_or(0.5 * c.plate.ly_m),
+                rot: c.plate_rotation(),
+            },
+            LineKind::Ring => LineModel::RollingRing {
+                params: c.ring,
+                form: c.truncation.pressure,
+                n_max: c.truncation.ring_n_max.finite_or(0),
+                drive_rad: c.ring_points().drive_rad,
+                rot: c.ring_rotation(),
+            },
+        });
+    }
     Ok(match kind {
         LineKind::Plate => {
             let (drive, _) = c.plate_points();
@@ -286,8 +429,10 @@ impl LineModel {
     pub fn period(&self) -> f64 {
         match self {
             LineModel::Series(s) => s.period,
-            LineModel::ExactPlate { params, .. } => params.lx_m,
-            LineModel::ExactRing { .. } => 2.0 * PI,
+            LineModel::ExactPlate { params, .. } | LineModel::RollingPlate { params, .. } => {
+                params.lx_m
+            }
+            LineModel::ExactRing { .. } | LineModel::RollingRing { .. } => 2.0 * PI,
         }
     }
 
@@ -307,6 +452,17 @@ impl LineModel {
                 format!("exact in m (closed form), n = 1..{n_max}")
             }
             LineModel::ExactRing { .. } => "exact in n (closed form)".into(),
+            LineModel::RollingPlate { trunc, rot, .. } => format!(
+                "signed orders m = -{0}..{0}, n = 1..{1} at Omega = {2} rad/s (ground frame)",
+                trunc.m_max,
+                trunc.n_max,
+                error::num(rot.omega_rad_s)
+            ),
+            LineModel::RollingRing { n_max, rot, .. } => format!(
+                "signed orders n = -{0}..{0} at Omega = {1} rad/s (ground frame)",
+                n_max,
+                error::num(rot.omega_rad_s)
+            ),
         }
     }
 
@@ -346,6 +502,32 @@ impl LineModel {
                 .par_iter()
                 .map(|&w| exact::ring_line(params, *form, *drive_rad, &xs, w))
                 .collect(),
+            LineModel::RollingPlate {
+                params,
+                trunc,
+                drive,
+                y_m,
+                rot,
+            } => Ok(omegas
+                .par_iter()
+                .map(|&w| {
+                    let a = rolling_plate_coefficients(params, *trunc, *drive, Some(*y_m), *rot, w);
+                    synth.signed_line(&a[0], w)
+                })
+                .collect()),
+            LineModel::RollingRing {
+                params,
+                form,
+                n_max,
+                drive_rad,
+                rot,
+            } => Ok(omegas
+                .par_iter()
+                .map(|&w| {
+                    let a = rolling_ring_coefficients(params, *form, *n_max, *drive_rad, *rot, w);
+                    synth.signed_line(&a, w)
+                })
+                .collect()),
         }
     }
 }
@@ -394,6 +576,23 @@ impl LineSynth {
         let mut d = vec![C::new(0.0, 0.0); nx];
         for (m, c) in sums.iter().enumerate() {
             place(&mut d, m, *c, series.x0 / series.period);
+        }
+        self.inverse.process(&mut d);
+        let f = C::new(0.0, omega_rad_s);
+        d.iter_mut().for_each(|v| *v *= f);
+        d
+    }
+
+    /// `Y(x_j) = iω Σ_m a_m e^{2πi m j / N_x}` from coefficients of the
+    /// signed orders `m = −M..=M` (index `m + M`, `2M + 1` of them), each
+    /// placed at `m mod N_x` (orders past `N_x / 2` alias, as they must on
+    /// the grid).
+    pub fn signed_line(&self, coefs: &[C], omega_rad_s: f64) -> Vec<C> {
+        let nx = self.nx as i64;
+        let m_max = (coefs.len() as i64 - 1) / 2;
+        let mut d = vec![C::new(0.0, 0.0); self.nx];
+        for (i, c) in coefs.iter().enumerate() {
+            d[(i as i64 - m_max).rem_euclid(nx) as usize] += c;
         }
         self.inverse.process(&mut d);
         let f = C::new(0.0, omega_rad_s);
@@ -480,6 +679,39 @@ pub fn surface_exact(
         &mut |n, line| f.push((n, line.to_vec())),
     )?;
     Ok(combine_rows(p, &f, ys, xs.len(), omega_rad_s))
+}
+
+/// The turning plate's mobility over `x_j = j l_x / N_x` × `ys` at one
+/// angular frequency, in the ground frame: per transverse order one FFT of
+/// its signed-order coefficients ([`rolling_plate_coefficients`]), row-major
+/// `[l * N_x + j]`, m/(N s).
+pub fn surface_rolling(
+    p: &PlateParams,
+    trunc: Truncation,
+    drive: PlatePoint,
+    rot: Rotation,
+    synth: &LineSynth,
+    ys: &[f64],
+    omega_rad_s: f64,
+) -> Vec<C> {
+    let rows = rolling_plate_coefficients(p, trunc, drive, None, rot, omega_rad_s);
+    let f: Vec<(usize, Vec<C>)> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.iter().any(|v| *v != C::new(0.0, 0.0)))
+        // The line without its iω: combine_rows applies it.
+        .map(|(i, r)| {
+            (
+                i + 1,
+                synth
+                    .signed_line(r, 1.0)
+                    .iter()
+                    .map(|v| v * C::new(0.0, -1.0))
+                    .collect(),
+            )
+        })
+        .collect();
+    combine_rows(p, &f, ys, synth.nx, omega_rad_s)
 }
 
 /// `Y(x_j, y_l) = iω Σ_n F_n(x_j) sin(k_n y_l)` from the per-order lines

@@ -904,13 +904,7 @@ fn sweep_at_speed_writes_ground_frame_curves_and_speed_zero_changes_nothing() {
     );
     assert!(dir.path().join("speed").join("mobility.png").exists());
     // What runs at rest only refuses a speed by name, writing nothing.
-    for cmd in [
-        vec!["verify"],
-        vec!["map", "line"],
-        vec!["map", "surface"],
-        vec!["truncation"],
-        vec!["transient"],
-    ] {
+    for cmd in [vec!["verify"], vec!["truncation"], vec!["transient"]] {
         let o = out("refused");
         let mut args = cmd.clone();
         args.extend_from_slice(&["--speed", "50", "-q", "--out", &o]);
@@ -1035,4 +1029,118 @@ fn a_time_integration_of_the_turning_plate_gives_its_ground_frame_frf() {
         eprintln!("plate in time at {f} Hz, Ω = {om}: {y_time} against the FRF {y_frf} ({e:.1e})");
         assert!(e < 1e-6, "{f} Hz: {e:.1e}");
     }
+}
+
+#[test]
+fn maps_at_speed_are_the_ground_frame_mobility_point_by_point() {
+    // The line (one FFT of the signed orders' coefficients per bin) and the
+    // surface (one per transverse order) against the direct double sum at
+    // each grid point, both models, a turning tire.
+    use tiresweep::map::{self, LineKind, LineModel, LineSynth};
+    use tiresweep::params::Config;
+    let mut c = Config::default();
+    c.rolling.speed_km_h = 90.0;
+    c.rolling.hoop_fraction = 0.95;
+    c.truncation.plate_m_max = tiresweep::problem::Order::Finite(60);
+    c.truncation.plate_n_max = tiresweep::problem::Order::Finite(5);
+    c.truncation.ring_n_max = tiresweep::problem::Order::Finite(40);
+    c.points.plate_drive_x_m = 0.3;
+    c.points.plate_drive_y_m = Some(0.06);
+    c.points.ring_drive_deg = 40.0;
+    let spell = |s: &str| s.to_string();
+    let synth = LineSynth::new(64).unwrap();
+    let omegas = [TAU * 75.0, TAU * 333.0];
+    let mut backend = tiresweep::sweep::cpu::CpuBackend;
+    let q = c.plate;
+    let (drive, _) = c.plate_points();
+    let plate = map::line_model(&c, LineKind::Plate, Some(0.11), false, &spell).unwrap();
+    assert!(matches!(plate, LineModel::RollingPlate { .. }));
+    let lines = plate.lines(&mut backend, &synth, &omegas).unwrap();
+    let xs = synth.positions(q.lx_m);
+    let ys = [0.03, 0.11];
+    for (b, &w) in omegas.iter().enumerate() {
+        let surface = map::surface_rolling(
+            &q,
+            c.plate_truncation_or(0),
+            drive,
+            c.plate_rotation(),
+            &synth,
+            &ys,
+            w,
+        );
+        for j in [0, 7, 31, 50] {
+            let at = |y: f64| {
+                let resp = PlatePoint { x_m: xs[j], y_m: y };
+                rolling::plate_mobility(&q, 60, 5, drive, resp, c.plate_rotation(), w)
+            };
+            assert!(
+                rel(lines[b][j], at(0.11)) < 1e-12,
+                "plate line, bin {b}, point {j}"
+            );
+            for (l, &y) in ys.iter().enumerate() {
+                assert!(
+                    rel(surface[l * 64 + j], at(y)) < 1e-12,
+                    "surface, bin {b}, ({j}, {l})"
+                );
+            }
+        }
+    }
+    let ring = map::line_model(&c, LineKind::Ring, None, false, &spell).unwrap();
+    let lines = ring.lines(&mut backend, &synth, &omegas).unwrap();
+    let thetas = synth.positions(TAU);
+    for (b, &w) in omegas.iter().enumerate() {
+        for j in [0, 9, 40] {
+            let pts = RingPoints {
+                drive_rad: 40f64.to_radians(),
+                resp_rad: thetas[j],
+            };
+            let direct = rolling::ring_mobility(
+                &c.ring,
+                PressureForm::Prestress,
+                40,
+                pts,
+                c.ring_rotation(),
+                w,
+            );
+            assert!(
+                rel(lines[b][j], direct) < 1e-12,
+                "ring line, bin {b}, point {j}"
+            );
+        }
+    }
+    // An exact truncation and the GPU are refused at speed, by name.
+    let mut e = c.clone();
+    e.truncation.plate_m_max = tiresweep::problem::Order::Exact;
+    let err = map::line_model(&e, LineKind::Plate, None, false, &spell)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("plate_m_max") && err.contains("finite truncation"),
+        "{err}"
+    );
+    let err = map::line_model(&c, LineKind::Ring, None, true, &spell)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("backend") && err.contains("CPU"), "{err}");
+}
+
+#[test]
+fn map_line_at_speed_draws_both_signs_of_the_wavenumber() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("m").display().to_string();
+    let r = tiresweep(&[
+        "map", "line", "--speed", "100", "--bins", "60", "--fmax", "600", "--m-max", "200",
+        "--n-max", "4", "--nx", "128", "-q", "--out", &o,
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let meta = std::fs::read_to_string(dir.path().join("m").join("map-line-plate.txt")).unwrap();
+    assert!(
+        meta.contains("rolling at 100 km/h") && meta.contains("signed orders m = -200..200"),
+        "{meta}"
+    );
+    assert!(dir
+        .path()
+        .join("m")
+        .join("map-line-plate-dispersion.png")
+        .exists());
 }

@@ -164,7 +164,9 @@ pub(super) struct ModelArgs {
     pub(super) pressure: Option<PressureArg>,
     /// Road speed, km/h (`[rolling] speed_km_h`): the rolling tire seen
     /// from the ground, force and sensor fixed in space while it turns;
-    /// negative turns it the other way; 0 (the default) is the tire at rest
+    /// negative turns it the other way; 0 (the default) is the tire at
+    /// rest. `sweep`, `modes` and the maps take it; `verify`, `truncation`,
+    /// `transient` and `fit` refuse it (they run at rest)
     #[arg(long, value_name = "KMH", allow_negative_numbers = true)]
     pub(super) speed: Option<f64>,
     /// With a speed: the share of the centrifugal load the hoop tension
@@ -470,7 +472,7 @@ pub fn refuse_rolling(plan: &Plan, command: &str) -> Result<()> {
         return Ok(());
     }
     anyhow::bail!(
-        "--speed {} (rolling.speed_km_h): `tiresweep {command}` does not take the rolling tire yet and runs at rest only; `tiresweep sweep` and `tiresweep modes` take the speed",
+        "--speed {} (rolling.speed_km_h): `tiresweep {command}` does not take the rolling tire yet and runs at rest only; `tiresweep sweep`, `tiresweep modes` and the maps take the speed",
         crate::error::num(r.speed_km_h)
     )
 }

@@ -119,6 +119,23 @@ struct LineJob {
     notes: Vec<String>,
     /// The truncation in words, for metadata and titles.
     truncation: String,
+    /// The road speed, km/h, of a turning tire (`None` at rest): the
+    /// transform then differs between `±k` and is drawn on both sides.
+    speed_km_h: Option<f64>,
+}
+
+/// The truncation's words, with the speed and the signed orders of a
+/// turning tire.
+fn rolling_words(c: &crate::params::Config, at_rest: String, model: &LineModel) -> String {
+    if c.rolling.is_rest() {
+        return at_rest;
+    }
+    format!(
+        "rolling at {} km/h, hoop fraction {}, ground frame (force and grid fixed in space): {}",
+        error::num(c.rolling.speed_km_h),
+        error::num(c.rolling.hoop_fraction),
+        model.describe()
+    )
 }
 
 /// Validates the options and builds the line's model; `None` for a dry run
@@ -174,7 +191,6 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
             };
             Ok(Some(LineJob {
                 kind: a.model,
-                model,
                 name: "map-line-plate",
                 nx: a.nx,
                 pos: ("x, around the circumference (m)", 1.0, "x_m", "m"),
@@ -185,7 +201,9 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
                     "force at x0 = {} m, y0 = {} m; line at y = {y} m",
                     drive.x_m, drive.y_m
                 )],
-                truncation,
+                truncation: rolling_words(c, truncation, &model),
+                speed_km_h: (!c.rolling.is_rest()).then_some(c.rolling.speed_km_h),
+                model,
             }))
         }
         MapModel::Ring => {
@@ -206,7 +224,6 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
                 .unwrap_or(1);
             Ok(Some(LineJob {
                 kind: a.model,
-                model,
                 name: "map-line-ring",
                 nx: a.nx,
                 pos: (
@@ -223,16 +240,22 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
                 k_vis: n_top as f64 + 3.0,
                 cut_ons: vec![],
                 notes: vec![format!("force at theta* = {} deg", drive_rad.to_degrees())],
-                truncation: match c.truncation.ring_n_max {
-                    Order::Exact => {
-                        format!("exact in n (closed form), pressure form {}", form.name())
-                    }
-                    Order::Finite(n) => format!(
-                        "n = 0..{n}, two branches each ({} terms), pressure form {}",
-                        2 * (n as u128 + 1),
-                        form.name()
-                    ),
-                },
+                truncation: rolling_words(
+                    c,
+                    match c.truncation.ring_n_max {
+                        Order::Exact => {
+                            format!("exact in n (closed form), pressure form {}", form.name())
+                        }
+                        Order::Finite(n) => format!(
+                            "n = 0..{n}, two branches each ({} terms), pressure form {}",
+                            2 * (n as u128 + 1),
+                            form.name()
+                        ),
+                    },
+                    &model,
+                ),
+                speed_km_h: (!c.rolling.is_rest()).then_some(c.rolling.speed_km_h),
+                model,
             }))
         }
     }
@@ -242,7 +265,10 @@ fn build_line(a: &LineArgs, plan: &Plan, dry: bool) -> Result<Option<LineJob>> {
 struct LineImages {
     line: Decimated,
     k: Decimated,
-    /// Columns of the transform shown (wavenumbers 0..k_vis).
+    /// First column of the transform shown: wavenumber 0 at rest, `−k_vis`
+    /// at speed.
+    k_lo: usize,
+    /// Columns of the transform shown (up to `k_vis`).
     n_kcols: usize,
     /// Every grid point's mobility over the bins (`[point][bin]`), kept
     /// only when the map is also written as UFF.
@@ -277,18 +303,27 @@ fn stream_line(
     )?;
     let ks = synth.wavenumbers(job.model.period());
     let half = nx / 2;
-    let n_kcols = ks[half..]
+    let n_pos = ks[half..]
         .iter()
         .take_while(|&&k| k <= job.k_vis)
         .count()
         .max(2)
         .min(nx - half);
+    // At rest |K| is even in k and the picture shows k ≥ 0; at speed the
+    // Doppler-split branches differ, and both signs are shown.
+    let k_lo = if job.speed_km_h.is_some() {
+        half - (n_pos - 1).min(half)
+    } else {
+        half
+    };
+    let n_kcols = half + n_pos - k_lo;
     let shape = [omegas.len() as u64, nx as u64];
     let mut y_npy = NpyOut::<Complex64>::create(out, &format!("{}.npy", job.name), &shape)?;
     let mut k_npy = NpyOut::<Complex64>::create(out, &format!("{}-k.npy", job.name), &shape)?;
     let mut images = LineImages {
         line: Decimated::new(omegas.len(), nx, IMAGE_CELLS),
         k: Decimated::new(omegas.len(), n_kcols, IMAGE_CELLS),
+        k_lo,
         n_kcols,
         columns: if keep_columns {
             vec![Vec::with_capacity(omegas.len()); nx]
@@ -314,7 +349,7 @@ fn stream_line(
                 .offer(b, &y.iter().map(|v| level_db(*v)).collect::<Vec<_>>());
             images.k.offer(
                 b,
-                &k[half..half + n_kcols]
+                &k[k_lo..k_lo + n_kcols]
                     .iter()
                     .map(|v| level_db(*v))
                     .collect::<Vec<_>>(),
@@ -398,6 +433,9 @@ fn line_description(job: &LineJob, backend_desc: &str, params_source: &str) -> S
     let _ = writeln!(meta, "{name}-{}.npy: float64 [nx], {}", job.k.1, job.k.2);
     let evaluated = match job.model {
         LineModel::Series(_) => backend_desc.to_string(),
+        LineModel::RollingPlate { .. } | LineModel::RollingRing { .. } => {
+            "cpu-f64, ground-frame sum over the signed orders at speed".into()
+        }
         _ => "cpu-f64, closed-form sum over the circumferential order".into(),
     };
     let _ = writeln!(
@@ -455,30 +493,40 @@ fn draw_line(
             ..Default::default()
         },
     )?;
-    let half = job.nx / 2;
-    let kmax = ks[half + images.n_kcols - 1];
+    let kmin = ks[images.k_lo];
+    let kmax = ks[images.k_lo + images.n_kcols - 1];
     let zk = images.k.finite_max();
     let kcols = images.k.values.first().map_or(0, |r| r.len());
     let shown = match job.kind {
         MapModel::Plate => format!(
-            "0 ≤ k ≤ {kmax:.0} rad/m shown of |k| ≤ {:.0} rad/m",
+            "{kmin:.0} ≤ k ≤ {kmax:.0} rad/m shown of |k| ≤ {:.0} rad/m",
             ks[0].abs()
         ),
-        MapModel::Ring => format!("orders 0 ≤ n ≤ {kmax:.0} shown of |n| ≤ {:.0}", ks[0].abs()),
+        MapModel::Ring => format!(
+            "orders {kmin:.0} ≤ n ≤ {kmax:.0} shown of |n| ≤ {:.0}",
+            ks[0].abs()
+        ),
+    };
+    let symmetry = match (job.speed_km_h, job.kind) {
+        (None, MapModel::Ring) => "|K| is even in n".to_string(),
+        (None, MapModel::Plate) => "|K| is even in k".to_string(),
+        (Some(v), _) => format!(
+            "rolling at {} km/h: ±k differ, the backward and forward branches split",
+            error::num(v)
+        ),
     };
     plot::heatmap(
         &out.temp_path(&format!("{}-dispersion.png", job.name))?,
         &plot::Heatmap {
             title: format!(
-                "{model}: wavenumber–frequency transform |K| around the circumference, {shown}\n{} (|K| is even in {})",
-                job.notes.join("; "),
-                if job.kind == MapModel::Ring { "n" } else { "k" }
+                "{model}: wavenumber–frequency transform |K| around the circumference, {shown}\n{} ({symmetry})",
+                job.notes.join("; ")
             ),
             x_label: job.k.0.into(),
             y_label: "frequency (Hz)".into(),
             z_label: format!("|K| (dB re 1 m/(N s)), {LINE_WINDOW_DB} dB window"),
             x_centres: (0..kcols)
-                .map(|c| ks[half + images.k.col_index(c, images.n_kcols)])
+                .map(|c| ks[images.k_lo + images.k.col_index(c, images.n_kcols)])
                 .collect(),
             y_centres: rows(&images.k),
             values: &images.k.values,
@@ -500,7 +548,6 @@ fn line(a: LineArgs, dry: bool) -> Result<()> {
             MapModel::Ring => super::ModelChoice::Ring,
         }),
     )?;
-    super::refuse_rolling(&plan, "map line")?;
     let Some(job) = build_line(&a, &plan, dry)? else {
         return Ok(());
     };
@@ -553,7 +600,6 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
         a.backend.plan(),
         super::Uses::models(super::ModelChoice::Plate),
     )?;
-    super::refuse_rolling(&plan, "map surface")?;
     let c = &plan.config;
     crate::problem::refuse_converged_n(c, "a surface map", &super::spell)?;
     if a.freqs.is_empty() {
@@ -577,6 +623,17 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
         bail!(error::invalid("nx", 0, "must be at least 1 grid point"));
     }
     let exact = c.truncation.plate_m_max == Order::Exact;
+    let rolling = !c.rolling.is_rest();
+    if rolling {
+        // A finite truncation, on the CPU (the line's rules).
+        check_line_model(
+            c,
+            LineKind::Plate,
+            None,
+            plan.backend.choice == super::BackendChoice::Gpu,
+            &super::spell,
+        )?;
+    }
     if exact {
         super::refuse_gpu_for_exact(&plan, "plate")?;
     }
@@ -618,6 +675,8 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
     let mut backend = plan.backend.open(plan.quiet)?;
     let backend_desc = if exact {
         "cpu-f64, closed-form sum over the circumferential order".to_string()
+    } else if rolling {
+        "cpu-f64, ground-frame sum over the signed orders at speed".to_string()
     } else {
         backend.describe()
     };
@@ -630,7 +689,7 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
     // frequency (the grids of all the chosen frequencies are held in memory).
     let omegas: Vec<f64> = a.freqs.iter().map(|f| 2.0 * PI * f).collect();
     let mut gpu_grids: Vec<Vec<Complex64>> = Vec::new();
-    let on_gpu = !exact && !backend.is_cpu();
+    let on_gpu = !exact && !rolling && !backend.is_cpu();
     if on_gpu {
         check_memory(
             "the surfaces of every chosen frequency",
@@ -651,6 +710,8 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
     for (b, (&f, &w)) in a.freqs.iter().zip(&omegas).enumerate() {
         let grid: Vec<Complex64> = if exact {
             map::surface_exact(&c.plate, t.n_max, c.truncation.basis, drive, &xs, &ys, w)?
+        } else if rolling {
+            map::surface_rolling(&c.plate, t, drive, c.plate_rotation(), &synth, &ys, w)
         } else if on_gpu {
             std::mem::take(&mut gpu_grids[b])
         } else {
@@ -674,6 +735,13 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
                     drive.y_m,
                     if exact {
                         format!("exact in m, n = 1..{}", t.n_max)
+                    } else if rolling {
+                        format!(
+                            "rolling at {v} km/h (ground frame), signed m = -{m}..{m}, n = 1..{n}",
+                            v = error::num(c.rolling.speed_km_h),
+                            m = t.m_max,
+                            n = t.n_max
+                        )
                     } else {
                         format!("m = 0..{}, n = 1..{}", t.m_max, t.n_max)
                     },
@@ -711,6 +779,15 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
     let _ = writeln!(meta, "map-surface-freq_hz.npy: float64, Hz; map-surface-x_m.npy, map-surface-y_m.npy: float64, m");
     let trunc = if exact {
         format!("exact in m (closed form), n = 1..{}", t.n_max)
+    } else if rolling {
+        format!(
+            "rolling at {v} km/h, Omega = {om} rad/s, hoop fraction {chi}, ground frame (force and grid fixed in space): signed orders m = -{m}..{m}, n = 1..{n}",
+            v = error::num(c.rolling.speed_km_h),
+            om = error::num(c.plate_rotation().omega_rad_s),
+            chi = error::num(c.rolling.hoop_fraction),
+            m = t.m_max,
+            n = t.n_max,
+        )
     } else {
         format!("m = 0..{}, n = 1..{}", t.m_max, t.n_max)
     };

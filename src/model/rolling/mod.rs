@@ -426,7 +426,7 @@ pub fn ring_critical_speed(p: &RingParams, form: PressureForm, chi: f64) -> Opti
 // Plate
 
 /// `D_mn(ω)` of the signed order m, N/m³.
-fn plate_denominator(p: &PlateParams, m: i64, n: usize, rot: Rotation, omega_rad_s: f64) -> C {
+pub fn plate_denominator(p: &PlateParams, m: i64, n: usize, rot: Rotation, omega_rad_s: f64) -> C {
     let w_rot = omega_rad_s + m as f64 * rot.omega_rad_s;
     plate_denominator_loss(p, m, n, rot, omega_rad_s, w_rot)
 }
