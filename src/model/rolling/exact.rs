@@ -407,15 +407,11 @@ pub fn ring_mobilities_exact(
             &res,
             |n, loss| ring_g_loss(p, form, n, rot, omega_rad_s, loss),
         );
-        let y = C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum;
-        if !(y.re.is_finite() && y.im.is_finite()) {
-            return Err(error::invalid(
-                "ring",
-                format!("{} Hz", omega_rad_s / (2.0 * PI)),
-                "gives a mobility that is not finite",
-            ));
-        }
-        out.push(y);
+        out.push(finite(
+            "ring",
+            omega_rad_s,
+            C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum,
+        )?);
     }
     Ok(out)
 }
@@ -521,6 +517,19 @@ pub fn plate_mobilities_truncated(
     Ok(out)
 }
 
+/// `y`, or an error naming the model and the bin where it is not finite.
+fn finite(model: &str, omega_rad_s: f64, y: C) -> Result<C> {
+    if y.re.is_finite() && y.im.is_finite() {
+        Ok(y)
+    } else {
+        Err(error::invalid(
+            model,
+            format!("{} Hz", omega_rad_s / (2.0 * PI)),
+            "gives a mobility that is not finite",
+        ))
+    }
+}
+
 /// `ψ = 2π (x − x0) / l_x`, in `[0, 2π)`.
 fn plate_psi(p: &PlateParams, drive: PlatePoint, resp: PlatePoint) -> f64 {
     (2.0 * PI * (resp.x_m - drive.x_m) / p.lx_m).rem_euclid(2.0 * PI)
@@ -615,15 +624,11 @@ fn plate_closed(
     }
     let mut out = Vec::with_capacity(omegas_rad_s.len());
     for (t, &omega_rad_s) in total.iter().zip(omegas_rad_s) {
-        let y = C::new(0.0, 2.0 * omega_rad_s / (p.lx_m * p.ly_m)) * t;
-        if !(y.re.is_finite() && y.im.is_finite()) {
-            return Err(error::invalid(
-                "plate",
-                format!("{} Hz", omega_rad_s / (2.0 * PI)),
-                "gives a mobility that is not finite",
-            ));
-        }
-        out.push(y);
+        out.push(finite(
+            "plate",
+            omega_rad_s,
+            C::new(0.0, 2.0 * omega_rad_s / (p.lx_m * p.ly_m)) * t,
+        )?);
     }
     Ok(out)
 }
