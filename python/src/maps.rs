@@ -57,6 +57,10 @@ pub(crate) fn line_map<'py>(
                 LineModel::Series(s) => s.set.len().max(per_bin),
                 LineModel::ExactPlate { n_max, .. } => n_max * nx * 64,
                 LineModel::ExactRing { .. } => nx * 256,
+                LineModel::RollingPlate { trunc, .. } => {
+                    (2 * trunc.m_max + 1) * trunc.n_max + per_bin
+                }
+                LineModel::RollingRing { n_max, .. } => (2 * n_max + 1) * 64 + per_bin,
             });
             let mut ys = Vec::with_capacity(freqs.len() * nx);
             let mut ks = Vec::with_capacity(freqs.len() * nx);

@@ -480,6 +480,10 @@ plate_drive_x_m = 0.0         # plate force, circumferential position, m
 # plate_resp_y_m = 0.095      # plate response, transverse position, m (default: the drive's)
 ring_drive_deg = 270.0        # ring force angle theta*, degrees
 # ring_resp_deg = 270.0       # ring response angle theta, degrees (default: the drive's)
+
+[rolling]                     # the rolling tire, seen from the ground (force and sensor fixed in space)
+speed_km_h = 0.0              # road speed, km/h (0: at rest; negative turns the tire the other way)
+hoop_fraction = 1.0           # share of the centrifugal load the hoop tension carries, 0 to 1
 "#,
         r.a_m,
         r.b_m,
