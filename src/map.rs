@@ -195,11 +195,102 @@ pub enum LineModel {
     },
 }
 
-/// The turning plate's line coefficients at one bin: `a_m = (2 / l_x l_y)
-/// Σ_n sin(k_n y) sin(k_n y0) e^{−ik_m x0} / D_mn(ω)` for the signed orders
+/// The turning plate's line coefficients: `a_m = (2 / l_x l_y) Σ_n
+/// sin(k_n y) sin(k_n y0) e^{−ik_m x0} / D_mn(ω)` for the signed orders
 /// `m = −m_max..=m_max` (index `m + m_max`), so that `Y(x) = iω Σ_m a_m
-/// e^{ik_m x}` (docs/model.md §9). `y_m = None`: per transverse order
-/// instead, `sin(k_n y)` left out (the rows of a surface), `[n − 1][m + m_max]`.
+/// e^{ik_m x}` (docs/model.md §9). With `y_m = None`, per transverse order
+/// instead, `sin(k_n y)` left out (the rows of a surface),
+/// `[n − 1][m + m_max]`. What does not depend on the frequency is computed
+/// once: `D_mn(ω) = B_mn − ρh ω'²`, the loss of `B_mn` signed by `ω'`.
+#[derive(Debug, Clone)]
+pub struct RollingPlateTerms {
+    m_max: usize,
+    /// `B_mn = S_mn + χρhΩ²(m² + 1) − ρhΩ²`, n-major.
+    base: Vec<C>,
+    /// `e^{−ik_m x0}`, per signed m.
+    phase: Vec<C>,
+    /// Per n: `(2 / l_x l_y) sin(k_n y0)`, times `sin(k_n y)` on a line.
+    factor: Vec<f64>,
+    line: bool,
+    rho: f64,
+    om: f64,
+}
+
+impl RollingPlateTerms {
+    /// The terms of a truncation at a rotation.
+    pub fn new(
+        p: &PlateParams,
+        trunc: Truncation,
+        drive: PlatePoint,
+        y_m: Option<f64>,
+        rot: Rotation,
+    ) -> Self {
+        let rho = p.rho_h_kg_m2;
+        let om = rot.omega_rad_s;
+        let m_max = trunc.m_max as i64;
+        let scale = 2.0 / (p.lx_m * p.ly_m);
+        let mut base = Vec::with_capacity((2 * trunc.m_max + 1) * trunc.n_max);
+        for n in 1..=trunc.n_max {
+            for m in -m_max..=m_max {
+                let mf = m as f64;
+                base.push(
+                    p.stiffness(p.k_m(m.unsigned_abs() as usize), p.k_n(n))
+                        + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0)
+                        - rho * om * om,
+                );
+            }
+        }
+        Self {
+            m_max: trunc.m_max,
+            base,
+            phase: (-m_max..=m_max)
+                .map(|m| C::from_polar(1.0, -2.0 * PI * m as f64 / p.lx_m * drive.x_m))
+                .collect(),
+            factor: (1..=trunc.n_max)
+                .map(|n| {
+                    scale
+                        * sin_pi(n as f64 * (drive.y_m / p.ly_m))
+                        * y_m.map_or(1.0, |y| sin_pi(n as f64 * (y / p.ly_m)))
+                })
+                .collect(),
+            line: y_m.is_some(),
+            rho,
+            om,
+        }
+    }
+
+    /// The coefficients at one bin: one row on a line, a row per n for a
+    /// surface.
+    pub fn coefficients(&self, omega_rad_s: f64) -> Vec<Vec<C>> {
+        let width = 2 * self.m_max + 1;
+        let m_max = self.m_max as i64;
+        let mut rows = Vec::new();
+        let mut sum = vec![C::new(0.0, 0.0); width];
+        for (ni, &f) in self.factor.iter().enumerate() {
+            let mut row = vec![C::new(0.0, 0.0); width];
+            if f != 0.0 {
+                let base = &self.base[ni * width..(ni + 1) * width];
+                for (k, (b, ph)) in base.iter().zip(&self.phase).enumerate() {
+                    let w_rot = omega_rad_s + (k as i64 - m_max) as f64 * self.om;
+                    let d = rolling::signed_loss(*b, w_rot) - self.rho * w_rot * w_rot;
+                    row[k] = ph * f / d;
+                }
+            }
+            if self.line {
+                sum.iter_mut().zip(&row).for_each(|(s, r)| *s += r);
+            } else {
+                rows.push(row);
+            }
+        }
+        if self.line {
+            vec![sum]
+        } else {
+            rows
+        }
+    }
+}
+
+/// [`RollingPlateTerms::coefficients`] of one bin, the terms built for it.
 pub fn rolling_plate_coefficients(
     p: &PlateParams,
     trunc: Truncation,
@@ -208,36 +299,7 @@ pub fn rolling_plate_coefficients(
     rot: Rotation,
     omega_rad_s: f64,
 ) -> Vec<Vec<C>> {
-    let scale = 2.0 / (p.lx_m * p.ly_m);
-    let m_max = trunc.m_max as i64;
-    let width = 2 * trunc.m_max + 1;
-    let mut rows = Vec::new();
-    let mut sum = vec![C::new(0.0, 0.0); width];
-    for n in 1..=trunc.n_max {
-        let sy0 = sin_pi(n as f64 * (drive.y_m / p.ly_m));
-        let f = scale * sy0 * y_m.map_or(1.0, |y| sin_pi(n as f64 * (y / p.ly_m)));
-        let mut row = vec![C::new(0.0, 0.0); width];
-        if f != 0.0 {
-            for m in -m_max..=m_max {
-                let phase = C::from_polar(
-                    f,
-                    -p.k_m(m.unsigned_abs() as usize) * m.signum() as f64 * drive.x_m,
-                );
-                row[(m + m_max) as usize] =
-                    phase / rolling::plate_denominator(p, m, n, rot, omega_rad_s);
-            }
-        }
-        if y_m.is_some() {
-            sum.iter_mut().zip(&row).for_each(|(s, r)| *s += r);
-        } else {
-            rows.push(row);
-        }
-    }
-    if y_m.is_some() {
-        vec![sum]
-    } else {
-        rows
-    }
+    RollingPlateTerms::new(p, trunc, drive, y_m, rot).coefficients(omega_rad_s)
 }
 
 /// The turning ring's line coefficients at one bin: `a_n = [A_n⁻¹]_11
@@ -508,13 +570,13 @@ impl LineModel {
                 drive,
                 y_m,
                 rot,
-            } => Ok(omegas
-                .par_iter()
-                .map(|&w| {
-                    let a = rolling_plate_coefficients(params, *trunc, *drive, Some(*y_m), *rot, w);
-                    synth.signed_line(&a[0], w)
-                })
-                .collect()),
+            } => {
+                let terms = RollingPlateTerms::new(params, *trunc, *drive, Some(*y_m), *rot);
+                Ok(omegas
+                    .par_iter()
+                    .map(|&w| synth.signed_line(&terms.coefficients(w)[0], w))
+                    .collect())
+            }
             LineModel::RollingRing {
                 params,
                 form,
