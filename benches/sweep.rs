@@ -751,10 +751,12 @@ fn bench_rolling(c: &mut Criterion) {
         x_m: 0.0,
         y_m: p.ly_m / 2.0,
     };
-    let rot = Rotation::from_speed(100.0, p.lx_m / std::f64::consts::TAU, 1.0);
+    let rot = Rotation::from_speed(100.0, p.radius_m(), 1.0);
     let (m_max, n_max, bins) = (1000, 40, 2001);
     let (set, omegas) = problem(m_max, n_max, bins);
     let signed = PlateRollingSet::new(&p, m_max, n_max, centre, centre, rot);
+    // The closed form's fallback for bins it cannot take (none here).
+    let fallback = std::sync::OnceLock::new();
     let rest_pairs = set.len() as f64 * bins as f64;
     let speed_pairs = signed.len() as f64 * bins as f64;
     let mut g = c.benchmark_group("rolling");
@@ -794,7 +796,7 @@ fn bench_rolling(c: &mut Criterion) {
             std::hint::black_box(
                 cpu::map_blocks(&omegas, &|_| {}, |ws| {
                     rolling::plate_mobilities_truncated(
-                        &p, m_max, n_max, centre, centre, rot, ws, &signed,
+                        &p, m_max, n_max, centre, centre, rot, ws, &fallback,
                     )
                 })
                 .unwrap(),

@@ -205,7 +205,7 @@ pub enum LineModel {
 #[derive(Debug, Clone)]
 pub struct RollingPlateTerms {
     m_max: usize,
-    /// `B_mn = S_mn + χρhΩ²(m² + 1) − ρhΩ²`, n-major.
+    /// `B_mn` of [`rolling::plate_base`], n-major.
     base: Vec<C>,
     /// `e^{−ik_m x0}`, per signed m.
     phase: Vec<C>,
@@ -229,17 +229,9 @@ impl RollingPlateTerms {
         let om = rot.omega_rad_s;
         let m_max = trunc.m_max as i64;
         let scale = 2.0 / (p.lx_m * p.ly_m);
-        let mut base = Vec::with_capacity((2 * trunc.m_max + 1) * trunc.n_max);
-        for n in 1..=trunc.n_max {
-            for m in -m_max..=m_max {
-                let mf = m as f64;
-                base.push(
-                    p.stiffness(p.k_m(m.unsigned_abs() as usize), p.k_n(n))
-                        + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0)
-                        - rho * om * om,
-                );
-            }
-        }
+        let base = (1..=trunc.n_max)
+            .flat_map(|n| (-m_max..=m_max).map(move |m| rolling::plate_base(p, m, n, rot)))
+            .collect();
         Self {
             m_max: trunc.m_max,
             base,
@@ -300,26 +292,6 @@ pub fn rolling_plate_coefficients(
     omega_rad_s: f64,
 ) -> Vec<Vec<C>> {
     RollingPlateTerms::new(p, trunc, drive, y_m, rot).coefficients(omega_rad_s)
-}
-
-/// The turning ring's line coefficients at one bin: `a_n = [A_n⁻¹]_11
-/// e^{−inφ*} / (2πab)`, `n = −n_max..=n_max` (index `n + n_max`).
-pub fn rolling_ring_coefficients(
-    p: &RingParams,
-    form: PressureForm,
-    n_max: usize,
-    drive_rad: f64,
-    rot: Rotation,
-    omega_rad_s: f64,
-) -> Vec<C> {
-    let scale = 1.0 / (2.0 * PI * p.a_m * p.b_m);
-    let n_max = n_max as i64;
-    (-n_max..=n_max)
-        .map(|n| {
-            rolling::ring_g(p, form, n, rot, omega_rad_s)
-                * C::from_polar(scale, -(n as f64) * drive_rad)
-        })
-        .collect()
 }
 
 /// Which model a line map runs along.
@@ -583,13 +555,19 @@ impl LineModel {
                 n_max,
                 drive_rad,
                 rot,
-            } => Ok(omegas
-                .par_iter()
-                .map(|&w| {
-                    let a = rolling_ring_coefficients(params, *form, *n_max, *drive_rad, *rot, w);
-                    synth.signed_line(&a, w)
-                })
-                .collect()),
+            } => {
+                // The set's shape e^{in(φ − φ*)} at φ = 0 is the line's
+                // coefficient phase e^{−inφ*}.
+                let pts = ring::RingPoints {
+                    drive_rad: *drive_rad,
+                    resp_rad: 0.0,
+                };
+                let set = rolling::RingRollingSet::new(params, *form, *n_max, pts, *rot);
+                Ok(omegas
+                    .par_iter()
+                    .map(|&w| synth.signed_line(&set.terms(w).collect::<Vec<C>>(), w))
+                    .collect())
+            }
         }
     }
 }

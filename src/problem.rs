@@ -14,7 +14,6 @@ use crate::model::rolling::{self, PlateRollingSet, RingRollingSet, Rotation};
 use crate::sweep::Backend;
 use num_complex::Complex64;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
-use std::f64::consts::PI;
 
 /// The highest circumferential order of a truncation, or every order (the
 /// closed-form sum of docs/model.md §6).
@@ -238,23 +237,19 @@ impl Model {
     /// The road speed, km/h, of a turning model (0 at rest).
     pub fn speed_km_h(&self) -> f64 {
         let radius = match self {
-            Model::Plate(p) => p.params.lx_m / (2.0 * PI),
+            Model::Plate(p) => p.params.radius_m(),
             Model::Ring(r) => r.params.a_m,
         };
-        self.rotation().omega_rad_s * radius * 3.6
+        rolling::km_h(self.rotation().omega_rad_s, radius)
     }
 
-    /// Refuses what a turning model cannot do yet, naming `what` (the
-    /// command or call) and the speed's option (spelled by `spell`).
-    pub fn refuse_rolling(&self, what: &str, spell: Spell) -> Result<()> {
-        if !self.is_rolling() {
-            return Ok(());
+    /// The same model at rest.
+    pub fn at_rest(mut self) -> Model {
+        match &mut self {
+            Model::Plate(p) => p.rotation = Rotation::REST,
+            Model::Ring(r) => r.rotation = Rotation::REST,
         }
-        Err(error::invalid(
-            &spell("speed"),
-            error::num(self.speed_km_h()),
-            &format!("{what} does not take the rolling tire yet: it runs at rest only (speed 0)"),
-        ))
+        self
     }
 
     /// The mode a measured mode of orders `(circ, trans)` means: its
@@ -678,9 +673,7 @@ impl Model {
                 }
                 match p.m_max {
                     Order::Finite(m) => {
-                        let set = PlateRollingSet::new(
-                            &p.params, m, p.n_max, p.drive, p.resp, p.rotation,
-                        );
+                        let set = std::sync::OnceLock::new();
                         blocks(&|ws| {
                             rolling::plate_mobilities_truncated(
                                 &p.params, m, p.n_max, p.drive, p.resp, p.rotation, ws, &set,

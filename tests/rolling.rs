@@ -638,8 +638,17 @@ fn the_block_paths_at_speed_match_the_per_bin_forms() {
         ] {
             let set = rolling::PlateRollingSet::new(&q, m_max, 8, d, s, r);
             let set_y = set.evaluate(&omegas);
-            let cut =
-                rolling::plate_mobilities_truncated(&q, m_max, 8, d, s, r, &omegas, &set).unwrap();
+            let cut = rolling::plate_mobilities_truncated(
+                &q,
+                m_max,
+                8,
+                d,
+                s,
+                r,
+                &omegas,
+                &Default::default(),
+            )
+            .unwrap();
             for (i, &w) in omegas.iter().enumerate() {
                 let direct = rolling::plate_mobility(&q, m_max, 8, d, s, r, w);
                 assert!(

@@ -54,7 +54,7 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
                 r.speed_km_h
             );
         }
-        return run_at_speed(plan, r.speed_km_h, r.hoop_fraction);
+        return run_at_speed(plan);
     }
     let c = &plan.config;
     let rows = mode_rows(plan);
@@ -209,20 +209,19 @@ const SPEED_HEADER: &str =
     "model,circ_order,direction,trans_order,branch,freq_hz,loss_factor,rotating_freq_hz,rest_freq_hz";
 
 /// `tiresweep modes --speed`: both models' ground-frame natural frequencies
-/// and loss factors at the road speed `speed_km_h` (docs/model.md §9), each
+/// and loss factors at the plan's road speed (docs/model.md §9), each
 /// order's backward and forward waves, with their rotating-frame
-/// frequencies and the frequency at rest; refused at or past a critical
-/// speed.
-fn run_at_speed(plan: &Plan, speed_km_h: f64, chi: f64) -> Result<()> {
+/// frequencies and the frequency at rest (a critical speed was refused
+/// with the plan).
+fn run_at_speed(plan: &Plan) -> Result<()> {
     use crate::model::rolling::{self, Rotation};
     let c = &plan.config;
+    let (speed_km_h, chi) = (c.rolling.speed_km_h, c.rolling.hoop_fraction);
     let fmax = c.sweep.fmax_hz;
     let form = c.truncation.pressure;
-    let ring_rot = Rotation::from_speed(speed_km_h, c.ring.a_m, chi);
-    let plate_radius = c.plate.lx_m / (2.0 * std::f64::consts::PI);
-    let plate_rot = Rotation::from_speed(speed_km_h, plate_radius, chi);
+    let (ring_rot, plate_rot) = (c.ring_rotation(), c.plate_rotation());
+    let plate_radius = c.plate.radius_m();
     let n_plate = c.truncation.plate_n_max.finite_or(40);
-    // The critical speeds were refused with the plan (Config::validate).
     let mut rows: Vec<SpeedRow> = Vec::new();
     // The ring: every order whose at-rest flexural branch lies below fmax,
     // and a margin (at speed the backward wave falls).
@@ -384,7 +383,7 @@ fn run_at_speed(plan: &Plan, speed_km_h: f64, chi: f64) -> Result<()> {
     let critical = match rolling::ring_critical_speed(&c.ring, form, chi) {
         Some((om, n)) => format!(
             "; the ring's critical speed {:.0} km/h (n = {n})",
-            om * c.ring.a_m * 3.6
+            rolling::km_h(om, c.ring.a_m)
         ),
         None => String::new(),
     };

@@ -6,7 +6,6 @@ use super::uff::UffArgs;
 use super::{check_memory, memory_limit_bytes, progress_bar, ModelChoice, Plan};
 use crate::io::uff::Encoding;
 use crate::io::{csv, Staged};
-use crate::model::rolling::Rotation;
 use crate::model::{infinite, plate};
 use crate::plot;
 use crate::problem::Problem;
@@ -317,12 +316,8 @@ pub(super) fn run(
     let mut at_rest = Vec::new();
     if problems.iter().any(|p| p.model.is_rolling()) {
         for p in &problems {
-            let mut m = p.model;
-            match &mut m {
-                crate::problem::Model::Plate(q) => q.rotation = Rotation::REST,
-                crate::problem::Model::Ring(q) => q.rotation = Rotation::REST,
-            }
-            let rest = Problem::new(m, memory_limit_bytes()).map_err(super::flag_hint)?;
+            let rest =
+                Problem::new(p.model.at_rest(), memory_limit_bytes()).map_err(super::flag_hint)?;
             let (y, _) = evaluate(backend.as_mut(), &rest, &omegas, plan.quiet)?;
             at_rest.push((rest, y));
         }

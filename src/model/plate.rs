@@ -109,6 +109,12 @@ impl PlateParams {
         Ok(())
     }
 
+    /// The radius of the circle the circumference closes, `l_x / 2π`, m:
+    /// a rolling plate turns at `Ω = V / radius`.
+    pub fn radius_m(&self) -> f64 {
+        self.lx_m / (2.0 * PI)
+    }
+
     /// Circumferential wavenumber `k_m = 2π m / l_x`, rad/m.
     pub fn k_m(&self, m: usize) -> f64 {
         2.0 * PI * m as f64 / self.lx_m

@@ -262,7 +262,7 @@ impl Config {
         use crate::model::rolling;
         let r = &self.rolling;
         let chi = r.hoop_fraction;
-        let km_h = |om: f64, radius: f64| om * radius * 3.6;
+        let km_h = rolling::km_h;
         let ring = self.ring_rotation();
         if let Some((om, n)) =
             rolling::ring_critical_speed(&self.ring, self.truncation.pressure, chi)
@@ -286,17 +286,12 @@ impl Config {
                     error::num(r.speed_km_h),
                     &format!(
                         "is at or past the plate's critical speed, {:.1} km/h (orders (m, n) = ({m}, {n}), hoop fraction {chi}), where a ground-frame natural frequency reaches 0",
-                        km_h(om, self.plate_radius_m())
+                        km_h(om, self.plate.radius_m())
                     ),
                 ));
             }
         }
         Ok(())
-    }
-
-    /// The plate's radius `l_x / 2π`, m: its speed is `Ω = V / radius`.
-    pub fn plate_radius_m(&self) -> f64 {
-        self.plate.lx_m / (2.0 * std::f64::consts::PI)
     }
 
     /// The ring's rotation ([`Rotation::REST`] at speed 0).
@@ -306,7 +301,7 @@ impl Config {
 
     /// The plate's rotation ([`Rotation::REST`] at speed 0).
     pub fn plate_rotation(&self) -> Rotation {
-        self.rotation_on(self.plate_radius_m())
+        self.rotation_on(self.plate.radius_m())
     }
 
     fn rotation_on(&self, radius_m: f64) -> Rotation {

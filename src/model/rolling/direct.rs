@@ -9,7 +9,7 @@
 //! ([`super::plate_mobility`], [`super::ring_mobility`]) are the reference
 //! these are tested against.
 
-use super::{ring_det_terms, ring_terms, signed_terms, Rotation};
+use super::{plate_base, ring_det_terms, ring_terms, signed_terms, Rotation};
 use crate::model::plate::{PlateParams, PlatePoint};
 use crate::model::ring::{PressureForm, RingParams, RingPoints};
 use num_complex::Complex64;
@@ -70,8 +70,7 @@ impl PlateRollingSet {
             let shape_y = (kn * resp.y_m).sin() * (kn * drive.y_m).sin();
             for m in 0..=m_max {
                 let mf = m as f64;
-                let s = p.stiffness(p.k_m(m), kn);
-                let base = s + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0) - rho * om * om;
+                let base = plate_base(p, m as i64, n, rot);
                 let km = p.k_m(m);
                 let half = if m == 0 { 0.5 } else { 1.0 };
                 let shape = C::from_polar(1.0, km * (resp.x_m - drive.x_m)) * (shape_y * half);
@@ -207,24 +206,23 @@ impl RingRollingSet {
         }
     }
 
+    /// Each signed order's term at one bin, `[A_n⁻¹]_11 e^{inψ} / 2πab`
+    /// (m/N, without the `iω`), orders `−n_max..=n_max`: the coefficients
+    /// of a line map, whose sum is the receptance.
+    pub fn terms(&self, omega_rad_s: f64) -> impl Iterator<Item = C> + '_ {
+        self.orders.iter().map(move |(n, st, shape)| {
+            let w_rot = omega_rad_s + *n as f64 * self.rot.omega_rad_s;
+            let st = signed_terms(st, w_rot);
+            let (det, _, a22) = ring_det_terms(&st, *n, self.rho, self.rot, C::new(w_rot, 0.0));
+            a22 / det * shape * self.scale
+        })
+    }
+
     /// The ground-frame mobility, m/(N s), at every bin of a block.
     pub fn evaluate(&self, omegas_rad_s: &[f64]) -> Vec<C> {
         omegas_rad_s
             .iter()
-            .map(|&w| {
-                let sum: C = self
-                    .orders
-                    .iter()
-                    .map(|(n, st, shape)| {
-                        let w_rot = w + *n as f64 * self.rot.omega_rad_s;
-                        let st = signed_terms(st, w_rot);
-                        let (det, _, a22) =
-                            ring_det_terms(&st, *n, self.rho, self.rot, C::new(w_rot, 0.0));
-                        a22 / det * shape
-                    })
-                    .sum();
-                C::new(0.0, w * self.scale) * sum
-            })
+            .map(|&w| C::new(0.0, w) * self.terms(w).sum::<C>())
             .collect()
     }
 }

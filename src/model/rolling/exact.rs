@@ -176,20 +176,19 @@ struct RootTrack {
 impl RootTrack {
     /// The roots of `a`, from the last bin's, or afresh.
     fn roots(&mut self, a: &[C]) -> Vec<C> {
-        let (roots, _) = roots_from(a, self.last.as_deref());
+        let roots = roots_from(a, self.last.as_deref());
         self.last = Some(roots.clone());
         roots
     }
 }
 
 /// The roots of `a` followed from `guess` (the roots of a nearby
-/// polynomial, the last bins') by Aberth's simultaneous iteration, and
-/// true; where it does not settle in a few steps on distinct roots,
-/// [`poly_roots`] and false.
-fn roots_from(a: &[C], guess: Option<&[C]>) -> (Vec<C>, bool) {
+/// polynomial, the last bin's) by Aberth's simultaneous iteration; where
+/// it does not settle in a few steps on distinct roots, [`poly_roots`].
+fn roots_from(a: &[C], guess: Option<&[C]>) -> Vec<C> {
     let deg = a.len() - 1;
     let Some(g) = guess.filter(|g| g.len() == deg) else {
-        return (poly_roots(a), false);
+        return poly_roots(a);
     };
     let mut z = g.to_vec();
     // Convergence is cubic: a sweep that moves no root by more than 1e-11
@@ -222,12 +221,38 @@ fn roots_from(a: &[C], guess: Option<&[C]>) -> (Vec<C>, bool) {
             let distinct =
                 (0..deg).all(|i| (i + 1..deg).all(|j| (z[i] - z[j]).l1_norm() > 1e-6 * scale));
             if distinct {
-                return (z, true);
+                return z;
             }
             break;
         }
     }
-    (poly_roots(a), false)
+    poly_roots(a)
+}
+
+/// `Σ_{n∈Z} e^{inψ} num(n) / den(n)` by partial fractions over the roots
+/// of `den` (`num` of lower degree; 1 when `None`): the sum, and the
+/// residues `c_r = num(r) / den'(r)` the backward correction reuses. A root
+/// whose term is not finite (on an order: an undamped resonance) is the
+/// error.
+fn lattice_sum(
+    den: &[C],
+    num: Option<&[C]>,
+    roots: &[C],
+    psi: f64,
+) -> std::result::Result<(C, Vec<C>), C> {
+    let mut sum = C::new(0.0, 0.0);
+    let mut res = Vec::with_capacity(roots.len());
+    for &r in roots {
+        let (_, dd) = poly_eval(den, r);
+        let c = num.map_or(C::new(1.0, 0.0), |a| poly_eval(a, r).0) / dd;
+        let term = c * lattice(r, psi);
+        if !(term.re.is_finite() && term.im.is_finite()) {
+            return Err(r);
+        }
+        sum += term;
+        res.push(c);
+    }
+    Ok((sum, res))
 }
 
 /// `Σ_{n∈Z} e^{inψ} / (n − r)` for `0 < ψ < 2π`, and the symmetric sum
@@ -309,22 +334,16 @@ fn backward_correction(
     out + zn0 * s
 }
 
-/// The correction of the exact sums for the harmonics whose rotating-frame
-/// frequency `ω' = ω + nΩ` is negative (conjugate loss) or zero (none):
-/// `Σ (G_σ(n) − G_+(n)) e^{inψ}` over `n ≤ −ω/Ω` (`Ω > 0`; `n ≥ −ω/Ω` for
-/// `Ω < 0`), walked from the boundary over [`BACKWARD_TERMS`] orders;
-/// `g(n, loss)` is the order's term with the loss signed by `loss`. Empty
-/// at rest.
 /// The half-lattice sums [`backward_correction`] takes: over `w = e^{−iψ}`
 /// for `Ω > 0` (orders below the edge), `e^{iψ}` for `Ω < 0`.
 fn half_sum(psi: f64, om: f64) -> HalfSum {
     HalfSum::new(if om > 0.0 { -psi } else { psi })
 }
 
+/// [`backward_correction`] walked from the boundary over [`BACKWARD_TERMS`]
+/// orders (`Ω ≠ 0`), for a sensor so near the force that the half-lattice
+/// series would be long.
 fn backward_walked(omega: f64, om: f64, psi: f64, g: impl Fn(i64, f64) -> C) -> C {
-    if om == 0.0 {
-        return C::new(0.0, 0.0);
-    }
     let edge = -omega / om;
     let (first, step) = if om > 0.0 {
         (edge.floor() as i64, -1i64)
@@ -340,9 +359,9 @@ fn backward_walked(omega: f64, om: f64, psi: f64, g: impl Fn(i64, f64) -> C) -> 
         .sum()
 }
 
-/// Signed orders past the last one with `ω' ≤ 0` that the correction of
-/// [`ring_mobility_exact`] sums directly; beyond them its terms, falling
-/// like `η n⁻⁴`, are below 1e-13 of the sum for every band of interest.
+/// Orders from the first with `ω' ≤ 0` that [`backward_walked`] sums;
+/// beyond them its terms, falling like `η n⁻⁴`, are below 1e-13 of the sum
+/// for every band of interest.
 pub const BACKWARD_TERMS: i64 = 1 << 16;
 
 /// The ring's ground-frame radial mobility at speed, m/(N s), summed over
@@ -378,26 +397,16 @@ pub fn ring_mobilities_exact(
     for &omega_rad_s in omegas_rad_s {
         let (det, a22) = ring_polys(p, form, rot, omega_rad_s);
         let roots = track.roots(&det);
-        let mut sum = C::new(0.0, 0.0);
-        let mut res = Vec::with_capacity(roots.len());
-        for &r in &roots {
-            let (_, ddet) = poly_eval(&det, r);
-            let (num, _) = poly_eval(&a22, r);
-            let c = num / ddet;
-            let term = c * lattice(r, psi);
-            if !(term.re.is_finite() && term.im.is_finite()) {
-                return Err(error::invalid(
-                    "ring",
-                    format!(
-                        "a root n = {r} of det A_n at {} Hz",
-                        omega_rad_s / (2.0 * PI)
-                    ),
-                    "lies on an order: an undamped resonance on this bin",
-                ));
-            }
-            sum += term;
-            res.push(c);
-        }
+        let (mut sum, res) = lattice_sum(&det, Some(&a22), &roots, psi).map_err(|r| {
+            error::invalid(
+                "ring",
+                format!(
+                    "a root n = {r} of det A_n at {} Hz",
+                    omega_rad_s / (2.0 * PI)
+                ),
+                "lies on an order: an undamped resonance on this bin",
+            )
+        })?;
         sum += backward_correction(
             omega_rad_s,
             rot.omega_rad_s,
@@ -482,9 +491,10 @@ pub fn plate_mobilities_exact(
 /// m less its two tails `|m| > m_max`, each a half-lattice sum of the same
 /// roots, where every order of a tail has one loss sign (`m_max + 1 >
 /// ω/|Ω|`); the other bins, and every bin of a sensor so near the force
-/// that the half-lattice series would be long, from `direct`, the same sum
-/// term by term. The same numbers as [`super::plate_mobility`] to rounding,
-/// at the cost of the exact sum.
+/// that the half-lattice series would be long, from the same sum term by
+/// term (`direct`, built on first need and kept for the caller's next
+/// block). The same numbers as [`super::plate_mobility`] to rounding, at
+/// the cost of the exact sum.
 #[allow(clippy::too_many_arguments)]
 pub fn plate_mobilities_truncated(
     p: &PlateParams,
@@ -494,11 +504,11 @@ pub fn plate_mobilities_truncated(
     resp: PlatePoint,
     rot: Rotation,
     omegas_rad_s: &[f64],
-    direct: &super::PlateRollingSet,
+    direct: &std::sync::OnceLock<super::PlateRollingSet>,
 ) -> Result<Vec<C>> {
     let psi = plate_psi(p, drive, resp);
     let edge = (m_max + 1) as f64 * rot.omega_rad_s.abs();
-    let series = HalfSum::new(psi).usable();
+    let series = HalfSum::usable_at(psi);
     let (fast, slow): (Vec<usize>, Vec<usize>) =
         (0..omegas_rad_s.len()).partition(|&i| series && edge > omegas_rad_s[i].abs());
     let pick = |idx: &[usize]| idx.iter().map(|&i| omegas_rad_s[i]).collect::<Vec<f64>>();
@@ -510,7 +520,9 @@ pub fn plate_mobilities_truncated(
         }
     }
     if !slow.is_empty() {
-        for (&i, v) in slow.iter().zip(direct.evaluate(&pick(&slow))) {
+        let set =
+            direct.get_or_init(|| super::PlateRollingSet::new(p, m_max, n_max, drive, resp, rot));
+        for (&i, v) in slow.iter().zip(set.evaluate(&pick(&slow))) {
             out[i] = v;
         }
     }
@@ -594,25 +606,16 @@ fn plate_closed(
         for (t, &omega_rad_s) in total.iter_mut().zip(omegas_rad_s) {
             let d = plate_poly(p, n, rot, omega_rad_s);
             let roots = track.roots(&d);
-            let mut sum = C::new(0.0, 0.0);
-            let mut res = Vec::with_capacity(roots.len());
-            for &r in &roots {
-                let (_, dd) = poly_eval(&d, r);
-                let c = C::new(1.0, 0.0) / dd;
-                let term = c * lattice(r, psi);
-                if !(term.re.is_finite() && term.im.is_finite()) {
-                    return Err(error::invalid(
-                        "plate",
-                        format!(
-                            "a root m = {r} of D_mn, n = {n}, at {} Hz",
-                            omega_rad_s / (2.0 * PI)
-                        ),
-                        "lies on an order: an undamped resonance on this bin",
-                    ));
-                }
-                sum += term;
-                res.push(c);
-            }
+            let (mut sum, res) = lattice_sum(&d, None, &roots, psi).map_err(|r| {
+                error::invalid(
+                    "plate",
+                    format!(
+                        "a root m = {r} of D_mn, n = {n}, at {} Hz",
+                        omega_rad_s / (2.0 * PI)
+                    ),
+                    "lies on an order: an undamped resonance on this bin",
+                )
+            })?;
             sum += backward_correction(omega_rad_s, om, psi, &half, &roots, &res, |m, loss| {
                 C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
             });

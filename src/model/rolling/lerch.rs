@@ -21,10 +21,8 @@ type C = Complex64;
 const TERMS: usize = 64;
 /// `ρ|b|` at which the asymptotic series is summed.
 const REACH: f64 = 40.0;
-/// Below this `ρ` the shift would run past [`MAX_SHIFT`] terms: the caller
-/// sums directly instead ([`HalfSum::usable`]).
-const MIN_RHO: f64 = REACH / MAX_SHIFT as f64;
-/// The most terms the shift may sum.
+/// The most terms the shift may sum: below `ρ = REACH / MAX_SHIFT` (2e-3)
+/// the caller sums directly instead ([`HalfSum::usable`]).
 const MAX_SHIFT: usize = 20_000;
 
 /// `S_w` for one `w = e^{iβ}`, its series coefficients computed once.
@@ -35,6 +33,18 @@ pub struct HalfSum {
     rho: f64,
     reach: f64,
     coef: Vec<C>,
+}
+
+/// `β` in `[0, 2π)` and `ρ = min(β, 2π − β)`, the distance from `t = 0` to
+/// the nearest zero of `1 − e^{iβ} e^{−t}`.
+fn angle_and_reach(beta: f64) -> (f64, f64) {
+    let b = beta.rem_euclid(2.0 * PI);
+    (b, b.min(2.0 * PI - b))
+}
+
+/// `|b|` from which the series of a `w` at distance `ρ` is summed.
+fn reach(rho: f64) -> f64 {
+    (REACH / rho).max(12.0)
 }
 
 /// `B_{2k} / (2k)` for k = 1..8.
@@ -52,8 +62,7 @@ const DIGAMMA: [f64; 8] = [
 impl HalfSum {
     /// The sums for `w = e^{iβ}`.
     pub fn new(beta: f64) -> Self {
-        let b = beta.rem_euclid(2.0 * PI);
-        let rho = b.min(2.0 * PI - b);
+        let (b, rho) = angle_and_reach(beta);
         if rho == 0.0 {
             return Self {
                 w: C::new(1.0, 0.0),
@@ -87,7 +96,7 @@ impl HalfSum {
             w,
             unit: false,
             rho,
-            reach: (REACH / rho).max(12.0),
+            reach: reach(rho),
             coef,
         }
     }
@@ -101,7 +110,13 @@ impl HalfSum {
     /// False when `w` lies so near 1 (but not at it) that the shift would
     /// exceed its bound.
     pub fn usable(&self) -> bool {
-        self.unit || self.reach <= REACH / MIN_RHO
+        self.unit || self.reach <= MAX_SHIFT as f64
+    }
+
+    /// [`HalfSum::usable`] of `w = e^{iβ}`, without its coefficients.
+    pub fn usable_at(beta: f64) -> bool {
+        let (_, rho) = angle_and_reach(beta);
+        rho == 0.0 || reach(rho) <= MAX_SHIFT as f64
     }
 
     /// `S_w(a)`; at `w = 1` the regularised `−ψ(a)`.

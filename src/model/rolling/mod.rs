@@ -74,6 +74,12 @@ impl Rotation {
     }
 }
 
+/// The road speed, km/h, of an angular speed `omega_rad_s` on a belt of
+/// radius `radius_m` (the inverse of [`Rotation::from_speed`]).
+pub fn km_h(omega_rad_s: f64, radius_m: f64) -> f64 {
+    omega_rad_s * radius_m * 3.6
+}
+
 /// The ring's static-equilibrium hoop fraction `χ = (K/a²) / (K/a² + k_r)`:
 /// the share of the centrifugal load the belt's tension carries when the
 /// sidewalls' radial springs take the rest.
@@ -431,6 +437,18 @@ pub fn plate_denominator(p: &PlateParams, m: i64, n: usize, rot: Rotation, omega
     plate_denominator_loss(p, m, n, rot, omega_rad_s, w_rot)
 }
 
+/// `B_mn = S_mn + χρhΩ²(m² + 1) − ρhΩ²` of the signed order m, with the
+/// loss of `ω' > 0`, N/m³: the part of `D_mn(ω) = B_mn − ρh ω'²` that does
+/// not depend on the frequency (its loss signed by `ω'` where it is used).
+pub fn plate_base(p: &PlateParams, m: i64, n: usize, rot: Rotation) -> C {
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let mf = m as f64;
+    p.stiffness(p.k_m(m.unsigned_abs() as usize), p.k_n(n))
+        + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0)
+        - rho * om * om
+}
+
 /// [`plate_denominator`] with the loss signed by `loss` instead of by `ω'`.
 pub(crate) fn plate_denominator_loss(
     p: &PlateParams,
@@ -441,14 +459,7 @@ pub(crate) fn plate_denominator_loss(
     loss: f64,
 ) -> C {
     let w_rot = omega_rad_s + m as f64 * rot.omega_rad_s;
-    let rho = p.rho_h_kg_m2;
-    let om = rot.omega_rad_s;
-    let mf = m as f64;
-    let s = signed_loss(
-        p.stiffness(p.k_m(m.unsigned_abs() as usize), p.k_n(n)),
-        loss,
-    );
-    s + rot.hoop_fraction * rho * om * om * (mf * mf + 1.0) - rho * (w_rot * w_rot + om * om)
+    signed_loss(plate_base(p, m, n, rot), loss) - p.rho_h_kg_m2 * w_rot * w_rot
 }
 
 /// The plate's ground-frame radial mobility, m/(N s), summed directly over
