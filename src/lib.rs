@@ -14,6 +14,7 @@ pub mod fit;
 pub mod grid;
 pub mod identify;
 pub mod io;
+pub mod loaded;
 pub mod map;
 pub mod modal;
 pub mod model;

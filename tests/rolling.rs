@@ -1053,9 +1053,9 @@ fn maps_at_speed_are_the_ground_frame_mobility_point_by_point() {
     c.truncation.plate_m_max = tiresweep::problem::Order::Finite(60);
     c.truncation.plate_n_max = tiresweep::problem::Order::Finite(5);
     c.truncation.ring_n_max = tiresweep::problem::Order::Finite(40);
-    c.points.plate_drive_x_m = 0.3;
+    c.points.plate_drive_x_m = Some(0.3);
     c.points.plate_drive_y_m = Some(0.06);
-    c.points.ring_drive_deg = 40.0;
+    c.points.ring_drive_deg = Some(40.0);
     let spell = |s: &str| s.to_string();
     let synth = LineSynth::new(64).unwrap();
     let omegas = [TAU * 75.0, TAU * 333.0];

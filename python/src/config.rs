@@ -51,7 +51,7 @@ impl PyConfig {
                     (Kind::Plate, "basis") => c.truncation.basis = named::<Basis>("basis", &v)?,
                     (Kind::Plate, "drive") => {
                         let (x, y) = point_arg("drive", &v)?;
-                        c.points.plate_drive_x_m = x;
+                        c.points.plate_drive_x_m = Some(x);
                         c.points.plate_drive_y_m = Some(y);
                     }
                     (Kind::Plate, "resp") => {
@@ -64,7 +64,7 @@ impl PyConfig {
                         c.truncation.pressure = named::<PressureForm>("pressure", &v)?;
                     }
                     (Kind::Ring, "drive_deg") => {
-                        c.points.ring_drive_deg = float_arg("drive_deg", &v)?;
+                        c.points.ring_drive_deg = Some(float_arg("drive_deg", &v)?);
                     }
                     (Kind::Ring, "resp_deg") => {
                         c.points.ring_resp_deg = Some(float_arg("resp_deg", &v)?);

@@ -174,6 +174,14 @@ pub(super) struct ModelArgs {
     /// rotating ring; the ring's static equilibrium gives K/(K + k_r a²))
     #[arg(long, value_name = "CHI", allow_negative_numbers = true)]
     pub(super) hoop_fraction: Option<f64>,
+    /// The tire stands on the road (`[contact] loaded = true`): the belt
+    /// held over the contact patch of `[contact]` by springs `k_c ΔA (1 +
+    /// iη_c)`, coupled through the free tire's receptances. The default
+    /// drive then moves 150° round from the patch centre (ring 60°, plate x
+    /// = 5 l_x/12); a drive or response inside the patch is refused.
+    /// `sweep`, `modes` and `contact` take it; the other commands refuse it
+    #[arg(long)]
+    pub(super) loaded: bool,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "tiresweep-out")]
     pub(super) out: PathBuf,
@@ -365,10 +373,11 @@ impl ModelArgs {
                 "--hoop-fraction is not used at speed 0: it shares the centrifugal load of a turning tire (give --speed, or [rolling] speed_km_h)"
             );
         }
+        config.contact.loaded |= self.loaded;
         let p = &mut config.points;
-        p.plate_drive_x_m = drive.drive_x.unwrap_or(p.plate_drive_x_m);
+        p.plate_drive_x_m = drive.drive_x.or(p.plate_drive_x_m);
         p.plate_drive_y_m = drive.drive_y.or(p.plate_drive_y_m);
-        p.ring_drive_deg = drive.drive_theta.unwrap_or(p.ring_drive_deg);
+        p.ring_drive_deg = drive.drive_theta.or(p.ring_drive_deg);
         p.plate_resp_x_m = resp.resp_x.or(p.plate_resp_x_m);
         p.plate_resp_y_m = resp.resp_y.or(p.plate_resp_y_m);
         p.ring_resp_deg = resp.resp_theta.or(p.ring_resp_deg);
@@ -465,8 +474,22 @@ pub fn check_model_backend(plan: &Plan, m: &crate::problem::Model) -> Result<()>
     Ok(m.check_backend(plan.backend.choice == BackendChoice::Gpu, &spell)?)
 }
 
-/// Refuses a speed on a command that runs at rest only, naming it.
+/// Refuses the loaded tire on a command that runs the free tire only,
+/// naming it.
+pub fn refuse_loaded(plan: &Plan, command: &str) -> Result<()> {
+    if !plan.config.contact.loaded {
+        return Ok(());
+    }
+    anyhow::bail!(
+        "--loaded (contact.loaded): `tiresweep {command}` does not take the loaded tire yet and runs the free tire only; `tiresweep sweep`, `tiresweep modes` and `tiresweep contact` take it"
+    )
+}
+
+/// Refuses a speed on a command that runs at rest only, naming it, and the
+/// loaded tire on the commands that run the free tire only
+/// ([`refuse_loaded`]).
 pub fn refuse_rolling(plan: &Plan, command: &str) -> Result<()> {
+    refuse_loaded(plan, command)?;
     let r = &plan.config.rolling;
     if r.is_rest() {
         return Ok(());

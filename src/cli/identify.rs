@@ -214,7 +214,7 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
             let c = crate::io::load_config(p)?;
             c.validate()
                 .with_context(|| format!("parameter file {}", p.display()))?;
-            Some(c.points.ring_drive_deg)
+            Some(c.ring_drive_deg())
         }
         None => None,
     };

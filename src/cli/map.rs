@@ -548,6 +548,7 @@ fn line(a: LineArgs, dry: bool) -> Result<()> {
             MapModel::Ring => super::ModelChoice::Ring,
         }),
     )?;
+    super::refuse_loaded(&plan, "map line")?;
     let Some(job) = build_line(&a, &plan, dry)? else {
         return Ok(());
     };
@@ -600,6 +601,7 @@ fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
         a.backend.plan(),
         super::Uses::models(super::ModelChoice::Plate),
     )?;
+    super::refuse_loaded(&plan, "map surface")?;
     let c = &plan.config;
     crate::problem::refuse_converged_n(c, "a surface map", &super::spell)?;
     if a.freqs.is_empty() {

@@ -36,6 +36,7 @@ fn models(model: ModelChoice, plan: &Plan) -> Vec<crate::problem::Model> {
 pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
     for m in models(model, plan) {
         super::check_model_backend(plan, &m)?;
+        plan.config.loaded(m).map_err(super::flag_hint)?;
         m.check_budget(memory_limit_bytes())
             .map_err(super::flag_hint)?;
     }
@@ -49,6 +50,7 @@ pub fn problems(model: ModelChoice, plan: &Plan) -> Result<Vec<Problem>> {
     let mut out = Vec::new();
     for m in models(model, plan) {
         super::check_model_backend(plan, &m)?;
+        plan.config.loaded(m).map_err(super::flag_hint)?;
         out.push(Problem::new(m, memory_limit_bytes()).map_err(super::flag_hint)?);
     }
     Ok(out)
@@ -178,7 +180,14 @@ pub fn validity_cut_ons(
 /// speed the speed.
 fn mobility_title(plan: &Plan) -> String {
     let r = &plan.config.rolling;
-    let title = mobility_title_at_rest(plan);
+    let mut title = mobility_title_at_rest(plan);
+    if plan.config.contact.loaded {
+        title = format!(
+            "{title}, loaded on a {} m × {} m contact patch",
+            crate::error::num(plan.config.contact.length_m),
+            crate::error::num(plan.config.contact.width_m)
+        );
+    }
     if r.is_rest() {
         title
     } else {
@@ -312,9 +321,44 @@ pub(super) fn run(
         }
         results.push(y);
     }
+    // Loaded: the loaded mobilities replace the free ones, which are kept
+    // for their own files and the picture.
+    let mut free = Vec::new();
+    let mut loaded = Vec::new();
+    if c.contact.loaded {
+        if let Some(note) = c.loaded_drive_note() {
+            if !plan.quiet {
+                eprintln!("{note}");
+            }
+        }
+        for (p, y) in problems.iter().zip(results.iter_mut()) {
+            let Some(l) = c.loaded(p.model).map_err(super::flag_hint)? else {
+                continue;
+            };
+            let bar = progress_bar(
+                omegas.len() as u64,
+                &format!("loaded {}", p.model.name()),
+                plan.quiet,
+            );
+            let t0 = Instant::now();
+            let yl = l.mobilities(&omegas, &|n| bar.inc(n))?;
+            bar.finish_and_clear();
+            if !plan.quiet {
+                eprintln!(
+                    "loaded {}: {} cells, {} bins in {:.3} s",
+                    p.model.name(),
+                    l.patch().cells.len(),
+                    omegas.len(),
+                    t0.elapsed().as_secs_f64()
+                );
+            }
+            free.push(std::mem::replace(y, yl));
+            loaded.push(l);
+        }
+    }
     // At speed, the same models at rest, for the picture.
     let mut at_rest = Vec::new();
-    if problems.iter().any(|p| p.model.is_rolling()) {
+    if !c.contact.loaded && problems.iter().any(|p| p.model.is_rolling()) {
         for p in &problems {
             let rest =
                 Problem::new(p.model.at_rest(), memory_limit_bytes()).map_err(super::flag_hint)?;
@@ -323,13 +367,21 @@ pub(super) fn run(
         }
     }
 
-    for ((p, y), report) in problems.iter().zip(&results).zip(&reports) {
+    for (i, ((p, y), report)) in problems.iter().zip(&results).zip(&reports).enumerate() {
         let mut meta = vec![
             kv("tiresweep", format!("{} sweep", env!("CARGO_PKG_VERSION"))),
             kv("quantity", "radial mobility Y = v/F (velocity per unit force), time dependence e^{+i omega t}, hysteretic damping"),
             kv("units", csv::SWEEP_UNITS),
         ];
-        meta.extend(p.model.describe());
+        match loaded.get(i) {
+            Some(l) => {
+                meta.extend(l.describe());
+                if let Some(note) = c.loaded_drive_note() {
+                    meta.push(kv("drive_note", note));
+                }
+            }
+            None => meta.extend(p.model.describe()),
+        }
         if let Some(r) = report {
             meta.push(kv("transverse_series", convergence_words(r)));
         }
@@ -340,6 +392,19 @@ pub(super) fn run(
             &format!("{}.csv", p.model.name()),
             csv::sweep(&meta, &freqs, y).as_bytes(),
         )?;
+        if let Some(yf) = free.get(i) {
+            let mut fmeta = meta.clone();
+            fmeta.retain(|(k, _)| k != "contact");
+            fmeta.insert(
+                3,
+                kv("contact", "free tire (no contact patch), at the loaded run's drive and response points, for comparison with "
+                    .to_string() + p.model.name() + ".csv"),
+            );
+            out.write(
+                &format!("{}-free.csv", p.model.name()),
+                csv::sweep(&fmeta, &freqs, yf).as_bytes(),
+            )?;
+        }
         if let Some(enc) = uff_args.encoding() {
             // The UFF ID lines hold model, truncation and points; the rest of
             // the metadata goes in the sidecar they name.
@@ -394,7 +459,9 @@ pub(super) fn run(
         .iter()
         .zip(&results)
         .map(|(p, y)| plot::Series {
-            label: if p.model.is_rolling() {
+            label: if c.contact.loaded {
+                format!("{}, loaded", p.model.label())
+            } else if p.model.is_rolling() {
                 format!(
                     "{} at {} km/h, ground frame",
                     p.model.label(),
@@ -409,6 +476,15 @@ pub(super) fn run(
             dashed: false,
         })
         .collect();
+    for (p, y) in problems.iter().zip(&free) {
+        series.push(plot::Series {
+            label: format!("{}, free", p.model.label()),
+            colour: plot::style::model(p.model.name()),
+            freqs_hz: &freqs,
+            y,
+            dashed: true,
+        });
+    }
     for (p, y) in &at_rest {
         series.push(plot::Series {
             label: format!("{} at rest", p.model.label()),

@@ -4,6 +4,7 @@
 //! Parameters go in, a [`crate::modal::ModalSet`] (or a direct evaluation
 //! used as an oracle) comes out.
 
+pub mod contact;
 pub mod exact;
 pub mod infinite;
 pub mod plate;

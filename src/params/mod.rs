@@ -10,6 +10,7 @@ pub mod fit;
 
 use crate::error::{self, Result};
 use crate::grid::{FreqGrid, Spacing};
+use crate::model::contact::ContactParams;
 use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{PressureForm, RingParams, RingPoints};
 use crate::model::rolling::Rotation;
@@ -33,6 +34,9 @@ pub struct Config {
     /// `[rolling]`: the tire's road speed (written only when it turns).
     #[serde(skip_serializing_if = "RollingConfig::is_rest")]
     pub rolling: RollingConfig,
+    /// `[contact]`: the tire on the road (written only when loaded).
+    #[serde(skip_serializing_if = "ContactParams::is_free")]
+    pub contact: ContactParams,
     /// `[fit]`: model updating (`[fit.bounds]`), read by `tiresweep fit`.
     #[serde(skip_serializing_if = "fit::FitConfig::is_empty")]
     pub fit: fit::FitConfig,
@@ -79,16 +83,18 @@ pub struct TruncationConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PointsConfig {
-    /// Plate force, circumferential coordinate, m.
-    pub plate_drive_x_m: f64,
+    /// Plate force, circumferential coordinate, m (default 0; loaded, 150°
+    /// round from the patch centre).
+    pub plate_drive_x_m: Option<f64>,
     /// Plate force, transverse coordinate, m (default: belt centre l_y/2).
     pub plate_drive_y_m: Option<f64>,
     /// Plate response, circumferential coordinate, m (default: drive).
     pub plate_resp_x_m: Option<f64>,
     /// Plate response, transverse coordinate, m (default: drive).
     pub plate_resp_y_m: Option<f64>,
-    /// Ring force angle θ*, degrees.
-    pub ring_drive_deg: f64,
+    /// Ring force angle θ*, degrees (default 270; loaded, 150° round from
+    /// the patch centre).
+    pub ring_drive_deg: Option<f64>,
     /// Ring response angle θ, degrees (default: drive).
     pub ring_resp_deg: Option<f64>,
 }
@@ -152,11 +158,11 @@ impl Default for TruncationConfig {
 impl Default for PointsConfig {
     fn default() -> Self {
         Self {
-            plate_drive_x_m: 0.0,
+            plate_drive_x_m: None,
             plate_drive_y_m: None,
             plate_resp_x_m: None,
             plate_resp_y_m: None,
-            ring_drive_deg: 270.0,
+            ring_drive_deg: None,
             ring_resp_deg: None,
         }
     }
@@ -225,7 +231,12 @@ impl Config {
         let (drive, resp) = self.plate_points();
         crate::model::plate::check_point(&self.plate, drive, "points.plate_drive")?;
         crate::model::plate::check_point(&self.plate, resp, "points.plate_resp")?;
-        error::finite("points.ring_drive_deg", self.points.ring_drive_deg)?;
+        if let Some(d) = self.points.ring_drive_deg {
+            error::finite("points.ring_drive_deg", d)?;
+        }
+        if self.contact.loaded {
+            self.contact.validate(&self.ring, &self.plate)?;
+        }
         if let Some(v) = self.points.ring_resp_deg {
             error::finite("points.ring_resp_deg", v)?;
         }
@@ -385,7 +396,11 @@ impl Config {
     pub fn plate_points(&self) -> (PlatePoint, PlatePoint) {
         let p = &self.points;
         let drive = PlatePoint {
-            x_m: p.plate_drive_x_m,
+            x_m: p.plate_drive_x_m.unwrap_or(if self.contact.loaded {
+                self.contact.plate_loaded_drive_x_m(&self.plate)
+            } else {
+                0.0
+            }),
             y_m: p.plate_drive_y_m.unwrap_or(0.5 * self.plate.ly_m),
         };
         let resp = PlatePoint {
@@ -395,9 +410,57 @@ impl Config {
         (drive, resp)
     }
 
+    /// The ring's drive angle, degrees: as given, or 270 (loaded, 150°
+    /// round from the patch centre).
+    pub fn ring_drive_deg(&self) -> f64 {
+        self.points
+            .ring_drive_deg
+            .unwrap_or(if self.contact.loaded {
+                self.contact.ring_loaded_drive_deg()
+            } else {
+                270.0
+            })
+    }
+
+    /// Loaded with a drive left to its default: where it moved, in words
+    /// (the output says so).
+    pub fn loaded_drive_note(&self) -> Option<String> {
+        if !self.contact.loaded {
+            return None;
+        }
+        let mut parts = Vec::new();
+        if self.points.ring_drive_deg.is_none() {
+            parts.push(format!(
+                "ring drive at {} deg",
+                error::num(self.ring_drive_deg())
+            ));
+        }
+        if self.points.plate_drive_x_m.is_none() {
+            parts.push(format!(
+                "plate drive at x = {} m (5 l_x / 12 from the patch)",
+                error::num(self.plate_points().0.x_m)
+            ));
+        }
+        (!parts.is_empty()).then(|| {
+            format!(
+                "loaded: the default drive moved {} deg round from the contact patch centre, off its axis of symmetry so that both members of a split pair show: {} (responses default to the drive)",
+                crate::model::contact::LOADED_DRIVE_OFFSET_DEG,
+                parts.join(", ")
+            )
+        })
+    }
+
+    /// The loaded tire of `model`, when `[contact] loaded`.
+    pub fn loaded(&self, model: Model) -> Result<Option<crate::loaded::Loaded>> {
+        if !self.contact.loaded {
+            return Ok(None);
+        }
+        crate::loaded::Loaded::new(model, self.contact).map(Some)
+    }
+
     /// Ring drive and response angles, rad.
     pub fn ring_points(&self) -> RingPoints {
-        let drive = self.points.ring_drive_deg;
+        let drive = self.ring_drive_deg();
         RingPoints {
             drive_rad: drive.to_radians(),
             resp_rad: self.points.ring_resp_deg.unwrap_or(drive).to_radians(),
@@ -416,7 +479,7 @@ fn toml_order(o: Order) -> String {
 /// The default parameter file, the reference tire, with units in comments.
 pub fn default_toml() -> String {
     let c = Config::default();
-    let (r, p, s, t) = (c.ring, c.plate, c.sweep, c.truncation);
+    let (r, p, s, t, k) = (c.ring, c.plate, c.sweep, c.truncation, c.contact);
     format!(
         r#"# tiresweep parameter file: the reference tire (155/70R13 at 2 bar,
 # illustrative values). Every key is optional; a missing key keeps the value
@@ -469,16 +532,27 @@ basis = "{}"                # plate basis: "full" (cos + sin) or "cos" (the sour
 pressure = "{}"        # ring pressure form: "prestress" (the source's) or "follower"
 
 [points]
-plate_drive_x_m = 0.0         # plate force, circumferential position, m
+# plate_drive_x_m = 0.0       # plate force, circumferential position, m (default 0; loaded: 5 l_x / 12 from the patch centre)
 # plate_drive_y_m = 0.095     # plate force, transverse position, m (default: l_y/2)
 # plate_resp_x_m = 0.0        # plate response, circumferential position, m (default: the drive's)
 # plate_resp_y_m = 0.095      # plate response, transverse position, m (default: the drive's)
-ring_drive_deg = 270.0        # ring force angle theta*, degrees
+# ring_drive_deg = 270.0      # ring force angle theta*, degrees (default 270; loaded: 150 deg from the patch centre)
 # ring_resp_deg = 270.0       # ring response angle theta, degrees (default: the drive's)
 
 [rolling]                     # the rolling tire, seen from the ground (force and sensor fixed in space)
 speed_km_h = 0.0              # road speed, km/h (0: at rest; negative turns the tire the other way)
 hoop_fraction = 1.0           # share of the centrifugal load the hoop tension carries, 0 to 1
+
+[contact]                     # the loaded tire: a patch held on a rigid road (estimate for about 3 kN)
+loaded = false                # true (or --loaded): couple the patch; false: the free tire
+length_m = {:?}               # patch length along the circumference, m
+width_m = {:?}                # patch width across the tread, m (the plate only)
+ring_centre_deg = {:?}       # ring: patch centre, degrees
+plate_centre_x_m = {:?}        # plate: patch centre along the circumference, m (centred across the tread)
+kc_n_m3 = {:e}             # contact stiffness per unit area (tread and road), N/m^3
+eta_kc = {:?}                  # loss factor of k_c, 1
+cells_x = {}                  # cells along the circumference (each a spring k_c dA (1 + i eta_kc) at its centre)
+cells_y = {}                   # cells across the tread (the plate only)
 "#,
         r.a_m,
         r.b_m,
@@ -521,5 +595,13 @@ hoop_fraction = 1.0           # share of the centrifugal load the hoop tension c
             Basis::Cos => "cos",
         },
         t.pressure.name(),
+        k.length_m,
+        k.width_m,
+        k.ring_centre_deg,
+        k.plate_centre_x_m,
+        k.kc_n_m3,
+        k.eta_kc,
+        k.cells_x,
+        k.cells_y,
     )
 }

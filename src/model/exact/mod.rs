@@ -451,8 +451,17 @@ fn plate_order(
     n: usize,
     omega_rad_s: f64,
 ) -> std::result::Result<(Vec<C>, Vec<C>), ExactFailure> {
+    plate_order_mu(p, n, C::new(p.rho_h_kg_m2 * omega_rad_s * omega_rad_s, 0.0))
+}
+
+/// [`plate_order`] at `μ = ρh λ` for any complex `λ` (rad²/s²).
+fn plate_order_mu(
+    p: &PlateParams,
+    n: usize,
+    mu: C,
+) -> std::result::Result<(Vec<C>, Vec<C>), ExactFailure> {
     let (bx, b1, c0) = plate_coefs(p, n);
-    let b0 = c0 - p.rho_h_kg_m2 * omega_rad_s * omega_rad_s;
+    let b0 = c0 - mu;
     let roots = quadratic_roots(bx, b1, b0)?;
     let den = if bx == ZERO {
         vec![b0, b1]
@@ -543,13 +552,23 @@ pub fn plate_static(
 /// (ascending), leading coefficient and the cubic's coefficients, each
 /// expanded with the cancelling terms removed analytically.
 fn ring_rational(p: &RingParams, form: PressureForm, omega_rad_s: f64) -> ([C; 2], [C; 4]) {
+    ring_rational_mu(
+        p,
+        form,
+        C::new(p.rho_h_kg_m2 * omega_rad_s * omega_rad_s, 0.0),
+    )
+}
+
+/// [`ring_rational`] at `μ = ρh λ` for any complex `λ` (rad²/s²; `ω²` on
+/// the real axis): the loaded tire's determinant is searched for its zeros
+/// off the axis.
+fn ring_rational_mu(p: &RingParams, form: PressureForm, mu: C) -> ([C; 2], [C; 4]) {
     let a = p.a_m;
     let d = damped(p.d_nm, p.eta_d) / a.powi(4);
     let k = damped(p.k_n_m, p.eta_k) / (a * a);
     let pr = damped(p.p0_pa, p.eta_p0) / a;
     let kr = damped(p.kr_n_m3, p.eta_kr);
     let kt = damped(p.ktheta_n_m3, p.eta_ktheta);
-    let mu = p.rho_h_kg_m2 * omega_rad_s * omega_rad_s;
     match form {
         PressureForm::Prestress => {
             // S11 = d u² + p u + (k + p + kr), S22 = (d + k + p) u + (p + kt),
@@ -703,13 +722,68 @@ pub fn ring_line(
     thetas: &[f64],
     omega_rad_s: f64,
 ) -> Result<Vec<C>> {
+    let seps: Vec<f64> = thetas.iter().map(|&t| t - drive_rad).collect();
+    let iw = I * omega_rad_s;
+    Ok(ring_receptance_line(p, form, &seps, omega_rad_s)?
+        .into_iter()
+        .map(|v| v * iw)
+        .collect())
+}
+
+/// The ring's radial receptance (m/N, the mobility divided by iω) at the
+/// separations `seps` (response angle less force angle, rad), exact in n,
+/// at one angular frequency (0 included: the static flexibility).
+pub fn ring_receptance_line(
+    p: &RingParams,
+    form: PressureForm,
+    seps: &[f64],
+    omega_rad_s: f64,
+) -> Result<Vec<C>> {
     let (num, den) = ring_rational(p, form, omega_rad_s);
     let roots = cubic_roots(den[3], den[2], den[1], den[0]);
-    let f = I * (omega_rad_s * super::ring::residue_scale(p) * p.rho_h_kg_m2);
-    let seps: Vec<f64> = thetas.iter().map(|&t| t - drive_rad).collect();
+    let scale = super::ring::residue_scale(p) * p.rho_h_kg_m2;
     let s =
-        line_sums(&num, &den, &roots, &seps, 2.0 * PI).map_err(|e| ring_failure(e, omega_rad_s))?;
-    Ok(s.into_iter().map(|v| v * f).collect())
+        line_sums(&num, &den, &roots, seps, 2.0 * PI).map_err(|e| ring_failure(e, omega_rad_s))?;
+    Ok(s.into_iter().map(|v| v * scale).collect())
+}
+
+/// The ring's radial receptance at separation `sep` (rad), exact in n, at
+/// a complex `λ` (rad²/s²) in place of `ω²`: the analytic continuation
+/// whose zeros, with the contact springs, are the loaded tire's modes.
+pub fn ring_receptance_at(p: &RingParams, form: PressureForm, lambda: C, sep: f64) -> Result<C> {
+    let (num, den) = ring_rational_mu(p, form, lambda * p.rho_h_kg_m2);
+    let roots = cubic_roots(den[3], den[2], den[1], den[0]);
+    let s = rational_lattice_sum(&num, &den, &roots, sep, 2.0 * PI)
+        .map_err(|e| ring_failure(e, lambda.norm().sqrt()))?;
+    Ok(s * (super::ring::residue_scale(p) * p.rho_h_kg_m2))
+}
+
+/// The plate's receptance of transverse order n per unit transverse shape,
+/// `G_n(ξ) = (2 / ρh l_x l_y) Σ_{m∈Z} e^{i k_m ξ} / (Λ_mn − ω²)` (m/N) at the
+/// separations `seps` (response x less force x, m), exact in m, full basis:
+/// the receptance between `(x0, y0)` and `(x0 + ξ, y)` is
+/// `Σ_n sin(k_n y) sin(k_n y0) G_n(ξ)`.
+pub fn plate_order_receptances(
+    p: &PlateParams,
+    n: usize,
+    seps: &[f64],
+    omega_rad_s: f64,
+) -> Result<Vec<C>> {
+    let fail = |e: ExactFailure| plate_failure(e, n, omega_rad_s);
+    let (den, roots) = plate_order(p, n, omega_rad_s).map_err(fail)?;
+    let scale = super::plate::residue_scale(p) * p.rho_h_kg_m2;
+    let s = line_sums(&[ONE], &den, &roots, seps, p.lx_m).map_err(fail)?;
+    Ok(s.into_iter().map(|v| v * scale).collect())
+}
+
+/// [`plate_order_receptances`] at one separation and a complex `λ`
+/// (rad²/s²) in place of `ω²`.
+pub fn plate_order_receptance_at(p: &PlateParams, n: usize, lambda: C, sep: f64) -> Result<C> {
+    let w = lambda.norm().sqrt();
+    let fail = |e: ExactFailure| plate_failure(e, n, w);
+    let (den, roots) = plate_order_mu(p, n, lambda * p.rho_h_kg_m2).map_err(fail)?;
+    let s = rational_lattice_sum(&[ONE], &den, &roots, sep, p.lx_m).map_err(fail)?;
+    Ok(s * (super::plate::residue_scale(p) * p.rho_h_kg_m2))
 }
 
 // ---------------------------------------------------------------------------

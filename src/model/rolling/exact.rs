@@ -390,6 +390,22 @@ pub fn ring_mobilities_exact(
     rot: Rotation,
     omegas_rad_s: &[f64],
 ) -> Result<Vec<C>> {
+    let h = ring_receptances_exact(p, form, pts, rot, omegas_rad_s)?;
+    Ok(h.into_iter()
+        .zip(omegas_rad_s)
+        .map(|(v, &w)| C::new(0.0, w) * v)
+        .collect())
+}
+
+/// The ground-frame receptance (m/N, the mobility divided by iω; at 0 Hz
+/// the static flexibility) of [`ring_mobilities_exact`].
+pub fn ring_receptances_exact(
+    p: &RingParams,
+    form: PressureForm,
+    pts: RingPoints,
+    rot: Rotation,
+    omegas_rad_s: &[f64],
+) -> Result<Vec<C>> {
     let psi = (pts.resp_rad - pts.drive_rad).rem_euclid(2.0 * PI);
     let half = half_sum(psi, rot.omega_rad_s);
     let mut track = RootTrack::default();
@@ -419,7 +435,7 @@ pub fn ring_mobilities_exact(
         out.push(finite(
             "ring",
             omega_rad_s,
-            C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum,
+            sum / (2.0 * PI * p.a_m * p.b_m),
         )?);
     }
     Ok(out)
@@ -579,6 +595,49 @@ fn tails(
     C::from_polar(1.0, phase) * hi - C::from_polar(1.0, -phase) * lo
 }
 
+/// One transverse order's signed-order sum `Σ_m e^{imψ} / D_mn(ω)` (m³/N)
+/// at every bin, in closed form (every m, or with `cut = Some(M)` less the
+/// tails `|m| > M`, which the caller sees to have one loss sign each), the
+/// roots followed from bin to bin. Times `2 / l_x l_y` it is the order's
+/// ground-frame receptance per unit transverse shape.
+pub fn plate_order_sums(
+    p: &PlateParams,
+    n: usize,
+    psi: f64,
+    rot: Rotation,
+    omegas_rad_s: &[f64],
+    cut: Option<usize>,
+) -> Result<Vec<C>> {
+    let psi = psi.rem_euclid(2.0 * PI);
+    let om = rot.omega_rad_s;
+    let half = half_sum(psi, om);
+    let (ahead, behind) = (HalfSum::new(psi), HalfSum::new(-psi));
+    let mut track = RootTrack::default();
+    let mut out = Vec::with_capacity(omegas_rad_s.len());
+    for &omega_rad_s in omegas_rad_s {
+        let d = plate_poly(p, n, rot, omega_rad_s);
+        let roots = track.roots(&d);
+        let (mut sum, res) = lattice_sum(&d, None, &roots, psi).map_err(|r| {
+            error::invalid(
+                "plate",
+                format!(
+                    "a root m = {r} of D_mn, n = {n}, at {} Hz",
+                    omega_rad_s / (2.0 * PI)
+                ),
+                "lies on an order: an undamped resonance on this bin",
+            )
+        })?;
+        sum += backward_correction(omega_rad_s, om, psi, &half, &roots, &res, |m, loss| {
+            C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
+        });
+        if let Some(m_cut) = cut {
+            sum -= tails(om > 0.0, m_cut, psi, &ahead, &behind, &roots, &res);
+        }
+        out.push(sum);
+    }
+    Ok(out)
+}
+
 /// The plate's closed forms per transverse order over the bins: every
 /// signed m, or with `cut = Some(M)` every m less the tails `|m| > M`
 /// ([`tails`]; the caller sees to `M + 1 > ω/|Ω|`).
@@ -592,9 +651,6 @@ fn plate_closed(
     cut: Option<usize>,
 ) -> Result<Vec<C>> {
     let psi = plate_psi(p, drive, resp);
-    let om = rot.omega_rad_s;
-    let half = half_sum(psi, om);
-    let (ahead, behind) = (HalfSum::new(psi), HalfSum::new(-psi));
     let mut total = vec![C::new(0.0, 0.0); omegas_rad_s.len()];
     for n in 1..=n_max {
         let kn = p.k_n(n);
@@ -602,27 +658,9 @@ fn plate_closed(
         if shape_y == 0.0 {
             continue;
         }
-        let mut track = RootTrack::default();
-        for (t, &omega_rad_s) in total.iter_mut().zip(omegas_rad_s) {
-            let d = plate_poly(p, n, rot, omega_rad_s);
-            let roots = track.roots(&d);
-            let (mut sum, res) = lattice_sum(&d, None, &roots, psi).map_err(|r| {
-                error::invalid(
-                    "plate",
-                    format!(
-                        "a root m = {r} of D_mn, n = {n}, at {} Hz",
-                        omega_rad_s / (2.0 * PI)
-                    ),
-                    "lies on an order: an undamped resonance on this bin",
-                )
-            })?;
-            sum += backward_correction(omega_rad_s, om, psi, &half, &roots, &res, |m, loss| {
-                C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
-            });
-            if let Some(m_cut) = cut {
-                sum -= tails(om > 0.0, m_cut, psi, &ahead, &behind, &roots, &res);
-            }
-            *t += sum * shape_y;
+        let sums = plate_order_sums(p, n, psi, rot, omegas_rad_s, cut)?;
+        for (t, s) in total.iter_mut().zip(sums) {
+            *t += s * shape_y;
         }
     }
     let mut out = Vec::with_capacity(omegas_rad_s.len());

@@ -39,9 +39,10 @@ mod lerch;
 
 pub use direct::{PlateRollingSet, RingRollingSet};
 pub use exact::{
-    plate_mobilities_exact, plate_mobilities_truncated, plate_mobility_exact,
-    ring_mobilities_exact, ring_mobility_exact, BACKWARD_TERMS,
+    plate_mobilities_exact, plate_mobilities_truncated, plate_mobility_exact, plate_order_sums,
+    ring_mobilities_exact, ring_mobility_exact, ring_receptances_exact, BACKWARD_TERMS,
 };
+pub use lerch::HalfSum;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 

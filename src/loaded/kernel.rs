@@ -1,0 +1,386 @@
+//! The free tire's receptances between any points, the currency of the
+//! contact coupling: `H(q ← p)` (m/N), the response at `q` to a unit force
+//! at `p`, for many pairs at many bins.
+//!
+//! Both models are invariant round the circumference, so a receptance
+//! depends on the circumferential separation only (and, on the plate, on
+//! the two transverse positions through `Σ_n sin(k_n y_p) sin(k_n y_q)
+//! G_n(ξ)`): the distinct separations are summed once per bin and order,
+//! and every pair is assembled from them. At rest a separation and its
+//! negative give the same receptance (the full basis), so they are folded.
+
+use crate::error::{self, Result};
+use crate::model::contact::Cell;
+use crate::model::plate::PlateParams;
+use crate::model::ring::{self, RingPoints};
+use crate::model::rolling::{self, HalfSum, RingRollingSet};
+use crate::model::{exact, sin_pi};
+use crate::problem::{Model, Order, PlateProblem, RingProblem};
+use nalgebra::Matrix2;
+use num_complex::Complex64 as C;
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+const ZERO: C = C::new(0.0, 0.0);
+
+/// The distinct keys of `items` in first-seen order, and each item's index
+/// among them.
+fn distinct<K: Copy + Eq + std::hash::Hash>(
+    items: impl Iterator<Item = K>,
+) -> (Vec<K>, Vec<usize>) {
+    let mut seen = HashMap::new();
+    let mut keys = Vec::new();
+    let idx = items
+        .map(|k| {
+            *seen.entry(k).or_insert_with(|| {
+                keys.push(k);
+                keys.len() - 1
+            })
+        })
+        .collect();
+    (keys, idx)
+}
+
+/// `d` reduced to `[0, period)`, folded to `[0, period/2]` when `fold`.
+fn reduce(d: f64, period: f64, fold: bool) -> f64 {
+    let r = d.rem_euclid(period);
+    let r = if r >= period { 0.0 } else { r };
+    if fold && r > 0.5 * period {
+        period - r
+    } else {
+        r
+    }
+}
+
+/// Where a model is evaluated: on the real frequency axis at every bin, or
+/// at one complex `λ` in place of `ω²` (at rest only).
+#[derive(Clone, Copy)]
+pub(crate) enum At<'a> {
+    /// Bins, rad/s.
+    Bins(&'a [f64]),
+    /// One complex `λ`, rad²/s².
+    Lambda(C),
+}
+
+impl At<'_> {
+    fn len(&self) -> usize {
+        match self {
+            At::Bins(ws) => ws.len(),
+            At::Lambda(_) => 1,
+        }
+    }
+}
+
+/// `H(q ← p)` for every pair `(p, q)` (force cell, response cell) at each
+/// bin: `out[pair][bin]`, m/N. The plate takes the full basis and a finite
+/// transverse count (the caller refuses the rest).
+pub(crate) fn receptances(model: &Model, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> {
+    match model {
+        Model::Ring(r) => ring(r, pairs, at),
+        Model::Plate(p) => plate(p, pairs, at),
+    }
+}
+
+fn ring(r: &RingProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> {
+    let rest = r.rotation.omega_rad_s == 0.0;
+    let period = 2.0 * PI;
+    let (seps, idx) = distinct(
+        pairs
+            .iter()
+            .map(|(p, q)| reduce(q.circ - p.circ, period, rest).to_bits()),
+    );
+    let seps: Vec<f64> = seps.into_iter().map(f64::from_bits).collect();
+    let per_sep: Vec<Vec<C>> = match at {
+        At::Lambda(lambda) => {
+            if !rest {
+                return Err(speed_refused());
+            }
+            let v = seps
+                .iter()
+                .map(|&s| ring_at(r, lambda, s))
+                .collect::<Result<Vec<C>>>()?;
+            v.into_iter().map(|x| vec![x]).collect()
+        }
+        At::Bins(ws) => ring_bins(r, &seps, ws)?,
+    };
+    Ok(idx.into_iter().map(|k| per_sep[k].clone()).collect())
+}
+
+fn speed_refused() -> crate::error::Error {
+    error::invalid(
+        "rolling.speed_km_h",
+        "not 0",
+        "the loaded modes are found at rest: the contact's modal coupling of a turning tire is not built",
+    )
+}
+
+/// `[(S_n − λ ρh I)⁻¹]_11`, the ring's order-n term at a complex `λ`.
+fn ring_g_at(r: &RingProblem, n: usize, lambda: C) -> C {
+    let [s11, s12, s22] = ring::stiffness(&r.params, r.form, n);
+    let mu = lambda * r.params.rho_h_kg_m2;
+    Matrix2::new(s11 - mu, s12, s12, s22 - mu)
+        .try_inverse()
+        .map_or(C::new(f64::NAN, f64::NAN), |inv| inv[(0, 0)])
+}
+
+fn ring_at(r: &RingProblem, lambda: C, sep: f64) -> Result<C> {
+    let p = &r.params;
+    match r.n_max {
+        Order::Exact => exact::ring_receptance_at(p, r.form, lambda, sep),
+        Order::Finite(n_max) => {
+            let sum: C = (0..=n_max)
+                .map(|n| {
+                    let eps = if n == 0 { 1.0 } else { 2.0 };
+                    ring_g_at(r, n, lambda) * (eps * (n as f64 * sep).cos())
+                })
+                .sum();
+            Ok(sum * (ring::residue_scale(p) * p.rho_h_kg_m2))
+        }
+    }
+}
+
+fn ring_bins(r: &RingProblem, seps: &[f64], ws: &[f64]) -> Result<Vec<Vec<C>>> {
+    let p = &r.params;
+    let rest = r.rotation.omega_rad_s == 0.0;
+    let pts = |s: f64| RingPoints {
+        drive_rad: 0.0,
+        resp_rad: s,
+    };
+    match (r.n_max, rest) {
+        (Order::Exact, true) => {
+            let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
+            for &w in ws {
+                for (o, v) in out
+                    .iter_mut()
+                    .zip(exact::ring_receptance_line(p, r.form, seps, w)?)
+                {
+                    o.push(v);
+                }
+            }
+            Ok(out)
+        }
+        (Order::Finite(n_max), true) => {
+            let scale = ring::residue_scale(p) * p.rho_h_kg_m2;
+            let cos: Vec<Vec<f64>> = seps
+                .iter()
+                .map(|&s| {
+                    (0..=n_max)
+                        .map(|n| if n == 0 { 1.0 } else { 2.0 } * (n as f64 * s).cos())
+                        .collect()
+                })
+                .collect();
+            let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
+            let mut g = vec![ZERO; n_max + 1];
+            for &w in ws {
+                for (n, gn) in g.iter_mut().enumerate() {
+                    *gn = ring::g_direct(p, r.form, n, w) * scale;
+                }
+                for (o, c) in out.iter_mut().zip(&cos) {
+                    o.push(g.iter().zip(c).map(|(g, c)| g * c).sum());
+                }
+            }
+            Ok(out)
+        }
+        (Order::Finite(n_max), false) => Ok(seps
+            .iter()
+            .map(|&s| {
+                let set = RingRollingSet::new(p, r.form, n_max, pts(s), r.rotation);
+                ws.iter().map(|&w| set.terms(w).sum()).collect()
+            })
+            .collect()),
+        (Order::Exact, false) => seps
+            .iter()
+            .map(|&s| rolling::ring_receptances_exact(p, r.form, pts(s), r.rotation, ws))
+            .collect(),
+    }
+}
+
+fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> {
+    let p = &pp.params;
+    let rest = pp.rotation.omega_rad_s == 0.0;
+    let n_max = pp.n_max;
+    // Distinct (separation, y_p, y_q); at rest (y_p, y_q) is symmetric too.
+    let key = |(a, b): &(Cell, Cell)| {
+        let xi = reduce(b.circ - a.circ, p.lx_m, rest);
+        let (mut y0, mut y1) = (a.trans_m, b.trans_m);
+        if rest && y1 < y0 {
+            std::mem::swap(&mut y0, &mut y1);
+        }
+        (xi.to_bits(), y0.to_bits(), y1.to_bits())
+    };
+    let (combos, idx) = distinct(pairs.iter().map(key));
+    let (seps, sep_of) = distinct(combos.iter().map(|c| c.0));
+    let seps: Vec<f64> = seps.into_iter().map(f64::from_bits).collect();
+    // The transverse factors of each combination.
+    let shapes: Vec<Vec<f64>> = combos
+        .iter()
+        .map(|&(_, y0, y1)| {
+            let (y0, y1) = (f64::from_bits(y0), f64::from_bits(y1));
+            (1..=n_max)
+                .map(|n| sin_pi(n as f64 * (y0 / p.ly_m)) * sin_pi(n as f64 * (y1 / p.ly_m)))
+                .collect()
+        })
+        .collect();
+    let bins = at.len();
+    // g[n − 1][sep][bin]
+    let mut g = Vec::with_capacity(n_max);
+    for n in 1..=n_max {
+        if shapes.iter().all(|s| s[n - 1] == 0.0) {
+            g.push(Vec::new());
+            continue;
+        }
+        g.push(plate_order(pp, n, &seps, at)?);
+    }
+    let mut per_combo = Vec::with_capacity(combos.len());
+    for (c, shape) in shapes.iter().enumerate() {
+        let k = sep_of[c];
+        let mut v = vec![ZERO; bins];
+        for (n, s) in shape.iter().enumerate() {
+            if *s == 0.0 || g[n].is_empty() {
+                continue;
+            }
+            for (o, x) in v.iter_mut().zip(&g[n][k]) {
+                *o += x * *s;
+            }
+        }
+        per_combo.push(v);
+    }
+    Ok(idx.into_iter().map(|c| per_combo[c].clone()).collect())
+}
+
+/// `G_n(ξ)` of one transverse order at every separation and bin,
+/// `[sep][bin]`, m/N per unit transverse shape.
+fn plate_order(pp: &PlateProblem, n: usize, seps: &[f64], at: At) -> Result<Vec<Vec<C>>> {
+    let p = &pp.params;
+    let rest = pp.rotation.omega_rad_s == 0.0;
+    let ws = match at {
+        At::Lambda(lambda) => {
+            if !rest {
+                return Err(speed_refused());
+            }
+            return seps
+                .iter()
+                .map(|&s| plate_order_at(pp, n, lambda, s).map(|v| vec![v]))
+                .collect();
+        }
+        At::Bins(ws) => ws,
+    };
+    let scale = 2.0 / (p.lx_m * p.ly_m);
+    match (pp.m_max, rest) {
+        (Order::Exact, true) => {
+            let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
+            for &w in ws {
+                for (o, v) in out
+                    .iter_mut()
+                    .zip(exact::plate_order_receptances(p, n, seps, w)?)
+                {
+                    o.push(v);
+                }
+            }
+            Ok(out)
+        }
+        (Order::Finite(m_max), true) => {
+            let cos = cos_table(p, m_max, seps);
+            let lambdas: Vec<C> = (0..=m_max).map(|m| p.eigenvalue(m, n)).collect();
+            let resid = crate::model::plate::residue_scale(p);
+            let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
+            let mut t = vec![ZERO; m_max + 1];
+            for &w in ws {
+                let w2 = w * w;
+                for (tm, l) in t.iter_mut().zip(&lambdas) {
+                    *tm = C::new(resid, 0.0) / (l - w2);
+                }
+                for (o, c) in out.iter_mut().zip(&cos) {
+                    o.push(t.iter().zip(c).map(|(t, c)| t * *c).sum());
+                }
+            }
+            Ok(out)
+        }
+        (Order::Exact, false) => seps
+            .iter()
+            .map(|&s| {
+                let psi = 2.0 * PI * s / p.lx_m;
+                Ok(rolling::plate_order_sums(p, n, psi, pp.rotation, ws, None)?
+                    .into_iter()
+                    .map(|v| v * scale)
+                    .collect())
+            })
+            .collect(),
+        (Order::Finite(m_max), false) => seps
+            .iter()
+            .map(|&s| plate_order_rolling_truncated(pp, n, m_max, s, ws))
+            .collect(),
+    }
+}
+
+/// `ε_m cos(k_m ξ)` for `m = 0..=m_max` at each separation.
+fn cos_table(p: &PlateParams, m_max: usize, seps: &[f64]) -> Vec<Vec<f64>> {
+    seps.iter()
+        .map(|&s| {
+            (0..=m_max)
+                .map(|m| {
+                    let eps = if m == 0 { 1.0 } else { 2.0 };
+                    eps * crate::model::cos_pi(2.0 * m as f64 * (s / p.lx_m))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn plate_order_at(pp: &PlateProblem, n: usize, lambda: C, sep: f64) -> Result<C> {
+    let p = &pp.params;
+    match pp.m_max {
+        Order::Exact => exact::plate_order_receptance_at(p, n, lambda, sep),
+        Order::Finite(m_max) => {
+            let resid = crate::model::plate::residue_scale(p);
+            Ok((0..=m_max)
+                .map(|m| {
+                    let eps = if m == 0 { 1.0 } else { 2.0 };
+                    let c = eps * crate::model::cos_pi(2.0 * m as f64 * (sep / p.lx_m));
+                    C::new(resid * c, 0.0) / (p.eigenvalue(m, n) - lambda)
+                })
+                .sum())
+        }
+    }
+}
+
+/// One order of the truncated plate at speed at one separation: the closed
+/// form less its tails where each tail has one loss sign, the direct sum
+/// over `m = −M..=M` elsewhere.
+fn plate_order_rolling_truncated(
+    pp: &PlateProblem,
+    n: usize,
+    m_max: usize,
+    sep: f64,
+    ws: &[f64],
+) -> Result<Vec<C>> {
+    let p = &pp.params;
+    let rot = pp.rotation;
+    let scale = 2.0 / (p.lx_m * p.ly_m);
+    let psi = 2.0 * PI * sep / p.lx_m;
+    let edge = (m_max + 1) as f64 * rot.omega_rad_s.abs();
+    let series = HalfSum::usable_at(psi.rem_euclid(2.0 * PI));
+    let (fast, slow): (Vec<usize>, Vec<usize>) =
+        (0..ws.len()).partition(|&i| series && edge > ws[i].abs());
+    let mut out = vec![ZERO; ws.len()];
+    if !fast.is_empty() {
+        let wf: Vec<f64> = fast.iter().map(|&i| ws[i]).collect();
+        for (&i, v) in fast
+            .iter()
+            .zip(rolling::plate_order_sums(p, n, psi, rot, &wf, Some(m_max))?)
+        {
+            out[i] = v * scale;
+        }
+    }
+    let m = m_max as i64;
+    for &i in &slow {
+        out[i] = (-m..=m)
+            .map(|mm| {
+                C::from_polar(1.0, mm as f64 * psi)
+                    / rolling::plate_denominator(p, mm, n, rot, ws[i])
+            })
+            .sum::<C>()
+            * scale;
+    }
+    Ok(out)
+}

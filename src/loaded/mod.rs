@@ -1,0 +1,304 @@
+//! The loaded tire as a problem (docs/model.md §10): a free model and its
+//! contact patch, the loaded mobility by receptance coupling, the contact
+//! Green's functions `H(C, C; ω)`, and the loaded modes by modal coupling
+//! ([`modes`]).
+//!
+//! The free receptances come from the model's own sums at its own
+//! truncation (exact sums included, at speed in the ground frame), through
+//! [`kernel`]; the coupling is [`crate::model::contact`]'s. It speaks in
+//! parameters, never in flags, like [`crate::problem`].
+
+pub(crate) mod kernel;
+pub mod modes;
+
+use crate::error::{self, Result};
+use crate::model::contact::{self, Cell, ContactParams, Patch};
+use crate::model::plate::Basis;
+use crate::problem::{self, Model};
+use kernel::At;
+use nalgebra::DMatrix;
+use num_complex::Complex64 as C;
+use rayon::prelude::*;
+
+/// Bins per block of the loaded evaluations (shared out over threads).
+const BLOCK: usize = 64;
+
+/// A free model standing on its contact patch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Loaded {
+    /// The free model (its drive and response are the loaded FRF's).
+    pub model: Model,
+    /// The patch.
+    pub contact: ContactParams,
+}
+
+impl Loaded {
+    /// The model on its patch, refused where the coupling does not apply:
+    /// the plate's cosine basis (not invariant round the circumference), the
+    /// converged transverse series, a drive or response inside the patch.
+    pub fn new(model: Model, contact: ContactParams) -> Result<Self> {
+        let l = Self { model, contact };
+        if let Model::Plate(p) = &model {
+            if p.basis == Basis::Cos {
+                return Err(error::invalid(
+                    "truncation.basis",
+                    "cos",
+                    "cannot carry a contact patch: the cosine family alone is not invariant round the circumference (the patch's receptances depend on the separation only in the full basis); use basis = \"full\"",
+                ));
+            }
+            if p.n_tol.is_some() {
+                return Err(error::invalid(
+                    "truncation.plate_n_max",
+                    "inf",
+                    "is for the free tire's point FRFs: the loaded tire takes a finite number of transverse orders",
+                ));
+            }
+        }
+        for (what, cell) in [("drive", l.drive()), ("response", l.resp())] {
+            if l.inside(cell) {
+                return Err(error::invalid(
+                    &format!("points ({} {what})", model.name()),
+                    l.cell_words(cell),
+                    &format!(
+                        "lies inside the contact patch ({}): the patch is held on the road there; drive and read the loaded tire outside it",
+                        l.patch_words()
+                    ),
+                ));
+            }
+        }
+        Ok(l)
+    }
+
+    /// True when `cell` lies inside the patch.
+    pub fn inside(&self, cell: Cell) -> bool {
+        match &self.model {
+            Model::Ring(r) => self.contact.ring_inside(&r.params, cell.circ),
+            Model::Plate(p) => self.contact.plate_inside(
+                &p.params,
+                crate::model::plate::PlatePoint {
+                    x_m: cell.circ,
+                    y_m: cell.trans_m,
+                },
+            ),
+        }
+    }
+
+    /// The patch's cells.
+    pub fn patch(&self) -> Patch {
+        match &self.model {
+            Model::Ring(r) => self.contact.ring_patch(&r.params),
+            Model::Plate(p) => self.contact.plate_patch(&p.params),
+        }
+    }
+
+    /// The drive point as a cell.
+    pub fn drive(&self) -> Cell {
+        match &self.model {
+            Model::Ring(r) => Cell {
+                circ: r.points.drive_rad,
+                trans_m: 0.0,
+            },
+            Model::Plate(p) => Cell {
+                circ: p.drive.x_m,
+                trans_m: p.drive.y_m,
+            },
+        }
+    }
+
+    /// The response point as a cell.
+    pub fn resp(&self) -> Cell {
+        match &self.model {
+            Model::Ring(r) => Cell {
+                circ: r.points.resp_rad,
+                trans_m: 0.0,
+            },
+            Model::Plate(p) => Cell {
+                circ: p.resp.x_m,
+                trans_m: p.resp.y_m,
+            },
+        }
+    }
+
+    fn cell_words(&self, c: Cell) -> String {
+        match self.model {
+            Model::Ring(_) => format!("theta = {} deg", error::num(c.circ.to_degrees())),
+            Model::Plate(_) => format!(
+                "x = {} m, y = {} m",
+                error::num(c.circ),
+                error::num(c.trans_m)
+            ),
+        }
+    }
+
+    /// The patch in words, for messages and metadata.
+    pub fn patch_words(&self) -> String {
+        let c = &self.contact;
+        let patch = self.patch();
+        match self.model {
+            Model::Ring(_) => format!(
+                "{} m long centred at {} deg, {} cells of {} m² (length / cells_x times the ring's width b), k_c = {} N/m³, eta_c = {}",
+                error::num(c.length_m),
+                error::num(c.ring_centre_deg),
+                patch.cells.len(),
+                error::num(patch.area_m2),
+                error::num(c.kc_n_m3),
+                error::num(c.eta_kc)
+            ),
+            Model::Plate(_) => format!(
+                "{} m by {} m centred at x = {} m across the tread, {} × {} cells of {} m², k_c = {} N/m³, eta_c = {}",
+                error::num(c.length_m),
+                error::num(c.width_m),
+                error::num(c.plate_centre_x_m),
+                c.cells_x,
+                c.cells_y,
+                error::num(patch.area_m2),
+                error::num(c.kc_n_m3),
+                error::num(c.eta_kc)
+            ),
+        }
+    }
+
+    /// Metadata lines: the free model's, and the contact.
+    pub fn describe(&self) -> Vec<(String, String)> {
+        let mut lines = self.model.describe();
+        let unused = match self.model {
+            Model::Ring(_) => "; width_m and cells_y are the plate's and not used by the ring",
+            Model::Plate(_) => "",
+        };
+        lines.push((
+            "contact".to_string(),
+            format!(
+                "loaded: patch {} on a rigid road, receptance coupling H_L = H - H(a,C) [H(C,C) + K_c^-1]^-1 H(C,b){unused}",
+                self.patch_words()
+            ),
+        ));
+        lines
+    }
+
+    /// Bytes the loaded FRF holds per block at once, for the budget.
+    pub fn block_bytes(&self) -> u128 {
+        let p = self.patch().cells.len() as u128;
+        let threads = rayon::current_num_threads() as u128;
+        // Receptances of (P + 1)² pairs over a block, plus the matrix.
+        ((p + 1) * (p + 1) * BLOCK as u128 + p * p) * 16 * threads * 2
+    }
+
+    /// The loaded mobility `Y_L = iω H_L(resp, drive)` at every bin, m/(N s):
+    /// the free receptances from the model's own sums, coupled through the
+    /// patch's springs at each bin. A non-finite bin or a singular
+    /// coupling is an error naming the bin.
+    pub fn mobilities(
+        &self,
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<C>> {
+        crate::budget::check(
+            "the loaded FRF's receptances per block",
+            Some(self.block_bytes()),
+            "contact.cells_x or contact.cells_y",
+        )?;
+        let patch = self.patch();
+        let np = patch.cells.len();
+        let (a, b) = (self.resp(), self.drive());
+        let mut pairs = Vec::with_capacity((np + 1) * (np + 1));
+        pairs.push((b, a));
+        pairs.extend(patch.cells.iter().map(|&c| (c, a)));
+        pairs.extend(patch.cells.iter().map(|&c| (b, c)));
+        for &ci in &patch.cells {
+            for &cj in &patch.cells {
+                pairs.push((cj, ci));
+            }
+        }
+        let blocks: Vec<Result<Vec<C>>> = omegas_rad_s
+            .par_chunks(BLOCK)
+            .map(|ws| {
+                let h = kernel::receptances(&self.model, &pairs, At::Bins(ws))?;
+                let mut out = Vec::with_capacity(ws.len());
+                for (k, &w) in ws.iter().enumerate() {
+                    let h_ab = h[0][k];
+                    let h_ac: Vec<C> = (0..np).map(|j| h[1 + j][k]).collect();
+                    let h_cb: Vec<C> = (0..np).map(|i| h[1 + np + i][k]).collect();
+                    let h_cc = DMatrix::from_fn(np, np, |i, j| h[1 + 2 * np + i * np + j][k]);
+                    let hl = contact::couple(h_ab, &h_ac, &h_cb, h_cc, patch.spring)
+                        .ok_or_else(|| singular(self.model.name(), w))?;
+                    out.push(C::new(0.0, w) * hl);
+                }
+                progress(ws.len() as u64);
+                Ok(out)
+            })
+            .collect();
+        let mut y = Vec::with_capacity(omegas_rad_s.len());
+        for b in blocks {
+            y.extend(b?);
+        }
+        problem::check_finite(&format!("loaded {}", self.model.name()), omegas_rad_s, &y)?;
+        Ok(y)
+    }
+
+    /// Bytes of the contact Green's functions over `bins` bins.
+    pub fn green_bytes(&self, bins: usize) -> u128 {
+        let p = self.patch().cells.len() as u128;
+        p * p * bins as u128 * 16
+    }
+
+    /// The free tire's receptances between the patch's cells at every bin,
+    /// `H(C_i ← C_j; ω)` (m/N), laid out `[i][j][bin]` (bins fastest): the
+    /// contact Green's functions a time-domain contact model convolves with
+    /// the contact pressure. Checked against the memory budget first.
+    pub fn green(&self, omegas_rad_s: &[f64], progress: &(dyn Fn(u64) + Sync)) -> Result<Vec<C>> {
+        crate::budget::check(
+            "the contact Green's functions",
+            Some(self.green_bytes(omegas_rad_s.len())),
+            "contact.cells_x, contact.cells_y or the number of bins",
+        )?;
+        let patch = self.patch();
+        let np = patch.cells.len();
+        let nb = omegas_rad_s.len();
+        let mut pairs = Vec::with_capacity(np * np);
+        for &ci in &patch.cells {
+            for &cj in &patch.cells {
+                pairs.push((cj, ci));
+            }
+        }
+        let blocks: Vec<Result<Vec<Vec<C>>>> = omegas_rad_s
+            .par_chunks(BLOCK)
+            .map(|ws| {
+                let h = kernel::receptances(&self.model, &pairs, At::Bins(ws));
+                progress(ws.len() as u64);
+                h
+            })
+            .collect();
+        let mut out = vec![C::new(0.0, 0.0); np * np * nb];
+        for (bi, b) in blocks.into_iter().enumerate() {
+            let h = b?;
+            let start = bi * BLOCK;
+            for (pair, v) in h.iter().enumerate() {
+                let base = pair * nb + start;
+                out[base..base + v.len()].copy_from_slice(v);
+            }
+        }
+        if let Some(i) = out
+            .iter()
+            .position(|v| !(v.re.is_finite() && v.im.is_finite()))
+        {
+            let bin = i % nb;
+            return Err(error::invalid(
+                &format!("{} contact receptance", self.model.name()),
+                format!("{}", out[i]),
+                &format!(
+                    "is not finite at bin {bin} ({} Hz): a resonance without damping, or parameters beyond the range of f64",
+                    omegas_rad_s[bin] / (2.0 * std::f64::consts::PI)
+                ),
+            ));
+        }
+        Ok(out)
+    }
+}
+
+fn singular(model: &str, w: f64) -> error::Error {
+    error::invalid(
+        &format!("loaded {model}"),
+        format!("{} Hz", w / (2.0 * std::f64::consts::PI)),
+        "the contact system H(C,C) + K_c^-1 is singular at this bin (check contact.kc_n_m3 and the damping)",
+    )
+}

@@ -1,0 +1,331 @@
+//! The loaded tire (docs/model.md §10): the belt held on a rigid road over a
+//! contact patch by a distributed stiffness `k_c` (N/m³) with loss `η_c`,
+//! the patch cut into equal cells, each a spring `k_c ΔA (1 + iη_c)` at its
+//! centre, and the free tire's receptances coupled through them:
+//!
+//! ```text
+//! H_L(a, b) = H(a, b) − H(a, C) [H(C, C) + K_c⁻¹]⁻¹ H(C, b)
+//! ```
+//!
+//! This module holds the patch (its cells, their springs, which points lie
+//! inside) and the coupling at one bin; the free receptances come from the
+//! models' own sums (`crate::loaded` gathers them).
+
+use crate::error::{self, Result};
+use crate::model::plate::{PlateParams, PlatePoint};
+use crate::model::ring::RingParams;
+use nalgebra::DMatrix;
+use num_complex::Complex64 as C;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// `[contact]`: the patch on the road. The default is an estimate for the
+/// reference tire (a 155/70R13 at 2 bar) under about 3 kN: a patch of
+/// 10 cm along the circumference by 11 cm across (3 kN over a mean contact
+/// pressure of about 2.7 bar, somewhat above the inflation pressure), and a
+/// tread of 8 mm depth, rubber of `E ≈ 5 MPa` and 30 % voids, so
+/// `k_c ≈ E (1 − 0.3) / 8 mm ≈ 4.4e8 N/m³` with the compound's loss factor
+/// 0.2.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactParams {
+    /// The tire stands on the road (`--loaded`); false: every output as
+    /// for the free tire.
+    pub loaded: bool,
+    /// Patch length along the circumference, m.
+    pub length_m: f64,
+    /// Patch width across the tread (the plate only), m.
+    pub width_m: f64,
+    /// The ring's patch centre, degrees.
+    pub ring_centre_deg: f64,
+    /// The plate's patch centre along the circumference, m (the patch is
+    /// centred across the tread).
+    pub plate_centre_x_m: f64,
+    /// Contact stiffness per unit area (tread and road), N/m³.
+    pub kc_n_m3: f64,
+    /// Loss factor of `k_c`.
+    pub eta_kc: f64,
+    /// Cells along the circumference.
+    pub cells_x: usize,
+    /// Cells across the tread (the plate only).
+    pub cells_y: usize,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        Self {
+            loaded: false,
+            length_m: 0.10,
+            width_m: 0.11,
+            ring_centre_deg: 270.0,
+            plate_centre_x_m: 0.0,
+            kc_n_m3: 4.4e8,
+            eta_kc: 0.2,
+            cells_x: 10,
+            cells_y: 8,
+        }
+    }
+}
+
+/// The most cells a patch may have: the coupling solves a dense system of
+/// that size per bin.
+pub const MAX_CELLS: usize = 4096;
+
+/// How far round the tire the default drive moves from the patch centre
+/// when the tire is loaded, degrees (off the patch's axis of symmetry, so
+/// that both members of a split pair show).
+pub const LOADED_DRIVE_OFFSET_DEG: f64 = 150.0;
+
+/// One cell centre: the ring's angle (rad) or the plate's `x` (m), and the
+/// plate's `y` (m; 0 on the ring).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    /// Circumferential coordinate: angle, rad (ring) or `x`, m (plate).
+    pub circ: f64,
+    /// Transverse coordinate `y`, m (plate; 0 on the ring).
+    pub trans_m: f64,
+}
+
+/// A patch cut into cells.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Patch {
+    /// Cell centres, circumferential index fastest.
+    pub cells: Vec<Cell>,
+    /// Cells along the circumference and across.
+    pub cells_x: usize,
+    /// Cells across the tread (1 on the ring).
+    pub cells_y: usize,
+    /// Area of one cell, m².
+    pub area_m2: f64,
+    /// One cell's spring `k_c ΔA (1 + iη_c)`, N/m.
+    pub spring: C,
+}
+
+impl ContactParams {
+    /// True when the tire is free (not loaded): the table is then not
+    /// written back, so every output is as without it.
+    pub fn is_free(&self) -> bool {
+        !self.loaded
+    }
+
+    /// Checks the patch against both models; the error names the first bad
+    /// key.
+    pub fn validate(&self, ring: &RingParams, plate: &PlateParams) -> Result<()> {
+        error::positive("contact.length_m", self.length_m)?;
+        error::positive("contact.width_m", self.width_m)?;
+        error::finite("contact.ring_centre_deg", self.ring_centre_deg)?;
+        error::finite("contact.plate_centre_x_m", self.plate_centre_x_m)?;
+        error::positive("contact.kc_n_m3", self.kc_n_m3)?;
+        error::non_negative("contact.eta_kc", self.eta_kc)?;
+        for (name, n) in [
+            ("contact.cells_x", self.cells_x),
+            ("contact.cells_y", self.cells_y),
+        ] {
+            if n == 0 {
+                return Err(error::invalid(
+                    name,
+                    0,
+                    "must be at least 1: the patch is cut into cells_x × cells_y equal cells",
+                ));
+            }
+        }
+        let cells = self.cells_x.saturating_mul(self.cells_y);
+        if cells > MAX_CELLS {
+            return Err(error::invalid(
+                "contact.cells_x × contact.cells_y",
+                cells,
+                &format!(
+                    "is more than {MAX_CELLS} cells: the coupling solves a dense system of one row per cell at every bin"
+                ),
+            ));
+        }
+        let ring_circ = 2.0 * PI * ring.a_m;
+        if self.length_m >= ring_circ.min(plate.lx_m) {
+            return Err(error::invalid(
+                "contact.length_m",
+                error::num(self.length_m),
+                &format!(
+                    "is not shorter than the circumference (ring 2πa = {} m, plate l_x = {} m): a patch covers part of it",
+                    error::num(ring_circ),
+                    error::num(plate.lx_m)
+                ),
+            ));
+        }
+        if self.width_m > plate.ly_m {
+            return Err(error::invalid(
+                "contact.width_m",
+                error::num(self.width_m),
+                &format!(
+                    "is wider than the tread (plate.ly_m = {} m)",
+                    error::num(plate.ly_m)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The ring's patch: `cells_x` points along the circumference, each cell
+    /// of area `(length / cells_x) · b` (the ring has no width of its own:
+    /// `width_m` and `cells_y` are the plate's).
+    pub fn ring_patch(&self, ring: &RingParams) -> Patch {
+        let nx = self.cells_x;
+        let dphi = self.length_m / (nx as f64 * ring.a_m);
+        let centre = self.ring_centre_deg.to_radians();
+        let area = self.length_m / nx as f64 * ring.b_m;
+        Patch {
+            cells: (0..nx)
+                .map(|i| Cell {
+                    circ: centre + offset(i, nx) * dphi,
+                    trans_m: 0.0,
+                })
+                .collect(),
+            cells_x: nx,
+            cells_y: 1,
+            area_m2: area,
+            spring: self.spring(area),
+        }
+    }
+
+    /// The plate's patch: `cells_x × cells_y` cells centred on
+    /// `(plate_centre_x_m, l_y / 2)`.
+    pub fn plate_patch(&self, plate: &PlateParams) -> Patch {
+        let (nx, ny) = (self.cells_x, self.cells_y);
+        let dx = self.length_m / nx as f64;
+        let dy = self.width_m / ny as f64;
+        let mut cells = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                cells.push(Cell {
+                    circ: self.plate_centre_x_m + offset(i, nx) * dx,
+                    trans_m: 0.5 * plate.ly_m + offset(j, ny) * dy,
+                });
+            }
+        }
+        Patch {
+            cells,
+            cells_x: nx,
+            cells_y: ny,
+            area_m2: dx * dy,
+            spring: self.spring(dx * dy),
+        }
+    }
+
+    fn spring(&self, area_m2: f64) -> C {
+        C::new(self.kc_n_m3 * area_m2, self.kc_n_m3 * area_m2 * self.eta_kc)
+    }
+
+    /// True when the ring's angle (rad) lies inside the patch (its edges
+    /// excluded).
+    pub fn ring_inside(&self, ring: &RingParams, angle_rad: f64) -> bool {
+        let d = wrap(angle_rad - self.ring_centre_deg.to_radians(), 2.0 * PI);
+        d.abs() * ring.a_m < 0.5 * self.length_m * (1.0 - 1e-12)
+    }
+
+    /// True when the plate's point lies inside the patch (its edges
+    /// excluded).
+    pub fn plate_inside(&self, plate: &PlateParams, pt: PlatePoint) -> bool {
+        let d = wrap(pt.x_m - self.plate_centre_x_m, plate.lx_m);
+        d.abs() < 0.5 * self.length_m * (1.0 - 1e-12)
+            && (pt.y_m - 0.5 * plate.ly_m).abs() < 0.5 * self.width_m * (1.0 - 1e-12)
+    }
+
+    /// The ring's default drive angle when loaded, degrees: 150° round from
+    /// the patch centre.
+    pub fn ring_loaded_drive_deg(&self) -> f64 {
+        (self.ring_centre_deg + LOADED_DRIVE_OFFSET_DEG).rem_euclid(360.0)
+    }
+
+    /// The plate's default drive `x` when loaded, m: `5 l_x / 12` round from
+    /// the patch centre (150°).
+    pub fn plate_loaded_drive_x_m(&self, plate: &PlateParams) -> f64 {
+        (self.plate_centre_x_m + LOADED_DRIVE_OFFSET_DEG / 360.0 * plate.lx_m)
+            .rem_euclid(plate.lx_m)
+    }
+}
+
+/// Cell `i` of `n`'s centre in cell widths from the patch centre.
+fn offset(i: usize, n: usize) -> f64 {
+    i as f64 + 0.5 - 0.5 * n as f64
+}
+
+/// `d` wrapped into `[−period/2, period/2)`.
+fn wrap(d: f64, period: f64) -> f64 {
+    (d + 0.5 * period).rem_euclid(period) - 0.5 * period
+}
+
+/// The loaded receptance at one bin, `H(a, b) − H(a, C) [H(C, C) + K_c⁻¹]⁻¹
+/// H(C, b)` (m/N): `h_cc[(i, j)]` the response at cell i to a force at
+/// cell j, `h_ac[j]` at `a` to a force at cell j, `h_cb[i]` at cell i to a
+/// force at `b`. `None` where the system is singular to working precision.
+pub fn couple(h_ab: C, h_ac: &[C], h_cb: &[C], h_cc: DMatrix<C>, spring: C) -> Option<C> {
+    let x = contact_solve(h_cc, spring, h_cb)?;
+    Some(h_ab - h_ac.iter().zip(x.iter()).map(|(a, x)| a * x).sum::<C>())
+}
+
+/// `[H(C, C) + K_c⁻¹]⁻¹ h` by LU: the contact forces (per unit force at the
+/// drive, with the sign of the springs' reaction) that a free response `h`
+/// at the cells calls for.
+pub fn contact_solve(mut h_cc: DMatrix<C>, spring: C, h: &[C]) -> Option<Vec<C>> {
+    let inv = C::new(1.0, 0.0) / spring;
+    for i in 0..h_cc.nrows() {
+        h_cc[(i, i)] += inv;
+    }
+    let lu = h_cc.lu();
+    let rhs = nalgebra::DVector::from_column_slice(h);
+    let x = lu.solve(&rhs)?;
+    x.iter()
+        .all(|v| v.re.is_finite() && v.im.is_finite())
+        .then(|| x.iter().copied().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_tile_the_patch_and_the_edges_are_outside() {
+        let c = ContactParams::default();
+        let plate = PlateParams::reference();
+        let patch = c.plate_patch(&plate);
+        assert_eq!(patch.cells.len(), 80);
+        let area: f64 = patch.area_m2 * patch.cells.len() as f64;
+        assert!((area - c.length_m * c.width_m).abs() < 1e-15);
+        let xs: Vec<f64> = patch.cells[..10].iter().map(|c| c.circ).collect();
+        assert!((xs[0] + 0.045).abs() < 1e-15 && (xs[9] - 0.045).abs() < 1e-15);
+        for cell in &patch.cells {
+            assert!(c.plate_inside(
+                &plate,
+                PlatePoint {
+                    x_m: cell.circ,
+                    y_m: cell.trans_m
+                }
+            ));
+        }
+        let edge = PlatePoint {
+            x_m: 0.05,
+            y_m: 0.095,
+        };
+        assert!(!c.plate_inside(&plate, edge));
+        let ring = RingParams::reference();
+        assert!(c.ring_inside(&ring, 270f64.to_radians()));
+        assert!(!c.ring_inside(&ring, c.ring_loaded_drive_deg().to_radians()));
+        assert!((c.ring_loaded_drive_deg() - 60.0).abs() < 1e-12);
+        assert!((c.plate_loaded_drive_x_m(&plate) - 5.0 * plate.lx_m / 12.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn one_cell_coupling_is_the_scalar_formula() {
+        // One spring k between a and b through a cell c: H_L = H_ab − H_ac
+        // H_cb / (H_cc + 1/k), by hand.
+        let (hab, hac, hcb, hcc) = (
+            C::new(1.0, -0.2),
+            C::new(0.3, 0.1),
+            C::new(-0.2, 0.4),
+            C::new(0.7, -0.3),
+        );
+        let k = C::new(2.0, 0.5);
+        let got = couple(hab, &[hac], &[hcb], DMatrix::from_element(1, 1, hcc), k).unwrap();
+        let want = hab - hac * hcb / (hcc + C::new(1.0, 0.0) / k);
+        assert!((got - want).norm() < 1e-15);
+    }
+}
