@@ -8,6 +8,7 @@ mod identify;
 mod map;
 mod measured;
 mod modes;
+mod modes_loaded;
 mod out;
 pub mod reference;
 mod sweep;

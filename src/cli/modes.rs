@@ -47,6 +47,20 @@ pub fn mode_rows(plan: &Plan) -> Vec<csv::ModeRow> {
 
 pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Result<()> {
     let r = plan.config.rolling;
+    if plan.config.contact.loaded {
+        if measured_modes.is_some() {
+            anyhow::bail!(
+                "--measured-modes with --loaded: the comparison with a measured modal table is made for the free tire; run it without --loaded"
+            );
+        }
+        if !r.is_rest() {
+            anyhow::bail!(
+                "--loaded with --speed {}: the loaded modes are found at rest (sweep --loaded takes the speed); modal coupling of a turning tire is not built",
+                r.speed_km_h
+            );
+        }
+        return super::modes_loaded::run(plan);
+    }
     if !r.is_rest() {
         if measured_modes.is_some() {
             anyhow::bail!(

@@ -222,6 +222,11 @@ fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>
         })
         .collect();
     let bins = at.len();
+    // The truncation's ε_m cos(k_m ξ), shared by every order.
+    let cos = match pp.m_max {
+        Order::Finite(m_max) if rest => cos_table(p, m_max, &seps),
+        _ => Vec::new(),
+    };
     // g[n − 1][sep][bin]
     let mut g = Vec::with_capacity(n_max);
     for n in 1..=n_max {
@@ -229,7 +234,7 @@ fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>
             g.push(Vec::new());
             continue;
         }
-        g.push(plate_order(pp, n, &seps, at)?);
+        g.push(plate_order(pp, n, &seps, &cos, at)?);
     }
     let mut per_combo = Vec::with_capacity(combos.len());
     for (c, shape) in shapes.iter().enumerate() {
@@ -250,7 +255,13 @@ fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>
 
 /// `G_n(ξ)` of one transverse order at every separation and bin,
 /// `[sep][bin]`, m/N per unit transverse shape.
-fn plate_order(pp: &PlateProblem, n: usize, seps: &[f64], at: At) -> Result<Vec<Vec<C>>> {
+fn plate_order(
+    pp: &PlateProblem,
+    n: usize,
+    seps: &[f64],
+    cos: &[Vec<f64>],
+    at: At,
+) -> Result<Vec<Vec<C>>> {
     let p = &pp.params;
     let rest = pp.rotation.omega_rad_s == 0.0;
     let ws = match at {
@@ -258,9 +269,19 @@ fn plate_order(pp: &PlateProblem, n: usize, seps: &[f64], at: At) -> Result<Vec<
             if !rest {
                 return Err(speed_refused());
             }
+            if let Order::Finite(m_max) = pp.m_max {
+                let resid = crate::model::plate::residue_scale(p);
+                let t: Vec<C> = (0..=m_max)
+                    .map(|m| C::new(resid, 0.0) / (p.eigenvalue(m, n) - lambda))
+                    .collect();
+                return Ok(cos
+                    .iter()
+                    .map(|c| vec![t.iter().zip(c).map(|(t, c)| t * *c).sum()])
+                    .collect());
+            }
             return seps
                 .iter()
-                .map(|&s| plate_order_at(pp, n, lambda, s).map(|v| vec![v]))
+                .map(|&s| exact::plate_order_receptance_at(p, n, lambda, s).map(|v| vec![v]))
                 .collect();
         }
         At::Bins(ws) => ws,
@@ -280,7 +301,6 @@ fn plate_order(pp: &PlateProblem, n: usize, seps: &[f64], at: At) -> Result<Vec<
             Ok(out)
         }
         (Order::Finite(m_max), true) => {
-            let cos = cos_table(p, m_max, seps);
             let lambdas: Vec<C> = (0..=m_max).map(|m| p.eigenvalue(m, n)).collect();
             let resid = crate::model::plate::residue_scale(p);
             let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
@@ -290,7 +310,7 @@ fn plate_order(pp: &PlateProblem, n: usize, seps: &[f64], at: At) -> Result<Vec<
                 for (tm, l) in t.iter_mut().zip(&lambdas) {
                     *tm = C::new(resid, 0.0) / (l - w2);
                 }
-                for (o, c) in out.iter_mut().zip(&cos) {
+                for (o, c) in out.iter_mut().zip(cos) {
                     o.push(t.iter().zip(c).map(|(t, c)| t * *c).sum());
                 }
             }
@@ -325,23 +345,6 @@ fn cos_table(p: &PlateParams, m_max: usize, seps: &[f64]) -> Vec<Vec<f64>> {
                 .collect()
         })
         .collect()
-}
-
-fn plate_order_at(pp: &PlateProblem, n: usize, lambda: C, sep: f64) -> Result<C> {
-    let p = &pp.params;
-    match pp.m_max {
-        Order::Exact => exact::plate_order_receptance_at(p, n, lambda, sep),
-        Order::Finite(m_max) => {
-            let resid = crate::model::plate::residue_scale(p);
-            Ok((0..=m_max)
-                .map(|m| {
-                    let eps = if m == 0 { 1.0 } else { 2.0 };
-                    let c = eps * crate::model::cos_pi(2.0 * m as f64 * (sep / p.lx_m));
-                    C::new(resid * c, 0.0) / (p.eigenvalue(m, n) - lambda)
-                })
-                .sum())
-        }
-    }
 }
 
 /// One order of the truncated plate at speed at one separation: the closed

@@ -95,9 +95,10 @@ pub struct LoadedMode {
     /// The zero of `det(H(C, C; λ) + K_c⁻¹)` refined from it (`None` for a
     /// mode with a node at every cell, which keeps its free pole).
     pub det_lambda: Option<C>,
-    /// The free mode with the largest share of the eigenvector.
+    /// The free mode it comes from: of the same block of coupled modes, the
+    /// one of the same rank by frequency.
     pub free: usize,
-    /// That share, `|v_r|² / Σ |v|²`.
+    /// That free mode's share of the eigenvector, `|v_r|² / Σ |v|²`.
     pub share: f64,
     /// The eigenvector over the kept free modes.
     pub vector: Vec<C>,
@@ -242,7 +243,10 @@ pub fn loaded_modes(l: &Loaded, fmax_hz: f64) -> Result<LoadedModes> {
     let coupling = phi.transpose() * &k_eff * &phi;
     let blocks = components(&coupling);
     let w2_max = (2.0 * PI * fmax_hz).powi(2);
-    let mut loaded = Vec::new();
+    // Each block's eigenvalues, paired by rank with its free modes (the
+    // springs raise the spectrum: the i-th loaded mode of a family lies at
+    // or above its i-th free mode).
+    let mut found = Vec::new();
     for block in blocks {
         let nb = block.len();
         let a = DMatrix::from_fn(nb, nb, |i, j| {
@@ -255,7 +259,7 @@ pub fn loaded_modes(l: &Loaded, fmax_hz: f64) -> Result<LoadedModes> {
                 }
         });
         let coupled = nb > 1 || coupling[(block[0], block[0])].norm() > 0.0;
-        let eig: Vec<C> = if nb == 1 {
+        let mut eig: Vec<C> = if nb == 1 {
             vec![a[(0, 0)]]
         } else {
             Schur::new(a.clone())
@@ -269,35 +273,43 @@ pub fn loaded_modes(l: &Loaded, fmax_hz: f64) -> Result<LoadedModes> {
                     )
                 })?
         };
-        for lambda in eig {
+        eig.sort_by(|x, y| x.re.total_cmp(&y.re));
+        let mut ranked = block.clone();
+        ranked.sort_by(|&x, &y| free[x].lambda.re.total_cmp(&free[y].lambda.re));
+        for (rank, lambda) in eig.into_iter().enumerate() {
             if lambda.re > w2_max {
                 continue;
             }
             let v = eigenvector(&a, lambda);
             let total: f64 = v.iter().map(|x| x.norm_sqr()).sum();
-            let (best, share) = v
-                .iter()
-                .enumerate()
-                .map(|(i, x)| (i, x.norm_sqr() / total))
-                .fold((0, 0.0), |acc, x| if x.1 > acc.1 { x } else { acc });
+            let r = ranked[rank];
+            let pos = block.iter().position(|&b| b == r).unwrap_or(0);
+            let share = v.get(pos).map_or(0.0, |x| x.norm_sqr() / total);
             let mut vector = vec![C::new(0.0, 0.0); nf];
-            for (i, &r) in block.iter().enumerate() {
-                vector[r] = v[i];
+            for (i, &b) in block.iter().enumerate() {
+                vector[b] = v[i];
             }
+            found.push((lambda, coupled, r, share, vector));
+        }
+    }
+    use rayon::prelude::*;
+    let mut loaded = found
+        .into_par_iter()
+        .map(|(lambda, coupled, r, share, vector)| {
             let det_lambda = if coupled {
                 Some(refine(l, &pairs, np, patch.spring, lambda)?)
             } else {
                 None
             };
-            loaded.push(LoadedMode {
+            Ok(LoadedMode {
                 lambda,
                 det_lambda,
-                free: block[best],
+                free: r,
                 share,
                 vector,
-            });
-        }
-    }
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
     loaded.sort_by(|a, b| a.lambda.re.total_cmp(&b.lambda.re));
     Ok(LoadedModes {
         free,
@@ -398,12 +410,12 @@ fn contact_matrix(
 /// `T'` by a central difference.
 fn refine(l: &Loaded, pairs: &[(Cell, Cell)], np: usize, spring: C, lambda: C) -> Result<C> {
     let mut x = lambda;
-    for _ in 0..12 {
-        let h = 1e-6 * x.norm();
-        let t = contact_matrix(l, pairs, np, spring, x)?;
+    for _ in 0..8 {
+        let h = 1e-7 * x.norm();
         let tp = contact_matrix(l, pairs, np, spring, x + h)?;
         let tm = contact_matrix(l, pairs, np, spring, x - h)?;
-        let dt = (tp - tm) / C::new(2.0 * h, 0.0);
+        let dt = (&tp - &tm) / C::new(2.0 * h, 0.0);
+        let t = (tp + tm) * C::new(0.5, 0.0);
         let Some(sol) = t.lu().solve(&dt) else {
             break;
         };
@@ -413,7 +425,7 @@ fn refine(l: &Loaded, pairs: &[(Cell, Cell)], np: usize, spring: C, lambda: C) -
         }
         let step = C::new(1.0, 0.0) / tr;
         x -= step;
-        if step.norm() <= 1e-12 * x.norm() {
+        if step.norm() <= 1e-11 * x.norm() {
             break;
         }
     }

@@ -36,6 +36,7 @@ mod convergence;
 mod fit;
 mod frf;
 mod identify;
+mod loaded;
 mod map;
 mod modes;
 mod panel;
@@ -53,6 +54,7 @@ pub use identify::{
     identified_frfs, identified_shapes, stabilisation, IdFrf, IdShape, IdentifiedFrfs,
     Stabilisation,
 };
+pub use loaded::{loaded_shapes, LoadedShape};
 pub use map::{finite_max, heatmap, Decimated, Heatmap};
 pub use modes::{
     campbell, mode_shapes, modes_compare, CampbellCurve, ModeCurve, ModePoints, PlateShape,
