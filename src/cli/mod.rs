@@ -3,6 +3,7 @@
 
 mod args;
 mod backend;
+mod contact;
 mod fit;
 mod identify;
 mod map;
@@ -75,6 +76,12 @@ enum Command {
     /// `fit --measured-modes` reads, its quality figures, a report, the
     /// stabilisation diagram, the synthesised FRFs and the mode shapes.
     Identify(identify::IdentifyArgs),
+    /// The contact Green's functions of the loaded tire: the free tire's
+    /// receptances between the cells of the contact patch at every bin
+    /// (complex npy, P × P × bins, with the cells' centres and areas), with
+    /// `--time` the impulse responses between cells, and pictures against
+    /// frequency and distance.
+    Contact(contact::ContactArgs),
 }
 
 /// On SIGINT or SIGTERM (and SIGHUP): removes this run's partial files and
@@ -149,6 +156,7 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
         Command::Transient(a) => transient::run(a, dry),
         Command::Fit(a) => fit::run(a, dry),
         Command::Identify(a) => identify::run(a, dry),
+        Command::Contact(a) => contact::run(a, dry),
         Command::Params if dry => Ok(()),
         Command::Params => print_stdout(&crate::params::default_toml()),
     }

@@ -23,26 +23,26 @@ use std::f64::consts::PI;
 
 const ZERO: C = C::new(0.0, 0.0);
 
-/// The distinct keys of `items` in first-seen order, and each item's index
-/// among them.
-fn distinct<K: Copy + Eq + std::hash::Hash>(
-    items: impl Iterator<Item = K>,
-) -> (Vec<K>, Vec<usize>) {
+/// The distinct keys of `items` (key, value) in first-seen order, with the
+/// first value of each, and each item's index among them.
+fn distinct<K: Copy + Eq + std::hash::Hash, V: Copy>(
+    items: impl Iterator<Item = (K, V)>,
+) -> (Vec<V>, Vec<usize>) {
     let mut seen = HashMap::new();
-    let mut keys = Vec::new();
+    let mut values = Vec::new();
     let idx = items
-        .map(|k| {
+        .map(|(k, v)| {
             *seen.entry(k).or_insert_with(|| {
-                keys.push(k);
-                keys.len() - 1
+                values.push(v);
+                values.len() - 1
             })
         })
         .collect();
-    (keys, idx)
+    (values, idx)
 }
 
 /// `d` reduced to `[0, period)`, folded to `[0, period/2]` when `fold`.
-fn reduce(d: f64, period: f64, fold: bool) -> f64 {
+pub(crate) fn reduce(d: f64, period: f64, fold: bool) -> f64 {
     let r = d.rem_euclid(period);
     let r = if r >= period { 0.0 } else { r };
     if fold && r > 0.5 * period {
@@ -50,6 +50,13 @@ fn reduce(d: f64, period: f64, fold: bool) -> f64 {
     } else {
         r
     }
+}
+
+/// `x` in units of `2⁻⁴⁰ scale`, rounded: the key under which coordinates
+/// equal but for the rounding of their cells' positions are one (the
+/// first one seen is the one evaluated).
+pub(crate) fn key(x: f64, scale: f64) -> i64 {
+    (x / scale * (1u64 << 40) as f64).round() as i64
 }
 
 /// Where a model is evaluated: on the real frequency axis at every bin, or
@@ -84,12 +91,10 @@ pub(crate) fn receptances(model: &Model, pairs: &[(Cell, Cell)], at: At) -> Resu
 fn ring(r: &RingProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> {
     let rest = r.rotation.omega_rad_s == 0.0;
     let period = 2.0 * PI;
-    let (seps, idx) = distinct(
-        pairs
-            .iter()
-            .map(|(p, q)| reduce(q.circ - p.circ, period, rest).to_bits()),
-    );
-    let seps: Vec<f64> = seps.into_iter().map(f64::from_bits).collect();
+    let (seps, idx) = distinct(pairs.iter().map(|(p, q)| {
+        let d = reduce(q.circ - p.circ, period, rest);
+        (key(d, period), d)
+    }));
     let per_sep: Vec<Vec<C>> = match at {
         At::Lambda(lambda) => {
             if !rest {
@@ -200,22 +205,21 @@ fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>
     let rest = pp.rotation.omega_rad_s == 0.0;
     let n_max = pp.n_max;
     // Distinct (separation, y_p, y_q); at rest (y_p, y_q) is symmetric too.
-    let key = |(a, b): &(Cell, Cell)| {
+    let combo = |(a, b): &(Cell, Cell)| {
         let xi = reduce(b.circ - a.circ, p.lx_m, rest);
         let (mut y0, mut y1) = (a.trans_m, b.trans_m);
-        if rest && y1 < y0 {
+        if rest && key(y1, p.ly_m) < key(y0, p.ly_m) {
             std::mem::swap(&mut y0, &mut y1);
         }
-        (xi.to_bits(), y0.to_bits(), y1.to_bits())
+        let k = (key(xi, p.lx_m), key(y0, p.ly_m), key(y1, p.ly_m));
+        (k, (k.0, xi, y0, y1))
     };
-    let (combos, idx) = distinct(pairs.iter().map(key));
-    let (seps, sep_of) = distinct(combos.iter().map(|c| c.0));
-    let seps: Vec<f64> = seps.into_iter().map(f64::from_bits).collect();
+    let (combos, idx) = distinct(pairs.iter().map(combo));
+    let (seps, sep_of) = distinct(combos.iter().map(|c| (c.0, c.1)));
     // The transverse factors of each combination.
     let shapes: Vec<Vec<f64>> = combos
         .iter()
-        .map(|&(_, y0, y1)| {
-            let (y0, y1) = (f64::from_bits(y0), f64::from_bits(y1));
+        .map(|&(_, _, y0, y1)| {
             (1..=n_max)
                 .map(|n| sin_pi(n as f64 * (y0 / p.ly_m)) * sin_pi(n as f64 * (y1 / p.ly_m)))
                 .collect()

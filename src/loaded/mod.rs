@@ -8,7 +8,7 @@
 //! [`kernel`]; the coupling is [`crate::model::contact`]'s. It speaks in
 //! parameters, never in flags, like [`crate::problem`].
 
-pub(crate) mod kernel;
+pub mod kernel;
 pub mod modes;
 
 use crate::error::{self, Result};
@@ -37,6 +37,15 @@ impl Loaded {
     /// the plate's cosine basis (not invariant round the circumference), the
     /// converged transverse series, a drive or response inside the patch.
     pub fn new(model: Model, contact: ContactParams) -> Result<Self> {
+        let l = Self::patch_only(model, contact)?;
+        l.check_points()?;
+        Ok(l)
+    }
+
+    /// The model on its patch without its drive and response (the contact
+    /// Green's functions need neither): refused for the cosine basis and
+    /// the converged transverse series as [`Loaded::new`].
+    pub fn patch_only(model: Model, contact: ContactParams) -> Result<Self> {
         let l = Self { model, contact };
         if let Model::Plate(p) = &model {
             if p.basis == Basis::Cos {
@@ -54,6 +63,12 @@ impl Loaded {
                 ));
             }
         }
+        Ok(l)
+    }
+
+    /// Refuses a drive or response inside the patch, naming it.
+    pub fn check_points(&self) -> Result<()> {
+        let (l, model) = (self, self.model);
         for (what, cell) in [("drive", l.drive()), ("response", l.resp())] {
             if l.inside(cell) {
                 return Err(error::invalid(
@@ -66,7 +81,7 @@ impl Loaded {
                 ));
             }
         }
-        Ok(l)
+        Ok(())
     }
 
     /// True when `cell` lies inside the patch.
