@@ -70,6 +70,11 @@ impl PyConfig {
                         c.points.ring_resp_deg = Some(float_arg("resp_deg", &v)?);
                     }
                     (_, "speed_km_h") => c.rolling.speed_km_h = float_arg("speed_km_h", &v)?,
+                    (_, "loaded") => {
+                        c.contact.loaded = v
+                            .extract::<bool>()
+                            .map_err(|_| bad_value("loaded", &v, "must be True or False"))?;
+                    }
                     (_, "hoop_fraction") => {
                         c.rolling.hoop_fraction = float_arg("hoop_fraction", &v)?;
                     }
@@ -97,6 +102,19 @@ impl PyConfig {
         what: &str,
     ) -> PyResult<Config> {
         let c = self.with(kind, opts)?;
+        if c.contact.loaded && what != "modes" {
+            return Err(invalid(
+                "loaded",
+                "True",
+                &format!(
+                    "{}.{what} does not take the loaded tire yet (the parameter file's [contact] loaded = true); mobility, modes and contact_green take it",
+                    match kind {
+                        Kind::Ring => "Ring",
+                        Kind::Plate => "Plate",
+                    }
+                ),
+            ));
+        }
         if !c.rolling.is_rest() {
             return Err(invalid(
                 "speed_km_h",
@@ -209,6 +227,20 @@ impl PyConfig {
         precision: &str,
     ) -> PyResult<Bound<'py, PyArray1<C>>> {
         sweep::mobility(self, py, model, freq_hz, opts, backend, precision)
+    }
+
+    /// The contact Green's functions at `freq_hz`: a dict with `h`
+    /// (complex128, cells × cells × bins, m/N), the cells' coordinates and
+    /// areas, as `tiresweep contact` writes them.
+    #[pyo3(signature = (model, freq_hz, opts = None))]
+    fn contact_green<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        freq_hz: PyReadonlyArray1<'py, f64>,
+        opts: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        sweep::contact_green(self, py, model, freq_hz, opts)
     }
 
     /// `(poles, residues)` of a finite truncation, complex128: `Λ_r` in

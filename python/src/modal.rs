@@ -32,6 +32,10 @@ pub(crate) fn modes<'py>(
     let c = cfg.with_at_rest(kind, opts, "modes")?;
     let fmax = fmax_hz.unwrap_or(c.sweep.fmax_hz);
     error::non_negative("fmax_hz", fmax).map_err(lib_err)?;
+    let m = crate::config::model_of(&c, kind);
+    if let Some(l) = c.loaded(m).map_err(lib_err)? {
+        return loaded_modes(py, &l, fmax);
+    }
     let rows: Vec<(usize, usize, &'static str, f64, f64)> = run_detached(py, |_| {
         Ok(match kind {
             Kind::Ring => ring_rows(&c, fmax),
@@ -64,6 +68,78 @@ pub(crate) fn modes<'py>(
         "loss_factor",
         PyArray1::from_vec(py, rows.iter().map(|r| r.4).collect()),
     )?;
+    Ok(d)
+}
+
+/// The loaded tire's modes as a dict of arrays: the free mode each comes
+/// from, its frequency and loss factor free and loaded, and the
+/// determinant's check.
+fn loaded_modes<'py>(
+    py: Python<'py>,
+    l: &tiresweep::loaded::Loaded,
+    fmax: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    use tiresweep::loaded::modes::loaded_modes as find;
+    let found = run_detached(py, |_| Ok(find(l, fmax)?))?;
+    let rows: Vec<_> = found
+        .loaded
+        .iter()
+        .map(|lm| {
+            let fm = &found.free[lm.free];
+            let (ff, fe) = freq_and_loss(fm.lambda);
+            let (lf, le) = freq_and_loss(lm.lambda);
+            let df = lm.det_lambda.map_or(f64::NAN, |d| freq_and_loss(d).0);
+            (
+                fm.circ as i64,
+                fm.trans as i64,
+                fm.branch,
+                fm.member.name(),
+                ff,
+                fe,
+                lf,
+                le,
+                df,
+                lm.share,
+            )
+        })
+        .collect();
+    let d = PyDict::new(py);
+    d.set_item(
+        "circ_order",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.0).collect()),
+    )?;
+    d.set_item(
+        "trans_order",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.1).collect()),
+    )?;
+    d.set_item("branch", rows.iter().map(|r| r.2).collect::<Vec<_>>())?;
+    d.set_item("member", rows.iter().map(|r| r.3).collect::<Vec<_>>())?;
+    d.set_item(
+        "free_freq_hz",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.4).collect()),
+    )?;
+    d.set_item(
+        "free_loss_factor",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.5).collect()),
+    )?;
+    d.set_item(
+        "freq_hz",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.6).collect()),
+    )?;
+    d.set_item(
+        "loss_factor",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.7).collect()),
+    )?;
+    d.set_item(
+        "det_freq_hz",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.8).collect()),
+    )?;
+    d.set_item(
+        "share",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.9).collect()),
+    )?;
+    d.set_item("n_kept", found.free.len())?;
+    d.set_item("keep_hz", found.keep_hz)?;
     Ok(d)
 }
 

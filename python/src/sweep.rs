@@ -10,9 +10,9 @@
 use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, Kind};
 use crate::config::{model_of, PyConfig};
 use crate::engine::{parse_engine, refuse_gpu_for_exact, with_backend};
-use crate::errors::{invalid, item_err, run_detached, Cancel, Fail};
+use crate::errors::{invalid, item_err, lib_err, run_detached, Cancel, Fail};
 use crate::C;
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tiresweep::error::Error;
@@ -108,6 +108,17 @@ pub(crate) fn mobility<'py>(
     let m = model_of(&c, kind);
     refuse_gpu_for_exact(&m, engine)?;
     let omegas = omegas_of(&freqs);
+    if let Some(l) = c.loaded(m).map_err(lib_err)? {
+        if backend == "gpu" {
+            return Err(invalid(
+                "backend",
+                "gpu",
+                "the loaded tire's coupling runs on the CPU in f64 only: use backend=\"cpu\" or \"auto\"",
+            ));
+        }
+        let y = run_detached(py, |_| Ok(l.mobilities(&omegas, &|_| {})?))?;
+        return Ok(c_array(py, y));
+    }
     let y = run_detached(py, |cancel| {
         let problem = Problem::new(m, tiresweep::budget::memory_limit_bytes())?;
         if problem.set.is_none() {
@@ -116,6 +127,58 @@ pub(crate) fn mobility<'py>(
         with_backend(engine, |b| evaluate_problem(&problem, b, &omegas, cancel))
     })?;
     Ok(c_array(py, y))
+}
+
+/// `PyConfig::contact_green`: the free tire's receptances between the
+/// cells of the contact patch.
+pub(crate) fn contact_green<'py>(
+    cfg: &PyConfig,
+    py: Python<'py>,
+    model: &str,
+    freq_hz: PyReadonlyArray1<'py, f64>,
+    opts: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let kind = kind_arg(model)?;
+    let mut c = cfg.with(kind, opts)?;
+    c.contact.loaded = true;
+    crate::config::validate(&c)?;
+    let freqs = f64s(&freq_hz);
+    check_freqs("freq_hz", &freqs)?;
+    let l =
+        tiresweep::loaded::Loaded::patch_only(model_of(&c, kind), c.contact).map_err(lib_err)?;
+    let omegas = omegas_of(&freqs);
+    let h = run_detached(py, |_| Ok(l.green(&omegas, &|_| {})?))?;
+    let patch = l.patch();
+    let np = patch.cells.len();
+    let d = PyDict::new(py);
+    let arr = numpy::PyArray1::from_vec(py, h).reshape([np, np, freqs.len()])?;
+    d.set_item("h", arr)?;
+    d.set_item("freq_hz", numpy::PyArray1::from_vec(py, freqs))?;
+    let circ: Vec<f64> = patch.cells.iter().map(|c| c.circ).collect();
+    d.set_item(
+        if kind == Kind::Ring {
+            "angle_deg"
+        } else {
+            "x_m"
+        },
+        numpy::PyArray1::from_vec(
+            py,
+            if kind == Kind::Ring {
+                circ.iter().map(|a| a.to_degrees()).collect()
+            } else {
+                circ
+            },
+        ),
+    )?;
+    d.set_item(
+        "y_m",
+        numpy::PyArray1::from_vec(py, patch.cells.iter().map(|c| c.trans_m).collect()),
+    )?;
+    d.set_item("area_m2", patch.area_m2)?;
+    d.set_item("cells_x", patch.cells_x)?;
+    d.set_item("cells_y", patch.cells_y)?;
+    d.set_item("describe", l.describe())?;
+    Ok(d)
 }
 
 /// `PyConfig::modal_set`: the poles and residues of a finite truncation.
@@ -197,7 +260,17 @@ pub(crate) fn mobility_batch<'py>(
         .iter()
         .enumerate()
         .map(|(i, cfg)| {
-            cfg.with(kind, opts)
+            cfg.with(kind, opts).and_then(|c| {
+                if c.contact.loaded {
+                    Err(invalid(
+                        "loaded",
+                        "True",
+                        "mobility_batch does not take the loaded tire yet (a parameter file's [contact] loaded = true): call each model's mobility(..., loaded=True)",
+                    ))
+                } else {
+                    Ok(c)
+                }
+            })
                 .map(|c| model_of(&c, kind))
                 .map_err(|e| item_err(e, i))
         })

@@ -63,6 +63,8 @@ __all__ = [
     "Ring",
     "Plate",
     "Modes",
+    "LoadedModes",
+    "ContactGreen",
     "LineMap",
     "SurfaceMap",
     "TruncationStudy",
@@ -277,6 +279,152 @@ class Modes:
         head = ", ".join(f"{f:.1f}" for f in self.freq_hz[:6])
         more = ", ..." if len(self) > 6 else ""
         return f"Modes({self.model}, {len(self)} modes, freq_hz=[{head}{more}])"
+
+
+
+class LoadedModes:
+    """The loaded tire's modes beside the free modes they come from.
+
+    Returned by `Ring.modes(..., loaded=True)` and `Plate.modes(...,
+    loaded=True)`; built by the package, not by users. As `tiresweep modes
+    --loaded` lists them (documentation: Model, §10 The loaded tire): modal
+    coupling of the free modes below `keep_hz` (mass normalised, both
+    members of each degenerate pair, even and odd about the patch centre)
+    with the contact springs, the free modes above it kept as their static
+    residual in series with the springs, each loaded eigenvalue refined as a
+    zero of `det(H(C, C; λ) + K_c⁻¹)` with the model's own receptances.
+
+    Attributes
+    ----------
+    model : str
+        `"ring"` or `"plate"`.
+    circ_order, trans_order : numpy.ndarray
+        Orders of the free mode each loaded mode comes from (int64; the
+        ring's `trans_order` is 0). Within a block of modes the patch
+        couples, loaded and free modes are paired by rank in frequency.
+    branch, member : numpy.ndarray
+        The ring's branch (`"-"` on the plate) and the member of the pair:
+        `"even"` or `"odd"` about the patch centre, `"single"` at order 0.
+    free_freq_hz, free_loss_factor : numpy.ndarray
+        The free mode, Hz and dimensionless.
+    freq_hz, loss_factor : numpy.ndarray
+        The loaded mode, Hz and dimensionless.
+    det_freq_hz : numpy.ndarray
+        The zero of the contact determinant refined from it, Hz (NaN for a
+        mode with a node at every cell, which keeps its free pole).
+    share : numpy.ndarray
+        The paired free mode's share of the loaded eigenvector, 0 to 1.
+    n_kept : int
+        Free modes kept in the coupling.
+    keep_hz : float
+        Their cut-off, Hz.
+    """
+
+    columns = (
+        "circ_order",
+        "trans_order",
+        "branch",
+        "member",
+        "free_freq_hz",
+        "free_loss_factor",
+        "freq_hz",
+        "loss_factor",
+        "det_freq_hz",
+        "share",
+    )
+
+    def __init__(self, model: str, data: Dict[str, Any]):
+        self.model = model
+        self.circ_order: np.ndarray = np.asarray(data["circ_order"], dtype=np.int64)
+        self.trans_order: np.ndarray = np.asarray(data["trans_order"], dtype=np.int64)
+        self.branch: np.ndarray = np.asarray(data["branch"], dtype="<U11")
+        self.member: np.ndarray = np.asarray(data["member"], dtype="<U6")
+        self.free_freq_hz: np.ndarray = np.asarray(data["free_freq_hz"], dtype=np.float64)
+        self.free_loss_factor: np.ndarray = np.asarray(data["free_loss_factor"], dtype=np.float64)
+        self.freq_hz: np.ndarray = np.asarray(data["freq_hz"], dtype=np.float64)
+        self.loss_factor: np.ndarray = np.asarray(data["loss_factor"], dtype=np.float64)
+        self.det_freq_hz: np.ndarray = np.asarray(data["det_freq_hz"], dtype=np.float64)
+        self.share: np.ndarray = np.asarray(data["share"], dtype=np.float64)
+        self.n_kept: int = int(data["n_kept"])
+        self.keep_hz: float = float(data["keep_hz"])
+
+    def __len__(self) -> int:
+        return len(self.freq_hz)
+
+    def __getitem__(self, column: str) -> np.ndarray:
+        if column not in self.columns:
+            raise KeyError(f"{column!r} is not a column; columns: {', '.join(self.columns)}")
+        return getattr(self, column)
+
+    def to_pandas(self):
+        """The table as a `pandas.DataFrame`, one row per loaded mode.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The columns of `columns`, frequencies in Hz.
+
+        Raises
+        ------
+        ImportError
+            pandas is not installed (`pip install pandas`).
+        """
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("LoadedModes.to_pandas needs pandas (pip install pandas)") from e
+        return pd.DataFrame({c: getattr(self, c) for c in self.columns})
+
+    def __repr__(self) -> str:
+        head = ", ".join(f"{f:.1f}" for f in self.freq_hz[:6])
+        more = ", ..." if len(self) > 6 else ""
+        return f"LoadedModes({self.model}, {len(self)} modes, {self.n_kept} free kept, freq_hz=[{head}{more}])"
+
+
+class ContactGreen:
+    """The contact Green's functions: receptances between the patch's cells.
+
+    Returned by `Ring.contact_green` and `Plate.contact_green`; built by
+    the package, not by users. As `tiresweep contact` writes them
+    (documentation: Model, §10 The loaded tire): what a time-domain
+    tire/road contact model convolves with the contact pressure.
+
+    Attributes
+    ----------
+    model : str
+        `"ring"` or `"plate"`.
+    h : numpy.ndarray
+        Receptance, m/N, complex128 of shape `[cells, cells, bins]`:
+        `h[i, j, k]` the displacement at cell i per unit force at cell j at
+        `freq_hz[k]`, time dependence e^{+iωt}.
+    freq_hz : numpy.ndarray
+        Frequencies, Hz.
+    x_m : numpy.ndarray
+        The plate's cell centres along the circumference, m (the ring's:
+        `angle_deg`, degrees), circumferential index fastest.
+    y_m : numpy.ndarray
+        The cell centres across the tread, m (0 on the ring).
+    area_m2 : float
+        One cell's area, m².
+    cells_x, cells_y : int
+        Cells along the circumference and across the tread.
+    """
+
+    def __init__(self, model: str, data: Dict[str, Any]):
+        self.model = model
+        self.h: np.ndarray = np.asarray(data["h"])
+        self.freq_hz: np.ndarray = np.asarray(data["freq_hz"], dtype=np.float64)
+        key = "angle_deg" if model == "ring" else "x_m"
+        self.x_m: np.ndarray = np.asarray(data[key], dtype=np.float64)
+        self.angle_deg: np.ndarray = self.x_m if model == "ring" else np.full(len(self.x_m), np.nan)
+        self.y_m: np.ndarray = np.asarray(data["y_m"], dtype=np.float64)
+        self.area_m2: float = float(data["area_m2"])
+        self.cells_x: int = int(data["cells_x"])
+        self.cells_y: int = int(data["cells_y"])
+
+    def __repr__(self) -> str:
+        n = self.h.shape[0]
+        return f"ContactGreen({self.model}, {n} cells ({self.cells_x} x {self.cells_y}), {len(self.freq_hz)} bins)"
 
 
 class LineMap:
@@ -803,6 +951,50 @@ class _Model:
         )
         return FitResult(self, data)
 
+    def contact_green(self, freq_hz: Any, **options: Any) -> "ContactGreen":
+        """The contact Green's functions: receptances between the contact patch's cells.
+
+        The free tire's radial receptance `H = Y / (iω)` (m/N) between every
+        pair of cells of the patch of the parameter file's `[contact]` table
+        (documentation: Model, §10 The loaded tire), at every frequency, as
+        `tiresweep contact` writes it: the input of a time-domain
+        tire/road contact model. On the plate `H` depends on the
+        circumferential separation only, so the distinct separations are
+        summed once per pair of transverse positions.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies, Hz, 1-D, each finite and `>= 0` (0 gives the static
+            flexibility).
+        **options
+            The model's truncation options, as `mobility` takes them
+            (`n_max`, `pressure` on the ring; `m_max`, `n_max` on the plate;
+            `speed_km_h`, `hoop_fraction`: the ground-frame receptances of
+            the rolling tire).
+
+        Returns
+        -------
+        ContactGreen
+            `h` (complex128, `[cells, cells, bins]`), `freq_hz`, the cell
+            centres and their area.
+
+        Raises
+        ------
+        ValueError
+            A bad option or `[contact]` value, the message naming it.
+        MemoryError
+            More cells × cells × bins than this machine's memory budget.
+
+        Examples
+        --------
+        >>> g = tiresweep.Plate().contact_green([100.0, 500.0], m_max="inf")
+        >>> g.h.shape
+        (80, 80, 2)
+        """
+        f = _real_array(freq_hz, "freq_hz").reshape(-1)
+        return ContactGreen(self._kind, self._config.contact_green(self._kind, f, _opts(**options)))
+
     def _mobility(self, freq_hz: Any, opts: Dict[str, Any], backend: str, precision: str) -> np.ndarray:
         f = _real_array(freq_hz, "freq_hz")
         y = self._config.mobility(self._kind, f.reshape(-1), opts, backend, precision)
@@ -884,7 +1076,8 @@ class Ring(_Model):
         *,
         n_max: Union[int, float, str, None] = None,
         pressure: Optional[str] = None,
-    ) -> Modes:
+        loaded: Optional[bool] = None,
+    ) -> Union[Modes, "LoadedModes"]:
         """Natural frequencies and loss factors of the ring's modes.
 
         As `tiresweep modes` lists them: both branches of every circumferential order n = 0..`n_max` with a
@@ -902,6 +1095,10 @@ class Ring(_Model):
         pressure : {"prestress", "follower"}, optional
             The form of the inflation pressure: `"prestress"` (the source's, the
             reference's) or `"follower"`.
+        loaded : bool, optional
+            The loaded tire's modes (default: the parameter file's `[contact]
+            loaded`): returns [LoadedModes][tiresweep.LoadedModes] instead, the
+            modes of the tire held on the patch beside the free ones.
 
         Returns
         -------
@@ -920,7 +1117,8 @@ class Ring(_Model):
         >>> tiresweep.Ring().modes(200)
         Modes(ring, 4 modes, freq_hz=[127.2, 142.3, 162.9, 188.2])
         """
-        return Modes("ring", self._config.modes("ring", fmax_hz, _opts(n_max=n_max, pressure=pressure)))
+        d = self._config.modes("ring", fmax_hz, _opts(n_max=n_max, pressure=pressure, loaded=loaded))
+        return LoadedModes("ring", d) if "member" in d else Modes("ring", d)
 
     def mobility(
         self,
@@ -934,6 +1132,7 @@ class Ring(_Model):
         precision: str = "f32",
         speed_km_h: Optional[float] = None,
         hoop_fraction: Optional[float] = None,
+        loaded: Optional[bool] = None,
     ) -> np.ndarray:
         """Radial mobility `Y = v/F` of the ring, m/(N s), at frequencies in Hz.
 
@@ -979,6 +1178,14 @@ class Ring(_Model):
         hoop_fraction : float, optional
             With a speed: the share χ of the centrifugal load the hoop tension
             carries, 0 to 1 (default 1, the classical rotating ring).
+        loaded : bool, optional
+            The tire stands on the road (default: the parameter file's
+            `[contact] loaded`, False): the belt held over the contact patch of
+            `[contact]` by springs `k_c ΔA (1 + iη_c)`, coupled through the free
+            tire's receptances at this truncation (documentation: Model, §10
+            The loaded tire). The default drive then moves 150° round from the
+            patch centre; a drive or response inside the patch is refused. On
+            the CPU in f64; at speed the ground-frame receptances are coupled.
 
         Returns
         -------
@@ -1019,6 +1226,7 @@ class Ring(_Model):
             resp_deg=resp_deg,
             speed_km_h=speed_km_h,
             hoop_fraction=hoop_fraction,
+            loaded=loaded,
         )
         return self._mobility(freq_hz, opts, backend, precision)
 
@@ -1263,7 +1471,8 @@ class Plate(_Model):
         *,
         m_max: Union[int, float, str, None] = None,
         n_max: Optional[int] = None,
-    ) -> Modes:
+        loaded: Optional[bool] = None,
+    ) -> Union[Modes, "LoadedModes"]:
         """Natural frequencies and loss factors of the plate's modes.
 
         As `tiresweep modes` lists them: every (m, n) of the truncation with a natural frequency up to
@@ -1281,6 +1490,10 @@ class Plate(_Model):
         n_max : int, optional
             Highest transverse order: n = 1..n_max, `>= 1` (default: the
             parameter file's, 40 for the reference).
+        loaded : bool, optional
+            The loaded tire's modes (default: the parameter file's `[contact]
+            loaded`): returns [LoadedModes][tiresweep.LoadedModes] instead, the
+            modes of the tire held on the patch beside the free ones.
 
         Returns
         -------
@@ -1298,7 +1511,8 @@ class Plate(_Model):
         >>> tiresweep.Plate().modes(200)
         Modes(plate, 4 modes, freq_hz=[136.5, 143.5, 162.9, 191.3])
         """
-        return Modes("plate", self._config.modes("plate", fmax_hz, _opts(m_max=m_max, n_max=n_max)))
+        d = self._config.modes("plate", fmax_hz, _opts(m_max=m_max, n_max=n_max, loaded=loaded))
+        return LoadedModes("plate", d) if "member" in d else Modes("plate", d)
 
     def mobility(
         self,
@@ -1314,6 +1528,7 @@ class Plate(_Model):
         n_tol: Optional[float] = None,
         speed_km_h: Optional[float] = None,
         hoop_fraction: Optional[float] = None,
+        loaded: Optional[bool] = None,
     ) -> np.ndarray:
         """Radial point or transfer mobility `Y = v/F` of the plate, m/(N s).
 
@@ -1374,6 +1589,14 @@ class Plate(_Model):
         hoop_fraction : float, optional
             With a speed: the share χ of the centrifugal load the hoop tension
             carries, 0 to 1 (default 1, the classical rotating ring).
+        loaded : bool, optional
+            The tire stands on the road (default: the parameter file's
+            `[contact] loaded`, False): the belt held over the contact patch of
+            `[contact]` by springs `k_c ΔA (1 + iη_c)`, coupled through the free
+            tire's receptances at this truncation (documentation: Model, §10
+            The loaded tire). The default drive then moves 150° round from the
+            patch centre; a drive or response inside the patch is refused. On
+            the CPU in f64; at speed the ground-frame receptances are coupled.
 
         Returns
         -------
@@ -1417,6 +1640,7 @@ class Plate(_Model):
             n_tol=n_tol,
             speed_km_h=speed_km_h,
             hoop_fraction=hoop_fraction,
+            loaded=loaded,
         )
         return self._mobility(freq_hz, opts, backend, precision)
 

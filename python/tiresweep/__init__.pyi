@@ -50,6 +50,38 @@ class Modes:
     def to_records(self) -> np.ndarray: ...
     def to_pandas(self) -> Any: ...
 
+class LoadedModes:
+    columns: Tuple[str, ...]
+    model: str
+    circ_order: _IntArray
+    trans_order: _IntArray
+    branch: npt.NDArray[np.str_]
+    member: npt.NDArray[np.str_]
+    free_freq_hz: _FloatArray
+    free_loss_factor: _FloatArray
+    freq_hz: _FloatArray
+    loss_factor: _FloatArray
+    det_freq_hz: _FloatArray
+    share: _FloatArray
+    n_kept: int
+    keep_hz: float
+    def __init__(self, model: str, data: Dict[str, Any]) -> None: ...
+    def __len__(self) -> int: ...
+    def __getitem__(self, column: str) -> np.ndarray: ...
+    def to_pandas(self) -> Any: ...
+
+class ContactGreen:
+    model: str
+    h: _ComplexArray
+    freq_hz: _FloatArray
+    x_m: _FloatArray
+    angle_deg: _FloatArray
+    y_m: _FloatArray
+    area_m2: float
+    cells_x: int
+    cells_y: int
+    def __init__(self, model: str, data: Dict[str, Any]) -> None: ...
+
 class LineMap:
     model: str
     y: _ComplexArray
@@ -156,8 +188,14 @@ class Ring:
     def source(self) -> str: ...
     def to_toml(self) -> str: ...
     def modes(
-        self, fmax_hz: Optional[float] = None, *, n_max: Optional[_Order] = None, pressure: Optional[str] = None
-    ) -> Modes: ...
+        self,
+        fmax_hz: Optional[float] = None,
+        *,
+        n_max: Optional[_Order] = None,
+        pressure: Optional[str] = None,
+        loaded: Optional[bool] = None,
+    ) -> Union[Modes, LoadedModes]: ...
+    def contact_green(self, freq_hz: _ArrayLike, **options: Any) -> ContactGreen: ...
     def mobility(
         self,
         freq_hz: _ArrayLike,
@@ -170,6 +208,7 @@ class Ring:
         precision: Precision = "f32",
         speed_km_h: Optional[float] = None,
         hoop_fraction: Optional[float] = None,
+        loaded: Optional[bool] = None,
     ) -> _ComplexArray: ...
     def modal_set(
         self,
@@ -215,8 +254,14 @@ class Plate:
     def source(self) -> str: ...
     def to_toml(self) -> str: ...
     def modes(
-        self, fmax_hz: Optional[float] = None, *, m_max: Optional[_Order] = None, n_max: Optional[int] = None
-    ) -> Modes: ...
+        self,
+        fmax_hz: Optional[float] = None,
+        *,
+        m_max: Optional[_Order] = None,
+        n_max: Optional[int] = None,
+        loaded: Optional[bool] = None,
+    ) -> Union[Modes, LoadedModes]: ...
+    def contact_green(self, freq_hz: _ArrayLike, **options: Any) -> ContactGreen: ...
     def mobility(
         self,
         freq_hz: _ArrayLike,
@@ -231,6 +276,7 @@ class Plate:
         n_tol: Optional[float] = None,
         speed_km_h: Optional[float] = None,
         hoop_fraction: Optional[float] = None,
+        loaded: Optional[bool] = None,
     ) -> _ComplexArray: ...
     def modal_set(
         self,
