@@ -12,6 +12,7 @@ mod fuzz;
 mod gpu;
 mod identify;
 mod infinite;
+mod loaded;
 mod map;
 mod measured;
 mod measured_cli;

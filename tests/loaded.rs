@@ -1,0 +1,848 @@
+//! The loaded tire (docs/model.md §10): the receptance coupling against
+//! scalar formulas and the free tire's own sums, the limits of the contact
+//! stiffness, the modes a point contact cannot move, modal against
+//! receptance coupling, reciprocity, refinement of the patch, and hostile
+//! input on the command line.
+
+use num_complex::Complex64 as C;
+use tiresweep::loaded::modes::{self, Member};
+use tiresweep::loaded::Loaded;
+use tiresweep::model::contact::ContactParams;
+use tiresweep::model::plate::{Basis, PlateParams, PlatePoint};
+use tiresweep::model::ring::{PressureForm, RingParams, RingPoints};
+use tiresweep::model::rolling::Rotation;
+use tiresweep::problem::{Model, Order, PlateProblem, Problem, RingProblem};
+use tiresweep::sweep::cpu::CpuBackend;
+
+const TAU: f64 = 2.0 * std::f64::consts::PI;
+const BUDGET: u128 = 1 << 32;
+
+fn ring(n_max: Order, drive_deg: f64, resp_deg: f64, rot: Rotation) -> Model {
+    Model::Ring(RingProblem {
+        params: RingParams::reference(),
+        form: PressureForm::Prestress,
+        n_max,
+        points: RingPoints {
+            drive_rad: drive_deg.to_radians(),
+            resp_rad: resp_deg.to_radians(),
+        },
+        rotation: rot,
+    })
+}
+
+fn plate(m_max: Order, n_max: usize, drive: (f64, f64), resp: (f64, f64), rot: Rotation) -> Model {
+    Model::Plate(PlateProblem {
+        params: PlateParams::reference(),
+        m_max,
+        n_max,
+        n_tol: None,
+        basis: Basis::Full,
+        drive: PlatePoint {
+            x_m: drive.0,
+            y_m: drive.1,
+        },
+        resp: PlatePoint {
+            x_m: resp.0,
+            y_m: resp.1,
+        },
+        rotation: rot,
+    })
+}
+
+fn contact(cells_x: usize, cells_y: usize, kc: f64) -> ContactParams {
+    ContactParams {
+        loaded: true,
+        cells_x,
+        cells_y,
+        kc_n_m3: kc,
+        ..ContactParams::default()
+    }
+}
+
+/// The free mobility through the established path (`Problem`).
+fn free(model: Model, ws: &[f64]) -> Vec<C> {
+    Problem::new(model, BUDGET)
+        .unwrap()
+        .evaluate(&mut CpuBackend, ws, &|_| {})
+        .unwrap()
+}
+
+fn omegas(fmax: f64, n: usize) -> Vec<f64> {
+    (1..=n).map(|k| TAU * fmax * k as f64 / n as f64).collect()
+}
+
+fn worst(a: &[C], b: &[C]) -> f64 {
+    let scale = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).norm() / scale)
+        .fold(0.0, f64::max)
+}
+
+fn speed(v_km_h: f64, radius: f64) -> Rotation {
+    Rotation::from_speed(v_km_h, radius, 1.0)
+}
+
+#[test]
+fn a_vanishing_contact_stiffness_gives_the_free_tire() {
+    // k_c = 1e-6 N/m³ through the coupling (no short cut): every model,
+    // truncated and exact, at rest and at speed, point and transfer.
+    let ws = omegas(1200.0, 40);
+    let lx = PlateParams::reference().lx_m;
+    let a = RingParams::reference().a_m;
+    let cases = [
+        ring(Order::Finite(60), 60.0, 60.0, Rotation::REST),
+        ring(Order::Exact, 60.0, 100.0, Rotation::REST),
+        ring(Order::Finite(60), 60.0, 20.0, speed(80.0, a)),
+        ring(Order::Exact, 60.0, 100.0, speed(-60.0, a)),
+        plate(
+            Order::Finite(200),
+            8,
+            (0.7, 0.095),
+            (0.7, 0.095),
+            Rotation::REST,
+        ),
+        plate(Order::Exact, 8, (0.7, 0.05), (0.3, 0.12), Rotation::REST),
+        plate(
+            Order::Finite(200),
+            6,
+            (0.7, 0.05),
+            (0.4, 0.12),
+            speed(90.0, lx / TAU),
+        ),
+        plate(
+            Order::Exact,
+            6,
+            (0.7, 0.05),
+            (0.4, 0.12),
+            speed(90.0, lx / TAU),
+        ),
+    ];
+    for m in cases {
+        let l = Loaded::new(m, contact(4, 3, 1e-6)).unwrap();
+        let yl = l.mobilities(&ws, &|_| {}).unwrap();
+        let yf = free(m, &ws);
+        let e = worst(&yl, &yf);
+        assert!(
+            e < 1e-12,
+            "{}: loaded with k_c = 1e-6 vs free: {e:.2e}",
+            m.label()
+        );
+    }
+}
+
+#[test]
+fn one_and_two_cells_are_the_scalar_and_two_by_two_formulas() {
+    // The free receptances each from the model's established sums (a
+    // Problem per pair), coupled by hand.
+    let ws = omegas(900.0, 12);
+    let m = plate(
+        Order::Finite(150),
+        6,
+        (0.6, 0.07),
+        (0.9, 0.12),
+        Rotation::REST,
+    );
+    let mut c = contact(1, 1, 4.4e8);
+    c.plate_centre_x_m = 0.1;
+    let l = Loaded::new(m, c).unwrap();
+    let cell = l.patch().cells[0];
+    let h = |d: (f64, f64), r: (f64, f64)| -> Vec<C> {
+        let mm = plate(Order::Finite(150), 6, d, r, Rotation::REST);
+        free(mm, &ws)
+            .into_iter()
+            .zip(&ws)
+            .map(|(y, &w)| y / C::new(0.0, w))
+            .collect()
+    };
+    let (b, a, cc) = ((0.6, 0.07), (0.9, 0.12), (cell.circ, cell.trans_m));
+    let (hab, hac, hcb, hcc) = (h(b, a), h(cc, a), h(b, cc), h(cc, cc));
+    let k = l.patch().spring;
+    let want: Vec<C> = (0..ws.len())
+        .map(|i| C::new(0.0, ws[i]) * (hab[i] - hac[i] * hcb[i] / (hcc[i] + 1.0 / k)))
+        .collect();
+    let got = l.mobilities(&ws, &|_| {}).unwrap();
+    let e = worst(&got, &want);
+    assert!(e < 1e-12, "one cell: {e:.2e}");
+    // Two cells along the ring: the 2×2 inverse written out.
+    let m = ring(Order::Finite(80), 60.0, 120.0, Rotation::REST);
+    let mut c = contact(2, 1, 4.4e8);
+    c.length_m = 0.05;
+    let l = Loaded::new(m, c).unwrap();
+    let cells = l.patch().cells;
+    let hr = |d: f64, r: f64| -> Vec<C> {
+        free(
+            ring(
+                Order::Finite(80),
+                d.to_degrees(),
+                r.to_degrees(),
+                Rotation::REST,
+            ),
+            &ws,
+        )
+        .into_iter()
+        .zip(&ws)
+        .map(|(y, &w)| y / C::new(0.0, w))
+        .collect()
+    };
+    let (a, b) = (120f64.to_radians(), 60f64.to_radians());
+    let (c1, c2) = (cells[0].circ, cells[1].circ);
+    let k = l.patch().spring;
+    let (hab, ha1, ha2, h1b, h2b) = (hr(b, a), hr(c1, a), hr(c2, a), hr(b, c1), hr(b, c2));
+    let (h11, h12, h21, h22) = (hr(c1, c1), hr(c2, c1), hr(c1, c2), hr(c2, c2));
+    let want: Vec<C> = (0..ws.len())
+        .map(|i| {
+            let (p, q, r, s) = (h11[i] + 1.0 / k, h12[i], h21[i], h22[i] + 1.0 / k);
+            let det = p * s - q * r;
+            let x1 = (s * h1b[i] - q * h2b[i]) / det;
+            let x2 = (-r * h1b[i] + p * h2b[i]) / det;
+            C::new(0.0, ws[i]) * (hab[i] - ha1[i] * x1 - ha2[i] * x2)
+        })
+        .collect();
+    let got = l.mobilities(&ws, &|_| {}).unwrap();
+    let e = worst(&got, &want);
+    assert!(e < 1e-12, "two cells: {e:.2e}");
+}
+
+#[test]
+fn loaded_transfer_mobilities_are_reciprocal_at_rest_and_reversed_rolling() {
+    let ws = omegas(1000.0, 30);
+    let a = RingParams::reference().a_m;
+    let lx = PlateParams::reference().lx_m;
+    let c = contact(5, 4, 4.4e8);
+    let pairs = [
+        (
+            ring(Order::Exact, 40.0, 130.0, Rotation::REST),
+            ring(Order::Exact, 130.0, 40.0, Rotation::REST),
+        ),
+        (
+            plate(Order::Exact, 8, (0.5, 0.06), (1.1, 0.13), Rotation::REST),
+            plate(Order::Exact, 8, (1.1, 0.13), (0.5, 0.06), Rotation::REST),
+        ),
+        (
+            ring(Order::Exact, 40.0, 130.0, speed(100.0, a)),
+            ring(Order::Exact, 130.0, 40.0, speed(-100.0, a)),
+        ),
+        (
+            plate(
+                Order::Finite(300),
+                6,
+                (0.5, 0.06),
+                (1.1, 0.13),
+                speed(100.0, lx / TAU),
+            ),
+            plate(
+                Order::Finite(300),
+                6,
+                (1.1, 0.13),
+                (0.5, 0.06),
+                speed(-100.0, lx / TAU),
+            ),
+        ),
+    ];
+    for (ab, ba) in pairs {
+        let y1 = Loaded::new(ab, c)
+            .unwrap()
+            .mobilities(&ws, &|_| {})
+            .unwrap();
+        let y2 = Loaded::new(ba, c)
+            .unwrap()
+            .mobilities(&ws, &|_| {})
+            .unwrap();
+        let e = worst(&y1, &y2);
+        assert!(e < 1e-11, "{}: reciprocity {e:.2e}", ab.label());
+        // And the patch matters: loaded differs from free.
+        let d = worst(&y1, &free(ab, &ws));
+        assert!(
+            d > 1e-3,
+            "{}: the patch changed nothing ({d:.2e})",
+            ab.label()
+        );
+    }
+    // Rolling, the plain swap is not reciprocal.
+    let (ab, ba) = (
+        ring(Order::Exact, 40.0, 130.0, speed(100.0, a)),
+        ring(Order::Exact, 130.0, 40.0, speed(100.0, a)),
+    );
+    let y1 = Loaded::new(ab, c)
+        .unwrap()
+        .mobilities(&ws, &|_| {})
+        .unwrap();
+    let y2 = Loaded::new(ba, c)
+        .unwrap()
+        .mobilities(&ws, &|_| {})
+        .unwrap();
+    assert!(worst(&y1, &y2) > 1e-3);
+}
+
+#[test]
+fn refining_the_patch_converges() {
+    // The ring's patch cut into 4, 8, 16, 32, 64 cells, and the plate's into
+    // 2×2, 4×4, 8×8: the change of the loaded FRF per refinement falls.
+    let ws = omegas(1500.0, 60);
+    let m = ring(Order::Exact, 60.0, 60.0, Rotation::REST);
+    let ys: Vec<Vec<C>> = [4, 8, 16, 32, 64]
+        .iter()
+        .map(|&n| {
+            Loaded::new(m, contact(n, 1, 4.4e8))
+                .unwrap()
+                .mobilities(&ws, &|_| {})
+                .unwrap()
+        })
+        .collect();
+    let changes: Vec<f64> = ys.windows(2).map(|w| worst(&w[1], &w[0])).collect();
+    println!("ring: change per refinement 4→8→16→32→64: {:?}", changes.iter().map(|c| format!("{c:.2e}")).collect::<Vec<_>>());
+    for w in changes.windows(2) {
+        assert!(w[1] < 0.6 * w[0], "ring: {changes:?}");
+    }
+    let m = plate(
+        Order::Exact,
+        10,
+        (0.69, 0.095),
+        (0.69, 0.095),
+        Rotation::REST,
+    );
+    let ys: Vec<Vec<C>> = [2, 4, 8]
+        .iter()
+        .map(|&n| {
+            Loaded::new(m, contact(n, n, 4.4e8))
+                .unwrap()
+                .mobilities(&ws, &|_| {})
+                .unwrap()
+        })
+        .collect();
+    let changes: Vec<f64> = ys.windows(2).map(|w| worst(&w[1], &w[0])).collect();
+    println!("plate: change per refinement 2x2→4x4→8x8: {:?}", changes.iter().map(|c| format!("{c:.2e}")).collect::<Vec<_>>());
+    assert!(changes[1] < 0.6 * changes[0], "plate: {changes:?}");
+}
+
+/// `Σ_r R_r / (Λ_r − λ)` of a modal set: the free point receptance at a
+/// complex `λ`, from the modal form (independent of the contact code).
+fn modal_receptance(set: &tiresweep::modal::ModalSet, lambda: C) -> (C, C) {
+    let (mut h, mut dh) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+    for r in 0..set.len() {
+        let d = set.pole(r) - lambda;
+        h += set.residue(r) / d;
+        dh += set.residue(r) / (d * d);
+    }
+    (h, dh)
+}
+
+#[test]
+fn a_stiff_point_contact_puts_the_loaded_modes_at_the_anti_resonances() {
+    // One cell, k_c → ∞: the loaded tire's natural frequencies are the zeros
+    // of the free point receptance at the contact, found here by Newton on
+    // the modal sum of the same truncation; the modes odd about the contact
+    // keep their frequency exactly.
+    let fmax = 900.0;
+    for m in [
+        ring(Order::Finite(100), 60.0, 60.0, Rotation::REST),
+        plate(
+            Order::Finite(120),
+            5,
+            (0.69, 0.07),
+            (0.69, 0.07),
+            Rotation::REST,
+        ),
+    ] {
+        let mut c = contact(1, 1, 1e20);
+        c.length_m = 0.01;
+        c.width_m = 0.01;
+        let l = Loaded::new(m, c).unwrap();
+        let cell = l.patch().cells[0];
+        let at_contact = match m {
+            Model::Ring(mut r) => {
+                r.points = RingPoints {
+                    drive_rad: cell.circ,
+                    resp_rad: cell.circ,
+                };
+                Model::Ring(r)
+            }
+            Model::Plate(mut p) => {
+                p.drive = PlatePoint {
+                    x_m: cell.circ,
+                    y_m: cell.trans_m,
+                };
+                p.resp = p.drive;
+                Model::Plate(p)
+            }
+        };
+        let set = Problem::new(at_contact, BUDGET).unwrap().set.unwrap();
+        let found = modes::loaded_modes(&l, fmax).unwrap();
+        let mut zeros = 0;
+        for lm in &found.loaded {
+            let fm = &found.free[lm.free];
+            match lm.det_lambda {
+                None => {
+                    // A node at the contact: the free pole, exactly.
+                    assert_eq!(lm.lambda, fm.lambda, "{}", m.label());
+                    assert!(
+                        fm.member == Member::Odd
+                            || fm.shape(cell.circ, found.centre, cell.trans_m, 0.19)
+                                == C::new(0.0, 0.0)
+                    );
+                }
+                Some(d) => {
+                    // Newton on the modal sum from the loaded value.
+                    let mut x = d;
+                    for _ in 0..30 {
+                        let (h, dh) = modal_receptance(&set, x);
+                        let step = h / dh;
+                        x -= step;
+                        if step.norm() < 1e-14 * x.norm() {
+                            break;
+                        }
+                    }
+                    let (h, _) = modal_receptance(&set, x);
+                    assert!(h.norm() < 1e-12 * modal_receptance(&set, x * 1.01).0.norm());
+                    let e = (x - d).norm() / d.norm();
+                    assert!(
+                        e < 1e-8,
+                        "{}: det zero {d} vs anti-resonance {x}: {e:.2e}",
+                        m.label()
+                    );
+                    // Modal coupling (kept modes and residual) is close too.
+                    let e = (lm.lambda - d).norm() / d.norm();
+                    assert!(e < 1e-3, "{}: modal coupling {e:.2e}", m.label());
+                    zeros += 1;
+                }
+            }
+        }
+        assert!(zeros >= 5, "{}: {zeros} anti-resonances", m.label());
+        // The odd members all kept their poles.
+        let odd_moved = found
+            .loaded
+            .iter()
+            .filter(|lm| {
+                found.free[lm.free].member == Member::Odd && lm.lambda != found.free[lm.free].lambda
+            })
+            .count();
+        assert_eq!(odd_moved, 0, "{}", m.label());
+    }
+}
+
+#[test]
+fn the_plates_even_transverse_orders_do_not_move_under_a_row_on_the_centre_line() {
+    // A patch of one row of cells on y = l_y/2: the even n (odd about the
+    // tread centre) have a node at every cell.
+    let m = plate(
+        Order::Finite(100),
+        6,
+        (0.69, 0.07),
+        (0.69, 0.07),
+        Rotation::REST,
+    );
+    let l = Loaded::new(m, contact(6, 1, 4.4e8)).unwrap();
+    let found = modes::loaded_modes(&l, 1200.0).unwrap();
+    let mut even = 0;
+    for lm in &found.loaded {
+        let fm = &found.free[lm.free];
+        if fm.trans % 2 == 0 {
+            assert_eq!(lm.lambda, fm.lambda, "(m, n) = ({}, {})", fm.circ, fm.trans);
+            assert!(lm.det_lambda.is_none());
+            even += 1;
+        }
+    }
+    assert!(even >= 4, "{even} even-n modes below 1200 Hz");
+    // And the odd orders did move.
+    assert!(found.loaded.iter().any(|lm| found.free[lm.free].trans == 1
+        && (lm.lambda - found.free[lm.free].lambda).norm() > 1.0));
+}
+
+#[test]
+fn modal_coupling_and_receptance_coupling_agree() {
+    // The loaded FRF from the modal coupling's eigenpairs (Σ_k (φ_a·v_k)
+    // (φ_b·v_k) / (vₖᵀvₖ (λ_k − ω²)) plus the static residual of the free
+    // modes not kept) against the receptance coupling, below half the
+    // listing's top; and every loaded mode against the determinant's zero.
+    let fmax = 1500.0;
+    for m in [
+        ring(Order::Finite(100), 60.0, 95.0, Rotation::REST),
+        plate(
+            Order::Finite(200),
+            6,
+            (0.69, 0.07),
+            (0.8, 0.12),
+            Rotation::REST,
+        ),
+    ] {
+        let l = Loaded::new(m, contact(6, 4, 4.4e8)).unwrap();
+        let found = modes::loaded_modes(&l, 1e9_f64.min(fmax * 4.0)).unwrap();
+        let worst_det = found
+            .loaded
+            .iter()
+            .filter_map(|lm| lm.det_lambda.map(|d| (lm.lambda - d).norm() / d.norm()))
+            .fold(0.0, f64::max);
+        println!(
+            "{}: worst |λ_modal − λ_det| / |λ_det| = {worst_det:.2e}",
+            m.label()
+        );
+        assert!(worst_det < 1e-5, "{}: {worst_det:.2e}", m.label());
+        let (a, b) = (l.resp(), l.drive());
+        let ly = 0.19;
+        let ws = omegas(fmax / 2.0, 25);
+        let static_ab = |w: f64| {
+            // The free modes not kept, quasi-statically: H(a,b; 0) less the
+            // kept modes' share.
+            let h0 = free_receptance_at_zero(m);
+            let kept: C = found
+                .free
+                .iter()
+                .map(|fm| {
+                    fm.shape(a.circ, found.centre, a.trans_m, ly)
+                        * fm.shape(b.circ, found.centre, b.trans_m, ly)
+                        / fm.lambda
+                })
+                .sum();
+            let _ = w;
+            h0 - kept
+        };
+        let modal: Vec<C> = ws
+            .iter()
+            .map(|&w| {
+                let sum: C = found
+                    .loaded
+                    .iter()
+                    .map(|lm| {
+                        let pa: C = lm
+                            .vector
+                            .iter()
+                            .zip(&found.free)
+                            .map(|(v, f)| v * f.shape(a.circ, found.centre, a.trans_m, ly))
+                            .sum();
+                        let pb: C = lm
+                            .vector
+                            .iter()
+                            .zip(&found.free)
+                            .map(|(v, f)| v * f.shape(b.circ, found.centre, b.trans_m, ly))
+                            .sum();
+                        let vv: C = lm.vector.iter().map(|v| v * v).sum();
+                        pa * pb / (vv * (lm.lambda - w * w))
+                    })
+                    .sum();
+                C::new(0.0, w) * (sum + static_ab(w))
+            })
+            .collect();
+        let direct = l.mobilities(&ws, &|_| {}).unwrap();
+        let e = worst(&modal, &direct);
+        println!(
+            "{}: loaded FRF, modal coupling vs receptance coupling below {} Hz: {e:.2e}",
+            m.label(),
+            fmax / 2.0
+        );
+        assert!(e < 2e-3, "{}: {e:.2e}", m.label());
+    }
+}
+
+fn free_receptance_at_zero(m: Model) -> C {
+    // The static flexibility from the modal set, Σ R / Λ.
+    let set = Problem::new(m, BUDGET).unwrap().set.unwrap();
+    (0..set.len()).map(|r| set.residue(r) / set.pole(r)).sum()
+}
+
+#[test]
+fn the_contact_greens_functions_are_the_free_receptances_between_cells() {
+    // H(C_i ← C_j) against a Problem per pair (the established sums), at
+    // rest exact in m and at speed, and symmetric at rest.
+    let ws = omegas(800.0, 8);
+    let lx = PlateParams::reference().lx_m;
+    for m in [
+        plate(Order::Exact, 8, (0.7, 0.095), (0.7, 0.095), Rotation::REST),
+        plate(
+            Order::Finite(150),
+            6,
+            (0.7, 0.095),
+            (0.7, 0.095),
+            speed(70.0, lx / TAU),
+        ),
+    ] {
+        let l = Loaded::patch_only(m, contact(3, 2, 4.4e8)).unwrap();
+        let g = l.green(&ws, &|_| {}).unwrap();
+        let cells = l.patch().cells;
+        let np = cells.len();
+        for (i, j) in [(0, 0), (0, 5), (5, 0), (2, 3), (4, 1)] {
+            let (ci, cj) = (cells[i], cells[j]);
+            let mm = match m {
+                Model::Plate(mut p) => {
+                    p.drive = PlatePoint {
+                        x_m: cj.circ,
+                        y_m: cj.trans_m,
+                    };
+                    p.resp = PlatePoint {
+                        x_m: ci.circ,
+                        y_m: ci.trans_m,
+                    };
+                    Model::Plate(p)
+                }
+                _ => unreachable!(),
+            };
+            let want: Vec<C> = free(mm, &ws)
+                .into_iter()
+                .zip(&ws)
+                .map(|(y, &w)| y / C::new(0.0, w))
+                .collect();
+            let got: Vec<C> = (0..ws.len())
+                .map(|k| g[(i * np + j) * ws.len() + k])
+                .collect();
+            let e = worst(&got, &want);
+            assert!(e < 1e-12, "{} cells ({i}, {j}): {e:.2e}", m.label());
+        }
+        if !m.is_rolling() {
+            for i in 0..np {
+                for j in 0..np {
+                    for k in 0..ws.len() {
+                        let (a, b) = (
+                            g[(i * np + j) * ws.len() + k],
+                            g[(j * np + i) * ws.len() + k],
+                        );
+                        assert!((a - b).norm() <= 1e-13 * a.norm());
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn tiresweep(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args(args)
+        .output()
+        .expect("run tiresweep")
+}
+
+#[test]
+fn hostile_contact_input_is_refused_by_name_with_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &str, &str); 7] = [
+        (
+            "[contact]\nwidth_m = 0.3\n",
+            "contact.width_m",
+            "wider than the tread",
+        ),
+        (
+            "[contact]\nlength_m = 2.0\n",
+            "contact.length_m",
+            "circumference",
+        ),
+        ("[contact]\ncells_x = 0\n", "contact.cells_x", "at least 1"),
+        ("[contact]\ncells_y = 0\n", "contact.cells_y", "at least 1"),
+        ("[contact]\nkc_n_m3 = -4e8\n", "contact.kc_n_m3", "> 0"),
+        ("[contact]\neta_kc = nan\n", "contact.eta_kc", ""),
+        (
+            "[points]\nring_drive_deg = 272.0\n",
+            "contact patch",
+            "inside",
+        ),
+    ];
+    for (k, (toml, name, why)) in cases.iter().enumerate() {
+        let path = dir.path().join(format!("p{k}.toml"));
+        std::fs::write(&path, toml).unwrap();
+        for cmd in [
+            &["sweep", "--loaded"][..],
+            &["modes", "--loaded"][..],
+            &["contact", "--model", "ring"][..],
+        ] {
+            if name == &"contact patch" && cmd[0] == "contact" {
+                continue; // the Green's functions take no drive
+            }
+            let out = dir.path().join(format!("out{k}-{}", cmd[0]));
+            let mut args = cmd.to_vec();
+            let (p, o) = (path.display().to_string(), out.display().to_string());
+            args.extend(["--params", &p, "--out", &o, "-q"]);
+            let r = tiresweep(&args);
+            let err = String::from_utf8_lossy(&r.stderr);
+            assert!(!r.status.success(), "{toml} {cmd:?} was accepted");
+            assert!(
+                err.contains(name) && err.contains(why),
+                "{toml} {cmd:?}: {err}"
+            );
+            assert!(!err.contains("panicked"), "{err}");
+            assert!(
+                !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),
+                "{toml}: output left"
+            );
+        }
+    }
+    // The commands that do not take the loaded tire say so.
+    for cmd in [
+        &["verify"][..],
+        &["truncation"][..],
+        &["transient"][..],
+        &["map", "line"][..],
+    ] {
+        let mut args = cmd.to_vec();
+        let o = dir.path().join("x").display().to_string();
+        args.extend(["--loaded", "--out", &o, "-q"]);
+        let r = tiresweep(&args);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(
+            !r.status.success() && err.contains("--loaded"),
+            "{cmd:?}: {err}"
+        );
+    }
+}
+
+#[test]
+fn sweep_and_modes_loaded_write_both_curves_and_the_split_pairs() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = |n: &str| dir.path().join(n).display().to_string();
+    let small = [
+        "--bins", "81", "--fmax", "600", "--m-max", "150", "--n-max", "6", "-q",
+    ];
+    let mut args = vec!["sweep", "--loaded", "--out"];
+    let so = o("sweep");
+    args.push(&so);
+    args.extend_from_slice(&small);
+    let r = tiresweep(&args);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    for f in [
+        "ring.csv",
+        "ring-free.csv",
+        "plate.csv",
+        "plate-free.csv",
+        "mobility.png",
+    ] {
+        assert!(dir.path().join("sweep").join(f).exists(), "{f}");
+    }
+    let text = std::fs::read_to_string(dir.path().join("sweep").join("plate.csv")).unwrap();
+    assert!(
+        text.contains("# contact: loaded: patch 0.1 m by 0.11 m"),
+        "{text:.900}"
+    );
+    assert!(
+        text.contains("# drive_note: loaded: the default drive moved 150 deg"),
+        "{text:.1500}"
+    );
+    // The CSV's values are Loaded::mobilities at the moved drive (5 l_x/12).
+    let lx = PlateParams::reference().lx_m;
+    let m = plate(
+        Order::Finite(150),
+        6,
+        (5.0 * lx / 12.0, 0.095),
+        (5.0 * lx / 12.0, 0.095),
+        Rotation::REST,
+    );
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("freq"))
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let ws: Vec<f64> = rows
+        .iter()
+        .skip(1)
+        .step_by(10)
+        .map(|r| TAU * r[0])
+        .collect();
+    let y = Loaded::new(
+        m,
+        ContactParams {
+            loaded: true,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .mobilities(&ws, &|_| {})
+    .unwrap();
+    for (r, v) in rows.iter().skip(1).step_by(10).zip(&y) {
+        assert!(
+            (C::new(r[1], r[2]) - v).norm() <= 1e-12 * v.norm(),
+            "{} Hz",
+            r[0]
+        );
+    }
+    let mo = o("modes");
+    let r = tiresweep(&[
+        "modes", "--loaded", "--fmax", "400", "--m-max", "150", "--n-max", "6", "--out", &mo, "-q",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let table = String::from_utf8_lossy(&r.stdout);
+    assert!(table.contains("split pairs"), "{table}");
+    assert!(table.contains("ring n = 2 flexural: even"), "{table}");
+    assert!(table.contains("plate (m, n) = 2, 1 -: even"), "{table}");
+    for f in ["modes-loaded.csv", "modes.csv", "modes.png"] {
+        assert!(dir.path().join("modes").join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn the_contact_command_writes_the_greens_functions_and_impulse_responses() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("c").display().to_string();
+    let r = tiresweep(&[
+        "contact",
+        "--bins",
+        "64",
+        "--fmax",
+        "800",
+        "--m-max",
+        "150",
+        "--n-max",
+        "5",
+        "--time",
+        "--duration",
+        "0.4",
+        "--rate",
+        "8000",
+        "--out",
+        &o,
+        "-q",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let d = dir.path().join("c");
+    let bytes = std::fs::read(d.join("contact-green.npy")).unwrap();
+    let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
+    assert_eq!(npy.shape(), &[80, 80, 64]);
+    let h: Vec<C> = npy.into_vec().unwrap();
+    // One entry against the free model at those cells.
+    let cells = Loaded::patch_only(
+        plate(
+            Order::Finite(150),
+            5,
+            (0.0, 0.095),
+            (0.0, 0.095),
+            Rotation::REST,
+        ),
+        ContactParams {
+            loaded: true,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .patch()
+    .cells;
+    let (i, j, k) = (13, 47, 20);
+    let f = 800.0 * k as f64 / 63.0;
+    let mm = plate(
+        Order::Finite(150),
+        5,
+        (cells[j].circ, cells[j].trans_m),
+        (cells[i].circ, cells[i].trans_m),
+        Rotation::REST,
+    );
+    let want = free(mm, &[TAU * f])[0] / C::new(0.0, TAU * f);
+    assert!((h[(i * 80 + j) * 64 + k] - want).norm() < 1e-12 * want.norm());
+    let cells_csv = std::fs::read_to_string(d.join("contact-cells.csv")).unwrap();
+    assert_eq!(
+        cells_csv.lines().filter(|l| !l.starts_with('#')).count(),
+        81
+    );
+    // The impulse response's transform against the receptance at a
+    // resonance-free bin: the viscous equivalent of the time modes and the
+    // record's sampling give a few per cent.
+    let bytes = std::fs::read(d.join("contact-impulse.npy")).unwrap();
+    let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
+    assert_eq!(npy.shape(), &[80, 80, 3200]);
+    let g: Vec<f64> = npy.into_vec().unwrap();
+    let dt = 1.0 / 8000.0;
+    let w = TAU * f;
+    let series = &g[(i * 80 + j) * 3200..(i * 80 + j + 1) * 3200];
+    let hn: C = series
+        .iter()
+        .enumerate()
+        .map(|(n, &v)| v * C::from_polar(dt, -w * n as f64 * dt))
+        .sum::<C>()
+        - C::new(0.5 * series[0] * dt, 0.0);
+    let e = (hn - want).norm() / want.norm();
+    println!("impulse response transform vs receptance at {f:.1} Hz: {e:.2e}");
+    assert!(e < 0.1, "{e:.2e}: {hn} vs {want}");
+}
