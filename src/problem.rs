@@ -470,8 +470,8 @@ impl Model {
                         ),
                     },
                 ),
-                kv("drive", format!("theta* = {} deg", r.points.drive_rad.to_degrees())),
-                kv("response", format!("theta = {} deg", r.points.resp_rad.to_degrees())),
+                kv("drive", format!("theta* = {} deg", degrees(r.points.drive_rad))),
+                kv("response", format!("theta = {} deg", degrees(r.points.resp_rad))),
                 kv("params", param_pairs(&r.params)),
             ],
         }
@@ -803,6 +803,18 @@ pub fn check_finite(what: &str, omegas_rad_s: &[f64], y: &[Complex64]) -> Result
         ));
     }
     Ok(())
+}
+
+/// An angle in degrees for words, rounded to 1e-9 degree (the radians'
+/// round trip leaves `59.99999999999999` for 60).
+pub fn degrees(rad: f64) -> f64 {
+    let d = rad.to_degrees();
+    let r = (d * 1e9).round() / 1e9;
+    if r.is_finite() {
+        r
+    } else {
+        d
+    }
 }
 
 /// `40040` as `40,040`.

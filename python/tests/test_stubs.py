@@ -252,6 +252,8 @@ def instances(tmp_path_factory: pytest.TempPathFactory) -> Dict[str, List[object
         "Ring": [ring],
         "Plate": [plate],
         "Modes": [ring.modes(500.0), plate.modes(500.0, m_max=3, n_max=2)],
+        "LoadedModes": [ring.modes(300.0, n_max=20, loaded=True), plate.modes(300.0, m_max=10, n_max=2, loaded=True)],
+        "ContactGreen": [ring.contact_green([100.0], n_max=10), plate.contact_green([100.0], m_max=10, n_max=2)],
         "LineMap": [
             ring.line_map([100.0], nx=8, n_max=4, backend="cpu"),
             plate.line_map([100.0], nx=8, **small),

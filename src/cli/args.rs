@@ -210,13 +210,13 @@ pub(super) struct GridArgs {
 /// Where the force acts.
 #[derive(Debug, Clone, Default, Args)]
 pub(super) struct DriveArgs {
-    /// Plate force position around the circumference x0, m.
+    /// Plate force position around the circumference x0, m (default 0; loaded, 5 l_x/12).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub(super) drive_x: Option<f64>,
     /// Plate force position across the tread y0, m (default l_y/2).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub(super) drive_y: Option<f64>,
-    /// Ring force angle θ*, degrees (default 270).
+    /// Ring force angle θ*, degrees (default 270; loaded, 60).
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub(super) drive_theta: Option<f64>,
 }

@@ -307,11 +307,9 @@ fn pictures(
             Model::Plate(_) => ((a.circ - b.circ).powi(2) + (a.trans_m - b.trans_m).powi(2)).sqrt(),
         }
     };
-    let mut curves = vec![plot::LogCurve {
+    let mut curves = vec![plot::ReceptanceCurve {
         label: "point receptance at the centre cell".into(),
         points: (0..nb).map(|k| (freqs[k], at(j0, j0, k).norm())).collect(),
-        color: 0,
-        dashed: false,
     }];
     let mut targets: Vec<usize> = [1usize, 2, 4]
         .iter()
@@ -320,60 +318,57 @@ fn pictures(
     if ny > 1 {
         targets.push((row - 1) * nx + nx / 2);
     }
-    for (c, &i) in targets.iter().enumerate() {
-        curves.push(plot::LogCurve {
+    for &i in &targets {
+        let (a, b) = (patch.cells[i], patch.cells[j0]);
+        let across = a.circ == b.circ;
+        curves.push(plot::ReceptanceCurve {
             label: format!(
-                "transfer to a cell {} m away",
-                error::num((step(i) * 1e4).round() / 1e4)
+                "transfer to a cell {} m away {}",
+                error::num((step(i) * 1e4).round() / 1e4),
+                if across {
+                    "across the tread"
+                } else {
+                    "along the circumference"
+                }
             ),
             points: (0..nb).map(|k| (freqs[k], at(i, j0, k).norm())).collect(),
-            color: c + 1,
-            dashed: false,
         });
     }
     let png = out.temp_path("contact.png")?;
-    plot::loglog(
+    plot::receptances(
         &png,
-        &plot::LogLog {
-            title: format!(
-                "Contact Green's functions of the {}: |H| between patch cells against frequency",
-                l.model.name()
-            ),
-            x_label: "frequency (Hz)".into(),
-            y_label: "|H| receptance (m/N)".into(),
-            curves,
-            ..Default::default()
-        },
+        &format!(
+            "Contact Green's functions of the {}: |H| between patch cells against frequency",
+            l.model.name()
+        ),
+        "frequency (Hz)",
+        &curves,
     )?;
     // Against distance along the row, at a few frequencies.
     let mut curves = Vec::new();
-    for (c, f) in [100.0, 300.0, 1000.0].iter().enumerate() {
+    for f in [100.0, 300.0, 1000.0] {
         let Some(k) =
             (0..nb).min_by(|&a, &b| (freqs[a] - f).abs().total_cmp(&(freqs[b] - f).abs()))
         else {
             continue;
         };
-        curves.push(plot::LogCurve {
+        let mut points: Vec<(f64, f64)> = (0..nx)
+            .map(|ix| row * nx + ix)
+            .filter(|&i| i != j0)
+            .map(|i| (step(i), at(i, j0, k).norm()))
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        curves.push(plot::ReceptanceCurve {
             label: format!("{:.0} Hz", freqs[k]),
-            points: (0..nx)
-                .map(|ix| row * nx + ix)
-                .filter(|&i| i != j0)
-                .map(|i| (step(i), at(i, j0, k).norm()))
-                .collect(),
-            color: c,
-            dashed: false,
+            points,
         });
     }
     let png = out.temp_path("contact-distance.png")?;
-    plot::loglog(
+    plot::receptances(
         &png,
-        &plot::LogLog {
-            title: format!("Contact Green's functions of the {}: |H| against distance from the centre cell along the circumference", l.model.name()),
-            x_label: "distance (m)".into(),
-            y_label: "|H| receptance (m/N)".into(),
-            curves,
-            ..Default::default()
-        },
+        &format!("Contact Green's functions of the {}: |H| against distance from the centre cell along the circumference", l.model.name()),
+        "distance (m)",
+        &curves,
     )?;
     Ok(())
 }

@@ -179,6 +179,7 @@ mod tests {
             pressure: Some(PressureArg::Follower),
             speed: None,
             hoop_fraction: None,
+            loaded: false,
             out: PathBuf::from("o"),
             quiet: true,
         };

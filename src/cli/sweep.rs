@@ -208,7 +208,7 @@ fn mobility_title_at_rest(plan: &Plan) -> String {
             "Radial point mobility of the tire at x = {} m, y = {} m (ring: θ = {}°)",
             d.x_m,
             d.y_m,
-            ring.drive_rad.to_degrees()
+            crate::problem::degrees(ring.drive_rad)
         )
     } else {
         format!(
@@ -217,8 +217,8 @@ fn mobility_title_at_rest(plan: &Plan) -> String {
             d.y_m,
             r.x_m,
             r.y_m,
-            ring.drive_rad.to_degrees(),
-            ring.resp_rad.to_degrees()
+            crate::problem::degrees(ring.drive_rad),
+            crate::problem::degrees(ring.resp_rad)
         )
     }
 }

@@ -61,3 +61,45 @@ pub fn loaded_shapes(path: &Path, heading: &str, shapes: &[LoadedShape]) -> Resu
     }
     finish(&root, path)
 }
+
+/// One curve of [`receptances`].
+pub struct ReceptanceCurve {
+    /// Legend text.
+    pub label: String,
+    /// `(x, |H| m/N)` points; those not positive and finite are skipped.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Receptance magnitudes on log-log axes, solid lines in the series
+/// colours: the contact Green's functions against frequency or distance.
+pub fn receptances(
+    path: &Path,
+    heading: &str,
+    x_label: &str,
+    curves: &[ReceptanceCurve],
+) -> Result<()> {
+    let ok = |q: &(f64, f64)| q.0 > 0.0 && q.1 > 0.0 && q.0.is_finite() && q.1.is_finite();
+    let pts = || curves.iter().flat_map(|c| c.points.iter().filter(|q| ok(q)));
+    let (x0, x1) = pts().fold((f64::INFINITY, 0.0f64), |a, q| (a.0.min(q.0), a.1.max(q.0)));
+    let (y0, y1) = pts().fold((f64::INFINITY, 0.0f64), |a, q| (a.0.min(q.1), a.1.max(q.1)));
+    let (x0, x1) = if x0 < x1 { (x0, x1) } else { (1.0, 10.0) };
+    let (y0, y1) = if y0 < y1 { (y0 / 1.5, y1 * 1.5) } else { (1e-9, 1e-3) };
+    let root = canvas(path, style::LOGLOG_PX)?;
+    let body = title(&root, heading, style::TITLE_PX - 4)?;
+    let pan = panel(
+        &body,
+        Axis::log(x0, x1),
+        Axis::log(y0, y1),
+        None,
+        (x_label, "|H| receptance (m/N)"),
+        true,
+    )?;
+    let mut entries = Vec::new();
+    for (i, c) in curves.iter().enumerate() {
+        let p: Vec<(f64, f64)> = c.points.iter().copied().filter(ok).collect();
+        let colour = style::SERIES[i % style::SERIES.len()];
+        entries.push(pan.curve(&c.label, &p, Look::line(colour, 2))?);
+    }
+    pan.legend(&entries, &[Corner::LowerLeft, Corner::UpperRight])?;
+    finish(&root, path)
+}

@@ -54,7 +54,7 @@ pub use identify::{
     identified_frfs, identified_shapes, stabilisation, IdFrf, IdShape, IdentifiedFrfs,
     Stabilisation,
 };
-pub use loaded::{loaded_shapes, LoadedShape};
+pub use loaded::{loaded_shapes, receptances, LoadedShape, ReceptanceCurve};
 pub use map::{finite_max, heatmap, Decimated, Heatmap};
 pub use modes::{
     campbell, mode_shapes, modes_compare, CampbellCurve, ModeCurve, ModePoints, PlateShape,
