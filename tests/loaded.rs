@@ -291,7 +291,13 @@ fn refining_the_patch_converges() {
         })
         .collect();
     let changes: Vec<f64> = ys.windows(2).map(|w| worst(&w[1], &w[0])).collect();
-    println!("ring: change per refinement 4→8→16→32→64: {:?}", changes.iter().map(|c| format!("{c:.2e}")).collect::<Vec<_>>());
+    println!(
+        "ring: change per refinement 4→8→16→32→64: {:?}",
+        changes
+            .iter()
+            .map(|c| format!("{c:.2e}"))
+            .collect::<Vec<_>>()
+    );
     for w in changes.windows(2) {
         assert!(w[1] < 0.6 * w[0], "ring: {changes:?}");
     }
@@ -312,7 +318,13 @@ fn refining_the_patch_converges() {
         })
         .collect();
     let changes: Vec<f64> = ys.windows(2).map(|w| worst(&w[1], &w[0])).collect();
-    println!("plate: change per refinement 2x2→4x4→8x8: {:?}", changes.iter().map(|c| format!("{c:.2e}")).collect::<Vec<_>>());
+    println!(
+        "plate: change per refinement 2x2→4x4→8x8: {:?}",
+        changes
+            .iter()
+            .map(|c| format!("{c:.2e}"))
+            .collect::<Vec<_>>()
+    );
     assert!(changes[1] < 0.6 * changes[0], "plate: {changes:?}");
 }
 

@@ -282,7 +282,7 @@ class Modes:
 
 
 
-class LoadedModes:
+class LoadedModes(Modes):
     """The loaded tire's modes beside the free modes they come from.
 
     Returned by `Ring.modes(..., loaded=True)` and `Plate.modes(...,
@@ -292,7 +292,9 @@ class LoadedModes:
     members of each degenerate pair, even and odd about the patch centre)
     with the contact springs, the free modes above it kept as their static
     residual in series with the springs, each loaded eigenvalue refined as a
-    zero of `det(H(C, C; λ) + K_c⁻¹)` with the model's own receptances.
+    zero of `det(H(C, C; λ) + K_c⁻¹)` with the model's own receptances. A
+    [Modes][tiresweep.Modes] table whose `freq_hz` and `loss_factor` are
+    the loaded tire's, with more columns.
 
     Attributes
     ----------
@@ -348,13 +350,21 @@ class LoadedModes:
         self.n_kept: int = int(data["n_kept"])
         self.keep_hz: float = float(data["keep_hz"])
 
-    def __len__(self) -> int:
-        return len(self.freq_hz)
+    def to_records(self) -> np.ndarray:
+        """The table as a numpy structured array, one record per loaded mode.
 
-    def __getitem__(self, column: str) -> np.ndarray:
-        if column not in self.columns:
-            raise KeyError(f"{column!r} is not a column; columns: {', '.join(self.columns)}")
-        return getattr(self, column)
+        Returns
+        -------
+        numpy.ndarray
+            A structured array with the fields of `columns` (orders int64,
+            `branch` and `member` strings, the rest float64; frequencies in
+            Hz).
+        """
+        kinds = {"circ_order": np.int64, "trans_order": np.int64, "branch": "<U11", "member": "<U6"}
+        out = np.empty(len(self), dtype=[(c, kinds.get(c, np.float64)) for c in self.columns])
+        for c in self.columns:
+            out[c] = getattr(self, c)
+        return out
 
     def to_pandas(self):
         """The table as a `pandas.DataFrame`, one row per loaded mode.
@@ -1077,7 +1087,7 @@ class Ring(_Model):
         n_max: Union[int, float, str, None] = None,
         pressure: Optional[str] = None,
         loaded: Optional[bool] = None,
-    ) -> Union[Modes, "LoadedModes"]:
+    ) -> Modes:
         """Natural frequencies and loss factors of the ring's modes.
 
         As `tiresweep modes` lists them: both branches of every circumferential order n = 0..`n_max` with a
@@ -1097,8 +1107,9 @@ class Ring(_Model):
             reference's) or `"follower"`.
         loaded : bool, optional
             The loaded tire's modes (default: the parameter file's `[contact]
-            loaded`): returns [LoadedModes][tiresweep.LoadedModes] instead, the
-            modes of the tire held on the patch beside the free ones.
+            loaded`): a [LoadedModes][tiresweep.LoadedModes] table (a `Modes`
+            with more columns), the modes of the tire held on the patch
+            beside the free ones.
 
         Returns
         -------
@@ -1472,7 +1483,7 @@ class Plate(_Model):
         m_max: Union[int, float, str, None] = None,
         n_max: Optional[int] = None,
         loaded: Optional[bool] = None,
-    ) -> Union[Modes, "LoadedModes"]:
+    ) -> Modes:
         """Natural frequencies and loss factors of the plate's modes.
 
         As `tiresweep modes` lists them: every (m, n) of the truncation with a natural frequency up to
@@ -1492,8 +1503,9 @@ class Plate(_Model):
             parameter file's, 40 for the reference).
         loaded : bool, optional
             The loaded tire's modes (default: the parameter file's `[contact]
-            loaded`): returns [LoadedModes][tiresweep.LoadedModes] instead, the
-            modes of the tire held on the patch beside the free ones.
+            loaded`): a [LoadedModes][tiresweep.LoadedModes] table (a `Modes`
+            with more columns), the modes of the tire held on the patch
+            beside the free ones.
 
         Returns
         -------

@@ -79,11 +79,19 @@ pub fn receptances(
     curves: &[ReceptanceCurve],
 ) -> Result<()> {
     let ok = |q: &(f64, f64)| q.0 > 0.0 && q.1 > 0.0 && q.0.is_finite() && q.1.is_finite();
-    let pts = || curves.iter().flat_map(|c| c.points.iter().filter(|q| ok(q)));
+    let pts = || {
+        curves
+            .iter()
+            .flat_map(|c| c.points.iter().filter(|q| ok(q)))
+    };
     let (x0, x1) = pts().fold((f64::INFINITY, 0.0f64), |a, q| (a.0.min(q.0), a.1.max(q.0)));
     let (y0, y1) = pts().fold((f64::INFINITY, 0.0f64), |a, q| (a.0.min(q.1), a.1.max(q.1)));
     let (x0, x1) = if x0 < x1 { (x0, x1) } else { (1.0, 10.0) };
-    let (y0, y1) = if y0 < y1 { (y0 / 1.5, y1 * 1.5) } else { (1e-9, 1e-3) };
+    let (y0, y1) = if y0 < y1 {
+        (y0 / 1.5, y1 * 1.5)
+    } else {
+        (1e-9, 1e-3)
+    };
     let root = canvas(path, style::LOGLOG_PX)?;
     let body = title(&root, heading, style::TITLE_PX - 4)?;
     let pan = panel(
