@@ -838,6 +838,94 @@ fn bench_rolling(c: &mut Criterion) {
     g.finish();
 }
 
+/// The loaded tire (docs/model.md §10): the loaded FRF of the plate on its
+/// 10 × 8 patch (truncated and exact in m, at rest and at 100 km/h) and
+/// the contact Green's functions (80 × 80 cells, 2048 bins, exact in m).
+/// Throughput: cell-pair-bins per second (the receptances the coupling
+/// takes, `(P + 1)²` per bin for the FRF, `P²` for the Green's functions).
+fn bench_loaded(c: &mut Criterion) {
+    use tiresweep::loaded::Loaded;
+    use tiresweep::model::contact::ContactParams;
+    use tiresweep::model::rolling::Rotation;
+    use tiresweep::problem::{Model, Order, PlateProblem};
+    let p = PlateParams::reference();
+    let x = 5.0 * p.lx_m / 12.0;
+    let at = PlatePoint {
+        x_m: x,
+        y_m: p.ly_m / 2.0,
+    };
+    let model = |m_max: Order, rot: Rotation| {
+        Model::Plate(PlateProblem {
+            params: p,
+            m_max,
+            n_max: 40,
+            n_tol: None,
+            basis: Basis::Full,
+            drive: at,
+            resp: at,
+            rotation: rot,
+        })
+    };
+    let contact = ContactParams {
+        loaded: true,
+        ..ContactParams::default()
+    };
+    let frf = FreqGrid::new(0.0, 2000.0, 2001, Spacing::Linear)
+        .unwrap()
+        .omegas_rad_s();
+    let green = FreqGrid::new(0.0, 2000.0, 2048, Spacing::Linear)
+        .unwrap()
+        .omegas_rad_s();
+    let rot = Rotation::from_speed(100.0, p.radius_m(), 1.0);
+    let cells = 80.0;
+    let mut g = c.benchmark_group("loaded");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(6))
+        .warm_up_time(Duration::from_secs(1));
+    let mut case = |name: &str, pairs: f64, f: &dyn Fn()| {
+        g.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let t0 = std::time::Instant::now();
+                for _ in 0..iters {
+                    f();
+                }
+                let el = t0.elapsed();
+                let secs = el.as_secs_f64() / iters as f64;
+                println!(
+                    "loaded {name}: {:.3e} cell-pair-bins/s ({:.1} ms), peak RSS {:.1} MiB",
+                    pairs / secs,
+                    secs * 1e3,
+                    peak_rss_bytes() as f64 / (1 << 20) as f64
+                );
+                el
+            })
+        });
+    };
+    let frf_pairs = (cells + 1.0) * (cells + 1.0) * frf.len() as f64;
+    for (name, m) in [
+        (
+            "frf_truncated_1000x40",
+            model(Order::Finite(1000), Rotation::REST),
+        ),
+        ("frf_exact_in_m", model(Order::Exact, Rotation::REST)),
+        ("frf_speed100_exact_in_m", model(Order::Exact, rot)),
+    ] {
+        let l = Loaded::new(m, contact).unwrap();
+        case(name, frf_pairs, &|| {
+            std::hint::black_box(l.mobilities(&frf, &|_| {}).unwrap());
+        });
+    }
+    let l = Loaded::patch_only(model(Order::Exact, Rotation::REST), contact).unwrap();
+    case(
+        "green_10x8_2048_bins_exact_in_m",
+        cells * cells * green.len() as f64,
+        &|| {
+            std::hint::black_box(l.green(&green, &|_| {}).unwrap());
+        },
+    );
+    g.finish();
+}
+
 criterion_group!(
     benches,
     bench_fit,
@@ -847,6 +935,7 @@ criterion_group!(
     bench_truncation,
     bench_exact,
     bench_rolling,
+    bench_loaded,
     bench_transient
 );
 criterion_main!(benches);

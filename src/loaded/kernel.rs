@@ -320,20 +320,16 @@ fn plate_order(
             }
             Ok(out)
         }
-        (Order::Exact, false) => seps
-            .iter()
-            .map(|&s| {
-                let psi = 2.0 * PI * s / p.lx_m;
-                Ok(rolling::plate_order_sums(p, n, psi, pp.rotation, ws, None)?
+        (Order::Exact, false) => {
+            let psis: Vec<f64> = seps.iter().map(|&s| 2.0 * PI * s / p.lx_m).collect();
+            Ok(
+                rolling::plate_order_sums(p, n, &psis, pp.rotation, ws, None)?
                     .into_iter()
-                    .map(|v| v * scale)
-                    .collect())
-            })
-            .collect(),
-        (Order::Finite(m_max), false) => seps
-            .iter()
-            .map(|&s| plate_order_rolling_truncated(pp, n, m_max, s, ws))
-            .collect(),
+                    .map(|v| v.into_iter().map(|x| x * scale).collect())
+                    .collect(),
+            )
+        }
+        (Order::Finite(m_max), false) => plate_order_rolling_truncated(pp, n, m_max, seps, ws),
     }
 }
 
@@ -351,43 +347,51 @@ fn cos_table(p: &PlateParams, m_max: usize, seps: &[f64]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// One order of the truncated plate at speed at one separation: the closed
-/// form less its tails where each tail has one loss sign, the direct sum
-/// over `m = −M..=M` elsewhere.
+/// One order of the truncated plate at speed at every separation: the
+/// closed form less its tails where each tail has one loss sign (and the
+/// half-lattice series is short), the direct sum over `m = −M..=M`
+/// elsewhere.
 fn plate_order_rolling_truncated(
     pp: &PlateProblem,
     n: usize,
     m_max: usize,
-    sep: f64,
+    seps: &[f64],
     ws: &[f64],
-) -> Result<Vec<C>> {
+) -> Result<Vec<Vec<C>>> {
     let p = &pp.params;
     let rot = pp.rotation;
     let scale = 2.0 / (p.lx_m * p.ly_m);
-    let psi = 2.0 * PI * sep / p.lx_m;
+    let psis: Vec<f64> = seps.iter().map(|&s| 2.0 * PI * s / p.lx_m).collect();
     let edge = (m_max + 1) as f64 * rot.omega_rad_s.abs();
-    let series = HalfSum::usable_at(psi.rem_euclid(2.0 * PI));
-    let (fast, slow): (Vec<usize>, Vec<usize>) =
-        (0..ws.len()).partition(|&i| series && edge > ws[i].abs());
-    let mut out = vec![ZERO; ws.len()];
-    if !fast.is_empty() {
+    let fast: Vec<usize> = (0..ws.len()).filter(|&i| edge > ws[i].abs()).collect();
+    let series: Vec<usize> = (0..psis.len())
+        .filter(|&k| HalfSum::usable_at(psis[k].rem_euclid(2.0 * PI)))
+        .collect();
+    let mut out = vec![vec![C::new(f64::NAN, 0.0); ws.len()]; seps.len()];
+    if !fast.is_empty() && !series.is_empty() {
         let wf: Vec<f64> = fast.iter().map(|&i| ws[i]).collect();
-        for (&i, v) in fast
-            .iter()
-            .zip(rolling::plate_order_sums(p, n, psi, rot, &wf, Some(m_max))?)
-        {
-            out[i] = v * scale;
+        let ps: Vec<f64> = series.iter().map(|&k| psis[k]).collect();
+        let sums = rolling::plate_order_sums(p, n, &ps, rot, &wf, Some(m_max))?;
+        for (&k, v) in series.iter().zip(sums) {
+            for (&i, x) in fast.iter().zip(v) {
+                out[k][i] = x * scale;
+            }
         }
     }
     let m = m_max as i64;
-    for &i in &slow {
-        out[i] = (-m..=m)
-            .map(|mm| {
-                C::from_polar(1.0, mm as f64 * psi)
-                    / rolling::plate_denominator(p, mm, n, rot, ws[i])
-            })
-            .sum::<C>()
-            * scale;
+    for (k, &psi) in psis.iter().enumerate() {
+        for (i, &w) in ws.iter().enumerate() {
+            if !out[k][i].re.is_nan() {
+                continue;
+            }
+            out[k][i] = (-m..=m)
+                .map(|mm| {
+                    C::from_polar(1.0, mm as f64 * psi)
+                        / rolling::plate_denominator(p, mm, n, rot, w)
+                })
+                .sum::<C>()
+                * scale;
+        }
     }
     Ok(out)
 }

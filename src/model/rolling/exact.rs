@@ -596,44 +596,49 @@ fn tails(
 }
 
 /// One transverse order's signed-order sum `Σ_m e^{imψ} / D_mn(ω)` (m³/N)
-/// at every bin, in closed form (every m, or with `cut = Some(M)` less the
+/// at every separation `ψ` of `psis` and every bin (`[psi][bin]`; the
+/// roots found once per bin for all of them), in closed form (every m, or with `cut = Some(M)` less the
 /// tails `|m| > M`, which the caller sees to have one loss sign each), the
 /// roots followed from bin to bin. Times `2 / l_x l_y` it is the order's
 /// ground-frame receptance per unit transverse shape.
 pub fn plate_order_sums(
     p: &PlateParams,
     n: usize,
-    psi: f64,
+    psis: &[f64],
     rot: Rotation,
     omegas_rad_s: &[f64],
     cut: Option<usize>,
-) -> Result<Vec<C>> {
-    let psi = psi.rem_euclid(2.0 * PI);
+) -> Result<Vec<Vec<C>>> {
     let om = rot.omega_rad_s;
-    let half = half_sum(psi, om);
-    let (ahead, behind) = (HalfSum::new(psi), HalfSum::new(-psi));
+    let psis: Vec<f64> = psis.iter().map(|x| x.rem_euclid(2.0 * PI)).collect();
+    let halves: Vec<(HalfSum, HalfSum, HalfSum)> = psis
+        .iter()
+        .map(|&psi| (half_sum(psi, om), HalfSum::new(psi), HalfSum::new(-psi)))
+        .collect();
     let mut track = RootTrack::default();
-    let mut out = Vec::with_capacity(omegas_rad_s.len());
+    let mut out = vec![Vec::with_capacity(omegas_rad_s.len()); psis.len()];
     for &omega_rad_s in omegas_rad_s {
         let d = plate_poly(p, n, rot, omega_rad_s);
         let roots = track.roots(&d);
-        let (mut sum, res) = lattice_sum(&d, None, &roots, psi).map_err(|r| {
-            error::invalid(
-                "plate",
-                format!(
-                    "a root m = {r} of D_mn, n = {n}, at {} Hz",
-                    omega_rad_s / (2.0 * PI)
-                ),
-                "lies on an order: an undamped resonance on this bin",
-            )
-        })?;
-        sum += backward_correction(omega_rad_s, om, psi, &half, &roots, &res, |m, loss| {
-            C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
-        });
-        if let Some(m_cut) = cut {
-            sum -= tails(om > 0.0, m_cut, psi, &ahead, &behind, &roots, &res);
+        for ((o, &psi), (half, ahead, behind)) in out.iter_mut().zip(&psis).zip(&halves) {
+            let (mut sum, res) = lattice_sum(&d, None, &roots, psi).map_err(|r| {
+                error::invalid(
+                    "plate",
+                    format!(
+                        "a root m = {r} of D_mn, n = {n}, at {} Hz",
+                        omega_rad_s / (2.0 * PI)
+                    ),
+                    "lies on an order: an undamped resonance on this bin",
+                )
+            })?;
+            sum += backward_correction(omega_rad_s, om, psi, half, &roots, &res, |m, loss| {
+                C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
+            });
+            if let Some(m_cut) = cut {
+                sum -= tails(om > 0.0, m_cut, psi, ahead, behind, &roots, &res);
+            }
+            o.push(sum);
         }
-        out.push(sum);
     }
     Ok(out)
 }
@@ -658,8 +663,8 @@ fn plate_closed(
         if shape_y == 0.0 {
             continue;
         }
-        let sums = plate_order_sums(p, n, psi, rot, omegas_rad_s, cut)?;
-        for (t, s) in total.iter_mut().zip(sums) {
+        let sums = plate_order_sums(p, n, &[psi], rot, omegas_rad_s, cut)?;
+        for (t, s) in total.iter_mut().zip(sums.into_iter().flatten()) {
             *t += s * shape_y;
         }
     }
