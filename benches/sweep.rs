@@ -39,6 +39,27 @@ fn peak_rss_bytes() -> u64 {
         .map_or(0, |kib| kib * 1024)
 }
 
+/// One benchmark timed by hand: `f` per iteration, `say(seconds per
+/// iteration)` printing the throughput line.
+fn timed(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    f: &dyn Fn(),
+    say: &dyn Fn(f64),
+) {
+    g.bench_function(name, |b| {
+        b.iter_custom(|iters| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..iters {
+                f();
+            }
+            let el = t0.elapsed();
+            say(el.as_secs_f64() / iters as f64);
+            el
+        })
+    });
+}
+
 fn report(label: &str, pairs: f64, secs: f64) {
     println!(
         "{label}: {:.3e} mode-bin pairs/s ({:.1} ms per sweep), peak RSS {:.1} MiB",
@@ -766,24 +787,13 @@ fn bench_rolling(c: &mut Criterion) {
     // `pairs`: the terms times the bins of a truncation; a closed form
     // has none, and prints its time per sweep.
     let mut case = |name: &str, pairs: Option<f64>, f: &dyn Fn()| {
-        g.bench_function(name, |b| {
-            b.iter_custom(|iters| {
-                let t0 = std::time::Instant::now();
-                for _ in 0..iters {
-                    f();
-                }
-                let el = t0.elapsed();
-                let secs = el.as_secs_f64() / iters as f64;
-                match pairs {
-                    Some(pairs) => report(&format!("rolling {name}"), pairs, secs),
-                    None => println!(
-                        "rolling {name}: {:.1} ms per sweep of {bins} bins, peak RSS {:.1} MiB",
-                        secs * 1e3,
-                        peak_rss_bytes() as f64 / (1 << 20) as f64
-                    ),
-                }
-                el
-            })
+        timed(&mut g, name, f, &|secs| match pairs {
+            Some(pairs) => report(&format!("rolling {name}"), pairs, secs),
+            None => println!(
+                "rolling {name}: {:.1} ms per sweep of {bins} bins, peak RSS {:.1} MiB",
+                secs * 1e3,
+                peak_rss_bytes() as f64 / (1 << 20) as f64
+            ),
         });
     };
     case("rest_modal_set_1000x40", Some(rest_pairs), &|| {
@@ -883,22 +893,13 @@ fn bench_loaded(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(6))
         .warm_up_time(Duration::from_secs(1));
     let mut case = |name: &str, pairs: f64, f: &dyn Fn()| {
-        g.bench_function(name, |b| {
-            b.iter_custom(|iters| {
-                let t0 = std::time::Instant::now();
-                for _ in 0..iters {
-                    f();
-                }
-                let el = t0.elapsed();
-                let secs = el.as_secs_f64() / iters as f64;
-                println!(
-                    "loaded {name}: {:.3e} cell-pair-bins/s ({:.1} ms), peak RSS {:.1} MiB",
-                    pairs / secs,
-                    secs * 1e3,
-                    peak_rss_bytes() as f64 / (1 << 20) as f64
-                );
-                el
-            })
+        timed(&mut g, name, f, &|secs| {
+            println!(
+                "loaded {name}: {:.3e} cell-pair-bins/s ({:.1} ms), peak RSS {:.1} MiB",
+                pairs / secs,
+                secs * 1e3,
+                peak_rss_bytes() as f64 / (1 << 20) as f64
+            )
         });
     };
     let frf_pairs = (cells + 1.0) * (cells + 1.0) * frf.len() as f64;

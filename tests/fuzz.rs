@@ -269,6 +269,8 @@ fn parameter_file_keeps_its_promises_under_fuzzing() {
         tiresweep::params::default_toml().into_bytes(),
         b"[ring]\nd_nm = 30.0\n[fit.bounds]\nd_nm = [5.0, 200.0]\n[truncation]\nring_n_max = 50\n"
             .to_vec(),
+        b"[contact]\nloaded = true\nlength_m = 0.12\ncells_x = 4\ncells_y = 3\nkc_n_m3 = 2e8\n[points]\nring_drive_deg = 100.0\n"
+            .to_vec(),
     ];
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("fuzz.toml");
@@ -282,6 +284,15 @@ fn parameter_file_keeps_its_promises_under_fuzzing() {
                     let m = e.to_string();
                     assert!(m.starts_with("parameter `"), "{m}");
                     assert!(!m.chars().any(|c| c.is_control()), "{m:?}");
+                } else if c.contact.loaded {
+                    // A valid loaded file: the patch is built or refused by
+                    // name, never a panic.
+                    for m in [c.ring_model(), c.plate_model()] {
+                        if let Err(e) = c.loaded(m) {
+                            let m = e.to_string();
+                            assert!(m.starts_with("parameter `"), "{m}");
+                        }
+                    }
                 }
             }
         }

@@ -260,8 +260,9 @@ class Modes:
         Returns
         -------
         pandas.DataFrame
-            The columns `circ_order`, `trans_order`, `branch`, `freq_hz`
-            (Hz) and `loss_factor` (dimensionless), in the table's order.
+            The columns of `columns`: `circ_order`, `trans_order`,
+            `branch`, `freq_hz` (Hz) and `loss_factor` (dimensionless), and
+            for a `LoadedModes` its loaded columns, in the table's order.
 
         Raises
         ------
@@ -365,25 +366,6 @@ class LoadedModes(Modes):
         for c in self.columns:
             out[c] = getattr(self, c)
         return out
-
-    def to_pandas(self):
-        """The table as a `pandas.DataFrame`, one row per loaded mode.
-
-        Returns
-        -------
-        pandas.DataFrame
-            The columns of `columns`, frequencies in Hz.
-
-        Raises
-        ------
-        ImportError
-            pandas is not installed (`pip install pandas`).
-        """
-        try:
-            import pandas as pd
-        except ImportError as e:  # pragma: no cover - depends on the environment
-            raise ImportError("LoadedModes.to_pandas needs pandas (pip install pandas)") from e
-        return pd.DataFrame({c: getattr(self, c) for c in self.columns})
 
     def __repr__(self) -> str:
         head = ", ".join(f"{f:.1f}" for f in self.freq_hz[:6])

@@ -111,6 +111,22 @@ fn ring(r: &RingProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> 
     Ok(idx.into_iter().map(|k| per_sep[k].clone()).collect())
 }
 
+/// `f(ω)` gives every separation's value at one bin; the result is laid out
+/// `[sep][bin]`.
+fn per_bin(
+    n_seps: usize,
+    ws: &[f64],
+    mut f: impl FnMut(f64) -> Result<Vec<C>>,
+) -> Result<Vec<Vec<C>>> {
+    let mut out = vec![Vec::with_capacity(ws.len()); n_seps];
+    for &w in ws {
+        for (o, v) in out.iter_mut().zip(f(w)?) {
+            o.push(v);
+        }
+    }
+    Ok(out)
+}
+
 fn speed_refused() -> crate::error::Error {
     error::invalid(
         "rolling.speed_km_h",
@@ -152,18 +168,9 @@ fn ring_bins(r: &RingProblem, seps: &[f64], ws: &[f64]) -> Result<Vec<Vec<C>>> {
         resp_rad: s,
     };
     match (r.n_max, rest) {
-        (Order::Exact, true) => {
-            let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
-            for &w in ws {
-                for (o, v) in out
-                    .iter_mut()
-                    .zip(exact::ring_receptance_line(p, r.form, seps, w)?)
-                {
-                    o.push(v);
-                }
-            }
-            Ok(out)
-        }
+        (Order::Exact, true) => per_bin(seps.len(), ws, |w| {
+            exact::ring_receptance_line(p, r.form, seps, w)
+        }),
         (Order::Finite(n_max), true) => {
             let scale = ring::residue_scale(p) * p.rho_h_kg_m2;
             let cos: Vec<Vec<f64>> = seps
@@ -174,17 +181,16 @@ fn ring_bins(r: &RingProblem, seps: &[f64], ws: &[f64]) -> Result<Vec<Vec<C>>> {
                         .collect()
                 })
                 .collect();
-            let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
             let mut g = vec![ZERO; n_max + 1];
-            for &w in ws {
+            per_bin(seps.len(), ws, |w| {
                 for (n, gn) in g.iter_mut().enumerate() {
                     *gn = ring::g_direct(p, r.form, n, w) * scale;
                 }
-                for (o, c) in out.iter_mut().zip(&cos) {
-                    o.push(g.iter().zip(c).map(|(g, c)| g * c).sum());
-                }
-            }
-            Ok(out)
+                Ok(cos
+                    .iter()
+                    .map(|c| g.iter().zip(c).map(|(g, c)| g * c).sum())
+                    .collect())
+            })
         }
         (Order::Finite(n_max), false) => Ok(seps
             .iter()
@@ -292,33 +298,23 @@ fn plate_order(
     };
     let scale = 2.0 / (p.lx_m * p.ly_m);
     match (pp.m_max, rest) {
-        (Order::Exact, true) => {
-            let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
-            for &w in ws {
-                for (o, v) in out
-                    .iter_mut()
-                    .zip(exact::plate_order_receptances(p, n, seps, w)?)
-                {
-                    o.push(v);
-                }
-            }
-            Ok(out)
-        }
+        (Order::Exact, true) => per_bin(seps.len(), ws, |w| {
+            exact::plate_order_receptances(p, n, seps, w)
+        }),
         (Order::Finite(m_max), true) => {
             let lambdas: Vec<C> = (0..=m_max).map(|m| p.eigenvalue(m, n)).collect();
             let resid = crate::model::plate::residue_scale(p);
-            let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
             let mut t = vec![ZERO; m_max + 1];
-            for &w in ws {
+            per_bin(seps.len(), ws, |w| {
                 let w2 = w * w;
                 for (tm, l) in t.iter_mut().zip(&lambdas) {
                     *tm = C::new(resid, 0.0) / (l - w2);
                 }
-                for (o, c) in out.iter_mut().zip(cos) {
-                    o.push(t.iter().zip(c).map(|(t, c)| t * *c).sum());
-                }
-            }
-            Ok(out)
+                Ok(cos
+                    .iter()
+                    .map(|c| t.iter().zip(c).map(|(t, c)| t * *c).sum())
+                    .collect())
+            })
         }
         (Order::Exact, false) => {
             let psis: Vec<f64> = seps.iter().map(|&s| 2.0 * PI * s / p.lx_m).collect();
