@@ -2,6 +2,7 @@
 //! root finders, close roots, and both models against brute-force modal
 //! sums, the infinite plate and reciprocity.
 
+use crate::common::tiresweep;
 use crate::common::{omega, rel, rng};
 use num_complex::Complex64;
 use rand::Rng;
@@ -516,18 +517,11 @@ fn static_flexibility_is_the_limit_of_the_mobility() {
     assert!(rel(rs, st) < 1e-9, "{rs} vs {st}");
 }
 
-pub(crate) fn run_cli(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
-        .args(args)
-        .output()
-        .expect("run tiresweep")
-}
-
 #[test]
 fn sweep_with_inf_writes_exact_csvs_that_match_brute_force() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = run_cli(&[
+    let o = tiresweep(&[
         "sweep",
         "--m-max",
         "inf",
@@ -571,7 +565,7 @@ fn sweep_with_inf_writes_exact_csvs_that_match_brute_force() {
         assert!(rel(*y, *b) < 1e-9, "{y} vs {b}");
     }
     // The exact sums run on the CPU: an explicit GPU is refused, not ignored.
-    let o = run_cli(&[
+    let o = tiresweep(&[
         "sweep",
         "--m-max",
         "inf",
@@ -583,7 +577,7 @@ fn sweep_with_inf_writes_exact_csvs_that_match_brute_force() {
     ]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("CPU in f64 only"));
-    let o = run_cli(&[
+    let o = tiresweep(&[
         "sweep",
         "--m-max",
         "many",
@@ -680,7 +674,7 @@ fn exact_line_and_surface_maps_equal_the_fft_maps_of_a_large_truncation() {
 fn truncation_study_measures_against_the_exact_answer() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = run_cli(&[
+    let o = tiresweep(&[
         "truncation",
         "--m",
         "10,40,160",

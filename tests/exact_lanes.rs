@@ -6,7 +6,7 @@
 //! tests/exact.rs).
 
 use crate::common::omega;
-use crate::exact::run_cli;
+use crate::common::tiresweep;
 use num_complex::Complex64;
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -354,7 +354,7 @@ fn converged_transverse_series_meets_its_tolerance() {
 fn sweep_with_n_max_inf_converges_and_says_so() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = run_cli(&[
+    let o = tiresweep(&[
         "sweep",
         "--model",
         "plate",
@@ -428,7 +428,7 @@ fn sweep_with_n_max_inf_converges_and_says_so() {
         let bad = dir.path().join("bad");
         let mut a = args.clone();
         a.extend(["--quiet", "--out", bad.to_str().unwrap()]);
-        let o = run_cli(&a);
+        let o = tiresweep(&a);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success() && err.contains(says), "{args:?}: {err}");
         assert!(!bad.exists(), "{args:?} left output");

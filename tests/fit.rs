@@ -4,6 +4,7 @@
 //! pressure forms and bases, and bad targets (library and command line).
 
 use crate::common::rng;
+use crate::common::tiresweep;
 use num_complex::Complex64 as C;
 use rand::rngs::StdRng;
 use rand::Rng;
@@ -739,13 +740,6 @@ fn bad_targets_are_refused_with_clear_messages() {
 }
 
 // ---------------------------------------------------------------- command line
-
-fn tiresweep(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
-        .args(args)
-        .output()
-        .expect("run tiresweep")
-}
 
 fn table_csv(t: &ModalTarget) -> String {
     let mut s = String::from("# synthetic\ncirc_order,trans_order,freq_hz,loss_factor\n");

@@ -3,6 +3,7 @@
 //! angles around the circumference with 1 % complex noise.
 
 use crate::common::rng;
+use crate::common::tiresweep;
 use crate::fit::normal;
 use num_complex::Complex64;
 use rand::rngs::StdRng;
@@ -534,13 +535,6 @@ fn identify_refuses_what_it_cannot_identify() {
 }
 
 // ---------------------------------------------------------------- command line
-
-fn tiresweep(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
-        .args(args)
-        .output()
-        .expect("run tiresweep")
-}
 
 fn ok(args: &[&str]) {
     let o = tiresweep(args);

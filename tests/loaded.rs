@@ -4,6 +4,7 @@
 //! receptance coupling, reciprocity, refinement of the patch, and hostile
 //! input on the command line.
 
+use crate::common::tiresweep;
 use num_complex::Complex64 as C;
 use tiresweep::loaded::modes::{self, Member};
 use tiresweep::loaded::Loaded;
@@ -613,13 +614,6 @@ fn the_contact_greens_functions_are_the_free_receptances_between_cells() {
             }
         }
     }
-}
-
-fn tiresweep(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
-        .args(args)
-        .output()
-        .expect("run tiresweep")
 }
 
 #[test]

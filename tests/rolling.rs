@@ -1,6 +1,7 @@
 //! The rolling tire (docs/model.md §9), the direct evaluation: the limits,
 //! closed forms and identities that pin it down.
 
+use crate::common::tiresweep;
 use num_complex::Complex64;
 use std::path::Path;
 use tiresweep::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
@@ -458,13 +459,6 @@ fn the_plate_summed_over_every_order_at_speed_matches_brute_force() {
         }
     }
     eprintln!("rolling plate, exact in m against 1e5 orders: worst {worst:.1e}");
-}
-
-fn tiresweep(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
-        .args(args)
-        .output()
-        .expect("run tiresweep")
 }
 
 #[test]

@@ -4,6 +4,7 @@
 //! causality, ring-down rates, bad inputs, the GPU against the CPU and the
 //! command line.
 
+use crate::common::tiresweep;
 use nalgebra::Matrix2;
 use num_complex::Complex64 as C;
 use rustfft::FftPlanner;
@@ -921,13 +922,6 @@ fn gpu_responses_match_the_cpu() {
 
 // ---------------------------------------------------------------------------
 // The command line
-
-fn tiresweep(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
-        .args(args)
-        .output()
-        .expect("run tiresweep")
-}
 
 fn stderr(o: &std::process::Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

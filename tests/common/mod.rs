@@ -7,6 +7,14 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use tiresweep::model::plate::PlateParams;
 
+/// Runs the built `tiresweep` with `args` and waits for it.
+pub fn tiresweep(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tiresweep"))
+        .args(args)
+        .output()
+        .expect("run tiresweep")
+}
+
 /// A seeded generator.
 pub fn rng(seed: u64) -> StdRng {
     StdRng::seed_from_u64(seed)
