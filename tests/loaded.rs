@@ -133,6 +133,71 @@ fn a_vanishing_contact_stiffness_gives_the_free_tire() {
 }
 
 #[test]
+fn a_soft_patch_leaves_the_free_modes_where_they_are() {
+    // The loaded modes under k_c from 1e-250 to 1 N/m³: each the free mode it
+    // comes from shifted by first-order perturbation, k Σ_c φ_r(c)² (mass
+    // normalised shapes; the pairs split even and odd about the patch): the
+    // modal coupling to 1e-12 of λ, the determinant's zero to 1e-6 of the
+    // shift or 1e-12 of λ (within that of a pole it is the pole), finite, and confirmed on the
+    // determinant (which must not overflow: K_c⁻¹ is up to 1e250 m/N a cell).
+    for kc in [1e-250, 1e-6, 1.0] {
+        for m in [
+            ring(Order::Finite(60), 60.0, 60.0, Rotation::REST),
+            plate(
+                Order::Finite(120),
+                5,
+                (0.69, 0.07),
+                (0.69, 0.07),
+                Rotation::REST,
+            ),
+        ] {
+            let l = Loaded::patch_only(m, contact(4, 3, kc)).unwrap();
+            let found = modes::loaded_modes(&l, 1500.0, &|_, _| {}).unwrap();
+            assert!(found.loaded.len() > 10);
+            let patch = l.patch();
+            let ly = match &m {
+                Model::Plate(p) => p.params.ly_m,
+                Model::Ring(_) => 1.0,
+            };
+            for lm in &found.loaded {
+                let fm = &found.free[lm.free];
+                let shift: C = patch
+                    .cells
+                    .iter()
+                    .map(|c| {
+                        let phi = fm.shape(c.circ, found.centre, c.trans_m, ly);
+                        patch.spring * phi * phi
+                    })
+                    .sum();
+                let want = fm.lambda + shift;
+                let e = (lm.lambda - want).norm();
+                // The eigenvalues of the coupled block carry the rounding of
+                // its largest; the determinant's zero resolves the shift.
+                assert!(
+                    e < 1e-12 * want.norm(),
+                    "{} k_c {kc}: {e:.1e} (shift {:.1e})",
+                    m.label(),
+                    shift.norm()
+                );
+                let Some(d) = lm.det_lambda else {
+                    // A node at every cell (the ring's rotation).
+                    assert!(shift.norm() <= 1e-14 * want.norm(), "{}", m.label());
+                    continue;
+                };
+                assert!(d.re.is_finite() && d.im.is_finite());
+                let e = (d - want).norm();
+                assert!(
+                    e <= 1e-6 * shift.norm() + 1e-12 * want.norm(),
+                    "{} k_c {kc} det: {e:.1e} (shift {:.1e})",
+                    m.label(),
+                    shift.norm()
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn one_and_two_cells_are_the_scalar_and_two_by_two_formulas() {
     // The free receptances each from the model's established sums (a
     // Problem per pair), coupled by hand.
@@ -381,7 +446,7 @@ fn a_stiff_point_contact_puts_the_loaded_modes_at_the_anti_resonances() {
             }
         };
         let set = Problem::new(at_contact, BUDGET).unwrap().set.unwrap();
-        let found = modes::loaded_modes(&l, fmax).unwrap();
+        let found = modes::loaded_modes(&l, fmax, &|_, _| {}).unwrap();
         let mut zeros = 0;
         for lm in &found.loaded {
             let fm = &found.free[lm.free];
@@ -446,7 +511,7 @@ fn the_plates_even_transverse_orders_do_not_move_under_a_row_on_the_centre_line(
         Rotation::REST,
     );
     let l = Loaded::new(m, contact(6, 1, 4.4e8)).unwrap();
-    let found = modes::loaded_modes(&l, 1200.0).unwrap();
+    let found = modes::loaded_modes(&l, 1200.0, &|_, _| {}).unwrap();
     let mut even = 0;
     for lm in &found.loaded {
         let fm = &found.free[lm.free];
@@ -480,7 +545,7 @@ fn modal_coupling_and_receptance_coupling_agree() {
         ),
     ] {
         let l = Loaded::new(m, contact(6, 4, 4.4e8)).unwrap();
-        let found = modes::loaded_modes(&l, 1e9_f64.min(fmax * 4.0)).unwrap();
+        let found = modes::loaded_modes(&l, 1e9_f64.min(fmax * 4.0), &|_, _| {}).unwrap();
         let worst_det = found
             .loaded
             .iter()
@@ -619,55 +684,128 @@ fn the_contact_greens_functions_are_the_free_receptances_between_cells() {
 #[test]
 fn hostile_contact_input_is_refused_by_name_with_no_output() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&str, &str, &str); 7] = [
+    // (file, the name and the reason the message gives, which commands
+    // refuse it: s = sweep --loaded, m = modes --loaded, c = contact on the
+    // ring, p = contact on the plate).
+    let cases: [(&str, &str, &str, &str); 12] = [
         (
             "[contact]\nwidth_m = 0.3\n",
             "contact.width_m",
             "wider than the tread",
+            "smp",
         ),
         (
             "[contact]\nlength_m = 2.0\n",
             "contact.length_m",
             "circumference",
+            "smcp",
         ),
-        ("[contact]\ncells_x = 0\n", "contact.cells_x", "at least 1"),
-        ("[contact]\ncells_y = 0\n", "contact.cells_y", "at least 1"),
-        ("[contact]\nkc_n_m3 = -4e8\n", "contact.kc_n_m3", "> 0"),
-        ("[contact]\neta_kc = nan\n", "contact.eta_kc", ""),
+        (
+            "[contact]\ncells_x = 0\n",
+            "contact.cells_x",
+            "at least 1",
+            "smcp",
+        ),
+        (
+            "[contact]\ncells_y = 0\n",
+            "contact.cells_y",
+            "at least 1",
+            "smcp",
+        ),
+        (
+            "[contact]\ncells_y = 1000\n",
+            "contact.cells_x × contact.cells_y",
+            "4096",
+            "smp",
+        ),
+        (
+            "[contact]\nkc_n_m3 = -4e8\n",
+            "contact.kc_n_m3",
+            "> 0",
+            "smcp",
+        ),
+        (
+            "[contact]\nkc_n_m3 = 1e31\n",
+            "contact.kc_n_m3",
+            "at most",
+            "smcp",
+        ),
+        ("[contact]\neta_kc = nan\n", "contact.eta_kc", "", "smcp"),
+        (
+            "[contact]\nring_centre_deg = 1e17\n",
+            "contact.ring_centre_deg",
+            "within one turn",
+            "smcp",
+        ),
+        (
+            "[contact]\nplate_centre_x_m = nan\n",
+            "contact.plate_centre_x_m",
+            "finite",
+            "smcp",
+        ),
+        (
+            "[contact]\nplate_centre_x_m = 1e17\n",
+            "contact.plate_centre_x_m",
+            "within one turn",
+            "smcp",
+        ),
         (
             "[points]\nring_drive_deg = 272.0\n",
             "contact patch",
             "inside",
+            "s",
         ),
     ];
-    for (k, (toml, name, why)) in cases.iter().enumerate() {
+    for (k, (toml, name, why, refused_by)) in cases.iter().enumerate() {
         let path = dir.path().join(format!("p{k}.toml"));
         std::fs::write(&path, toml).unwrap();
-        for cmd in [
-            &["sweep", "--loaded"][..],
-            &["modes", "--loaded"][..],
-            &["contact", "--model", "ring"][..],
+        for (tag, cmd) in [
+            ('s', &["sweep", "--loaded"][..]),
+            ('m', &["modes", "--loaded"][..]),
+            ('c', &["contact", "--model", "ring"][..]),
+            ('p', &["contact", "--bins", "8"][..]),
         ] {
-            if name == &"contact patch" && cmd[0] == "contact" {
-                continue; // the Green's functions take no drive
-            }
-            let out = dir.path().join(format!("out{k}-{}", cmd[0]));
+            let out = dir.path().join(format!("out{k}-{tag}"));
             let mut args = cmd.to_vec();
             let (p, o) = (path.display().to_string(), out.display().to_string());
             args.extend(["--params", &p, "--out", &o, "-q"]);
             let r = tiresweep(&args);
             let err = String::from_utf8_lossy(&r.stderr);
+            assert!(!err.contains("panicked"), "{err}");
+            if !refused_by.contains(tag) {
+                // The ring has no width of its own, and the loaded modes
+                // and Green's functions take no drive.
+                assert!(r.status.success(), "{toml} {cmd:?} refused: {err}");
+                continue;
+            }
             assert!(!r.status.success(), "{toml} {cmd:?} was accepted");
             assert!(
                 err.contains(name) && err.contains(why),
                 "{toml} {cmd:?}: {err}"
             );
-            assert!(!err.contains("panicked"), "{err}");
             assert!(
                 !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),
                 "{toml}: output left"
             );
         }
+    }
+    // A record shorter than two samples, and a GPU asked for the coupling.
+    for (args, says) in [
+        (
+            &["contact", "--time", "--rate", "10"][..],
+            "at least 2 samples",
+        ),
+        (
+            &["sweep", "--loaded", "--backend", "gpu"][..],
+            "--backend gpu",
+        ),
+    ] {
+        let mut a = args.to_vec();
+        let o = dir.path().join("y").display().to_string();
+        a.extend(["--out", &o, "-q"]);
+        let r = tiresweep(&a);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(!r.status.success() && err.contains(says), "{args:?}: {err}");
     }
     // The commands that do not take the loaded tire say so.
     for cmd in [

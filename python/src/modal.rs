@@ -33,7 +33,7 @@ pub(crate) fn modes<'py>(
     let fmax = fmax_hz.unwrap_or(c.sweep.fmax_hz);
     error::non_negative("fmax_hz", fmax).map_err(lib_err)?;
     let m = crate::config::model_of(&c, kind);
-    if let Some(l) = c.loaded(m).map_err(lib_err)? {
+    if let Some(l) = c.loaded_patch(m).map_err(lib_err)? {
         return loaded_modes(py, &l, fmax);
     }
     let rows: Vec<(usize, usize, &'static str, f64, f64)> = run_detached(py, |_| {
@@ -80,7 +80,7 @@ fn loaded_modes<'py>(
     fmax: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     use tiresweep::loaded::modes::loaded_modes as find;
-    let found = run_detached(py, |_| Ok(find(l, fmax)?))?;
+    let found = run_detached(py, |_| Ok(find(l, fmax, &|_, _| {})?))?;
     let rows: Vec<_> = found
         .loaded
         .iter()

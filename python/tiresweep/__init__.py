@@ -957,8 +957,8 @@ class _Model:
         Parameters
         ----------
         freq_hz : array_like
-            Frequencies, Hz, 1-D, each finite and `>= 0` (0 gives the static
-            flexibility).
+            Frequencies, Hz, 1-D (a scalar is one bin), each finite and
+            `>= 0` (0 gives the static flexibility).
         **options
             The model's truncation options, as `mobility` takes them
             (`n_max`, `pressure` on the ring; `m_max`, `n_max` on the plate;
@@ -974,7 +974,8 @@ class _Model:
         Raises
         ------
         ValueError
-            A bad option or `[contact]` value, the message naming it.
+            A bad option or `[contact]` value, the message naming it, or
+            `freq_hz` of more than one dimension.
         MemoryError
             More cells × cells × bins than this machine's memory budget.
 
@@ -984,7 +985,10 @@ class _Model:
         >>> g.h.shape
         (80, 80, 2)
         """
-        f = _real_array(freq_hz, "freq_hz").reshape(-1)
+        f = _real_array(freq_hz, "freq_hz")
+        if f.ndim > 1:
+            raise ValueError(f"freq_hz must be one-dimensional (the bins of h's last axis), not of shape {f.shape}")
+        f = f.reshape(-1)
         return ContactGreen(self._kind, self._config.contact_green(self._kind, f, _opts(**options)))
 
     def _mobility(self, freq_hz: Any, opts: Dict[str, Any], backend: str, precision: str) -> np.ndarray:

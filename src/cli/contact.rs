@@ -88,23 +88,31 @@ pub(super) fn run(a: ContactArgs, dry: bool) -> Result<()> {
     super::check_memory(
         "the contact Green's functions",
         Some(loaded.green_bytes(grid.bins)),
-        "--bins or [contact] cells_x, cells_y",
+        &format!("--bins or {}", loaded.cell_keys()),
     )?;
     let record = if a.time {
         if model.is_rolling() {
             anyhow::bail!(
-                "--time with --speed {}: the time-domain modes are the tire's at rest (as in `tiresweep transient`); drop --time or the speed",
+                "--time with a speed of {} km/h (--speed or rolling.speed_km_h): the time-domain modes are the tire's at rest (as in `tiresweep transient`); drop --time or the speed",
                 crate::error::num(c.rolling.speed_km_h)
             );
         }
         let duration = a.duration.unwrap_or(0.05);
         let rate = a.rate.unwrap_or(10.0 * c.sweep.fmax_hz);
-        let rec = Record::new(0.0, duration, rate).map_err(anyhow::Error::new)?;
+        let rec = Record::new(0.0, duration, rate).map_err(super::transient::flagged)?;
+        if rec.n_samples < 2 {
+            anyhow::bail!(
+                "--duration {} s at --rate {} Hz is {} sample: an impulse response needs a record of at least 2 samples (raise --duration or --rate)",
+                crate::error::num(duration),
+                crate::error::num(rate),
+                rec.n_samples
+            );
+        }
         let p = loaded.patch().cells.len() as u128;
         super::check_memory(
             "the contact impulse responses",
             Some(p * p * rec.n_samples as u128 * 8 * 2),
-            "--duration, --rate or [contact] cells_x, cells_y",
+            &format!("--duration, --rate or {}", loaded.cell_keys()),
         )?;
         Some(rec)
     } else {
@@ -177,8 +185,15 @@ pub(super) fn run(a: ContactArgs, dry: bool) -> Result<()> {
         loaded
             .describe()
             .into_iter()
-            .filter(|(k, _)| k != "drive" && k != "response"),
+            .filter(|(k, _)| k != "drive" && k != "response" && k != "contact"),
     );
+    meta.push((
+        "contact".to_string(),
+        format!(
+            "patch {} on a rigid road; {GREEN_NPY} holds the free tire's receptances between its cells, H(C,C), the matrix the loaded tire's coupling H_L = H - H(a,C) [H(C,C) + K_c^-1]^-1 H(C,b) inverts",
+            loaded.patch_words()
+        ),
+    ));
     meta.push(("params_source".to_string(), plan.params_source.clone()));
     meta.push((
         "timing".to_string(),
@@ -245,6 +260,14 @@ fn impulse_responses(l: &Loaded, cells: &[Cell], rec: &Record) -> Result<(Vec<f6
                     super::memory_limit_bytes(),
                 )
                 .map_err(super::flag_hint)?;
+                if kept.n_kept() == 0 {
+                    anyhow::bail!(
+                        "--rate {} Hz keeps no mode: the time-domain modes are those below the cut-off {} Hz ({} of the Nyquist frequency), and the model's lowest lies above it; raise --rate",
+                        error::num(rec.rate_hz),
+                        error::num(cutoff),
+                        transient::CUTOFF_NYQUIST_FRACTION
+                    );
+                }
                 if kept_words.is_empty() {
                     kept_words = format!(
                         "modes up to {} Hz kept ({} of them), the rest as their static flexibility",

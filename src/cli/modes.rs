@@ -55,7 +55,7 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
         }
         if !r.is_rest() {
             anyhow::bail!(
-                "--loaded with --speed {}: the loaded modes are found at rest (sweep --loaded takes the speed); modal coupling of a turning tire is not built",
+                "--loaded with a speed of {} km/h (--speed or rolling.speed_km_h): the loaded modes are found at rest (sweep --loaded takes the speed); modal coupling of a turning tire is not built",
                 r.speed_km_h
             );
         }
@@ -64,7 +64,7 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
     if !r.is_rest() {
         if measured_modes.is_some() {
             anyhow::bail!(
-                "--measured-modes with --speed {}: a measured table at speed needs a direction column, which the comparison does not read yet",
+                "--measured-modes with a speed of {} km/h (--speed or rolling.speed_km_h): a measured table at speed needs a direction column, which the comparison does not read yet",
                 r.speed_km_h
             );
         }

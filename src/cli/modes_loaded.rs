@@ -30,11 +30,17 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
     let fmax = c.sweep.fmax_hz;
     let mut found = Vec::new();
     for m in [c.ring_model(), c.plate_model()] {
-        let Some(l) = c.loaded(m).map_err(super::flag_hint)? else {
+        let Some(l) = c.loaded_patch(m).map_err(super::flag_hint)? else {
             continue;
         };
         let t0 = std::time::Instant::now();
-        let modes = modes::loaded_modes(&l, fmax).map_err(super::flag_hint)?;
+        let bar = super::progress_bar(0, &format!("loaded {} modes", m.name()), plan.quiet);
+        let modes = modes::loaded_modes(&l, fmax, &|n, total| {
+            bar.set_length(total);
+            bar.inc(n);
+        })
+        .map_err(super::flag_hint)?;
+        bar.finish_and_clear();
         if !plan.quiet {
             eprintln!(
                 "loaded {}: {} free modes kept (below {} Hz, {}× fmax) and the static residual of the rest, {} loaded modes below {} Hz in {:.2} s",

@@ -8,7 +8,7 @@ use crate::io::uff::Encoding;
 use crate::io::{csv, Staged};
 use crate::model::{infinite, plate};
 use crate::plot;
-use crate::problem::Problem;
+use crate::problem::{Model, Problem};
 use crate::sweep::Backend;
 use anyhow::Result;
 use num_complex::Complex64;
@@ -32,8 +32,20 @@ fn models(model: ModelChoice, plan: &Plan) -> Vec<crate::problem::Model> {
     models
 }
 
+/// Refuses `--backend gpu` for the loaded tire: its coupling runs on the
+/// CPU in f64 only.
+fn check_loaded_backend(plan: &Plan) -> Result<()> {
+    if plan.config.contact.loaded && plan.backend.choice == super::backend::BackendChoice::Gpu {
+        anyhow::bail!(
+            "--backend gpu with --loaded: the loaded tire's receptance coupling runs on the CPU in f64 only; drop --backend gpu (or use --backend cpu)"
+        );
+    }
+    Ok(())
+}
+
 /// Every check [`problems`] makes, without building a modal set.
 pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
+    check_loaded_backend(plan)?;
     for m in models(model, plan) {
         super::check_model_backend(plan, &m)?;
         plan.config.loaded(m).map_err(super::flag_hint)?;
@@ -47,6 +59,7 @@ pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
 /// memory budget. An exact sum runs on the CPU in f64 whatever the backend:
 /// asking for the GPU with one is refused.
 pub fn problems(model: ModelChoice, plan: &Plan) -> Result<Vec<Problem>> {
+    check_loaded_backend(plan)?;
     let mut out = Vec::new();
     for m in models(model, plan) {
         super::check_model_backend(plan, &m)?;
@@ -326,7 +339,12 @@ pub(super) fn run(
     let mut free = Vec::new();
     let mut loaded = Vec::new();
     if c.contact.loaded {
-        if let Some(note) = c.loaded_drive_note() {
+        let runs = |ring: bool| {
+            problems
+                .iter()
+                .any(|p| matches!(p.model, Model::Ring(_)) == ring)
+        };
+        if let Some(note) = c.loaded_drive_note(runs(true), runs(false)) {
             if !plan.quiet {
                 eprintln!("{note}");
             }
@@ -376,7 +394,8 @@ pub(super) fn run(
         match loaded.get(i) {
             Some(l) => {
                 meta.extend(l.describe());
-                if let Some(note) = c.loaded_drive_note() {
+                let ring = matches!(p.model, Model::Ring(_));
+                if let Some(note) = c.loaded_drive_note(ring, !ring) {
                     meta.push(kv("drive_note", note));
                 }
             }
@@ -386,7 +405,18 @@ pub(super) fn run(
             meta.push(kv("transverse_series", convergence_words(r)));
         }
         meta.push(kv("grid", &grid_words));
-        meta.push(kv("backend", evaluated_on(p, &backend_desc)));
+        let free_backend = evaluated_on(p, &backend_desc);
+        meta.push(kv(
+            "backend",
+            if loaded.get(i).is_some() {
+                format!(
+                    "cpu-f64 (rayon, {} threads), receptance coupling with the free tire's receptances from the model's own sums in f64",
+                    rayon::current_num_threads()
+                )
+            } else {
+                free_backend.clone()
+            },
+        ));
         meta.push(kv("params_source", &plan.params_source));
         out.write(
             &format!("{}.csv", p.model.name()),
@@ -394,7 +424,12 @@ pub(super) fn run(
         )?;
         if let Some(yf) = free.get(i) {
             let mut fmeta = meta.clone();
-            fmeta.retain(|(k, _)| k != "contact");
+            fmeta.retain(|(k, _)| k != "contact" && k != "drive_note");
+            for (k, v) in fmeta.iter_mut() {
+                if k == "backend" {
+                    *v = free_backend.clone();
+                }
+            }
             fmeta.insert(
                 3,
                 kv("contact", "free tire (no contact patch), at the loaded run's drive and response points, for comparison with "

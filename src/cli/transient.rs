@@ -70,7 +70,7 @@ pub(super) struct TransientArgs {
 }
 
 /// A library error with the flag behind its parameter.
-fn flagged(e: Error) -> anyhow::Error {
+pub(super) fn flagged(e: Error) -> anyhow::Error {
     let flag = match &e {
         Error::InvalidParameter { name, .. } => match name.as_str() {
             "duration_s" => Some("--duration"),

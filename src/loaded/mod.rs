@@ -47,6 +47,10 @@ impl Loaded {
     /// the converged transverse series as [`Loaded::new`].
     pub fn patch_only(model: Model, contact: ContactParams) -> Result<Self> {
         let l = Self { model, contact };
+        match &model {
+            Model::Ring(r) => contact.validate_ring(&r.params)?,
+            Model::Plate(p) => contact.validate_plate(&p.params)?,
+        }
         if let Model::Plate(p) = &model {
             if p.basis == Basis::Cos {
                 return Err(error::invalid(
@@ -173,6 +177,14 @@ impl Loaded {
         }
     }
 
+    /// The keys that set the number of cells, for messages.
+    pub fn cell_keys(&self) -> &'static str {
+        match self.model {
+            Model::Ring(_) => "contact.cells_x",
+            Model::Plate(_) => "contact.cells_x or contact.cells_y",
+        }
+    }
+
     /// Metadata lines: the free model's, and the contact.
     pub fn describe(&self) -> Vec<(String, String)> {
         let mut lines = self.model.describe();
@@ -210,7 +222,7 @@ impl Loaded {
         crate::budget::check(
             "the loaded FRF's receptances per block",
             Some(self.block_bytes()),
-            "contact.cells_x or contact.cells_y",
+            self.cell_keys(),
         )?;
         let patch = self.patch();
         let np = patch.cells.len();
@@ -235,7 +247,7 @@ impl Loaded {
                     let h_cb: Vec<C> = (0..np).map(|i| h[1 + np + i][k]).collect();
                     let h_cc = DMatrix::from_fn(np, np, |i, j| h[1 + 2 * np + i * np + j][k]);
                     let hl = contact::couple(h_ab, &h_ac, &h_cb, h_cc, patch.spring)
-                        .ok_or_else(|| singular(self.model.name(), w))?;
+                        .ok_or_else(|| singular(self.model.name(), self.contact.kc_n_m3, w))?;
                     out.push(C::new(0.0, w) * hl);
                 }
                 progress(ws.len() as u64);
@@ -264,7 +276,7 @@ impl Loaded {
         crate::budget::check(
             "the contact Green's functions",
             Some(self.green_bytes(omegas_rad_s.len())),
-            "contact.cells_x, contact.cells_y or the number of bins",
+            &format!("{} or the number of bins", self.cell_keys()),
         )?;
         let patch = self.patch();
         let np = patch.cells.len();
@@ -310,10 +322,13 @@ impl Loaded {
     }
 }
 
-fn singular(model: &str, w: f64) -> error::Error {
+fn singular(model: &str, kc: f64, w: f64) -> error::Error {
     error::invalid(
-        &format!("loaded {model}"),
-        format!("{} Hz", w / (2.0 * std::f64::consts::PI)),
-        "the contact system H(C,C) + K_c^-1 is singular at this bin (check contact.kc_n_m3 and the damping)",
+        "contact.kc_n_m3",
+        error::num(kc),
+        &format!(
+            "makes the {model}'s contact system H(C,C) + K_c^-1 singular at {} Hz (check contact.kc_n_m3, the cells and the damping)",
+            error::num(w / (2.0 * std::f64::consts::PI))
+        ),
     )
 }

@@ -187,6 +187,42 @@ fn free_modes(l: &Loaded, keep_hz: f64) -> Vec<FreeMode> {
     out
 }
 
+/// The plate's free modes below `keep_hz` (both members of each pair),
+/// counted without listing them: `Λ` grows with m at fixed n.
+fn plate_count(p: &crate::problem::PlateProblem, keep_hz: f64) -> u128 {
+    let w2_max = (2.0 * PI * keep_hz).powi(2);
+    let m_max = p.m_max.finite_or(crate::params::MAX_ORDER);
+    let mut count = 0u128;
+    for n in 1..=p.n_max {
+        if p.params.eigenvalue(0, n).re > w2_max {
+            continue;
+        }
+        // The highest m with Λ below the top, by bisection.
+        let (mut lo, mut hi) = (0usize, m_max);
+        while lo < hi {
+            let mid = lo + (hi - lo).div_ceil(2);
+            if p.params.eigenvalue(mid, n).re <= w2_max {
+                lo = mid;
+            } else {
+                hi = mid - 1;
+            }
+        }
+        count += 1 + 2 * lo as u128;
+    }
+    count
+}
+
+/// Refuses a modal coupling of `nf` free modes over `np` cells that the
+/// memory budget cannot hold (the coupling matrix, a block and its Schur
+/// form, the shapes at the cells).
+fn check_budget(nf: u128, np: usize) -> Result<()> {
+    crate::budget::check(
+        "the loaded modes' modal coupling",
+        Some(nf * nf * 16 * 4 + nf * np as u128 * 16 * 2),
+        &format!("--fmax (sweep.fmax_hz; the free modes below {KEEP_FACTOR}× it are kept) or the truncation"),
+    )
+}
+
 /// The patch centre and the plate's width (1 on the ring).
 fn centre_and_width(l: &Loaded) -> (f64, f64) {
     match &l.model {
@@ -198,7 +234,13 @@ fn centre_and_width(l: &Loaded) -> (f64, f64) {
 /// The loaded modes with natural frequency up to `fmax_hz`: modal coupling
 /// of the free modes below [`KEEP_FACTOR`] `× fmax_hz` and the static
 /// residual of the rest, each refined on the determinant. At rest only.
-pub fn loaded_modes(l: &Loaded, fmax_hz: f64) -> Result<LoadedModes> {
+///
+/// `progress(n, total)`: `n` more of the `total` loaded modes refined.
+pub fn loaded_modes(
+    l: &Loaded,
+    fmax_hz: f64,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<LoadedModes> {
     if l.model.is_rolling() {
         return Err(error::invalid(
             "rolling.speed_km_h",
@@ -207,9 +249,13 @@ pub fn loaded_modes(l: &Loaded, fmax_hz: f64) -> Result<LoadedModes> {
         ));
     }
     let keep_hz = KEEP_FACTOR * fmax_hz;
-    let free = free_modes(l, keep_hz);
     let patch = l.patch();
     let np = patch.cells.len();
+    if let Model::Plate(p) = &l.model {
+        check_budget(plate_count(p, keep_hz), np)?;
+    }
+    let free = free_modes(l, keep_hz);
+    check_budget(free.len() as u128, np)?;
     let (centre, ly) = centre_and_width(l);
     let nf = free.len();
     // Φ_C: cells × kept modes.
@@ -229,78 +275,53 @@ pub fn loaded_modes(l: &Loaded, fmax_hz: f64) -> Result<LoadedModes> {
             }
         }
     }
-    let spring_inv = C::new(1.0, 0.0) / patch.spring;
+    // K' = (K_c⁻¹ + R_CC)⁻¹ = k (I + k R_CC)⁻¹ for the cells' one spring k:
+    // no K_c⁻¹ to overflow under a soft patch, none to vanish under a stiff
+    // one.
+    let k = patch.spring;
+    k_eff *= k;
     for i in 0..np {
-        k_eff[(i, i)] += spring_inv;
+        k_eff[(i, i)] += C::new(1.0, 0.0);
     }
-    let k_eff = k_eff.try_inverse().ok_or_else(|| {
-        error::invalid(
-            "contact",
-            "K_c^-1 + R_CC",
-            "is singular: the contact springs in series with the residual cannot be inverted",
-        )
-    })?;
+    let k_eff = k_eff
+        .try_inverse()
+        .filter(|m| m.iter().all(|x| x.re.is_finite() && x.im.is_finite()))
+        .ok_or_else(|| {
+            error::invalid(
+                "contact",
+                "K_c^-1 + R_CC",
+                "is singular: the contact springs in series with the residual cannot be inverted",
+            )
+        })?
+        * k;
     let coupling = phi.transpose() * &k_eff * &phi;
     let blocks = components(&coupling);
+
     let w2_max = (2.0 * PI * fmax_hz).powi(2);
     // Each block's eigenvalues, paired by rank with its free modes (the
     // springs raise the spectrum: the i-th loaded mode of a family lies at
     // or above its i-th free mode).
-    let mut found = Vec::new();
-    for block in blocks {
-        let nb = block.len();
-        let a = DMatrix::from_fn(nb, nb, |i, j| {
-            let (r, s) = (block[i], block[j]);
-            coupling[(r, s)]
-                + if r == s {
-                    free[r].lambda
-                } else {
-                    C::new(0.0, 0.0)
-                }
-        });
-        let coupled = nb > 1 || coupling[(block[0], block[0])].norm() > 0.0;
-        let mut eig: Vec<C> = if nb == 1 {
-            vec![a[(0, 0)]]
-        } else {
-            Schur::new(a.clone())
-                .eigenvalues()
-                .map(|v| v.iter().copied().collect())
-                .ok_or_else(|| {
-                    error::invalid(
-                        "loaded modes",
-                        format!("{nb} coupled modes"),
-                        "the eigenvalue iteration did not converge",
-                    )
-                })?
-        };
-        eig.sort_by(|x, y| x.re.total_cmp(&y.re));
-        let mut ranked = block.clone();
-        ranked.sort_by(|&x, &y| free[x].lambda.re.total_cmp(&free[y].lambda.re));
-        for (rank, lambda) in eig.into_iter().enumerate() {
-            if lambda.re > w2_max {
-                continue;
-            }
-            let v = eigenvector(&a, lambda);
-            let total: f64 = v.iter().map(|x| x.norm_sqr()).sum();
-            let r = ranked[rank];
-            let pos = block.iter().position(|&b| b == r).unwrap_or(0);
-            let share = v.get(pos).map_or(0.0, |x| x.norm_sqr() / total);
-            let mut vector = vec![C::new(0.0, 0.0); nf];
-            for (i, &b) in block.iter().enumerate() {
-                vector[b] = v[i];
-            }
-            found.push((lambda, coupled, r, share, vector));
-        }
-    }
     use rayon::prelude::*;
+    let per_block = blocks
+        .par_iter()
+        .map(|block| block_modes(&free, &coupling, block, w2_max))
+        .collect::<Result<Vec<_>>>()?;
+    let found: Vec<_> = per_block.into_iter().flatten().collect();
+    let total = found.len() as u64;
     let mut loaded = found
         .into_par_iter()
         .map(|(lambda, coupled, r, share, vector)| {
             let det_lambda = if coupled {
-                Some(refine(l, &pairs, np, patch.spring, lambda)?)
+                let pole = free
+                    .iter()
+                    .map(|f| f.lambda)
+                    .min_by(|a, b| (a - lambda).norm().total_cmp(&(b - lambda).norm()))
+                    .unwrap_or(lambda);
+                Some(refine(l, &pairs, np, patch.spring, lambda, pole)?)
             } else {
                 None
             };
+            progress(1, total);
             Ok(LoadedMode {
                 lambda,
                 det_lambda,
@@ -310,6 +331,16 @@ pub fn loaded_modes(l: &Loaded, fmax_hz: f64) -> Result<LoadedModes> {
             })
         })
         .collect::<Result<Vec<_>>>()?;
+    if let Some(bad) = loaded
+        .iter()
+        .find(|m| !(m.lambda.re.is_finite() && m.lambda.im.is_finite()))
+    {
+        return Err(error::invalid(
+            &format!("loaded {} modes", l.model.name()),
+            format!("Lambda = {}", bad.lambda),
+            "is not finite: the modal coupling of the contact springs failed (check contact.kc_n_m3 and the cells)",
+        ));
+    }
     loaded.sort_by(|a, b| a.lambda.re.total_cmp(&b.lambda.re));
     Ok(LoadedModes {
         free,
@@ -363,35 +394,94 @@ fn components(c: &DMatrix<C>) -> Vec<Vec<usize>> {
     groups.into_values().collect()
 }
 
-/// An eigenvector of `a` for `lambda`, by two steps of inverse iteration.
-fn eigenvector(a: &DMatrix<C>, lambda: C) -> Vec<C> {
-    let n = a.nrows();
-    if n == 1 {
-        return vec![C::new(1.0, 0.0)];
-    }
-    let shift = lambda + C::new(1e-10 * lambda.norm().max(1.0), 0.0);
-    let mut m = a.clone();
-    for i in 0..n {
-        m[(i, i)] -= shift;
-    }
-    let lu = m.lu();
-    let mut v = nalgebra::DVector::from_element(n, C::new(1.0, 0.0));
-    for _ in 0..2 {
-        match lu.solve(&v) {
-            Some(x) => {
-                let norm = x.norm();
-                if !(norm.is_finite() && norm > 0.0) {
-                    break;
-                }
-                v = x / C::new(norm, 0.0);
+/// One block's loaded modes below `w2_max`: `(λ, coupled, free mode,
+/// share, eigenvector over all kept modes)`, paired by rank with the
+/// block's free modes (the springs raise the spectrum: the i-th loaded
+/// mode of a family lies at or above its i-th free mode).
+#[allow(clippy::type_complexity)]
+fn block_modes(
+    free: &[FreeMode],
+    coupling: &DMatrix<C>,
+    block: &[usize],
+    w2_max: f64,
+) -> Result<Vec<(C, bool, usize, f64, Vec<C>)>> {
+    let nb = block.len();
+    let nf = free.len();
+    let a = DMatrix::from_fn(nb, nb, |i, j| {
+        let (r, s) = (block[i], block[j]);
+        coupling[(r, s)]
+            + if r == s {
+                free[r].lambda
+            } else {
+                C::new(0.0, 0.0)
             }
-            None => break,
+    });
+    let coupled = nb > 1 || coupling[(block[0], block[0])].norm() > 0.0;
+    // A = Q T Qᴴ: the eigenvalues on T's diagonal, the eigenvectors Q y
+    // with y from back substitution in T.
+    let (q, t) = if nb == 1 {
+        (DMatrix::identity(1, 1), a)
+    } else {
+        Schur::try_new(a, f64::EPSILON, 1000 * nb)
+            .ok_or_else(|| {
+                error::invalid(
+                    "loaded modes",
+                    format!("{nb} coupled modes"),
+                    "the eigenvalue iteration did not converge",
+                )
+            })?
+            .unpack()
+    };
+    let mut order: Vec<usize> = (0..nb).collect();
+    order.sort_by(|&x, &y| t[(x, x)].re.total_cmp(&t[(y, y)].re));
+    let mut ranked = block.to_vec();
+    ranked.sort_by(|&x, &y| free[x].lambda.re.total_cmp(&free[y].lambda.re));
+    let mut out = Vec::new();
+    for (rank, &k) in order.iter().enumerate() {
+        let lambda = t[(k, k)];
+        if lambda.re > w2_max {
+            continue;
         }
+        let v = q.columns(0, k + 1) * triangular_eigenvector(&t, k);
+        let total: f64 = v.iter().map(|x| x.norm_sqr()).sum();
+        let r = ranked[rank];
+        let pos = block.iter().position(|&b| b == r).unwrap_or(0);
+        let share = v.get(pos).map_or(0.0, |x| x.norm_sqr() / total);
+        let mut vector = vec![C::new(0.0, 0.0); nf];
+        for (i, &b) in block.iter().enumerate() {
+            vector[b] = v[i];
+        }
+        out.push((lambda, coupled, r, share, vector));
     }
-    v.iter().copied().collect()
+    Ok(out)
 }
 
-/// `T(λ) = H(C, C; λ) + K_c⁻¹` with the model's own receptances.
+/// The eigenvector of the upper triangular `t` for its `k`-th diagonal
+/// entry, over its first `k + 1` rows (the rest are zero): `y_k = 1` and
+/// back substitution, a near-equal diagonal entry perturbed by the working
+/// precision.
+fn triangular_eigenvector(t: &DMatrix<C>, k: usize) -> nalgebra::DVector<C> {
+    let lambda = t[(k, k)];
+    let tiny = f64::EPSILON * lambda.norm().max(f64::MIN_POSITIVE);
+    let mut y = nalgebra::DVector::from_element(k + 1, C::new(0.0, 0.0));
+    y[k] = C::new(1.0, 0.0);
+    for i in (0..k).rev() {
+        let mut sum = C::new(0.0, 0.0);
+        for j in i + 1..=k {
+            sum += t[(i, j)] * y[j];
+        }
+        let mut d = t[(i, i)] - lambda;
+        if d.norm() < tiny {
+            d = C::new(tiny, 0.0);
+        }
+        y[i] = -sum / d;
+    }
+    y
+}
+
+/// `K_c T(λ) = I + k H(C, C; λ)` with the model's own receptances: the
+/// zeros of `det(H(C, C; λ) + K_c⁻¹)`, scaled by the cells' one spring `k`
+/// so that neither a soft nor a stiff patch overflows.
 fn contact_matrix(
     l: &Loaded,
     pairs: &[(Cell, Cell)],
@@ -400,18 +490,41 @@ fn contact_matrix(
     lambda: C,
 ) -> Result<DMatrix<C>> {
     let h = kernel::receptances(&l.model, pairs, At::Lambda(lambda))?;
-    let inv = C::new(1.0, 0.0) / spring;
     Ok(DMatrix::from_fn(np, np, |i, j| {
-        h[i * np + j][0] + if i == j { inv } else { C::new(0.0, 0.0) }
+        spring * h[i * np + j][0]
+            + if i == j {
+                C::new(1.0, 0.0)
+            } else {
+                C::new(0.0, 0.0)
+            }
     }))
 }
 
+/// A loaded mode this close to a free pole (relative) is that pole to
+/// working precision: the determinant's zero lies within the same distance.
+const ON_POLE: f64 = 1e-12;
+
 /// Newton's iteration on `det T(λ)` from `lambda`: `λ ← λ − 1 / tr(T⁻¹ T')`,
-/// `T'` by a central difference.
-fn refine(l: &Loaded, pairs: &[(Cell, Cell)], np: usize, spring: C, lambda: C) -> Result<C> {
+/// `T'` by a central difference of a step well inside the distance to the
+/// nearest free pole `pole` (a soft patch leaves the zero just beside it).
+/// A zero within [`ON_POLE`] of the pole is the pole; an iteration that
+/// does not converge is an error naming the mode.
+fn refine(
+    l: &Loaded,
+    pairs: &[(Cell, Cell)],
+    np: usize,
+    spring: C,
+    lambda: C,
+    pole: C,
+) -> Result<C> {
     let mut x = lambda;
-    for _ in 0..8 {
-        let h = 1e-7 * x.norm();
+    let mut converged = false;
+    for _ in 0..12 {
+        let gap = (x - pole).norm();
+        if gap <= ON_POLE * pole.norm() {
+            return Ok(pole);
+        }
+        let h = (1e-7 * x.norm()).min(1e-3 * gap);
         let tp = contact_matrix(l, pairs, np, spring, x + h)?;
         let tm = contact_matrix(l, pairs, np, spring, x - h)?;
         let dt = (&tp - &tm) / C::new(2.0 * h, 0.0);
@@ -424,10 +537,25 @@ fn refine(l: &Loaded, pairs: &[(Cell, Cell)], np: usize, spring: C, lambda: C) -
             break;
         }
         let step = C::new(1.0, 0.0) / tr;
+        // Never step across the pole: at most half the way to it.
+        let step = if step.norm() > 0.5 * gap {
+            step * (0.5 * gap / step.norm())
+        } else {
+            step
+        };
         x -= step;
         if step.norm() <= 1e-11 * x.norm() {
+            converged = true;
             break;
         }
+    }
+    if !(converged && x.re.is_finite() && x.im.is_finite()) {
+        let (f, _) = freq_and_loss(lambda);
+        return Err(error::invalid(
+            &format!("loaded {} mode", l.model.name()),
+            format!("{} Hz", error::num(f)),
+            "is not confirmed: Newton's iteration on det(H(C,C) + K_c^-1) from the modal-coupling eigenvalue did not converge (check contact.kc_n_m3 and the cells)",
+        ));
     }
     Ok(x)
 }

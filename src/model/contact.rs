@@ -71,6 +71,9 @@ impl Default for ContactParams {
 /// that size per bin.
 pub const MAX_CELLS: usize = 4096;
 
+/// The stiffest contact a parameter file may name, N/m³.
+pub const MAX_KC_N_M3: f64 = 1e30;
+
 /// How far round the tire the default drive moves from the patch centre
 /// when the tire is loaded, degrees (off the patch's axis of symmetry, so
 /// that both members of a split pair show).
@@ -108,15 +111,48 @@ impl ContactParams {
         !self.loaded
     }
 
-    /// Checks the patch against both models; the error names the first bad
-    /// key.
+    /// Checks every key's range, whichever model runs (the file is both
+    /// models'); the error names the first bad key. The patch against a
+    /// model's geometry is [`ContactParams::validate_ring`] and
+    /// [`ContactParams::validate_plate`].
     pub fn validate(&self, ring: &RingParams, plate: &PlateParams) -> Result<()> {
         error::positive("contact.length_m", self.length_m)?;
         error::positive("contact.width_m", self.width_m)?;
         error::finite("contact.ring_centre_deg", self.ring_centre_deg)?;
         error::finite("contact.plate_centre_x_m", self.plate_centre_x_m)?;
+        if self.ring_centre_deg.abs() > 360.0 {
+            return Err(error::invalid(
+                "contact.ring_centre_deg",
+                error::num(self.ring_centre_deg),
+                "must lie between -360 and 360 deg (the patch centre within one turn)",
+            ));
+        }
+        if self.plate_centre_x_m.abs() > plate.lx_m {
+            return Err(error::invalid(
+                "contact.plate_centre_x_m",
+                error::num(self.plate_centre_x_m),
+                &format!(
+                    "must lie between -l_x and l_x = {} m (the patch centre within one turn)",
+                    error::num(plate.lx_m)
+                ),
+            ));
+        }
         error::positive("contact.kc_n_m3", self.kc_n_m3)?;
+        if self.kc_n_m3 > MAX_KC_N_M3 {
+            return Err(error::invalid(
+                "contact.kc_n_m3",
+                error::num(self.kc_n_m3),
+                &format!("must be at most {MAX_KC_N_M3:e} N/m³: a tread is 1e8 to 1e10, and 1e20 already holds the belt rigidly to working precision"),
+            ));
+        }
         error::non_negative("contact.eta_kc", self.eta_kc)?;
+        if self.eta_kc > 10.0 {
+            return Err(error::invalid(
+                "contact.eta_kc",
+                error::num(self.eta_kc),
+                "must be at most 10 (a rubber tread's loss factor is 0.1 to 1)",
+            ));
+        }
         for (name, n) in [
             ("contact.cells_x", self.cells_x),
             ("contact.cells_y", self.cells_y),
@@ -129,24 +165,64 @@ impl ContactParams {
                 ));
             }
         }
-        let cells = self.cells_x.saturating_mul(self.cells_y);
-        if cells > MAX_CELLS {
-            return Err(error::invalid(
-                "contact.cells_x × contact.cells_y",
-                cells,
-                &format!(
-                    "is more than {MAX_CELLS} cells: the coupling solves a dense system of one row per cell at every bin"
-                ),
-            ));
+        // Each cell's spring must be a number: a patch so small or so soft
+        // that k_c ΔA underflows holds nothing.
+        for (what, patch) in [
+            ("ring", self.spring(self.ring_cell_area_m2(ring))),
+            ("plate", self.spring(self.plate_cell_area_m2())),
+        ] {
+            if !(patch.re.is_finite() && patch.re > f64::MIN_POSITIVE && patch.im.is_finite()) {
+                return Err(error::invalid(
+                    "contact.kc_n_m3",
+                    error::num(self.kc_n_m3),
+                    &format!(
+                        "gives the {what}'s cells a spring k_c ΔA (1 + iη_c) = {} N/m, not a positive finite number: check contact.kc_n_m3, length_m, width_m and the cell counts",
+                        error::num(patch.re)
+                    ),
+                ));
+            }
         }
-        let ring_circ = 2.0 * PI * ring.a_m;
-        if self.length_m >= ring_circ.min(plate.lx_m) {
+        Ok(())
+    }
+
+    /// The ring's patch against the ring: `cells_x` at most the cell limit
+    /// and shorter than the circumference (`width_m` and `cells_y` are the
+    /// plate's).
+    pub fn validate_ring(&self, ring: &RingParams) -> Result<()> {
+        self.check_cells("contact.cells_x", self.cells_x)?;
+        let circ = 2.0 * PI * ring.a_m;
+        if self.length_m >= circ {
             return Err(error::invalid(
                 "contact.length_m",
                 error::num(self.length_m),
                 &format!(
-                    "is not shorter than the circumference (ring 2πa = {} m, plate l_x = {} m): a patch covers part of it",
-                    error::num(ring_circ),
+                    "is not shorter than the ring's circumference 2πa = {} m: a patch covers part of it",
+                    error::num(circ)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The plate's patch against the plate: `cells_x × cells_y` at most the
+    /// cell limit, shorter than the circumference, not wider than the tread.
+    pub fn validate_plate(&self, plate: &PlateParams) -> Result<()> {
+        match self.cells_x.checked_mul(self.cells_y) {
+            Some(n) => self.check_cells("contact.cells_x × contact.cells_y", n)?,
+            None => {
+                return Err(error::invalid(
+                    "contact.cells_x × contact.cells_y",
+                    format!("{} × {}", self.cells_x, self.cells_y),
+                    &format!("is more than {MAX_CELLS} cells (the product overflows)"),
+                ))
+            }
+        }
+        if self.length_m >= plate.lx_m {
+            return Err(error::invalid(
+                "contact.length_m",
+                error::num(self.length_m),
+                &format!(
+                    "is not shorter than the plate's circumference l_x = {} m: a patch covers part of it",
                     error::num(plate.lx_m)
                 ),
             ));
@@ -164,6 +240,29 @@ impl ContactParams {
         Ok(())
     }
 
+    fn check_cells(&self, name: &str, cells: usize) -> Result<()> {
+        if cells > MAX_CELLS {
+            return Err(error::invalid(
+                name,
+                cells,
+                &format!(
+                    "is more than {MAX_CELLS} cells: the coupling solves a dense system of one row per cell at every bin"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// One ring cell's area, m²: `(length / cells_x) · b`.
+    fn ring_cell_area_m2(&self, ring: &RingParams) -> f64 {
+        self.length_m / self.cells_x as f64 * ring.b_m
+    }
+
+    /// One plate cell's area, m².
+    fn plate_cell_area_m2(&self) -> f64 {
+        self.length_m / self.cells_x as f64 * (self.width_m / self.cells_y as f64)
+    }
+
     /// The ring's patch: `cells_x` points along the circumference, each cell
     /// of area `(length / cells_x) · b` (the ring has no width of its own:
     /// `width_m` and `cells_y` are the plate's).
@@ -171,7 +270,7 @@ impl ContactParams {
         let nx = self.cells_x;
         let dphi = self.length_m / (nx as f64 * ring.a_m);
         let centre = self.ring_centre_deg.to_radians();
-        let area = self.length_m / nx as f64 * ring.b_m;
+        let area = self.ring_cell_area_m2(ring);
         Patch {
             cells: (0..nx)
                 .map(|i| Cell {
@@ -264,14 +363,16 @@ pub fn couple(h_ab: C, h_ac: &[C], h_cb: &[C], h_cc: DMatrix<C>, spring: C) -> O
 
 /// `[H(C, C) + K_c⁻¹]⁻¹ h` by LU: the contact forces (per unit force at the
 /// drive, with the sign of the springs' reaction) that a free response `h`
-/// at the cells calls for.
+/// at the cells calls for. Solved as `k (I + k H(C, C))⁻¹ h` with the
+/// cells' one spring `k`, so that neither a soft nor a stiff patch
+/// overflows.
 pub fn contact_solve(mut h_cc: DMatrix<C>, spring: C, h: &[C]) -> Option<Vec<C>> {
-    let inv = C::new(1.0, 0.0) / spring;
+    h_cc *= spring;
     for i in 0..h_cc.nrows() {
-        h_cc[(i, i)] += inv;
+        h_cc[(i, i)] += C::new(1.0, 0.0);
     }
     let lu = h_cc.lu();
-    let rhs = nalgebra::DVector::from_column_slice(h);
+    let rhs = nalgebra::DVector::from_column_slice(h) * spring;
     let x = lu.solve(&rhs)?;
     x.iter()
         .all(|v| v.re.is_finite() && v.im.is_finite())

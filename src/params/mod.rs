@@ -228,14 +228,14 @@ impl Config {
                 ));
             }
         }
+        // Every key of [contact] is checked, loaded or not (the drive's
+        // default follows the patch centre when loaded).
+        self.contact.validate(&self.ring, &self.plate)?;
         let (drive, resp) = self.plate_points();
         crate::model::plate::check_point(&self.plate, drive, "points.plate_drive")?;
         crate::model::plate::check_point(&self.plate, resp, "points.plate_resp")?;
         if let Some(d) = self.points.ring_drive_deg {
             error::finite("points.ring_drive_deg", d)?;
-        }
-        if self.contact.loaded {
-            self.contact.validate(&self.ring, &self.plate)?;
         }
         if let Some(v) = self.points.ring_resp_deg {
             error::finite("points.ring_resp_deg", v)?;
@@ -424,18 +424,19 @@ impl Config {
 
     /// Loaded with a drive left to its default: where it moved, in words
     /// (the output says so).
-    pub fn loaded_drive_note(&self) -> Option<String> {
+    /// `ring`, `plate`: which models run.
+    pub fn loaded_drive_note(&self, ring: bool, plate: bool) -> Option<String> {
         if !self.contact.loaded {
             return None;
         }
         let mut parts = Vec::new();
-        if self.points.ring_drive_deg.is_none() {
+        if ring && self.points.ring_drive_deg.is_none() {
             parts.push(format!(
                 "ring drive at {} deg",
                 error::num(self.ring_drive_deg())
             ));
         }
-        if self.points.plate_drive_x_m.is_none() {
+        if plate && self.points.plate_drive_x_m.is_none() {
             parts.push(format!(
                 "plate drive at x = {} m (5 l_x / 12 from the patch)",
                 error::num(self.plate_points().0.x_m)
@@ -448,6 +449,16 @@ impl Config {
                 parts.join(", ")
             )
         })
+    }
+
+    /// The loaded tire of `model` without its drive and response (the
+    /// loaded modes and the contact Green's functions need neither), when
+    /// `[contact] loaded`.
+    pub fn loaded_patch(&self, model: Model) -> Result<Option<crate::loaded::Loaded>> {
+        if !self.contact.loaded {
+            return Ok(None);
+        }
+        crate::loaded::Loaded::patch_only(model, self.contact).map(Some)
     }
 
     /// The loaded tire of `model`, when `[contact] loaded`.
@@ -547,10 +558,10 @@ hoop_fraction = 1.0           # share of the centrifugal load the hoop tension c
 loaded = false                # true (or --loaded): couple the patch; false: the free tire
 length_m = {:?}               # patch length along the circumference, m
 width_m = {:?}                # patch width across the tread, m (the plate only)
-ring_centre_deg = {:?}       # ring: patch centre, degrees
-plate_centre_x_m = {:?}        # plate: patch centre along the circumference, m (centred across the tread)
-kc_n_m3 = {:e}             # contact stiffness per unit area (tread and road), N/m^3
-eta_kc = {:?}                  # loss factor of k_c, 1
+ring_centre_deg = {:?}       # ring: patch centre, degrees (-360 to 360)
+plate_centre_x_m = {:?}        # plate: patch centre along the circumference, m, -l_x to l_x (centred across the tread)
+kc_n_m3 = {:e}             # contact stiffness per unit area (tread and road), N/m^3, at most 1e30
+eta_kc = {:?}                  # loss factor of k_c, 1, 0 to 10
 cells_x = {}                  # cells along the circumference (each a spring k_c dA (1 + i eta_kc) at its centre)
 cells_y = {}                   # cells across the tread (the plate only)
 "#,
