@@ -102,3 +102,10 @@ def test_the_loaded_tire_is_refused_where_it_is_not_built(tmp_path: Path) -> Non
         tiresweep.Plate(_params(tmp_path, "[contact]\nwidth_m = 0.5\n")).mobility(F, loaded=True)
     with pytest.raises(ValueError, match="loaded"):
         plate.mobility(F, loaded="yes")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="one-dimensional"):
+        plate.contact_green([[100.0, 200.0]], m_max=20, n_max=2)
+    with pytest.raises(ValueError, match="contact.kc_n_m3"):
+        tiresweep.Plate(_params(tmp_path, "[contact]\nkc_n_m3 = 1e31\n")).mobility(F, loaded=True)
+    # The ring has no width of its own: the plate's keys do not stop it.
+    ring = tiresweep.Ring(_params(tmp_path, "[contact]\nwidth_m = 0.5\ncells_y = 1000\n"))
+    assert np.all(np.isfinite(ring.mobility(F, loaded=True)))
