@@ -515,7 +515,7 @@ fn the_plates_even_transverse_orders_do_not_move_under_a_row_on_the_centre_line(
     let mut even = 0;
     for lm in &found.loaded {
         let fm = &found.free[lm.free];
-        if fm.trans % 2 == 0 {
+        if fm.trans.is_multiple_of(2) {
             assert_eq!(lm.lambda, fm.lambda, "(m, n) = ({}, {})", fm.circ, fm.trans);
             assert!(lm.det_lambda.is_none());
             even += 1;

@@ -251,7 +251,7 @@ fn impulse_responses(l: &Loaded, cells: &[Cell], rec: &Record) -> Result<(Vec<f6
             let d = kernel::reduce(ci.circ - cj.circ, period, fold);
             let (a, b) = (kernel::key(cj.trans_m, ly), kernel::key(ci.trans_m, ly));
             let key = (kernel::key(d, period), a.min(b), a.max(b));
-            if !memo.contains_key(&key) {
+            if let std::collections::hash_map::Entry::Vacant(slot) = memo.entry(key) {
                 let m = with_points(&l.model, *cj, *ci);
                 let kept = transient::time_modes(
                     &m,
@@ -276,7 +276,7 @@ fn impulse_responses(l: &Loaded, cells: &[Cell], rec: &Record) -> Result<(Vec<f6
                     );
                 }
                 let r = transient::respond(&mut backend, &kept, &force, rec, &|_| {})?;
-                memo.insert(key, r.disp_m);
+                slot.insert(r.disp_m);
             }
             let base = (i * np + j) * ns;
             out[base..base + ns].copy_from_slice(&memo[&key]);

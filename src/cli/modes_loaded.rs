@@ -212,7 +212,8 @@ fn shape_panels(f: &Found) -> Vec<plot::LoadedShape> {
     let l = &f.loaded;
     let m = &f.modes;
     let n_pts = 361;
-    let (period, ly, y, unit, to_axis): (f64, f64, f64, &str, fn(f64) -> f64) = match &l.model {
+    type Axis = (f64, f64, f64, &'static str, fn(f64) -> f64);
+    let (period, ly, y, unit, to_axis): Axis = match &l.model {
         Model::Ring(_) => (
             2.0 * std::f64::consts::PI,
             1.0,

@@ -97,7 +97,7 @@ fn select(c: bool, a: f64, b: f64) -> f64 {
 /// `(sin x, cos x)` for `|x| <` [`TRIG_MAX`].
 #[inline(always)]
 pub fn sincos<const F: bool>(x: f64) -> (f64, f64) {
-    const TWO_OVER_PI: f64 = 6.36619772367581382433e-01;
+    const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.57079632673412561417e+00;
     const PIO2_2: f64 = 6.07710050630396597660e-11;
     const PIO2_2T: f64 = 2.02226624879595063154e-21;
@@ -119,7 +119,7 @@ pub fn sincos<const F: bool>(x: f64) -> (f64, f64) {
 /// `(e^x, e^x − 1)` for `x ≤ 0`; below −700 they are `(0, −1)`.
 #[inline(always)]
 pub fn exp_expm1<const F: bool>(x: f64) -> (f64, f64) {
-    const INV_LN2: f64 = 1.44269504088896338700e+00;
+    const INV_LN2: f64 = std::f64::consts::LOG2_E;
     const LN2_HI: f64 = 6.93147180369123816490e-01;
     const LN2_LO: f64 = 1.90821492927058770002e-10;
     let under = x < -700.0;
