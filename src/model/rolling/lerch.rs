@@ -33,6 +33,93 @@ pub struct HalfSum {
     rho: f64,
     reach: f64,
     coef: Vec<C>,
+    /// `w^k` for `k` up to the shifts most arguments need (real and
+    /// imaginary parts apart, for the vectorised direct sum).
+    pow_re: Vec<f64>,
+    pow_im: Vec<f64>,
+}
+
+/// Lanes of the direct sum's accumulators (independent chains the compiler
+/// vectorises).
+const LANES: usize = 8;
+
+/// `w^k` for `k < len`: products, taken afresh from the angle every 64
+/// steps so that rounding does not build up.
+fn powers(beta: f64, len: usize) -> (Vec<f64>, Vec<f64>) {
+    let w = C::from_polar(1.0, beta);
+    let (mut re, mut im) = (Vec::with_capacity(len), Vec::with_capacity(len));
+    let mut wk = C::new(1.0, 0.0);
+    for k in 0..len {
+        if k % 64 == 0 {
+            wk = C::from_polar(1.0, beta * k as f64);
+        }
+        re.push(wk.re);
+        im.push(wk.im);
+        wk *= w;
+    }
+    (re, im)
+}
+
+/// `Σ_k w^k / (a + k)` over the whole chunks of [`LANES`] of the powers
+/// `pr + i pi`, compiled for the detected instruction set (the same
+/// operations in the same order on every one: no fused multiply-adds).
+fn direct_lanes(pr: &[f64], pi: &[f64], ar: f64, ai: f64) -> (f64, f64) {
+    use crate::model::exact::Isa;
+    #[cfg(target_arch = "x86_64")]
+    {
+        match Isa::detect() {
+            // SAFETY: the features were detected at run time.
+            Isa::Avx512 => unsafe { direct_avx512(pr, pi, ar, ai) },
+            Isa::Avx2 => unsafe { direct_avx2(pr, pi, ar, ai) },
+            Isa::Portable => direct_body(pr, pi, ar, ai),
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        direct_body(pr, pi, ar, ai)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn direct_avx2(pr: &[f64], pi: &[f64], ar: f64, ai: f64) -> (f64, f64) {
+    direct_body(pr, pi, ar, ai)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx2,fma")]
+unsafe fn direct_avx512(pr: &[f64], pi: &[f64], ar: f64, ai: f64) -> (f64, f64) {
+    direct_body(pr, pi, ar, ai)
+}
+
+/// [`direct_lanes`]' arithmetic: `1/(a + k) = (x − i a_im) / (x² + a_im²)`,
+/// `x = Re a + k`, in [`LANES`] independent accumulators.
+#[inline(always)]
+fn direct_body(pr: &[f64], pi: &[f64], ar: f64, ai: f64) -> (f64, f64) {
+    let ai2 = ai * ai;
+    let mut sr = [0.0f64; LANES];
+    let mut si = [0.0f64; LANES];
+    for (c, (prc, pic)) in pr
+        .chunks_exact(LANES)
+        .zip(pi.chunks_exact(LANES))
+        .enumerate()
+    {
+        let k0 = (c * LANES) as f64;
+        for l in 0..LANES {
+            let x = ar + (k0 + l as f64);
+            let d = 1.0 / (x * x + ai2);
+            let (ir, ii) = (x * d, -ai * d);
+            sr[l] += prc[l] * ir - pic[l] * ii;
+            si[l] += prc[l] * ii + pic[l] * ir;
+        }
+    }
+    (sr.iter().sum(), si.iter().sum())
+}
+
+/// The table's length for a reach: the shift of an argument with `Re a`
+/// down to about `−reach / 2`, and `w^M` after it.
+fn table_len(reach: f64) -> usize {
+    (1.5 * reach.min(MAX_SHIFT as f64)).ceil() as usize + 2
 }
 
 /// `β` in `[0, 2π)` and `ρ = min(β, 2π − β)`, the distance from `t = 0` to
@@ -64,12 +151,15 @@ impl HalfSum {
     pub fn new(beta: f64) -> Self {
         let (b, rho) = angle_and_reach(beta);
         if rho == 0.0 {
+            let (pow_re, pow_im) = powers(0.0, table_len(12.0));
             return Self {
                 w: C::new(1.0, 0.0),
                 unit: true,
                 rho: 0.0,
                 reach: 12.0,
                 coef: Vec::new(),
+                pow_re,
+                pow_im,
             };
         }
         let w = C::from_polar(1.0, b);
@@ -92,12 +182,16 @@ impl HalfSum {
             }
             coef.push(s * w / g0);
         }
+        let reach = reach(rho);
+        let (pow_re, pow_im) = powers(b, table_len(reach));
         Self {
             w,
             unit: false,
             rho,
-            reach: reach(rho),
+            reach,
             coef,
+            pow_re,
+            pow_im,
         }
     }
 
@@ -127,6 +221,10 @@ impl HalfSum {
             m = m.max((need.sqrt() - a.re).ceil());
         }
         let m = m as usize;
+        if m < self.pow_re.len() {
+            let wm = C::new(self.pow_re[m], self.pow_im[m]);
+            return self.direct(a, m) + wm * self.tail(a + m as f64);
+        }
         let mut sum = C::new(0.0, 0.0);
         let mut wk = C::new(1.0, 0.0);
         for k in 0..m {
@@ -138,6 +236,19 @@ impl HalfSum {
             wk = C::from_polar(1.0, self.w.arg() * m as f64);
         }
         sum + wk * self.tail(a + m as f64)
+    }
+
+    /// `Σ_{k<m} w^k / (a + k)` from the table of powers, in [`LANES`]
+    /// independent accumulators: `1/(a + k) = (x − i a_im) / (x² + a_im²)`,
+    /// `x = Re a + k`.
+    fn direct(&self, a: C, m: usize) -> C {
+        let (pr, pi) = (&self.pow_re[..m], &self.pow_im[..m]);
+        let (re, im) = direct_lanes(pr, pi, a.re, a.im);
+        let mut sum = C::new(re, im);
+        for k in m / LANES * LANES..m {
+            sum += C::new(pr[k], pi[k]) / (a + k as f64);
+        }
+        sum
     }
 
     /// The asymptotic series at `|b| ≥ reach`, `Re b ≥ 0`.
@@ -213,6 +324,30 @@ mod tests {
                 let r = brute(beta, a);
                 assert!(
                     (e - r).norm() <= 1e-11 * r.norm(),
+                    "beta {beta} a {a}: {e} vs {r}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_table_of_powers_and_the_walk_past_it_agree_with_direct_summation() {
+        // Arguments whose shift falls inside the table of powers (the
+        // vectorised sum) and far past it (the walk), for a w near 1 where
+        // the shift is long.
+        for &beta in &[0.05, 0.3, -0.05] {
+            let h = HalfSum::new(beta);
+            let len = h.pow_re.len() as f64;
+            for &a in &[
+                C::new(0.3, 0.01),
+                C::new(-0.4 * len, 0.3),
+                C::new(-2.0 * len, -0.7),
+                C::new(-1.0 * len - 0.5, 0.2),
+            ] {
+                let e = h.eval(a);
+                let r = brute(beta, a);
+                assert!(
+                    (e - r).norm() <= 1e-10 * r.norm(),
                     "beta {beta} a {a}: {e} vs {r}"
                 );
             }
