@@ -7,9 +7,9 @@
 //! takes the GIL back to check for signals: Ctrl-C stops the work at the
 //! next piece and raises `KeyboardInterrupt`.
 
-use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, Kind};
+use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, spell, Kind};
 use crate::config::{model_of, PyConfig};
-use crate::engine::{parse_engine, refuse_gpu_for_exact, with_backend};
+use crate::engine::{parse_engine, refuse_gpu_for_exact, with_backend, Choice};
 use crate::errors::{invalid, item_err, lib_err, run_detached, Cancel, Fail};
 use crate::C;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
@@ -109,13 +109,8 @@ pub(crate) fn mobility<'py>(
     refuse_gpu_for_exact(&m, engine)?;
     let omegas = omegas_of(&freqs);
     if let Some(l) = c.loaded(m).map_err(lib_err)? {
-        if backend == "gpu" {
-            return Err(invalid(
-                "backend",
-                "gpu",
-                "the loaded tire's coupling runs on the CPU in f64 only: use backend=\"cpu\" or \"auto\"",
-            ));
-        }
+        l.check_backend(engine.choice == Choice::Gpu, &spell)
+            .map_err(lib_err)?;
         let y = run_detached(py, |_| Ok(l.mobilities(&omegas, &|_| {})?))?;
         return Ok(c_array(py, y));
     }

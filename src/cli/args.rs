@@ -474,6 +474,15 @@ pub fn check_model_backend(plan: &Plan, m: &crate::problem::Model) -> Result<()>
     Ok(m.check_backend(plan.backend.choice == BackendChoice::Gpu, &spell)?)
 }
 
+/// The loaded tire of `m` when `[contact] loaded`, checked, with an
+/// explicit `--backend gpu` refused ([`crate::loaded::Loaded::check_backend`]).
+pub fn check_loaded_backend(plan: &Plan, m: &crate::problem::Model) -> Result<()> {
+    if let Some(l) = plan.config.loaded(*m).map_err(super::flag_hint)? {
+        l.check_backend(plan.backend.choice == BackendChoice::Gpu, &spell)?;
+    }
+    Ok(())
+}
+
 /// Refuses the loaded tire on a command that runs the free tire only,
 /// naming it.
 pub fn refuse_loaded(plan: &Plan, command: &str) -> Result<()> {

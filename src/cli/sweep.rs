@@ -32,23 +32,11 @@ fn models(model: ModelChoice, plan: &Plan) -> Vec<crate::problem::Model> {
     models
 }
 
-/// Refuses `--backend gpu` for the loaded tire: its coupling runs on the
-/// CPU in f64 only.
-fn check_loaded_backend(plan: &Plan) -> Result<()> {
-    if plan.config.contact.loaded && plan.backend.choice == super::backend::BackendChoice::Gpu {
-        anyhow::bail!(
-            "--backend gpu with --loaded: the loaded tire's receptance coupling runs on the CPU in f64 only; drop --backend gpu (or use --backend cpu)"
-        );
-    }
-    Ok(())
-}
-
 /// Every check [`problems`] makes, without building a modal set.
 pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
-    check_loaded_backend(plan)?;
     for m in models(model, plan) {
         super::check_model_backend(plan, &m)?;
-        plan.config.loaded(m).map_err(super::flag_hint)?;
+        super::check_loaded_backend(plan, &m)?;
         m.check_budget(memory_limit_bytes())
             .map_err(super::flag_hint)?;
     }
@@ -59,11 +47,10 @@ pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
 /// memory budget. An exact sum runs on the CPU in f64 whatever the backend:
 /// asking for the GPU with one is refused.
 pub fn problems(model: ModelChoice, plan: &Plan) -> Result<Vec<Problem>> {
-    check_loaded_backend(plan)?;
     let mut out = Vec::new();
     for m in models(model, plan) {
         super::check_model_backend(plan, &m)?;
-        plan.config.loaded(m).map_err(super::flag_hint)?;
+        super::check_loaded_backend(plan, &m)?;
         out.push(Problem::new(m, memory_limit_bytes()).map_err(super::flag_hint)?);
     }
     Ok(out)
@@ -335,9 +322,9 @@ pub(super) fn run(
         results.push(y);
     }
     // Loaded: the loaded mobilities replace the free ones, which are kept
-    // for their own files and the picture.
-    let mut free = Vec::new();
-    let mut loaded = Vec::new();
+    // for their own files and the picture; one entry per problem.
+    let mut coupled: Vec<Option<(crate::loaded::Loaded, Vec<Complex64>)>> =
+        problems.iter().map(|_| None).collect();
     if c.contact.loaded {
         let runs = |ring: bool| {
             problems
@@ -349,7 +336,7 @@ pub(super) fn run(
                 eprintln!("{note}");
             }
         }
-        for (p, y) in problems.iter().zip(results.iter_mut()) {
+        for ((p, y), slot) in problems.iter().zip(results.iter_mut()).zip(&mut coupled) {
             let Some(l) = c.loaded(p.model).map_err(super::flag_hint)? else {
                 continue;
             };
@@ -370,8 +357,7 @@ pub(super) fn run(
                     t0.elapsed().as_secs_f64()
                 );
             }
-            free.push(std::mem::replace(y, yl));
-            loaded.push(l);
+            *slot = Some((l, std::mem::replace(y, yl)));
         }
     }
     // At speed, the same models at rest, for the picture.
@@ -391,8 +377,9 @@ pub(super) fn run(
             kv("quantity", "radial mobility Y = v/F (velocity per unit force), time dependence e^{+i omega t}, hysteretic damping"),
             kv("units", csv::SWEEP_UNITS),
         ];
-        match loaded.get(i) {
-            Some(l) => {
+        let this = coupled[i].as_ref();
+        match this {
+            Some((l, _)) => {
                 meta.extend(l.describe());
                 let ring = matches!(p.model, Model::Ring(_));
                 if let Some(note) = c.loaded_drive_note(ring, !ring) {
@@ -408,7 +395,7 @@ pub(super) fn run(
         let free_backend = evaluated_on(p, &backend_desc);
         meta.push(kv(
             "backend",
-            if loaded.get(i).is_some() {
+            if this.is_some() {
                 format!(
                     "cpu-f64 (rayon, {} threads), receptance coupling with the free tire's receptances from the model's own sums in f64",
                     rayon::current_num_threads()
@@ -422,7 +409,7 @@ pub(super) fn run(
             &format!("{}.csv", p.model.name()),
             csv::sweep(&meta, &freqs, y).as_bytes(),
         )?;
-        if let Some(yf) = free.get(i) {
+        if let Some((_, yf)) = this {
             let mut fmeta = meta.clone();
             fmeta.retain(|(k, _)| k != "contact" && k != "drive_note");
             for (k, v) in fmeta.iter_mut() {
@@ -511,7 +498,11 @@ pub(super) fn run(
             dashed: false,
         })
         .collect();
-    for (p, y) in problems.iter().zip(&free) {
+    for (p, (_, y)) in problems
+        .iter()
+        .zip(&coupled)
+        .filter_map(|(p, c)| c.as_ref().map(|c| (p, c)))
+    {
         series.push(plot::Series {
             label: format!("{}, free", p.model.label()),
             colour: plot::style::model(p.model.name()),

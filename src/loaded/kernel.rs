@@ -43,8 +43,7 @@ fn distinct<K: Copy + Eq + std::hash::Hash, V: Copy>(
 
 /// `d` reduced to `[0, period)`, folded to `[0, period/2]` when `fold`.
 pub(crate) fn reduce(d: f64, period: f64, fold: bool) -> f64 {
-    let r = d.rem_euclid(period);
-    let r = if r >= period { 0.0 } else { r };
+    let r = exact::reduce(d, period);
     if fold && r > 0.5 * period {
         period - r
     } else {

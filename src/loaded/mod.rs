@@ -70,6 +70,25 @@ impl Loaded {
         Ok(l)
     }
 
+    /// Refuses an explicit request for the GPU (as
+    /// [`Model::check_backend`] does for the exact and rolling sums): the
+    /// coupling runs on the CPU in f64 only. `spell` names the parameter as
+    /// the caller's user writes it.
+    pub fn check_backend(&self, gpu_requested: bool, spell: error::Spell) -> Result<()> {
+        if !gpu_requested {
+            return Ok(());
+        }
+        let backend = spell("backend");
+        Err(error::invalid(
+            &backend,
+            "gpu",
+            &format!(
+                "the {} is loaded: its receptance coupling runs on the CPU in f64 only ({backend} gpu cannot run it); use {backend} cpu or auto",
+                self.model.name()
+            ),
+        ))
+    }
+
     /// Refuses a drive or response inside the patch, naming it.
     pub fn check_points(&self) -> Result<()> {
         let (l, model) = (self, self.model);
@@ -231,11 +250,7 @@ impl Loaded {
         pairs.push((b, a));
         pairs.extend(patch.cells.iter().map(|&c| (c, a)));
         pairs.extend(patch.cells.iter().map(|&c| (b, c)));
-        for &ci in &patch.cells {
-            for &cj in &patch.cells {
-                pairs.push((cj, ci));
-            }
-        }
+        pairs.extend(cell_pairs(&patch.cells));
         let blocks: Vec<Result<Vec<C>>> = omegas_rad_s
             .par_chunks(BLOCK)
             .map(|ws| {
@@ -281,12 +296,7 @@ impl Loaded {
         let patch = self.patch();
         let np = patch.cells.len();
         let nb = omegas_rad_s.len();
-        let mut pairs = Vec::with_capacity(np * np);
-        for &ci in &patch.cells {
-            for &cj in &patch.cells {
-                pairs.push((cj, ci));
-            }
-        }
+        let pairs = cell_pairs(&patch.cells);
         let blocks: Vec<Result<Vec<Vec<C>>>> = omegas_rad_s
             .par_chunks(BLOCK)
             .map(|ws| {
@@ -320,6 +330,18 @@ impl Loaded {
         }
         Ok(out)
     }
+}
+
+/// Every (force cell, response cell) pair, response-major: pair `i·P + j`
+/// is `H(C_i ← C_j)`.
+pub(crate) fn cell_pairs(cells: &[Cell]) -> Vec<(Cell, Cell)> {
+    let mut pairs = Vec::with_capacity(cells.len() * cells.len());
+    for &ci in cells {
+        for &cj in cells {
+            pairs.push((cj, ci));
+        }
+    }
+    pairs
 }
 
 fn singular(model: &str, kc: f64, w: f64) -> error::Error {

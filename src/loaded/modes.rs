@@ -264,7 +264,7 @@ pub fn loaded_modes(
         free[r].shape(c.circ, centre, c.trans_m, ly)
     });
     // R_CC: the model's static receptance less the kept modes' share.
-    let pairs = cell_pairs(&patch.cells);
+    let pairs = super::cell_pairs(&patch.cells);
     let h0 = kernel::receptances(&l.model, &pairs, At::Bins(&[0.0]))?;
     let mut k_eff = DMatrix::from_fn(np, np, |i, j| h0[i * np + j][0]);
     for r in 0..nf {
@@ -348,18 +348,6 @@ pub fn loaded_modes(
         keep_hz,
         centre,
     })
-}
-
-/// Every (force cell, response cell) pair, response-major: pair `i·P + j`
-/// is `H(C_i ← C_j)`.
-fn cell_pairs(cells: &[Cell]) -> Vec<(Cell, Cell)> {
-    let mut pairs = Vec::with_capacity(cells.len() * cells.len());
-    for &ci in cells {
-        for &cj in cells {
-            pairs.push((cj, ci));
-        }
-    }
-    pairs
 }
 
 /// The blocks of modes the coupling joins (connected components of its
@@ -558,9 +546,4 @@ fn refine(
         ));
     }
     Ok(x)
-}
-
-/// `(frequency Hz, loss factor)` of an eigenvalue.
-pub fn hz_and_loss(lambda: C) -> (f64, f64) {
-    freq_and_loss(lambda)
 }

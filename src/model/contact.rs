@@ -190,18 +190,7 @@ impl ContactParams {
     /// plate's).
     pub fn validate_ring(&self, ring: &RingParams) -> Result<()> {
         self.check_cells("contact.cells_x", self.cells_x)?;
-        let circ = 2.0 * PI * ring.a_m;
-        if self.length_m >= circ {
-            return Err(error::invalid(
-                "contact.length_m",
-                error::num(self.length_m),
-                &format!(
-                    "is not shorter than the ring's circumference 2πa = {} m: a patch covers part of it",
-                    error::num(circ)
-                ),
-            ));
-        }
-        Ok(())
+        self.check_length("the ring's circumference 2πa", 2.0 * PI * ring.a_m)
     }
 
     /// The plate's patch against the plate: `cells_x × cells_y` at most the
@@ -217,16 +206,7 @@ impl ContactParams {
                 ))
             }
         }
-        if self.length_m >= plate.lx_m {
-            return Err(error::invalid(
-                "contact.length_m",
-                error::num(self.length_m),
-                &format!(
-                    "is not shorter than the plate's circumference l_x = {} m: a patch covers part of it",
-                    error::num(plate.lx_m)
-                ),
-            ));
-        }
+        self.check_length("the plate's circumference l_x", plate.lx_m)?;
         if self.width_m > plate.ly_m {
             return Err(error::invalid(
                 "contact.width_m",
@@ -234,6 +214,21 @@ impl ContactParams {
                 &format!(
                     "is wider than the tread (plate.ly_m = {} m)",
                     error::num(plate.ly_m)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Refuses a patch not shorter than the circumference `circ_m`.
+    fn check_length(&self, what: &str, circ_m: f64) -> Result<()> {
+        if self.length_m >= circ_m {
+            return Err(error::invalid(
+                "contact.length_m",
+                error::num(self.length_m),
+                &format!(
+                    "is not shorter than {what} = {} m: a patch covers part of it",
+                    error::num(circ_m)
                 ),
             ));
         }
@@ -300,12 +295,13 @@ impl ContactParams {
                 });
             }
         }
+        let area = self.plate_cell_area_m2();
         Patch {
             cells,
             cells_x: nx,
             cells_y: ny,
-            area_m2: dx * dy,
-            spring: self.spring(dx * dy),
+            area_m2: area,
+            spring: self.spring(area),
         }
     }
 

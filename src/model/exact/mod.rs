@@ -791,7 +791,7 @@ pub fn plate_order_receptance_at(p: &PlateParams, n: usize, lambda: C, sep: f64)
 // (`blocks`), each flagged lane recomputed by the scalar form above.
 
 /// `ξ` reduced to `[0, l)` (a remainder that rounds up to `l` is 0).
-fn reduce(xi: f64, l: f64) -> f64 {
+pub(crate) fn reduce(xi: f64, l: f64) -> f64 {
     let r = xi.rem_euclid(l);
     if r >= l {
         0.0
