@@ -342,7 +342,7 @@ mod tests {
                 C::new(0.3, 0.01),
                 C::new(-0.4 * len, 0.3),
                 C::new(-2.0 * len, -0.7),
-                C::new(-1.0 * len - 0.5, 0.2),
+                C::new(-len - 0.5, 0.2),
             ] {
                 let e = h.eval(a);
                 let r = brute(beta, a);
