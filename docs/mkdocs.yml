@@ -34,7 +34,9 @@ plugins:
             show_root_heading: false
             show_root_toc_entry: false
             heading_level: 2
-            members_order: source
+            # The package's own order (its `__all__`: the models first),
+            # then, within a class, the source's.
+            members_order: [__all__, source]
             merge_init_into_class: true
             separate_signature: true
             show_signature_annotations: true
@@ -44,6 +46,11 @@ plugins:
             filters: ["!^_"]
             show_if_no_docstring: false
             inherited_members: true
+            # The package's shared docstring entries (`{{key}}` lines,
+            # tiresweep/_docs.py), filled as the package fills them at
+            # import; the path is relative to this file's folder.
+            extensions:
+              - griffe_shared_docs.py:SharedDocs
 validation:
   omitted_files: warn
   absolute_links: warn

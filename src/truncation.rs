@@ -339,7 +339,7 @@ pub fn exact_reference(
     target_db: &dyn Fn(&[Complex64]) -> f64,
 ) -> Result<ExactReference> {
     let add = |y: &mut Vec<Complex64>, lo: usize, hi: usize| -> Result<()> {
-        let part = cpu::map_blocks(omegas, &|_| {}, |ws| {
+        let part = crate::lanes::map_blocks(omegas, &|_| {}, |ws| {
             exact::plate_mobilities_orders(p, lo..=hi, basis, drive, resp, ws)
         })?;
         y.iter_mut().zip(part).for_each(|(a, b)| *a += b);

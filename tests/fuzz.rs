@@ -225,8 +225,8 @@ fn modal_table_reader_keeps_its_promises_under_fuzzing() {
                 for m in rows {
                     assert!(m.freq_hz > 0.0 && m.freq_hz <= tiresweep::grid::MAX_FREQ_HZ);
                     assert!((0.0..=MAX_LOSS_FACTOR).contains(&m.loss_factor));
-                    assert!(m.circ_order <= tiresweep::params::MAX_ORDER);
-                    assert!(m.trans_order <= tiresweep::params::MAX_ORDER);
+                    assert!(m.circ_order <= tiresweep::model::MAX_ORDER);
+                    assert!(m.trans_order <= tiresweep::model::MAX_ORDER);
                 }
             }
         }

@@ -445,7 +445,10 @@ fn a_stiff_point_contact_puts_the_loaded_modes_at_the_anti_resonances() {
                 Model::Plate(p)
             }
         };
-        let set = Problem::new(at_contact, BUDGET).unwrap().set.unwrap();
+        let set = Problem::new(at_contact, BUDGET)
+            .unwrap()
+            .into_modal_set()
+            .unwrap();
         let found = modes::loaded_modes(&l, fmax, &|_, _| {}).unwrap();
         let mut zeros = 0;
         for lm in &found.loaded {
@@ -614,7 +617,7 @@ fn modal_coupling_and_receptance_coupling_agree() {
 
 fn free_receptance_at_zero(m: Model) -> C {
     // The static flexibility from the modal set, Σ R / Λ.
-    let set = Problem::new(m, BUDGET).unwrap().set.unwrap();
+    let set = Problem::new(m, BUDGET).unwrap().into_modal_set().unwrap();
     (0..set.len()).map(|r| set.residue(r) / set.pole(r)).sum()
 }
 
@@ -665,7 +668,7 @@ fn the_contact_greens_functions_are_the_free_receptances_between_cells() {
             let e = worst(&got, &want);
             assert!(e < 1e-12, "{} cells ({i}, {j}): {e:.2e}", m.label());
         }
-        if !m.is_rolling() {
+        if m.strategy() != tiresweep::model::Strategy::Rolling {
             for i in 0..np {
                 for j in 0..np {
                     for k in 0..ws.len() {

@@ -105,7 +105,7 @@ fn modal_form_equals_direct_inverse() {
                     .iter()
                     .map(|m| m.vector[0] * m.vector[0] / (p.rho_h_kg_m2 * (m.eigenvalue - w * w)))
                     .sum();
-                let g = ring::g_direct(&p, form, n, w);
+                let g = ring::g_inverse(&p, form, n, w);
                 worst = worst.max(rel(g_modal, g));
             }
         }

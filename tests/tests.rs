@@ -12,6 +12,7 @@ mod fuzz;
 mod gpu;
 mod identify;
 mod infinite;
+mod layering;
 mod loaded;
 mod map;
 mod measured;

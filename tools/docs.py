@@ -5,7 +5,8 @@ The site is made from the repository and nothing else:
 
 * the hand-written pages of ``docs/site/`` (home, getting started, the
   measured-data workflow, the Python API page that mkdocstrings fills from
-  the package's numpy-style docstrings and type stubs);
+  the package's numpy-style docstrings and type stubs, the docstrings'
+  shared entries filled in by ``docs/griffe_shared_docs.py``);
 * the model, ``docs/model.md``, cut into one page per numbered section;
 * the command-line reference, generated here from the binary's own
   ``--help`` of every command and subcommand (clap's definitions, so it
@@ -16,7 +17,8 @@ The site is made from the repository and nothing else:
 * the pictures of ``docs/img/``.
 
 Then it checks the built site: every command and every public Python name
-(``tiresweep.__all__``) has its place in it.
+(``tiresweep.__all__``) has its place in it, and no docstring shows a
+shared entry's ``{{key}}`` line instead of the entry.
 
 Usage (from the repository root, with the venv that has the package, mkdocs
 and nbconvert installed, ``tests/requirements.txt``)::
@@ -38,7 +40,7 @@ import sys
 import textwrap
 import time
 from pathlib import Path
-from typing import Dict, List, Tuple
+from typing import Any, Dict, List, Tuple
 
 import yaml
 
@@ -254,6 +256,26 @@ def run_notebooks(python: Path, out: Path) -> List[Tuple[str, str]]:
 # The build
 
 
+def griffe_extension_paths(config: Dict[str, Any]) -> None:
+    """The Python handler's griffe extensions given as files of docs/
+    (``name.py`` or ``name.py:Class``, relative to docs/mkdocs.yml) made
+    absolute: griffe resolves them from the working directory, and the
+    configuration mkdocs reads is a copy under target/docs."""
+    for plugin in config.get("plugins", []):
+        if not (isinstance(plugin, dict) and "mkdocstrings" in plugin):
+            continue
+        options = plugin["mkdocstrings"].get("handlers", {}).get("python", {}).get("options", {})
+        exts = options.get("extensions", [])
+        for i, ext in enumerate(exts):
+            if isinstance(ext, str):
+                path, colon, name = ext.partition(":")
+                if path.endswith(".py") and not os.path.isabs(path):
+                    file = ROOT / "docs" / path
+                    if not file.is_file():
+                        fail(f"docs/mkdocs.yml names a griffe extension {path} that docs/ lacks")
+                    exts[i] = f"{file}{colon}{name}"
+
+
 def build(binary: Path, notebooks: bool) -> None:
     if WORK.exists():
         shutil.rmtree(WORK)
@@ -280,6 +302,7 @@ def build(binary: Path, notebooks: bool) -> None:
 
     config = yaml.safe_load((ROOT / "docs" / "mkdocs.yml").read_text())
     config["docs_dir"] = str(SRC)
+    griffe_extension_paths(config)
     config["site_dir"] = str(SITE)
     nav: List[object] = [
         {"Home": "index.md"},
@@ -334,6 +357,9 @@ def check(cmds: List[Tuple[List[str], str]]) -> None:
     ]
     if absent:
         fail(f"public Python names missing from the API page: {absent}")
+    unfilled = sorted(set(re.findall(r"\{\{[^}]*\}\}", api_html)))
+    if unfilled:
+        fail(f"shared docstring entries left unfilled on the API page: {unfilled}")
     print(
         f"tools/docs.py: {len(cmds)} commands and {len(tiresweep.__all__)} public Python "
         "names are in the site"

@@ -79,6 +79,28 @@ EOF
     run fit-modes $t fit --model ring --measured-modes ../modal-table.csv --starts 4 --no-profile --out .
     run fit-frf $t fit --model ring --measured-frf "$uff" --fmin 50 --fmax 700 --starts 2 --free d_nm,eta_d --no-profile --out .
     run fit-plate $t fit --model plate --measured-frf "$plate_uff" --fmin 100 --fmax 700 --n-max 6 --starts 2 --free tx_n_m,eta_tx --out .
+    # The rolling and the loaded tire, the contact Green's functions.
+    run sweep-speed $t sweep --model both --speed 100 --fmin 10 --fmax 800 --bins 80 --m-max 40 --n-max 6 --out .
+    run sweep-speed-exact $t sweep --model both --speed 100 --fmin 10 --fmax 600 --bins 40 --m-max inf --ring-n-max inf --out .
+    run modes-speed $t modes --speed 100 --m-max 20 --n-max 6 --out .
+    run sweep-loaded $t sweep --model both --loaded --fmin 10 --fmax 800 --bins 80 --m-max 40 --n-max 6 --out .
+    run sweep-loaded-speed $t sweep --model ring --loaded --speed 100 --fmin 10 --fmax 600 --bins 60 --out .
+    run modes-loaded $t modes --loaded --fmax 800 --out .
+    run contact $t contact --fmax 1000 --bins 64 --m-max 40 --n-max 6 --out .
+    run contact-ring $t contact --model ring --fmax 1000 --bins 64 --out .
+    run contact-time $t contact --time --fmax 1000 --bins 64 --m-max 40 --n-max 6 --out .
+    run map-line-speed $t map line --model plate --speed 100 --fmin 20 --fmax 800 --bins 32 --nx 32 --m-max 30 --n-max 6 $B --out .
+    run map-line-speed-ring $t map line --model ring --speed 100 --fmin 20 --fmax 800 --bins 32 --nx 32 $B --out .
+    # The README's identification example (tools/identify-example.sh) and a
+    # fit of the table it identifies.
+    local j angles=() files=()
+    for j in $(seq 0 23); do
+        run "ident-$((15 * j))" $t sweep --model ring --resp-theta "$((15 * j))" --fmin 100 --fmax 430 --bins 1320 $B --uff --out .
+        angles+=("$((15 * j))")
+        files+=("../ident-$((15 * j))/ring.uff")
+    done
+    run identify-example $t identify "${files[@]}" --angles "$(IFS=,; echo "${angles[*]}")" --out .
+    run fit-identified $t fit --model ring --measured-modes ../identify-example/modes-identified.csv --starts 2 --no-profile --out .
     # One listing, so a file that appears or goes away shows too.
     (cd "$out" && find . -type f ! -name files.txt ! -name files.lst | LC_ALL=C sort >files.lst && mv files.lst files.txt)
 }

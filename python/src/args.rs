@@ -202,24 +202,6 @@ impl Kind {
     }
 }
 
-/// A parameter of the library as its keyword (see
-/// [`tiresweep::error::Spell`]).
-pub(crate) fn spell(param: &str) -> String {
-    // A truncation option as the parameter file's table names it
-    // (`truncation.plate_n_max`) is the same keyword.
-    let key = param.strip_prefix("truncation.").unwrap_or(param);
-    match key {
-        "plate_m_max" => "m_max".into(),
-        "plate_n_max" | "ring_n_max" => "n_max".into(),
-        "plate_n_tol" => "n_tol".into(),
-        "m_list" => "m".into(),
-        "n_list" => "n".into(),
-        "y" => "y_m".into(),
-        "speed" => "speed_km_h".into(),
-        _ => param.into(),
-    }
-}
-
 /// A complex vector as a numpy array (complex128).
 pub(crate) fn c_array<'py>(py: Python<'py>, v: Vec<C>) -> Bound<'py, PyArray1<C>> {
     PyArray1::from_vec(py, v)

@@ -2,8 +2,8 @@
 //! the GPU backends opened once per process, and the module's functions
 //! `backend_info` and `gpu_available`.
 
-use crate::args::spell;
 use crate::errors::{invalid, lib_err, run_detached, Fail, GpuError};
+use crate::keywords::spell;
 use pyo3::prelude::*;
 use std::sync::Mutex;
 use tiresweep::error::Error;
@@ -139,10 +139,13 @@ pub(crate) fn gpu_available(py: Python<'_>, precision: &str) -> PyResult<bool> {
     }
 }
 
-/// The exact sums run on the CPU in f64 only: `backend="gpu"` with one is
-/// refused rather than ignored.
-pub(crate) fn refuse_gpu_for_exact(model: &Model, engine: Engine) -> PyResult<()> {
+/// The backend rule of the free model's strategy
+/// ([`tiresweep::model::Strategy::check_backend`]): the closed forms and
+/// the rolling sums run on the CPU in f64 only, and `backend="gpu"` with
+/// one is refused rather than ignored.
+pub(crate) fn check_backend(model: &Model, engine: Engine) -> PyResult<()> {
     model
-        .check_backend(engine.choice == Choice::Gpu, &spell)
+        .strategy()
+        .check_backend(model, engine.choice == Choice::Gpu, &spell)
         .map_err(lib_err)
 }

@@ -2,6 +2,7 @@
 //! library error, and work run with the GIL released that Ctrl-C stops
 //! between its pieces.
 
+use crate::keywords;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -31,45 +32,12 @@ impl From<Error> for Fail {
     }
 }
 
-/// A parameter as the call's keyword where it is one: the truncation keys
-/// ([`crate::args::spell`]), the fit's options (`fit.starts` is `starts`)
-/// and the points (`points.plate_drive.y_m` is `drive`); other names (the
-/// models' parameters, `plate.rho_h_kg_m2`) as they are.
-fn keyword(name: &str) -> String {
-    let spelled = crate::args::spell(name);
-    if spelled != name {
-        return spelled;
-    }
-    if let Some(k) = name.strip_prefix("fit.") {
-        if ["free", "starts", "fmin_hz", "fmax_hz"].contains(&k) {
-            return k.to_string();
-        }
-    }
-    if let Some(point) = name.strip_prefix("points.") {
-        let head = point.split('.').next().unwrap_or(point);
-        let word = match head {
-            "plate_drive" => Some("drive"),
-            "plate_resp" => Some("resp"),
-            "ring_drive_deg" => Some("drive_deg"),
-            "ring_resp_deg" => Some("resp_deg"),
-            _ => None,
-        };
-        if let Some(w) = word {
-            return w.to_string();
-        }
-    }
-    name.to_string()
-}
-
-/// The parameter file's truncation keys, each a keyword of the calls.
-const TRUNCATION_KEYS: [&str; 4] = ["plate_m_max", "plate_n_max", "plate_n_tol", "ring_n_max"];
-
 /// The Python exception of a library error: `ValueError` for bad
 /// parameters and inputs (data modal identification cannot work on
 /// included), `MemoryError` for problems too large for this machine,
 /// `GpuError` (a `RuntimeError`) for the GPU. The message is the library's.
 pub(crate) fn lib_err(e: Error) -> PyErr {
-    let e = match e.respelled(&crate::args::spell) {
+    let e = match e.respelled(&keywords::spell) {
         // A truncation key of the parameter file (`truncation.plate_n_max`)
         // is a keyword of the call (`n_max`), in the name and the reason.
         Error::InvalidParameter {
@@ -77,11 +45,9 @@ pub(crate) fn lib_err(e: Error) -> PyErr {
             value,
             reason,
         } => Error::InvalidParameter {
-            name: keyword(&name),
+            name: keywords::keyword(&name),
             value,
-            reason: TRUNCATION_KEYS.iter().fold(reason, |r, k| {
-                r.replace(&format!("truncation.{k}"), &crate::args::spell(k))
-            }),
+            reason: keywords::truncation_keys(reason),
         },
         e => e,
     };

@@ -137,98 +137,114 @@ pub(crate) fn read_measured_frf<'py>(
     Ok(d)
 }
 
-/// `PyConfig::fit`: the fit, and its result as a dict.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn fit<'py>(
-    cfg: &PyConfig,
-    py: Python<'py>,
-    model: &str,
-    measured_modes: Option<Target>,
-    measured_frf: Option<Target>,
-    free: Option<Vec<String>>,
-    fmin: Option<f64>,
-    fmax: Option<f64>,
-    starts: Option<usize>,
-    noise: bool,
-    profile: Option<bool>,
-    opts: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let kind = kind_arg(model)?;
-    let c = cfg.with_at_rest(kind, opts, "fit")?;
-    if measured_modes.is_none() && measured_frf.is_none() {
-        return Err(invalid(
-            "measured_modes",
-            "None",
-            "fit needs a target: measured_modes, measured_frf, or both",
-        ));
-    }
-    if measured_frf.is_none() {
-        for (name, v) in [("fmin_hz", fmin), ("fmax_hz", fmax)] {
-            if let Some(v) = v {
-                return Err(invalid(
-                    name,
-                    error::num(v),
-                    "sets the FRF band and needs measured_frf",
-                ));
+#[pymethods]
+impl PyConfig {
+    /// Model updating (`tiresweep fit`, docs/model.md §8): the model's
+    /// parameters fitted to a measured modal table (`measured_modes`, a CSV
+    /// path), a measured FRF (`measured_frf`, a path as `--measured-frf`
+    /// takes it) or both, by the library's `fit::fit`, from this model's
+    /// values with the bounds of its `[fit.bounds]`. `profile`: profile-
+    /// likelihood intervals (`None`: on for a modal table alone). A dict:
+    /// `params`, `start`, `se`, `rel_se`, `ci95` (Wald), `profile_ci95`,
+    /// `profile_limits`, `profile_points`, `verdict`, `reason`,
+    /// `identified`, `flags` (by key), `rule`,
+    /// `warnings`, `combinations`, per-mode arrays under `modes`, the FRF
+    /// under `frf`, `cost`, `start_cost`, `residuals`, `dof`,
+    /// `noise_factor`, `runs`, `seconds`, and `config` (a `_Config` with the
+    /// fitted parameters).
+    #[pyo3(signature = (model, measured_modes = None, measured_frf = None, free = None, fmin = None, fmax = None, starts = None, noise = false, profile = None, opts = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn fit<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        measured_modes: Option<Target>,
+        measured_frf: Option<Target>,
+        free: Option<Vec<String>>,
+        fmin: Option<f64>,
+        fmax: Option<f64>,
+        starts: Option<usize>,
+        noise: bool,
+        profile: Option<bool>,
+        opts: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let kind = kind_arg(model)?;
+        let c = self.with_at_rest(kind, opts, "fit")?;
+        if measured_modes.is_none() && measured_frf.is_none() {
+            return Err(invalid(
+                "measured_modes",
+                "None",
+                "fit needs a target: measured_modes, measured_frf, or both",
+            ));
+        }
+        if measured_frf.is_none() {
+            for (name, v) in [("fmin_hz", fmin), ("fmax_hz", fmax)] {
+                if let Some(v) = v {
+                    return Err(invalid(
+                        name,
+                        error::num(v),
+                        "sets the FRF band and needs measured_frf",
+                    ));
+                }
             }
         }
+        let modal = measured_modes
+            .map(|t| -> PyResult<ModalTarget> {
+                let (modes, source) = read_modes(t)?;
+                Ok(ModalTarget { modes, source })
+            })
+            .transpose()?;
+        let frf = measured_frf
+            .map(|t| -> PyResult<FrfTarget> {
+                let (frf, source) = read_frf(t)?;
+                if frf.freqs_hz.is_empty() {
+                    return Err(invalid(
+                        "measured_frf",
+                        format!("{source:?}"),
+                        "holds no frequency bin",
+                    ));
+                }
+                Ok(FrfTarget::new(
+                    frf.freqs_hz,
+                    frf.mobility,
+                    None,
+                    fmin,
+                    fmax,
+                    format!("{source} ({})", frf.source),
+                ))
+            })
+            .transpose()?;
+        let mut spec = FitSpec::new(model_of(&c, kind), modal, frf);
+        spec.free = free.map(|keys| {
+            keys.iter()
+                .map(|k| k.trim().to_string())
+                .filter(|k| !k.is_empty())
+                .collect()
+        });
+        spec.bounds = c.fit.bounds.clone();
+        spec.noise = Noise {
+            known: noise,
+            ..Noise::default()
+        };
+        spec.starts = starts;
+        spec.profile = profile;
+        let r = run_detached(py, |cancel| {
+            // Every check of the targets, the free set and the bounds first.
+            fit::objective(&spec)?;
+            cancel.check()?;
+            Ok(fit::fit(&spec, &|_| {})?)
+        })?;
+        let mut fitted = c.clone();
+        match r.fitted {
+            Model::Ring(p) => fitted.ring = p.params,
+            Model::Plate(p) => fitted.plate = p.params,
+        }
+        let fitted = PyConfig {
+            config: fitted,
+            source: format!("fitted by tiresweep fit from {}", self.source),
+        };
+        result_dict(py, model, &r, fitted)
     }
-    let modal = measured_modes
-        .map(|t| -> PyResult<ModalTarget> {
-            let (modes, source) = read_modes(t)?;
-            Ok(ModalTarget { modes, source })
-        })
-        .transpose()?;
-    let frf = measured_frf
-        .map(|t| -> PyResult<FrfTarget> {
-            let (frf, source) = read_frf(t)?;
-            if frf.freqs_hz.is_empty() {
-                return Err(invalid(
-                    "measured_frf",
-                    format!("{source:?}"),
-                    "holds no frequency bin",
-                ));
-            }
-            Ok(FrfTarget::new(
-                frf.freqs_hz,
-                frf.mobility,
-                None,
-                fmin,
-                fmax,
-                format!("{source} ({})", frf.source),
-            ))
-        })
-        .transpose()?;
-    let mut spec = FitSpec::new(model_of(&c, kind), modal, frf);
-    spec.free = free.map(|keys| {
-        keys.iter()
-            .map(|k| k.trim().to_string())
-            .filter(|k| !k.is_empty())
-            .collect()
-    });
-    spec.bounds = c.fit.bounds.clone();
-    spec.noise = Noise {
-        known: noise,
-        ..Noise::default()
-    };
-    spec.starts = starts;
-    spec.profile = profile;
-    let r = run_detached(py, |cancel| {
-        // Every check of the targets, the free set and the bounds first.
-        fit::objective(&spec)?;
-        cancel.check()?;
-        Ok(fit::fit(&spec, &|_| {})?)
-    })?;
-    let mut fitted = c.clone();
-    match r.fitted {
-        Model::Ring(p) => fitted.ring = p.params,
-        Model::Plate(p) => fitted.plate = p.params,
-    }
-    let fitted = PyConfig {
-        config: fitted,
-        source: format!("fitted by tiresweep fit from {}", cfg.source),
-    };
-    result_dict(py, model, &r, fitted)
 }
 
 /// The dict of a fit's result (see `PyConfig::fit`), with `fitted`, the

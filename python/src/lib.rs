@@ -23,6 +23,7 @@ mod engine;
 mod errors;
 mod fit;
 mod identify;
+mod keywords;
 mod maps;
 mod modal;
 mod sweep;

@@ -14,61 +14,52 @@ use pyo3::types::PyDict;
 use std::time::Instant;
 use tiresweep::error::{self, Error};
 use tiresweep::modal::ModalSet;
-use tiresweep::model::{freq_and_loss, plate, ring};
+use tiresweep::modes;
 use tiresweep::params::Config;
 use tiresweep::problem::{self, Order, Problem};
 use tiresweep::sweep::cpu::{self, CpuBackend};
 use tiresweep::sweep::Backend;
 
-/// `PyConfig::modes`: the `modes` table of one model, a dict of arrays.
-pub(crate) fn modes<'py>(
-    cfg: &PyConfig,
-    py: Python<'py>,
-    model: &str,
-    fmax_hz: Option<f64>,
-    opts: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let kind = kind_arg(model)?;
-    let c = cfg.with_at_rest(kind, opts, "modes")?;
-    let fmax = fmax_hz.unwrap_or(c.sweep.fmax_hz);
-    error::non_negative("fmax_hz", fmax).map_err(lib_err)?;
-    let m = crate::config::model_of(&c, kind);
-    if let Some(l) = c.loaded_patch(m).map_err(lib_err)? {
-        return loaded_modes(py, &l, fmax);
+#[pymethods]
+impl PyConfig {
+    /// Natural frequencies (Hz) and loss factors below `fmax_hz`, as the
+    /// `modes` command lists them: a dict of arrays `circ_order`,
+    /// `trans_order`, `branch`, `freq_hz`, `loss_factor`.
+    #[pyo3(signature = (model, fmax_hz = None, opts = None))]
+    fn modes<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        fmax_hz: Option<f64>,
+        opts: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let kind = kind_arg(model)?;
+        let c = self.with_at_rest(kind, opts, "modes")?;
+        let fmax = fmax_hz.unwrap_or(c.sweep.fmax_hz);
+        error::non_negative("fmax_hz", fmax).map_err(lib_err)?;
+        let m = crate::config::model_of(&c, kind);
+        if let Some(l) = c.loaded_patch(m).map_err(lib_err)? {
+            return loaded_modes(py, &l, fmax);
+        }
+        let rows = run_detached(py, |_| {
+            Ok(match kind {
+                Kind::Ring => modes::ring_rows(&c, fmax),
+                Kind::Plate => modes::plate_rows(&c, fmax),
+            })
+        })?;
+        let d = PyDict::new(py);
+        let ints = |f: fn(&modes::ModeRow) -> usize| {
+            PyArray1::from_vec(py, rows.iter().map(|r| f(r) as i64).collect())
+        };
+        let floats =
+            |f: fn(&modes::ModeRow) -> f64| PyArray1::from_vec(py, rows.iter().map(f).collect());
+        d.set_item("circ_order", ints(|r| r.circ_order))?;
+        d.set_item("trans_order", ints(|r| r.trans_order))?;
+        d.set_item("branch", rows.iter().map(|r| r.branch).collect::<Vec<_>>())?;
+        d.set_item("freq_hz", floats(|r| r.freq_hz))?;
+        d.set_item("loss_factor", floats(|r| r.loss_factor))?;
+        Ok(d)
     }
-    let rows: Vec<(usize, usize, &'static str, f64, f64)> = run_detached(py, |_| {
-        Ok(match kind {
-            Kind::Ring => ring_rows(&c, fmax),
-            Kind::Plate => {
-                plate::modes_below(&c.plate, c.plate_truncation_or(usize::MAX - 1), fmax)
-                    .into_iter()
-                    .map(|m| {
-                        let (f, eta) = freq_and_loss(m.eigenvalue);
-                        (m.m, m.n, "-", f, eta)
-                    })
-                    .collect()
-            }
-        })
-    })?;
-    let d = PyDict::new(py);
-    d.set_item(
-        "circ_order",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.0 as i64).collect()),
-    )?;
-    d.set_item(
-        "trans_order",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.1 as i64).collect()),
-    )?;
-    d.set_item("branch", rows.iter().map(|r| r.2).collect::<Vec<_>>())?;
-    d.set_item(
-        "freq_hz",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.3).collect()),
-    )?;
-    d.set_item(
-        "loss_factor",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.4).collect()),
-    )?;
-    Ok(d)
 }
 
 /// The loaded tire's modes as a dict of arrays: the free mode each comes
@@ -81,83 +72,26 @@ fn loaded_modes<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     use tiresweep::loaded::modes::loaded_modes as find;
     let found = run_detached(py, |_| Ok(find(l, fmax, &|_, _| {})?))?;
-    let rows: Vec<_> = found
-        .loaded
-        .iter()
-        .map(|lm| {
-            let fm = &found.free[lm.free];
-            let (ff, fe) = freq_and_loss(fm.lambda);
-            let (lf, le) = freq_and_loss(lm.lambda);
-            let df = lm.det_lambda.map_or(f64::NAN, |d| freq_and_loss(d).0);
-            (
-                fm.circ as i64,
-                fm.trans as i64,
-                fm.branch,
-                fm.member.name(),
-                ff,
-                fe,
-                lf,
-                le,
-                df,
-                lm.share,
-            )
-        })
-        .collect();
+    let rows = modes::loaded_rows(&found);
     let d = PyDict::new(py);
-    d.set_item(
-        "circ_order",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.0).collect()),
-    )?;
-    d.set_item(
-        "trans_order",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.1).collect()),
-    )?;
-    d.set_item("branch", rows.iter().map(|r| r.2).collect::<Vec<_>>())?;
-    d.set_item("member", rows.iter().map(|r| r.3).collect::<Vec<_>>())?;
-    d.set_item(
-        "free_freq_hz",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.4).collect()),
-    )?;
-    d.set_item(
-        "free_loss_factor",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.5).collect()),
-    )?;
-    d.set_item(
-        "freq_hz",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.6).collect()),
-    )?;
-    d.set_item(
-        "loss_factor",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.7).collect()),
-    )?;
-    d.set_item(
-        "det_freq_hz",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.8).collect()),
-    )?;
-    d.set_item(
-        "share",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.9).collect()),
-    )?;
+    let ints = |f: fn(&modes::LoadedRow) -> usize| {
+        PyArray1::from_vec(py, rows.iter().map(|r| f(r) as i64).collect())
+    };
+    let floats =
+        |f: fn(&modes::LoadedRow) -> f64| PyArray1::from_vec(py, rows.iter().map(f).collect());
+    d.set_item("circ_order", ints(|r| r.circ_order))?;
+    d.set_item("trans_order", ints(|r| r.trans_order))?;
+    d.set_item("branch", rows.iter().map(|r| r.branch).collect::<Vec<_>>())?;
+    d.set_item("member", rows.iter().map(|r| r.member).collect::<Vec<_>>())?;
+    d.set_item("free_freq_hz", floats(|r| r.free_hz))?;
+    d.set_item("free_loss_factor", floats(|r| r.free_loss))?;
+    d.set_item("freq_hz", floats(|r| r.loaded_hz))?;
+    d.set_item("loss_factor", floats(|r| r.loaded_loss))?;
+    d.set_item("det_freq_hz", floats(|r| r.det.map_or(f64::NAN, |d| d.0)))?;
+    d.set_item("share", floats(|r| r.share))?;
     d.set_item("n_kept", found.free.len())?;
     d.set_item("keep_hz", found.keep_hz)?;
     Ok(d)
-}
-
-/// The ring's rows of the `modes` table below `fmax`: every branch of
-/// n = 0..n_max (with `inf`, until the flexural branch has passed `fmax`),
-/// sorted by frequency.
-fn ring_rows(c: &Config, fmax: f64) -> Vec<(usize, usize, &'static str, f64, f64)> {
-    let n_max = match c.truncation.ring_n_max {
-        Order::Finite(n) => Some(n),
-        Order::Exact => None,
-    };
-    ring::modes_below(&c.ring, c.truncation.pressure, n_max, fmax)
-        .into_iter()
-        .map(|(n, mode)| {
-            let (f, eta) = freq_and_loss(mode.eigenvalue);
-            (n, 0, mode.branch.name(), f, eta)
-        })
-        .collect()
 }
 
 // ---------------------------------------------------------------------------
@@ -347,7 +281,7 @@ pub(crate) fn _bench_native(
                     let p = Problem::new(model, budget)?;
                     p.evaluate(&mut CpuBackend, &omegas, &|_| {})?
                 } else {
-                    let set = built.set.as_ref().expect("finite");
+                    let set = built.modal_set().expect("finite");
                     CpuBackend.evaluate(set, &omegas, &|_| {})?
                 };
                 std::hint::black_box(y);

@@ -7,10 +7,11 @@
 //! takes the GIL back to check for signals: Ctrl-C stops the work at the
 //! next piece and raises `KeyboardInterrupt`.
 
-use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, spell, Kind};
+use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, Kind};
 use crate::config::{model_of, PyConfig};
-use crate::engine::{parse_engine, refuse_gpu_for_exact, with_backend, Choice};
+use crate::engine::{parse_engine, with_backend, Choice};
 use crate::errors::{invalid, item_err, lib_err, run_detached, Cancel, Fail};
+use crate::keywords::spell;
 use crate::C;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -43,7 +44,7 @@ pub(crate) fn evaluate_problem(
     // Work per bin in mode-bin pairs: the set's size, or for a closed form
     // about what a bin costs against a pair (the plate: ~0.1 µs per
     // transverse order, the ring: ~0.5 µs).
-    let n = match (&problem.set, &problem.model) {
+    let n = match (problem.modal_set(), &problem.model) {
         (Some(s), _) => s.len(),
         (None, Model::Plate(p)) if p.n_tol.is_some() => 512 * 128,
         (None, Model::Plate(p)) => 512 * p.n_max,
@@ -90,145 +91,172 @@ fn rebase_bin(e: Error, all: &[f64], piece: &[f64]) -> Error {
 /// `(poles, residues)` as numpy arrays.
 pub(crate) type ComplexPair<'py> = (Bound<'py, PyArray1<C>>, Bound<'py, PyArray1<C>>);
 
-/// `PyConfig::mobility`: `Y(2πf)` of the model at `freq_hz`.
-pub(crate) fn mobility<'py>(
-    cfg: &PyConfig,
-    py: Python<'py>,
-    model: &str,
-    freq_hz: PyReadonlyArray1<'py, f64>,
-    opts: Option<&Bound<'py, PyDict>>,
-    backend: &str,
-    precision: &str,
-) -> PyResult<Bound<'py, PyArray1<C>>> {
-    let kind = kind_arg(model)?;
-    let engine = parse_engine(backend, precision)?;
-    let c = cfg.with(kind, opts)?;
-    let freqs = f64s(&freq_hz);
-    check_freqs("freq_hz", &freqs)?;
-    let m = model_of(&c, kind);
-    refuse_gpu_for_exact(&m, engine)?;
-    let omegas = omegas_of(&freqs);
-    if let Some(l) = c.loaded(m).map_err(lib_err)? {
-        l.check_backend(engine.choice == Choice::Gpu, &spell)
+#[pymethods]
+impl PyConfig {
+    /// Metadata of the problem a call with `opts` would build: model,
+    /// truncation, drive, response, parameters (the CSV `#` lines).
+    #[pyo3(signature = (model, opts = None))]
+    fn describe(
+        &self,
+        model: &str,
+        opts: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Vec<(String, String)>> {
+        let kind = kind_arg(model)?;
+        Ok(model_of(&self.with(kind, opts)?, kind).describe())
+    }
+
+    /// The mobility `Y(2πf)` in m/(N s) at `freq_hz` (float64, 1-D),
+    /// complex128.
+    #[pyo3(signature = (model, freq_hz, opts = None, backend = "auto", precision = "f32"))]
+    fn mobility<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        freq_hz: PyReadonlyArray1<'py, f64>,
+        opts: Option<&Bound<'py, PyDict>>,
+        backend: &str,
+        precision: &str,
+    ) -> PyResult<Bound<'py, PyArray1<C>>> {
+        let kind = kind_arg(model)?;
+        let engine = parse_engine(backend, precision)?;
+        let c = self.with(kind, opts)?;
+        let freqs = f64s(&freq_hz);
+        check_freqs("freq_hz", &freqs)?;
+        let m = model_of(&c, kind);
+        c.loaded(m).map_err(lib_err)?;
+        c.strategy(&m)
+            .check_backend(&m, engine.choice == Choice::Gpu, &spell)
             .map_err(lib_err)?;
-        let y = run_detached(py, |_| Ok(l.mobilities(&omegas, &|_| {})?))?;
-        return Ok(c_array(py, y));
-    }
-    let y = run_detached(py, |cancel| {
-        let problem = Problem::new(m, tiresweep::budget::memory_limit_bytes())?;
-        if problem.set.is_none() {
-            return evaluate_problem(&problem, &mut CpuBackend, &omegas, cancel);
-        }
-        with_backend(engine, |b| evaluate_problem(&problem, b, &omegas, cancel))
-    })?;
-    Ok(c_array(py, y))
-}
-
-/// `PyConfig::contact_green`: the free tire's receptances between the
-/// cells of the contact patch.
-pub(crate) fn contact_green<'py>(
-    cfg: &PyConfig,
-    py: Python<'py>,
-    model: &str,
-    freq_hz: PyReadonlyArray1<'py, f64>,
-    opts: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let kind = kind_arg(model)?;
-    let mut c = cfg.with(kind, opts)?;
-    c.contact.loaded = true;
-    crate::config::validate(&c)?;
-    let freqs = f64s(&freq_hz);
-    check_freqs("freq_hz", &freqs)?;
-    let l =
-        tiresweep::loaded::Loaded::patch_only(model_of(&c, kind), c.contact).map_err(lib_err)?;
-    let omegas = omegas_of(&freqs);
-    let h = run_detached(py, |_| Ok(l.green(&omegas, &|_| {})?))?;
-    let patch = l.patch();
-    let np = patch.cells.len();
-    let d = PyDict::new(py);
-    let arr = numpy::PyArray1::from_vec(py, h).reshape([np, np, freqs.len()])?;
-    d.set_item("h", arr)?;
-    d.set_item("freq_hz", numpy::PyArray1::from_vec(py, freqs))?;
-    let circ: Vec<f64> = patch.cells.iter().map(|c| c.circ).collect();
-    d.set_item(
-        if kind == Kind::Ring {
-            "angle_deg"
-        } else {
-            "x_m"
-        },
-        numpy::PyArray1::from_vec(
-            py,
-            if kind == Kind::Ring {
-                circ.iter().map(|a| a.to_degrees()).collect()
-            } else {
-                circ
-            },
-        ),
-    )?;
-    d.set_item(
-        "y_m",
-        numpy::PyArray1::from_vec(py, patch.cells.iter().map(|c| c.trans_m).collect()),
-    )?;
-    d.set_item("area_m2", patch.area_m2)?;
-    d.set_item("cells_x", patch.cells_x)?;
-    d.set_item("cells_y", patch.cells_y)?;
-    d.set_item("describe", l.describe())?;
-    Ok(d)
-}
-
-/// `PyConfig::modal_set`: the poles and residues of a finite truncation.
-pub(crate) fn modal_set<'py>(
-    cfg: &PyConfig,
-    py: Python<'py>,
-    model: &str,
-    opts: Option<&Bound<'py, PyDict>>,
-) -> PyResult<ComplexPair<'py>> {
-    let kind = kind_arg(model)?;
-    let c = cfg.with_at_rest(kind, opts, "modal_set")?;
-    let m = model_of(&c, kind);
-    if m.is_exact() {
-        let arg = if kind == Kind::Plate {
-            "m_max"
-        } else {
-            "n_max"
-        };
-        return Err(invalid(
-            arg,
-            "inf",
-            "a modal set is a finite truncation; give a whole number",
-        ));
-    }
-    let problem = run_detached(py, |_| {
-        Ok(Problem::new(m, tiresweep::budget::memory_limit_bytes())?)
-    })?;
-    let set = problem.set.expect("finite truncation");
-    let poles: Vec<C> = (0..set.len()).map(|r| set.pole(r)).collect();
-    let residues: Vec<C> = (0..set.len()).map(|r| set.residue(r)).collect();
-    Ok((c_array(py, poles), c_array(py, residues)))
-}
-
-/// `PyConfig::infinite_plate`: the infinite plate's point mobility.
-pub(crate) fn infinite_plate<'py>(
-    cfg: &PyConfig,
-    py: Python<'py>,
-    freq_hz: PyReadonlyArray1<'py, f64>,
-    damped: bool,
-) -> PyResult<Bound<'py, PyArray1<C>>> {
-    let freqs = f64s(&freq_hz);
-    check_freqs("freq_hz", &freqs)?;
-    let p = cfg.config.plate;
-    let nan = C::new(f64::NAN, f64::NAN);
-    let y = omegas_of(&freqs)
-        .into_iter()
-        .map(|w| {
-            if damped {
-                tiresweep::model::infinite::mobility_damped(&p, w)
-            } else {
-                tiresweep::model::infinite::mobility_undamped(&p, w).unwrap_or(nan)
+        let omegas = omegas_of(&freqs);
+        let y = run_detached(py, |cancel| {
+            let problem = c.problem(m, tiresweep::budget::memory_limit_bytes())?;
+            if !problem.strategy().is_modal() {
+                return evaluate_problem(&problem, &mut CpuBackend, &omegas, cancel);
             }
-        })
-        .collect();
-    Ok(c_array(py, y))
+            with_backend(engine, |b| evaluate_problem(&problem, b, &omegas, cancel))
+        })?;
+        Ok(c_array(py, y))
+    }
+
+    /// The contact Green's functions at `freq_hz`: a dict with `h`
+    /// (complex128, cells × cells × bins, m/N), the cells' coordinates and
+    /// areas, as `tiresweep contact` writes them.
+    #[pyo3(signature = (model, freq_hz, opts = None))]
+    fn contact_green<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        freq_hz: PyReadonlyArray1<'py, f64>,
+        opts: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let kind = kind_arg(model)?;
+        let mut c = self.with(kind, opts)?;
+        c.contact.loaded = true;
+        crate::config::validate(&c)?;
+        let freqs = f64s(&freq_hz);
+        check_freqs("freq_hz", &freqs)?;
+        let l = tiresweep::loaded::Loaded::patch_only(model_of(&c, kind), c.contact)
+            .map_err(lib_err)?;
+        let omegas = omegas_of(&freqs);
+        let h = run_detached(py, |_| Ok(l.green(&omegas, &|_| {})?))?;
+        let patch = l.patch();
+        let np = patch.cells.len();
+        let d = PyDict::new(py);
+        let arr = numpy::PyArray1::from_vec(py, h).reshape([np, np, freqs.len()])?;
+        d.set_item("h", arr)?;
+        d.set_item("freq_hz", numpy::PyArray1::from_vec(py, freqs))?;
+        let circ: Vec<f64> = patch.cells.iter().map(|c| c.circ).collect();
+        d.set_item(
+            if kind == Kind::Ring {
+                "angle_deg"
+            } else {
+                "x_m"
+            },
+            numpy::PyArray1::from_vec(
+                py,
+                if kind == Kind::Ring {
+                    circ.iter().map(|a| a.to_degrees()).collect()
+                } else {
+                    circ
+                },
+            ),
+        )?;
+        d.set_item(
+            "y_m",
+            numpy::PyArray1::from_vec(py, patch.cells.iter().map(|c| c.trans_m).collect()),
+        )?;
+        d.set_item("area_m2", patch.area_m2)?;
+        d.set_item("cells_x", patch.cells_x)?;
+        d.set_item("cells_y", patch.cells_y)?;
+        d.set_item("describe", l.describe())?;
+        Ok(d)
+    }
+
+    /// `(poles, residues)` of a finite truncation, complex128: `Λ_r` in
+    /// rad²/s², `R_r` in 1/kg.
+    #[pyo3(signature = (model, opts = None))]
+    fn modal_set<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        opts: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<ComplexPair<'py>> {
+        let kind = kind_arg(model)?;
+        let c = self.with_at_rest(kind, opts, "modal_set")?;
+        let m = model_of(&c, kind);
+        if m.is_exact() {
+            let arg = if kind == Kind::Plate {
+                "m_max"
+            } else {
+                "n_max"
+            };
+            return Err(invalid(
+                arg,
+                "inf",
+                "a modal set is a finite truncation; give a whole number",
+            ));
+        }
+        let problem = run_detached(py, |_| {
+            Ok(Problem::new(m, tiresweep::budget::memory_limit_bytes())?)
+        })?;
+        let set = problem.into_modal_set().expect("finite truncation");
+        let poles: Vec<C> = (0..set.len()).map(|r| set.pole(r)).collect();
+        let residues: Vec<C> = (0..set.len()).map(|r| set.residue(r)).collect();
+        Ok((c_array(py, poles), c_array(py, residues)))
+    }
+
+    /// The infinite plate's point mobility (docs/model.md §2.1) at
+    /// `freq_hz`: undamped (NaN below the foundation's cut-on, where it is
+    /// not defined) or with the loss factors (`damped`).
+    #[pyo3(signature = (freq_hz, damped = false))]
+    fn infinite_plate<'py>(
+        &self,
+        py: Python<'py>,
+        freq_hz: PyReadonlyArray1<'py, f64>,
+        damped: bool,
+    ) -> PyResult<Bound<'py, PyArray1<C>>> {
+        let freqs = f64s(&freq_hz);
+        check_freqs("freq_hz", &freqs)?;
+        let p = self.config.plate;
+        let nan = C::new(f64::NAN, f64::NAN);
+        let y = omegas_of(&freqs)
+            .into_iter()
+            .map(|w| {
+                if damped {
+                    tiresweep::model::infinite::mobility_damped(&p, w)
+                } else {
+                    tiresweep::model::infinite::mobility_undamped(&p, w).unwrap_or(nan)
+                }
+            })
+            .collect();
+        Ok(c_array(py, y))
+    }
+
+    /// The level of the infinite plate in pure bending (no tension, no
+    /// foundation), m/(N s): frequency independent (docs/model.md §2.1).
+    fn infinite_bending(&self) -> f64 {
+        tiresweep::model::infinite::bending_closed_form(&self.config.plate)
+    }
 }
 
 /// `mobility_batch`: `Y(2πf)` of many parameter sets of one model at one
@@ -300,7 +328,7 @@ pub(crate) fn mobility_batch<'py>(
                 .map_err(|(at, e)| Fail::Batch(at, e))?;
             let per_bin = problems
                 .iter()
-                .map(|p| p.set.as_ref().map_or(2048, |s| s.len()))
+                .map(|p| p.modal_set().map_or(2048, |s| s.len()))
                 .sum::<usize>();
             let piece = piece_bins(per_bin);
             for start in (0..bins).step_by(piece.max(1)) {

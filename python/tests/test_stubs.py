@@ -1,5 +1,7 @@
 """The type stubs (``tiresweep/__init__.pyi``) against the package as it
-runs (``tiresweep/__init__.py``, read with ``inspect``).
+runs (``import tiresweep``, read with ``inspect``: the names that
+``tiresweep/__init__.py`` re-exports from the private modules that define
+them, ``tiresweep/_*.py``).
 
 The stub is this checkout's (``python/tiresweep/__init__.pyi``); the
 runtime is the package imported, which must be this checkout's too
@@ -9,10 +11,11 @@ of the same kind (function, method, property, staticmethod, classmethod)
 whose parameters have the same names, kinds, defaults and order as
 ``inspect.signature`` of the runtime object; every public name of the stub
 must exist at runtime (a class's annotated attributes on the class or on an
-instance the package returns); classes name the same public bases; and the
-module-level type aliases and annotated variables that both files define
-must read the same once normalised (``ast.unparse``, ``typing.`` prefixes
-dropped). Parameter and return annotations are not compared: the stub's
+instance the package returns); classes name the same public bases; the
+stub's ``__all__`` is the runtime's; and the module-level type aliases and
+annotated variables that the stub and the package define (each read from
+the module that defines the object ``tiresweep`` exposes) must read the
+same once normalised (``ast.unparse``, ``typing.`` prefixes dropped). Parameter and return annotations are not compared: the stub's
 are the precise ones.
 
 Names of the stub that begin with ``_`` are its own helpers (type aliases
@@ -22,6 +25,7 @@ that exist for the type checker only) and need not exist at runtime.
 from __future__ import annotations
 
 import ast
+import importlib
 import inspect
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Set, Tuple, TypedDict
@@ -125,6 +129,7 @@ class Stub:
         self.aliases: Dict[str, str] = {}  # name = <type expression>
         self.variables: Dict[str, str] = {}  # name: <annotation>
         self.imported: Set[str] = set()
+        self.all: Optional[List[str]] = None  # __all__ = [...], as a literal
         for node in tree.body:
             if isinstance(node, ast.FunctionDef):
                 self.functions[node.name] = node
@@ -134,6 +139,8 @@ class Stub:
                 for t in node.targets:
                     if isinstance(t, ast.Name):
                         self.aliases[t.id] = _norm(node.value)
+                        if t.id == "__all__":
+                            self.all = list(ast.literal_eval(node.value))
             elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
                 self.variables[node.target.id] = _norm(node.annotation)
             elif isinstance(node, (ast.Import, ast.ImportFrom)):
@@ -269,19 +276,35 @@ def instances(tmp_path_factory: pytest.TempPathFactory) -> Dict[str, List[object
 # The tests
 
 
+def _sources(folder: Path) -> List[str]:
+    """The package's Python files: its modules and its stub."""
+    return sorted(p.name for p in folder.iterdir() if p.suffix in (".py", ".pyi"))
+
+
 def test_installed_package_is_this_tree() -> None:
-    """The package imported is this checkout's, stub included (else the
-    runtime compared below is another version: reinstall it,
+    """The package imported is this checkout's, every module and the stub
+    (else the runtime compared below is another version: reinstall it,
     ``pip install ./python``)."""
     if PACKAGE.resolve() == SOURCE_TREE.resolve():
         return
-    for name in ("__init__.py", "__init__.pyi"):
+    here_files, installed_files = _sources(SOURCE_TREE), _sources(PACKAGE)
+    assert installed_files == here_files, (
+        f"the installed package has the files {installed_files}, this checkout {here_files}: "
+        "reinstall it (pip install ./python)"
+    )
+    for name in here_files:
         installed, here = PACKAGE / name, SOURCE_TREE / name
-        assert installed.is_file(), f"the installed package lacks {name}"
         assert installed.read_bytes() == here.read_bytes(), (
             f"{installed} differs from {here}: the installed package is stale; "
             "reinstall it (pip install ./python)"
         )
+
+
+def test_the_stub_lists_the_runtime_all(stub: Stub) -> None:
+    assert stub.all is not None, "the stub has no literal __all__ = [...]"
+    assert stub.all == list(tiresweep.__all__), (
+        f"__all__ differs: the stub's {stub.all}, the runtime's {tiresweep.__all__}"
+    )
 
 
 def test_every_public_name_has_a_stub_and_every_stub_name_exists(stub: Stub) -> None:
@@ -365,12 +388,32 @@ def test_classes_match(stub: Stub, instances: Dict[str, List[object]]) -> None:
     assert not problems, "\n".join(problems)
 
 
-def test_type_aliases_and_variables_match(stub: Stub) -> None:
+def _runtime_top_level() -> Stub:
+    """The package's module-level aliases and annotated variables, as one
+    top level: each read from the module that defines the object
+    ``tiresweep`` exposes under that name (``tiresweep/__init__.py``
+    re-exports them from its private modules)."""
     source = inspect.getsourcefile(tiresweep)
     assert source is not None, "the package has no source file"
     runtime = Stub(Path(source))
+    missing = object()
+    for path in sorted(Path(source).parent.glob("_*.py")):
+        module = importlib.import_module(f"tiresweep.{path.stem}")
+        defined = Stub(path)
+        for table, into in ((defined.aliases, runtime.aliases), (defined.variables, runtime.variables)):
+            for name, text in table.items():
+                if getattr(tiresweep, name, missing) is getattr(module, name, None):
+                    into[name] = text
+    return runtime
+
+
+def test_type_aliases_and_variables_match(stub: Stub) -> None:
+    runtime = _runtime_top_level()
     both = sorted(set(stub.aliases) & set(runtime.aliases) - {"__all__"})
     assert "Params" in both, "Params is no longer an alias of both files"
+    assert "OCTAVES_HZ" in set(stub.variables) & set(runtime.variables), (
+        "OCTAVES_HZ is no longer an annotated variable of both"
+    )
     problems = [
         f"alias {n}: `{stub.aliases[n]}` in the stub, `{runtime.aliases[n]}` at runtime"
         for n in both

@@ -1,7 +1,9 @@
-"""Type stubs of the tiresweep package (see ``__init__.py`` for the
-documentation of each name). Names with a leading underscore are the stubs'
-own type aliases, absent from the package at runtime;
-``tests/test_stubs.py`` holds every other name to the runtime's signature."""
+"""Type stubs of the tiresweep package, at its public names (the
+documentation of each name is its docstring in the module that defines it,
+``tiresweep/_*.py``, as ``help()`` shows it). Names with a leading
+underscore are the stubs' own type aliases, absent from the package at
+runtime; ``tests/test_stubs.py`` holds every other name to the runtime's
+signature."""
 
 import os
 from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequence, Tuple, Union
@@ -9,9 +11,35 @@ from typing import Any, Dict, Iterable, List, Literal, Mapping, Optional, Sequen
 import numpy as np
 import numpy.typing as npt
 
-__all__: List[str]
-"""The public names (the runtime's list; `tests/test_stubs.py` checks that
-every one of them has a stub)."""
+__all__ = [
+    "Ring",
+    "Plate",
+    "Modes",
+    "LoadedModes",
+    "ContactGreen",
+    "LineMap",
+    "SurfaceMap",
+    "TruncationStudy",
+    "FitResult",
+    "modal_sum",
+    "modal_mobility",
+    "ema_to_modal",
+    "modal_to_ema",
+    "identify",
+    "mobility_batch",
+    "read_modal_table",
+    "read_measured_frf",
+    "MeasuredFrf",
+    "default_toml",
+    "backend_info",
+    "gpu_available",
+    "GpuError",
+    "OCTAVES_HZ",
+    "__version__",
+]
+"""The public names: the runtime's list (`tests/test_stubs.py` checks that
+the two are the same and that every one of them has a stub; the
+documentation site renders the names it lists)."""
 
 __version__: str
 OCTAVES_HZ: Tuple[float, ...]

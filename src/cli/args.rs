@@ -468,19 +468,17 @@ pub fn refuse_gpu_for_exact(plan: &Plan, model: &str) -> Result<()> {
     )?)
 }
 
-/// A model's backend checks with the flags: the exact sums and the
-/// rolling tire run on the CPU only ([`crate::problem::Model::check_backend`]).
-pub fn check_model_backend(plan: &Plan, m: &crate::problem::Model) -> Result<()> {
-    Ok(m.check_backend(plan.backend.choice == BackendChoice::Gpu, &spell)?)
-}
-
-/// The loaded tire of `m` when `[contact] loaded`, checked, with an
-/// explicit `--backend gpu` refused ([`crate::loaded::Loaded::check_backend`]).
-pub fn check_loaded_backend(plan: &Plan, m: &crate::problem::Model) -> Result<()> {
-    if let Some(l) = plan.config.loaded(*m).map_err(super::flag_hint)? {
-        l.check_backend(plan.backend.choice == BackendChoice::Gpu, &spell)?;
+/// The backend rule of the strategy by which the plan sums `m`, with the
+/// flags ([`crate::model::Strategy::check_backend`]); a loaded tire is
+/// checked on its patch first.
+pub fn check_backend(plan: &Plan, m: &crate::problem::Model) -> Result<()> {
+    let c = &plan.config;
+    let gpu = plan.backend.choice == BackendChoice::Gpu;
+    let strategy = c.strategy(m);
+    if strategy == crate::model::Strategy::Loaded {
+        c.loaded(*m).map_err(super::flag_hint)?;
     }
-    Ok(())
+    Ok(strategy.check_backend(m, gpu, &spell)?)
 }
 
 /// Refuses the loaded tire on a command that runs the free tire only,

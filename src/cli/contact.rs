@@ -91,7 +91,7 @@ pub(super) fn run(a: ContactArgs, dry: bool) -> Result<()> {
         &format!("--bins or {}", loaded.cell_keys()),
     )?;
     let record = if a.time {
-        if model.is_rolling() {
+        if model.strategy() == crate::model::Strategy::Rolling {
             anyhow::bail!(
                 "--time with a speed of {} km/h (--speed or rolling.speed_km_h): the time-domain modes are the tire's at rest (as in `tiresweep transient`); drop --time or the speed",
                 crate::error::num(c.rolling.speed_km_h)

@@ -4,46 +4,11 @@
 
 use super::Plan;
 use crate::io::{csv, Staged};
-use crate::model::{freq_and_loss, plate, ring};
+use crate::model::{freq_and_loss, ring};
+use crate::modes;
 use crate::plot;
-use crate::problem::Order;
 use anyhow::Result;
 use std::fmt::Write;
-
-/// Mode rows of both models below the plan's `fmax`: every ring branch and
-/// every plate (m, n) within the truncation, each sorted by frequency.
-pub fn mode_rows(plan: &Plan) -> Vec<csv::ModeRow> {
-    let c = &plan.config;
-    let fmax = c.sweep.fmax_hz;
-    let mut rows = Vec::new();
-    let n_max = match c.truncation.ring_n_max {
-        Order::Finite(n) => Some(n),
-        Order::Exact => None,
-    };
-    for (n, mode) in ring::modes_below(&c.ring, c.truncation.pressure, n_max, fmax) {
-        let (f, eta) = freq_and_loss(mode.eigenvalue);
-        rows.push(csv::ModeRow {
-            model: "ring",
-            circ_order: n,
-            trans_order: 0,
-            branch: mode.branch.name(),
-            freq_hz: f,
-            loss_factor: eta,
-        });
-    }
-    for m in plate::modes_below(&c.plate, c.plate_truncation_or(usize::MAX - 1), fmax) {
-        let (f, eta) = freq_and_loss(m.eigenvalue);
-        rows.push(csv::ModeRow {
-            model: "plate",
-            circ_order: m.m,
-            trans_order: m.n,
-            branch: "-",
-            freq_hz: f,
-            loss_factor: eta,
-        });
-    }
-    rows
-}
 
 pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Result<()> {
     let r = plan.config.rolling;
@@ -71,7 +36,7 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
         return run_at_speed(plan);
     }
     let c = &plan.config;
-    let rows = mode_rows(plan);
+    let rows = modes::free_rows(c, c.sweep.fmax_hz);
     let mut table = String::new();
     let _ = writeln!(
         table,
@@ -109,22 +74,18 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
             }
         })
         .collect();
-    let plate_shapes: Vec<plot::PlateShape> = plate::modes_below(
-        &c.plate,
-        c.plate_truncation_or(usize::MAX - 1),
-        c.sweep.fmax_hz.max(1000.0),
-    )
-    .into_iter()
-    .take(6)
-    .map(|m| {
-        let (f, _) = freq_and_loss(m.eigenvalue);
-        plot::PlateShape {
-            title: format!("plate (m, n) = ({}, {}), {f:.0} Hz", m.m, m.n),
-            km: c.plate.k_m(m.m),
-            kn: c.plate.k_n(m.n),
-        }
-    })
-    .collect();
+    let plate_shapes: Vec<plot::PlateShape> = modes::plate_modes_for_shapes(c, c.sweep.fmax_hz)
+        .into_iter()
+        .take(6)
+        .map(|m| {
+            let (f, _) = freq_and_loss(m.eigenvalue);
+            plot::PlateShape {
+                title: format!("plate (m, n) = ({}, {}), {f:.0} Hz", m.m, m.n),
+                km: c.plate.k_m(m.m),
+                kn: c.plate.k_n(m.n),
+            }
+        })
+        .collect();
 
     let mut out = Staged::new(&plan.out, "modes")?;
     out.write("modes.csv", csv::modes(&meta, &rows).as_bytes())?;
@@ -205,19 +166,6 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
     Ok(())
 }
 
-/// One mode of the turning tire for the table.
-struct SpeedRow {
-    model: &'static str,
-    order: usize,
-    direction: &'static str,
-    trans_order: usize,
-    branch: &'static str,
-    freq_hz: f64,
-    loss_factor: f64,
-    rotating_hz: f64,
-    rest_hz: f64,
-}
-
 /// The header of `modes.csv` at speed.
 const SPEED_HEADER: &str =
     "model,circ_order,direction,trans_order,branch,freq_hz,loss_factor,rotating_freq_hz,rest_freq_hz";
@@ -235,74 +183,12 @@ fn run_at_speed(plan: &Plan) -> Result<()> {
     let form = c.truncation.pressure;
     let (ring_rot, plate_rot) = (c.ring_rotation(), c.plate_rotation());
     let plate_radius = c.plate.radius_m();
-    let n_plate = c.truncation.plate_n_max.finite_or(40);
-    let mut rows: Vec<SpeedRow> = Vec::new();
-    // The ring: every order whose at-rest flexural branch lies below fmax,
-    // and a margin (at speed the backward wave falls).
-    let ring_n_max = match c.truncation.ring_n_max {
-        Order::Finite(n) => Some(n),
-        Order::Exact => None,
-    };
-    let rest = ring::modes_below(&c.ring, form, ring_n_max, fmax);
-    let n_ring = rest.iter().map(|(n, _)| *n).max().unwrap_or(0) + 2;
-    for n in 0..=n_ring {
-        let at_rest = ring::eigenpairs(&c.ring, form, n);
-        let signs: &[i64] = if n == 0 { &[0] } else { &[1, -1] };
-        for &s in signs {
-            let signed = s * n as i64;
-            for (j, m) in rolling::ring_modes(&c.ring, form, signed, ring_rot)
-                .iter()
-                .enumerate()
-            {
-                let f = m.ground_hz();
-                if f > fmax {
-                    continue;
-                }
-                let rest_mode = at_rest[j.min(1)];
-                rows.push(SpeedRow {
-                    model: "ring",
-                    order: n,
-                    direction: m.direction.name(),
-                    trans_order: 0,
-                    branch: rest_mode.branch.name(),
-                    freq_hz: f,
-                    loss_factor: m.loss_factor(),
-                    rotating_hz: m.rotating_hz(),
-                    rest_hz: freq_and_loss(rest_mode.eigenvalue).0,
-                });
-            }
-        }
-    }
-    let m_plate = c.truncation.plate_m_max.finite_or(1000);
-    for n in 1..=n_plate {
-        for m in 0..=m_plate {
-            let rest_hz = freq_and_loss(c.plate.eigenvalue(m, n)).0;
-            let signs: &[i64] = if m == 0 { &[0] } else { &[1, -1] };
-            for &s in signs {
-                if let Some(mode) = rolling::plate_mode(&c.plate, s * m as i64, n, plate_rot) {
-                    let f = mode.ground_hz();
-                    if f <= fmax {
-                        rows.push(SpeedRow {
-                            model: "plate",
-                            order: m,
-                            direction: mode.direction.name(),
-                            trans_order: n,
-                            branch: "-",
-                            freq_hz: f,
-                            loss_factor: mode.loss_factor(),
-                            rotating_hz: mode.rotating_hz(),
-                            rest_hz,
-                        });
-                    }
-                }
-            }
-        }
-    }
-    rows.sort_by(|a, b| {
-        (a.model != "ring")
-            .cmp(&(b.model != "ring"))
-            .then(a.freq_hz.total_cmp(&b.freq_hz))
-    });
+    let modes::SpeedTable {
+        rows,
+        ring_n: n_ring,
+        plate_m: m_plate,
+        plate_n: n_plate,
+    } = modes::speed_rows(c);
     let mut table = String::new();
     let _ = writeln!(
         table,
@@ -337,7 +223,7 @@ fn run_at_speed(plan: &Plan) -> Result<()> {
             table,
             "{:<6} {:>10} {:<9} {:>11} {:<12} {:>12.2} {:>11.4} {:>15.2} {:>14.2}",
             r.model,
-            r.order,
+            r.circ_order,
             r.direction,
             r.trans_order,
             r.branch,
@@ -350,7 +236,7 @@ fn run_at_speed(plan: &Plan) -> Result<()> {
             csv_text,
             "{},{},{},{},{},{},{},{},{}",
             r.model,
-            r.order,
+            r.circ_order,
             r.direction,
             r.trans_order,
             r.branch,

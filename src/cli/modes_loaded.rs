@@ -5,7 +5,7 @@
 use super::Plan;
 use crate::error;
 use crate::io::{csv, Staged};
-use crate::loaded::modes::{self, LoadedModes, Member};
+use crate::loaded::modes::{self, LoadedModes};
 use crate::loaded::Loaded;
 use crate::model::freq_and_loss;
 use crate::plot;
@@ -75,38 +75,36 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
     let mut pairs_text = String::from("\nsplit pairs (the patch splits each degenerate pair into a member even and one odd about its centre):\n");
     for f in &found {
         let name = f.loaded.model.name();
-        for lm in &f.modes.loaded {
-            let fm = &f.modes.free[lm.free];
-            let (ff, fe) = freq_and_loss(fm.lambda);
-            let (lf, le) = freq_and_loss(lm.lambda);
-            let (df, rel) = match lm.det_lambda {
-                Some(d) => (freq_and_loss(d).0, (lm.lambda - d).norm() / d.norm()),
-                None => (f64::NAN, 0.0),
-            };
+        for r in crate::modes::loaded_rows(&f.modes) {
+            let (df, rel) = r.det.unwrap_or((f64::NAN, 0.0));
             let _ =
                 writeln!(
                 table,
                 "{:<6} {:>5} {:>5} {:<11} {:<6} {:>10.2} {:>10.2} {:>9.2} {:>8.4} {:>10} {:>10}",
                 name,
-                fm.circ,
-                fm.trans,
-                fm.branch,
-                fm.member.name(),
-                ff,
-                lf,
-                lf - ff,
-                le,
+                r.circ_order,
+                r.trans_order,
+                r.branch,
+                r.member,
+                r.free_hz,
+                r.loaded_hz,
+                r.shift_hz(),
+                r.loaded_loss,
                 if df.is_nan() { "node".to_string() } else { format!("{df:.2}") },
                 if df.is_nan() { "-".to_string() } else { format!("{rel:.1e}") }
             );
             let _ = writeln!(
                 body,
-                "{name},{},{},{},{},{ff},{fe},{lf},{le},{},{},{},{}",
-                fm.circ,
-                fm.trans,
-                fm.branch,
-                fm.member.name(),
-                lf - ff,
+                "{name},{},{},{},{},{},{},{},{},{},{},{},{}",
+                r.circ_order,
+                r.trans_order,
+                r.branch,
+                r.member,
+                r.free_hz,
+                r.free_loss,
+                r.loaded_hz,
+                r.loaded_loss,
+                r.shift_hz(),
                 if df.is_nan() {
                     String::new()
                 } else {
@@ -117,10 +115,10 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
                 } else {
                     rel.to_string()
                 },
-                lm.share
+                r.share
             );
         }
-        for (circ, trans, branch, even, odd) in split_pairs(&f.modes) {
+        for (circ, trans, branch, even, odd) in crate::modes::split_pairs(&f.modes) {
             let _ = writeln!(
                 pairs_text,
                 "  {name} {} = {circ}{} {branch}: even {even:.2} Hz, odd {odd:.2} Hz, split {:.2} Hz",
@@ -161,7 +159,7 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
     let mut out = Staged::new(&plan.out, "modes")?;
     out.write("modes-loaded.csv", text.as_bytes())?;
     // The free table as without --loaded.
-    let rows = super::modes::mode_rows(plan);
+    let rows = crate::modes::free_rows(c, c.sweep.fmax_hz);
     out.write("modes.csv", csv::modes(&meta[..2], &rows).as_bytes())?;
     let shapes: Vec<plot::LoadedShape> = found.iter().flat_map(shape_panels).collect();
     let png = out.temp_path("modes.png")?;
@@ -173,37 +171,6 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
     super::print_stdout(&table)?;
     super::commit(out, plan.quiet)?;
     Ok(())
-}
-
-/// `(circ, trans, branch, even Hz, odd Hz)` for each order whose two
-/// members are both among the loaded modes (each the dominant free mode of
-/// one loaded mode).
-fn split_pairs(m: &LoadedModes) -> Vec<(usize, usize, &'static str, f64, f64)> {
-    let mut out = Vec::new();
-    for (i, lm) in m.loaded.iter().enumerate() {
-        let fm = &m.free[lm.free];
-        if fm.member != Member::Even {
-            continue;
-        }
-        let odd = m.loaded.iter().enumerate().find(|(j, o)| {
-            let g = &m.free[o.free];
-            *j != i
-                && g.member == Member::Odd
-                && g.circ == fm.circ
-                && g.trans == fm.trans
-                && g.branch == fm.branch
-        });
-        if let Some((_, o)) = odd {
-            out.push((
-                fm.circ,
-                fm.trans,
-                fm.branch,
-                freq_and_loss(lm.lambda).0,
-                freq_and_loss(o.lambda).0,
-            ));
-        }
-    }
-    out
 }
 
 /// The first loaded modes' panels: the shape along the circumference,

@@ -8,7 +8,7 @@ use crate::io::uff::Encoding;
 use crate::io::{csv, Staged};
 use crate::model::{infinite, plate};
 use crate::plot;
-use crate::problem::{Model, Problem};
+use crate::problem::{Model, Problem, Strategy, Sum};
 use crate::sweep::Backend;
 use anyhow::Result;
 use num_complex::Complex64;
@@ -35,23 +35,26 @@ fn models(model: ModelChoice, plan: &Plan) -> Vec<crate::problem::Model> {
 /// Every check [`problems`] makes, without building a modal set.
 pub fn check(model: ModelChoice, plan: &Plan) -> Result<()> {
     for m in models(model, plan) {
-        super::check_model_backend(plan, &m)?;
-        super::check_loaded_backend(plan, &m)?;
+        super::check_backend(plan, &m)?;
         m.check_budget(memory_limit_bytes())
             .map_err(super::flag_hint)?;
     }
     Ok(())
 }
 
-/// The problems of the plan for `model`, their modal sets built within the
-/// memory budget. An exact sum runs on the CPU in f64 whatever the backend:
-/// asking for the GPU with one is refused.
+/// The problems of the plan for `model`, each summed as the configuration
+/// decides ([`crate::params::Config::problem`]) within the memory budget.
+/// A sum that runs on the CPU in f64 whatever the backend refuses an
+/// explicit request for the GPU.
 pub fn problems(model: ModelChoice, plan: &Plan) -> Result<Vec<Problem>> {
     let mut out = Vec::new();
     for m in models(model, plan) {
-        super::check_model_backend(plan, &m)?;
-        super::check_loaded_backend(plan, &m)?;
-        out.push(Problem::new(m, memory_limit_bytes()).map_err(super::flag_hint)?);
+        super::check_backend(plan, &m)?;
+        out.push(
+            plan.config
+                .problem(m, memory_limit_bytes())
+                .map_err(super::flag_hint)?,
+        );
     }
     Ok(out)
 }
@@ -79,7 +82,11 @@ pub fn evaluate_reported(
     f64,
     Option<crate::model::exact::Convergence>,
 )> {
-    let bar = progress_bar(omegas.len() as u64, problem.model.name(), quiet);
+    let what = match problem.strategy() {
+        Strategy::Loaded => format!("loaded {}", problem.model.name()),
+        _ => problem.model.name().to_string(),
+    };
+    let bar = progress_bar(omegas.len() as u64, &what, quiet);
     let t0 = Instant::now();
     let (y, report) = problem.evaluate_reported(backend, omegas, &|n| bar.inc(n))?;
     let secs = t0.elapsed().as_secs_f64();
@@ -102,22 +109,36 @@ pub fn convergence_words(r: &crate::model::exact::Convergence) -> String {
     )
 }
 
-/// Where a problem was evaluated, for metadata.
-pub fn evaluated_on(problem: &Problem, backend_desc: &str) -> String {
-    if problem.set.is_some() {
-        backend_desc.to_string()
-    } else if problem.model.is_rolling() {
-        format!(
-            "cpu-f64 (rayon, {} threads), ground-frame sum over the signed orders{}",
-            rayon::current_num_threads(),
-            if problem.model.is_exact() {
-                ", closed form in the circumferential order"
-            } else {
-                ""
-            }
-        )
-    } else {
-        "cpu-f64, closed-form sum over the circumferential order".to_string()
+/// The summary line of one evaluation: mode-bin pairs per second for a
+/// modal set, the bins and their time otherwise.
+fn timing_words(p: &Problem, bins: usize, secs: f64) -> String {
+    match &p.sum {
+        Sum::Modal(set) => {
+            let pairs = set.len() as f64 * bins as f64;
+            format!(
+                "{}: {} modes x {} bins in {:.3} s ({:.3e} mode-bin pairs/s)",
+                p.model.name(),
+                set.len(),
+                bins,
+                secs,
+                pairs / secs.max(1e-12)
+            )
+        }
+        Sum::Loaded(l) => format!(
+            "loaded {}: {} cells, {} bins in {:.3} s",
+            p.model.name(),
+            l.patch().cells.len(),
+            bins,
+            secs
+        ),
+        Sum::Rolling => format!(
+            "{} at {} km/h: {} bins in {:.3} s",
+            p.model.label(),
+            crate::error::num(p.model.speed_km_h()),
+            bins,
+            secs
+        ),
+        Sum::Closed => format!("{}: {} bins in {:.3} s", p.model.label(), bins, secs),
     }
 }
 
@@ -272,13 +293,21 @@ pub(super) fn run(
         .map(|f| 2.0 * std::f64::consts::PI * f)
         .collect();
     let problems = problems(model, plan)?;
+    // A loaded problem's free tire, at the same points, for its own file
+    // and the picture; one entry per problem.
+    let frees = problems
+        .iter()
+        .map(|p| p.free(memory_limit_bytes()))
+        .collect::<crate::error::Result<Vec<_>>>()
+        .map_err(super::flag_hint)?;
     // Fail on an unwritable output path before any work.
     let mut out = Staged::new(&plan.out, "sweep")?;
     let mut backend = plan.backend.open(plan.quiet)?;
     let backend_desc = backend.describe();
     let mut results = Vec::new();
     let mut reports = Vec::new();
-    for p in &problems {
+    for (p, free) in problems.iter().zip(&frees) {
+        let p = free.as_ref().unwrap_or(p);
         let (y, secs, report) = evaluate_reported(backend.as_mut(), p, &omegas, plan.quiet)?;
         reports.push(report);
         if let Some(r) = &report {
@@ -292,40 +321,14 @@ pub(super) fn run(
             }
         }
         if !plan.quiet {
-            match &p.set {
-                Some(set) => {
-                    let pairs = set.len() as f64 * omegas.len() as f64;
-                    eprintln!(
-                        "{}: {} modes x {} bins in {:.3} s ({:.3e} mode-bin pairs/s)",
-                        p.model.name(),
-                        set.len(),
-                        omegas.len(),
-                        secs,
-                        pairs / secs.max(1e-12)
-                    );
-                }
-                None if p.model.is_rolling() => eprintln!(
-                    "{} at {} km/h: {} bins in {:.3} s",
-                    p.model.label(),
-                    crate::error::num(p.model.speed_km_h()),
-                    omegas.len(),
-                    secs
-                ),
-                None => eprintln!(
-                    "{}: {} bins in {:.3} s",
-                    p.model.label(),
-                    omegas.len(),
-                    secs
-                ),
-            }
+            eprintln!("{}", timing_words(p, omegas.len(), secs));
         }
         results.push(y);
     }
     // Loaded: the loaded mobilities replace the free ones, which are kept
-    // for their own files and the picture; one entry per problem.
-    let mut coupled: Vec<Option<(crate::loaded::Loaded, Vec<Complex64>)>> =
-        problems.iter().map(|_| None).collect();
-    if c.contact.loaded {
+    // for their own files and the picture.
+    let mut free_y: Vec<Option<Vec<Complex64>>> = problems.iter().map(|_| None).collect();
+    if frees.iter().any(Option::is_some) {
         let runs = |ring: bool| {
             problems
                 .iter()
@@ -336,33 +339,20 @@ pub(super) fn run(
                 eprintln!("{note}");
             }
         }
-        for ((p, y), slot) in problems.iter().zip(results.iter_mut()).zip(&mut coupled) {
-            let Some(l) = c.loaded(p.model).map_err(super::flag_hint)? else {
-                continue;
-            };
-            let bar = progress_bar(
-                omegas.len() as u64,
-                &format!("loaded {}", p.model.name()),
-                plan.quiet,
-            );
-            let t0 = Instant::now();
-            let yl = l.mobilities(&omegas, &|n| bar.inc(n))?;
-            bar.finish_and_clear();
-            if !plan.quiet {
-                eprintln!(
-                    "loaded {}: {} cells, {} bins in {:.3} s",
-                    p.model.name(),
-                    l.patch().cells.len(),
-                    omegas.len(),
-                    t0.elapsed().as_secs_f64()
-                );
-            }
-            *slot = Some((l, std::mem::replace(y, yl)));
+    }
+    for ((p, y), slot) in problems.iter().zip(results.iter_mut()).zip(&mut free_y) {
+        if p.loaded_tire().is_none() {
+            continue;
         }
+        let (yl, secs, _) = evaluate_reported(backend.as_mut(), p, &omegas, plan.quiet)?;
+        if !plan.quiet {
+            eprintln!("{}", timing_words(p, omegas.len(), secs));
+        }
+        *slot = Some(std::mem::replace(y, yl));
     }
     // At speed, the same models at rest, for the picture.
     let mut at_rest = Vec::new();
-    if !c.contact.loaded && problems.iter().any(|p| p.model.is_rolling()) {
+    if problems.iter().any(|p| p.strategy() == Strategy::Rolling) {
         for p in &problems {
             let rest =
                 Problem::new(p.model.at_rest(), memory_limit_bytes()).map_err(super::flag_hint)?;
@@ -377,39 +367,26 @@ pub(super) fn run(
             kv("quantity", "radial mobility Y = v/F (velocity per unit force), time dependence e^{+i omega t}, hysteretic damping"),
             kv("units", csv::SWEEP_UNITS),
         ];
-        let this = coupled[i].as_ref();
-        match this {
-            Some((l, _)) => {
-                meta.extend(l.describe());
-                let ring = matches!(p.model, Model::Ring(_));
-                if let Some(note) = c.loaded_drive_note(ring, !ring) {
-                    meta.push(kv("drive_note", note));
-                }
+        let this = free_y[i].as_ref();
+        meta.extend(p.describe());
+        if this.is_some() {
+            let ring = matches!(p.model, Model::Ring(_));
+            if let Some(note) = c.loaded_drive_note(ring, !ring) {
+                meta.push(kv("drive_note", note));
             }
-            None => meta.extend(p.model.describe()),
         }
         if let Some(r) = report {
             meta.push(kv("transverse_series", convergence_words(r)));
         }
         meta.push(kv("grid", &grid_words));
-        let free_backend = evaluated_on(p, &backend_desc);
-        meta.push(kv(
-            "backend",
-            if this.is_some() {
-                format!(
-                    "cpu-f64 (rayon, {} threads), receptance coupling with the free tire's receptances from the model's own sums in f64",
-                    rayon::current_num_threads()
-                )
-            } else {
-                free_backend.clone()
-            },
-        ));
+        let free_backend = frees[i].as_ref().unwrap_or(p).evaluated_on(&backend_desc);
+        meta.push(kv("backend", p.evaluated_on(&backend_desc)));
         meta.push(kv("params_source", &plan.params_source));
         out.write(
             &format!("{}.csv", p.model.name()),
             csv::sweep(&meta, &freqs, y).as_bytes(),
         )?;
-        if let Some((_, yf)) = this {
+        if let Some(yf) = this {
             let mut fmeta = meta.clone();
             fmeta.retain(|(k, _)| k != "contact" && k != "drive_note");
             for (k, v) in fmeta.iter_mut() {
@@ -481,16 +458,14 @@ pub(super) fn run(
         .iter()
         .zip(&results)
         .map(|(p, y)| plot::Series {
-            label: if c.contact.loaded {
-                format!("{}, loaded", p.model.label())
-            } else if p.model.is_rolling() {
-                format!(
+            label: match p.strategy() {
+                Strategy::Loaded => format!("{}, loaded", p.model.label()),
+                Strategy::Rolling => format!(
                     "{} at {} km/h, ground frame",
                     p.model.label(),
                     crate::error::num(c.rolling.speed_km_h)
-                )
-            } else {
-                p.model.label()
+                ),
+                _ => p.model.label(),
             },
             colour: plot::style::model(p.model.name()),
             freqs_hz: &freqs,
@@ -498,10 +473,10 @@ pub(super) fn run(
             dashed: false,
         })
         .collect();
-    for (p, (_, y)) in problems
+    for (p, y) in problems
         .iter()
-        .zip(&coupled)
-        .filter_map(|(p, c)| c.as_ref().map(|c| (p, c)))
+        .zip(&free_y)
+        .filter_map(|(p, y)| y.as_ref().map(|y| (p, y)))
     {
         series.push(plot::Series {
             label: format!("{}, free", p.model.label()),

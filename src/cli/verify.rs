@@ -121,7 +121,7 @@ pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
     for p in &problems {
         let (y_ref, cpu_s) = evaluate(&mut cpu, p, &omegas, plan.quiet)?;
         let (y, gpu_s) = evaluate(&mut gpu, p, &omegas, plan.quiet)?;
-        let set = p.set.as_ref().expect("finite truncations only");
+        let set = p.modal_set().expect("finite truncations only");
         let errors = bin_errors(set, &omegas, &y, &y_ref);
         // The truncation error: the f64 sum of this truncation against the
         // exact sum over the circumferential order (same transverse orders).
@@ -131,7 +131,7 @@ pub(super) fn run(args: VerifyArgs, dry: bool) -> Result<()> {
                 Model::Plate(pp) => pp.m_max = Order::Exact,
                 Model::Ring(rr) => rr.n_max = Order::Exact,
             }
-            m.exact_mobilities_par(&omegas, &|_| {})?
+            m.closed_mobilities(&omegas, &|_| {})?
         };
         let trunc_rel: Vec<f64> = y_ref
             .iter()

@@ -475,7 +475,7 @@ impl Objective {
     fn frf_values(&self, model: &Model, omegas: &[f64], split: Option<usize>) -> Result<Vec<C>> {
         match (model, split) {
             (Model::Plate(p), Some(n_split)) if self.fast => plate_frf(p, omegas, n_split),
-            _ => model.exact_mobilities_par(omegas, &|_| {}),
+            _ => model.closed_mobilities(omegas, &|_| {}),
         }
     }
 }

@@ -54,25 +54,8 @@ pub fn sweep(meta: &[(String, String)], freqs_hz: &[f64], y: &[Complex64]) -> St
     s
 }
 
-/// One row of the modes CSV.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModeRow {
-    /// `ring` or `plate`.
-    pub model: &'static str,
-    /// Circumferential order (ring n, plate m).
-    pub circ_order: usize,
-    /// Transverse order (plate n; 0 for the ring).
-    pub trans_order: usize,
-    /// `flexural`, `extensional`, `rotation`, `breathing`; `-` for the plate.
-    pub branch: &'static str,
-    /// Natural frequency, Hz.
-    pub freq_hz: f64,
-    /// Modal loss factor, 1.
-    pub loss_factor: f64,
-}
-
 /// The modes CSV.
-pub fn modes(meta: &[(String, String)], rows: &[ModeRow]) -> String {
+pub fn modes(meta: &[(String, String)], rows: &[crate::modes::ModeRow]) -> String {
     let mut s = metadata(meta);
     s.push_str(MODES_HEADER);
     s.push('\n');

@@ -465,7 +465,7 @@ pub const MAX_LOSS_FACTOR: f64 = 10.0;
 
 /// A modal table from its text; `name` is the file for messages. Rows
 /// keep the file's order; frequencies lie in `(0, 1e9]` Hz, orders at most
-/// [`crate::params::MAX_ORDER`], loss factors in `[0, 10]`.
+/// [`crate::model::MAX_ORDER`], loss factors in `[0, 10]`.
 pub fn read_modal_table(text: &str, name: &str) -> Result<Vec<MeasuredMode>> {
     const DAMPING: [(&str, f64); 4] = [
         ("loss_factor", 1.0),
@@ -509,14 +509,14 @@ pub fn read_modal_table(text: &str, name: &str) -> Result<Vec<MeasuredMode>> {
                 format!("{} `{f}` is not an order (an integer ≥ 0)", t.columns[c]),
             )
         })?;
-        if v > crate::params::MAX_ORDER {
+        if v > crate::model::MAX_ORDER {
             return Err(error::file(
                 name,
                 Some(n),
                 format!(
                     "{} {v} is above {}, the highest order a model takes",
                     t.columns[c],
-                    crate::params::MAX_ORDER
+                    crate::model::MAX_ORDER
                 ),
             ));
         }

@@ -15,7 +15,7 @@ use crate::model::plate::PlateParams;
 use crate::model::ring::{self, RingPoints};
 use crate::model::rolling::{self, HalfSum, RingRollingSet};
 use crate::model::{exact, sin_pi};
-use crate::problem::{Model, Order, PlateProblem, RingProblem};
+use crate::model::{Model, Order, PlateProblem, RingProblem};
 use nalgebra::Matrix2;
 use num_complex::Complex64 as C;
 use std::collections::HashMap;
@@ -150,7 +150,7 @@ fn ring_at(r: &RingProblem, lambda: C, sep: f64) -> Result<C> {
         Order::Finite(n_max) => {
             let sum: C = (0..=n_max)
                 .map(|n| {
-                    let eps = if n == 0 { 1.0 } else { 2.0 };
+                    let eps = crate::model::neumann(n);
                     ring_g_at(r, n, lambda) * (eps * (n as f64 * sep).cos())
                 })
                 .sum();
@@ -176,14 +176,14 @@ fn ring_bins(r: &RingProblem, seps: &[f64], ws: &[f64]) -> Result<Vec<Vec<C>>> {
                 .iter()
                 .map(|&s| {
                     (0..=n_max)
-                        .map(|n| if n == 0 { 1.0 } else { 2.0 } * (n as f64 * s).cos())
+                        .map(|n| crate::model::neumann(n) * (n as f64 * s).cos())
                         .collect()
                 })
                 .collect();
             let mut g = vec![ZERO; n_max + 1];
             per_bin(seps.len(), ws, |w| {
                 for (n, gn) in g.iter_mut().enumerate() {
-                    *gn = ring::g_direct(p, r.form, n, w) * scale;
+                    *gn = ring::g_inverse(p, r.form, n, w) * scale;
                 }
                 Ok(cos
                     .iter()
@@ -334,7 +334,7 @@ fn cos_table(p: &PlateParams, m_max: usize, seps: &[f64]) -> Vec<Vec<f64>> {
         .map(|&s| {
             (0..=m_max)
                 .map(|m| {
-                    let eps = if m == 0 { 1.0 } else { 2.0 };
+                    let eps = crate::model::neumann(m);
                     eps * crate::model::cos_pi(2.0 * m as f64 * (s / p.lx_m))
                 })
                 .collect()

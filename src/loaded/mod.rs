@@ -6,7 +6,8 @@
 //! The free receptances come from the model's own sums at its own
 //! truncation (exact sums included, at speed in the ground frame), through
 //! [`kernel`]; the coupling is [`crate::model::contact`]'s. It speaks in
-//! parameters, never in flags, like [`crate::problem`].
+//! parameters, never in flags, like [`crate::problem`], which holds a
+//! loaded tire as one of its sums ([`crate::problem::Sum::Loaded`]).
 
 pub mod kernel;
 pub mod modes;
@@ -14,7 +15,7 @@ pub mod modes;
 use crate::error::{self, Result};
 use crate::model::contact::{self, Cell, ContactParams, Patch};
 use crate::model::plate::Basis;
-use crate::problem::{self, Model};
+use crate::model::setup::{check_finite, Model};
 use kernel::At;
 use nalgebra::DMatrix;
 use num_complex::Complex64 as C;
@@ -68,25 +69,6 @@ impl Loaded {
             }
         }
         Ok(l)
-    }
-
-    /// Refuses an explicit request for the GPU (as
-    /// [`Model::check_backend`] does for the exact and rolling sums): the
-    /// coupling runs on the CPU in f64 only. `spell` names the parameter as
-    /// the caller's user writes it.
-    pub fn check_backend(&self, gpu_requested: bool, spell: error::Spell) -> Result<()> {
-        if !gpu_requested {
-            return Ok(());
-        }
-        let backend = spell("backend");
-        Err(error::invalid(
-            &backend,
-            "gpu",
-            &format!(
-                "the {} is loaded: its receptance coupling runs on the CPU in f64 only ({backend} gpu cannot run it); use {backend} cpu or auto",
-                self.model.name()
-            ),
-        ))
     }
 
     /// Refuses a drive or response inside the patch, naming it.
@@ -273,7 +255,7 @@ impl Loaded {
         for b in blocks {
             y.extend(b?);
         }
-        problem::check_finite(&format!("loaded {}", self.model.name()), omegas_rad_s, &y)?;
+        check_finite(&format!("loaded {}", self.model.name()), omegas_rad_s, &y)?;
         Ok(y)
     }
 

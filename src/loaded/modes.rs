@@ -17,7 +17,7 @@ use super::Loaded;
 use crate::error::{self, Result};
 use crate::model::contact::Cell;
 use crate::model::{freq_and_loss, plate, ring, sin_pi};
-use crate::problem::{Model, Order};
+use crate::model::{Model, Order, Strategy};
 use nalgebra::{DMatrix, Schur};
 use num_complex::Complex64 as C;
 use std::f64::consts::PI;
@@ -167,7 +167,7 @@ fn free_modes(l: &Loaded, keep_hz: f64) -> Vec<FreeMode> {
         }
         Model::Plate(p) => {
             let trunc = plate::Truncation {
-                m_max: p.m_max.finite_or(crate::params::MAX_ORDER),
+                m_max: p.m_max.finite_or(crate::model::MAX_ORDER),
                 n_max: p.n_max,
             };
             let scale = plate::residue_scale(&p.params);
@@ -189,9 +189,9 @@ fn free_modes(l: &Loaded, keep_hz: f64) -> Vec<FreeMode> {
 
 /// The plate's free modes below `keep_hz` (both members of each pair),
 /// counted without listing them: `Λ` grows with m at fixed n.
-fn plate_count(p: &crate::problem::PlateProblem, keep_hz: f64) -> u128 {
+fn plate_count(p: &crate::model::PlateProblem, keep_hz: f64) -> u128 {
     let w2_max = (2.0 * PI * keep_hz).powi(2);
-    let m_max = p.m_max.finite_or(crate::params::MAX_ORDER);
+    let m_max = p.m_max.finite_or(crate::model::MAX_ORDER);
     let mut count = 0u128;
     for n in 1..=p.n_max {
         if p.params.eigenvalue(0, n).re > w2_max {
@@ -241,7 +241,7 @@ pub fn loaded_modes(
     fmax_hz: f64,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<LoadedModes> {
-    if l.model.is_rolling() {
+    if l.model.strategy() == Strategy::Rolling {
         return Err(error::invalid(
             "rolling.speed_km_h",
             error::num(l.model.speed_km_h()),

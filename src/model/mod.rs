@@ -7,12 +7,30 @@
 pub mod contact;
 pub mod exact;
 pub mod infinite;
+pub mod order;
 pub mod plate;
 pub mod ring;
 pub mod rolling;
+pub mod roots;
+pub mod setup;
 pub mod transient;
 
+pub use order::{Order, MAX_ORDER};
+pub use setup::{Model, PlateProblem, RingProblem, Strategy};
+
 use num_complex::Complex64;
+
+/// The Neumann factor `ε_n` of a circumferential order: 1 for `n = 0`, 2
+/// otherwise (the weight of order n in a cosine series over both signs of
+/// n, `Σ_{n ∈ ℤ} = Σ_{n ≥ 0} ε_n`). Its one home: every series over the
+/// orders calls it.
+pub fn neumann(n: usize) -> f64 {
+    if n == 0 {
+        1.0
+    } else {
+        2.0
+    }
+}
 
 /// A stiffness-like quantity with hysteretic damping: `X (1 + iη)`.
 pub fn damped(value: f64, loss_factor: f64) -> Complex64 {

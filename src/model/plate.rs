@@ -251,7 +251,7 @@ fn circ_factors(
         .map(|m| {
             // cos(k_m x) = cos(π · 2m x / l_x), reduced exactly.
             let mf = 2.0 * m as f64;
-            let eps = if m == 0 { 1.0 } else { 2.0 };
+            let eps = super::neumann(m);
             let c = match basis {
                 Basis::Full => cos_pi(mf * ((resp.x_m - drive.x_m) / p.lx_m)),
                 Basis::Cos => cos_pi(mf * (resp.x_m / p.lx_m)) * cos_pi(mf * (drive.x_m / p.lx_m)),

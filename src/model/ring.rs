@@ -386,7 +386,7 @@ pub fn modal_set(p: &RingParams, form: PressureForm, n_max: usize, pts: RingPoin
     let mut set = ModalSet::with_capacity(2 * (n_max + 1));
     let scale = residue_scale(p);
     for n in 0..=n_max {
-        let eps = if n == 0 { 1.0 } else { 2.0 };
+        let eps = super::neumann(n);
         let shape = eps * (n as f64 * (pts.resp_rad - pts.drive_rad)).cos() * scale;
         for mode in eigenpairs(p, form, n) {
             let w = mode.vector[0];
@@ -396,9 +396,12 @@ pub fn modal_set(p: &RingParams, form: PressureForm, n_max: usize, pts: RingPoin
     set
 }
 
-/// `G_n(ω) = [(S_n − ω² ρh I)⁻¹]_11` by a direct inverse of the 2×2 complex
-/// matrix (nalgebra), m³/N. An oracle for the modal form.
-pub fn g_direct(p: &RingParams, form: PressureForm, n: usize, omega_rad_s: f64) -> C {
+/// `G_n(ω) = [(S_n − ω² ρh I)⁻¹]_11` by the inverse of the 2×2 complex
+/// matrix (nalgebra), m³/N: one order's radial receptance at any ω, which
+/// the loaded tire's kernel sums over the orders (and the oracle of the
+/// modal form, [`mobility_direct`]). NaN where the matrix is singular (an
+/// undamped resonance).
+pub fn g_inverse(p: &RingParams, form: PressureForm, n: usize, omega_rad_s: f64) -> C {
     let [s11, s12, s22] = stiffness(p, form, n);
     let mu = C::new(omega_rad_s * omega_rad_s * p.rho_h_kg_m2, 0.0);
     let a = Matrix2::new(s11 - mu, s12, s12, s22 - mu);
@@ -417,8 +420,8 @@ pub fn mobility_direct(
 ) -> C {
     let sum: C = (0..=n_max)
         .map(|n| {
-            let eps = if n == 0 { 1.0 } else { 2.0 };
-            g_direct(p, form, n, omega_rad_s)
+            let eps = super::neumann(n);
+            g_inverse(p, form, n, omega_rad_s)
                 * (eps * (n as f64 * (pts.resp_rad - pts.drive_rad)).cos())
         })
         .sum();

@@ -54,119 +54,7 @@ use num_complex::Complex64;
 
 type C = Complex64;
 
-/// One time-domain mode: `x(t) = 2 Re(a e^{s t})` for `t > 0`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TimeMode {
-    /// Exponent, 1/s: `−ζ ω_n + i ω_d` (`Im s ≥ 0`).
-    pub s: C,
-    /// Displacement coefficient per unit force impulse, m/(N s); half the
-    /// partial-fraction coefficient for a real `s`.
-    pub a: C,
-}
-
-impl TimeMode {
-    /// Natural frequency `ω_n = |s|`, rad/s.
-    pub fn natural_rad_s(&self) -> f64 {
-        self.s.norm()
-    }
-
-    /// Damping ratio `ζ = −Re s / |s|`.
-    pub fn damping_ratio(&self) -> f64 {
-        -self.s.re / self.s.norm()
-    }
-
-    /// Static flexibility of the mode, `H_r(0) = −2 Re(a / s)`, m/N: what it
-    /// contributes when it is driven far below its resonance.
-    pub fn static_flexibility(&self) -> f64 {
-        -2.0 * (self.a / self.s).re
-    }
-
-    /// The displacement at `t = 0+` after a unit impulse, `2 Re a`, m/(N s)
-    /// (zero for a plate mode; nonzero for one ring root of a pair).
-    pub fn jump0(&self) -> f64 {
-        2.0 * self.a.re
-    }
-
-    /// The velocity at `t = 0+` after a unit impulse, `2 Re(a s)`, m/(N s²).
-    pub fn jump1(&self) -> f64 {
-        2.0 * (self.a * self.s).re
-    }
-}
-
-/// Time-domain modes as structure of arrays: what the time kernels sum.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct TimeSet {
-    /// `Re s_r`, 1/s.
-    pub s_re: Vec<f64>,
-    /// `Im s_r`, rad/s.
-    pub s_im: Vec<f64>,
-    /// `Re a_r`.
-    pub a_re: Vec<f64>,
-    /// `Im a_r`.
-    pub a_im: Vec<f64>,
-}
-
-impl TimeSet {
-    /// Bytes one mode takes here.
-    pub const BYTES_PER_MODE: usize = 4 * std::mem::size_of::<f64>();
-
-    /// An empty set with room for `n` modes.
-    pub fn with_capacity(n: usize) -> Self {
-        Self {
-            s_re: Vec::with_capacity(n),
-            s_im: Vec::with_capacity(n),
-            a_re: Vec::with_capacity(n),
-            a_im: Vec::with_capacity(n),
-        }
-    }
-
-    /// Appends one mode.
-    pub fn push(&mut self, m: TimeMode) {
-        self.s_re.push(m.s.re);
-        self.s_im.push(m.s.im);
-        self.a_re.push(m.a.re);
-        self.a_im.push(m.a.im);
-    }
-
-    /// Number of modes.
-    pub fn len(&self) -> usize {
-        self.s_re.len()
-    }
-
-    /// True when there is none.
-    pub fn is_empty(&self) -> bool {
-        self.s_re.is_empty()
-    }
-
-    /// Mode `r`.
-    pub fn mode(&self, r: usize) -> TimeMode {
-        TimeMode {
-            s: C::new(self.s_re[r], self.s_im[r]),
-            a: C::new(self.a_re[r], self.a_im[r]),
-        }
-    }
-
-    /// The same exponents with every coefficient multiplied by `f(mode)`.
-    pub fn map_coefficients(&self, f: impl Fn(TimeMode) -> C) -> TimeSet {
-        let mut out = TimeSet::with_capacity(self.len());
-        for r in 0..self.len() {
-            let m = self.mode(r);
-            out.push(TimeMode { s: m.s, a: f(m) });
-        }
-        out
-    }
-
-    /// `x(t) = Σ 2 Re(a e^{s t})` at one time, term by term: the plain
-    /// definition, an oracle for the fast sums.
-    pub fn displacement(&self, t_s: f64) -> f64 {
-        (0..self.len())
-            .map(|r| {
-                let m = self.mode(r);
-                2.0 * (m.a * (m.s * t_s).exp()).re
-            })
-            .sum()
-    }
-}
+pub use crate::modal::{TimeMode, TimeSet};
 
 /// The declared damping model of the plate, for output metadata.
 pub const PLATE_DAMPING: &str = "viscous equivalent of each hysteretic mode (docs/model.md §7): alpha = sqrt(Lambda), natural frequency |alpha|, damped frequency Re alpha, damping ratio Im alpha / |alpha| (about eta/2); the same magnitude response as the hysteretic mode at every frequency";
@@ -399,17 +287,6 @@ fn oscillator(g: f64, k: f64) -> Vec<TimeMode> {
     }
 }
 
-/// `Σ c_k s^k` (Horner) and its derivative.
-fn poly(c: &[f64; 5], s: C) -> (C, C) {
-    let mut p = C::new(c[4], 0.0);
-    let mut d = C::new(0.0, 0.0);
-    for &ck in c[..4].iter().rev() {
-        d = d * s + p;
-        p = p * s + ck;
-    }
-    (p, d)
-}
-
 /// The four roots of a real monic quartic (constant term first): the
 /// companion matrix's eigenvalues (on a scaled variable), polished by
 /// Newton's method on the polynomial itself, conjugate pairs made exact and
@@ -427,19 +304,15 @@ fn quartic_roots(c: &[f64; 5]) -> Option<[C; 4]> {
     let ev = comp.complex_eigenvalues();
     let mut roots = [C::new(0.0, 0.0); 4];
     for (r, e) in roots.iter_mut().zip(ev.iter()) {
-        let mut s = C::new(e.re, e.im) * w;
-        for _ in 0..30 {
-            let (p, d) = poly(c, s);
-            if d.norm() == 0.0 {
-                break;
-            }
-            let step = p / d;
-            s -= step;
-            if step.norm() <= 4.0 * f64::EPSILON * s.norm() {
-                break;
-            }
-        }
-        *r = s;
+        let stop = super::roots::Stop {
+            max_steps: 30,
+            rel: 4.0 * f64::EPSILON,
+            floor_one: false,
+        };
+        let a = c.map(|x| C::new(x, 0.0));
+        *r = super::roots::newton(C::new(e.re, e.im) * w, stop, |s| {
+            super::roots::poly_eval(&a, s)
+        });
     }
     // Pairs: a root whose imaginary part is within rounding of zero is
     // real; the others come as exact conjugates of those above the axis.
@@ -501,7 +374,7 @@ pub fn ring_modes(
 ) -> Result<Vec<(usize, Vec<TimeMode>)>> {
     (0..=n_max)
         .map(|n| {
-            let eps = if n == 0 { 1.0 } else { 2.0 };
+            let eps = super::neumann(n);
             let shape = eps * (n as f64 * (points.resp_rad - points.drive_rad)).cos();
             let modes = ring_line_modes(p, form, n)?
                 .into_iter()

@@ -14,7 +14,8 @@ use crate::model::contact::ContactParams;
 use crate::model::plate::{Basis, PlateParams, PlatePoint, Truncation};
 use crate::model::ring::{PressureForm, RingParams, RingPoints};
 use crate::model::rolling::Rotation;
-use crate::problem::{Model, Order, PlateProblem, RingProblem};
+use crate::model::{Model, Order, PlateProblem, RingProblem, Strategy, MAX_ORDER};
+use crate::problem::Problem;
 use serde::{Deserialize, Serialize};
 
 /// The whole parameter file; its default is the reference tire.
@@ -179,13 +180,6 @@ impl Default for PlateParams {
         Self::reference()
     }
 }
-
-/// The highest order a truncation may name (`truncation.*_max`), so that
-/// every loop over orders is bounded before it starts: 10⁷ orders reach
-/// far beyond any frequency the models serve (the ring's n = 10⁷ lies near
-/// 10¹¹ Hz), and a mode table or an exact reference of that many orders
-/// still takes seconds.
-pub const MAX_ORDER: usize = 10_000_000;
 
 impl Config {
     /// Parses a parameter file's text. The error carries toml's line and
@@ -459,6 +453,40 @@ impl Config {
             return Ok(None);
         }
         crate::loaded::Loaded::patch_only(model, self.contact).map(Some)
+    }
+
+    /// How `model` is summed under this configuration: on its contact
+    /// patch when `[contact] loaded`, else as the free tire.
+    pub fn strategy(&self, model: &Model) -> Strategy {
+        Strategy::of(model, self.contact.loaded)
+    }
+
+    /// The problem of `model` under this configuration, its sum decided
+    /// once: the tire on its patch when `[contact] loaded` (drive and
+    /// response checked outside it), else the free tire.
+    pub fn problem(&self, model: Model, budget_bytes: u128) -> Result<Problem> {
+        match self.loaded(model)? {
+            Some(l) => Problem::loaded(l, budget_bytes),
+            None => Problem::new(model, budget_bytes),
+        }
+    }
+
+    /// `plate_n_max = inf` (the transverse series converged to a tolerance)
+    /// is for point FRFs; `what` (a line or surface map) takes a finite
+    /// count, and says so by name. `spell` names the options as the user
+    /// wrote them.
+    pub fn refuse_converged_n(&self, what: &str, spell: error::Spell) -> Result<()> {
+        if self.truncation.plate_n_max != Order::Exact {
+            return Ok(());
+        }
+        Err(error::invalid(
+            &spell("plate_n_max"),
+            "inf",
+            &format!(
+                "{what} takes a finite number of transverse orders: the converged sum (tail estimate below {}) is built for point FRFs (sweep, verify, fit, the binding's mobility)",
+                spell("plate_n_tol")
+            ),
+        ))
     }
 
     /// The loaded tire of `model`, when `[contact] loaded`.

@@ -3,7 +3,8 @@
 //! (the plate's along the tread centre line), the contact patch shaded.
 
 use super::canvas::{canvas, finish, title};
-use super::panel::{cell, panel, Corner, Look};
+use super::panel::{cell, panel, Look};
+use super::style::Corner;
 use super::{style, Axis};
 use anyhow::Result;
 use plotters::prelude::*;

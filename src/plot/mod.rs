@@ -60,7 +60,7 @@ pub use modes::{
     campbell, mode_shapes, modes_compare, CampbellCurve, ModeCurve, ModePoints, PlateShape,
     RingShape,
 };
-pub use panel::Shape;
 pub use profiles::{fit_profiles, FitProfiles, ProfilePanel};
 pub use style::diverging;
+pub use style::Shape;
 pub use time::{transient, transient_map, TimeCurve, TimeForce, TimeMap};

@@ -4,24 +4,12 @@
 //! least; [`Panel::curve`] draws a curve and returns its own legend entry.
 
 use super::canvas::{chart, err, font, mesh, Canvas, Chart};
-use super::{style, Axis};
+use super::style::{self, Corner, Shape};
+use super::Axis;
 use anyhow::Result;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::cell::RefCell;
-
-/// Marker shapes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Shape {
-    /// ●
-    Circle,
-    /// ■
-    Square,
-    /// ▲
-    Triangle,
-    /// ◆
-    Diamond,
-}
 
 /// Draws a marker of radius `r` px centred on pixel `at`.
 fn draw_marker(
@@ -249,15 +237,6 @@ fn dashes(pieces: Vec<Vec<(f64, f64)>>, on: f64, off: f64) -> Vec<Vec<(f64, f64)
         }
     }
     out
-}
-
-/// Where a legend goes inside a panel.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Corner {
-    UpperRight,
-    UpperLeft,
-    LowerRight,
-    LowerLeft,
 }
 
 /// A chart's plotting area in pixels, for drawing data clipped to it, with

@@ -3,8 +3,29 @@
 //! windows. The drawing functions take every such setting from here; a
 //! model keeps its colour ([`model`]) in every picture.
 
-use super::panel::{Corner, Shape};
 use plotters::style::RGBColor;
+
+/// Marker shapes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// ●
+    Circle,
+    /// ■
+    Square,
+    /// ▲
+    Triangle,
+    /// ◆
+    Diamond,
+}
+
+/// Where a legend goes inside a panel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Corner {
+    UpperRight,
+    UpperLeft,
+    LowerRight,
+    LowerLeft,
+}
 
 /// Font family (the embedded DejaVu Sans, see [`super::register_fonts`]).
 pub const FONT: &str = "sans-serif";

@@ -9,6 +9,8 @@
 //! the rounding error grows far slower than the number of modes.
 
 use super::Backend;
+use crate::lanes::pairwise;
+pub use crate::lanes::{map_bins, map_blocks};
 use crate::modal::ModalSet;
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -34,7 +36,7 @@ impl Backend for CpuBackend {
             "cpu-f64 (rayon, {} threads, modal sums {}, closed forms {})",
             rayon::current_num_threads(),
             if has_avx512() { "avx512" } else { "portable" },
-            crate::model::exact::isa().name()
+            crate::lanes::isa().name()
         )
     }
 
@@ -91,69 +93,6 @@ pub fn group_sums(
             progress(1);
         });
     out
-}
-
-/// `f(ω)` at every bin, in parallel over blocks of bins (rayon), for
-/// evaluations that are not modal sums (the closed forms); the first error
-/// is returned. `progress` as in [`evaluate`].
-pub fn map_bins<F>(
-    omegas_rad_s: &[f64],
-    progress: &(dyn Fn(u64) + Sync),
-    f: F,
-) -> crate::error::Result<Vec<Complex64>>
-where
-    F: Fn(f64) -> crate::error::Result<Complex64> + Sync,
-{
-    map_chunks(omegas_rad_s, BIN_BLOCK, progress, |ws| {
-        ws.iter().map(|&w| f(w)).collect()
-    })
-}
-
-/// `f` over chunks of `block` bins in parallel, results in order, the first
-/// error returned.
-fn map_chunks<F>(
-    omegas_rad_s: &[f64],
-    block: usize,
-    progress: &(dyn Fn(u64) + Sync),
-    f: F,
-) -> crate::error::Result<Vec<Complex64>>
-where
-    F: Fn(&[f64]) -> crate::error::Result<Vec<Complex64>> + Sync,
-{
-    let blocks: Vec<crate::error::Result<Vec<Complex64>>> = omegas_rad_s
-        .par_chunks(block)
-        .map(|ws| {
-            let out = f(ws);
-            progress(ws.len() as u64);
-            out
-        })
-        .collect();
-    let mut out = Vec::with_capacity(omegas_rad_s.len());
-    for b in blocks {
-        out.extend(b?);
-    }
-    Ok(out)
-}
-
-/// `f(ω-block)` over blocks of bins in parallel (rayon), for evaluations
-/// that take many bins at once (the closed forms' vector paths); blocks are
-/// multiples of the vector kernels' lane count, small enough to share the
-/// work out. The first error is returned; `progress` as in [`evaluate`].
-pub fn map_blocks<F>(
-    omegas_rad_s: &[f64],
-    progress: &(dyn Fn(u64) + Sync),
-    f: F,
-) -> crate::error::Result<Vec<Complex64>>
-where
-    F: Fn(&[f64]) -> crate::error::Result<Vec<Complex64>> + Sync,
-{
-    let lanes = crate::model::exact::LANES;
-    let share = omegas_rad_s
-        .len()
-        .div_ceil(8 * rayon::current_num_threads())
-        .div_ceil(lanes)
-        * lanes;
-    map_chunks(omegas_rad_s, share.clamp(lanes, 32 * lanes), progress, f)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -288,21 +227,6 @@ fn tile_sum(pr: &[f64], pi: &[f64], rr: &[f64], ri: &[f64], w2: f64) -> (f64, f6
         acc_im[r - full] += (ri[r] * dr - rr[r] * di) * inv;
     }
     (pairwise(&acc_re), pairwise(&acc_im))
-}
-
-/// The sum of `N` lanes (a power of two) added pairwise, the last step of
-/// every lane-parallel sum of the CPU backends (frequency and time).
-#[inline(always)]
-pub(crate) fn pairwise<const N: usize>(x: &[f64; N]) -> f64 {
-    let mut v = *x;
-    let mut width = N / 2;
-    while width > 0 {
-        for j in 0..width {
-            v[j] += v[j + width];
-        }
-        width /= 2;
-    }
-    v[0]
 }
 
 #[cfg(test)]

@@ -283,7 +283,7 @@ pub fn time_modes(
     match model {
         Model::Plate(_) => {
             let problem = Problem::new(*model, budget_bytes)?;
-            let set = problem.set.as_ref().expect("finite truncation");
+            let set = problem.modal_set().expect("finite truncation");
             for r in 0..set.len() {
                 let q = set.residue(r);
                 if q.re == 0.0 && q.im == 0.0 {

@@ -22,59 +22,9 @@ use num_complex::Complex64;
 type C = Complex64;
 
 /// Lanes per chunk.
-pub const W: usize = 32;
+pub const W: usize = crate::lanes::LANES;
 
-/// The instruction set the kernels run with on this processor.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Isa {
-    /// AVX-512 (F, DQ) with AVX2 and FMA: 8 lanes per instruction.
-    Avx512,
-    /// AVX2 with FMA: 4 lanes per instruction.
-    Avx2,
-    /// The target's baseline (SSE2 on x86-64): 2 lanes per instruction.
-    Portable,
-}
-
-impl Isa {
-    /// The best set this processor has (detected once).
-    pub fn detect() -> Isa {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::sync::OnceLock;
-            static ISA: OnceLock<Isa> = OnceLock::new();
-            *ISA.get_or_init(|| {
-                if std::env::var_os("TIRESWEEP_PORTABLE").is_some() {
-                    Isa::Portable
-                } else if std::is_x86_feature_detected!("avx512f")
-                    && std::is_x86_feature_detected!("avx512dq")
-                    && std::is_x86_feature_detected!("avx2")
-                    && std::is_x86_feature_detected!("fma")
-                {
-                    Isa::Avx512
-                } else if std::is_x86_feature_detected!("avx2")
-                    && std::is_x86_feature_detected!("fma")
-                {
-                    Isa::Avx2
-                } else {
-                    Isa::Portable
-                }
-            })
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            Isa::Portable
-        }
-    }
-
-    /// `avx512`, `avx2` or `portable`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Isa::Avx512 => "avx512",
-            Isa::Avx2 => "avx2",
-            Isa::Portable => "portable",
-        }
-    }
-}
+pub use crate::lanes::Isa;
 
 /// Runs `$body` (an expression using only inlined lane code) compiled for
 /// the detected instruction set.

@@ -160,8 +160,8 @@ impl PlateRollingSet {
             acc_im[j - full] += b;
         }
         (
-            crate::sweep::cpu::pairwise(&acc_re),
-            crate::sweep::cpu::pairwise(&acc_im),
+            crate::lanes::pairwise(&acc_re),
+            crate::lanes::pairwise(&acc_im),
         )
     }
 }

@@ -14,7 +14,7 @@ use super::{plate_denominator_loss, ring_g_loss, Rotation};
 use crate::error::{self, Result};
 use crate::model::plate::{PlateParams, PlatePoint};
 use crate::model::ring::{PressureForm, RingParams, RingPoints};
-use nalgebra::Schur;
+use crate::model::roots::{self, poly_eval};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -44,17 +44,6 @@ fn poly_mul(a: &[C], b: &[C]) -> Poly {
 
 fn poly_scale(a: &[C], s: C) -> Poly {
     a.iter().map(|x| x * s).collect()
-}
-
-/// `(p(x), p'(x))` by Horner's rule.
-fn poly_eval(a: &[C], x: C) -> (C, C) {
-    let mut v = C::new(0.0, 0.0);
-    let mut d = C::new(0.0, 0.0);
-    for c in a.iter().rev() {
-        d = d * x + v;
-        v = v * x + c;
-    }
-    (v, d)
 }
 
 /// `det A_n` and `[A_n]_22` of the ring at ground frequency `omega` as
@@ -135,36 +124,14 @@ fn ring_polys(p: &RingParams, form: PressureForm, rot: Rotation, omega: f64) -> 
 /// The roots of a polynomial (leading coefficient non-zero), from the
 /// companion matrix's complex Schur form, each polished by Newton.
 fn poly_roots(a: &[C]) -> Vec<C> {
-    let deg = a.len() - 1;
-    let lead = a[deg];
-    let mut m = nalgebra::DMatrix::<C>::zeros(deg, deg);
-    for i in 1..deg {
-        m[(i, i - 1)] = C::new(1.0, 0.0);
-    }
-    for i in 0..deg {
-        m[(i, deg - 1)] = -a[i] / lead;
-    }
-    let start: Vec<C> = Schur::new(m)
-        .eigenvalues()
-        .map(|v| v.iter().copied().collect())
-        .unwrap_or_default();
-    start
-        .into_iter()
-        .map(|mut x| {
-            for _ in 0..50 {
-                let (f, df) = poly_eval(a, x);
-                if df.norm() == 0.0 {
-                    break;
-                }
-                let step = f / df;
-                x -= step;
-                if step.norm() <= 1e-16 * x.norm().max(1.0) {
-                    break;
-                }
-            }
-            x
-        })
-        .collect()
+    roots::polynomial_roots(
+        a,
+        roots::Stop {
+            max_steps: 50,
+            rel: 1e-16,
+            floor_one: true,
+        },
+    )
 }
 
 /// Roots followed from bin to bin: the last bin's roots.

@@ -310,19 +310,15 @@ fn ring_polish(
     start: C,
     w_rot: f64,
 ) -> C {
-    let mut x = start;
-    for _ in 0..50 {
-        let (f, df) = ring_det(p, form, n, rot, x, w_rot);
-        if df.norm() == 0.0 {
-            break;
-        }
-        let step = f / df;
-        x -= step;
-        if step.norm() <= 1e-15 * x.norm() {
-            break;
-        }
-    }
-    x
+    super::roots::newton(
+        start,
+        super::roots::Stop {
+            max_steps: 50,
+            rel: 1e-15,
+            floor_one: false,
+        },
+        |x| ring_det(p, form, n, rot, x, w_rot),
+    )
 }
 
 /// The four roots `λ` of `det(S̃_n − ρh(λ² + Ω²) I − 2ρhΩλ J) = 0` (the

@@ -34,7 +34,7 @@ use super::layout::{Params, WORKGROUP};
 use super::plan::{Limits, Plan, Sizes};
 use crate::error::GpuError;
 use crate::error::Result;
-use crate::model::transient::TimeSet;
+use crate::modal::TimeSet;
 use crate::sweep::time::{DecaySums, TimeBackend};
 use bytemuck::{Pod, Zeroable};
 use std::f64::consts::PI;

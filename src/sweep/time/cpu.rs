@@ -10,8 +10,8 @@
 //! `BLOCK_SAMPLES · 2ε` relative whatever the record's length.
 
 use super::{DecaySums, TimeBackend};
-use crate::model::transient::TimeSet;
-use crate::sweep::cpu::pairwise;
+use crate::lanes::pairwise;
+use crate::modal::TimeSet;
 use rayon::prelude::*;
 
 /// Samples between restarts of the recurrence.

@@ -7,7 +7,7 @@
 pub mod cpu;
 
 use crate::error::Result;
-use crate::model::transient::TimeSet;
+use crate::modal::TimeSet;
 
 /// Sums of decaying exponentials at lags `m Δt`:
 /// `D_q[m] = Σ_r 2 Re(a_r s_r^q e^{s_r m Δt})`.

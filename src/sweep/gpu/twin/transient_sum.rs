@@ -9,7 +9,7 @@
 
 use super::neumaier;
 use crate::error::Result;
-use crate::model::transient::TimeSet;
+use crate::modal::TimeSet;
 use crate::sweep::gpu::layout::Params;
 use crate::sweep::gpu::plan::Limits;
 use crate::sweep::gpu::transient::{pack_modes, unpack, TimeModeF32, TimeScale, TIME_F32};

@@ -15,6 +15,10 @@
 //! The set is stored as structure of arrays, which is what the CPU kernel
 //! vectorises over and what the GPU backend packs.
 
+mod time;
+
+pub use time::{TimeMode, TimeSet};
+
 use num_complex::Complex64;
 
 /// Level in dB re 1 m/(N s) of a mobility in m/(N s): `20 log10 |Y|`

@@ -1,0 +1,146 @@
+"""Modal identification from measured FRFs around the circumference
+(PolyMAX, LSFD, circumferential orders)."""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+from . import _tiresweep as _native
+from ._args import _order, _real_array
+from ._docs import public
+
+
+@public
+def identify(
+    freq_hz: Any,
+    frf: Any,
+    angles_deg: Any,
+    *,
+    fmin_hz: Optional[float] = None,
+    fmax_hz: Optional[float] = None,
+    max_model_order: int = 40,
+    min_stable: Optional[int] = None,
+    freq_tol: float = 0.01,
+    damp_tol: float = 0.05,
+    mac_min: float = 0.98,
+    poles_hz: Any = None,
+    max_circ_order: Optional[int] = None,
+    doublet_window: float = 0.1,
+    refine: bool = True,
+) -> Dict[str, Any]:
+    """Modal identification from measured FRFs around the circumference.
+
+    As `tiresweep identify` does it: poles by PolyMAX over model orders 1..`max_model_order`, the stable ones
+    chosen from the stabilisation diagram (or those nearest `poles_hz`),
+    refined by output error (`refine`), residues and shapes by LSFD with
+    lower and upper residual terms, and each shape's circumferential order
+    from the response angles, with doublets paired (documentation: Model,
+    §11 Modal identification from measured FRFs).
+
+    Parameters
+    ----------
+    freq_hz : array_like
+        The frequency grid, Hz, one-dimensional, strictly increasing, `>= 0`.
+    frf : array_like
+        Mobilities, m/(N s), time dependence e^{+iωt} (converted to
+        complex128), of shape `(n_resp, n_bins)` (one reference) or
+        `(n_resp, n_ref, n_bins)`, `n_bins = len(freq_hz)`.
+    angles_deg : array_like
+        The angle of each response around the circumference, degrees (as the
+        ring's `resp_deg`), one per response, distinct modulo 360; 3 or
+        more.
+    fmin_hz, fmax_hz : float, optional
+        The band, Hz (default: the first bin above 0 Hz to the last); it
+        needs `2 (max_model_order + 1)` bins or more.
+    max_model_order : int, default 40
+        The highest PolyMAX model order.
+    min_stable : int, optional
+        A pole stable at `min_stable` model orders or more is a mode
+        (default: a quarter of `max_model_order`, rounded up).
+    freq_tol : float, default 0.01
+        Stability between successive model orders: natural frequency within
+        this, relative (dimensionless).
+    damp_tol : float, default 0.05
+        Stability: loss factor within this, relative (dimensionless).
+    mac_min : float, default 0.98
+        Stability: MAC above this (dimensionless, 0 to 1).
+    poles_hz : array_like, optional
+        Approximate natural frequencies, Hz, in place of the automatic
+        choice: the pole nearest each, within 5 %.
+    max_circ_order : int, optional
+        The highest circumferential order of the projection (default: all
+        the angles resolve, `(J − 1) // 2` for J angles).
+    doublet_window : float, default 0.1
+        Two modes of one order closer than this (relative frequency
+        difference, dimensionless) are a doublet.
+    refine : bool, default True
+        Refine the chosen poles by output error.
+
+    Returns
+    -------
+    dict
+        The identification:
+
+        * `table`: dict of numpy arrays, one row per mode by frequency
+          (`pandas.DataFrame(result["table"])`): `mode` (row index,
+          0-based), `circ_order` (n), `freq_hz` (Hz, `√Re Λ / 2π`,
+          `Λ = −s²`), `loss_factor` (`Im Λ / Re Λ`, hysteretic,
+          dimensionless), `viscous_freq_hz` (Hz, `|s| / 2π`),
+          `damping_ratio` (`−Re s / |s|`, viscous, dimensionless),
+          `order_share` (share of the labelled order in the shape, 0 to 1),
+          `ellipticity` (0 standing wave, 1 travelling), `orientation_deg`
+          (φ₀ of `cos n(φ − φ₀)`, degrees), `stable_orders` (model orders at
+          which the pole is stable), `from_model_order`, `doublet_with` (row
+          of its doublet partner, -1 if none) and `in_table` (bool: the mode
+          goes into the modal table that `fit(measured_modes=...)` reads, an
+          order share of 0.5 or more and at most two modes per order);
+        * `shapes`: complex128 `(n_modes, n_resp)`, residues in 1/kg of the
+          best-driven reference direction;
+        * `shares`: `(n_modes, circ_max + 1)`, the share of every order
+          0..`circ_max` (0 to 1);
+        * `fit_error`: relative rms error of the LSFD fit over the band
+          (dimensionless), per FRF (`n_resp * n_ref`, response-major);
+        * `synthesised`: complex128 `(n_resp * n_ref, n_band_bins)`, the
+          fitted FRFs, m/(N s), at `band_freq_hz`;
+        * `band_freq_hz`: the bins of the band, Hz;
+        * `band_hz` (the band's first and last bin, Hz), `circ_max` (the
+          highest order projected), `notes` (list of str: unresolved
+          doublets, orders at the resolution limit), `choice` (str: how the
+          poles were chosen).
+
+    Raises
+    ------
+    ValueError
+        Bad arguments, the message naming the keyword; FRFs in which no pole
+        is stable.
+    {{raises.arrays_type}}
+
+    Notes
+    -----
+    The GIL is released while the identification runs.
+    """
+    f = _real_array(freq_hz, "freq_hz")
+    y = np.asarray(frf)
+    if y.dtype.kind not in "iufc":
+        raise TypeError(f"frf must be numbers (converted to complex128), not an array of dtype {y.dtype}")
+    y = np.ascontiguousarray(y, dtype=np.complex128)
+    a = _real_array(angles_deg, "angles_deg")
+    p = None if poles_hz is None else _real_array(poles_hz, "poles_hz")
+    return _native.identify(
+        f,
+        y,
+        a,
+        fmin_hz,
+        fmax_hz,
+        _order(max_model_order),
+        _order(min_stable),
+        freq_tol,
+        damp_tol,
+        mac_min,
+        p,
+        _order(max_circ_order),
+        doublet_window,
+        refine,
+    )
