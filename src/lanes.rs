@@ -136,6 +136,37 @@ where
     map_chunks(omegas_rad_s, share.clamp(lanes, 32 * lanes), progress, f)
 }
 
+/// `f(ω-block)` over blocks of `block` bins in parallel (rayon), each block
+/// giving `n` series (one per pair of points, say) over its bins; each
+/// series joined in bin order, the first error returned; `progress(k)`: k
+/// more bins done.
+pub fn map_series_blocks<F>(
+    omegas_rad_s: &[f64],
+    block: usize,
+    n: usize,
+    progress: &(dyn Fn(u64) + Sync),
+    f: F,
+) -> crate::error::Result<Vec<Vec<Complex64>>>
+where
+    F: Fn(&[f64]) -> crate::error::Result<Vec<Vec<Complex64>>> + Sync,
+{
+    let blocks: Vec<crate::error::Result<Vec<Vec<Complex64>>>> = omegas_rad_s
+        .par_chunks(block.max(1))
+        .map(|ws| {
+            let out = f(ws);
+            progress(ws.len() as u64);
+            out
+        })
+        .collect();
+    let mut out = vec![Vec::with_capacity(omegas_rad_s.len()); n];
+    for b in blocks {
+        for (o, v) in out.iter_mut().zip(b?) {
+            o.extend(v);
+        }
+    }
+    Ok(out)
+}
+
 /// The sum of `N` lanes (a power of two) added pairwise, the last step of
 /// every lane-parallel sum of the CPU backends (frequency and time).
 #[inline(always)]

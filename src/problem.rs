@@ -7,8 +7,10 @@
 //! arguments: it speaks in model parameters, never in command-line flags.
 
 use crate::error::{self, Result, Spell};
+use crate::loaded::kernel::{self, At};
 use crate::loaded::Loaded;
 use crate::modal::ModalSet;
+use crate::model::contact::Cell;
 use crate::model::exact;
 pub use crate::model::order::{Order, MAX_ORDER};
 pub use crate::model::setup::{
@@ -153,6 +155,32 @@ impl Problem {
                 "cpu-f64 (rayon, {threads} threads), receptance coupling with the free tire's receptances from the model's own sums in f64"
             ),
         }
+    }
+
+    /// The receptances `H(q ← p)` (m/N) for every pair `(p, q)` (force
+    /// point, response point) at every bin, laid out `[pair][bin]`, on the
+    /// CPU in f64: the free tire's from the model's own sums (its
+    /// truncation, exact sum or speed), the loaded tire's coupled through
+    /// its patch. The plate takes the full basis and a finite transverse
+    /// count here.
+    pub fn receptances(
+        &self,
+        pairs: &[(Cell, Cell)],
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<Vec<Complex64>>> {
+        if let Sum::Loaded(l) = &self.sum {
+            return l.receptances(pairs, omegas_rad_s, progress);
+        }
+        crate::budget::check(
+            "the receptances",
+            (pairs.len() as u128).checked_mul(omegas_rad_s.len() as u128 * 16),
+            "the number of points or bins",
+        )?;
+        kernel::check_model(&self.model)?;
+        crate::lanes::map_series_blocks(omegas_rad_s, 64, pairs.len(), progress, |ws| {
+            kernel::receptances(&self.model, pairs, At::Bins(ws))
+        })
     }
 
     /// `Y(ω)` in m/(N s) at every bin: the modal set on `backend`, the

@@ -993,3 +993,99 @@ fn the_contact_command_writes_the_greens_functions_and_impulse_responses() {
     println!("impulse response transform vs receptance at {f:.1} Hz: {e:.2e}");
     assert!(e < 0.1, "{e:.2e}: {hn} vs {want}");
 }
+
+/// `Problem::receptances` of the free tire against the mobilities of the
+/// established sums (a modal set at rest, the closed form, the ground-frame
+/// sums at speed), one Problem per pair; and of the loaded tire, several
+/// pairs at once against each pair's own loaded mobility and, with one
+/// cell, against the scalar coupling of free receptances.
+#[test]
+fn receptances_of_a_problem_match_its_mobilities_and_the_scalar_coupling() {
+    use tiresweep::model::contact::Cell;
+    let ws = omegas(900.0, 20);
+    let rot = Rotation::from_speed(80.0, RingParams::reference().a_m, 1.0);
+    let pts = [(30.0, 100.0), (200.0, 40.0), (75.0, 75.0)];
+    let cell = |deg: f64| Cell {
+        circ: f64::to_radians(deg),
+        trans_m: 0.0,
+    };
+    for (n_max, r) in [
+        (Order::Finite(60), Rotation::REST),
+        (Order::Exact, Rotation::REST),
+        (Order::Finite(60), rot),
+        (Order::Exact, rot),
+    ] {
+        let p = Problem::new(ring(n_max, 0.0, 0.0, r), BUDGET).unwrap();
+        let pairs: Vec<(Cell, Cell)> = pts.iter().map(|&(d, q)| (cell(d), cell(q))).collect();
+        let h = p.receptances(&pairs, &ws, &|_| {}).unwrap();
+        for (k, &(d, q)) in pts.iter().enumerate() {
+            let want = free(ring(n_max, d, q, r), &ws);
+            let got: Vec<C> = h[k]
+                .iter()
+                .zip(&ws)
+                .map(|(h, &w)| C::new(0.0, w) * h)
+                .collect();
+            let e = worst(&got, &want);
+            assert!(
+                e < 1e-9,
+                "ring {n_max:?} at {} rad/s, pair {k}: {e:.2e}",
+                r.omega_rad_s
+            );
+        }
+    }
+    let (d, q) = ((0.6, 0.07), (0.9, 0.12));
+    for m_max in [Order::Finite(120), Order::Exact] {
+        let p = Problem::new(plate(m_max, 6, d, q, Rotation::REST), BUDGET).unwrap();
+        let pc = |x: (f64, f64)| Cell {
+            circ: x.0,
+            trans_m: x.1,
+        };
+        let h = p
+            .receptances(&[(pc(d), pc(q)), (pc(q), pc(q))], &ws, &|_| {})
+            .unwrap();
+        for (k, (dd, qq)) in [(d, q), (q, q)].into_iter().enumerate() {
+            let want = free(plate(m_max, 6, dd, qq, Rotation::REST), &ws);
+            let got: Vec<C> = h[k]
+                .iter()
+                .zip(&ws)
+                .map(|(h, &w)| C::new(0.0, w) * h)
+                .collect();
+            let e = worst(&got, &want);
+            assert!(e < 1e-9, "plate {m_max:?}, pair {k}: {e:.2e}");
+        }
+    }
+    // Loaded, ten cells: three pairs at once, each against its own run.
+    let c = contact(10, 1, 4.4e8);
+    let model = ring(Order::Finite(60), 150.0, 150.0, Rotation::REST);
+    let lp = Problem::loaded(Loaded::new(model, c).unwrap(), BUDGET).unwrap();
+    let pairs: Vec<(Cell, Cell)> = pts.iter().map(|&(d, q)| (cell(d), cell(q))).collect();
+    let h = lp.receptances(&pairs, &ws, &|_| {}).unwrap();
+    for (k, &(d, q)) in pts.iter().enumerate() {
+        let l = Loaded::new(ring(Order::Finite(60), d, q, Rotation::REST), c).unwrap();
+        let want = l.mobilities(&ws, &|_| {}).unwrap();
+        let got: Vec<C> = h[k]
+            .iter()
+            .zip(&ws)
+            .map(|(h, &w)| C::new(0.0, w) * h)
+            .collect();
+        let e = worst(&got, &want);
+        assert!(e < 1e-12, "loaded ring, pair {k}: {e:.2e}");
+    }
+    // One cell: H_L = H_qp − H_qc H_cp / (H_cc + 1/k) from free receptances.
+    let c1 = contact(1, 1, 4.4e8);
+    let l1 = Loaded::new(ring(Order::Finite(60), 150.0, 150.0, Rotation::REST), c1).unwrap();
+    let cc = l1.patch().cells[0];
+    let spring = l1.patch().spring;
+    let lp1 = Problem::loaded(l1, BUDGET).unwrap();
+    let fp = Problem::new(ring(Order::Finite(60), 0.0, 0.0, Rotation::REST), BUDGET).unwrap();
+    let (a, b) = (cell(40.0), cell(250.0));
+    let got = &lp1.receptances(&[(a, b)], &ws, &|_| {}).unwrap()[0];
+    let f = fp
+        .receptances(&[(a, b), (cc, b), (a, cc), (cc, cc)], &ws, &|_| {})
+        .unwrap();
+    let want: Vec<C> = (0..ws.len())
+        .map(|i| f[0][i] - f[1][i] * f[2][i] / (f[3][i] + 1.0 / spring))
+        .collect();
+    let e = worst(got, &want);
+    assert!(e < 1e-12, "one cell, a transfer pair: {e:.2e}");
+}

@@ -48,11 +48,7 @@ impl PyConfig {
             })
         })?;
         let d = PyDict::new(py);
-        let ints = |f: fn(&modes::ModeRow) -> usize| {
-            PyArray1::from_vec(py, rows.iter().map(|r| f(r) as i64).collect())
-        };
-        let floats =
-            |f: fn(&modes::ModeRow) -> f64| PyArray1::from_vec(py, rows.iter().map(f).collect());
+        let (ints, floats) = (|f| ints(py, &rows, f), |f| floats(py, &rows, f));
         d.set_item("circ_order", ints(|r| r.circ_order))?;
         d.set_item("trans_order", ints(|r| r.trans_order))?;
         d.set_item("branch", rows.iter().map(|r| r.branch).collect::<Vec<_>>())?;
@@ -60,6 +56,16 @@ impl PyConfig {
         d.set_item("loss_factor", floats(|r| r.loss_factor))?;
         Ok(d)
     }
+}
+
+/// A column of whole numbers of a mode table, int64.
+fn ints<'py, T>(py: Python<'py>, rows: &[T], f: fn(&T) -> usize) -> Bound<'py, PyArray1<i64>> {
+    PyArray1::from_vec(py, rows.iter().map(|r| f(r) as i64).collect())
+}
+
+/// A column of numbers of a mode table, float64.
+fn floats<'py, T>(py: Python<'py>, rows: &[T], f: fn(&T) -> f64) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_vec(py, rows.iter().map(f).collect())
 }
 
 /// The loaded tire's modes as a dict of arrays: the free mode each comes
@@ -74,11 +80,7 @@ fn loaded_modes<'py>(
     let found = run_detached(py, |_| Ok(find(l, fmax, &|_, _| {})?))?;
     let rows = modes::loaded_rows(&found);
     let d = PyDict::new(py);
-    let ints = |f: fn(&modes::LoadedRow) -> usize| {
-        PyArray1::from_vec(py, rows.iter().map(|r| f(r) as i64).collect())
-    };
-    let floats =
-        |f: fn(&modes::LoadedRow) -> f64| PyArray1::from_vec(py, rows.iter().map(f).collect());
+    let (ints, floats) = (|f| ints(py, &rows, f), |f| floats(py, &rows, f));
     d.set_item("circ_order", ints(|r| r.circ_order))?;
     d.set_item("trans_order", ints(|r| r.trans_order))?;
     d.set_item("branch", rows.iter().map(|r| r.branch).collect::<Vec<_>>())?;

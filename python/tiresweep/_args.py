@@ -72,3 +72,13 @@ def _whole_numbers(values: Iterable[Any], name: str) -> List[int]:
 
 def _opts(**kw: Any) -> Dict[str, Any]:
     return {k: _order(v) for k, v in kw.items() if v is not None}
+
+
+def _pandas(what: str) -> Any:
+    """The pandas module, imported on first use; `ImportError` naming the
+    method `what` (``Modes.to_pandas``) where it is not installed."""
+    try:
+        import pandas as pd
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError(f"{what} needs pandas (pip install pandas)") from e
+    return pd

@@ -10,7 +10,7 @@ from typing import Any, Dict, Mapping, Optional, Tuple, Union
 import numpy as np
 
 from . import _tiresweep as _native
-from ._args import _complex_array, _real_array
+from ._args import _complex_array, _real_array, _pandas
 from ._docs import fill, public
 from ._results import Modes
 
@@ -77,10 +77,7 @@ class MeasuredFrf:
         ------
         {{raises.pandas}}
         """
-        try:
-            import pandas as pd
-        except ImportError as e:  # pragma: no cover - depends on the environment
-            raise ImportError("MeasuredFrf.to_pandas needs pandas (pip install pandas)") from e
+        pd = _pandas("MeasuredFrf.to_pandas")
         cols: Dict[str, Any] = {
             "freq_hz": self.freq_hz,
             "re": self.mobility.real,

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any, Dict, Tuple
 
 import numpy as np
 
+from ._args import _pandas
 from . import _tiresweep as _native
 from ._docs import fill, public
 
@@ -127,10 +128,7 @@ class Modes:
         ------
         {{raises.pandas}}
         """
-        try:
-            import pandas as pd
-        except ImportError as e:  # pragma: no cover - depends on the environment
-            raise ImportError("Modes.to_pandas needs pandas (pip install pandas)") from e
+        pd = _pandas("Modes.to_pandas")
         return pd.DataFrame({c: getattr(self, c) for c in self.columns})
 
     def __repr__(self) -> str:
@@ -449,10 +447,7 @@ class TruncationStudy:
         ------
         {{raises.pandas}}
         """
-        try:
-            import pandas as pd
-        except ImportError as e:  # pragma: no cover - depends on the environment
-            raise ImportError("TruncationStudy.to_pandas needs pandas (pip install pandas)") from e
+        pd = _pandas("TruncationStudy.to_pandas")
 
         rows = []
         for i, m in enumerate(self.m):

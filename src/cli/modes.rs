@@ -37,19 +37,10 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
     }
     let c = &plan.config;
     let rows = modes::free_rows(c, c.sweep.fmax_hz);
-    let mut table = String::new();
-    let _ = writeln!(
-        table,
-        "{:<6} {:>10} {:>11} {:<12} {:>12} {:>11}",
-        "model", "circ_order", "trans_order", "branch", "freq (Hz)", "loss factor"
+    let mut table = crate::io::table::text(
+        &csv::MODE_COLUMNS,
+        &rows.iter().map(csv::mode_cells).collect::<Vec<_>>(),
     );
-    for r in &rows {
-        let _ = writeln!(
-            table,
-            "{:<6} {:>10} {:>11} {:<12} {:>12.2} {:>11.4}",
-            r.model, r.circ_order, r.trans_order, r.branch, r.freq_hz, r.loss_factor
-        );
-    }
     let meta = vec![
         ("tiresweep".to_string(), format!("{} modes", env!("CARGO_PKG_VERSION"))),
         ("units".to_string(), "freq_hz in Hz (undamped natural frequency sqrt(Re Lambda)/2pi); loss_factor = Im Lambda / Re Lambda, 1".to_string()),
@@ -166,10 +157,6 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
     Ok(())
 }
 
-/// The header of `modes.csv` at speed.
-const SPEED_HEADER: &str =
-    "model,circ_order,direction,trans_order,branch,freq_hz,loss_factor,rotating_freq_hz,rest_freq_hz";
-
 /// `tiresweep modes --speed`: both models' ground-frame natural frequencies
 /// and loss factors at the plan's road speed (docs/model.md §9), each
 /// order's backward and forward waves, with their rotating-frame
@@ -189,19 +176,9 @@ fn run_at_speed(plan: &Plan) -> Result<()> {
         plate_m: m_plate,
         plate_n: n_plate,
     } = modes::speed_rows(c);
-    let mut table = String::new();
-    let _ = writeln!(
-        table,
-        "{:<6} {:>10} {:<9} {:>11} {:<12} {:>12} {:>11} {:>15} {:>14}",
-        "model",
-        "circ_order",
-        "direction",
-        "trans_order",
-        "branch",
-        "freq (Hz)",
-        "loss factor",
-        "rotating (Hz)",
-        "at rest (Hz)"
+    let table = crate::io::table::text(
+        &csv::SPEED_COLUMNS,
+        &rows.iter().map(csv::speed_cells).collect::<Vec<_>>(),
     );
     let meta = vec![
         ("tiresweep".to_string(), format!("{} modes at speed", env!("CARGO_PKG_VERSION"))),
@@ -215,37 +192,7 @@ fn run_at_speed(plan: &Plan) -> Result<()> {
         ("fmax_hz".to_string(), fmax.to_string()),
         ("params_source".to_string(), plan.params_source.clone()),
     ];
-    let mut csv_text = csv::metadata(&meta);
-    csv_text.push_str(SPEED_HEADER);
-    csv_text.push('\n');
-    for r in &rows {
-        let _ = writeln!(
-            table,
-            "{:<6} {:>10} {:<9} {:>11} {:<12} {:>12.2} {:>11.4} {:>15.2} {:>14.2}",
-            r.model,
-            r.circ_order,
-            r.direction,
-            r.trans_order,
-            r.branch,
-            r.freq_hz,
-            r.loss_factor,
-            r.rotating_hz,
-            r.rest_hz
-        );
-        let _ = writeln!(
-            csv_text,
-            "{},{},{},{},{},{},{},{},{}",
-            r.model,
-            r.circ_order,
-            r.direction,
-            r.trans_order,
-            r.branch,
-            r.freq_hz,
-            r.loss_factor,
-            r.rotating_hz,
-            r.rest_hz
-        );
-    }
+    let csv_text = csv::speed_modes(&meta, &rows);
     let mut out = Staged::new(&plan.out, "modes")?;
     out.write("modes.csv", csv_text.as_bytes())?;
     // The Campbell diagram: the ring's flexural n = 1..8 and the plate's

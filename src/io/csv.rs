@@ -8,6 +8,8 @@
 //! * modes columns `model,circ_order,trans_order,branch,freq_hz,loss_factor`;
 //! * numbers in Rust's shortest round-trip form.
 
+use super::table::{self, Cell, Column};
+use crate::modes::{ModeRow, SpeedRow};
 use num_complex::Complex64;
 use std::fmt::Write;
 
@@ -28,8 +30,55 @@ pub fn metadata(lines: &[(String, String)]) -> String {
 /// Header of the sweep CSV.
 pub const SWEEP_HEADER: &str = "freq_hz,re,im,mag_db,phase_deg";
 
-/// Header of the modes CSV.
-pub const MODES_HEADER: &str = "model,circ_order,trans_order,branch,freq_hz,loss_factor";
+/// The columns of the modes table (`modes.csv` and the terminal's).
+pub const MODE_COLUMNS: [Column; 6] = [
+    Column::text("model", "model", 6),
+    Column::int("circ_order", "circ_order", 10),
+    Column::int("trans_order", "trans_order", 11),
+    Column::text("branch", "branch", 12),
+    Column::num("freq_hz", "freq (Hz)", 12, 2),
+    Column::num("loss_factor", "loss factor", 11, 4),
+];
+
+/// The columns of the modes table at speed.
+pub const SPEED_COLUMNS: [Column; 9] = [
+    Column::text("model", "model", 6),
+    Column::int("circ_order", "circ_order", 10),
+    Column::text("direction", "direction", 9),
+    Column::int("trans_order", "trans_order", 11),
+    Column::text("branch", "branch", 12),
+    Column::num("freq_hz", "freq (Hz)", 12, 2),
+    Column::num("loss_factor", "loss factor", 11, 4),
+    Column::num("rotating_freq_hz", "rotating (Hz)", 15, 2),
+    Column::num("rest_freq_hz", "at rest (Hz)", 14, 2),
+];
+
+/// A mode's cells, in [`MODE_COLUMNS`]' order.
+pub fn mode_cells(r: &ModeRow) -> Vec<Cell> {
+    vec![
+        r.model.into(),
+        r.circ_order.into(),
+        r.trans_order.into(),
+        r.branch.into(),
+        r.freq_hz.into(),
+        r.loss_factor.into(),
+    ]
+}
+
+/// A mode at speed's cells, in [`SPEED_COLUMNS`]' order.
+pub fn speed_cells(r: &SpeedRow) -> Vec<Cell> {
+    vec![
+        r.model.into(),
+        r.circ_order.into(),
+        r.direction.into(),
+        r.trans_order.into(),
+        r.branch.into(),
+        r.freq_hz.into(),
+        r.loss_factor.into(),
+        r.rotating_hz.into(),
+        r.rest_hz.into(),
+    ]
+}
 
 /// Units line shared by the sweep files.
 pub const SWEEP_UNITS: &str =
@@ -55,18 +104,15 @@ pub fn sweep(meta: &[(String, String)], freqs_hz: &[f64], y: &[Complex64]) -> St
 }
 
 /// The modes CSV.
-pub fn modes(meta: &[(String, String)], rows: &[crate::modes::ModeRow]) -> String {
-    let mut s = metadata(meta);
-    s.push_str(MODES_HEADER);
-    s.push('\n');
-    for r in rows {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{}",
-            r.model, r.circ_order, r.trans_order, r.branch, r.freq_hz, r.loss_factor
-        );
-    }
-    s
+pub fn modes(meta: &[(String, String)], rows: &[ModeRow]) -> String {
+    let cells: Vec<Vec<Cell>> = rows.iter().map(mode_cells).collect();
+    metadata(meta) + &table::csv(&MODE_COLUMNS, &cells)
+}
+
+/// The modes CSV at speed.
+pub fn speed_modes(meta: &[(String, String)], rows: &[SpeedRow]) -> String {
+    let cells: Vec<Vec<Cell>> = rows.iter().map(speed_cells).collect();
+    metadata(meta) + &table::csv(&SPEED_COLUMNS, &cells)
 }
 
 /// Parses a sweep CSV back: `(freq_hz, Y)` per row. For tests and for

@@ -8,6 +8,7 @@ pub mod csv;
 pub mod frfset;
 pub mod measured;
 pub mod npy;
+pub mod table;
 pub mod uff;
 
 use anyhow::{Context, Result};

@@ -11,7 +11,7 @@
 
 use crate::error::{self, Result};
 use crate::model::contact::Cell;
-use crate::model::plate::PlateParams;
+use crate::model::plate::{Basis, PlateParams};
 use crate::model::ring::{self, RingPoints};
 use crate::model::rolling::{self, HalfSum, RingRollingSet};
 use crate::model::{exact, sin_pi};
@@ -77,9 +77,31 @@ impl At<'_> {
     }
 }
 
+/// Refuses a model the kernel does not sum: the plate's cosine basis (not
+/// invariant round the circumference) and the converged transverse series.
+pub(crate) fn check_model(model: &Model) -> Result<()> {
+    if let Model::Plate(p) = model {
+        if p.basis == Basis::Cos {
+            return Err(error::invalid(
+                "truncation.basis",
+                "cos",
+                "cannot carry a contact patch: the cosine family alone is not invariant round the circumference (the patch's receptances depend on the separation only in the full basis); use basis = \"full\"",
+            ));
+        }
+        if p.n_tol.is_some() {
+            return Err(error::invalid(
+                "truncation.plate_n_max",
+                "inf",
+                "is for the free tire's point FRFs: the loaded tire takes a finite number of transverse orders",
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// `H(q ← p)` for every pair `(p, q)` (force cell, response cell) at each
 /// bin: `out[pair][bin]`, m/N. The plate takes the full basis and a finite
-/// transverse count (the caller refuses the rest).
+/// transverse count ([`check_model`] refuses the rest).
 pub(crate) fn receptances(model: &Model, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> {
     match model {
         Model::Ring(r) => ring(r, pairs, at),

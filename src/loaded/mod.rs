@@ -14,7 +14,6 @@ pub mod modes;
 
 use crate::error::{self, Result};
 use crate::model::contact::{self, Cell, ContactParams, Patch};
-use crate::model::plate::Basis;
 use crate::model::setup::{check_finite, Model};
 use kernel::At;
 use nalgebra::DMatrix;
@@ -52,22 +51,7 @@ impl Loaded {
             Model::Ring(r) => contact.validate_ring(&r.params)?,
             Model::Plate(p) => contact.validate_plate(&p.params)?,
         }
-        if let Model::Plate(p) = &model {
-            if p.basis == Basis::Cos {
-                return Err(error::invalid(
-                    "truncation.basis",
-                    "cos",
-                    "cannot carry a contact patch: the cosine family alone is not invariant round the circumference (the patch's receptances depend on the separation only in the full basis); use basis = \"full\"",
-                ));
-            }
-            if p.n_tol.is_some() {
-                return Err(error::invalid(
-                    "truncation.plate_n_max",
-                    "inf",
-                    "is for the free tire's point FRFs: the loaded tire takes a finite number of transverse orders",
-                ));
-            }
-        }
+        kernel::check_model(&model)?;
         Ok(l)
     }
 
@@ -205,58 +189,93 @@ impl Loaded {
 
     /// Bytes the loaded FRF holds per block at once, for the budget.
     pub fn block_bytes(&self) -> u128 {
+        self.block_bytes_for(1)
+    }
+
+    /// Bytes the coupled receptances of `n_pairs` pairs hold per block at
+    /// once: the free receptances of the pairs, between each pair's points
+    /// and the cells and between the cells, over a block, plus the matrix.
+    fn block_bytes_for(&self, n_pairs: usize) -> u128 {
         let p = self.patch().cells.len() as u128;
+        let k = n_pairs as u128;
         let threads = rayon::current_num_threads() as u128;
-        // Receptances of (P + 1)² pairs over a block, plus the matrix.
-        ((p + 1) * (p + 1) * BLOCK as u128 + p * p) * 16 * threads * 2
+        ((p * p + 2 * k * p + k) * BLOCK as u128 + p * p) * 16 * threads * 2
     }
 
     /// The loaded mobility `Y_L = iω H_L(resp, drive)` at every bin, m/(N s):
-    /// the free receptances from the model's own sums, coupled through the
-    /// patch's springs at each bin. A non-finite bin or a singular
-    /// coupling is an error naming the bin.
+    /// the coupled receptance of [`Loaded::receptances`] between the drive
+    /// and the response. A non-finite bin or a singular coupling is an
+    /// error naming the bin.
     pub fn mobilities(
         &self,
         omegas_rad_s: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<C>> {
+        let h = self.receptances(&[(self.drive(), self.resp())], omegas_rad_s, progress)?;
+        let y: Vec<C> = h[0]
+            .iter()
+            .zip(omegas_rad_s)
+            .map(|(hl, &w)| C::new(0.0, w) * hl)
+            .collect();
+        check_finite(&format!("loaded {}", self.model.name()), omegas_rad_s, &y)?;
+        Ok(y)
+    }
+
+    /// The loaded tire's receptances `H_L(q ← p) = H(q, p) − H(q, C) [H(C,
+    /// C) + K_c⁻¹]⁻¹ H(C, p)` (m/N) for every pair `(p, q)` (force point,
+    /// response point) at every bin, laid out `[pair][bin]`: the free
+    /// receptances from the model's own sums, coupled through the patch's
+    /// springs at each bin, checked against the memory budget first. A
+    /// singular coupling is an error naming the bin.
+    pub fn receptances(
+        &self,
+        pairs: &[(Cell, Cell)],
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<Vec<C>>> {
         crate::budget::check(
             "the loaded FRF's receptances per block",
-            Some(self.block_bytes()),
+            Some(self.block_bytes_for(pairs.len())),
             self.cell_keys(),
         )?;
         let patch = self.patch();
         let np = patch.cells.len();
-        let (a, b) = (self.resp(), self.drive());
-        let mut pairs = Vec::with_capacity((np + 1) * (np + 1));
-        pairs.push((b, a));
-        pairs.extend(patch.cells.iter().map(|&c| (c, a)));
-        pairs.extend(patch.cells.iter().map(|&c| (b, c)));
-        pairs.extend(cell_pairs(&patch.cells));
-        let blocks: Vec<Result<Vec<C>>> = omegas_rad_s
-            .par_chunks(BLOCK)
-            .map(|ws| {
-                let h = kernel::receptances(&self.model, &pairs, At::Bins(ws))?;
-                let mut out = Vec::with_capacity(ws.len());
-                for (k, &w) in ws.iter().enumerate() {
-                    let h_ab = h[0][k];
-                    let h_ac: Vec<C> = (0..np).map(|j| h[1 + j][k]).collect();
-                    let h_cb: Vec<C> = (0..np).map(|i| h[1 + np + i][k]).collect();
-                    let h_cc = DMatrix::from_fn(np, np, |i, j| h[1 + 2 * np + i * np + j][k]);
-                    let hl = contact::couple(h_ab, &h_ac, &h_cb, h_cc, patch.spring)
-                        .ok_or_else(|| singular(self.model.name(), self.contact.kc_n_m3, w))?;
-                    out.push(C::new(0.0, w) * hl);
-                }
-                progress(ws.len() as u64);
-                Ok(out)
-            })
-            .collect();
-        let mut y = Vec::with_capacity(omegas_rad_s.len());
-        for b in blocks {
-            y.extend(b?);
+        let nk = pairs.len();
+        // The free receptances the coupling needs: each pair's own, each
+        // response point's from the cells, the cells' from each force
+        // point, and between the cells.
+        let mut free = Vec::with_capacity(nk * (2 * np + 1) + np * np);
+        free.extend(pairs.iter().copied());
+        for &(_, q) in pairs {
+            free.extend(patch.cells.iter().map(|&c| (c, q)));
         }
-        check_finite(&format!("loaded {}", self.model.name()), omegas_rad_s, &y)?;
-        Ok(y)
+        for &(p, _) in pairs {
+            free.extend(patch.cells.iter().map(|&c| (p, c)));
+        }
+        free.extend(cell_pairs(&patch.cells));
+        let cells_at = nk + 2 * nk * np;
+        crate::lanes::map_series_blocks(omegas_rad_s, BLOCK, nk, progress, |ws| {
+            let h = kernel::receptances(&self.model, &free, At::Bins(ws))?;
+            let mut out = vec![Vec::with_capacity(ws.len()); nk];
+            for (k, &w) in ws.iter().enumerate() {
+                // Moved into the last pair's coupling, copied for the others.
+                let mut h_cc = Some(DMatrix::from_fn(np, np, |i, j| h[cells_at + i * np + j][k]));
+                for (pair, o) in out.iter_mut().enumerate() {
+                    let m = if pair + 1 == nk {
+                        h_cc.take()
+                    } else {
+                        h_cc.clone()
+                    };
+                    let Some(h_cc) = m else { break };
+                    let h_qc: Vec<C> = (0..np).map(|j| h[nk + pair * np + j][k]).collect();
+                    let h_cp: Vec<C> = (0..np).map(|i| h[nk + (nk + pair) * np + i][k]).collect();
+                    let hl = contact::couple(h[pair][k], &h_qc, &h_cp, h_cc, patch.spring)
+                        .ok_or_else(|| singular(self.model.name(), self.contact.kc_n_m3, w))?;
+                    o.push(hl);
+                }
+            }
+            Ok(out)
+        })
     }
 
     /// Bytes of the contact Green's functions over `bins` bins.
