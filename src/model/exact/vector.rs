@@ -18,9 +18,8 @@ pub fn isa() -> Isa {
 
 /// The plate's `Σ_{n ∈ orders} w_n S_n` per bin, vector path, with the sum
 /// of `|w_n S_n|` beside it; `w_n = sin(k_n y) sin(k_n y0)` gives
-/// `(l_x l_y / 2)` times
-/// [`plate_flexibility`](super::point::plate_flexibility). Orders with
-/// `w_n = 0` cost nothing.
+/// `(l_x l_y / 2)` times `point::plate_flexibility`. Orders with `w_n = 0`
+/// cost nothing.
 pub(super) fn plate_order_sums(
     p: &PlateParams,
     orders: &mut dyn Iterator<Item = (usize, f64)>,
