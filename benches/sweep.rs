@@ -386,13 +386,13 @@ fn bench_exact(c: &mut Criterion) {
         .unwrap()
         .omegas_rad_s();
     let exact_plate = |n: usize, w: &[f64]| {
-        cpu::map_blocks(w, &|_| {}, |w| {
+        tiresweep::lanes::map_blocks(w, &|_| {}, |w| {
             exact::plate_mobilities_orders(&p, 1..=n, Basis::Full, pt, pt, w)
         })
         .unwrap()
     };
     let scalar_plate = |n: usize, w: &[f64]| {
-        cpu::map_bins(w, &|_| {}, |w| {
+        tiresweep::lanes::map_bins(w, &|_| {}, |w| {
             exact::plate_mobility(&p, n, Basis::Full, pt, pt, w)
         })
         .unwrap()
@@ -432,7 +432,7 @@ fn bench_exact(c: &mut Criterion) {
             let t0 = std::time::Instant::now();
             for _ in 0..iters {
                 let tails = exact::TailSums::new(&p, pt, pt);
-                let out = cpu::map_blocks(&omegas, &|_| {}, |w| {
+                let out = tiresweep::lanes::map_blocks(&omegas, &|_| {}, |w| {
                     exact::plate_converged(&p, Basis::Full, pt, pt, w, 1e-6, &tails).map(
                         |(y, r)| {
                             if let Ok(mut c) = conv.lock() {
@@ -482,7 +482,7 @@ fn bench_exact(c: &mut Criterion) {
             let t0 = std::time::Instant::now();
             for _ in 0..iters {
                 std::hint::black_box(
-                    cpu::map_blocks(&omegas, &|_| {}, |w| {
+                    tiresweep::lanes::map_blocks(&omegas, &|_| {}, |w| {
                         exact::ring_mobilities(&r, PressureForm::Prestress, rp, w)
                     })
                     .unwrap(),
@@ -532,7 +532,7 @@ fn bench_exact(c: &mut Criterion) {
     let pairs = 100.0 * omegas.len() as f64;
     println!(
         "closed form, {} ({} threads): vector path {:.2} ms ({:.3e} order-bin pairs/s, {:.1} ns per pair and thread), scalar form {:.2} ms ({:.1}x slower); converged in n (tol 1e-6): {:.2} ms, {:?}",
-        exact::isa().name(),
+        tiresweep::lanes::isa().name(),
         rayon::current_num_threads(),
         t_exact * 1e3,
         pairs / t_exact,
@@ -804,7 +804,7 @@ fn bench_rolling(c: &mut Criterion) {
         Some(speed_pairs),
         &|| {
             std::hint::black_box(
-                cpu::map_blocks(&omegas, &|_| {}, |ws| {
+                tiresweep::lanes::map_blocks(&omegas, &|_| {}, |ws| {
                     rolling::plate_mobilities_truncated(
                         &p, m_max, n_max, centre, centre, rot, ws, &fallback,
                     )
@@ -818,13 +818,14 @@ fn bench_rolling(c: &mut Criterion) {
         Some(speed_pairs),
         &|| {
             std::hint::black_box(
-                cpu::map_blocks(&omegas, &|_| {}, |ws| Ok(signed.evaluate(ws))).unwrap(),
+                tiresweep::lanes::map_blocks(&omegas, &|_| {}, |ws| Ok(signed.evaluate(ws)))
+                    .unwrap(),
             );
         },
     );
     case("rest_exact_in_m", None, &|| {
         std::hint::black_box(
-            cpu::map_blocks(&omegas, &|_| {}, |ws| {
+            tiresweep::lanes::map_blocks(&omegas, &|_| {}, |ws| {
                 tiresweep::model::exact::plate_mobilities_orders(
                     &p,
                     1..=n_max,
@@ -839,7 +840,7 @@ fn bench_rolling(c: &mut Criterion) {
     });
     case("speed100_exact_in_m", None, &|| {
         std::hint::black_box(
-            cpu::map_blocks(&omegas, &|_| {}, |ws| {
+            tiresweep::lanes::map_blocks(&omegas, &|_| {}, |ws| {
                 rolling::plate_mobilities_exact(&p, n_max, centre, centre, rot, ws)
             })
             .unwrap(),

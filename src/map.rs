@@ -358,7 +358,7 @@ pub fn check_line_model(
                     ),
                 ));
             }
-            crate::problem::refuse_converged_n(c, "a map", spell)?;
+            c.refuse_converged_n("a map", spell)?;
             match c.truncation.plate_m_max {
                 Order::Exact => crate::problem::refuse_gpu_for_exact("plate", gpu_requested, spell),
                 Order::Finite(_) => budget::check_plate_set(

@@ -20,11 +20,6 @@ pub use crate::model::setup::{
 use crate::sweep::Backend;
 use num_complex::Complex64;
 
-/// [`crate::params::Config::refuse_converged_n`].
-pub fn refuse_converged_n(c: &crate::params::Config, what: &str, spell: Spell) -> Result<()> {
-    c.refuse_converged_n(what, spell)
-}
-
 /// How a [`Problem`] is summed, with what the sum needs built: the data of
 /// its [`Strategy`].
 #[derive(Debug, Clone)]

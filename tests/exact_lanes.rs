@@ -263,7 +263,7 @@ fn the_reference_sweep_agrees_with_the_scalar_form() {
         .fold(0.0, f64::max);
     println!(
         "reference sweep, 512 bins, N = 200: vector against scalar {worst:.2e} relative; isa {}",
-        exact::isa().name()
+        tiresweep::lanes::isa().name()
     );
     assert!(worst < 1e-13, "{worst:e}");
 }
@@ -302,7 +302,7 @@ fn converged_transverse_series_meets_its_tolerance() {
         let t = std::time::Instant::now();
         let y400 = exact::plate_mobilities_orders(&p, 1..=400, basis, drive, resp, &ws).unwrap();
         let secs400 = t.elapsed().as_secs_f64();
-        let reference = tiresweep::sweep::cpu::map_blocks(&ws, &|_| {}, |b| {
+        let reference = tiresweep::lanes::map_blocks(&ws, &|_| {}, |b| {
             exact::plate_mobilities_orders(&p, 1..=100_000, basis, drive, resp, b)
         })
         .unwrap();

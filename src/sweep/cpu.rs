@@ -10,7 +10,6 @@
 
 use super::Backend;
 use crate::lanes::pairwise;
-pub use crate::lanes::{map_bins, map_blocks};
 use crate::modal::ModalSet;
 use num_complex::Complex64;
 use rayon::prelude::*;

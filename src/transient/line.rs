@@ -118,7 +118,7 @@ pub fn line_map(
     let mut direct0 = vec![0.0; nx];
     let mut direct1 = vec![0.0; nx];
     for g in &groups {
-        let eps = if g.order == 0 { 1.0 } else { 2.0 };
+        let eps = crate::model::neumann(g.order);
         // ε cos(k (x − x0)) = ε cos(π · 2 order (x − x0) / period), reduced
         // exactly.
         let fac: Vec<f64> = pos

@@ -28,7 +28,7 @@ pub(super) fn surface(a: SurfaceArgs, dry: bool) -> Result<()> {
     )?;
     super::super::refuse_loaded(&plan, "map surface")?;
     let c = &plan.config;
-    crate::problem::refuse_converged_n(c, "a surface map", &super::super::spell)?;
+    c.refuse_converged_n("a surface map", &super::super::spell)?;
     if a.freqs.is_empty() {
         bail!(error::invalid(
             "freqs",

@@ -107,7 +107,7 @@ fn plate_orders(
     let Model::Plate(p) = model else {
         return Ok(vec![C::new(0.0, 0.0); omegas.len()]);
     };
-    crate::sweep::cpu::map_blocks(omegas, &|_| {}, |ws| {
+    crate::lanes::map_blocks(omegas, &|_| {}, |ws| {
         crate::model::exact::plate_mobilities_orders(
             &p.params,
             orders.clone(),

@@ -57,7 +57,6 @@ mod vector;
 
 pub use tail::{plate_converged, Convergence, TailSums, N_CAP};
 
-pub use blocks::Isa;
 pub use lattice::{green, green_value, rational_lattice_sum, ExactFailure, Green};
 pub use line::{
     plate_line, plate_order_lines, plate_order_receptance_at, plate_order_receptances, ring_line,
@@ -65,7 +64,7 @@ pub use line::{
 };
 pub use point::{plate_mobility, plate_mobility_orders, plate_static, ring_mobility, ring_static};
 pub use roots::{cubic_roots, quadratic_roots};
-pub use vector::{isa, plate_mobilities_orders, ring_mobilities};
+pub use vector::{plate_mobilities_orders, ring_mobilities};
 
 pub(crate) use lattice::reduce;
 use point::{
@@ -73,10 +72,6 @@ use point::{
     ring_failure, ring_flexibility, ring_rational, ring_rational_mu, trans_factor,
 };
 use vector::{line_sums, plate_order_sums};
-
-/// Lanes per chunk of the vector paths: blocks of bins handed to them are
-/// best a multiple of this.
-pub const LANES: usize = blocks::W;
 
 use num_complex::Complex64;
 

@@ -5,16 +5,12 @@ use super::super::plate::{Basis, PlateParams, PlatePoint};
 use super::super::ring::{PressureForm, RingParams, RingPoints};
 use super::{
     blocks, cubic_roots, plate_coefs, plate_failure, plate_order_sum, plate_separations,
-    rational_lattice_sum, reduce, ring_flexibility, ring_rational, trans_factor, ExactFailure, Isa,
-    C, I, ZERO,
+    rational_lattice_sum, reduce, ring_flexibility, ring_rational, trans_factor, ExactFailure, C,
+    I, ZERO,
 };
 use crate::error::Result;
+use crate::lanes::isa;
 use std::f64::consts::PI;
-
-/// The instruction set the vector paths use here.
-pub fn isa() -> Isa {
-    Isa::detect()
-}
 
 /// The plate's `Σ_{n ∈ orders} w_n S_n` per bin, vector path, with the sum
 /// of `|w_n S_n|` beside it; `w_n = sin(k_n y) sin(k_n y0)` gives

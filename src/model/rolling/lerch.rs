@@ -64,7 +64,7 @@ fn powers(beta: f64, len: usize) -> (Vec<f64>, Vec<f64>) {
 /// `pr + i pi`, compiled for the detected instruction set (the same
 /// operations in the same order on every one: no fused multiply-adds).
 fn direct_lanes(pr: &[f64], pi: &[f64], ar: f64, ai: f64) -> (f64, f64) {
-    use crate::model::exact::Isa;
+    use crate::lanes::Isa;
     #[cfg(target_arch = "x86_64")]
     {
         match Isa::detect() {
