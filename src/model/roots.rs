@@ -80,6 +80,21 @@ pub fn companion_eigenvalues(a: &[C]) -> Vec<C> {
         .unwrap_or_default()
 }
 
+/// The eigenvalues of the companion matrix of the real monic quartic
+/// `x⁴ + h_3 x³ + h_2 x² + h_1 x + h_0` (`h` constant term first), by the
+/// real Schur form: the starts of the time-domain modes' roots, whose real
+/// coefficients keep the real form (conjugate pairs come out as pairs).
+pub fn real_quartic_companion_eigenvalues(h: [f64; 4]) -> [C; 4] {
+    let comp = nalgebra::Matrix4::new(
+        0.0, 0.0, 0.0, -h[0], //
+        1.0, 0.0, 0.0, -h[1], //
+        0.0, 1.0, 0.0, -h[2], //
+        0.0, 0.0, 1.0, -h[3],
+    );
+    let ev = comp.complex_eigenvalues();
+    [ev[0], ev[1], ev[2], ev[3]]
+}
+
 /// The roots of `Σ a_k x^k` (constant term first, leading coefficient
 /// non-zero): [`companion_eigenvalues`], each polished by [`newton`] on the
 /// polynomial.

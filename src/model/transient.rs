@@ -295,13 +295,7 @@ fn quartic_roots(c: &[f64; 5]) -> Option<[C; 4]> {
     // s = w ŝ with w⁴ = |c0| keeps the companion matrix well scaled.
     let w = c[0].abs().sqrt().sqrt().max(f64::MIN_POSITIVE);
     let h = [c[0] / w.powi(4), c[1] / w.powi(3), c[2] / (w * w), c[3] / w];
-    let comp = nalgebra::Matrix4::new(
-        0.0, 0.0, 0.0, -h[0], //
-        1.0, 0.0, 0.0, -h[1], //
-        0.0, 1.0, 0.0, -h[2], //
-        0.0, 0.0, 1.0, -h[3],
-    );
-    let ev = comp.complex_eigenvalues();
+    let ev = super::roots::real_quartic_companion_eigenvalues(h);
     let mut roots = [C::new(0.0, 0.0); 4];
     for (r, e) in roots.iter_mut().zip(ev.iter()) {
         let stop = super::roots::Stop {
