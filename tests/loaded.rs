@@ -994,6 +994,11 @@ fn the_contact_command_writes_the_greens_functions_and_impulse_responses() {
     assert!(e < 0.1, "{e:.2e}: {hn} vs {want}");
 }
 
+/// `iω h` at each bin: a receptance as a mobility.
+fn times_i_omega(h: &[C], ws: &[f64]) -> Vec<C> {
+    h.iter().zip(ws).map(|(h, &w)| C::new(0.0, w) * h).collect()
+}
+
 /// `Problem::receptances` of the free tire against the mobilities of the
 /// established sums (a modal set at rest, the closed form, the ground-frame
 /// sums at speed), one Problem per pair; and of the loaded tire, several
@@ -1020,11 +1025,7 @@ fn receptances_of_a_problem_match_its_mobilities_and_the_scalar_coupling() {
         let h = p.receptances(&pairs, &ws, &|_| {}).unwrap();
         for (k, &(d, q)) in pts.iter().enumerate() {
             let want = free(ring(n_max, d, q, r), &ws);
-            let got: Vec<C> = h[k]
-                .iter()
-                .zip(&ws)
-                .map(|(h, &w)| C::new(0.0, w) * h)
-                .collect();
+            let got = times_i_omega(&h[k], &ws);
             let e = worst(&got, &want);
             assert!(
                 e < 1e-9,
@@ -1045,11 +1046,7 @@ fn receptances_of_a_problem_match_its_mobilities_and_the_scalar_coupling() {
             .unwrap();
         for (k, (dd, qq)) in [(d, q), (q, q)].into_iter().enumerate() {
             let want = free(plate(m_max, 6, dd, qq, Rotation::REST), &ws);
-            let got: Vec<C> = h[k]
-                .iter()
-                .zip(&ws)
-                .map(|(h, &w)| C::new(0.0, w) * h)
-                .collect();
+            let got = times_i_omega(&h[k], &ws);
             let e = worst(&got, &want);
             assert!(e < 1e-9, "plate {m_max:?}, pair {k}: {e:.2e}");
         }
@@ -1063,11 +1060,7 @@ fn receptances_of_a_problem_match_its_mobilities_and_the_scalar_coupling() {
     for (k, &(d, q)) in pts.iter().enumerate() {
         let l = Loaded::new(ring(Order::Finite(60), d, q, Rotation::REST), c).unwrap();
         let want = l.mobilities(&ws, &|_| {}).unwrap();
-        let got: Vec<C> = h[k]
-            .iter()
-            .zip(&ws)
-            .map(|(h, &w)| C::new(0.0, w) * h)
-            .collect();
+        let got = times_i_omega(&h[k], &ws);
         let e = worst(&got, &want);
         assert!(e < 1e-12, "loaded ring, pair {k}: {e:.2e}");
     }
