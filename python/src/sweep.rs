@@ -9,7 +9,7 @@
 
 use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, Kind};
 use crate::config::{model_of, PyConfig};
-use crate::engine::{parse_engine, with_backend, Choice};
+use crate::engine::{check_backend, parse_engine, with_backend, Choice};
 use crate::errors::{invalid, item_err, lib_err, run_detached, Cancel, Fail};
 use crate::keywords::spell;
 use crate::C;
@@ -123,10 +123,15 @@ impl PyConfig {
         let freqs = f64s(&freq_hz);
         check_freqs("freq_hz", &freqs)?;
         let m = model_of(&c, kind);
-        c.loaded(m).map_err(lib_err)?;
-        c.strategy(&m)
-            .check_backend(&m, engine.choice == Choice::Gpu, &spell)
-            .map_err(lib_err)?;
+        let gpu = engine.choice == Choice::Gpu;
+        // The free tire's backend rule first, then the patch's and the
+        // coupling's for a loaded one.
+        check_backend(&m, engine)?;
+        if c.loaded(m).map_err(lib_err)?.is_some() {
+            c.strategy(&m)
+                .check_backend(&m, gpu, &spell)
+                .map_err(lib_err)?;
+        }
         let omegas = omegas_of(&freqs);
         let y = run_detached(py, |cancel| {
             let problem = c.problem(m, tiresweep::budget::memory_limit_bytes())?;

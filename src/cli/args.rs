@@ -469,16 +469,18 @@ pub fn refuse_gpu_for_exact(plan: &Plan, model: &str) -> Result<()> {
 }
 
 /// The backend rule of the strategy by which the plan sums `m`, with the
-/// flags ([`crate::model::Strategy::check_backend`]); a loaded tire is
-/// checked on its patch first.
+/// flags ([`crate::model::Strategy::check_backend`]): the free tire's
+/// first, then for a loaded tire its patch and the coupling's.
 pub fn check_backend(plan: &Plan, m: &crate::problem::Model) -> Result<()> {
     let c = &plan.config;
     let gpu = plan.backend.choice == BackendChoice::Gpu;
+    m.strategy().check_backend(m, gpu, &spell)?;
     let strategy = c.strategy(m);
     if strategy == crate::model::Strategy::Loaded {
         c.loaded(*m).map_err(super::flag_hint)?;
+        strategy.check_backend(m, gpu, &spell)?;
     }
-    Ok(strategy.check_backend(m, gpu, &spell)?)
+    Ok(())
 }
 
 /// Refuses the loaded tire on a command that runs the free tire only,
