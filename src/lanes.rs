@@ -4,7 +4,8 @@
 //! ([`pairwise`]), and the maps of a per-bin or per-block evaluation over
 //! bins in parallel (rayon: [`map_bins`], [`map_blocks`]).
 //!
-//! A leaf: it knows of the error type and nothing else of the crate.
+//! A leaf: it knows of the error type and of [`crate::cancel`] (each block
+//! of bins looks for a request to stop) and nothing else of the crate.
 
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -103,6 +104,7 @@ where
     let blocks: Vec<crate::error::Result<Vec<Complex64>>> = omegas_rad_s
         .par_chunks(block)
         .map(|ws| {
+            crate::cancel::check()?;
             let out = f(ws);
             progress(ws.len() as u64);
             out
@@ -153,6 +155,7 @@ where
     let blocks: Vec<crate::error::Result<Vec<Vec<Complex64>>>> = omegas_rad_s
         .par_chunks(block.max(1))
         .map(|ws| {
+            crate::cancel::check()?;
             let out = f(ws);
             progress(ws.len() as u64);
             out

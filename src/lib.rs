@@ -7,6 +7,7 @@
 //! [`plot`]).
 
 pub mod budget;
+pub mod cancel;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod error;

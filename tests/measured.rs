@@ -576,3 +576,46 @@ fn mangled_tables_give_errors_not_panics() {
         }
     }
 }
+
+/// A measured curve scaled by 1e-300, 1e-310 (subnormal) or 1e300 differs
+/// from the model by exactly that factor in every band: the sums of squares
+/// are formed on scaled data, so that no band's level difference comes out
+/// infinite or zero where the ratio is finite.
+#[test]
+fn band_differences_hold_for_data_at_any_scale() {
+    let f = log(10.0, 10000.0, 600);
+    let model = ring_mobility(&f);
+    for factor in [1e-300, 1e-310, 1e300] {
+        let meas: Vec<C> = model.iter().map(|y| y * factor).collect();
+        let b = measured::compare_bands(&f, &model, &meas, None).unwrap();
+        let want = -20.0 * factor.log10();
+        assert!(!b.octaves.is_empty());
+        for band in b.octaves.iter().chain(&b.thirds) {
+            // The subnormal data carry their own rounding (about 1e-6).
+            let tol = if factor < 1e-307 { 1e-3 } else { 1e-9 };
+            assert!(
+                (band.diff_db - want).abs() < tol,
+                "{factor:e}: {} dB against {want} dB",
+                band.diff_db
+            );
+        }
+    }
+}
+
+/// A byte-order mark before the first column name (as spreadsheet exports
+/// write one) is read as the CSV it starts.
+#[test]
+fn a_byte_order_mark_starts_a_csv_as_any_other() {
+    let plain = "freq_hz,re,im\n10,1e-3,2e-3\n20,3e-3,-1e-3\n";
+    let with_bom = format!("\u{feff}{plain}");
+    let a = csv(plain);
+    let b = csv(&with_bom);
+    assert_eq!(a.freqs_hz, b.freqs_hz);
+    assert_eq!(a.mobility, b.mobility);
+    let t = "circ_order,freq_hz,loss_factor\n2,120,0.05\n";
+    assert_eq!(
+        table(&format!("\u{feff}{t}")),
+        table(t),
+        "a modal table with a byte-order mark"
+    );
+}

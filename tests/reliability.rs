@@ -796,3 +796,152 @@ fn force_histories_are_read_by_name_and_quantity() {
         );
     }
 }
+
+/// Every speed a command is given is checked once, before any work: finite,
+/// within the stated bound of ±1000 km/h (and below a critical speed where
+/// the model has one), for every command that takes a speed. Each refusal
+/// names `--speed` and comes at once; speeds within the bound run.
+#[test]
+fn speeds_past_any_tire_are_refused_at_once_by_every_command() {
+    let commands: Vec<Vec<&str>> = vec![
+        vec![
+            "sweep", "--model", "plate", "--m-max", "10", "--n-max", "2", "--bins", "10",
+        ],
+        vec![
+            "sweep",
+            "--model",
+            "ring",
+            "--ring-n-max",
+            "inf",
+            "--bins",
+            "10",
+        ],
+        vec!["sweep", "--loaded", "--model", "plate", "--bins", "10"],
+        vec!["modes"],
+        vec!["contact", "--bins", "10"],
+        vec![
+            "map", "line", "--model", "ring", "--bins", "8", "--nx", "16",
+        ],
+    ];
+    for speed in ["1e200", "1e308", "-1e160", "1001", "-1000.5"] {
+        for c in &commands {
+            let mut args = c.clone();
+            args.extend(["--speed", speed]);
+            let t0 = Instant::now();
+            refused(&args, "--speed");
+            assert!(
+                t0.elapsed() < Duration::from_secs(10),
+                "{args:?} took {:?}",
+                t0.elapsed()
+            );
+        }
+    }
+    refused(
+        &["sweep", "--speed", "1e20", "--bins", "10"],
+        "within ±1000 km/h",
+    );
+    // Within the bound: a run, not a refusal.
+    let dir = tempfile::tempdir().unwrap();
+    let o = run(&[
+        "sweep",
+        "--model",
+        "ring",
+        "--speed",
+        "-999",
+        "--bins",
+        "10",
+        "--quiet",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// Any speed (any magnitude, either sign) and any hoop fraction: a
+    /// result or one clear message naming the parameter, within seconds.
+    #[test]
+    fn any_speed_ends_in_a_result_or_a_named_refusal(
+        mantissa in -9.99f64..9.99,
+        exponent in -3i32..310,
+        hoop in 0.0f64..=1.2,
+    ) {
+        let speed = format!("{mantissa}e{exponent}");
+        if !speed.parse::<f64>().is_ok_and(f64::is_finite) {
+            return Ok(());
+        }
+        let hoop = format!("{hoop}");
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o");
+        let t0 = Instant::now();
+        let o = run(&[
+            "sweep", "--model", "ring", "--bins", "8", "--fmax", "500", "--speed", &speed,
+            "--hoop-fraction", &hoop, "--quiet", "--out", out.to_str().unwrap(),
+        ]);
+        let msg = stderr(&o);
+        prop_assert!(t0.elapsed() < Duration::from_secs(20), "{speed} km/h took {:?}", t0.elapsed());
+        match o.status.code() {
+            Some(0) => prop_assert!(out.join("ring.csv").exists()),
+            Some(1) => {
+                prop_assert!(msg.contains("--speed") || msg.contains("--hoop-fraction"), "{msg}");
+                prop_assert!(!out.exists());
+            }
+            other => prop_assert!(false, "{speed} km/h, hoop {hoop}: status {other:?}: {msg}"),
+        }
+    }
+}
+
+/// An option that has no effect in the call it is given to is refused by
+/// name, with what it needs.
+#[test]
+fn options_without_effect_are_refused_with_what_they_need() {
+    for args in [
+        vec!["sweep", "--n-tol", "1e-4"],
+        vec!["sweep", "--m-max", "inf", "--n-tol", "1e-4"],
+        vec!["map", "line", "--n-tol", "1e-4"],
+        vec!["map", "surface", "--n-tol", "1e-4"],
+        vec!["contact", "--n-tol", "1e-4"],
+        vec!["modes", "--n-tol", "1e-4"],
+    ] {
+        refused(&args, "--n-tol 0.0001 has no effect with a finite --n-max");
+    }
+    refused(
+        &["contact", "--loaded"],
+        "--loaded has no effect on `tiresweep contact`",
+    );
+    refused(
+        &["sweep", "--hoop-fraction", "0.5"],
+        "--hoop-fraction is not used at speed 0",
+    );
+}
+
+/// Values in messages read as a user writes them: no number written out in
+/// more than 20 digits, exclusive bounds said as such.
+#[test]
+fn messages_write_numbers_as_a_user_would() {
+    let o = run(&["sweep", "--fmin", "1e81", "--quiet"]);
+    let msg = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{msg}");
+    assert!(msg.contains("1e81"), "{msg}");
+    let longest = msg
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .map(|run| run.chars().filter(char::is_ascii_digit).count())
+        .max()
+        .unwrap_or(0);
+    assert!(longest <= 20, "a number of {longest} digits: {msg}");
+    // A parameter file's value of the wrong type is named by its key.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p.toml");
+    std::fs::write(&p, "# a speed as text\n[rolling]\nspeed_km_h = \"100\"\n").unwrap();
+    refused(
+        &["sweep", "--params", p.to_str().unwrap()],
+        "line 3, column 14: `rolling.speed_km_h`: invalid type: string \"100\"",
+    );
+    std::fs::write(&p, "\u{feff}[ring]\nrho_h_kg_m2 = true\n").unwrap();
+    refused(
+        &["sweep", "--params", p.to_str().unwrap()],
+        "`ring.rho_h_kg_m2`: invalid type: boolean",
+    );
+}

@@ -80,11 +80,11 @@ EOF
     run fit-frf $t fit --model ring --measured-frf "$uff" --fmin 50 --fmax 700 --starts 2 --free d_nm,eta_d --no-profile --out .
     run fit-plate $t fit --model plate --measured-frf "$plate_uff" --fmin 100 --fmax 700 --n-max 6 --starts 2 --free tx_n_m,eta_tx --out .
     # The rolling and the loaded tire, the contact Green's functions.
-    run sweep-speed $t sweep --model both --speed 100 --fmin 10 --fmax 800 --bins 80 --m-max 40 --n-max 6 --out .
-    run sweep-speed-exact $t sweep --model both --speed 100 --fmin 10 --fmax 600 --bins 40 --m-max inf --ring-n-max inf --out .
+    run sweep-speed $t sweep --model both --speed 100 --fmin 10 --fmax 800 --bins 80 --m-max 40 --n-max 6 $B --out .
+    run sweep-speed-exact $t sweep --model both --speed 100 --fmin 10 --fmax 600 --bins 40 --m-max inf --ring-n-max inf $B --out .
     run modes-speed $t modes --speed 100 --m-max 20 --n-max 6 --out .
-    run sweep-loaded $t sweep --model both --loaded --fmin 10 --fmax 800 --bins 80 --m-max 40 --n-max 6 --out .
-    run sweep-loaded-speed $t sweep --model ring --loaded --speed 100 --fmin 10 --fmax 600 --bins 60 --out .
+    run sweep-loaded $t sweep --model both --loaded --fmin 10 --fmax 800 --bins 80 --m-max 40 --n-max 6 $B --out .
+    run sweep-loaded-speed $t sweep --model ring --loaded --speed 100 --fmin 10 --fmax 600 --bins 60 $B --out .
     run modes-loaded $t modes --loaded --fmax 800 --out .
     run contact $t contact --fmax 1000 --bins 64 --m-max 40 --n-max 6 --out .
     run contact-ring $t contact --model ring --fmax 1000 --bins 64 --out .

@@ -112,39 +112,51 @@ pub(crate) fn toml_to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Boun
 /// `m_max` / `n_max` as an [`Order`]: a whole number, `math.inf` or
 /// `"inf"`.
 pub(crate) fn order_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<Order> {
+    count_arg(name, v, true)
+}
+
+/// A count that has no `inf` (`max_model_order`, `starts`): a whole number
+/// >= 0, said so by name otherwise.
+pub(crate) fn whole_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
+    match count_arg(name, v, false)? {
+        Order::Finite(n) => Ok(n),
+        Order::Exact => Err(invalid(name, "inf", "must be a whole number >= 0")),
+    }
+}
+
+/// A whole number >= 0, or with `inf_ok` also `math.inf` or `"inf"`.
+fn count_arg(name: &str, v: &Bound<'_, PyAny>, inf_ok: bool) -> PyResult<Order> {
+    let expected = if inf_ok {
+        "must be a whole number >= 0 or inf"
+    } else {
+        "must be a whole number >= 0"
+    };
     if v.is_instance_of::<PyBool>() {
-        return Err(invalid(
-            name,
-            v.repr()?,
-            "must be a whole number >= 0 or inf",
-        ));
+        return Err(invalid(name, v.repr()?, expected));
     }
     if let Ok(s) = v.extract::<String>() {
-        return Order::parse(&s).map_err(|why| invalid(name, format!("{s:?}"), &why));
+        return match Order::parse(&s) {
+            Ok(Order::Exact) if !inf_ok => Err(invalid(name, format!("{s:?}"), expected)),
+            Ok(o) => Ok(o),
+            Err(_) if !inf_ok => Err(invalid(name, format!("{s:?}"), expected)),
+            Err(why) => Err(invalid(name, format!("{s:?}"), &why)),
+        };
     }
     if let Ok(n) = v.extract::<i64>() {
         return usize::try_from(n)
             .map(Order::Finite)
-            .map_err(|_| invalid(name, n, "must be a whole number >= 0 or inf"));
+            .map_err(|_| invalid(name, n, expected));
     }
     if let Ok(x) = v.extract::<f64>() {
-        if x == f64::INFINITY {
+        if x == f64::INFINITY && inf_ok {
             return Ok(Order::Exact);
         }
         if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < 2f64.powi(53) {
             return Ok(Order::Finite(x as usize));
         }
-        return Err(invalid(
-            name,
-            error::num(x),
-            "must be a whole number >= 0 or inf",
-        ));
+        return Err(invalid(name, error::num(x), expected));
     }
-    Err(invalid(
-        name,
-        v.repr()?,
-        "must be a whole number >= 0 or inf",
-    ))
+    Err(invalid(name, v.repr()?, expected))
 }
 
 pub(crate) fn point_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {

@@ -32,6 +32,7 @@ impl PyConfig {
     /// result validated as the command line validates its plan.
     pub(crate) fn with(&self, kind: Kind, opts: Option<&Bound<'_, PyDict>>) -> PyResult<Config> {
         let mut c = self.config.clone();
+        let (mut hoop_given, mut n_tol_given) = (None, None);
         if let Some(opts) = opts {
             for (k, v) in opts.iter() {
                 let key: String = k.extract()?;
@@ -45,6 +46,7 @@ impl PyConfig {
                     }
                     (Kind::Plate, "n_tol") => {
                         c.truncation.plate_n_tol = float_arg("n_tol", &v)?;
+                        n_tol_given = Some(c.truncation.plate_n_tol);
                     }
                     (Kind::Plate, "basis") => c.truncation.basis = named::<Basis>("basis", &v)?,
                     (Kind::Plate, "drive") => {
@@ -75,6 +77,7 @@ impl PyConfig {
                     }
                     (_, "hoop_fraction") => {
                         c.rolling.hoop_fraction = float_arg("hoop_fraction", &v)?;
+                        hoop_given = Some(c.rolling.hoop_fraction);
                     }
                     _ => {
                         return Err(invalid(
@@ -84,6 +87,26 @@ impl PyConfig {
                         ))
                     }
                 }
+            }
+        }
+        // An option that has no effect in this call is refused, with what
+        // it needs.
+        if let Some(h) = hoop_given {
+            if c.rolling.is_rest() {
+                return Err(invalid(
+                    "hoop_fraction",
+                    tiresweep::error::num(h),
+                    "is not used at speed 0: it shares the centrifugal load of a turning tire (give speed_km_h, or [rolling] speed_km_h in the parameter file)",
+                ));
+            }
+        }
+        if let Some(t) = n_tol_given {
+            if c.truncation.plate_n_max != tiresweep::model::Order::Exact {
+                return Err(invalid(
+                    "n_tol",
+                    tiresweep::error::num(t),
+                    "has no effect with a finite n_max: it is the tolerance of the converged transverse series (n_max=\"inf\")",
+                ));
             }
         }
         validate(&c)?;
@@ -174,10 +197,8 @@ impl PyConfig {
     #[staticmethod]
     fn from_toml(text: &str, source: String) -> PyResult<Self> {
         let config = Config::from_toml(text).map_err(|e| {
-            pyo3::exceptions::PyValueError::new_err(format!(
-                "parameter text of {source}: {}",
-                e.message()
-            ))
+            let (_, words) = Config::toml_error_words(text, &e);
+            pyo3::exceptions::PyValueError::new_err(format!("parameter text of {source}: {words}"))
         })?;
         validate(&config)?;
         Ok(PyConfig { config, source })

@@ -4,7 +4,7 @@
 
 use crate::keywords;
 use pyo3::create_exception;
-use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyMemoryError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use tiresweep::error::{self, Error};
 use tiresweep::sweep::gpu::GpuError as LibGpuError;
@@ -51,7 +51,7 @@ pub(crate) fn lib_err(e: Error) -> PyErr {
         },
         e => e,
     };
-    let msg = e.to_string();
+    let msg = error::short_numbers(&e.to_string());
     match e {
         Error::InvalidParameter { .. }
         | Error::File { .. }
@@ -60,6 +60,7 @@ pub(crate) fn lib_err(e: Error) -> PyErr {
         Error::TooLarge { .. } => PyMemoryError::new_err(msg),
         Error::Gpu(LibGpuError::F32Only { .. }) => PyValueError::new_err(msg),
         Error::Gpu(_) => GpuError::new_err(msg),
+        Error::Interrupted => PyKeyboardInterrupt::new_err(msg),
     }
 }
 
@@ -67,6 +68,7 @@ fn fail_err(f: Fail) -> PyErr {
     match f {
         Fail::Lib(e) => lib_err(e),
         Fail::Interrupted(e) => e,
+        Fail::Batch(_, Error::Interrupted) => lib_err(Error::Interrupted),
         Fail::Batch(i, e) => item_err(lib_err(e), i),
     }
 }
@@ -94,42 +96,107 @@ pub(crate) fn invalid(name: &str, value: impl std::fmt::Display, reason: &str) -
 // ---------------------------------------------------------------------------
 // Running with the GIL released, interruptibly
 
-/// The signal check between pieces of work.
+/// The check for a stop between pieces of work.
 pub(crate) struct Cancel;
 
 impl Cancel {
-    /// Takes the GIL back for a moment and runs Python's signal handlers
-    /// (only the main thread runs them; elsewhere this is a no-op): Ctrl-C
-    /// raises `KeyboardInterrupt` here, and the work stops.
+    /// An error once a stop was requested ([`tiresweep::cancel::request`],
+    /// which [`run_watched`] makes on Ctrl-C), or, on the main thread (the
+    /// calling thread of [`run_detached`]), once Python's signal handlers
+    /// raise (Ctrl-C's `KeyboardInterrupt`): the work stops here.
     pub(crate) fn check(&self) -> Result<(), Fail> {
+        tiresweep::cancel::check().map_err(Fail::Lib)?;
         Python::attach(|py| py.check_signals()).map_err(Fail::Interrupted)
     }
 }
 
-/// Runs `work` on the calling thread with the GIL released. The work calls
-/// [`Cancel::check`] between its pieces, which takes the GIL back to check
-/// for signals; a panic becomes a `RuntimeError`.
+/// Runs `work` on the calling thread with the GIL released: for work that
+/// calls [`Cancel::check`] between short pieces (the binding's frequency
+/// pieces), which takes the GIL back to run the signal handlers. A panic
+/// becomes a `RuntimeError`. Work without such pieces, whose long loops are
+/// the library's, goes through [`run_watched`].
 ///
-/// (Work on a thread of its own would cost more than it saves: a fresh
-/// thread's allocations fault in their pages anew on every call.)
+/// (The calling thread costs nothing to start; [`run_watched`] hands the
+/// work to the pool, some tens of microseconds a call.)
 pub(crate) fn run_detached<T, F>(py: Python<'_>, work: F) -> PyResult<T>
 where
     T: Send,
     F: FnOnce(&Cancel) -> Result<T, Fail> + Send,
 {
+    let _call = tiresweep::cancel::Call::start();
     let out =
         py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&Cancel))));
+    finish(Ok(Some(out)))
+}
+
+/// How often the calling thread looks for signals while work runs.
+const SIGNAL_POLL: std::time::Duration = std::time::Duration::from_millis(50);
+
+/// Runs `work` with the GIL released on the library's thread pool, while
+/// the calling thread waits for it and checks for signals every
+/// [`SIGNAL_POLL`] (Python runs its signal handlers on the main thread
+/// only). On Ctrl-C it asks the work to stop ([`tiresweep::cancel`]: the
+/// library's long loops, and [`Cancel::check`] between the binding's
+/// pieces, look at the request), waits for it to stop and raises the
+/// `KeyboardInterrupt`. A panic becomes a `RuntimeError`.
+///
+/// The pool's threads live as long as the process, so their allocations
+/// reuse their pages from call to call (a fresh thread per call would
+/// fault them in anew).
+pub(crate) fn run_watched<T, F>(py: Python<'_>, work: F) -> PyResult<T>
+where
+    T: Send,
+    F: FnOnce(&Cancel) -> Result<T, Fail> + Send,
+{
+    let _call = tiresweep::cancel::Call::start();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (out, interrupt) = py.detach(move || {
+        let mut interrupt: Option<PyErr> = None;
+        let out = rayon::in_place_scope(|s| {
+            s.spawn(move |_| {
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&Cancel)));
+                let _ = tx.send(r);
+            });
+            loop {
+                match rx.recv_timeout(SIGNAL_POLL) {
+                    Ok(r) => return Some(r),
+                    Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => return None,
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+                }
+                if interrupt.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        interrupt = Some(e);
+                        tiresweep::cancel::request();
+                    }
+                }
+            }
+        });
+        (out, interrupt)
+    });
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    finish(Ok(out))
+}
+
+/// The result of work run by [`run_detached`] or [`run_watched`]: its
+/// error as the Python exception, a panic as a `RuntimeError`.
+fn finish<T>(
+    out: std::thread::Result<Option<std::thread::Result<Result<T, Fail>>>>,
+) -> PyResult<T> {
+    let panicked = |p: Box<dyn std::any::Any + Send>| {
+        let what = p
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default();
+        PyRuntimeError::new_err(format!("internal error in tiresweep: {what}"))
+    };
     match out {
-        Ok(r) => r.map_err(fail_err),
-        Err(p) => {
-            let what = p
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_default();
-            Err(PyRuntimeError::new_err(format!(
-                "internal error in tiresweep: {what}"
-            )))
-        }
+        Ok(Some(Ok(r))) => r.map_err(fail_err),
+        Ok(Some(Err(p))) | Err(p) => Err(panicked(p)),
+        Ok(None) => Err(PyRuntimeError::new_err(
+            "internal error in tiresweep: the work ended without a result",
+        )),
     }
 }

@@ -2,24 +2,14 @@
 //! the library's `identify::identify`, and its result as a dict of numpy
 //! arrays.
 
-use crate::args::{order_arg, vector};
-use crate::errors::{invalid, run_detached};
+use crate::args::{vector, whole_arg};
+use crate::errors::{invalid, run_watched};
 use crate::C;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArrayDyn};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tiresweep::identify::{self as lib, Criteria, FrfSet, Identification, Options};
-use tiresweep::problem::Order;
-
-/// A whole number `>= 0` given for `name` (`ValueError` naming it
-/// otherwise, `inf` included).
-fn whole(name: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
-    match order_arg(name, v)? {
-        Order::Finite(n) => Ok(n),
-        Order::Exact => Err(invalid(name, "inf", "must be a whole number")),
-    }
-}
 
 /// The FRFs: `frf` of shape `(n_resp, n_bins)` (one reference) or
 /// `(n_resp, n_ref, n_bins)`, `n_bins` the length of `freq_hz`; the
@@ -88,21 +78,21 @@ pub(crate) fn identify<'py>(
     let opts = Options {
         fmin_hz,
         fmax_hz,
-        max_model_order: whole("max_model_order", max_model_order)?,
+        max_model_order: whole_arg("max_model_order", max_model_order)?,
         criteria: Criteria {
             freq_rel: freq_tol,
             damp_rel: damp_tol,
             mac_min,
         },
-        min_stable: min_stable.map(|v| whole("min_stable", v)).transpose()?,
+        min_stable: min_stable.map(|v| whole_arg("min_stable", v)).transpose()?,
         poles_hz: poles_hz.map(|p| vector("poles_hz", &p)).transpose()?,
         max_circ_order: max_circ_order
-            .map(|v| whole("max_circ_order", v))
+            .map(|v| whole_arg("max_circ_order", v))
             .transpose()?,
         doublet_window,
         refine,
     };
-    let id = run_detached(py, |_| {
+    let id = run_watched(py, |_| {
         Ok(lib::identify(&set, &angles, &opts, &|k| k.to_string())?)
     })?;
     result_dict(py, &set, &id)

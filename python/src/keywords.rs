@@ -21,13 +21,19 @@ pub(crate) fn spell(param: &str) -> String {
 }
 
 /// A parameter as the call's keyword where it is one: the truncation keys
-/// ([`spell`]), the fit's options (`fit.starts` is `starts`)
+/// ([`spell`]), the rolling tire's (`rolling.speed_km_h` is `speed_km_h`),
+/// the fit's options (`fit.starts` is `starts`)
 /// and the points (`points.plate_drive.y_m` is `drive`); other names (the
 /// models' parameters, `plate.rho_h_kg_m2`) as they are.
 pub(crate) fn keyword(name: &str) -> String {
     let spelled = spell(name);
     if spelled != name {
         return spelled;
+    }
+    if let Some(k) = name.strip_prefix("rolling.") {
+        if ["speed_km_h", "hoop_fraction"].contains(&k) {
+            return k.to_string();
+        }
     }
     if let Some(k) = name.strip_prefix("fit.") {
         if ["free", "starts", "fmin_hz", "fmax_hz"].contains(&k) {

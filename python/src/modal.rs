@@ -5,7 +5,7 @@
 use crate::args::{c64s, c_array, check_bytes, f64s, kind_arg, omegas_of, Kind};
 use crate::config::PyConfig;
 use crate::engine::{parse_engine, with_backend};
-use crate::errors::{invalid, lib_err, run_detached};
+use crate::errors::{invalid, lib_err, run_detached, run_watched};
 use crate::sweep::piece_bins;
 use crate::C;
 use numpy::{PyArray1, PyReadonlyArray1};
@@ -77,7 +77,7 @@ fn loaded_modes<'py>(
     fmax: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     use tiresweep::loaded::modes::loaded_modes as find;
-    let found = run_detached(py, |_| Ok(find(l, fmax, &|_, _| {})?))?;
+    let found = run_watched(py, |_| Ok(find(l, fmax, &|_, _| {})?))?;
     let rows = modes::loaded_rows(&found);
     let d = PyDict::new(py);
     let (ints, floats) = (|f| ints(py, &rows, f), |f| floats(py, &rows, f));

@@ -10,7 +10,7 @@
 use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, Kind};
 use crate::config::{model_of, PyConfig};
 use crate::engine::{check_backend, parse_engine, with_backend, Choice};
-use crate::errors::{invalid, item_err, lib_err, run_detached, Cancel, Fail};
+use crate::errors::{invalid, item_err, lib_err, run_detached, run_watched, Cancel, Fail};
 use crate::keywords::spell;
 use crate::C;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
@@ -133,13 +133,21 @@ impl PyConfig {
                 .map_err(lib_err)?;
         }
         let omegas = omegas_of(&freqs);
-        let y = run_detached(py, |cancel| {
+        let work = |cancel: &Cancel| {
             let problem = c.problem(m, tiresweep::budget::memory_limit_bytes())?;
             if !problem.strategy().is_modal() {
                 return evaluate_problem(&problem, &mut CpuBackend, &omegas, cancel);
             }
             with_backend(engine, |b| evaluate_problem(&problem, b, &omegas, cancel))
-        })?;
+        };
+        // A modal set is cut into short pieces here; the other sums (closed
+        // forms, at speed, loaded) run long in the library, which looks for
+        // a request to stop between its blocks.
+        let y = if c.strategy(&m).is_modal() {
+            run_detached(py, work)?
+        } else {
+            run_watched(py, work)?
+        };
         Ok(c_array(py, y))
     }
 
@@ -163,7 +171,7 @@ impl PyConfig {
         let l = tiresweep::loaded::Loaded::patch_only(model_of(&c, kind), c.contact)
             .map_err(lib_err)?;
         let omegas = omegas_of(&freqs);
-        let h = run_detached(py, |_| Ok(l.green(&omegas, &|_| {})?))?;
+        let h = run_watched(py, |_| Ok(l.green(&omegas, &|_| {})?))?;
         let patch = l.patch();
         let np = patch.cells.len();
         let d = PyDict::new(py);
@@ -284,11 +292,24 @@ pub(crate) fn mobility_batch<'py>(
     let kind = kind_arg(model)?;
     let freqs = f64s(&freq_hz);
     check_freqs("freq_hz", &freqs)?;
+    // The sets' problems, checked as each call checks its own; Ctrl-C is
+    // looked for every few hundred sets (the GIL is held here), and a set
+    // given again (the same frozen object) is not checked again.
+    let mut last: Option<(*const PyConfig, Model)> = None;
     let models = configs
         .iter()
         .enumerate()
         .map(|(i, cfg)| {
-            cfg.with(kind, opts).and_then(|c| {
+            if i % 256 == 0 {
+                py.check_signals()?;
+            }
+            let here: *const PyConfig = &**cfg;
+            if let Some((at, m)) = &last {
+                if std::ptr::eq(*at, here) {
+                    return Ok(*m);
+                }
+            }
+            let m = cfg.with(kind, opts).and_then(|c| {
                 if c.contact.loaded {
                     Err(invalid(
                         "loaded",
@@ -300,7 +321,9 @@ pub(crate) fn mobility_batch<'py>(
                 }
             })
                 .map(|c| model_of(&c, kind))
-                .map_err(|e| item_err(e, i))
+                .map_err(|e| item_err(e, i))?;
+            last = Some((here, m));
+            Ok(m)
         })
         .collect::<PyResult<Vec<Model>>>()?;
     let omegas = omegas_of(&freqs);
@@ -328,7 +351,11 @@ pub(crate) fn mobility_batch<'py>(
             let problems = group
                 .par_iter()
                 .enumerate()
-                .map(|(j, m)| Problem::new(m.clone(), share).map_err(|e| (g * threads + j, e)))
+                .map(|(j, m)| {
+                    tiresweep::cancel::check()
+                        .and_then(|()| Problem::new(*m, share))
+                        .map_err(|e| (g * threads + j, e))
+                })
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(|(at, e)| Fail::Batch(at, e))?;
             let per_bin = problems

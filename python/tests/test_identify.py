@@ -260,3 +260,24 @@ def test_identify_agrees_with_sdypy_ema(frfs: ComplexArray, ours: Dict[str, Any]
         assert abs(f_s / fv - 1) < 2e-3, lines[k]
         assert abs(z_s - t["damping_ratio"][r]) < 1.5e-3, lines[k]
         assert abs(z_s - zeta) < 1.5e-3, lines[k]
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-200])
+def test_identify_fit_errors_are_those_of_the_data_at_unit_scale(ours: Dict[str, Any], frfs: ComplexArray, scale: float) -> None:
+    # The relative LSFD error of FRFs multiplied by 1e-300 or 1e-200 (their
+    # squares underflow) is the one of the same FRFs at unit scale.
+    scaled = tiresweep.identify(FREQS, frfs * scale, ANGLES)
+    assert np.allclose(scaled["fit_error"], ours["fit_error"], rtol=1e-6, atol=0), (
+        scaled["fit_error"],
+        ours["fit_error"],
+    )
+    assert np.all(scaled["fit_error"] > 1e-3)
+
+
+def test_counts_without_inf_say_so() -> None:
+    f, y, a = small()
+    for bad in (-1, "inf", float("inf"), 2.5):
+        with pytest.raises(ValueError, match="`max_model_order`.*must be a whole number >= 0$"):
+            tiresweep.identify(f, y, a, max_model_order=bad)
+    with pytest.raises(ValueError, match="must be above 0 and below 1"):
+        tiresweep.identify(f, y, a, mac_min=1.0)

@@ -66,3 +66,29 @@ def test_what_runs_at_rest_only_refuses_a_speed_by_name(tmp_path: Path) -> None:
         plate.mobility(F, speed_km_h=50.0, hoop_fraction=1.5)
     with pytest.raises(ValueError, match="cosine|basis"):
         plate.mobility(F, speed_km_h=50.0, basis="cos")
+
+
+def test_speeds_past_any_tire_and_options_without_effect_are_refused_at_once() -> None:
+    import time
+
+    plate, ring = tiresweep.Plate(), tiresweep.Ring()
+    for speed in (1e200, 1e308, -1e160, 1001.0):
+        t0 = time.monotonic()
+        with pytest.raises(ValueError, match=r"`speed_km_h`.*within ±1000 km/h"):
+            plate.mobility(F, speed_km_h=speed)
+        with pytest.raises(ValueError, match=r"`speed_km_h`.*within ±1000 km/h"):
+            plate.contact_green(np.linspace(0.0, 2000.0, 10), speed_km_h=speed)
+        with pytest.raises(ValueError, match=r"`speed_km_h`.*within ±1000 km/h"):
+            ring.mobility(F, speed_km_h=speed, n_max="inf")
+        assert time.monotonic() - t0 < 5.0
+    for call in (
+        lambda: plate.mobility(F, hoop_fraction=0.5),
+        lambda: tiresweep.mobility_batch([plate], F, hoop_fraction=0.5),
+        lambda: plate.contact_green(np.linspace(0.0, 2000.0, 10), hoop_fraction=0.5),
+    ):
+        with pytest.raises(ValueError, match="`hoop_fraction`.*not used at speed 0"):
+            call()
+    with pytest.raises(ValueError, match="`n_tol`.*no effect with a finite n_max"):
+        plate.mobility(F, n_tol=1e-4)
+    # With n_max="inf" the tolerance is the one asked for.
+    assert np.all(np.isfinite(plate.mobility(F[:4], n_max="inf", m_max="inf", n_tol=1e-4)))

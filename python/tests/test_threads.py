@@ -10,6 +10,7 @@ import time
 from typing import List, TypedDict
 
 import numpy as np
+import pytest
 
 import tiresweep
 
@@ -99,3 +100,63 @@ def test_ctrl_c_interrupts_a_batch() -> None:
         "tiresweep.mobility_batch(plates, f, m_max=9999, n_max=40)",
     )
     assert waited < 5.0, waited
+
+
+def interrupt_latency(setup: str, call: str, after: float = 1.5) -> float:
+    """Runs ``setup``, then ``call`` in a child Python; sends SIGINT
+    ``after`` seconds into the call and returns the seconds from the signal
+    to the child's ``KeyboardInterrupt`` (both read on the wall clock, so
+    the child's exit does not count), failing if the call ended first."""
+    code = (
+        "import sys, time, numpy as np, tiresweep\n"
+        f"{setup}\n"
+        "print('ready', flush=True)\n"
+        "try:\n"
+        f"    {call}\n"
+        "    print('not interrupted', flush=True)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted at %.6f' % time.time(), flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout is not None  # stdout=PIPE
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(after)
+    sent = time.time()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 0, err
+    assert out.startswith("interrupted at"), out + err
+    return float(out.split()[2]) - sent
+
+
+#: The long calls of the package, each stopped by Ctrl-C within a second:
+#: ``(setup, call)``.
+LONG_CALLS = {
+    "the setup of a batch of a million sets": (
+        "f = np.linspace(10.0, 2000.0, 64)\nplates = [tiresweep.Plate()] * 10**6",
+        "tiresweep.mobility_batch(plates, f, m_max=1, n_max=1)",
+    ),
+    "identification at high model orders": (
+        "f = np.linspace(100.0, 430.0, 3000)\n"
+        "ring = tiresweep.Ring()\n"
+        "a = np.arange(24) * 15.0\n"
+        "y = np.array([ring.mobility(f, n_max='inf', drive_deg=270.0, resp_deg=x) for x in a])",
+        "tiresweep.identify(f, y, a, max_model_order=400)",
+    ),
+    "the contact Green's functions exact in m": (
+        "f = np.linspace(0.0, 2000.0, 20000)",
+        "tiresweep.Plate().contact_green(f, m_max='inf')",
+    ),
+    "the loaded plate at speed exact in m": (
+        "f = np.linspace(1.0, 2000.0, 2048)",
+        "tiresweep.Plate().mobility(f, loaded=True, speed_km_h=100, m_max='inf')",
+    ),
+    "the loaded modes to 20 kHz": ("", "tiresweep.Plate().modes(20000, loaded=True)"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(LONG_CALLS))
+def test_ctrl_c_stops_every_long_call_within_a_second(name: str) -> None:
+    setup, call = LONG_CALLS[name]
+    waited = interrupt_latency(setup, call)
+    assert waited < 1.0, f"{name}: KeyboardInterrupt {waited:.2f} s after SIGINT"

@@ -71,7 +71,7 @@ def identify(
         choice: the pole nearest each, within 5 %.
     max_circ_order : int, optional
         The highest circumferential order of the projection (default: all
-        the angles resolve, `(J − 1) // 2` for J angles).
+        the angles resolve, `(J − 1) // 2` for J angles, at most 128).
     doublet_window : float, default 0.1
         Two modes of one order closer than this (relative frequency
         difference, dimensionless) are a doublet.

@@ -373,6 +373,15 @@ impl ModelArgs {
                 "--hoop-fraction is not used at speed 0: it shares the centrifugal load of a turning tire (give --speed, or [rolling] speed_km_h)"
             );
         }
+        if let Some(tol) = self.n_tol {
+            if config.truncation.plate_n_max != crate::model::Order::Exact {
+                anyhow::bail!(
+                    "--n-tol {} has no effect with a finite --n-max ({}): it is the tolerance of the converged transverse series (--n-max inf)",
+                    crate::error::num(tol),
+                    config.truncation.plate_n_max
+                );
+            }
+        }
         config.contact.loaded |= self.loaded;
         let p = &mut config.points;
         p.plate_drive_x_m = drive.drive_x.or(p.plate_drive_x_m);

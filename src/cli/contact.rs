@@ -56,6 +56,11 @@ pub(super) struct ContactArgs {
 pub const GREEN_NPY: &str = "contact-green.npy";
 
 pub(super) fn run(a: ContactArgs, dry: bool) -> Result<()> {
+    if a.common.loaded {
+        anyhow::bail!(
+            "--loaded has no effect on `tiresweep contact`: it writes the free tire's receptances between the cells of the patch, H(C,C), the Green's functions a contact model couples through the patch's springs (the patch's keys of [contact] apply without it)"
+        );
+    }
     if !a.time && (a.duration.is_some() || a.rate.is_some()) {
         anyhow::bail!(
             "--duration and --rate are the impulse responses' record: give --time with them"

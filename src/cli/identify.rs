@@ -80,7 +80,7 @@ pub struct IdentifyArgs {
     )]
     poles: Option<Vec<f64>>,
     /// Highest circumferential order of the projection (default: all the
-    /// angles resolve, (J − 1)/2 for J angles).
+    /// angles resolve, (J − 1)/2 for J angles, at most 128).
     #[arg(long, value_name = "N")]
     max_circ_order: Option<usize>,
     /// Keep PolyMAX's poles as they are: no output-error refinement.

@@ -130,7 +130,7 @@ fn read_force_file(spec: &str) -> Result<Force> {
         }
         let text =
             String::from_utf8(bytes).map_err(|_| anyhow::anyhow!("{path} is not UTF-8 text"))?;
-        let (t, f, lines) = transient::force::parse_csv(&text, &path)?;
+        let (t, f, lines) = transient::force::parse_csv(crate::io::strip_bom(&text), &path)?;
         return Ok(Force::from_history(&t, &f, &path, |k| {
             lines.get(k).copied()
         })?);

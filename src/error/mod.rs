@@ -42,6 +42,9 @@ pub enum Error {
     /// The GPU backend failed or is missing.
     #[error("gpu: {0}")]
     Gpu(GpuError),
+    /// The caller asked the work to stop ([`crate::cancel::request`]).
+    #[error("interrupted")]
+    Interrupted,
     /// An input file that cannot be read or does not hold what it must.
     #[error(
         "{path}{}{}: {reason}",
@@ -147,10 +150,38 @@ pub fn quote(s: &str, max_chars: usize) -> String {
 /// A whole message as the terminal gets it: every control character but
 /// the newline escaped as [`quote`] does, nothing cut.
 pub fn terminal_safe(s: &str) -> String {
-    s.split('\n')
+    short_numbers(s)
+        .split('\n')
         .map(|l| quote(l, usize::MAX))
         .collect::<Vec<_>>()
         .join("\n")
+}
+
+/// `text` with each number written out in more than 20 digits (as `{}`
+/// writes an f64 of 1e81 or 1e-81) rewritten as [`num`] writes it, in
+/// exponent notation: every value in a message reads as the user would
+/// write it.
+pub fn short_numbers(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut run = String::new();
+    let flush = |run: &mut String, out: &mut String| {
+        let long = run.chars().filter(char::is_ascii_digit).count() > 20;
+        match run.parse::<f64>() {
+            Ok(x) if long && run.matches('.').count() <= 1 => out.push_str(&num(x)),
+            _ => out.push_str(run),
+        }
+        run.clear();
+    };
+    for ch in text.chars() {
+        if ch.is_ascii_digit() || ch == '.' {
+            run.push(ch);
+        } else {
+            flush(&mut run, &mut out);
+            out.push(ch);
+        }
+    }
+    flush(&mut run, &mut out);
+    out
 }
 
 /// A number as messages write it: the shortest round-trip form, in
@@ -208,8 +239,8 @@ pub type Spell<'a> = &'a dyn Fn(&str) -> String;
 pub fn invalid(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
     Error::InvalidParameter {
         name: quote(name, MAX_QUOTED),
-        value: quote(&value.to_string(), MAX_QUOTED),
-        reason: reason.to_string(),
+        value: quote(&short_numbers(&value.to_string()), MAX_QUOTED),
+        reason: short_numbers(reason),
     }
 }
 
@@ -228,6 +259,14 @@ mod tests {
             format!("{}... (200 characters)", "z".repeat(80))
         );
         assert_eq!(terminal_safe("line 1\nline\x07 2"), "line 1\nline\\x07 2");
+        // Numbers written out in full come back in exponent form; others stay.
+        let big = format!("{}", 1e81);
+        let small = format!("{}", 1.5e-81);
+        assert_eq!(
+            short_numbers(&format!("--fmin {big} Hz, {small}, 12.5, 2024")),
+            "--fmin 1e81 Hz, 1.5e-81, 12.5, 2024"
+        );
+        assert_eq!(short_numbers("v1.2.3 and 10.0.0.1"), "v1.2.3 and 10.0.0.1");
         let e = invalid("fit.free", "\x1b[2J", "is not a key").to_string();
         assert!(e.contains("\\x1b[2J") && !e.contains('\x1b'), "{e}");
         let e = file("f.csv", Some(3), "bad cell `\x1b]0;x\x07`").to_string();

@@ -161,6 +161,11 @@ fn ellipse(a: Complex64, b: Complex64) -> (f64, (f64, f64)) {
     (ratio, u)
 }
 
+/// The highest circumferential order the projection takes: far past what a
+/// tire's modes show round the circumference (its cost grows as the cube of
+/// the orders: 2,000 orders of 4,000 angles would take minutes).
+pub const MAX_CIRC_ORDER: usize = 128;
+
 /// The highest order `J` distinct angles resolve, `⌊(J − 1)/2⌋`.
 pub fn resolvable(n_angles: usize) -> usize {
     n_angles.saturating_sub(1) / 2

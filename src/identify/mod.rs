@@ -298,7 +298,44 @@ impl Identification {
 /// Identifies the modes of `frf` with responses at `angles_deg` (degrees,
 /// one per response, distinct modulo 360). `spell` names parameters for
 /// messages.
+///
+/// Data of any scale give the result they give at unit scale: FRFs whose
+/// largest magnitude lies outside `2^±200` (where sums of their squares
+/// underflow or overflow) are divided by a power of two near it first, and
+/// the residues and synthesised FRFs multiplied back (both exactly).
 pub fn identify(
+    frf: &FrfSet,
+    angles_deg: &[f64],
+    opts: &Options,
+    spell: Spell,
+) -> Result<Identification> {
+    use crate::modal::{scale_pow2, square_scale_exp};
+    let k = square_scale_exp(frf.data.iter().fold(0.0, |a, v| a.max(v.norm())));
+    if k == 0 {
+        return identify_unit(frf, angles_deg, opts, spell);
+    }
+    let scale = |z: &Complex64, k: i32| Complex64::new(scale_pow2(z.re, k), scale_pow2(z.im, k));
+    let unit = FrfSet {
+        data: frf.data.iter().map(|v| scale(v, k)).collect(),
+        ..frf.clone()
+    };
+    let mut id = identify_unit(&unit, angles_deg, opts, spell)?;
+    let back = |v: &mut Vec<Complex64>| v.iter_mut().for_each(|z| *z = scale(z, -k));
+    for m in &mut id.modes {
+        back(&mut m.shape);
+    }
+    let f = &mut id.fit;
+    f.residues
+        .iter_mut()
+        .chain(f.synthesised.iter_mut())
+        .for_each(back);
+    back(&mut f.upper);
+    back(&mut f.lower);
+    Ok(id)
+}
+
+/// [`identify`] of FRFs of ordinary scale.
+fn identify_unit(
     frf: &FrfSet,
     angles_deg: &[f64],
     opts: &Options,
@@ -353,7 +390,7 @@ pub fn identify(
         if v > 0.0 && v < 1.0 {
             Ok(())
         } else {
-            Err(bad(key, &v, "must lie between 0 and 1"))
+            Err(bad(key, &v, "must be above 0 and below 1"))
         }
     };
     in_unit("freq_tol", c.freq_rel)?;
@@ -373,8 +410,9 @@ pub fn identify(
             "min_stable",
             &min_stable,
             &format!(
-                "must be 1 to {} (below max_model_order {})",
+                "must be 1 to {} (below {} {})",
                 opts.max_model_order - 1,
+                spell("max_model_order"),
                 opts.max_model_order
             ),
         ));
@@ -392,6 +430,16 @@ pub fn identify(
     let fmax = opts.fmax_hz.unwrap_or(freqs[nf - 1]);
     if !(fmin > 0.0 && fmin.is_finite()) {
         return Err(bad("fmin_hz", &fmin, "must be a frequency above 0 Hz"));
+    }
+    if opts.fmax_hz.is_none() && fmin > freqs[nf - 1] {
+        return Err(bad(
+            "fmin_hz",
+            &fmin,
+            &format!(
+                "lies above the FRFs' highest frequency, {} Hz",
+                freqs[nf - 1]
+            ),
+        ));
     }
     if !(fmax > fmin && fmax.is_finite()) {
         return Err(bad(
@@ -436,8 +484,18 @@ pub fn identify(
                 ),
             ))
         }
+        Some(n) if n > circ::MAX_CIRC_ORDER => {
+            return Err(bad(
+                "max_circ_order",
+                &n,
+                &format!(
+                    "must be at most {} (the projection's cost grows as the cube of the orders)",
+                    circ::MAX_CIRC_ORDER
+                ),
+            ))
+        }
         Some(n) => n,
-        None => circ::resolvable(n_angles),
+        None => circ::resolvable(n_angles).min(circ::MAX_CIRC_ORDER),
     };
     let angles_rad: Vec<f64> = angles_deg.iter().map(|a| a.to_radians()).collect();
     let projector = circ::Projector::new(&angles_rad, circ_max).ok_or_else(|| {
@@ -445,7 +503,8 @@ pub fn identify(
             "angles_deg",
             &format!("{n_angles} angles"),
             &format!(
-                "cannot tell orders 0 to {circ_max} apart (angles too close together); lower max_circ_order"
+                "cannot tell orders 0 to {circ_max} apart (angles too close together); lower {}",
+                spell("max_circ_order")
             ),
         )
     })?;
@@ -514,11 +573,13 @@ pub fn identify(
     };
     if chosen.is_empty() {
         return Err(Error::Identification(format!(
-            "no pole is stable at {} or more of model orders 1 to {} in {}–{} Hz: the FRFs show no resonance there the model can stand behind (noise, or no mode in the band); widen the band, raise max_model_order, or give poles_hz",
+            "no pole is stable at {} or more of model orders 1 to {} in {}–{} Hz: the FRFs show no resonance there the model can stand behind (noise, or no mode in the band); widen the band, raise {}, or give {}",
             min_stable,
             opts.max_model_order,
             band.f_lo,
-            band.f_hi
+            band.f_hi,
+            spell("max_model_order"),
+            spell("poles_hz")
         )));
     }
     // With the user's poles, the automatic choice's other modes join the

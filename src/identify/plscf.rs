@@ -87,6 +87,7 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
         (0..nd)
             .into_par_iter()
             .map(|d| {
+                crate::cancel::check()?;
                 let dd = d as f64 - p_max as f64;
                 let e: Vec<Complex64> = phases
                     .iter()
@@ -109,9 +110,9 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
                         }
                     }
                 }
-                (g0, g, q)
+                Ok((g0, g, q))
             })
-            .collect()
+            .collect::<Result<_>>()?
     };
     let g0: Vec<f64> = lags.iter().map(|x| x.0).collect();
     let g = |o: usize, j: usize, d: usize| lags[d].1[o * m + j];
@@ -119,6 +120,7 @@ pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>
     let at = |r: usize, s: usize| p_max + r - s; // index of lag r − s
     let mut out = Vec::with_capacity(p_max);
     for p in 1..=p_max {
+        crate::cancel::check()?;
         let nn = p + 1;
         // R⁺ = W Wᵀ from the eigenpairs of R above 1e-13 of the largest: on
         // a narrow arc the monomials' Gram matrix loses rank at high orders,

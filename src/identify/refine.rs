@@ -78,6 +78,7 @@ pub fn refine(
     let mut mu = 1e-3;
     let mut iters = 0;
     for _ in 0..MAX_ITER {
+        crate::cancel::check()?;
         let h = 1e-7;
         let mut jac = DMatrix::<f64>::zeros(r0.len(), np);
         for k in 0..np {

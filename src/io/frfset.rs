@@ -127,11 +127,26 @@ pub fn load(paths: &[&Path], opts: Convert) -> Result<(FrfSet, Vec<Channel>, Vec
                 .zip(&grid)
                 .all(|(a, b)| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()));
         if !same {
+            // Where the grids part: the first bin that differs, or the
+            // count where one is a prefix of the other.
+            let at = c
+                .freqs
+                .iter()
+                .zip(&grid)
+                .position(|(a, b)| (a - b).abs() > 1e-9 * a.abs().max(b.abs()));
+            let first_difference = match at {
+                Some(k) => format!(
+                    "; bin {k} is {} Hz here and {} Hz there",
+                    error::num(c.freqs[k]),
+                    error::num(grid[k])
+                ),
+                None => String::new(),
+            };
             return Err(error::file(
                 &c.at,
                 None,
                 format!(
-                    "its frequencies ({} from {} to {} Hz) are not those of {} ({} from {} to {} Hz): identification needs every FRF on one grid",
+                    "its frequencies ({} from {} to {} Hz) are not those of {} ({} from {} to {} Hz){first_difference}: identification needs every FRF on one grid",
                     c.freqs.len(),
                     c.freqs.first().copied().unwrap_or(f64::NAN),
                     c.freqs.last().copied().unwrap_or(f64::NAN),

@@ -101,14 +101,18 @@ fn read_bytes(path: &Path) -> Result<(Vec<u8>, String)> {
     Ok((bytes, path.display().to_string()))
 }
 
+/// The text of a measured file's bytes, a byte-order mark at its start
+/// dropped; not UTF-8 is an error naming the line.
 fn utf8<'a>(bytes: &'a [u8], name: &str) -> Result<&'a str> {
-    std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes
-            .get(..e.valid_up_to())
-            .map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count())
-            + 1;
-        error::file(name, Some(line), "not utf-8 text")
-    })
+    std::str::from_utf8(bytes)
+        .map(super::strip_bom)
+        .map_err(|e| {
+            let line = bytes
+                .get(..e.valid_up_to())
+                .map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count())
+                + 1;
+            error::file(name, Some(line), "not utf-8 text")
+        })
 }
 
 /// Reads a measured frequency response file (see the module doc).
@@ -467,6 +471,7 @@ pub const MAX_LOSS_FACTOR: f64 = 10.0;
 /// keep the file's order; frequencies lie in `(0, 1e9]` Hz, orders at most
 /// [`crate::model::MAX_ORDER`], loss factors in `[0, 10]`.
 pub fn read_modal_table(text: &str, name: &str) -> Result<Vec<MeasuredMode>> {
+    let text = super::strip_bom(text);
     const DAMPING: [(&str, f64); 4] = [
         ("loss_factor", 1.0),
         ("loss_factor_pct", 0.01),
@@ -672,7 +677,13 @@ fn nominal(k: i64) -> f64 {
     }
 }
 
-fn bands(kind: BandKind, sums: BTreeMap<i64, (f64, f64, usize)>) -> Vec<Band> {
+/// The bands of `sums`, each `(Σ|Y_model|², Σ|Y_meas|², bins)` of data
+/// divided by `2^k_model` and `2^k_meas` ([`crate::modal::square_scale_exp`]).
+fn bands(
+    kind: BandKind,
+    sums: BTreeMap<i64, (f64, f64, usize)>,
+    (k_model, k_meas): (i32, i32),
+) -> Vec<Band> {
     let step = match kind {
         BandKind::Octave => 3,
         BandKind::Third => 1,
@@ -689,7 +700,12 @@ fn bands(kind: BandKind, sums: BTreeMap<i64, (f64, f64, usize)>) -> Vec<Band> {
                 lower_hz: centre / half,
                 upper_hz: centre * half,
                 bins,
-                diff_db: 10.0 * (model / meas).log10(),
+                diff_db: 10.0 * (model / meas).log10()
+                    + if k_model == k_meas {
+                        0.0
+                    } else {
+                        20.0 * f64::from(k_model - k_meas) * std::f64::consts::LOG10_2
+                    },
             }
         })
         .collect()
@@ -726,6 +742,23 @@ pub fn compare_bands(
     if let Some(f) = freqs_hz.iter().find(|f| !(f.is_finite() && **f >= 0.0)) {
         return Err(invalid("frequency", f, "must be finite and >= 0 Hz"));
     }
+    // Each side scaled by a power of two near its size, so that data of any
+    // scale (1e±300) give the level differences they give at unit scale.
+    let kept =
+        |i: usize| keep.is_none_or(|k| k[i]) && comparable(freqs_hz[i], model[i], measured[i]);
+    let largest = |y: &[Complex64]| {
+        (0..n)
+            .filter(|&i| kept(i))
+            .fold(0.0f64, |m, i| m.max(y[i].norm()))
+    };
+    let scales = (
+        crate::modal::square_scale_exp(largest(model)),
+        crate::modal::square_scale_exp(largest(measured)),
+    );
+    let sq = |y: Complex64, k: i32| {
+        use crate::modal::scale_pow2;
+        Complex64::new(scale_pow2(y.re, k), scale_pow2(y.im, k)).norm_sqr()
+    };
     let mut octaves = BTreeMap::new();
     let mut thirds = BTreeMap::new();
     let mut not_compared = 0;
@@ -740,7 +773,7 @@ pub fn compare_bands(
         let decidb = 10.0 * f.log10();
         let third = (decidb + 0.5).floor() as i64;
         let octave = (decidb / 3.0 + 0.5).floor() as i64;
-        let (ym, yd) = (model[i].norm_sqr(), measured[i].norm_sqr());
+        let (ym, yd) = (sq(model[i], scales.0), sq(measured[i], scales.1));
         for (map, j) in [(&mut octaves, octave), (&mut thirds, third)] {
             let e: &mut (f64, f64, usize) = map.entry(j).or_default();
             e.0 += ym;
@@ -749,8 +782,8 @@ pub fn compare_bands(
         }
     }
     Ok(BandComparison {
-        octaves: bands(BandKind::Octave, octaves),
-        thirds: bands(BandKind::Third, thirds),
+        octaves: bands(BandKind::Octave, octaves, scales),
+        thirds: bands(BandKind::Third, thirds, scales),
         not_compared,
     })
 }

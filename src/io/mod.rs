@@ -47,16 +47,26 @@ pub fn read_limited_bytes(path: &Path, limit: u64, what: &str) -> crate::error::
 /// The largest parameter file read, bytes.
 pub const MAX_PARAMS_BYTES: u64 = 1 << 20;
 
-/// [`read_limited_bytes`] of a text file: not UTF-8 is an error naming it.
+/// [`read_limited_bytes`] of a text file: not UTF-8 is an error naming it;
+/// a byte-order mark at the start (as spreadsheet exports write one) is
+/// dropped ([`strip_bom`]).
 pub fn read_limited_text(path: &Path, limit: u64, what: &str) -> crate::error::Result<String> {
     let bytes = read_limited_bytes(path, limit, what)?;
-    String::from_utf8(bytes).map_err(|_| {
-        crate::error::file(
-            &path.display().to_string(),
-            None,
-            format!("{what} is not UTF-8 text"),
-        )
-    })
+    String::from_utf8(bytes)
+        .map(|t| strip_bom(&t).to_string())
+        .map_err(|_| {
+            crate::error::file(
+                &path.display().to_string(),
+                None,
+                format!("{what} is not UTF-8 text"),
+            )
+        })
+}
+
+/// `text` without the UTF-8 byte-order mark `U+FEFF` at its start, which
+/// spreadsheet programs write before a CSV's first column name.
+pub fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// Reads and parses a parameter file within [`MAX_PARAMS_BYTES`]; errors
@@ -67,21 +77,12 @@ pub fn read_limited_text(path: &Path, limit: u64, what: &str) -> crate::error::R
 pub fn load_config(path: &Path) -> crate::error::Result<crate::params::Config> {
     let text = read_limited_text(path, MAX_PARAMS_BYTES, "parameter file")?;
     crate::params::Config::from_toml(&text).map_err(|e| {
-        let at = e.span().map(|s| {
-            let mut end = s.start.min(text.len());
-            while !text.is_char_boundary(end) {
-                end -= 1;
-            }
-            let before = &text[..end];
-            let line = before.matches('\n').count() + 1;
-            let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            (line, col)
-        });
+        let (at, words) = crate::params::Config::toml_error_words(&text, &e);
         crate::error::file_at(
             &path.display().to_string(),
             at.map(|a| a.0),
             at.map(|a| a.1),
-            e.message().trim_end().replace('\n', " "),
+            words,
         )
     })
 }

@@ -141,6 +141,7 @@ fn per_bin(
 ) -> Result<Vec<Vec<C>>> {
     let mut out = vec![Vec::with_capacity(ws.len()); n_seps];
     for &w in ws {
+        crate::cancel::check()?;
         for (o, v) in out.iter_mut().zip(f(w)?) {
             o.push(v);
         }
@@ -261,6 +262,7 @@ fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>
     // g[n − 1][sep][bin]
     let mut g = Vec::with_capacity(n_max);
     for n in 1..=n_max {
+        crate::cancel::check()?;
         if shapes.iter().all(|s| s[n - 1] == 0.0) {
             g.push(Vec::new());
             continue;

@@ -301,14 +301,18 @@ impl Loaded {
         let blocks: Vec<Result<Vec<Vec<C>>>> = omegas_rad_s
             .par_chunks(BLOCK)
             .map(|ws| {
+                crate::cancel::check()?;
                 let h = kernel::receptances(&self.model, &pairs, At::Bins(ws));
                 progress(ws.len() as u64);
                 h
             })
             .collect();
+        // The first failed block's error (a request to stop among them)
+        // before the whole array is laid out.
+        let blocks = blocks.into_iter().collect::<Result<Vec<_>>>()?;
         let mut out = vec![C::new(0.0, 0.0); np * np * nb];
-        for (bi, b) in blocks.into_iter().enumerate() {
-            let h = b?;
+        for (bi, h) in blocks.into_iter().enumerate() {
+            crate::cancel::check()?;
             let start = bi * BLOCK;
             for (pair, v) in h.iter().enumerate() {
                 let base = pair * nb + start;

@@ -268,6 +268,9 @@ pub fn loaded_modes(
     let h0 = kernel::receptances(&l.model, &pairs, At::Bins(&[0.0]))?;
     let mut k_eff = DMatrix::from_fn(np, np, |i, j| h0[i * np + j][0]);
     for r in 0..nf {
+        if r % 256 == 0 {
+            crate::cancel::check()?;
+        }
         let inv = C::new(1.0, 0.0) / free[r].lambda;
         for i in 0..np {
             for j in 0..np {
@@ -294,8 +297,8 @@ pub fn loaded_modes(
             )
         })?
         * k;
-    let coupling = phi.transpose() * &k_eff * &phi;
-    let blocks = components(&coupling);
+    let coupling = coupling_matrix(&phi, &k_eff)?;
+    let blocks = components(&coupling)?;
 
     let w2_max = (2.0 * PI * fmax_hz).powi(2);
     // Each block's eigenvalues, paired by rank with its free modes (the
@@ -304,13 +307,17 @@ pub fn loaded_modes(
     use rayon::prelude::*;
     let per_block = blocks
         .par_iter()
-        .map(|block| block_modes(&free, &coupling, block, w2_max))
+        .map(|block| {
+            crate::cancel::check()?;
+            block_modes(&free, &coupling, block, w2_max)
+        })
         .collect::<Result<Vec<_>>>()?;
     let found: Vec<_> = per_block.into_iter().flatten().collect();
     let total = found.len() as u64;
     let mut loaded = found
         .into_par_iter()
         .map(|(lambda, coupled, r, share, vector)| {
+            crate::cancel::check()?;
             let det_lambda = if coupled {
                 let pole = free
                     .iter()
@@ -352,7 +359,23 @@ pub fn loaded_modes(
 
 /// The blocks of modes the coupling joins (connected components of its
 /// non-negligible entries).
-fn components(c: &DMatrix<C>) -> Vec<Vec<usize>> {
+/// `Φ_Cᵀ K' Φ_C`, as `(Φ_Cᵀ K') Φ_C`, by blocks of columns so that a
+/// request to stop is looked at between them.
+fn coupling_matrix(phi: &DMatrix<C>, k_eff: &DMatrix<C>) -> Result<DMatrix<C>> {
+    const COLUMNS: usize = 256;
+    let left = phi.transpose() * k_eff;
+    let nf = phi.ncols();
+    let mut out = DMatrix::<C>::zeros(nf, nf);
+    for start in (0..nf).step_by(COLUMNS) {
+        crate::cancel::check()?;
+        let w = COLUMNS.min(nf - start);
+        out.columns_mut(start, w)
+            .copy_from(&(&left * phi.columns(start, w)));
+    }
+    Ok(out)
+}
+
+fn components(c: &DMatrix<C>) -> Result<Vec<Vec<usize>>> {
     let n = c.nrows();
     let big = c.iter().map(|x| x.norm()).fold(0.0, f64::max);
     let tol = 1e-10 * big;
@@ -365,6 +388,9 @@ fn components(c: &DMatrix<C>) -> Vec<Vec<usize>> {
         i
     }
     for i in 0..n {
+        if i % 256 == 0 {
+            crate::cancel::check()?;
+        }
         for j in 0..i {
             if c[(i, j)].norm() > tol || c[(j, i)].norm() > tol {
                 let (a, b) = (find(&mut parent, i), find(&mut parent, j));
@@ -379,7 +405,7 @@ fn components(c: &DMatrix<C>) -> Vec<Vec<usize>> {
         let root = find(&mut parent, i);
         groups.entry(root).or_default().push(i);
     }
-    groups.into_values().collect()
+    Ok(groups.into_values().collect())
 }
 
 /// One block's loaded modes below `w2_max`: `(λ, coupled, free mode,

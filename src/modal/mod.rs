@@ -27,6 +27,27 @@ pub fn level_db(y: Complex64) -> f64 {
     20.0 * y.norm().log10()
 }
 
+/// The exponent `k` of a power of two `2^k` near `max_abs`, by which data
+/// of that largest magnitude are divided before their squares are summed:
+/// 0 while `max_abs` lies within `2^±200` (the squares of such numbers
+/// neither underflow nor overflow, and data of ordinary scale are summed as
+/// they are), else the exponent of `max_abs`, so that relative figures of
+/// data scaled by 1e±300 are those of the data at unit scale.
+pub fn square_scale_exp(max_abs: f64) -> i32 {
+    if !(max_abs.is_finite() && max_abs > 0.0) || (-200.0..=200.0).contains(&max_abs.log2()) {
+        0
+    } else {
+        max_abs.log2().floor() as i32
+    }
+}
+
+/// `x · 2^-k`, exactly (in two steps, so that a `k` past the exponent range
+/// of one factor, as for subnormal data, stays representable).
+pub fn scale_pow2(x: f64, k: i32) -> f64 {
+    let half = -k / 2;
+    x * 2f64.powi(half) * 2f64.powi(-k - half)
+}
+
 /// Complex poles `Λ_r` (rad²/s²) and residues `R_r` (1/kg), stored as
 /// structure of arrays.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -126,4 +147,38 @@ impl ModalSet {
 
     /// Bytes one term takes in this representation.
     pub const BYTES_PER_MODE: usize = 4 * std::mem::size_of::<f64>();
+}
+
+#[cfg(test)]
+mod scale_tests {
+    use super::*;
+
+    /// The sum of squares of data scaled by 1e-300, 1e-310 (subnormal) and
+    /// 1e300, summed scaled and carried in logarithms, against the sum at
+    /// unit scale: the naive sum underflows or overflows, the scaled one
+    /// keeps the figure (to the subnormal data's own rounding). Data of
+    /// ordinary size are not scaled.
+    #[test]
+    fn scaled_sums_of_squares_keep_their_value() {
+        let data = [0.3, -1.7, 2.25, 0.001];
+        let unit: f64 = data.iter().map(|x| x * x).sum();
+        assert_eq!(square_scale_exp(2.25), 0);
+        assert_eq!(square_scale_exp(0.0), 0);
+        for (scale, tol) in [(1e-300, 1e-13), (1e-310, 1e-5), (1e300, 1e-13)] {
+            let v: Vec<f64> = data.iter().map(|x| x * scale).collect();
+            let naive: f64 = v.iter().map(|x| x * x).sum();
+            let want = unit.log2() + 2.0 * f64::log2(scale);
+            assert!(
+                !((naive.log2() - want).abs() < 1.0),
+                "{scale:e}: naive kept it"
+            );
+            let k = square_scale_exp(v.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+            let sum: f64 = v.iter().map(|&x| scale_pow2(x, k).powi(2)).sum();
+            let got = sum.log2() + 2.0 * k as f64;
+            assert!(
+                (got - want).abs() < tol * want.abs(),
+                "{scale:e}: {got} against {want}"
+            );
+        }
+    }
 }

@@ -188,6 +188,31 @@ impl Config {
         toml::from_str(text)
     }
 
+    /// Where a [`Config::from_toml`] error of `text` lies and what it says:
+    /// `(line, column)` (1-based) where toml has a position, and its message
+    /// on one line, led by the key it is about (`` `rolling.speed_km_h`:
+    /// invalid type: string "100", expected f64 ``) where the position is
+    /// on a `key = value` line.
+    pub fn toml_error_words(text: &str, e: &toml::de::Error) -> (Option<(usize, usize)>, String) {
+        let message = e.message().trim_end().replace('\n', " ");
+        let Some(span) = e.span() else {
+            return (None, message);
+        };
+        let mut end = span.start.min(text.len());
+        while !text.is_char_boundary(end) {
+            end -= 1;
+        }
+        let before = &text[..end];
+        let line = before.matches('\n').count() + 1;
+        let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+        let key = key_at_line(text, line);
+        let words = match key {
+            Some(k) if !message.contains(&k) => format!("`{k}`: {message}"),
+            _ => message,
+        };
+        (Some((line, col)), words)
+    }
+
     /// Checks every parameter; the error names the first bad one.
     pub fn validate(&self) -> Result<()> {
         self.ring.validate()?;
@@ -242,6 +267,16 @@ impl Config {
     fn validate_rolling(&self) -> Result<()> {
         let r = &self.rolling;
         error::finite("rolling.speed_km_h", r.speed_km_h)?;
+        if r.speed_km_h.abs() > crate::model::rolling::MAX_SPEED_KM_H {
+            return Err(error::invalid(
+                "rolling.speed_km_h",
+                error::num(r.speed_km_h),
+                &format!(
+                    "must lie within ±{} km/h: a rim speed far past any tire's (the fastest road tires are rated near 500 km/h), beyond which the sums at speed are not built",
+                    crate::model::rolling::MAX_SPEED_KM_H
+                ),
+            ));
+        }
         if !(r.hoop_fraction.is_finite() && (0.0..=1.0).contains(&r.hoop_fraction)) {
             return Err(error::invalid(
                 "rolling.hoop_fraction",
@@ -643,4 +678,32 @@ cells_y = {}                   # cells across the tread (the plate only)
         k.cells_x,
         k.cells_y,
     )
+}
+
+/// The dotted key (`rolling.speed_km_h`) of line `line` (1-based) of a
+/// parameter file's text, where that line is `key = value` under a
+/// `[table]` header (or at the top level).
+fn key_at_line(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let this = lines.get(line.checked_sub(1)?)?.trim();
+    let (key, _) = this.split_once('=')?;
+    let key = key.trim().trim_matches('"');
+    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
+        return None;
+    }
+    let table = lines[..line - 1].iter().rev().find_map(|l| {
+        let t = l.trim();
+        (t.starts_with('[') && !t.starts_with("[[")).then(|| {
+            t.trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_string()
+        })
+    });
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+        _ => key.to_string(),
+    })
 }

@@ -75,6 +75,13 @@ impl Rotation {
     }
 }
 
+/// The largest road speed a turning tire is summed at, km/h (either
+/// direction): twice the rating of the fastest road tires (about 500 km/h),
+/// a bound on every speed given, so that no sum runs at a rim speed no tire
+/// reaches (at 10¹⁶⁰ km/h and beyond, the terms overflow or the loops over
+/// signed orders never end).
+pub const MAX_SPEED_KM_H: f64 = 1000.0;
+
 /// The road speed, km/h, of an angular speed `omega_rad_s` on a belt of
 /// radius `radius_m` (the inverse of [`Rotation::from_speed`]).
 pub fn km_h(omega_rad_s: f64, radius_m: f64) -> f64 {
