@@ -945,3 +945,147 @@ fn messages_write_numbers_as_a_user_would() {
         "`ring.rho_h_kg_m2`: invalid type: boolean",
     );
 }
+
+/// A run that must end within `secs` in a result (status 0) or one clear
+/// message (status 1 or 2, naming one of `names`), with nothing written
+/// after a refusal.
+fn result_or_named_refusal(
+    args: &[String],
+    secs: u64,
+    names: &[&str],
+) -> Result<(), TestCaseError> {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let mut full = args.to_vec();
+    full.extend([
+        "--quiet".into(),
+        "--out".into(),
+        out.to_str().unwrap().into(),
+    ]);
+    let t0 = Instant::now();
+    let o = bin().args(&full).output().expect("run tiresweep");
+    let msg = stderr(&o);
+    prop_assert!(
+        t0.elapsed() < Duration::from_secs(secs),
+        "{full:?} took {:?}",
+        t0.elapsed()
+    );
+    prop_assert!(
+        !msg.contains("panicked") && !msg.contains("NaN"),
+        "{full:?}: {msg}"
+    );
+    match o.status.code() {
+        Some(0) => {}
+        Some(1 | 2) => {
+            prop_assert!(names.iter().any(|n| msg.contains(n)), "{full:?}: {msg}");
+            prop_assert!(!out.exists(), "{full:?} left its output");
+        }
+        other => prop_assert!(false, "{full:?}: status {other:?}: {msg}"),
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 10, ..ProptestConfig::default() })]
+
+    /// Random contact patches (every key of `[contact]`, in and out of
+    /// range) on both models: the Green's functions or a message naming
+    /// the key.
+    #[test]
+    fn any_contact_patch_ends_in_greens_functions_or_a_named_refusal(
+        ring in any::<bool>(),
+        cells_x in prop::sample::select(vec![0i64, 1, 3, 10, 5000]),
+        cells_y in prop::sample::select(vec![0i64, 1, 4, 300]),
+        kc in prop::sample::select(vec!["0.0", "-1.0", "1e-250", "4.4e8", "1e31", "nan"]),
+        eta in prop::sample::select(vec!["0.0", "0.2", "11.0", "-0.1"]),
+        length in prop::sample::select(vec!["0.0", "0.02", "0.1", "5.0"]),
+        width in prop::sample::select(vec!["0.01", "0.11", "1.0"]),
+    ) {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("c.toml");
+        std::fs::write(
+            &p,
+            format!("[contact]\ncells_x = {cells_x}\ncells_y = {cells_y}\nkc_n_m3 = {kc}\neta_c = {eta}\nlength_m = {length}\nwidth_m = {width}\n"),
+        )
+        .unwrap();
+        let args: Vec<String> = [
+            "contact", "--model", if ring { "ring" } else { "plate" }, "--bins", "8", "--fmax", "500",
+            "--params", p.to_str().unwrap(),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        result_or_named_refusal(&args, 60, &["contact.", "--bins"])?;
+    }
+}
+
+/// The ring's FRFs at six angles, as `sweep --uff` writes them, for the
+/// identification generator.
+fn six_ring_frfs(dir: &Path) -> Vec<String> {
+    (0..6)
+        .map(|j| {
+            let out = dir.join(format!("s{j}"));
+            let o = run(&[
+                "sweep",
+                "--model",
+                "ring",
+                "--resp-theta",
+                &(60 * j).to_string(),
+                "--fmin",
+                "100",
+                "--fmax",
+                "430",
+                "--bins",
+                "400",
+                "--backend",
+                "cpu",
+                "--uff",
+                "--quiet",
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+            out.join("ring.uff").to_str().unwrap().to_string()
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 10, ..ProptestConfig::default() })]
+
+    /// Random identification options (orders, stability criteria, band,
+    /// poles, projection): a modal table or a message naming the option.
+    #[test]
+    fn any_identification_options_end_in_a_table_or_a_named_refusal(
+        opts in prop::collection::vec(
+            (
+                prop::sample::select(vec![
+                    "--max-model-order", "--min-stable", "--freq-tol", "--damp-tol", "--mac-min",
+                    "--fmin", "--fmax", "--poles", "--max-circ-order",
+                ]),
+                prop::sample::select(vec![
+                    "-1", "0", "1", "2", "3", "40", "401", "0.5", "1e81", "1e308", "1e-300", "nan",
+                    "inf", "150", "300", "150,300", "99999999999999999999",
+                ]),
+            ),
+            0..4,
+        ),
+    ) {
+        static FRFS: std::sync::OnceLock<(tempfile::TempDir, Vec<String>)> = std::sync::OnceLock::new();
+        let (_, files) = FRFS.get_or_init(|| {
+            let d = tempfile::tempdir().unwrap();
+            let f = six_ring_frfs(d.path());
+            (d, f)
+        });
+        let mut args: Vec<String> = vec!["identify".into()];
+        args.extend(files.iter().cloned());
+        args.extend(["--angles".into(), "0,60,120,180,240,300".into()]);
+        let mut names: Vec<&str> = vec!["identify:"];
+        for (flag, value) in &opts {
+            args.push(flag.to_string());
+            args.push(value.to_string());
+            names.push(flag);
+        }
+        result_or_named_refusal(&args, 60, &names)?;
+    }
+}

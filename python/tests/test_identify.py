@@ -276,6 +276,7 @@ def test_identify_fit_errors_are_those_of_the_data_at_unit_scale(ours: Dict[str,
 
 def test_counts_without_inf_say_so() -> None:
     f, y, a = small()
+    bad: Any
     for bad in (-1, "inf", float("inf"), 2.5):
         with pytest.raises(ValueError, match="`max_model_order`.*must be a whole number >= 0$"):
             tiresweep.identify(f, y, a, max_model_order=bad)

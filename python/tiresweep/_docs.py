@@ -173,7 +173,7 @@ _RAW: Dict[str, str] = {
             Road speed, km/h (default: the parameter file's `[rolling]`, 0): the
             rolling tire seen from the ground, the force and the sensor fixed in
             space while it turns (angles and x are ground coordinates);
-            negative turns it the other way. At speed the sum runs over the
+            negative turns it the other way; at most ±1000 km/h. At speed the sum runs over the
             signed orders on the CPU in f64, each order's loss signed by its
             rotating-frame frequency; `backend="gpu"` is refused
             (documentation: Model, §9 The rolling tire).

@@ -165,7 +165,7 @@ pub(super) struct ModelArgs {
     /// Road speed, km/h (`[rolling] speed_km_h`): the rolling tire seen
     /// from the ground, force and sensor fixed in space while it turns;
     /// negative turns it the other way; 0 (the default) is the tire at
-    /// rest. `sweep`, `modes` and the maps take it; `verify`, `truncation`,
+    /// rest; at most ±1000 km/h. `sweep`, `modes` and the maps take it; `verify`, `truncation`,
     /// `transient` and `fit` refuse it (they run at rest)
     #[arg(long, value_name = "KMH", allow_negative_numbers = true)]
     pub(super) speed: Option<f64>,

@@ -205,9 +205,13 @@ impl Config {
         let before = &text[..end];
         let line = before.matches('\n').count() + 1;
         let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+        // A message that already names the key (`unknown field `rho``) is
+        // left as it is.
         let key = key_at_line(text, line);
         let words = match key {
-            Some(k) if !message.contains(&k) => format!("`{k}`: {message}"),
+            Some(k) if !message.contains(&format!("`{}`", k.rsplit('.').next().unwrap_or(&k))) => {
+                format!("`{k}`: {message}")
+            }
             _ => message,
         };
         (Some((line, col)), words)
