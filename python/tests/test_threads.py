@@ -56,29 +56,8 @@ def test_gil_is_released_during_a_long_call() -> None:
 def seconds_to_interrupt(setup: str, call: str) -> float:
     """Runs ``setup``, then ``call`` in a child Python; sends SIGINT a second
     into the call and returns how long the child took to raise
-    ``KeyboardInterrupt`` (failing if it did not)."""
-    code = (
-        "import sys, time, numpy as np, tiresweep\n"
-        f"{setup}\n"
-        "print('ready', flush=True)\n"
-        "t0 = time.perf_counter()\n"
-        "try:\n"
-        f"    {call}\n"
-        "    print('not interrupted', flush=True)\n"
-        "except KeyboardInterrupt:\n"
-        "    print('interrupted after %.2f s' % (time.perf_counter() - t0), flush=True)\n"
-    )
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert p.stdout is not None  # stdout=PIPE
-    assert p.stdout.readline().strip() == "ready"
-    time.sleep(1.0)
-    sent = time.perf_counter()
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=120)
-    waited = time.perf_counter() - sent
-    assert p.returncode == 0, err
-    assert out.startswith("interrupted after"), out + err
-    return waited
+    ``KeyboardInterrupt`` (failing if it did not): :func:`interrupt_latency`."""
+    return interrupt_latency(setup, call, after=1.0)
 
 
 def test_ctrl_c_interrupts_a_long_call() -> None:
