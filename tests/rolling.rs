@@ -530,13 +530,14 @@ fn modes_at_speed_lists_the_split_pairs_and_refuses_a_critical_speed() {
     let back = rolling::plate_mode(&q, 3, 1, rq).unwrap().ground_hz();
     assert_eq!(find("plate", "3", "backward"), back);
     assert!(find("plate", "0", "standing") > 0.0);
-    // Past the critical speed of χ = 0.9577 (about 1,505 km/h): refused by name.
+    // Past the critical speed of χ = 0 (about 310 km/h; every speed is held
+    // within ±1000 km/h as well): refused by name.
     let o = tiresweep(&[
         "modes",
         "--speed",
-        "3000",
+        "900",
         "--hoop-fraction",
-        "0.9577",
+        "0",
         "--out",
         &out("crit"),
         "-q",
@@ -544,7 +545,7 @@ fn modes_at_speed_lists_the_split_pairs_and_refuses_a_critical_speed() {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(
-        e.contains("--speed") && e.contains("3000") && e.contains("critical speed"),
+        e.contains("--speed") && e.contains("900") && e.contains("critical speed"),
         "{e}"
     );
     assert!(!Path::new(&out("crit")).exists(), "nothing may be written");
