@@ -6,6 +6,8 @@
 //!   not name, or a path that points up the order, fails with its file and
 //!   line.
 //! * `python/src/`: the binding's files import each other without a circle.
+//! * No Rust file over 800 lines, and the Python package's `__init__.py`
+//!   under 300.
 //!
 //! The checker itself is tested on made-up sources first, so that a
 //! deliberately added upward `use` is seen to fail (`upward_use_fails`).
@@ -267,4 +269,26 @@ fn binding_files_have_no_circle() {
     if let Some(c) = file_circle(&files) {
         panic!("python/src imports in a circle: {}", c.join(" -> "));
     }
+}
+
+/// A file that keeps growing is a folder waiting to be named: no Rust file
+/// of the crate or the binding over 800 lines, and the Python package's
+/// `__init__.py` (re-exports and `__all__`) under 300.
+#[test]
+fn no_file_outgrows_its_subject() {
+    let mut long = Vec::new();
+    for dir in ["src", "python/src"] {
+        for (rel, text) in sources(&root().join(dir)) {
+            let n = text.lines().count();
+            if n > 800 {
+                long.push(format!("{dir}/{rel}: {n} lines"));
+            }
+        }
+    }
+    let init = std::fs::read_to_string(root().join("python/tiresweep/__init__.py")).unwrap();
+    let n = init.lines().count();
+    if n >= 300 {
+        long.push(format!("python/tiresweep/__init__.py: {n} lines"));
+    }
+    assert!(long.is_empty(), "split these by subject: {long:?}");
 }
