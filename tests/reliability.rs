@@ -877,8 +877,8 @@ proptest! {
         let out = dir.path().join("o");
         let t0 = Instant::now();
         let o = run(&[
-            "sweep", "--model", "ring", "--bins", "8", "--fmax", "500", "--speed", &speed,
-            "--hoop-fraction", &hoop, "--quiet", "--out", out.to_str().unwrap(),
+            "sweep", "--model", "ring", "--bins", "8", "--fmax", "500", &format!("--speed={speed}"),
+            &format!("--hoop-fraction={hoop}"), "--quiet", "--out", out.to_str().unwrap(),
         ]);
         let msg = stderr(&o);
         prop_assert!(t0.elapsed() < Duration::from_secs(20), "{speed} km/h took {:?}", t0.elapsed());
@@ -1077,11 +1077,14 @@ proptest! {
         let mut args: Vec<String> = vec!["identify".into()];
         args.extend(files.iter().cloned());
         args.extend(["--angles".into(), "0,60,120,180,240,300".into()]);
-        let mut names: Vec<&str> = vec!["identify:"];
+        // A refusal names an option, the one given or the one it conflicts
+        // with (a band too narrow for the default orders names both).
+        let names = [
+            "identify:", "--max-model-order", "--min-stable", "--freq-tol", "--damp-tol",
+            "--mac-min", "--fmin", "--fmax", "--poles", "--max-circ-order",
+        ];
         for (flag, value) in &opts {
-            args.push(flag.to_string());
-            args.push(value.to_string());
-            names.push(flag);
+            args.push(format!("{flag}={value}"));
         }
         result_or_named_refusal(&args, 60, &names)?;
     }

@@ -38,11 +38,16 @@ pub struct IdentifyArgs {
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     fmax: Option<f64>,
     /// Model orders 1..N of the stabilisation diagram (2 to 400).
-    #[arg(long, value_name = "N", default_value_t = 40)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 40,
+        allow_negative_numbers = true
+    )]
     max_model_order: usize,
     /// A pole stable at this many model orders or more is a mode (default: a
     /// quarter of --max-model-order, rounded up).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     min_stable: Option<usize>,
     /// Stability: largest frequency change between successive orders, %.
     #[arg(
@@ -81,7 +86,7 @@ pub struct IdentifyArgs {
     poles: Option<Vec<f64>>,
     /// Highest circumferential order of the projection (default: all the
     /// angles resolve, (J − 1)/2 for J angles, at most 128).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     max_circ_order: Option<usize>,
     /// Keep PolyMAX's poles as they are: no output-error refinement.
     #[arg(long)]
