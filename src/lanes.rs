@@ -101,8 +101,29 @@ fn map_chunks<F>(
 where
     F: Fn(&[f64]) -> crate::error::Result<Vec<Complex64>> + Sync,
 {
-    let blocks: Vec<crate::error::Result<Vec<Complex64>>> = omegas_rad_s
-        .par_chunks(block)
+    let mut out = Vec::with_capacity(omegas_rad_s.len());
+    for b in par_blocks(omegas_rad_s, block, progress, f)? {
+        out.extend(b);
+    }
+    Ok(out)
+}
+
+/// `f(ω-block)` over blocks of `block` bins in parallel (rayon), the
+/// blocks' results in bin order, the first error (by block) returned; each
+/// block looks for a request to stop first ([`crate::cancel`]);
+/// `progress(k)`: k more bins done.
+pub fn par_blocks<T, F>(
+    omegas_rad_s: &[f64],
+    block: usize,
+    progress: &(dyn Fn(u64) + Sync),
+    f: F,
+) -> crate::error::Result<Vec<T>>
+where
+    T: Send,
+    F: Fn(&[f64]) -> crate::error::Result<T> + Sync,
+{
+    let blocks: Vec<crate::error::Result<T>> = omegas_rad_s
+        .par_chunks(block.max(1))
         .map(|ws| {
             crate::cancel::check()?;
             let out = f(ws);
@@ -110,11 +131,7 @@ where
             out
         })
         .collect();
-    let mut out = Vec::with_capacity(omegas_rad_s.len());
-    for b in blocks {
-        out.extend(b?);
-    }
-    Ok(out)
+    blocks.into_iter().collect()
 }
 
 /// `f(ω-block)` over blocks of bins in parallel (rayon), for evaluations
@@ -152,18 +169,9 @@ pub fn map_series_blocks<F>(
 where
     F: Fn(&[f64]) -> crate::error::Result<Vec<Vec<Complex64>>> + Sync,
 {
-    let blocks: Vec<crate::error::Result<Vec<Vec<Complex64>>>> = omegas_rad_s
-        .par_chunks(block.max(1))
-        .map(|ws| {
-            crate::cancel::check()?;
-            let out = f(ws);
-            progress(ws.len() as u64);
-            out
-        })
-        .collect();
     let mut out = vec![Vec::with_capacity(omegas_rad_s.len()); n];
-    for b in blocks {
-        for (o, v) in out.iter_mut().zip(b?) {
+    for b in par_blocks(omegas_rad_s, block, progress, f)? {
+        for (o, v) in out.iter_mut().zip(b) {
             o.extend(v);
         }
     }

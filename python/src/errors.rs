@@ -126,7 +126,7 @@ where
     let _call = tiresweep::cancel::Call::start();
     let out =
         py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&Cancel))));
-    finish(Ok(Some(out)))
+    finish(Some(out))
 }
 
 /// How often the calling thread looks for signals while work runs.
@@ -176,14 +176,13 @@ where
     if let Some(e) = interrupt {
         return Err(e);
     }
-    finish(Ok(out))
+    finish(out)
 }
 
 /// The result of work run by [`run_detached`] or [`run_watched`]: its
-/// error as the Python exception, a panic as a `RuntimeError`.
-fn finish<T>(
-    out: std::thread::Result<Option<std::thread::Result<Result<T, Fail>>>>,
-) -> PyResult<T> {
+/// error as the Python exception, a panic as a `RuntimeError` (`None`: the
+/// work ended without sending one).
+fn finish<T>(out: Option<std::thread::Result<Result<T, Fail>>>) -> PyResult<T> {
     let panicked = |p: Box<dyn std::any::Any + Send>| {
         let what = p
             .downcast_ref::<String>()
@@ -193,9 +192,9 @@ fn finish<T>(
         PyRuntimeError::new_err(format!("internal error in tiresweep: {what}"))
     };
     match out {
-        Ok(Some(Ok(r))) => r.map_err(fail_err),
-        Ok(Some(Err(p))) | Err(p) => Err(panicked(p)),
-        Ok(None) => Err(PyRuntimeError::new_err(
+        Some(Ok(r)) => r.map_err(fail_err),
+        Some(Err(p)) => Err(panicked(p)),
+        None => Err(PyRuntimeError::new_err(
             "internal error in tiresweep: the work ended without a result",
         )),
     }

@@ -9,7 +9,7 @@
 
 use crate::args::{c_array, check_freqs, f64s, kind_arg, omegas_of, Kind};
 use crate::config::{model_of, PyConfig};
-use crate::engine::{check_backend, parse_engine, with_backend, Choice};
+use crate::engine::{parse_engine, with_backend, Choice};
 use crate::errors::{invalid, item_err, lib_err, run_detached, run_watched, Cancel, Fail};
 use crate::keywords::spell;
 use crate::C;
@@ -123,15 +123,8 @@ impl PyConfig {
         let freqs = f64s(&freq_hz);
         check_freqs("freq_hz", &freqs)?;
         let m = model_of(&c, kind);
-        let gpu = engine.choice == Choice::Gpu;
-        // The free tire's backend rule first, then the patch's and the
-        // coupling's for a loaded one.
-        check_backend(&m, engine)?;
-        if c.loaded(m).map_err(lib_err)?.is_some() {
-            c.strategy(&m)
-                .check_backend(&m, gpu, &spell)
-                .map_err(lib_err)?;
-        }
+        c.check_backend(&m, engine.choice == Choice::Gpu, &spell)
+            .map_err(lib_err)?;
         let omegas = omegas_of(&freqs);
         let work = |cancel: &Cancel| {
             let problem = c.problem(m, tiresweep::budget::memory_limit_bytes())?;
@@ -295,7 +288,7 @@ pub(crate) fn mobility_batch<'py>(
     // The sets' problems, checked as each call checks its own; Ctrl-C is
     // looked for every few hundred sets (the GIL is held here), and a set
     // given again (the same frozen object) is not checked again.
-    let mut last: Option<(*const PyConfig, Model)> = None;
+    let mut last: Option<(&PyConfig, Model)> = None;
     let models = configs
         .iter()
         .enumerate()
@@ -303,10 +296,10 @@ pub(crate) fn mobility_batch<'py>(
             if i % 256 == 0 {
                 py.check_signals()?;
             }
-            let here: *const PyConfig = &**cfg;
-            if let Some((at, m)) = &last {
-                if std::ptr::eq(*at, here) {
-                    return Ok(*m);
+            let here: &PyConfig = cfg;
+            if let Some((at, m)) = last {
+                if std::ptr::eq(at, here) {
+                    return Ok(m);
                 }
             }
             let m = cfg.with(kind, opts).and_then(|c| {

@@ -477,19 +477,13 @@ pub fn refuse_gpu_for_exact(plan: &Plan, model: &str) -> Result<()> {
     )?)
 }
 
-/// The backend rule of the strategy by which the plan sums `m`, with the
-/// flags ([`crate::model::Strategy::check_backend`]): the free tire's
-/// first, then for a loaded tire its patch and the coupling's.
+/// The backend rule by which the plan sums `m`, with the flags
+/// ([`crate::params::Config::check_backend`]).
 pub fn check_backend(plan: &Plan, m: &crate::problem::Model) -> Result<()> {
-    let c = &plan.config;
     let gpu = plan.backend.choice == BackendChoice::Gpu;
-    m.strategy().check_backend(m, gpu, &spell)?;
-    let strategy = c.strategy(m);
-    if strategy == crate::model::Strategy::Loaded {
-        c.loaded(*m).map_err(super::flag_hint)?;
-        strategy.check_backend(m, gpu, &spell)?;
-    }
-    Ok(())
+    plan.config
+        .check_backend(m, gpu, &spell)
+        .map_err(super::flag_hint)
 }
 
 /// Refuses the loaded tire on a command that runs the free tire only,

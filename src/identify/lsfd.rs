@@ -10,7 +10,6 @@
 
 use super::FrfSet;
 use crate::error::{Error, Result};
-use crate::modal::{scale_pow2, square_scale_exp};
 use nalgebra::{DMatrix, SVD};
 use num_complex::Complex64;
 
@@ -85,16 +84,13 @@ pub fn fit(frf: &FrfSet, lo: usize, hi: usize, lambdas: &[Complex64]) -> Result<
         out.upper.push(x[(nm, c)] / norms[nm]);
         out.lower.push(x[(nm + 1, c)] / norms[nm + 1]);
         let syn: Vec<Complex64> = fitted.column(c).iter().copied().collect();
-        // Scaled by a power of two near the data's size, so that data of any
-        // scale (1e±300) give the figure they give at unit scale.
-        let k = square_scale_exp(b.column(c).iter().fold(0.0, |a, m| a.max(m.norm())));
-        let sq = |z: Complex64| Complex64::new(scale_pow2(z.re, k), scale_pow2(z.im, k)).norm_sqr();
+        // Data of ordinary scale: `identify` brings any other to it first.
         let num: f64 = syn
             .iter()
             .zip(b.column(c).iter())
-            .map(|(s, m)| sq(s - m))
+            .map(|(s, m)| (s - m).norm_sqr())
             .sum();
-        let den: f64 = b.column(c).iter().map(|&m| sq(m)).sum();
+        let den: f64 = b.column(c).iter().map(|m| m.norm_sqr()).sum();
         out.error
             .push(if den > 0.0 { (num / den).sqrt() } else { 0.0 });
         out.synthesised.push(syn);

@@ -208,13 +208,14 @@ pub fn identify(
     if k == 0 {
         return identify_unit(frf, angles_deg, opts, spell);
     }
-    let scale = |z: &Complex64, k: i32| Complex64::new(scale_pow2(z.re, k), scale_pow2(z.im, k));
     let unit = FrfSet {
-        data: frf.data.iter().map(|v| scale(v, k)).collect(),
-        ..frf.clone()
+        freqs_hz: frf.freqs_hz.clone(),
+        n_resp: frf.n_resp,
+        n_ref: frf.n_ref,
+        data: frf.data.iter().map(|&v| scale_pow2(v, k)).collect(),
     };
     let mut id = identify_unit(&unit, angles_deg, opts, spell)?;
-    let back = |v: &mut Vec<Complex64>| v.iter_mut().for_each(|z| *z = scale(z, -k));
+    let back = |v: &mut Vec<Complex64>| v.iter_mut().for_each(|z| *z = scale_pow2(*z, -k));
     for m in &mut id.modes {
         back(&mut m.shape);
     }

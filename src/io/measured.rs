@@ -755,10 +755,7 @@ pub fn compare_bands(
         crate::modal::square_scale_exp(largest(model)),
         crate::modal::square_scale_exp(largest(measured)),
     );
-    let sq = |y: Complex64, k: i32| {
-        use crate::modal::scale_pow2;
-        Complex64::new(scale_pow2(y.re, k), scale_pow2(y.im, k)).norm_sqr()
-    };
+    let sq = |y: Complex64, k: i32| crate::modal::scale_pow2(y, k).norm_sqr();
     let mut octaves = BTreeMap::new();
     let mut thirds = BTreeMap::new();
     let mut not_compared = 0;

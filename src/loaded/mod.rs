@@ -18,7 +18,6 @@ use crate::model::setup::{check_finite, Model};
 use kernel::At;
 use nalgebra::DMatrix;
 use num_complex::Complex64 as C;
-use rayon::prelude::*;
 
 /// Bins per block of the loaded evaluations (shared out over threads).
 const BLOCK: usize = 64;
@@ -298,18 +297,11 @@ impl Loaded {
         let np = patch.cells.len();
         let nb = omegas_rad_s.len();
         let pairs = cell_pairs(&patch.cells);
-        let blocks: Vec<Result<Vec<Vec<C>>>> = omegas_rad_s
-            .par_chunks(BLOCK)
-            .map(|ws| {
-                crate::cancel::check()?;
-                let h = kernel::receptances(&self.model, &pairs, At::Bins(ws));
-                progress(ws.len() as u64);
-                h
-            })
-            .collect();
-        // The first failed block's error (a request to stop among them)
-        // before the whole array is laid out.
-        let blocks = blocks.into_iter().collect::<Result<Vec<_>>>()?;
+        // Every block first, so that a failed one (a request to stop among
+        // them) is an error before the whole array is laid out.
+        let blocks = crate::lanes::par_blocks(omegas_rad_s, BLOCK, progress, |ws| {
+            kernel::receptances(&self.model, &pairs, At::Bins(ws))
+        })?;
         let mut out = vec![C::new(0.0, 0.0); np * np * nb];
         for (bi, h) in blocks.into_iter().enumerate() {
             crate::cancel::check()?;

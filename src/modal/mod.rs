@@ -41,9 +41,10 @@ pub fn square_scale_exp(max_abs: f64) -> i32 {
     }
 }
 
-/// `x · 2^-k`, exactly (in two steps, so that a `k` past the exponent range
-/// of one factor, as for subnormal data, stays representable).
-pub fn scale_pow2(x: f64, k: i32) -> f64 {
+/// `x · 2^-k` (a real or a complex number), exactly (in two steps, so that
+/// a `k` past the exponent range of one factor, as for subnormal data,
+/// stays representable).
+pub fn scale_pow2<T: std::ops::Mul<f64, Output = T>>(x: T, k: i32) -> T {
     let half = -k / 2;
     x * 2f64.powi(half) * 2f64.powi(-k - half)
 }

@@ -500,6 +500,27 @@ impl Config {
         Strategy::of(model, self.contact.loaded)
     }
 
+    /// The backend rule for `model` under this configuration: the free
+    /// tire's ([`Strategy::check_backend`] of its own strategy) first, then,
+    /// when `[contact] loaded`, its patch (drive and response outside it)
+    /// and the coupling's. `spell` names the options as the user writes
+    /// them.
+    pub fn check_backend(
+        &self,
+        model: &Model,
+        gpu_requested: bool,
+        spell: error::Spell,
+    ) -> Result<()> {
+        model
+            .strategy()
+            .check_backend(model, gpu_requested, spell)?;
+        if self.contact.loaded {
+            self.loaded(*model)?;
+            Strategy::Loaded.check_backend(model, gpu_requested, spell)?;
+        }
+        Ok(())
+    }
+
     /// The problem of `model` under this configuration, its sum decided
     /// once: the tire on its patch when `[contact] loaded` (drive and
     /// response checked outside it), else the free tire.
