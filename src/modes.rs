@@ -197,21 +197,54 @@ pub fn speed_rows(c: &Config) -> SpeedTable {
     }
 }
 
-/// One loaded mode beside the free mode it is labelled with.
+/// A free mode as a label of a loaded one.
 #[derive(Debug, Clone, PartialEq)]
-pub struct LoadedRow {
+pub struct FreeLabel {
     /// Circumferential order of the free mode.
     pub circ_order: usize,
     /// Transverse order of the free mode.
     pub trans_order: usize,
     /// Branch of the free mode.
     pub branch: &'static str,
-    /// `even` or `odd` about the patch centre.
+    /// `single`, `even` or `odd` about the patch centre.
     pub member: &'static str,
     /// The free mode's frequency, Hz, and loss factor.
     pub free_hz: f64,
     /// See `free_hz`.
     pub free_loss: f64,
+    /// The free mode's share of the loaded eigenvector, 1.
+    pub share: f64,
+}
+
+impl FreeLabel {
+    fn of(m: &LoadedModes, free: usize, share: f64) -> Self {
+        let fm = &m.free[free];
+        let (free_hz, free_loss) = freq_and_loss(fm.lambda);
+        Self {
+            circ_order: fm.circ,
+            trans_order: fm.trans,
+            branch: fm.branch,
+            member: fm.member.name(),
+            free_hz,
+            free_loss,
+            share,
+        }
+    }
+}
+
+/// One loaded mode beside the free modes it is labelled with: its
+/// dominant one (the largest share of its eigenvector), the second, and
+/// the continuation (the free mode of its rank in its block).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedRow {
+    /// The dominant free mode, which labels the row.
+    pub label: FreeLabel,
+    /// The free mode of the second-largest share (`None` for a mode alone
+    /// in its block).
+    pub second: Option<FreeLabel>,
+    /// The continuation label: the free mode of the same rank by
+    /// frequency in the block of modes the patch couples.
+    pub continuation: FreeLabel,
     /// The loaded mode's frequency, Hz, and loss factor.
     pub loaded_hz: f64,
     /// See `loaded_hz`.
@@ -220,14 +253,15 @@ pub struct LoadedRow {
     /// `|Λ_modal − Λ_det| / |Λ_det|`; `None` for a mode with a node at
     /// every cell (it keeps its free pole).
     pub det: Option<(f64, f64)>,
-    /// The free mode's share of the loaded eigenvector, 1.
-    pub share: f64,
 }
 
 impl LoadedRow {
-    /// Loaded minus free frequency, Hz.
+    /// Loaded minus the dominant free mode's frequency, Hz: negative where
+    /// the dominant free mode lies above the loaded one (the patch mixes
+    /// the orders of a block; the continuation's shift is never negative
+    /// for a stiffening patch).
     pub fn shift_hz(&self) -> f64 {
-        self.loaded_hz - self.free_hz
+        self.loaded_hz - self.label.free_hz
     }
 }
 
@@ -236,46 +270,51 @@ pub fn loaded_rows(m: &LoadedModes) -> Vec<LoadedRow> {
     m.loaded
         .iter()
         .map(|lm| {
-            let fm = &m.free[lm.free];
-            let (free_hz, free_loss) = freq_and_loss(fm.lambda);
             let (loaded_hz, loaded_loss) = freq_and_loss(lm.lambda);
             LoadedRow {
-                circ_order: fm.circ,
-                trans_order: fm.trans,
-                branch: fm.branch,
-                member: fm.member.name(),
-                free_hz,
-                free_loss,
+                label: FreeLabel::of(m, lm.free, lm.share),
+                second: lm.second.map(|(f, s)| FreeLabel::of(m, f, s)),
+                continuation: FreeLabel::of(m, lm.continuation.0, lm.continuation.1),
                 loaded_hz,
                 loaded_loss,
                 det: lm
                     .det_lambda
                     .map(|d| (freq_and_loss(d).0, (lm.lambda - d).norm() / d.norm())),
-                share: lm.share,
             }
         })
         .collect()
 }
 
-/// `(circ, trans, branch, even Hz, odd Hz)` for each order whose two
-/// members are both among the loaded modes (each the dominant free mode of
-/// one loaded mode).
+/// How many loaded modes each kept free mode is the dominant one of.
+fn dominant_counts(m: &LoadedModes) -> Vec<usize> {
+    let mut count = vec![0usize; m.free.len()];
+    for lm in &m.loaded {
+        count[lm.free] += 1;
+    }
+    count
+}
+
+/// `(circ, trans, branch, even Hz, odd Hz)` for each order whose even and
+/// odd members are each the dominant free mode of exactly one loaded mode.
 pub fn split_pairs(m: &LoadedModes) -> Vec<(usize, usize, &'static str, f64, f64)> {
-    let mut out = Vec::new();
-    for (i, lm) in m.loaded.iter().enumerate() {
-        let fm = &m.free[lm.free];
-        if fm.member != Member::Even {
-            continue;
-        }
-        let odd = m.loaded.iter().enumerate().find(|(j, o)| {
+    let count = dominant_counts(m);
+    let only = |member: Member, fm: &crate::loaded::modes::FreeMode| {
+        m.loaded.iter().find(|o| {
             let g = &m.free[o.free];
-            *j != i
-                && g.member == Member::Odd
+            count[o.free] == 1
+                && g.member == member
                 && g.circ == fm.circ
                 && g.trans == fm.trans
                 && g.branch == fm.branch
-        });
-        if let Some((_, o)) = odd {
+        })
+    };
+    let mut out = Vec::new();
+    for lm in &m.loaded {
+        let fm = &m.free[lm.free];
+        if fm.member != Member::Even || count[lm.free] != 1 {
+            continue;
+        }
+        if let Some(o) = only(Member::Odd, fm) {
             out.push((
                 fm.circ,
                 fm.trans,
@@ -286,4 +325,26 @@ pub fn split_pairs(m: &LoadedModes) -> Vec<(usize, usize, &'static str, f64, f64
         }
     }
     out
+}
+
+/// The free modes up to `fmax_hz` that label no loaded mode (the dominant
+/// free mode of none), and those that label more than one, as labels
+/// (share 0), by frequency.
+pub fn unmatched(m: &LoadedModes, fmax_hz: f64) -> (Vec<FreeLabel>, Vec<FreeLabel>) {
+    let count = dominant_counts(m);
+    let mut order: Vec<usize> = (0..m.free.len()).collect();
+    order.sort_by(|&a, &b| m.free[a].lambda.re.total_cmp(&m.free[b].lambda.re));
+    let (mut none, mut several) = (Vec::new(), Vec::new());
+    for r in order {
+        let label = FreeLabel::of(m, r, 0.0);
+        if label.free_hz > fmax_hz {
+            continue;
+        }
+        match count[r] {
+            0 => none.push(label),
+            1 => {}
+            _ => several.push(label),
+        }
+    }
+    (none, several)
 }

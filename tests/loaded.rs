@@ -905,7 +905,16 @@ fn sweep_and_modes_loaded_write_both_curves_and_the_split_pairs() {
     let table = String::from_utf8_lossy(&r.stdout);
     assert!(table.contains("split pairs"), "{table}");
     assert!(table.contains("ring n = 2 flexural: even"), "{table}");
-    assert!(table.contains("plate (m, n) = 2, 1 -: even"), "{table}");
+    assert!(table.contains("plate (m, n) = 1, 1 -: even"), "{table}");
+    // The even (2, 1) labels no loaded mode (the one of its rank is mostly
+    // (3, 1)): said so.
+    assert!(
+        table.contains("plate: the dominant free mode of no loaded mode: 2,1 even"),
+        "{table}"
+    );
+    let csv = std::fs::read_to_string(dir.path().join("modes").join("modes-loaded.csv")).unwrap();
+    assert!(csv.contains(",share,second_circ_order,second_trans_order,second_branch,second_share,continuation_circ_order,"));
+    assert!(csv.contains("# labels: "));
     for f in ["modes-loaded.csv", "modes.csv", "modes.png"] {
         assert!(dir.path().join("modes").join(f).exists(), "{f}");
     }
@@ -1081,4 +1090,134 @@ fn receptances_of_a_problem_match_its_mobilities_and_the_scalar_coupling() {
         .collect();
     let e = worst(got, &want);
     assert!(e < 1e-12, "one cell, a transfer pair: {e:.2e}");
+}
+
+/// The loaded mode at `lambda` from the determinant side, independent of
+/// the modal coupling: the null vector `u_C` of `I + k H(C, C; λ)` (free
+/// receptances from the modal sets of `Problem`), the radial shape
+/// `w(θ) = −k H(θ ← C; λ) u_C` on `grid` angles round the ring, and the
+/// power of its Fourier orders `0..=orders` (cosine and sine about the
+/// patch centre together). Also the smallest singular value of the
+/// contact matrix relative to the largest (≈ 0 at a loaded pole).
+fn shape_orders(l: &Loaded, lambda: C, grid: usize, orders: usize) -> (Vec<f64>, f64) {
+    let cells = l.patch().cells;
+    let spring = l.patch().spring;
+    let np = cells.len();
+    let receptance = |from: f64, to: f64| {
+        let set = Problem::new(
+            ring(
+                Order::Finite(100),
+                from.to_degrees(),
+                to.to_degrees(),
+                Rotation::REST,
+            ),
+            BUDGET,
+        )
+        .unwrap()
+        .into_modal_set()
+        .unwrap();
+        modal_receptance(&set, lambda).0
+    };
+    let t = nalgebra::DMatrix::from_fn(np, np, |i, j| {
+        spring * receptance(cells[j].circ, cells[i].circ)
+            + if i == j {
+                C::new(1.0, 0.0)
+            } else {
+                C::new(0.0, 0.0)
+            }
+    });
+    let svd = t.svd(false, true);
+    let (k, smallest) = svd
+        .singular_values
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(k, s)| (k, *s))
+        .unwrap();
+    let largest = svd.singular_values.iter().copied().fold(0.0, f64::max);
+    let v_t = svd.v_t.unwrap();
+    let u_c: Vec<C> = (0..np).map(|j| v_t[(k, j)].conj()).collect();
+    let centre = l.contact.ring_centre_deg.to_radians();
+    let w: Vec<(f64, C)> = (0..grid)
+        .map(|g| {
+            let theta = TAU * g as f64 / grid as f64;
+            let v: C = (0..np)
+                .map(|j| -spring * receptance(cells[j].circ, theta) * u_c[j])
+                .sum();
+            (theta - centre, v)
+        })
+        .collect();
+    let power = (0..=orders)
+        .map(|n| {
+            let (mut c, mut s) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+            for &(d, v) in &w {
+                c += v * (n as f64 * d).cos();
+                s += v * (n as f64 * d).sin();
+            }
+            c.norm_sqr() + s.norm_sqr()
+        })
+        .collect();
+    (power, smallest / largest)
+}
+
+#[test]
+fn loaded_modes_are_labelled_by_the_order_their_shape_is_mostly() {
+    // The reference ring on the default patch: the even family's loaded
+    // modes at 206.2, 244.4, 288.9 and 339.7 Hz are mostly n = 4, 5, 6, 7,
+    // one above the order of their rank (3, 4, 5, 6: the continuation
+    // label). The dominant order is checked here on the shape from the
+    // determinant side (null vector of the contact matrix, Fourier orders
+    // of the radial shape round the ring), not on the modal coupling's
+    // eigenvector; filling the label by rank fails it.
+    let m = ring(Order::Finite(100), 150.0, 150.0, Rotation::REST);
+    let l = Loaded::new(
+        m,
+        ContactParams {
+            loaded: true,
+            ..ContactParams::default()
+        },
+    )
+    .unwrap();
+    let found = modes::loaded_modes(&l, 1000.0, &|_, _| {}).unwrap();
+    let rows = tiresweep::modes::loaded_rows(&found);
+    let mut checked = 0;
+    for (lm, row) in found.loaded.iter().zip(&rows) {
+        let f = freq_of(lm.det_lambda.unwrap_or(lm.lambda));
+        if !(200.0..350.0).contains(&f) || row.label.member != "even" {
+            continue;
+        }
+        let (power, sv) = shape_orders(&l, lm.det_lambda.unwrap(), 120, 20);
+        assert!(
+            sv < 1e-9,
+            "{f:.1} Hz: contact matrix not singular ({sv:.1e})"
+        );
+        let dominant = (0..power.len())
+            .max_by(|&a, &b| power[a].total_cmp(&power[b]))
+            .unwrap();
+        assert_eq!(
+            row.label.circ_order, dominant,
+            "{f:.1} Hz: labelled n = {} (share {:.2}), the shape is mostly n = {dominant}",
+            row.label.circ_order, row.label.share
+        );
+        // The case where the labels differ: the rank is one order lower.
+        assert_eq!(row.continuation.circ_order + 1, dominant, "{f:.1} Hz");
+        assert!(row.label.share > row.continuation.share, "{f:.1} Hz");
+        assert!(row
+            .second
+            .as_ref()
+            .is_some_and(|s| s.share <= row.label.share));
+        assert!(
+            row.shift_hz() < 0.0,
+            "{f:.1} Hz: the dominant free mode lies above"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 4, "even loaded modes between 200 and 350 Hz");
+    // An order left without a loaded mode is reported: the even n = 3.
+    let (none, _) = tiresweep::modes::unmatched(&found, 1000.0);
+    assert!(none.iter().any(|l| l.circ_order == 3 && l.member == "even"));
+}
+
+fn freq_of(lambda: C) -> f64 {
+    lambda.re.sqrt() / TAU
 }

@@ -81,16 +81,54 @@ fn loaded_modes<'py>(
     let rows = modes::loaded_rows(&found);
     let d = PyDict::new(py);
     let (ints, floats) = (|f| ints(py, &rows, f), |f| floats(py, &rows, f));
-    d.set_item("circ_order", ints(|r| r.circ_order))?;
-    d.set_item("trans_order", ints(|r| r.trans_order))?;
-    d.set_item("branch", rows.iter().map(|r| r.branch).collect::<Vec<_>>())?;
-    d.set_item("member", rows.iter().map(|r| r.member).collect::<Vec<_>>())?;
-    d.set_item("free_freq_hz", floats(|r| r.free_hz))?;
-    d.set_item("free_loss_factor", floats(|r| r.free_loss))?;
+    d.set_item("circ_order", ints(|r| r.label.circ_order))?;
+    d.set_item("trans_order", ints(|r| r.label.trans_order))?;
+    d.set_item(
+        "branch",
+        rows.iter().map(|r| r.label.branch).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "member",
+        rows.iter().map(|r| r.label.member).collect::<Vec<_>>(),
+    )?;
+    d.set_item("free_freq_hz", floats(|r| r.label.free_hz))?;
+    d.set_item("free_loss_factor", floats(|r| r.label.free_loss))?;
     d.set_item("freq_hz", floats(|r| r.loaded_hz))?;
     d.set_item("loss_factor", floats(|r| r.loaded_loss))?;
     d.set_item("det_freq_hz", floats(|r| r.det.map_or(f64::NAN, |d| d.0)))?;
-    d.set_item("share", floats(|r| r.share))?;
+    d.set_item("share", floats(|r| r.label.share))?;
+    // -1 and NaN where a mode is alone in its block.
+    d.set_item(
+        "second_circ_order",
+        PyArray1::from_vec(
+            py,
+            rows.iter()
+                .map(|r| r.second.as_ref().map_or(-1, |l| l.circ_order as i64))
+                .collect(),
+        ),
+    )?;
+    d.set_item(
+        "second_trans_order",
+        PyArray1::from_vec(
+            py,
+            rows.iter()
+                .map(|r| r.second.as_ref().map_or(-1, |l| l.trans_order as i64))
+                .collect(),
+        ),
+    )?;
+    d.set_item(
+        "second_share",
+        floats(|r| r.second.as_ref().map_or(f64::NAN, |l| l.share)),
+    )?;
+    d.set_item(
+        "continuation_circ_order",
+        ints(|r| r.continuation.circ_order),
+    )?;
+    d.set_item(
+        "continuation_trans_order",
+        ints(|r| r.continuation.trans_order),
+    )?;
+    d.set_item("continuation_share", floats(|r| r.continuation.share))?;
     d.set_item("n_kept", found.free.len())?;
     d.set_item("keep_hz", found.keep_hz)?;
     Ok(d)

@@ -14,7 +14,18 @@ use anyhow::Result;
 use std::fmt::Write;
 
 /// The header of `modes-loaded.csv`.
-const HEADER: &str = "model,circ_order,trans_order,branch,member,free_freq_hz,free_loss_factor,loaded_freq_hz,loaded_loss_factor,shift_hz,det_freq_hz,det_rel_diff,share";
+const HEADER: &str = "model,circ_order,trans_order,branch,member,free_freq_hz,free_loss_factor,loaded_freq_hz,loaded_loss_factor,shift_hz,det_freq_hz,det_rel_diff,share,second_circ_order,second_trans_order,second_branch,second_share,continuation_circ_order,continuation_trans_order,continuation_branch,continuation_share";
+
+/// A free mode as a label in the terminal table: `n` on the ring,
+/// `m,n` on the plate, the branch where the ring has several.
+fn label_words(model: &str, l: &crate::modes::FreeLabel) -> String {
+    if model == "ring" {
+        let b = l.branch.chars().next().unwrap_or('-');
+        format!("{}{b}", l.circ_order)
+    } else {
+        format!("{},{}", l.circ_order, l.trans_order)
+    }
+}
 
 /// Panels per model in the picture.
 const PANELS: usize = 6;
@@ -59,7 +70,7 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
     let mut body = String::new();
     let _ = writeln!(
         table,
-        "{:<6} {:>5} {:>5} {:<11} {:<6} {:>10} {:>10} {:>9} {:>8} {:>10} {:>10}",
+        "{:<6} {:>5} {:>5} {:<11} {:<6} {:>10} {:>10} {:>9} {:>8} {:>10} {:>10} {:>6} {:>13} {:>13}",
         "model",
         "circ",
         "trans",
@@ -70,7 +81,10 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
         "shift(Hz)",
         "loss",
         "det (Hz)",
-        "det diff"
+        "det diff",
+        "share",
+        "2nd (share)",
+        "rank (share)"
     );
     let mut pairs_text = String::from("\nsplit pairs (the patch splits each degenerate pair into a member even and one odd about its centre):\n");
     for f in &found {
@@ -80,28 +94,43 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
             let _ =
                 writeln!(
                 table,
-                "{:<6} {:>5} {:>5} {:<11} {:<6} {:>10.2} {:>10.2} {:>9.2} {:>8.4} {:>10} {:>10}",
+                "{:<6} {:>5} {:>5} {:<11} {:<6} {:>10.2} {:>10.2} {:>9.2} {:>8.4} {:>10} {:>10} {:>6.2} {:>13} {:>13}",
                 name,
-                r.circ_order,
-                r.trans_order,
-                r.branch,
-                r.member,
-                r.free_hz,
+                r.label.circ_order,
+                r.label.trans_order,
+                r.label.branch,
+                r.label.member,
+                r.label.free_hz,
                 r.loaded_hz,
                 r.shift_hz(),
                 r.loaded_loss,
                 if df.is_nan() { "node".to_string() } else { format!("{df:.2}") },
-                if df.is_nan() { "-".to_string() } else { format!("{rel:.1e}") }
+                if df.is_nan() { "-".to_string() } else { format!("{rel:.1e}") },
+                r.label.share,
+                r.second.as_ref().map_or("-".to_string(), |l| format!("{} ({:.2})", label_words(name, l), l.share)),
+                format!("{} ({:.2})", label_words(name, &r.continuation), r.continuation.share)
             );
+            let (sc, st, sb, ss) =
+                r.second
+                    .as_ref()
+                    .map_or((String::new(), String::new(), "", String::new()), |l| {
+                        (
+                            l.circ_order.to_string(),
+                            l.trans_order.to_string(),
+                            l.branch,
+                            l.share.to_string(),
+                        )
+                    });
+            let k = &r.continuation;
             let _ = writeln!(
                 body,
-                "{name},{},{},{},{},{},{},{},{},{},{},{},{}",
-                r.circ_order,
-                r.trans_order,
-                r.branch,
-                r.member,
-                r.free_hz,
-                r.free_loss,
+                "{name},{},{},{},{},{},{},{},{},{},{},{},{},{sc},{st},{sb},{ss},{},{},{},{}",
+                r.label.circ_order,
+                r.label.trans_order,
+                r.label.branch,
+                r.label.member,
+                r.label.free_hz,
+                r.label.free_loss,
                 r.loaded_hz,
                 r.loaded_loss,
                 r.shift_hz(),
@@ -115,7 +144,11 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
                 } else {
                     rel.to_string()
                 },
-                r.share
+                r.label.share,
+                k.circ_order,
+                k.trans_order,
+                k.branch,
+                k.share
             );
         }
         for (circ, trans, branch, even, odd) in crate::modes::split_pairs(&f.modes) {
@@ -127,11 +160,35 @@ pub(super) fn run(plan: &Plan) -> Result<()> {
                 even - odd
             );
         }
+        let (none, several) = crate::modes::unmatched(&f.modes, fmax);
+        for (what, list) in [
+            ("the dominant free mode of no loaded mode", none),
+            (
+                "the dominant free mode of more than one loaded mode",
+                several,
+            ),
+        ] {
+            if !list.is_empty() {
+                let words: Vec<String> = list
+                    .iter()
+                    .map(|l| {
+                        format!(
+                            "{} {} ({:.2} Hz)",
+                            label_words(name, l),
+                            l.member,
+                            l.free_hz
+                        )
+                    })
+                    .collect();
+                let _ = writeln!(pairs_text, "  {name}: {what}: {}", words.join(", "));
+            }
+        }
     }
     table.push_str(&pairs_text);
     let mut meta = vec![
         ("tiresweep".to_string(), format!("{} modes --loaded", env!("CARGO_PKG_VERSION"))),
         ("units".to_string(), "frequencies in Hz (undamped natural frequency sqrt(Re Lambda)/2pi); loss factors Im Lambda / Re Lambda, 1; shift_hz = loaded - free; det_rel_diff = |Lambda_modal - Lambda_det| / |Lambda_det|, 1; share = the free mode's share of the loaded eigenvector, 1".to_string()),
+        ("labels".to_string(), "circ_order, trans_order, branch, member, free_freq_hz, free_loss_factor, shift_hz and share are those of the dominant free mode, the largest share |v_r|^2 / sum |v|^2 of the loaded eigenvector over the kept free modes (mass normalised); second_* the second-largest; continuation_* the free mode of the same rank by frequency within the block of modes the patch couples (the loaded mode it becomes as k_c grows from 0; loaded modes interlace the free ones). The dominant labels need not be one to one: a free mode up to fmax that is the dominant one of no loaded mode, or of several, is listed after the split pairs on the terminal; shift_hz is negative where the dominant free mode lies above the loaded one, and is written as it is. Split pairs are the orders whose even and odd members are each the dominant free mode of exactly one loaded mode".to_string()),
         ("method".to_string(), format!("modal coupling: eigenvalues of diag(Lambda) + Phi_C^T K' Phi_C over the free modes below {}x fmax (mass normalised, both members of each pair, even and odd about the patch centre), K' = (K_c^-1 + R_CC)^-1 with R_CC the static receptance of the modes not kept; each refined by Newton's iteration on det(H(C,C; lambda) + K_c^-1) with the model's own receptances at complex lambda (det_freq_hz); 'node' marks a free mode with a node at every cell, which keeps its pole", modes::KEEP_FACTOR)),
         ("fmax_hz".to_string(), c.sweep.fmax_hz.to_string()),
         ("params_source".to_string(), plan.params_source.clone()),

@@ -95,11 +95,22 @@ pub struct LoadedMode {
     /// The zero of `det(H(C, C; λ) + K_c⁻¹)` refined from it (`None` for a
     /// mode with a node at every cell, which keeps its free pole).
     pub det_lambda: Option<C>,
-    /// The free mode it comes from: of the same block of coupled modes, the
-    /// one of the same rank by frequency.
+    /// The dominant free mode: the one with the largest share of the
+    /// eigenvector, `|v_r|² / Σ |v|²`, over the kept free modes (mass
+    /// normalised). It labels the mode's order; it need not be one to one
+    /// (two loaded modes may share a dominant free mode and a free mode be
+    /// the dominant one of none).
     pub free: usize,
-    /// That free mode's share of the eigenvector, `|v_r|² / Σ |v|²`.
+    /// That free mode's share of the eigenvector.
     pub share: f64,
+    /// The free mode with the second-largest share, and that share (`None`
+    /// for a block of one mode).
+    pub second: Option<(usize, f64)>,
+    /// The continuation label: the free mode of the same rank by frequency
+    /// within the block of modes the patch couples, the one the loaded mode
+    /// comes from as `k_c` grows from 0 (loaded modes interlace the free
+    /// ones), and that free mode's share.
+    pub continuation: (usize, f64),
     /// The eigenvector over the kept free modes.
     pub vector: Vec<C>,
 }
@@ -301,9 +312,8 @@ pub fn loaded_modes(
     let blocks = components(&coupling)?;
 
     let w2_max = (2.0 * PI * fmax_hz).powi(2);
-    // Each block's eigenvalues, paired by rank with its free modes (the
-    // springs raise the spectrum: the i-th loaded mode of a family lies at
-    // or above its i-th free mode).
+    // Each block's eigenvalues, labelled by their dominant free modes and
+    // by rank with the block's free modes.
     use rayon::prelude::*;
     let per_block = blocks
         .par_iter()
@@ -316,7 +326,7 @@ pub fn loaded_modes(
     let total = found.len() as u64;
     let mut loaded = found
         .into_par_iter()
-        .map(|(lambda, coupled, r, share, vector)| {
+        .map(|(lambda, coupled, labels, vector)| {
             crate::cancel::check()?;
             let det_lambda = if coupled {
                 let pole = free
@@ -329,11 +339,18 @@ pub fn loaded_modes(
                 None
             };
             progress(1, total);
+            let Labels {
+                dominant,
+                second,
+                continuation,
+            } = labels;
             Ok(LoadedMode {
                 lambda,
                 det_lambda,
-                free: r,
-                share,
+                free: dominant.0,
+                share: dominant.1,
+                second,
+                continuation,
                 vector,
             })
         })
@@ -408,17 +425,48 @@ fn components(c: &DMatrix<C>) -> Result<Vec<Vec<usize>>> {
     Ok(groups.into_values().collect())
 }
 
-/// One block's loaded modes below `w2_max`: `(λ, coupled, free mode,
-/// share, eigenvector over all kept modes)`, paired by rank with the
-/// block's free modes (the springs raise the spectrum: the i-th loaded
-/// mode of a family lies at or above its i-th free mode).
-#[allow(clippy::type_complexity)]
+/// A loaded mode's labels: `(free mode, share)` of the dominant, the
+/// second and the continuation (rank) free modes.
+#[derive(Debug, Clone, Copy)]
+struct Labels {
+    dominant: (usize, f64),
+    second: Option<(usize, f64)>,
+    continuation: (usize, f64),
+}
+
+/// The labels of the eigenvector `v` over the block's modes `block`, the
+/// continuation `rank_mode` being the free mode of its rank.
+fn labels(v: &[C], block: &[usize], rank_mode: usize) -> Labels {
+    let total: f64 = v.iter().map(|x| x.norm_sqr()).sum();
+    let share = |i: usize| {
+        if total > 0.0 {
+            v[i].norm_sqr() / total
+        } else {
+            0.0
+        }
+    };
+    let mut by_share: Vec<usize> = (0..block.len()).collect();
+    // Largest first; ties to the lower free mode, so the label is stable.
+    by_share.sort_by(|&a, &b| share(b).total_cmp(&share(a)).then(block[a].cmp(&block[b])));
+    let pos = block.iter().position(|&b| b == rank_mode).unwrap_or(0);
+    Labels {
+        dominant: (block[by_share[0]], share(by_share[0])),
+        second: by_share.get(1).map(|&i| (block[i], share(i))),
+        continuation: (rank_mode, share(pos)),
+    }
+}
+
+/// One block's loaded modes below `w2_max`: `(λ, coupled, labels,
+/// eigenvector over all kept modes)`, each labelled by its dominant free
+/// mode and, in its own label, by rank with the block's free modes (the
+/// continuation from `k_c → 0`: the springs raise the spectrum, the i-th
+/// loaded mode of a family lies at or above its i-th free mode).
 fn block_modes(
     free: &[FreeMode],
     coupling: &DMatrix<C>,
     block: &[usize],
     w2_max: f64,
-) -> Result<Vec<(C, bool, usize, f64, Vec<C>)>> {
+) -> Result<Vec<(C, bool, Labels, Vec<C>)>> {
     let nb = block.len();
     let nf = free.len();
     let a = DMatrix::from_fn(nb, nb, |i, j| {
@@ -457,15 +505,13 @@ fn block_modes(
             continue;
         }
         let v = q.columns(0, k + 1) * triangular_eigenvector(&t, k);
-        let total: f64 = v.iter().map(|x| x.norm_sqr()).sum();
-        let r = ranked[rank];
-        let pos = block.iter().position(|&b| b == r).unwrap_or(0);
-        let share = v.get(pos).map_or(0.0, |x| x.norm_sqr() / total);
+        let v: Vec<C> = v.iter().copied().collect();
+        let labels = labels(&v, block, ranked[rank]);
         let mut vector = vec![C::new(0.0, 0.0); nf];
         for (i, &b) in block.iter().enumerate() {
             vector[b] = v[i];
         }
-        out.push((lambda, coupled, r, share, vector));
+        out.push((lambda, coupled, labels, vector));
     }
     Ok(out)
 }
