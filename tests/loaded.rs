@@ -857,16 +857,16 @@ fn sweep_and_modes_loaded_write_both_curves_and_the_split_pairs() {
         "{text:.900}"
     );
     assert!(
-        text.contains("# drive_note: loaded: the default drive moved 150 deg"),
+        text.contains("# drive_note: loaded: the default drive moved 139 deg"),
         "{text:.1500}"
     );
-    // The CSV's values are Loaded::mobilities at the moved drive (5 l_x/12).
+    // The CSV's values are Loaded::mobilities at the moved drive (139/360 l_x).
     let lx = PlateParams::reference().lx_m;
     let m = plate(
         Order::Finite(150),
         6,
-        (5.0 * lx / 12.0, 0.095),
-        (5.0 * lx / 12.0, 0.095),
+        (139.0 * lx / 360.0, 0.095),
+        (139.0 * lx / 360.0, 0.095),
         Rotation::REST,
     );
     let rows: Vec<Vec<f64>> = text
@@ -1220,4 +1220,34 @@ fn loaded_modes_are_labelled_by_the_order_their_shape_is_mostly() {
 
 fn freq_of(lambda: C) -> f64 {
     lambda.re.sqrt() / TAU
+}
+
+#[test]
+fn the_default_loaded_drive_sees_every_member_of_the_orders_one_to_ten() {
+    // The rule: at the default loaded drive (and response) `α` round from
+    // the patch centre, every member of n = 1..10, even (cos nα) and odd
+    // (sin nα) about the patch, has a shape of at least 0.1 there. On both
+    // models, from the configuration a user gets with `--loaded`.
+    use tiresweep::model::contact::{LOADED_DRIVE_MIN_SHAPE, LOADED_DRIVE_ORDERS};
+    let c = tiresweep::params::Config::from_toml("[contact]\nloaded = true\n").unwrap();
+    let ring_alpha = (c.ring_drive_deg() - c.contact.ring_centre_deg).to_radians();
+    let (drive, resp) = c.plate_points();
+    assert_eq!(drive, resp, "the response defaults to the drive");
+    let lx = c.plate.lx_m;
+    let plate_alpha = TAU * (drive.x_m - c.contact.plate_centre_x_m) / lx;
+    let worst = |alpha: f64| {
+        (1..=LOADED_DRIVE_ORDERS)
+            .map(|n| {
+                let a = n as f64 * alpha;
+                a.cos().abs().min(a.sin().abs())
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    for (what, alpha) in [("ring", ring_alpha), ("plate", plate_alpha)] {
+        let w = worst(alpha);
+        assert!(w >= LOADED_DRIVE_MIN_SHAPE, "{what}: α = {:.1}°, min |cos nα|, |sin nα| = {w:.3}", alpha.to_degrees());
+        assert!(w > 0.13, "{what}: {w:.3}");
+    }
+    // The earlier default, 150°, fails the rule (n = 3: cos 450° = 0).
+    assert!(worst(150f64.to_radians()) < 1e-12);
 }

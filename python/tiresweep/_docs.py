@@ -189,7 +189,7 @@ _RAW: Dict[str, str] = {
             `[contact] loaded`, False): the belt held over the contact patch of
             `[contact]` by springs `k_c ΔA (1 + iη_c)`, coupled through the free
             tire's receptances at this truncation (documentation: Model, §10
-            The loaded tire). The default drive then moves 150° round from the
+            The loaded tire). The default drive then moves 139° round from the
             patch centre; a drive or response inside the patch is refused. On
             the CPU in f64; at speed the ground-frame receptances are coupled.
     """,

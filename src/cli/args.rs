@@ -177,8 +177,8 @@ pub(super) struct ModelArgs {
     /// The tire stands on the road (`[contact] loaded = true`): the belt
     /// held over the contact patch of `[contact]` by springs `k_c ΔA (1 +
     /// iη_c)`, coupled through the free tire's receptances. The default
-    /// drive then moves 150° round from the patch centre (ring 60°, plate x
-    /// = 5 l_x/12); a drive or response inside the patch is refused.
+    /// drive then moves 139° round from the patch centre (ring 49°, plate x
+    /// = 139/360 l_x); a drive or response inside the patch is refused.
     /// `sweep`, `modes` and `contact` take it; the other commands refuse it
     #[arg(long)]
     pub(super) loaded: bool,
@@ -210,7 +210,7 @@ pub(super) struct GridArgs {
 /// Where the force acts.
 #[derive(Debug, Clone, Default, Args)]
 pub(super) struct DriveArgs {
-    /// Plate force position around the circumference x0, m (default 0; loaded, 5 l_x/12).
+    /// Plate force position around the circumference x0, m (default 0; loaded, 139/360 l_x).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub(super) drive_x: Option<f64>,
     /// Plate force position across the tread y0, m (default l_y/2).

@@ -219,6 +219,11 @@ fn mobility_title(plan: &Plan) -> String {
     }
 }
 
+/// A coordinate for a title: four significant digits.
+fn short(x_m: f64) -> String {
+    crate::error::num(format!("{x_m:.4e}").parse::<f64>().unwrap_or(x_m))
+}
+
 fn mobility_title_at_rest(plan: &Plan) -> String {
     let c = &plan.config;
     let (d, r) = c.plate_points();
@@ -227,17 +232,17 @@ fn mobility_title_at_rest(plan: &Plan) -> String {
     if point {
         format!(
             "Radial point mobility of the tire at x = {} m, y = {} m (ring: θ = {}°)",
-            d.x_m,
-            d.y_m,
+            short(d.x_m),
+            short(d.y_m),
             crate::problem::degrees(ring.drive_rad)
         )
     } else {
         format!(
             "Radial transfer mobility of the tire: force at ({} m, {} m), response at ({} m, {} m) (ring: {}° to {}°)",
-            d.x_m,
-            d.y_m,
-            r.x_m,
-            r.y_m,
+            short(d.x_m),
+            short(d.y_m),
+            short(r.x_m),
+            short(r.y_m),
             crate::problem::degrees(ring.drive_rad),
             crate::problem::degrees(ring.resp_rad)
         )

@@ -75,9 +75,20 @@ pub const MAX_CELLS: usize = 4096;
 pub const MAX_KC_N_M3: f64 = 1e30;
 
 /// How far round the tire the default drive moves from the patch centre
-/// when the tire is loaded, degrees (off the patch's axis of symmetry, so
-/// that both members of a split pair show).
-pub const LOADED_DRIVE_OFFSET_DEG: f64 = 150.0;
+/// when the tire is loaded, degrees: off the patch's axis of symmetry, at
+/// an angle `α` where every member of the orders 1 to 10, even and odd
+/// about the patch centre, shows, `|cos nα|, |sin nα| ≥ 0.1` for
+/// `n = 1..=10` (at 139°: 0.139 at the least, n = 4, 6 and 10; 139° left
+/// n = 3, 6 and 9 on nodes). [`LOADED_DRIVE_MIN_SHAPE`] is the rule's
+/// floor.
+pub const LOADED_DRIVE_OFFSET_DEG: f64 = 139.0;
+
+/// The floor of the loaded default drive's rule: every member of the
+/// orders `1..=LOADED_DRIVE_ORDERS` has `|cos nα|, |sin nα|` at least this.
+pub const LOADED_DRIVE_MIN_SHAPE: f64 = 0.1;
+
+/// The orders the loaded default drive's rule covers.
+pub const LOADED_DRIVE_ORDERS: usize = 10;
 
 /// One cell centre: the ring's angle (rad) or the plate's `x` (m), and the
 /// plate's `y` (m; 0 on the ring).
@@ -324,14 +335,14 @@ impl ContactParams {
             && (pt.y_m - 0.5 * plate.ly_m).abs() < 0.5 * self.width_m * (1.0 - 1e-12)
     }
 
-    /// The ring's default drive angle when loaded, degrees: 150° round from
+    /// The ring's default drive angle when loaded, degrees: 139° round from
     /// the patch centre.
     pub fn ring_loaded_drive_deg(&self) -> f64 {
         (self.ring_centre_deg + LOADED_DRIVE_OFFSET_DEG).rem_euclid(360.0)
     }
 
-    /// The plate's default drive `x` when loaded, m: `5 l_x / 12` round from
-    /// the patch centre (150°).
+    /// The plate's default drive `x` when loaded, m: `139 l_x / 360` round from
+    /// the patch centre (139°).
     pub fn plate_loaded_drive_x_m(&self, plate: &PlateParams) -> f64 {
         (self.plate_centre_x_m + LOADED_DRIVE_OFFSET_DEG / 360.0 * plate.lx_m)
             .rem_euclid(plate.lx_m)

@@ -84,7 +84,7 @@ pub struct TruncationConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PointsConfig {
-    /// Plate force, circumferential coordinate, m (default 0; loaded, 150°
+    /// Plate force, circumferential coordinate, m (default 0; loaded, 139°
     /// round from the patch centre).
     pub plate_drive_x_m: Option<f64>,
     /// Plate force, transverse coordinate, m (default: belt centre l_y/2).
@@ -93,7 +93,7 @@ pub struct PointsConfig {
     pub plate_resp_x_m: Option<f64>,
     /// Plate response, transverse coordinate, m (default: drive).
     pub plate_resp_y_m: Option<f64>,
-    /// Ring force angle θ*, degrees (default 270; loaded, 150° round from
+    /// Ring force angle θ*, degrees (default 270; loaded, 139° round from
     /// the patch centre).
     pub ring_drive_deg: Option<f64>,
     /// Ring response angle θ, degrees (default: drive).
@@ -443,7 +443,7 @@ impl Config {
         (drive, resp)
     }
 
-    /// The ring's drive angle, degrees: as given, or 270 (loaded, 150°
+    /// The ring's drive angle, degrees: as given, or 270 (loaded, 139°
     /// round from the patch centre).
     pub fn ring_drive_deg(&self) -> f64 {
         self.points
@@ -471,13 +471,13 @@ impl Config {
         }
         if plate && self.points.plate_drive_x_m.is_none() {
             parts.push(format!(
-                "plate drive at x = {} m (5 l_x / 12 from the patch)",
+                "plate drive at x = {} m (139 l_x / 360 from the patch)",
                 error::num(self.plate_points().0.x_m)
             ));
         }
         (!parts.is_empty()).then(|| {
             format!(
-                "loaded: the default drive moved {} deg round from the contact patch centre, off its axis of symmetry so that both members of a split pair show: {} (responses default to the drive)",
+                "loaded: the default drive moved {} deg round from the contact patch centre, off its axis of symmetry, where every member of the orders 1 to 10 even and odd about the patch shows (|cos n alpha|, |sin n alpha| >= 0.1): {} (responses default to the drive)",
                 crate::model::contact::LOADED_DRIVE_OFFSET_DEG,
                 parts.join(", ")
             )
@@ -631,7 +631,7 @@ basis = "{}"                # plate basis: "full" (cos + sin) or "cos" (the sour
 pressure = "{}"        # ring pressure form: "prestress" (the source's) or "follower"
 
 [points]
-# plate_drive_x_m = 0.0       # plate force, circumferential position, m (default 0; loaded: 5 l_x / 12 from the patch centre)
+# plate_drive_x_m = 0.0       # plate force, circumferential position, m (default 0; loaded: 139 l_x / 360 from the patch centre)
 # plate_drive_y_m = 0.095     # plate force, transverse position, m (default: l_y/2)
 # plate_resp_x_m = 0.0        # plate response, circumferential position, m (default: the drive's)
 # plate_resp_y_m = 0.095      # plate response, transverse position, m (default: the drive's)
