@@ -8,7 +8,7 @@ use crate::common::tiresweep;
 use num_complex::Complex64 as C;
 use tiresweep::loaded::modes::{self, Member};
 use tiresweep::loaded::Loaded;
-use tiresweep::model::contact::ContactParams;
+use tiresweep::model::contact::{Cell, ContactParams};
 use tiresweep::model::plate::{Basis, PlateParams, PlatePoint};
 use tiresweep::model::ring::{PressureForm, RingParams, RingPoints};
 use tiresweep::model::rolling::Rotation;
@@ -270,75 +270,104 @@ fn one_and_two_cells_are_the_scalar_and_two_by_two_formulas() {
     assert!(e < 1e-12, "two cells: {e:.2e}");
 }
 
-#[test]
-fn loaded_transfer_mobilities_are_reciprocal_at_rest_and_reversed_rolling() {
-    let ws = omegas(1000.0, 30);
-    let a = RingParams::reference().a_m;
-    let lx = PlateParams::reference().lx_m;
-    let c = contact(5, 4, 4.4e8);
-    let pairs = [
-        (
-            ring(Order::Exact, 40.0, 130.0, Rotation::REST),
-            ring(Order::Exact, 130.0, 40.0, Rotation::REST),
-        ),
-        (
-            plate(Order::Exact, 8, (0.5, 0.06), (1.1, 0.13), Rotation::REST),
-            plate(Order::Exact, 8, (1.1, 0.13), (0.5, 0.06), Rotation::REST),
-        ),
-        (
-            ring(Order::Exact, 40.0, 130.0, speed(100.0, a)),
-            ring(Order::Exact, 130.0, 40.0, speed(-100.0, a)),
-        ),
-        (
-            plate(
-                Order::Finite(300),
-                6,
-                (0.5, 0.06),
-                (1.1, 0.13),
-                speed(100.0, lx / TAU),
-            ),
-            plate(
-                Order::Finite(300),
-                6,
-                (1.1, 0.13),
-                (0.5, 0.06),
-                speed(-100.0, lx / TAU),
-            ),
-        ),
-    ];
-    for (ab, ba) in pairs {
-        let y1 = Loaded::new(ab, c)
-            .unwrap()
-            .mobilities(&ws, &|_| {})
-            .unwrap();
-        let y2 = Loaded::new(ba, c)
-            .unwrap()
-            .mobilities(&ws, &|_| {})
-            .unwrap();
-        let e = worst(&y1, &y2);
-        assert!(e < 1e-11, "{}: reciprocity {e:.2e}", ab.label());
-        // And the patch matters: loaded differs from free.
-        let d = worst(&y1, &free(ab, &ws));
-        assert!(
-            d > 1e-3,
-            "{}: the patch changed nothing ({d:.2e})",
-            ab.label()
-        );
+/// The loaded receptance `H_L(q ← p)` coupled here from free receptances
+/// `free(from, to)` (m/N) between the points and the patch's cells:
+/// `H(q, p) − H(q, C) [H(C, C) + K_c⁻¹]⁻¹ H(C, p)`.
+fn coupled_here(l: &Loaded, p: Cell, q: Cell, free: &dyn Fn(Cell, Cell) -> C) -> C {
+    let patch = l.patch();
+    let cells = &patch.cells;
+    let np = cells.len();
+    let mut a = nalgebra::DMatrix::from_fn(np, np, |i, j| free(cells[j], cells[i]));
+    for i in 0..np {
+        a[(i, i)] += C::new(1.0, 0.0) / patch.spring;
     }
-    // Rolling, the plain swap is not reciprocal.
-    let (ab, ba) = (
-        ring(Order::Exact, 40.0, 130.0, speed(100.0, a)),
-        ring(Order::Exact, 130.0, 40.0, speed(100.0, a)),
-    );
-    let y1 = Loaded::new(ab, c)
-        .unwrap()
-        .mobilities(&ws, &|_| {})
-        .unwrap();
-    let y2 = Loaded::new(ba, c)
-        .unwrap()
-        .mobilities(&ws, &|_| {})
-        .unwrap();
-    assert!(worst(&y1, &y2) > 1e-3);
+    let h_cp = nalgebra::DVector::from_fn(np, |i, _| free(p, cells[i]));
+    let x = a.lu().solve(&h_cp).unwrap();
+    free(p, q) - (0..np).map(|j| free(cells[j], q) * x[j]).sum::<C>()
+}
+
+#[test]
+fn loaded_transfer_receptances_match_a_coupling_of_unfolded_direct_sums() {
+    // The engine's loaded transfer receptance (its kernel folds ±ξ at rest
+    // and sums each distinct separation once) against a coupling written
+    // here over the free sums of docs/model.md §9 (tests/rolling.rs), each
+    // pair summed as it is, no fold: at rest and at ±100 km/h, ring and
+    // plate, both directions of the pair. The wrong variant, the at-rest
+    // fold (H(ξ) = H(−ξ), and the plate's y swap) applied at speed, fails
+    // the same comparison.
+    use crate::rolling::{plate_direct, ring_direct};
+    let ws = omegas(800.0, 12);
+    let a = RingParams::reference().a_m;
+    let q = PlateParams::reference();
+    let c = contact(5, 3, 4.4e8);
+    for v in [0.0, 100.0, -100.0] {
+        let r_rot = speed(v, a);
+        let p_rot = speed(v, q.lx_m / TAU);
+        let models = [
+            ring(Order::Finite(60), 40.0, 130.0, r_rot),
+            ring(Order::Finite(60), 130.0, 40.0, r_rot),
+            plate(Order::Finite(60), 4, (0.5, 0.06), (1.1, 0.13), p_rot),
+            plate(Order::Finite(60), 4, (1.1, 0.13), (0.5, 0.06), p_rot),
+        ];
+        for m in models {
+            let l = Loaded::new(m, c).unwrap();
+            let h = l.receptances(&[(l.drive(), l.resp())], &ws, &|_| {}).unwrap();
+            let period = match m {
+                Model::Ring(_) => TAU,
+                Model::Plate(_) => q.lx_m,
+            };
+            for fold in [false, true] {
+                let mut worst = 0.0f64;
+                for (k, &w) in ws.iter().enumerate() {
+                    let free = |from: Cell, to: Cell| {
+                        let mut d = (to.circ - from.circ).rem_euclid(period);
+                        let (mut y0, mut y1) = (from.trans_m, to.trans_m);
+                        if fold {
+                            d = d.min(period - d);
+                            if y1 < y0 {
+                                std::mem::swap(&mut y0, &mut y1);
+                            }
+                        }
+                        match m {
+                            Model::Ring(r) => ring_direct(
+                                &r.params,
+                                60,
+                                d,
+                                r.rotation.omega_rad_s,
+                                r.rotation.hoop_fraction,
+                                w,
+                                1.0,
+                                1.0,
+                            ),
+                            Model::Plate(p) => plate_direct(
+                                &p.params,
+                                60,
+                                4,
+                                d,
+                                (y0, y1),
+                                p.rotation.omega_rad_s,
+                                w,
+                                1.0,
+                            ),
+                        }
+                    };
+                    let mine = coupled_here(&l, l.drive(), l.resp(), &free);
+                    worst = worst.max((h[0][k] - mine).norm() / mine.norm());
+                }
+                match (fold, v == 0.0) {
+                    (false, _) | (true, true) => assert!(
+                        worst < 1e-10,
+                        "{} at {v} km/h, fold {fold}: {worst:.2e}",
+                        m.label()
+                    ),
+                    (true, false) => {
+                        println!("{} at {v} km/h, the at-rest fold at speed: {worst:.2e} off", m.label());
+                        assert!(worst > 1e-3, "{} at {v} km/h: the fold must be wrong at speed ({worst:.2e})", m.label());
+                    }
+                }
+            }
+        }
+    }
 }
 
 #[test]
@@ -623,8 +652,10 @@ fn free_receptance_at_zero(m: Model) -> C {
 
 #[test]
 fn the_contact_greens_functions_are_the_free_receptances_between_cells() {
-    // H(C_i ← C_j) against a Problem per pair (the established sums), at
-    // rest exact in m and at speed, and symmetric at rest.
+    // H(C_i ← C_j) against a Problem per pair (the established sums, which
+    // fold nothing), at rest exact in m and at speed, each pair and its
+    // swap checked on its own (the kernel's fold of ±ξ at rest would make
+    // a symmetry loop over its own output hold by construction).
     let ws = omegas(800.0, 8);
     let lx = PlateParams::reference().lx_m;
     for m in [
@@ -641,7 +672,7 @@ fn the_contact_greens_functions_are_the_free_receptances_between_cells() {
         let g = l.green(&ws, &|_| {}).unwrap();
         let cells = l.patch().cells;
         let np = cells.len();
-        for (i, j) in [(0, 0), (0, 5), (5, 0), (2, 3), (4, 1)] {
+        for (i, j) in [(0, 0), (0, 5), (5, 0), (2, 3), (3, 2), (4, 1), (1, 4)] {
             let (ci, cj) = (cells[i], cells[j]);
             let mm = match m {
                 Model::Plate(mut p) => {
@@ -667,19 +698,6 @@ fn the_contact_greens_functions_are_the_free_receptances_between_cells() {
                 .collect();
             let e = worst(&got, &want);
             assert!(e < 1e-12, "{} cells ({i}, {j}): {e:.2e}", m.label());
-        }
-        if m.strategy() != tiresweep::model::Strategy::Rolling {
-            for i in 0..np {
-                for j in 0..np {
-                    for k in 0..ws.len() {
-                        let (a, b) = (
-                            g[(i * np + j) * ws.len() + k],
-                            g[(j * np + i) * ws.len() + k],
-                        );
-                        assert!((a - b).norm() <= 1e-13 * a.norm());
-                    }
-                }
-            }
         }
     }
 }

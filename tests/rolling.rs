@@ -215,65 +215,234 @@ fn harmonic_peaks_sit_at_the_modes_at_speed() {
     }
 }
 
-#[test]
-fn reciprocity_with_rotation_reverses_the_speed() {
-    let p = RingParams::reference();
-    let (a, b) = (0.5, 4.4);
-    for f in [40.0, 150.0, 333.0] {
-        let w = TAU * f;
-        let ab = rolling::ring_mobility(
-            &p,
-            PressureForm::Prestress,
-            60,
-            RingPoints {
-                drive_rad: b,
-                resp_rad: a,
-            },
-            rot(90.0, 0.96),
-            w,
-        );
-        let ba = rolling::ring_mobility(
-            &p,
-            PressureForm::Prestress,
-            60,
-            RingPoints {
-                drive_rad: a,
-                resp_rad: b,
-            },
-            rot(-90.0, 0.96),
-            w,
-        );
-        let same_speed = rolling::ring_mobility(
-            &p,
-            PressureForm::Prestress,
-            60,
-            RingPoints {
-                drive_rad: a,
-                resp_rad: b,
-            },
-            rot(90.0, 0.96),
-            w,
-        );
-        assert!(rel(ab, ba) < 1e-12, "{f} Hz: {ab} against {ba}");
-        assert!(
-            rel(same_speed, ab) > 1e-3,
-            "rotation must break the symmetry at {f} Hz"
-        );
+/// The ring's ground-frame receptance (m/N) written here from
+/// docs/model.md §9, summed over `n = −n_max..=n_max`, with the two signs
+/// the model fixes as parameters: `frame` in `ω' = ω + frame·nΩ` and
+/// `coriolis` in the Coriolis term `−coriolis·2ρhΩω'J`; `(1, 1)` is the
+/// model, the others the wrong-sign variants a test must reject.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn ring_direct(
+    p: &RingParams,
+    n_max: i64,
+    psi: f64,
+    om: f64,
+    chi: f64,
+    w: f64,
+    frame: f64,
+    coriolis: f64,
+) -> Complex64 {
+    let rho = p.rho_h_kg_m2;
+    let mut sum = Complex64::new(0.0, 0.0);
+    for n in -n_max..=n_max {
+        let nf = n as f64;
+        let wr = w + frame * nf * om;
+        let [s11, mut s12, s22] = ring::stiffness(p, PressureForm::Prestress, n.unsigned_abs() as usize);
+        if n < 0 {
+            s12 = -s12;
+        }
+        // The loss of the material, signed by its own frequency ω'.
+        let signed = |x: Complex64| match wr.partial_cmp(&0.0) {
+            Some(std::cmp::Ordering::Less) => x.conj(),
+            Some(std::cmp::Ordering::Equal) => Complex64::new(x.re, 0.0),
+            _ => x,
+        };
+        let pre = chi * rho * om * om;
+        let diag = -rho * (wr * wr + om * om);
+        let a11 = signed(s11) + pre * (nf * nf + 1.0) + diag;
+        let a12 = signed(s12) + pre * 2.0 * nf - coriolis * 2.0 * rho * om * wr;
+        let a22 = signed(s22) + pre * (nf * nf + 1.0) + diag;
+        sum += a22 / (a11 * a22 - a12 * a12) * Complex64::from_polar(1.0, nf * psi);
     }
-    let q = PlateParams::reference();
-    let pa = PlatePoint {
-        x_m: 0.2,
-        y_m: 0.06,
+    sum / (TAU * p.a_m * p.b_m)
+}
+
+/// The harmonic `n` of a receptance `h(ψ, ω)` round the circumference:
+/// `(1/J) Σ_j h(ψ_j, ω) e^{−inψ_j}` over `J = 64` equally spaced
+/// separations (exact for sums over `|n| < 32`).
+fn harmonic(h: &dyn Fn(f64, f64) -> Complex64, n: i64, w: f64) -> Complex64 {
+    const J: usize = 64;
+    (0..J)
+        .map(|j| {
+            let psi = TAU * j as f64 / J as f64;
+            h(psi, w) * Complex64::from_polar(1.0, -(n as f64) * psi)
+        })
+        .sum::<Complex64>()
+        / J as f64
+}
+
+/// `Ok` when `|g|` peaks within `tol` Hz of `f0` inside `f0 ± 3 Hz` (and
+/// not at the window's edge); otherwise where it peaks.
+fn peaks_at(g: &dyn Fn(f64) -> f64, f0: f64, tol: f64) -> Result<(), String> {
+    let fs: Vec<f64> = (0..=3000).map(|i| f0 - 3.0 + 0.002 * i as f64).collect();
+    let best = fs
+        .iter()
+        .copied()
+        .max_by(|a, b| g(*a).total_cmp(&g(*b)))
+        .unwrap();
+    if (best - f0).abs() <= tol && (best - fs[0]).abs() > 0.1 && (fs[fs.len() - 1] - best).abs() > 0.1 {
+        Ok(())
+    } else {
+        Err(format!("peaks at {best:.3} Hz, not at {f0} Hz"))
+    }
+}
+
+/// The stiff ring's split at speed, a published closed form (docs/model.md
+/// §9, inextensible limit, Ω = 100 rad/s, χ = 1; checked against the 2×2
+/// quadratic eigenproblem to 1e-3 Hz): harmonic `n` of the transfer
+/// receptance `h(ψ, ω)` peaks at the ground frequency of its direction
+/// (n = +2: 145.0 Hz backward, −2: 183.2 Hz forward; ±7: 260.2, 474.1 Hz),
+/// and n = ±1, the rigid translation, where it peaks at rest (`f1`).
+fn stiff_ring_split(h: &dyn Fn(f64, f64) -> Complex64, f1: f64) -> Result<(), String> {
+    for (n, f0) in [(2i64, 145.0), (-2, 183.2), (7, 260.2), (-7, 474.1), (1, f1), (-1, f1)] {
+        peaks_at(&|f| harmonic(h, n, TAU * f).norm(), f0, 0.15).map_err(|e| format!("harmonic {n}: {e}"))?;
+    }
+    Ok(())
+}
+
+#[test]
+fn the_frame_and_coriolis_signs_are_pinned_and_their_wrong_variants_fail() {
+    // The inextensible ring with light loss at Ω = 100 rad/s: the harmonics
+    // of the engine's transfer receptance (response round the ring, the
+    // FRF a user gets, not its per-order term) peak at the closed form's
+    // ground frequencies. The same check on the sum written here with
+    // ω − nΩ (frame sign flipped) or with the Coriolis sign flipped fails:
+    // the first swaps the directions of each pair, the second moves the
+    // pairs and splits n = 1.
+    let mut p = stiff_ring(false);
+    for eta in [&mut p.eta_d, &mut p.eta_k, &mut p.eta_kr, &mut p.eta_ktheta] {
+        *eta = 1e-3;
+    }
+    let n_max = 30;
+    let at = |om: f64, frame: f64, coriolis: f64| {
+        move |psi: f64, w: f64| ring_direct(&p, n_max, psi, om, 1.0, w, frame, coriolis)
     };
-    let pb = PlatePoint {
-        x_m: 1.1,
-        y_m: 0.11,
+    let engine = |psi: f64, w: f64| {
+        let pts = RingPoints {
+            drive_rad: 0.3,
+            resp_rad: 0.3 + psi,
+        };
+        rolling::ring_mobility(&p, PressureForm::Prestress, n_max as usize, pts, rot(100.0, 1.0), w)
+            / Complex64::new(0.0, w)
     };
-    for f in [120.0, 700.0] {
-        let w = TAU * f;
-        let ab = rolling::plate_mobility(&q, 80, 5, pb, pa, rot(70.0, 1.0), w);
-        let ba = rolling::plate_mobility(&q, 80, 5, pa, pb, rot(-70.0, 1.0), w);
-        assert!(rel(ab, ba) < 1e-12, "plate {f} Hz: {ab} against {ba}");
+    // n = 1 at rest, from §3's sum (Ω = 0).
+    let rest = at(0.0, 1.0, 1.0);
+    let g1 = |f: f64| harmonic(&rest, 1, TAU * f).norm();
+    let argmax = |fs: Vec<f64>| fs.into_iter().max_by(|a, b| g1(*a).total_cmp(&g1(*b))).unwrap();
+    let coarse = argmax((0..=1000).map(|i| 100.0 + 0.1 * i as f64).collect());
+    let f1 = argmax((0..=400).map(|i| coarse - 0.2 + 0.001 * i as f64).collect());
+    stiff_ring_split(&engine, f1).unwrap();
+    let frame = stiff_ring_split(&at(100.0, -1.0, 1.0), f1);
+    let coriolis = stiff_ring_split(&at(100.0, 1.0, -1.0), f1);
+    println!("ω − nΩ: {frame:?}\nCoriolis flipped: {coriolis:?}");
+    assert!(frame.is_err(), "the check must reject ω − nΩ");
+    assert!(coriolis.is_err(), "the check must reject the flipped Coriolis sign");
+    assert!(stiff_ring_split(&at(100.0, 1.0, 1.0), f1).is_ok());
+    // The engine's sums are the sum written here, term for term (reference
+    // ring with its loss, both directions, a transfer point, the truncated
+    // and the closed-form sums).
+    let q = RingParams::reference();
+    for om in [90.0, -90.0] {
+        for f in [40.0, 150.0, 333.0] {
+            let w = TAU * f;
+            let pts = RingPoints {
+                drive_rad: 0.5,
+                resp_rad: 4.4,
+            };
+            let mine = ring_direct(&q, 60, 3.9, om, 0.96, w, 1.0, 1.0);
+            let direct = rolling::ring_mobility(&q, PressureForm::Prestress, 60, pts, rot(om, 0.96), w)
+                / Complex64::new(0.0, w);
+            assert!(rel(direct, mine) < 1e-12, "{om} rad/s, {f} Hz: {direct} against {mine}");
+            let wrong = ring_direct(&q, 60, 3.9, om, 0.96, w, -1.0, 1.0);
+            assert!(rel(wrong, mine) > 1e-3, "{om} rad/s, {f} Hz: the frame sign matters here");
+        }
+    }
+}
+
+/// The plate's ground-frame receptance (m/N) written here from §9, over
+/// `m = −m_max..=m_max`, `n = 1..=n_max`, with `frame` the sign in
+/// `ω' = ω + frame·mΩ` (1: the model).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn plate_direct(
+    q: &PlateParams,
+    m_max: i64,
+    n_max: usize,
+    xi: f64,
+    (y0, y1): (f64, f64),
+    om: f64,
+    w: f64,
+    frame: f64,
+) -> Complex64 {
+    let rho = q.rho_h_kg_m2;
+    let mut sum = Complex64::new(0.0, 0.0);
+    for n in 1..=n_max {
+        let shape_y = (q.k_n(n) * y0).sin() * (q.k_n(n) * y1).sin();
+        for m in -m_max..=m_max {
+            let mf = m as f64;
+            let wr = w + frame * mf * om;
+            let s = q.stiffness(q.k_m(m.unsigned_abs() as usize), q.k_n(n));
+            let s = if wr < 0.0 { s.conj() } else { s };
+            let d = s + rho * om * om * (mf * mf + 1.0) - rho * om * om - rho * wr * wr;
+            sum += Complex64::from_polar(1.0, TAU * mf * xi / q.lx_m) * shape_y / d;
+        }
+    }
+    sum * (2.0 / (q.lx_m * q.ly_m))
+}
+
+#[test]
+fn the_plates_doppler_split_is_pinned_and_its_wrong_variant_fails() {
+    // The turning plate (χ = 1, light loss, n = 1 only): harmonic m of the
+    // engine's transfer receptance round the tread peaks at
+    // √(ω_m1² + m²Ω²) − mΩ, ω_m1 from the plate at rest (docs/model.md §9:
+    // for χ = 1 only −ρh(ω² + 2mΩω) is left); m > 0 backward and lower.
+    // With ω − mΩ the same check fails (the directions swap).
+    let mut q = PlateParams::reference();
+    for eta in [
+        &mut q.eta_tx,
+        &mut q.eta_ty,
+        &mut q.eta_bx,
+        &mut q.eta_by,
+        &mut q.eta_bxy,
+        &mut q.eta_s,
+    ] {
+        *eta = 1e-3;
+    }
+    let om = 80.0;
+    let y = 0.3 * q.ly_m;
+    let split = |h: &dyn Fn(f64, f64) -> Complex64| -> Result<(), String> {
+        for m in [1i64, -1, 3, -3, 8, -8] {
+            let w0 = q.eigenvalue(m.unsigned_abs() as usize, 1).re.sqrt();
+            let mf = m as f64;
+            let f0 = ((w0 * w0 + mf * mf * om * om).sqrt() - mf * om) / TAU;
+            peaks_at(&|f| harmonic(h, m, TAU * f).norm(), f0, 0.02 * f0.max(1.0) / 10.0)
+                .map_err(|e| format!("harmonic {m}: {e}"))?;
+        }
+        Ok(())
+    };
+    let lx = q.lx_m;
+    let engine = |psi: f64, w: f64| {
+        let drive = PlatePoint { x_m: 0.2, y_m: y };
+        let resp = PlatePoint {
+            x_m: 0.2 + psi / TAU * lx,
+            y_m: y,
+        };
+        rolling::plate_mobility(&q, 30, 1, drive, resp, rot(om, 1.0), w) / Complex64::new(0.0, w)
+    };
+    split(&engine).unwrap();
+    let wrong = split(&|psi: f64, w: f64| plate_direct(&q, 30, 1, psi / TAU * lx, (y, y), om, w, -1.0));
+    println!("ω − mΩ: {wrong:?}");
+    assert!(wrong.is_err(), "the check must reject ω − mΩ");
+    assert!(split(&|psi: f64, w: f64| plate_direct(&q, 30, 1, psi / TAU * lx, (y, y), om, w, 1.0)).is_ok());
+    // The engine's sum is the one written here (reference plate, loss,
+    // both directions, several transverse orders).
+    let r = PlateParams::reference();
+    let (a, b) = (PlatePoint { x_m: 0.2, y_m: 0.06 }, PlatePoint { x_m: 1.1, y_m: 0.06 });
+    for om in [70.0, -70.0] {
+        for f in [120.0, 700.0] {
+            let w = TAU * f;
+            let engine = rolling::plate_mobility(&r, 80, 5, a, b, rot(om, 1.0), w) / Complex64::new(0.0, w);
+            let mine = plate_direct(&r, 80, 5, 0.9, (0.06, 0.06), om, w, 1.0);
+            assert!(rel(engine, mine) < 1e-12, "{om} rad/s, {f} Hz: {engine} against {mine}");
+        }
     }
 }
 
@@ -348,40 +517,6 @@ fn a_critical_speed_exists_only_below_a_full_hoop_fraction() {
     let mode = rolling::plate_mode(&q, m as i64, n, rot(0.999 * om, 0.5)).expect("a mode");
     let rest = rolling::plate_mode(&q, m as i64, n, rot(0.5 * om, 0.5)).expect("a mode");
     assert!(mode.ground.re < 0.1 * rest.ground.re, "{mode:?}");
-}
-
-#[test]
-fn the_plates_modes_at_speed_follow_the_closed_form() {
-    // χ = 1, undamped: ground frequencies √(ω_mn² + m²Ω²) ∓ |m|Ω.
-    let mut q = PlateParams::reference();
-    for eta in [
-        &mut q.eta_tx,
-        &mut q.eta_ty,
-        &mut q.eta_bx,
-        &mut q.eta_by,
-        &mut q.eta_bxy,
-        &mut q.eta_s,
-    ] {
-        *eta = 0.0;
-    }
-    let om = 80.0;
-    for n in 1..=3 {
-        for m in 0..=20i64 {
-            let w0 = q.eigenvalue(m as usize, n).re.sqrt();
-            let base = (w0 * w0 + (m * m) as f64 * om * om).sqrt();
-            let back = rolling::plate_mode(&q, m, n, rot(om, 1.0)).unwrap();
-            let fwd = rolling::plate_mode(&q, -m, n, rot(om, 1.0)).unwrap();
-            let mf = m as f64;
-            assert!(
-                (back.ground.re - (base - mf * om)).abs() < 1e-9 * base,
-                "m = {m}, n = {n}"
-            );
-            assert!(
-                (fwd.ground.re - (base + mf * om)).abs() < 1e-9 * base,
-                "m = -{m}, n = {n}"
-            );
-        }
-    }
 }
 
 #[test]
