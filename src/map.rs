@@ -546,7 +546,7 @@ impl LineModel {
                 let terms = RollingPlateTerms::new(params, *trunc, *drive, Some(*y_m), *rot);
                 Ok(omegas
                     .par_iter()
-                    .map(|&w| synth.signed_line(&terms.coefficients(w)[0], w))
+                    .map(|&w| synth.signed_line(&terms.coefficients(w)[0], w, rot.convective()))
                     .collect())
             }
             LineModel::RollingRing {
@@ -565,7 +565,9 @@ impl LineModel {
                 let set = rolling::RingRollingSet::new(params, *form, *n_max, pts, *rot);
                 Ok(omegas
                     .par_iter()
-                    .map(|&w| synth.signed_line(&set.terms(w).collect::<Vec<C>>(), w))
+                    .map(|&w| {
+                        synth.signed_line(&set.terms(w).collect::<Vec<C>>(), w, rot.convective())
+                    })
                     .collect())
             }
         }
@@ -627,16 +629,20 @@ impl LineSynth {
     /// signed orders `m = −M..=M` (index `m + M`, `2M + 1` of them), each
     /// placed at `m mod N_x` (orders past `N_x / 2` alias, as they must on
     /// the grid).
-    pub fn signed_line(&self, coefs: &[C], omega_rad_s: f64) -> Vec<C> {
+    ///
+    /// The factor is the reading of the turning tire's sensor: `i(ω + mc)`
+    /// for order m, `c = convective` (0 for the fixed sensor's `iω`, `Ω`
+    /// for the material velocity; [`crate::model::rolling::Rotation::convective`]).
+    pub fn signed_line(&self, coefs: &[C], omega_rad_s: f64, convective: f64) -> Vec<C> {
         let nx = self.nx as i64;
         let m_max = (coefs.len() as i64 - 1) / 2;
         let mut d = vec![C::new(0.0, 0.0); self.nx];
         for (i, c) in coefs.iter().enumerate() {
-            d[(i as i64 - m_max).rem_euclid(nx) as usize] += c;
+            let m = i as i64 - m_max;
+            let f = C::new(0.0, omega_rad_s + m as f64 * convective);
+            d[m.rem_euclid(nx) as usize] += c * f;
         }
         self.inverse.process(&mut d);
-        let f = C::new(0.0, omega_rad_s);
-        d.iter_mut().for_each(|v| *v *= f);
         d
     }
 
@@ -693,7 +699,7 @@ pub fn surface(
             f.push((n, d));
         }
     }
-    combine_rows(p, &f, ys, nx, omega_rad_s)
+    combine_rows(p, &f, ys, nx, C::new(0.0, omega_rad_s))
 }
 
 /// The plate's mobility over `xs × ys` at one angular frequency, exact in m
@@ -718,7 +724,7 @@ pub fn surface_exact(
         &|_| true,
         &mut |n, line| f.push((n, line.to_vec())),
     )?;
-    Ok(combine_rows(p, &f, ys, xs.len(), omega_rad_s))
+    Ok(combine_rows(p, &f, ys, xs.len(), C::new(0.0, omega_rad_s)))
 }
 
 /// The turning plate's mobility over `x_j = j l_x / N_x` × `ys` at one
@@ -739,29 +745,22 @@ pub fn surface_rolling(
         .iter()
         .enumerate()
         .filter(|(_, r)| r.iter().any(|v| *v != C::new(0.0, 0.0)))
-        // The line without its iω: combine_rows applies it.
-        .map(|(i, r)| {
-            (
-                i + 1,
-                synth
-                    .signed_line(r, 1.0)
-                    .iter()
-                    .map(|v| v * C::new(0.0, -1.0))
-                    .collect(),
-            )
-        })
+        // The line with the sensor's reading per order: combine_rows adds
+        // no factor.
+        .map(|(i, r)| (i + 1, synth.signed_line(r, omega_rad_s, rot.convective())))
         .collect();
-    combine_rows(p, &f, ys, synth.nx, omega_rad_s)
+    combine_rows(p, &f, ys, synth.nx, C::new(1.0, 0.0))
 }
 
-/// `Y(x_j, y_l) = iω Σ_n F_n(x_j) sin(k_n y_l)` from the per-order lines
-/// `(n, F_n)`, row-major `[l * N_x + j]`.
+/// `Y(x_j, y_l) = factor Σ_n F_n(x_j) sin(k_n y_l)` from the per-order
+/// lines `(n, F_n)`, row-major `[l * N_x + j]` (the factor `iω`, or 1 for
+/// lines that carry their reading).
 fn combine_rows(
     p: &PlateParams,
     f: &[(usize, Vec<C>)],
     ys: &[f64],
     nx: usize,
-    omega_rad_s: f64,
+    factor: C,
 ) -> Vec<C> {
     let mut out = vec![C::new(0.0, 0.0); ys.len() * nx];
     for (l, &y) in ys.iter().enumerate() {
@@ -775,8 +774,7 @@ fn combine_rows(
                 *o += v * s;
             }
         }
-        let iw = C::new(0.0, omega_rad_s);
-        row.iter_mut().for_each(|v| *v *= iw);
+        row.iter_mut().for_each(|v| *v *= factor);
     }
     out
 }

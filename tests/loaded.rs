@@ -311,7 +311,9 @@ fn loaded_transfer_receptances_match_a_coupling_of_unfolded_direct_sums() {
         ];
         for m in models {
             let l = Loaded::new(m, c).unwrap();
-            let h = l.receptances(&[(l.drive(), l.resp())], &ws, &|_| {}).unwrap();
+            let h = l
+                .receptances(&[(l.drive(), l.resp())], &ws, &|_| {})
+                .unwrap();
             let period = match m {
                 Model::Ring(_) => TAU,
                 Model::Plate(_) => q.lx_m,
@@ -361,8 +363,15 @@ fn loaded_transfer_receptances_match_a_coupling_of_unfolded_direct_sums() {
                         m.label()
                     ),
                     (true, false) => {
-                        println!("{} at {v} km/h, the at-rest fold at speed: {worst:.2e} off", m.label());
-                        assert!(worst > 1e-3, "{} at {v} km/h: the fold must be wrong at speed ({worst:.2e})", m.label());
+                        println!(
+                            "{} at {v} km/h, the at-rest fold at speed: {worst:.2e} off",
+                            m.label()
+                        );
+                        assert!(
+                            worst > 1e-3,
+                            "{} at {v} km/h: the fold must be wrong at speed ({worst:.2e})",
+                            m.label()
+                        );
                     }
                 }
             }
@@ -1263,7 +1272,11 @@ fn the_default_loaded_drive_sees_every_member_of_the_orders_one_to_ten() {
     };
     for (what, alpha) in [("ring", ring_alpha), ("plate", plate_alpha)] {
         let w = worst(alpha);
-        assert!(w >= LOADED_DRIVE_MIN_SHAPE, "{what}: α = {:.1}°, min |cos nα|, |sin nα| = {w:.3}", alpha.to_degrees());
+        assert!(
+            w >= LOADED_DRIVE_MIN_SHAPE,
+            "{what}: α = {:.1}°, min |cos nα|, |sin nα| = {w:.3}",
+            alpha.to_degrees()
+        );
         assert!(w > 0.13, "{what}: {w:.3}");
     }
     // The earlier default, 150°, fails the rule (n = 3: cos 450° = 0).

@@ -6,7 +6,7 @@ use num_complex::Complex64;
 use std::path::Path;
 use tiresweep::model::plate::{self, Basis, PlateParams, PlatePoint, Truncation};
 use tiresweep::model::ring::{self, PressureForm, RingParams, RingPoints};
-use tiresweep::model::rolling::{self, Direction, Rotation};
+use tiresweep::model::rolling::{self, Direction, Rotation, Sensor};
 
 const TAU: f64 = 2.0 * std::f64::consts::PI;
 
@@ -14,6 +14,7 @@ fn rot(omega: f64, chi: f64) -> Rotation {
     Rotation {
         omega_rad_s: omega,
         hoop_fraction: chi,
+        sensor: Sensor::Fixed,
     }
 }
 
@@ -231,12 +232,29 @@ pub(crate) fn ring_direct(
     frame: f64,
     coriolis: f64,
 ) -> Complex64 {
+    ring_direct_weighted(p, n_max, psi, om, chi, w, frame, coriolis, &|_| 1.0)
+}
+
+/// [`ring_direct`] with each signed order's term times `weight(n)`.
+#[allow(clippy::too_many_arguments)]
+fn ring_direct_weighted(
+    p: &RingParams,
+    n_max: i64,
+    psi: f64,
+    om: f64,
+    chi: f64,
+    w: f64,
+    frame: f64,
+    coriolis: f64,
+    weight: &dyn Fn(i64) -> f64,
+) -> Complex64 {
     let rho = p.rho_h_kg_m2;
     let mut sum = Complex64::new(0.0, 0.0);
     for n in -n_max..=n_max {
         let nf = n as f64;
         let wr = w + frame * nf * om;
-        let [s11, mut s12, s22] = ring::stiffness(p, PressureForm::Prestress, n.unsigned_abs() as usize);
+        let [s11, mut s12, s22] =
+            ring::stiffness(p, PressureForm::Prestress, n.unsigned_abs() as usize);
         if n < 0 {
             s12 = -s12;
         }
@@ -251,7 +269,7 @@ pub(crate) fn ring_direct(
         let a11 = signed(s11) + pre * (nf * nf + 1.0) + diag;
         let a12 = signed(s12) + pre * 2.0 * nf - coriolis * 2.0 * rho * om * wr;
         let a22 = signed(s22) + pre * (nf * nf + 1.0) + diag;
-        sum += a22 / (a11 * a22 - a12 * a12) * Complex64::from_polar(1.0, nf * psi);
+        sum += a22 / (a11 * a22 - a12 * a12) * Complex64::from_polar(weight(n), nf * psi);
     }
     sum / (TAU * p.a_m * p.b_m)
 }
@@ -279,7 +297,10 @@ fn peaks_at(g: &dyn Fn(f64) -> f64, f0: f64, tol: f64) -> Result<(), String> {
         .copied()
         .max_by(|a, b| g(*a).total_cmp(&g(*b)))
         .unwrap();
-    if (best - f0).abs() <= tol && (best - fs[0]).abs() > 0.1 && (fs[fs.len() - 1] - best).abs() > 0.1 {
+    if (best - f0).abs() <= tol
+        && (best - fs[0]).abs() > 0.1
+        && (fs[fs.len() - 1] - best).abs() > 0.1
+    {
         Ok(())
     } else {
         Err(format!("peaks at {best:.3} Hz, not at {f0} Hz"))
@@ -293,8 +314,16 @@ fn peaks_at(g: &dyn Fn(f64) -> f64, f0: f64, tol: f64) -> Result<(), String> {
 /// (n = +2: 145.0 Hz backward, −2: 183.2 Hz forward; ±7: 260.2, 474.1 Hz),
 /// and n = ±1, the rigid translation, where it peaks at rest (`f1`).
 fn stiff_ring_split(h: &dyn Fn(f64, f64) -> Complex64, f1: f64) -> Result<(), String> {
-    for (n, f0) in [(2i64, 145.0), (-2, 183.2), (7, 260.2), (-7, 474.1), (1, f1), (-1, f1)] {
-        peaks_at(&|f| harmonic(h, n, TAU * f).norm(), f0, 0.15).map_err(|e| format!("harmonic {n}: {e}"))?;
+    for (n, f0) in [
+        (2i64, 145.0),
+        (-2, 183.2),
+        (7, 260.2),
+        (-7, 474.1),
+        (1, f1),
+        (-1, f1),
+    ] {
+        peaks_at(&|f| harmonic(h, n, TAU * f).norm(), f0, 0.15)
+            .map_err(|e| format!("harmonic {n}: {e}"))?;
     }
     Ok(())
 }
@@ -321,13 +350,23 @@ fn the_frame_and_coriolis_signs_are_pinned_and_their_wrong_variants_fail() {
             drive_rad: 0.3,
             resp_rad: 0.3 + psi,
         };
-        rolling::ring_mobility(&p, PressureForm::Prestress, n_max as usize, pts, rot(100.0, 1.0), w)
-            / Complex64::new(0.0, w)
+        rolling::ring_mobility(
+            &p,
+            PressureForm::Prestress,
+            n_max as usize,
+            pts,
+            rot(100.0, 1.0),
+            w,
+        ) / Complex64::new(0.0, w)
     };
     // n = 1 at rest, from §3's sum (Ω = 0).
     let rest = at(0.0, 1.0, 1.0);
     let g1 = |f: f64| harmonic(&rest, 1, TAU * f).norm();
-    let argmax = |fs: Vec<f64>| fs.into_iter().max_by(|a, b| g1(*a).total_cmp(&g1(*b))).unwrap();
+    let argmax = |fs: Vec<f64>| {
+        fs.into_iter()
+            .max_by(|a, b| g1(*a).total_cmp(&g1(*b)))
+            .unwrap()
+    };
     let coarse = argmax((0..=1000).map(|i| 100.0 + 0.1 * i as f64).collect());
     let f1 = argmax((0..=400).map(|i| coarse - 0.2 + 0.001 * i as f64).collect());
     stiff_ring_split(&engine, f1).unwrap();
@@ -335,7 +374,10 @@ fn the_frame_and_coriolis_signs_are_pinned_and_their_wrong_variants_fail() {
     let coriolis = stiff_ring_split(&at(100.0, 1.0, -1.0), f1);
     println!("ω − nΩ: {frame:?}\nCoriolis flipped: {coriolis:?}");
     assert!(frame.is_err(), "the check must reject ω − nΩ");
-    assert!(coriolis.is_err(), "the check must reject the flipped Coriolis sign");
+    assert!(
+        coriolis.is_err(),
+        "the check must reject the flipped Coriolis sign"
+    );
     assert!(stiff_ring_split(&at(100.0, 1.0, 1.0), f1).is_ok());
     // The engine's sums are the sum written here, term for term (reference
     // ring with its loss, both directions, a transfer point, the truncated
@@ -349,11 +391,18 @@ fn the_frame_and_coriolis_signs_are_pinned_and_their_wrong_variants_fail() {
                 resp_rad: 4.4,
             };
             let mine = ring_direct(&q, 60, 3.9, om, 0.96, w, 1.0, 1.0);
-            let direct = rolling::ring_mobility(&q, PressureForm::Prestress, 60, pts, rot(om, 0.96), w)
-                / Complex64::new(0.0, w);
-            assert!(rel(direct, mine) < 1e-12, "{om} rad/s, {f} Hz: {direct} against {mine}");
+            let direct =
+                rolling::ring_mobility(&q, PressureForm::Prestress, 60, pts, rot(om, 0.96), w)
+                    / Complex64::new(0.0, w);
+            assert!(
+                rel(direct, mine) < 1e-12,
+                "{om} rad/s, {f} Hz: {direct} against {mine}"
+            );
             let wrong = ring_direct(&q, 60, 3.9, om, 0.96, w, -1.0, 1.0);
-            assert!(rel(wrong, mine) > 1e-3, "{om} rad/s, {f} Hz: the frame sign matters here");
+            assert!(
+                rel(wrong, mine) > 1e-3,
+                "{om} rad/s, {f} Hz: the frame sign matters here"
+            );
         }
     }
 }
@@ -367,10 +416,26 @@ pub(crate) fn plate_direct(
     m_max: i64,
     n_max: usize,
     xi: f64,
+    ys: (f64, f64),
+    om: f64,
+    w: f64,
+    frame: f64,
+) -> Complex64 {
+    plate_direct_weighted(q, m_max, n_max, xi, ys, om, w, frame, &|_| 1.0)
+}
+
+/// [`plate_direct`] with each signed order's term times `weight(m)`.
+#[allow(clippy::too_many_arguments)]
+fn plate_direct_weighted(
+    q: &PlateParams,
+    m_max: i64,
+    n_max: usize,
+    xi: f64,
     (y0, y1): (f64, f64),
     om: f64,
     w: f64,
     frame: f64,
+    weight: &dyn Fn(i64) -> f64,
 ) -> Complex64 {
     let rho = q.rho_h_kg_m2;
     let mut sum = Complex64::new(0.0, 0.0);
@@ -382,7 +447,7 @@ pub(crate) fn plate_direct(
             let s = q.stiffness(q.k_m(m.unsigned_abs() as usize), q.k_n(n));
             let s = if wr < 0.0 { s.conj() } else { s };
             let d = s + rho * om * om * (mf * mf + 1.0) - rho * om * om - rho * wr * wr;
-            sum += Complex64::from_polar(1.0, TAU * mf * xi / q.lx_m) * shape_y / d;
+            sum += Complex64::from_polar(weight(m), TAU * mf * xi / q.lx_m) * shape_y / d;
         }
     }
     sum * (2.0 / (q.lx_m * q.ly_m))
@@ -413,8 +478,12 @@ fn the_plates_doppler_split_is_pinned_and_its_wrong_variant_fails() {
             let w0 = q.eigenvalue(m.unsigned_abs() as usize, 1).re.sqrt();
             let mf = m as f64;
             let f0 = ((w0 * w0 + mf * mf * om * om).sqrt() - mf * om) / TAU;
-            peaks_at(&|f| harmonic(h, m, TAU * f).norm(), f0, 0.02 * f0.max(1.0) / 10.0)
-                .map_err(|e| format!("harmonic {m}: {e}"))?;
+            peaks_at(
+                &|f| harmonic(h, m, TAU * f).norm(),
+                f0,
+                0.02 * f0.max(1.0) / 10.0,
+            )
+            .map_err(|e| format!("harmonic {m}: {e}"))?;
         }
         Ok(())
     };
@@ -428,20 +497,37 @@ fn the_plates_doppler_split_is_pinned_and_its_wrong_variant_fails() {
         rolling::plate_mobility(&q, 30, 1, drive, resp, rot(om, 1.0), w) / Complex64::new(0.0, w)
     };
     split(&engine).unwrap();
-    let wrong = split(&|psi: f64, w: f64| plate_direct(&q, 30, 1, psi / TAU * lx, (y, y), om, w, -1.0));
+    let wrong =
+        split(&|psi: f64, w: f64| plate_direct(&q, 30, 1, psi / TAU * lx, (y, y), om, w, -1.0));
     println!("ω − mΩ: {wrong:?}");
     assert!(wrong.is_err(), "the check must reject ω − mΩ");
-    assert!(split(&|psi: f64, w: f64| plate_direct(&q, 30, 1, psi / TAU * lx, (y, y), om, w, 1.0)).is_ok());
+    assert!(
+        split(&|psi: f64, w: f64| plate_direct(&q, 30, 1, psi / TAU * lx, (y, y), om, w, 1.0))
+            .is_ok()
+    );
     // The engine's sum is the one written here (reference plate, loss,
     // both directions, several transverse orders).
     let r = PlateParams::reference();
-    let (a, b) = (PlatePoint { x_m: 0.2, y_m: 0.06 }, PlatePoint { x_m: 1.1, y_m: 0.06 });
+    let (a, b) = (
+        PlatePoint {
+            x_m: 0.2,
+            y_m: 0.06,
+        },
+        PlatePoint {
+            x_m: 1.1,
+            y_m: 0.06,
+        },
+    );
     for om in [70.0, -70.0] {
         for f in [120.0, 700.0] {
             let w = TAU * f;
-            let engine = rolling::plate_mobility(&r, 80, 5, a, b, rot(om, 1.0), w) / Complex64::new(0.0, w);
+            let engine =
+                rolling::plate_mobility(&r, 80, 5, a, b, rot(om, 1.0), w) / Complex64::new(0.0, w);
             let mine = plate_direct(&r, 80, 5, 0.9, (0.06, 0.06), om, w, 1.0);
-            assert!(rel(engine, mine) < 1e-12, "{om} rad/s, {f} Hz: {engine} against {mine}");
+            assert!(
+                rel(engine, mine) < 1e-12,
+                "{om} rad/s, {f} Hz: {engine} against {mine}"
+            );
         }
     }
 }
@@ -1282,4 +1368,143 @@ fn map_line_at_speed_draws_both_signs_of_the_wavenumber() {
         .join("m")
         .join("map-line-plate-dispersion.png")
         .exists());
+}
+
+#[test]
+fn the_material_sensor_is_the_direct_sum_of_i_omega_plus_n_omega() {
+    // `--sensor material`: i(ω + nΩ) per harmonic, against the direct sum
+    // over |n| ≤ 10⁴ written here (the plate: 10⁵, its point sum converges
+    // slower), at Ω = ±100 rad/s (the plate ±50), the ring and the
+    // plate, point and transfer, every order in closed form and a finite
+    // truncation; `fixed` is iω times the same displacement sum.
+    use tiresweep::problem::{Model, Order, PlateProblem, Problem, RingProblem};
+    let ws: Vec<f64> = [3.0, 50.0, 142.0, 300.0, 820.0]
+        .iter()
+        .map(|f| TAU * f)
+        .collect();
+    let big = 10_000i64;
+    // A finite truncation is its direct sum to rounding. Every order in
+    // closed form: the fixed reading agrees with the direct sum over 10⁴
+    // orders to 1e-9 (the direct sum's own tail); the material reading's
+    // order-weighted sum S₁ = Σ n G_n e^{inψ} loses digits to the
+    // cancellation between the roots' terms where the convective part
+    // dominates (measured: 1.2e-6 on the ring's point at 3 Hz, 2e-7 at
+    // 50 Hz, below 1e-7 from 142 Hz; transfer below 1e-8; the plate below
+    // 5e-9).
+    let tolerance = |order: Order, sensor: Sensor| match (order, sensor) {
+        (Order::Finite(_), _) => 1e-9,
+        (Order::Exact, Sensor::Fixed) => 1e-9,
+        (Order::Exact, Sensor::Material) => 2e-6,
+    };
+    for om in [100.0, -100.0] {
+        for sensor in [Sensor::Fixed, Sensor::Material] {
+            let r = Rotation {
+                sensor,
+                ..rot(om, 1.0)
+            };
+            let reading = |n: i64, w: f64| match sensor {
+                Sensor::Fixed => w,
+                Sensor::Material => w + n as f64 * om,
+            };
+            for (order, n_sum) in [(Order::Exact, big), (Order::Finite(100), 100)] {
+                for (d, q) in [(0.4, 0.4), (0.4, 2.9)] {
+                    let ring = Model::Ring(RingProblem {
+                        params: RingParams::reference(),
+                        form: PressureForm::Prestress,
+                        n_max: order,
+                        points: RingPoints {
+                            drive_rad: d,
+                            resp_rad: q,
+                        },
+                        rotation: r,
+                    });
+                    let y = Problem::new(ring, 1 << 32)
+                        .unwrap()
+                        .evaluate(&mut tiresweep::sweep::cpu::CpuBackend, &ws, &|_| {})
+                        .unwrap();
+                    for (v, &w) in y.iter().zip(&ws) {
+                        let want = Complex64::new(0.0, 1.0)
+                            * ring_direct_weighted(
+                                &RingParams::reference(),
+                                n_sum,
+                                q - d,
+                                om,
+                                1.0,
+                                w,
+                                1.0,
+                                1.0,
+                                &|n| reading(n, w),
+                            );
+                        let e = rel(*v, want);
+                        let tol = tolerance(order, sensor);
+                        assert!(
+                            e < tol,
+                            "ring {order:?}, {sensor:?}, Ω = {om}, {} Hz, ψ = {}: {e:.2e}",
+                            w / TAU,
+                            q - d
+                        );
+                    }
+                }
+            }
+            let p = PlateParams::reference();
+            for (order, m_sum) in [(Order::Exact, 10 * big), (Order::Finite(150), 150)] {
+                for (x0, x1) in [(0.3, 0.3), (0.3, 1.2)] {
+                    let (y0, y1) = (0.07, 0.12);
+                    let plate = Model::Plate(PlateProblem {
+                        params: p,
+                        m_max: order,
+                        n_max: 3,
+                        n_tol: None,
+                        basis: Basis::Full,
+                        drive: PlatePoint { x_m: x0, y_m: y0 },
+                        resp: PlatePoint { x_m: x1, y_m: y1 },
+                        rotation: Rotation {
+                            sensor,
+                            ..rot(om * 0.5, 1.0)
+                        },
+                    });
+                    let y = Problem::new(plate, 1 << 32)
+                        .unwrap()
+                        .evaluate(&mut tiresweep::sweep::cpu::CpuBackend, &ws, &|_| {})
+                        .unwrap();
+                    for (v, &w) in y.iter().zip(&ws) {
+                        let omp = om * 0.5;
+                        let want = Complex64::new(0.0, 1.0)
+                            * plate_direct_weighted(
+                                &p,
+                                m_sum,
+                                3,
+                                x1 - x0,
+                                (y0, y1),
+                                omp,
+                                w,
+                                1.0,
+                                &|m| match sensor {
+                                    Sensor::Fixed => w,
+                                    Sensor::Material => w + m as f64 * omp,
+                                },
+                            );
+                        let e = rel(*v, want);
+                        let tol = tolerance(order, sensor);
+                        assert!(
+                            e < tol,
+                            "plate {order:?}, {sensor:?}, Ω = {omp}, {} Hz, {x0} {x1}: {e:.2e}",
+                            w / TAU
+                        );
+                    }
+                }
+            }
+        }
+    }
+    // The two readings differ at speed (the figures: Ω = 100 rad/s,
+    // point, 50 Hz, Re Y 7.05e-5 fixed against 2.98e-4 material).
+    let q = RingParams::reference();
+    let w = TAU * 50.0;
+    let fixed = Complex64::new(0.0, w) * ring_direct(&q, big, 0.0, 100.0, 1.0, w, 1.0, 1.0);
+    let material = Complex64::new(0.0, 1.0)
+        * ring_direct_weighted(&q, big, 0.0, 100.0, 1.0, w, 1.0, 1.0, &|n| {
+            w + n as f64 * 100.0
+        });
+    assert!((fixed.re - 7.05e-5).abs() < 0.01e-5, "{fixed}");
+    assert!((material.re - 2.98e-4).abs() < 0.01e-4, "{material}");
 }

@@ -33,6 +33,7 @@ impl PyConfig {
     pub(crate) fn with(&self, kind: Kind, opts: Option<&Bound<'_, PyDict>>) -> PyResult<Config> {
         let mut c = self.config.clone();
         let (mut hoop_given, mut n_tol_given) = (None, None);
+        let mut sensor_given = false;
         if let Some(opts) = opts {
             for (k, v) in opts.iter() {
                 let key: String = k.extract()?;
@@ -75,6 +76,11 @@ impl PyConfig {
                             .extract::<bool>()
                             .map_err(|_| bad_value("loaded", &v, "must be True or False"))?;
                     }
+                    (_, "sensor") => {
+                        c.rolling.sensor =
+                            named::<tiresweep::model::rolling::Sensor>("sensor", &v)?;
+                        sensor_given = true;
+                    }
                     (_, "hoop_fraction") => {
                         c.rolling.hoop_fraction = float_arg("hoop_fraction", &v)?;
                         hoop_given = Some(c.rolling.hoop_fraction);
@@ -99,6 +105,13 @@ impl PyConfig {
                     "is not used at speed 0: it shares the centrifugal load of a turning tire (give speed_km_h, or [rolling] speed_km_h in the parameter file)",
                 ));
             }
+        }
+        if sensor_given && c.rolling.is_rest() {
+            return Err(invalid(
+                "sensor",
+                c.rolling.sensor.name(),
+                "is not used at speed 0: at rest the fixed and the material readings are one (give speed_km_h, or [rolling] speed_km_h in the parameter file)",
+            ));
         }
         if let Some(t) = n_tol_given {
             if c.truncation.plate_n_max != tiresweep::model::Order::Exact {

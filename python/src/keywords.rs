@@ -31,7 +31,7 @@ pub(crate) fn keyword(name: &str) -> String {
         return spelled;
     }
     if let Some(k) = name.strip_prefix("rolling.") {
-        if ["speed_km_h", "hoop_fraction"].contains(&k) {
+        if ["speed_km_h", "hoop_fraction", "sensor"].contains(&k) {
             return k.to_string();
         }
     }

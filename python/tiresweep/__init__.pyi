@@ -233,6 +233,7 @@ class Ring:
         precision: Precision = "f32",
         speed_km_h: Optional[float] = None,
         hoop_fraction: Optional[float] = None,
+        sensor: Optional[str] = None,
         loaded: Optional[bool] = None,
     ) -> _ComplexArray: ...
     def modal_set(
@@ -301,6 +302,7 @@ class Plate:
         n_tol: Optional[float] = None,
         speed_km_h: Optional[float] = None,
         hoop_fraction: Optional[float] = None,
+        sensor: Optional[str] = None,
         loaded: Optional[bool] = None,
     ) -> _ComplexArray: ...
     def modal_set(

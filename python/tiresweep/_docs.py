@@ -183,6 +183,14 @@ _RAW: Dict[str, str] = {
             With a speed: the share χ of the centrifugal load the hoop tension
             carries, 0 to 1 (default 1, the classical rotating ring).
     """,
+    "sensor": """
+        sensor : {"fixed", "material"}, optional
+            With a speed: which reading the mobility is (default "fixed": iω
+            times the displacement at the ground-fixed point, a displacement
+            probe, the velocity the air sees); "material" is the material
+            velocity at that point, i(ω + nΩ) per harmonic n, what a radially
+            aimed laser vibrometer reads (documentation: Model, §9).
+    """,
     "loaded": """
         loaded : bool, optional
             The tire stands on the road (default: the parameter file's

@@ -381,6 +381,7 @@ class Ring(_Model):
         precision: str = "f32",
         speed_km_h: Optional[float] = None,
         hoop_fraction: Optional[float] = None,
+        sensor: Optional[str] = None,
         loaded: Optional[bool] = None,
     ) -> np.ndarray:
         """Radial mobility `Y = v/F` of the ring, m/(N s), at frequencies in Hz.
@@ -400,6 +401,7 @@ class Ring(_Model):
         {{precision}}
         {{speed_km_h}}
         {{hoop_fraction}}
+        {{sensor}}
         {{loaded}}
 
         Returns
@@ -435,6 +437,7 @@ class Ring(_Model):
             resp_deg=resp_deg,
             speed_km_h=speed_km_h,
             hoop_fraction=hoop_fraction,
+            sensor=sensor,
             loaded=loaded,
         )
         return self._mobility(freq_hz, opts, backend, precision)
@@ -697,6 +700,7 @@ class Plate(_Model):
         n_tol: Optional[float] = None,
         speed_km_h: Optional[float] = None,
         hoop_fraction: Optional[float] = None,
+        sensor: Optional[str] = None,
         loaded: Optional[bool] = None,
     ) -> np.ndarray:
         """Radial point or transfer mobility `Y = v/F` of the plate, m/(N s).
@@ -725,6 +729,7 @@ class Plate(_Model):
             a finite `n_max` is needed.
         {{speed_km_h}}
         {{hoop_fraction}}
+        {{sensor}}
         {{loaded}}
 
         Returns
@@ -763,6 +768,7 @@ class Plate(_Model):
             n_tol=n_tol,
             speed_km_h=speed_km_h,
             hoop_fraction=hoop_fraction,
+            sensor=sensor,
             loaded=loaded,
         )
         return self._mobility(freq_hz, opts, backend, precision)

@@ -69,6 +69,27 @@ impl From<PressureArg> for crate::model::ring::PressureForm {
     }
 }
 
+/// `--sensor`: the command line's names for
+/// [`crate::model::rolling::Sensor`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(super) enum SensorArg {
+    /// iω times the displacement at the ground-fixed point (a displacement
+    /// probe).
+    Fixed,
+    /// The material velocity at the ground-fixed point (a laser
+    /// vibrometer).
+    Material,
+}
+
+impl From<SensorArg> for crate::model::rolling::Sensor {
+    fn from(s: SensorArg) -> Self {
+        match s {
+            SensorArg::Fixed => Self::Fixed,
+            SensorArg::Material => Self::Material,
+        }
+    }
+}
+
 /// Which model options a command uses: every other one given is refused
 /// (an option is never accepted and ignored).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -174,6 +195,13 @@ pub(super) struct ModelArgs {
     /// rotating ring; the ring's static equilibrium gives K/(K + k_r a²))
     #[arg(long, value_name = "CHI", allow_negative_numbers = true)]
     pub(super) hoop_fraction: Option<f64>,
+    /// With a speed: which reading the mobilities are (`[rolling] sensor`):
+    /// fixed (the default: iω times the displacement at the ground-fixed
+    /// point, a displacement probe; the velocity the air sees) or material
+    /// (the material velocity at that point, i(ω + nΩ) per harmonic, a
+    /// radially aimed laser vibrometer)
+    #[arg(long, value_enum)]
+    pub(super) sensor: Option<SensorArg>,
     /// The tire stands on the road (`[contact] loaded = true`): the belt
     /// held over the contact patch of `[contact]` by springs `k_c ΔA (1 +
     /// iη_c)`, coupled through the free tire's receptances. The default
@@ -368,6 +396,12 @@ impl ModelArgs {
         let r = &mut config.rolling;
         r.speed_km_h = self.speed.unwrap_or(r.speed_km_h);
         r.hoop_fraction = self.hoop_fraction.unwrap_or(r.hoop_fraction);
+        r.sensor = self.sensor.map_or(r.sensor, Into::into);
+        if self.sensor.is_some() && r.is_rest() {
+            anyhow::bail!(
+                "--sensor is not used at speed 0: at rest the fixed and the material readings are one (give --speed, or [rolling] speed_km_h)"
+            );
+        }
         if self.hoop_fraction.is_some() && r.is_rest() {
             anyhow::bail!(
                 "--hoop-fraction is not used at speed 0: it shares the centrifugal load of a turning tire (give --speed, or [rolling] speed_km_h)"

@@ -61,6 +61,11 @@ pub(super) fn run(a: ContactArgs, dry: bool) -> Result<()> {
             "--loaded has no effect on `tiresweep contact`: it writes the free tire's receptances between the cells of the patch, H(C,C), the Green's functions a contact model couples through the patch's springs (the patch's keys of [contact] apply without it)"
         );
     }
+    if a.common.sensor.is_some() {
+        anyhow::bail!(
+            "--sensor is not used by contact: the Green's functions are displacements per force between the cells (sweep and the maps take it)"
+        );
+    }
     if !a.time && (a.duration.is_some() || a.rate.is_some()) {
         anyhow::bail!(
             "--duration and --rate are the impulse responses' record: give --time with them"

@@ -129,6 +129,11 @@ fn dispatch(cli: Cli, dry: bool) -> Result<()> {
             sweep::run(a.model, &plan, &a.measured, a.uff, dry)
         }
         Command::Modes(a) => {
+            if a.common.sensor.is_some() {
+                anyhow::bail!(
+                    "--sensor is not used by modes: natural frequencies are the same whatever reads them (sweep and the maps take it)"
+                );
+            }
             let grid = GridArgs {
                 fmax: a.fmax,
                 ..GridArgs::default()
@@ -179,6 +184,7 @@ mod tests {
             pressure: Some(PressureArg::Follower),
             speed: None,
             hoop_fraction: None,
+            sensor: None,
             loaded: false,
             out: PathBuf::from("o"),
             quiet: true,

@@ -238,7 +238,7 @@ fn run_at_speed(plan: &Plan) -> Result<()> {
     plot::campbell(
         &png,
         &format!(
-            "Campbell diagram: ring flexural n = 1..8, plate n = 1, m = 1..8; hoop fraction {chi}{critical}"
+            "Campbell diagram: ring flexural n = 1..8, plate n = 1, m = 1..8 (radial only: split by Doppler alone); hoop fraction {chi}{critical}"
         ),
         &curves,
     )?;

@@ -13,7 +13,7 @@ use crate::error::{self, Result};
 use crate::model::contact::Cell;
 use crate::model::plate::{Basis, PlateParams};
 use crate::model::ring::{self, RingPoints};
-use crate::model::rolling::{self, HalfSum, RingRollingSet};
+use crate::model::rolling::{self, HalfSum, RingRollingSet, Weight};
 use crate::model::{exact, sin_pi};
 use crate::model::{Model, Order, PlateProblem, RingProblem};
 use nalgebra::Matrix2;
@@ -103,13 +103,33 @@ pub(crate) fn check_model(model: &Model) -> Result<()> {
 /// bin: `out[pair][bin]`, m/N. The plate takes the full basis and a finite
 /// transverse count ([`check_model`] refuses the rest).
 pub(crate) fn receptances(model: &Model, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> {
+    weighted(model, pairs, at, Weight::One)
+}
+
+/// [`receptances`] with each signed order's term weighted by `weight`:
+/// with [`Weight::Order`] the sums `S₁ = Σ n G_n e^{inψ}` of the material
+/// velocity's convective part, at speed only (at rest the material and the
+/// fixed readings are one and nothing asks for it).
+pub(crate) fn weighted(
+    model: &Model,
+    pairs: &[(Cell, Cell)],
+    at: At,
+    weight: Weight,
+) -> Result<Vec<Vec<C>>> {
+    if weight == Weight::Order && model.rotation().omega_rad_s == 0.0 {
+        return Err(error::invalid(
+            "rolling.sensor",
+            "material",
+            "has no convective part at rest (the material and the fixed readings are one there)",
+        ));
+    }
     match model {
-        Model::Ring(r) => ring(r, pairs, at),
-        Model::Plate(p) => plate(p, pairs, at),
+        Model::Ring(r) => ring(r, pairs, at, weight),
+        Model::Plate(p) => plate(p, pairs, at, weight),
     }
 }
 
-fn ring(r: &RingProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> {
+fn ring(r: &RingProblem, pairs: &[(Cell, Cell)], at: At, weight: Weight) -> Result<Vec<Vec<C>>> {
     let rest = r.rotation.omega_rad_s == 0.0;
     let period = 2.0 * PI;
     let (seps, idx) = distinct(pairs.iter().map(|(p, q)| {
@@ -127,7 +147,7 @@ fn ring(r: &RingProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> 
                 .collect::<Result<Vec<C>>>()?;
             v.into_iter().map(|x| vec![x]).collect()
         }
-        At::Bins(ws) => ring_bins(r, &seps, ws)?,
+        At::Bins(ws) => ring_bins(r, &seps, ws, weight)?,
     };
     Ok(idx.into_iter().map(|k| per_sep[k].clone()).collect())
 }
@@ -182,7 +202,7 @@ fn ring_at(r: &RingProblem, lambda: C, sep: f64) -> Result<C> {
     }
 }
 
-fn ring_bins(r: &RingProblem, seps: &[f64], ws: &[f64]) -> Result<Vec<Vec<C>>> {
+fn ring_bins(r: &RingProblem, seps: &[f64], ws: &[f64], weight: Weight) -> Result<Vec<Vec<C>>> {
     let p = &r.params;
     let rest = r.rotation.omega_rad_s == 0.0;
     let pts = |s: f64| RingPoints {
@@ -218,17 +238,22 @@ fn ring_bins(r: &RingProblem, seps: &[f64], ws: &[f64]) -> Result<Vec<Vec<C>>> {
             .iter()
             .map(|&s| {
                 let set = RingRollingSet::new(p, r.form, n_max, pts(s), r.rotation);
-                ws.iter().map(|&w| set.terms(w).sum()).collect()
+                ws.iter()
+                    .map(|&w| match weight {
+                        Weight::One => set.terms(w).sum(),
+                        Weight::Order => set.order_terms(w).sum(),
+                    })
+                    .collect()
             })
             .collect()),
         (Order::Exact, false) => seps
             .iter()
-            .map(|&s| rolling::ring_receptances_exact(p, r.form, pts(s), r.rotation, ws))
+            .map(|&s| rolling::ring_receptances_exact(p, r.form, pts(s), r.rotation, ws, weight))
             .collect(),
     }
 }
 
-fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>>> {
+fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At, weight: Weight) -> Result<Vec<Vec<C>>> {
     let p = &pp.params;
     let rest = pp.rotation.omega_rad_s == 0.0;
     let n_max = pp.n_max;
@@ -267,7 +292,7 @@ fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At) -> Result<Vec<Vec<C>
             g.push(Vec::new());
             continue;
         }
-        g.push(plate_order(pp, n, &seps, &cos, at)?);
+        g.push(plate_order(pp, n, &seps, &cos, at, weight)?);
     }
     let mut per_combo = Vec::with_capacity(combos.len());
     for (c, shape) in shapes.iter().enumerate() {
@@ -294,6 +319,7 @@ fn plate_order(
     seps: &[f64],
     cos: &[Vec<f64>],
     at: At,
+    weight: Weight,
 ) -> Result<Vec<Vec<C>>> {
     let p = &pp.params;
     let rest = pp.rotation.omega_rad_s == 0.0;
@@ -342,13 +368,15 @@ fn plate_order(
         (Order::Exact, false) => {
             let psis: Vec<f64> = seps.iter().map(|&s| 2.0 * PI * s / p.lx_m).collect();
             Ok(
-                rolling::plate_order_sums(p, n, &psis, pp.rotation, ws, None)?
+                rolling::plate_order_sums(p, n, &psis, pp.rotation, ws, None, weight)?
                     .into_iter()
                     .map(|v| v.into_iter().map(|x| x * scale).collect())
                     .collect(),
             )
         }
-        (Order::Finite(m_max), false) => plate_order_rolling_truncated(pp, n, m_max, seps, ws),
+        (Order::Finite(m_max), false) => {
+            plate_order_rolling_truncated(pp, n, m_max, seps, ws, weight)
+        }
     }
 }
 
@@ -376,6 +404,7 @@ fn plate_order_rolling_truncated(
     m_max: usize,
     seps: &[f64],
     ws: &[f64],
+    weight: Weight,
 ) -> Result<Vec<Vec<C>>> {
     let p = &pp.params;
     let rot = pp.rotation;
@@ -390,7 +419,7 @@ fn plate_order_rolling_truncated(
     if !fast.is_empty() && !series.is_empty() {
         let wf: Vec<f64> = fast.iter().map(|&i| ws[i]).collect();
         let ps: Vec<f64> = series.iter().map(|&k| psis[k]).collect();
-        let sums = rolling::plate_order_sums(p, n, &ps, rot, &wf, Some(m_max))?;
+        let sums = rolling::plate_order_sums(p, n, &ps, rot, &wf, Some(m_max), weight)?;
         for (&k, v) in series.iter().zip(sums) {
             for (&i, x) in fast.iter().zip(v) {
                 out[k][i] = x * scale;
@@ -405,7 +434,7 @@ fn plate_order_rolling_truncated(
             }
             out[k][i] = (-m..=m)
                 .map(|mm| {
-                    C::from_polar(1.0, mm as f64 * psi)
+                    C::from_polar(weight.of(mm), mm as f64 * psi)
                         / rolling::plate_denominator(p, mm, n, rot, w)
                 })
                 .sum::<C>()

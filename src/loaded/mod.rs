@@ -14,6 +14,7 @@ pub mod modes;
 
 use crate::error::{self, Result};
 use crate::model::contact::{self, Cell, ContactParams, Patch};
+use crate::model::rolling::Weight;
 use crate::model::setup::{check_finite, Model};
 use kernel::At;
 use nalgebra::DMatrix;
@@ -201,20 +202,28 @@ impl Loaded {
         ((p * p + 2 * k * p + k) * BLOCK as u128 + p * p) * 16 * threads * 2
     }
 
-    /// The loaded mobility `Y_L = iω H_L(resp, drive)` at every bin, m/(N s):
-    /// the coupled receptance of [`Loaded::receptances`] between the drive
-    /// and the response. A non-finite bin or a singular coupling is an
-    /// error naming the bin.
+    /// The loaded mobility at every bin, m/(N s): `Y_L = iω H_L(resp,
+    /// drive)`, the coupled receptance of [`Loaded::receptances`] between
+    /// the drive and the response, read by the rotation's sensor at speed
+    /// (the material velocity adds `iΩ` times the coupling of the
+    /// order-weighted response row, [`crate::model::rolling::Rotation::reading`]).
+    /// A non-finite bin or a singular coupling is an error naming the bin.
     pub fn mobilities(
         &self,
         omegas_rad_s: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<C>> {
-        let h = self.receptances(&[(self.drive(), self.resp())], omegas_rad_s, progress)?;
+        let rot = self.model.rotation();
+        let pair = [(self.drive(), self.resp())];
+        let order = rot.convective() != 0.0;
+        let h = self.coupled(&pair, omegas_rad_s, progress, order)?;
+        let zero = vec![C::new(0.0, 0.0); omegas_rad_s.len()];
+        let h1 = h.get(1).unwrap_or(&zero);
         let y: Vec<C> = h[0]
             .iter()
+            .zip(h1)
             .zip(omegas_rad_s)
-            .map(|(hl, &w)| C::new(0.0, w) * hl)
+            .map(|((hl, hl1), &w)| rot.reading(w, *hl, *hl1))
             .collect();
         check_finite(&format!("loaded {}", self.model.name()), omegas_rad_s, &y)?;
         Ok(y)
@@ -232,9 +241,24 @@ impl Loaded {
         omegas_rad_s: &[f64],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<Vec<C>>> {
+        self.coupled(pairs, omegas_rad_s, progress, false)
+    }
+
+    /// [`Loaded::receptances`], and with `order` after them the same
+    /// coupling with each response row (`H(q, p)`, `H(q, C)`) summed with
+    /// every signed order's term weighted by its order (the `S₁` of the
+    /// material velocity), `[2 × pairs][bin]`.
+    fn coupled(
+        &self,
+        pairs: &[(Cell, Cell)],
+        omegas_rad_s: &[f64],
+        progress: &(dyn Fn(u64) + Sync),
+        order: bool,
+    ) -> Result<Vec<Vec<C>>> {
+        let copies = if order { 2 } else { 1 };
         crate::budget::check(
             "the loaded FRF's receptances per block",
-            Some(self.block_bytes_for(pairs.len())),
+            Some(self.block_bytes_for(copies * pairs.len())),
             self.cell_keys(),
         )?;
         let patch = self.patch();
@@ -248,29 +272,39 @@ impl Loaded {
         for &(_, q) in pairs {
             free.extend(patch.cells.iter().map(|&c| (c, q)));
         }
+        let rows = free.len();
         for &(p, _) in pairs {
             free.extend(patch.cells.iter().map(|&c| (p, c)));
         }
         free.extend(cell_pairs(&patch.cells));
         let cells_at = nk + 2 * nk * np;
-        crate::lanes::map_series_blocks(omegas_rad_s, BLOCK, nk, progress, |ws| {
+        crate::lanes::map_series_blocks(omegas_rad_s, BLOCK, copies * nk, progress, |ws| {
             let h = kernel::receptances(&self.model, &free, At::Bins(ws))?;
-            let mut out = vec![Vec::with_capacity(ws.len()); nk];
+            let h1 = if order {
+                Some(kernel::weighted(
+                    &self.model,
+                    &free[..rows],
+                    At::Bins(ws),
+                    Weight::Order,
+                )?)
+            } else {
+                None
+            };
+            let mut out = vec![Vec::with_capacity(ws.len()); copies * nk];
             for (k, &w) in ws.iter().enumerate() {
-                // Moved into the last pair's coupling, copied for the others.
-                let mut h_cc = Some(DMatrix::from_fn(np, np, |i, j| h[cells_at + i * np + j][k]));
-                for (pair, o) in out.iter_mut().enumerate() {
-                    let m = if pair + 1 == nk {
-                        h_cc.take()
-                    } else {
-                        h_cc.clone()
-                    };
-                    let Some(h_cc) = m else { break };
-                    let h_qc: Vec<C> = (0..np).map(|j| h[nk + pair * np + j][k]).collect();
+                let h_cc = DMatrix::from_fn(np, np, |i, j| h[cells_at + i * np + j][k]);
+                for pair in 0..nk {
                     let h_cp: Vec<C> = (0..np).map(|i| h[nk + (nk + pair) * np + i][k]).collect();
-                    let hl = contact::couple(h[pair][k], &h_qc, &h_cp, h_cc, patch.spring)
+                    let x = contact::contact_solve(h_cc.clone(), patch.spring, &h_cp)
                         .ok_or_else(|| singular(self.model.name(), self.contact.kc_n_m3, w))?;
-                    o.push(hl);
+                    // H(q, p) − H(q, C) x, for each response row asked.
+                    let row = |g: &[Vec<C>]| {
+                        g[pair][k] - (0..np).map(|j| g[nk + pair * np + j][k] * x[j]).sum::<C>()
+                    };
+                    out[pair].push(row(&h));
+                    if let Some(h1) = &h1 {
+                        out[nk + pair].push(row(h1));
+                    }
                 }
             }
             Ok(out)

@@ -370,10 +370,11 @@ impl Model {
             lines.push((
                 "rolling".to_string(),
                 format!(
-                    "speed {} km/h, Omega = {} rad/s, hoop fraction {}; ground frame (force and sensor fixed in space while the tire turns), {orders}, loss signed by each order's rotating-frame frequency",
+                    "speed {} km/h, Omega = {} rad/s, hoop fraction {}; ground frame (force and sensor fixed in space while the tire turns), {orders}, loss signed by each order's rotating-frame frequency; {}",
                     error::num(self.speed_km_h()),
                     error::num(rot.omega_rad_s),
-                    error::num(rot.hoop_fraction)
+                    error::num(rot.hoop_fraction),
+                    rot.sensor.words()
                 ),
             ));
         }

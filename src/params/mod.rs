@@ -114,6 +114,11 @@ pub struct RollingConfig {
     /// to 1: 1 is the classical rotating ring; the ring's static
     /// equilibrium gives `K / (K + k_r a²)`.
     pub hoop_fraction: f64,
+    /// Which reading the mobilities at speed are: `"fixed"` (`iω` times the
+    /// displacement at the ground-fixed point, a displacement probe) or
+    /// `"material"` (the material velocity there, `i(ω + nΩ)` per harmonic,
+    /// a radially aimed laser vibrometer). At rest the two are one.
+    pub sensor: crate::model::rolling::Sensor,
 }
 
 impl Default for RollingConfig {
@@ -121,6 +126,7 @@ impl Default for RollingConfig {
         Self {
             speed_km_h: 0.0,
             hoop_fraction: 1.0,
+            sensor: crate::model::rolling::Sensor::Fixed,
         }
     }
 }
@@ -353,7 +359,7 @@ impl Config {
         if r.is_rest() {
             Rotation::REST
         } else {
-            Rotation::from_speed(r.speed_km_h, radius_m, r.hoop_fraction)
+            Rotation::from_speed(r.speed_km_h, radius_m, r.hoop_fraction).with_sensor(r.sensor)
         }
     }
 
@@ -641,6 +647,7 @@ pressure = "{}"        # ring pressure form: "prestress" (the source's) or "foll
 [rolling]                     # the rolling tire, seen from the ground (force and sensor fixed in space)
 speed_km_h = 0.0              # road speed, km/h (0: at rest; negative turns the tire the other way)
 hoop_fraction = 1.0           # share of the centrifugal load the hoop tension carries, 0 to 1
+sensor = "fixed"              # the reading at speed: "fixed" (i omega x the ground-fixed displacement: a displacement probe) or "material" (the material velocity there: a laser vibrometer)
 
 [contact]                     # the loaded tire: a patch held on a rigid road (estimate for about 3 kN)
 loaded = false                # true (or --loaded): couple the patch; false: the free tire

@@ -37,6 +37,7 @@ pub struct PlateRollingSet {
     rho: f64,
     scale: f64,
     terms: usize,
+    rot: Rotation,
 }
 
 impl PlateRollingSet {
@@ -64,6 +65,7 @@ impl PlateRollingSet {
             rho,
             scale: 2.0 / (p.lx_m * p.ly_m),
             terms: (2 * m_max + 1) * n_max,
+            rot,
         };
         for n in 1..=n_max {
             let kn = p.k_n(n);
@@ -94,31 +96,46 @@ impl PlateRollingSet {
         self.terms == 0
     }
 
-    /// The ground-frame mobility, m/(N s), at every bin of a block.
+    /// The ground-frame mobility, m/(N s), at every bin of a block, read
+    /// by the rotation's sensor ([`Rotation::reading`]).
     pub fn evaluate(&self, omegas_rad_s: &[f64]) -> Vec<C> {
-        let mut sums = vec![(0.0, 0.0); omegas_rad_s.len()];
+        let material = self.rot.convective() != 0.0;
+        let mut sums = vec![[0.0; 4]; omegas_rad_s.len()];
         let pairs = self.base_re.len();
         let mut start = 0;
         while start < pairs {
             let end = (start + TILE).min(pairs);
             for (s, &w) in sums.iter_mut().zip(omegas_rad_s) {
-                let (a, b) = self.tile(start, end, w);
-                s.0 += a;
-                s.1 += b;
+                let t = if material {
+                    self.tile::<true>(start, end, w)
+                } else {
+                    self.tile::<false>(start, end, w)
+                };
+                for (a, b) in s.iter_mut().zip(t) {
+                    *a += b;
+                }
             }
             start = end;
         }
+        // The order sum S₁ carries mΩ already: read with c = 1.
+        let one = Rotation {
+            omega_rad_s: 1.0,
+            ..self.rot
+        };
         sums.iter()
             .zip(omegas_rad_s)
-            .map(|(&(re, im), &w)| C::new(-w * im, w * re) * self.scale)
+            .map(|(s, &w)| one.reading(w, C::new(s[0], s[1]), C::new(s[2], s[3])) * self.scale)
             .collect()
     }
 
-    /// `Σ shape / D` over the pairs `start..end` at `ω`.
+    /// `Σ shape / D` over the pairs `start..end` at `ω` (re, im), and with
+    /// `ORDER` the same weighted by each signed order's `mΩ` (re, im).
     #[inline(always)]
-    fn tile(&self, start: usize, end: usize, w: f64) -> (f64, f64) {
+    fn tile<const ORDER: bool>(&self, start: usize, end: usize, w: f64) -> [f64; 4] {
         let mut acc_re = [0.0f64; LANES];
         let mut acc_im = [0.0f64; LANES];
+        let mut ord_re = [0.0f64; LANES];
+        let mut ord_im = [0.0f64; LANES];
         let br = &self.base_re[start..end];
         let bi = &self.base_im[start..end];
         let sh = &self.shift[start..end];
@@ -135,10 +152,12 @@ impl PlateRollingSet {
             let ib = if wb == 0.0 { 0.0 } else { bi.copysign(wb) };
             let inva = 1.0 / (da * da + ia * ia);
             let invb = 1.0 / (db * db + ib * ib);
-            // s conj(d_a) / |d_a|² + conj(s) conj(d_b) / |d_b|².
+            // s conj(d_a) / |d_a|² and conj(s) conj(d_b) / |d_b|².
             (
-                (sr * da + si * ia) * inva + (sr * db - si * ib) * invb,
-                (si * da - sr * ia) * inva - (si * db + sr * ib) * invb,
+                (sr * da + si * ia) * inva,
+                (si * da - sr * ia) * inva,
+                (sr * db - si * ib) * invb,
+                -(si * db + sr * ib) * invb,
             )
         };
         let full = br.len() / LANES * LANES;
@@ -149,20 +168,26 @@ impl PlateRollingSet {
             let s_r: &[f64; LANES] = sr[base..base + LANES].try_into().unwrap();
             let s_i: &[f64; LANES] = si[base..base + LANES].try_into().unwrap();
             for j in 0..LANES {
-                let (a, b) = pair(b_r[j], b_i[j], s_h[j], s_r[j], s_i[j]);
-                acc_re[j] += a;
-                acc_im[j] += b;
+                let (ar, ai, br, bi) = pair(b_r[j], b_i[j], s_h[j], s_r[j], s_i[j]);
+                acc_re[j] += ar + br;
+                acc_im[j] += ai + bi;
+                if ORDER {
+                    ord_re[j] += s_h[j] * (ar - br);
+                    ord_im[j] += s_h[j] * (ai - bi);
+                }
             }
         }
         for j in full..br.len() {
-            let (a, b) = pair(br[j], bi[j], sh[j], sr[j], si[j]);
-            acc_re[j - full] += a;
-            acc_im[j - full] += b;
+            let (ar, ai, b_r, b_i) = pair(br[j], bi[j], sh[j], sr[j], si[j]);
+            acc_re[j - full] += ar + b_r;
+            acc_im[j - full] += ai + b_i;
+            if ORDER {
+                ord_re[j - full] += sh[j] * (ar - b_r);
+                ord_im[j - full] += sh[j] * (ai - b_i);
+            }
         }
-        (
-            crate::lanes::pairwise(&acc_re),
-            crate::lanes::pairwise(&acc_im),
-        )
+        let sum = crate::lanes::pairwise;
+        [sum(&acc_re), sum(&acc_im), sum(&ord_re), sum(&ord_im)]
     }
 }
 
@@ -218,11 +243,30 @@ impl RingRollingSet {
         })
     }
 
-    /// The ground-frame mobility, m/(N s), at every bin of a block.
+    /// Each signed order's term weighted by its order, `n [A_n⁻¹]_11
+    /// e^{inψ} / 2πab` (m/N): the sum `S₁` of [`Rotation::convective`].
+    pub fn order_terms(&self, omega_rad_s: f64) -> impl Iterator<Item = C> + '_ {
+        self.orders
+            .iter()
+            .zip(self.terms(omega_rad_s))
+            .map(|((n, _, _), t)| t * *n as f64)
+    }
+
+    /// The ground-frame mobility, m/(N s), at every bin of a block, read
+    /// by the rotation's sensor ([`Rotation::reading`]).
     pub fn evaluate(&self, omegas_rad_s: &[f64]) -> Vec<C> {
+        let material = self.rot.convective() != 0.0;
         omegas_rad_s
             .iter()
-            .map(|&w| C::new(0.0, w) * self.terms(w).sum::<C>())
+            .map(|&w| {
+                let s0 = self.terms(w).sum::<C>();
+                let s1 = if material {
+                    self.order_terms(w).sum::<C>()
+                } else {
+                    C::new(0.0, 0.0)
+                };
+                self.rot.reading(w, s0, s1)
+            })
             .collect()
     }
 }

@@ -357,21 +357,30 @@ pub fn ring_mobilities_exact(
     rot: Rotation,
     omegas_rad_s: &[f64],
 ) -> Result<Vec<C>> {
-    let h = ring_receptances_exact(p, form, pts, rot, omegas_rad_s)?;
+    let h = ring_receptances_exact(p, form, pts, rot, omegas_rad_s, Weight::One)?;
+    let h1 = if rot.convective() != 0.0 {
+        ring_receptances_exact(p, form, pts, rot, omegas_rad_s, Weight::Order)?
+    } else {
+        vec![C::new(0.0, 0.0); h.len()]
+    };
     Ok(h.into_iter()
+        .zip(h1)
         .zip(omegas_rad_s)
-        .map(|(v, &w)| C::new(0.0, w) * v)
+        .map(|((v, v1), &w)| rot.reading(w, v, v1))
         .collect())
 }
 
 /// The ground-frame receptance (m/N, the mobility divided by iω; at 0 Hz
-/// the static flexibility) of [`ring_mobilities_exact`].
+/// the static flexibility) of [`ring_mobilities_exact`], with
+/// [`Weight::Order`] each order's term weighted by its signed order n (the
+/// sum `S₁` of [`Rotation::convective`]).
 pub fn ring_receptances_exact(
     p: &RingParams,
     form: PressureForm,
     pts: RingPoints,
     rot: Rotation,
     omegas_rad_s: &[f64],
+    weight: Weight,
 ) -> Result<Vec<C>> {
     let psi = (pts.resp_rad - pts.drive_rad).rem_euclid(2.0 * PI);
     let half = half_sum(psi, rot.omega_rad_s);
@@ -380,7 +389,8 @@ pub fn ring_receptances_exact(
     for &omega_rad_s in omegas_rad_s {
         let (det, a22) = ring_polys(p, form, rot, omega_rad_s);
         let roots = track.roots(&det);
-        let (mut sum, res) = lattice_sum(&det, Some(&a22), &roots, psi).map_err(|r| {
+        let num = weight.numerator(&a22);
+        let (mut sum, res) = lattice_sum(&det, Some(&num), &roots, psi).map_err(|r| {
             error::invalid(
                 "ring",
                 format!(
@@ -397,7 +407,7 @@ pub fn ring_receptances_exact(
             &half,
             &roots,
             &res,
-            |n, loss| ring_g_loss(p, form, n, rot, omega_rad_s, loss),
+            |n, loss| ring_g_loss(p, form, n, rot, omega_rad_s, loss) * weight.of(n),
         );
         out.push(finite(
             "ring",
@@ -575,7 +585,9 @@ pub fn plate_order_sums(
     rot: Rotation,
     omegas_rad_s: &[f64],
     cut: Option<usize>,
+    weight: Weight,
 ) -> Result<Vec<Vec<C>>> {
+    let num = weight.numerator(&[C::new(1.0, 0.0)]);
     let om = rot.omega_rad_s;
     let psis: Vec<f64> = psis.iter().map(|x| x.rem_euclid(2.0 * PI)).collect();
     let halves: Vec<(HalfSum, HalfSum, HalfSum)> = psis
@@ -588,7 +600,7 @@ pub fn plate_order_sums(
         let d = plate_poly(p, n, rot, omega_rad_s);
         let roots = track.roots(&d);
         for ((o, &psi), (half, ahead, behind)) in out.iter_mut().zip(&psis).zip(&halves) {
-            let (mut sum, res) = lattice_sum(&d, None, &roots, psi).map_err(|r| {
+            let (mut sum, res) = lattice_sum(&d, Some(&num), &roots, psi).map_err(|r| {
                 error::invalid(
                     "plate",
                     format!(
@@ -599,7 +611,7 @@ pub fn plate_order_sums(
                 )
             })?;
             sum += backward_correction(omega_rad_s, om, psi, half, &roots, &res, |m, loss| {
-                C::new(1.0, 0.0) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
+                weight.of(m) / plate_denominator_loss(p, m, n, rot, omega_rad_s, loss)
             });
             if let Some(m_cut) = cut {
                 sum -= tails(om > 0.0, m_cut, psi, ahead, behind, &roots, &res);
@@ -623,25 +635,65 @@ fn plate_closed(
     cut: Option<usize>,
 ) -> Result<Vec<C>> {
     let psi = plate_psi(p, drive, resp);
+    let material = rot.convective() != 0.0;
     let mut total = vec![C::new(0.0, 0.0); omegas_rad_s.len()];
+    let mut total1 = total.clone();
     for n in 1..=n_max {
         let kn = p.k_n(n);
         let shape_y = (kn * resp.y_m).sin() * (kn * drive.y_m).sin();
         if shape_y == 0.0 {
             continue;
         }
-        let sums = plate_order_sums(p, n, &[psi], rot, omegas_rad_s, cut)?;
+        let sums = plate_order_sums(p, n, &[psi], rot, omegas_rad_s, cut, Weight::One)?;
         for (t, s) in total.iter_mut().zip(sums.into_iter().flatten()) {
             *t += s * shape_y;
         }
+        if material {
+            let sums = plate_order_sums(p, n, &[psi], rot, omegas_rad_s, cut, Weight::Order)?;
+            for (t, s) in total1.iter_mut().zip(sums.into_iter().flatten()) {
+                *t += s * shape_y;
+            }
+        }
     }
     let mut out = Vec::with_capacity(omegas_rad_s.len());
-    for (t, &omega_rad_s) in total.iter().zip(omegas_rad_s) {
+    for ((t, t1), &omega_rad_s) in total.iter().zip(&total1).zip(omegas_rad_s) {
         out.push(finite(
             "plate",
             omega_rad_s,
-            C::new(0.0, 2.0 * omega_rad_s / (p.lx_m * p.ly_m)) * t,
+            rot.reading(omega_rad_s, *t, *t1) * (2.0 / (p.lx_m * p.ly_m)),
         )?);
     }
     Ok(out)
+}
+
+/// Which sum over the signed orders: `Σ G_n e^{inψ}` (`One`), or `Σ n G_n
+/// e^{inψ}` (`Order`), the convective part of the material velocity
+/// ([`Rotation::convective`]). Both by the same partial fractions: `n
+/// num(n) / den(n)` stays proper (every model's numerator is at least two
+/// degrees below its denominator).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Weight {
+    /// Each term as it is.
+    One,
+    /// Each term times its signed order.
+    Order,
+}
+
+impl Weight {
+    /// The numerator polynomial (coefficients by rising power) of the
+    /// weighted term, from the term's own.
+    fn numerator(self, num: &[C]) -> Poly {
+        match self {
+            Weight::One => num.to_vec(),
+            Weight::Order => poly_mul(num, &[C::new(0.0, 0.0), C::new(1.0, 0.0)]),
+        }
+    }
+
+    /// The weight of the signed order `n`.
+    pub fn of(self, n: i64) -> f64 {
+        match self {
+            Weight::One => 1.0,
+            Weight::Order => n as f64,
+        }
+    }
 }

@@ -40,7 +40,7 @@ mod lerch;
 pub use direct::{PlateRollingSet, RingRollingSet};
 pub use exact::{
     plate_mobilities_exact, plate_mobilities_truncated, plate_mobility_exact, plate_order_sums,
-    ring_mobilities_exact, ring_mobility_exact, ring_receptances_exact, BACKWARD_TERMS,
+    ring_mobilities_exact, ring_mobility_exact, ring_receptances_exact, Weight, BACKWARD_TERMS,
 };
 pub use lerch::HalfSum;
 use num_complex::Complex64;
@@ -48,8 +48,43 @@ use std::f64::consts::PI;
 
 type C = Complex64;
 
-/// The rotation of the tire: its angular speed and the share of the
-/// centrifugal load its hoop tension carries.
+/// Which reading a mobility of the turning tire is, at a point fixed in
+/// the ground frame (docs/model.md §9). At rest the two are one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sensor {
+    /// `iω` times the displacement at the ground-fixed point: a
+    /// displacement probe (differentiated), and the normal velocity the
+    /// air sees.
+    #[default]
+    Fixed,
+    /// The material velocity of whatever material is at the ground-fixed
+    /// point, `i(ω + nΩ)` times the displacement per harmonic (to first
+    /// order): a radially aimed laser vibrometer.
+    Material,
+}
+
+impl Sensor {
+    /// `fixed` or `material`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sensor::Fixed => "fixed",
+            Sensor::Material => "material",
+        }
+    }
+
+    /// The reading in words, for metadata.
+    pub fn words(self) -> &'static str {
+        match self {
+            Sensor::Fixed => "sensor fixed: i omega times the displacement at the ground-fixed point (a displacement probe; the normal velocity the air sees)",
+            Sensor::Material => "sensor material: the material velocity at the ground-fixed point, i (omega + n Omega) times the displacement per harmonic n (a radially aimed laser vibrometer)",
+        }
+    }
+}
+
+/// The rotation of the tire: its angular speed, the share of the
+/// centrifugal load its hoop tension carries, and which reading its
+/// mobilities give.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rotation {
     /// `Ω`, rad/s; positive turns the tire in the direction of increasing
@@ -57,6 +92,8 @@ pub struct Rotation {
     pub omega_rad_s: f64,
     /// `χ`, the hoop-tension fraction: 1 for the classical rotating ring.
     pub hoop_fraction: f64,
+    /// The reading of the mobilities at speed.
+    pub sensor: Sensor,
 }
 
 impl Rotation {
@@ -64,13 +101,36 @@ impl Rotation {
     pub const REST: Rotation = Rotation {
         omega_rad_s: 0.0,
         hoop_fraction: 1.0,
+        sensor: Sensor::Fixed,
     };
+
+    /// This rotation read by `sensor`.
+    pub fn with_sensor(self, sensor: Sensor) -> Self {
+        Self { sensor, ..self }
+    }
+
+    /// The factor `c` of the convective term of the reading: a mobility is
+    /// `i (ω S₀ + c S₁)` with `S₀ = Σ G_n e^{inψ}` and `S₁ = Σ n G_n
+    /// e^{inψ}`; `c = Ω` for the material velocity, 0 for the fixed point.
+    pub fn convective(&self) -> f64 {
+        match self.sensor {
+            Sensor::Fixed => 0.0,
+            Sensor::Material => self.omega_rad_s,
+        }
+    }
+
+    /// The mobility `i (ω S₀ + c S₁)` of the sums `S₀` and `S₁` of
+    /// [`Rotation::convective`].
+    pub fn reading(&self, omega_rad_s: f64, s0: C, s1: C) -> C {
+        C::new(0.0, 1.0) * (s0 * omega_rad_s + s1 * self.convective())
+    }
 
     /// A road speed in km/h on a belt of radius `radius_m`: `Ω = V / a`.
     pub fn from_speed(speed_km_h: f64, radius_m: f64, hoop_fraction: f64) -> Self {
         Rotation {
             omega_rad_s: speed_km_h / 3.6 / radius_m,
             hoop_fraction,
+            sensor: Sensor::Fixed,
         }
     }
 }
@@ -278,10 +338,13 @@ pub fn ring_mobility(
 ) -> C {
     let psi = pts.resp_rad - pts.drive_rad;
     let n_max = n_max as i64;
-    let sum: C = (-n_max..=n_max)
-        .map(|n| ring_g(p, form, n, rot, omega_rad_s) * C::from_polar(1.0, n as f64 * psi))
-        .sum();
-    C::new(0.0, omega_rad_s / (2.0 * PI * p.a_m * p.b_m)) * sum
+    let (mut s0, mut s1) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+    for n in -n_max..=n_max {
+        let t = ring_g(p, form, n, rot, omega_rad_s) * C::from_polar(1.0, n as f64 * psi);
+        s0 += t;
+        s1 += t * n as f64;
+    }
+    rot.reading(omega_rad_s, s0, s1) / (2.0 * PI * p.a_m * p.b_m)
 }
 
 /// The power a unit force fixed at the drive point puts into harmonic n of
@@ -478,7 +541,7 @@ pub fn plate_mobility(
     rot: Rotation,
     omega_rad_s: f64,
 ) -> C {
-    let mut sum = C::new(0.0, 0.0);
+    let (mut s0, mut s1) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
     let m_max = m_max as i64;
     for n in 1..=n_max {
         let kn = p.k_n(n);
@@ -486,10 +549,12 @@ pub fn plate_mobility(
         for m in -m_max..=m_max {
             let km = 2.0 * PI * m as f64 / p.lx_m;
             let shape_x = C::from_polar(1.0, km * (resp.x_m - drive.x_m));
-            sum += shape_x * shape_y / plate_denominator(p, m, n, rot, omega_rad_s);
+            let t = shape_x * shape_y / plate_denominator(p, m, n, rot, omega_rad_s);
+            s0 += t;
+            s1 += t * m as f64;
         }
     }
-    C::new(0.0, 2.0 * omega_rad_s / (p.lx_m * p.ly_m)) * sum
+    rot.reading(omega_rad_s, s0, s1) * (2.0 / (p.lx_m * p.ly_m))
 }
 
 /// The plate's natural frequency of the signed order m and transverse order
