@@ -860,7 +860,8 @@ fn bench_loaded(c: &mut Criterion) {
     use tiresweep::model::rolling::Rotation;
     use tiresweep::problem::{Model, Order, PlateProblem};
     let p = PlateParams::reference();
-    let x = 5.0 * p.lx_m / 12.0;
+    // The loaded default drive, 139° round from the patch centre.
+    let x = 139.0 * p.lx_m / 360.0;
     let at = PlatePoint {
         x_m: x,
         y_m: p.ly_m / 2.0,
@@ -893,8 +894,10 @@ fn bench_loaded(c: &mut Criterion) {
     g.sample_size(10)
         .measurement_time(Duration::from_secs(6))
         .warm_up_time(Duration::from_secs(1));
+    let times = std::cell::RefCell::new(std::collections::HashMap::<String, f64>::new());
     let mut case = |name: &str, pairs: f64, f: &dyn Fn()| {
         timed(&mut g, name, f, &|secs| {
+            times.borrow_mut().insert(name.to_string(), secs);
             println!(
                 "loaded {name}: {:.3e} cell-pair-bins/s ({:.1} ms), peak RSS {:.1} MiB",
                 pairs / secs,
@@ -909,6 +912,10 @@ fn bench_loaded(c: &mut Criterion) {
             "frf_truncated_1000x40",
             model(Order::Finite(1000), Rotation::REST),
         ),
+        (
+            "frf_speed100_truncated_1000x40",
+            model(Order::Finite(1000), rot),
+        ),
         ("frf_exact_in_m", model(Order::Exact, Rotation::REST)),
         ("frf_speed100_exact_in_m", model(Order::Exact, rot)),
     ] {
@@ -916,6 +923,22 @@ fn bench_loaded(c: &mut Criterion) {
         case(name, frf_pairs, &|| {
             std::hint::black_box(l.mobilities(&frf, &|_| {}).unwrap());
         });
+    }
+    // The command's default truncation at speed against at rest, measured
+    // in this one run (the target: within 2×).
+    {
+        let t = times.borrow();
+        if let (Some(rest), Some(speed)) = (
+            t.get("frf_truncated_1000x40"),
+            t.get("frf_speed100_truncated_1000x40"),
+        ) {
+            println!(
+                "loaded: at 100 km/h {:.1} ms against {:.1} ms at rest (m = 0..1000, n = 1..40, 2001 bins): {:.2}x",
+                speed * 1e3,
+                rest * 1e3,
+                speed / rest
+            );
+        }
     }
     let l = Loaded::patch_only(model(Order::Exact, Rotation::REST), contact).unwrap();
     case(

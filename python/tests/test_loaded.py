@@ -53,13 +53,20 @@ def test_the_loaded_modes_split_the_pairs_and_agree_with_the_determinant() -> No
     # Modal coupling over the free modes below 2.5 x 400 Hz and the static
     # residual of the rest, against the zeros of the determinant.
     assert np.max(np.abs(m.freq_hz[ok] - m.det_freq_hz[ok]) / m.det_freq_hz[ok]) < 1e-3
-    # Each flexural pair n = 1..4 splits: the even member moves up more.
+    # By the continuation (rank) labels each flexural pair n = 1..4 splits
+    # into one even and one odd loaded mode, the even moving up more.
+    k = m.continuation_circ_order
     for n in range(1, 5):
-        even = m.freq_hz[(m.circ_order == n) & (m.member == "even") & (m.branch == "flexural")]
-        odd = m.freq_hz[(m.circ_order == n) & (m.member == "odd") & (m.branch == "flexural")]
-        free = m.free_freq_hz[(m.circ_order == n) & (m.branch == "flexural")][0]
+        even = m.freq_hz[(k == n) & (m.member == "even") & (m.branch == "flexural")]
+        odd = m.freq_hz[(k == n) & (m.member == "odd") & (m.branch == "flexural")]
         assert len(even) == 1 and len(odd) == 1, n
-        assert even[0] > odd[0] >= free - 1e-9, (n, even, odd, free)
+        assert even[0] > odd[0], (n, even, odd)
+    # By the dominant labels the loaded even mode near 206 Hz is mostly
+    # n = 4 (the rank says 3), with a negative shift from its label.
+    i = int(np.argmin(np.abs(m.freq_hz - 206.2)))
+    assert m.member[i] == "even" and m.circ_order[i] == 4 and m.continuation_circ_order[i] == 3
+    assert m.share[i] > m.continuation_share[i] and m.freq_hz[i] < m.free_freq_hz[i]
+    assert np.all(m.share >= np.nan_to_num(m.second_share, nan=0.0))
     assert isinstance(tiresweep.Plate().modes(300.0, m_max=50, n_max=3), tiresweep.Modes)
     pm = tiresweep.Plate().modes(300.0, m_max=50, n_max=3, loaded=True)
     assert isinstance(pm, tiresweep.LoadedModes) and len(pm) > 0

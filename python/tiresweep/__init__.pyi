@@ -87,6 +87,12 @@ class LoadedModes(Modes):
     loss_factor: _FloatArray
     det_freq_hz: _FloatArray
     share: _FloatArray
+    second_circ_order: _IntArray
+    second_trans_order: _IntArray
+    second_share: _FloatArray
+    continuation_circ_order: _IntArray
+    continuation_trans_order: _IntArray
+    continuation_share: _FloatArray
     n_kept: int
     keep_hz: float
     def __init__(self, model: str, data: Dict[str, Any]) -> None: ...

@@ -156,9 +156,9 @@ class LoadedModes(Modes):
     ----------
     {{attributes.model}}
     circ_order, trans_order : numpy.ndarray
-        Orders of the free mode each loaded mode comes from (int64; the
-        ring's `trans_order` is 0). Within a block of modes the patch
-        couples, loaded and free modes are paired by rank in frequency.
+        Orders of the dominant free mode of each loaded mode, the largest
+        share of its eigenvector (int64; the ring's `trans_order` is 0).
+        Not one to one: a free mode may label no loaded mode or several.
     branch, member : numpy.ndarray
         The ring's branch (`"-"` on the plate) and the member of the pair:
         `"even"` or `"odd"` about the patch centre, `"single"` at order 0.
@@ -170,7 +170,14 @@ class LoadedModes(Modes):
         The zero of the contact determinant refined from it, Hz (NaN for a
         mode with a node at every cell, which keeps its free pole).
     share : numpy.ndarray
-        The paired free mode's share of the loaded eigenvector, 0 to 1.
+        The dominant free mode's share of the loaded eigenvector, 0 to 1.
+    second_circ_order, second_trans_order, second_share : numpy.ndarray
+        The free mode of the second-largest share (-1, -1 and NaN for a
+        mode alone in its block).
+    continuation_circ_order, continuation_trans_order, continuation_share : numpy.ndarray
+        The continuation label: the free mode of the same rank by frequency
+        within the block of modes the patch couples (the one the loaded mode
+        comes from as `k_c` grows from 0), and its share.
     n_kept : int
         Free modes kept in the coupling.
     keep_hz : float
@@ -188,6 +195,12 @@ class LoadedModes(Modes):
         "loss_factor",
         "det_freq_hz",
         "share",
+        "second_circ_order",
+        "second_trans_order",
+        "second_share",
+        "continuation_circ_order",
+        "continuation_trans_order",
+        "continuation_share",
     )
 
     def __init__(self, model: str, data: Dict[str, Any]):
@@ -202,6 +215,10 @@ class LoadedModes(Modes):
         self.loss_factor: np.ndarray = np.asarray(data["loss_factor"], dtype=np.float64)
         self.det_freq_hz: np.ndarray = np.asarray(data["det_freq_hz"], dtype=np.float64)
         self.share: np.ndarray = np.asarray(data["share"], dtype=np.float64)
+        for c in ("second_circ_order", "second_trans_order", "continuation_circ_order", "continuation_trans_order"):
+            setattr(self, c, np.asarray(data[c], dtype=np.int64))
+        for c in ("second_share", "continuation_share"):
+            setattr(self, c, np.asarray(data[c], dtype=np.float64))
         self.n_kept: int = int(data["n_kept"])
         self.keep_hz: float = float(data["keep_hz"])
 
@@ -215,7 +232,8 @@ class LoadedModes(Modes):
             `branch` and `member` strings, the rest float64; frequencies in
             Hz).
         """
-        kinds = {"circ_order": np.int64, "trans_order": np.int64, "branch": "<U11", "member": "<U6"}
+        ints = ("circ_order", "trans_order", "second_circ_order", "second_trans_order", "continuation_circ_order", "continuation_trans_order")
+        kinds = {**{c: np.int64 for c in ints}, "branch": "<U11", "member": "<U6"}
         out = np.empty(len(self), dtype=[(c, kinds.get(c, np.float64)) for c in self.columns])
         for c in self.columns:
             out[c] = getattr(self, c)

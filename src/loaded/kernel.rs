@@ -257,11 +257,13 @@ fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At, weight: Weight) -> R
     let p = &pp.params;
     let rest = pp.rotation.omega_rad_s == 0.0;
     let n_max = pp.n_max;
-    // Distinct (separation, y_p, y_q); at rest (y_p, y_q) is symmetric too.
+    // Distinct (separation, y_p, y_q); (y_p, y_q) is symmetric at any
+    // speed (the transverse factor sin(k_n y_p) sin(k_n y_q) is), the
+    // separation's sign only at rest.
     let combo = |(a, b): &(Cell, Cell)| {
         let xi = reduce(b.circ - a.circ, p.lx_m, rest);
         let (mut y0, mut y1) = (a.trans_m, b.trans_m);
-        if rest && key(y1, p.ly_m) < key(y0, p.ly_m) {
+        if key(y1, p.ly_m) < key(y0, p.ly_m) {
             std::mem::swap(&mut y0, &mut y1);
         }
         let k = (key(xi, p.lx_m), key(y0, p.ly_m), key(y1, p.ly_m));
@@ -374,6 +376,9 @@ fn plate_order(
                     .collect(),
             )
         }
+        (Order::Finite(m_max), false) if m_max <= TABLE_MAX_ORDER => {
+            Ok(plate_order_rolling_tables(pp, n, m_max, seps, ws, weight))
+        }
         (Order::Finite(m_max), false) => {
             plate_order_rolling_truncated(pp, n, m_max, seps, ws, weight)
         }
@@ -392,6 +397,117 @@ fn cos_table(p: &PlateParams, m_max: usize, seps: &[f64]) -> Vec<Vec<f64>> {
                 .collect()
         })
         .collect()
+}
+
+/// The highest circumferential order the truncated plate at speed is summed
+/// for by tables of its terms ([`plate_order_rolling_tables`]); above it
+/// the closed form less its tails costs less.
+const TABLE_MAX_ORDER: usize = 4096;
+
+/// `Σ_j a_j b_j` in eight independent accumulators (vector lanes).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    const L: usize = 8;
+    let mut acc = [0.0f64; L];
+    let full = a.len().min(b.len()) / L * L;
+    for (x, y) in a[..full].chunks_exact(L).zip(b[..full].chunks_exact(L)) {
+        for j in 0..L {
+            acc[j] += x[j] * y[j];
+        }
+    }
+    for (j, (x, y)) in a[full..].iter().zip(&b[full..]).enumerate() {
+        acc[j] += x * y;
+    }
+    crate::lanes::pairwise(&acc)
+}
+
+/// One order of the truncated plate at speed at every separation, summed
+/// directly over `m = −M..=M` from tables: per bin the signed orders'
+/// terms `t_±m = 1 / D_{±m,n}(ω)` once, paired as `a_m = t_m + t_−m` and
+/// `b_m = i(t_m − t_−m)` (weighted by m: `m(t_m − t_−m)` and
+/// `im(t_m + t_−m)`), so that `Σ_m t_m e^{imψ} = Σ_{m≥0} a_m cos mψ + b_m
+/// sin mψ` and its mirror `ψ → −ψ` only flips the sine part: each
+/// separation and its negative from one pair of real tables, as the fold
+/// does at rest.
+fn plate_order_rolling_tables(
+    pp: &PlateProblem,
+    n: usize,
+    m_max: usize,
+    seps: &[f64],
+    ws: &[f64],
+    weight: Weight,
+) -> Vec<Vec<C>> {
+    let p = &pp.params;
+    let rot = pp.rotation;
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let scale = 2.0 / (p.lx_m * p.ly_m);
+    // Each separation as a folded one and the sign of its sine part.
+    let folded: Vec<(f64, f64)> = seps
+        .iter()
+        .map(|&s| {
+            let r = reduce(s, p.lx_m, false);
+            if r > 0.5 * p.lx_m {
+                (p.lx_m - r, -1.0)
+            } else {
+                (r, 1.0)
+            }
+        })
+        .collect();
+    let (tables, which) = distinct(folded.iter().map(|&(f, _)| (key(f, p.lx_m), f)));
+    let trig: Vec<(Vec<f64>, Vec<f64>)> = tables
+        .iter()
+        .map(|&f| {
+            (0..=m_max)
+                .map(|m| {
+                    let t = 2.0 * m as f64 * (f / p.lx_m);
+                    (crate::model::cos_pi(t), sin_pi(t))
+                })
+                .unzip()
+        })
+        .collect();
+    let base: Vec<C> = (0..=m_max)
+        .map(|m| rolling::plate_base(p, m as i64, n, rot))
+        .collect();
+    let len = m_max + 1;
+    let (mut ar, mut ai, mut br, mut bi) = (
+        vec![0.0; len],
+        vec![0.0; len],
+        vec![0.0; len],
+        vec![0.0; len],
+    );
+    let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
+    let mut per_table = vec![(C::new(0.0, 0.0), C::new(0.0, 0.0)); tables.len()];
+    for &w in ws {
+        for (m, b) in base.iter().enumerate() {
+            let mf = m as f64;
+            let term = |wr: f64| C::new(1.0, 0.0) / (rolling::signed_loss(*b, wr) - rho * wr * wr);
+            let tp = term(w + mf * om);
+            let tm = if m == 0 {
+                C::new(0.0, 0.0)
+            } else {
+                term(w - mf * om)
+            };
+            let (a, bb) = match weight {
+                Weight::One => (tp + tm, C::new(0.0, 1.0) * (tp - tm)),
+                Weight::Order => ((tp - tm) * mf, C::new(0.0, mf) * (tp + tm)),
+            };
+            ar[m] = a.re;
+            ai[m] = a.im;
+            br[m] = bb.re;
+            bi[m] = bb.im;
+        }
+        for (t, (c, sn)) in per_table.iter_mut().zip(&trig) {
+            *t = (
+                C::new(dot(&ar, c), dot(&ai, c)),
+                C::new(dot(&br, sn), dot(&bi, sn)),
+            );
+        }
+        for ((o, &(_, sign)), &k) in out.iter_mut().zip(&folded).zip(&which) {
+            let (cos_part, sin_part) = per_table[k];
+            o.push((cos_part + sin_part * sign) * scale);
+        }
+    }
+    out
 }
 
 /// One order of the truncated plate at speed at every separation: the

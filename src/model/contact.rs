@@ -417,8 +417,8 @@ mod tests {
         let ring = RingParams::reference();
         assert!(c.ring_inside(&ring, 270f64.to_radians()));
         assert!(!c.ring_inside(&ring, c.ring_loaded_drive_deg().to_radians()));
-        assert!((c.ring_loaded_drive_deg() - 60.0).abs() < 1e-12);
-        assert!((c.plate_loaded_drive_x_m(&plate) - 5.0 * plate.lx_m / 12.0).abs() < 1e-15);
+        assert!((c.ring_loaded_drive_deg() - 49.0).abs() < 1e-12);
+        assert!((c.plate_loaded_drive_x_m(&plate) - 139.0 * plate.lx_m / 360.0).abs() < 1e-15);
     }
 
     #[test]
