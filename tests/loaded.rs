@@ -1282,3 +1282,95 @@ fn the_default_loaded_drive_sees_every_member_of_the_orders_one_to_ten() {
     // The earlier default, 150°, fails the rule (n = 3: cos 450° = 0).
     assert!(worst(150f64.to_radians()) < 1e-12);
 }
+
+#[test]
+fn contact_impulse_responses_at_speed_are_the_inverse_transform_of_the_receptances() {
+    // `contact --time --speed 100`: the ground-frame impulse responses
+    // between the cells (the turning tire's time modes) against the inverse
+    // FFT of the frequency-domain contact receptances at the same speed
+    // (`Loaded::green`, the signed hysteretic loss), both models. Light
+    // loss (η = 2e-3): the time modes are the causal equivalent of the
+    // hysteretic sums, whose inverse transform has a non-causal part of
+    // about η/π of the peak; the record (12 s period, 64 kHz) holds the
+    // ring-down and the receptance's 1/ω² tail.
+    use rustfft::FftPlanner;
+    let dir = tempfile::tempdir().unwrap();
+    // (model, parameters, sampling rate: the cut-off, half the Nyquist
+    // frequency, above every mode, the ring's extensional ones included)
+    for (model, toml, rate) in [
+        (
+            "plate",
+            "[plate]\neta_tx = 0.001\neta_ty = 0.001\neta_bx = 0.001\neta_by = 0.001\neta_bxy = 0.001\neta_s = 0.001\n[truncation]\nplate_m_max = 6\nplate_n_max = 1\n[contact]\ncells_x = 2\ncells_y = 1\n[rolling]\nspeed_km_h = 100.0\n",
+            8000usize,
+        ),
+        (
+            "ring",
+            "[ring]\neta_d = 0.001\neta_k = 0.001\neta_kr = 0.001\neta_ktheta = 0.001\n[truncation]\nring_n_max = 6\n[contact]\ncells_x = 2\n[rolling]\nspeed_km_h = 100.0\n",
+            32000,
+        ),
+    ] {
+        let ns = rate / 5;
+        let file = dir.path().join(format!("{model}.toml"));
+        std::fs::write(&file, toml).unwrap();
+        let o = dir.path().join(model).display().to_string();
+        let r = tiresweep(&[
+            "contact",
+            "--model",
+            model,
+            "--params",
+            file.to_str().unwrap(),
+            "--bins",
+            "8",
+            "--fmax",
+            "800",
+            "--time",
+            "--duration",
+            "0.2",
+            "--rate",
+            &rate.to_string(),
+            "--out",
+            &o,
+            "-q",
+        ]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let bytes = std::fs::read(dir.path().join(model).join("contact-impulse.npy")).unwrap();
+        let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
+        assert_eq!(npy.shape(), &[2, 2, ns as u64]);
+        let g: Vec<f64> = npy.into_vec().unwrap();
+        let txt = std::fs::read_to_string(dir.path().join(model).join("contact.txt")).unwrap_or_default();
+        // The frequency-domain receptances at speed on the FFT's grid.
+        let c = tiresweep::params::Config::from_toml(toml).unwrap();
+        let m = if model == "plate" { c.plate_model() } else { c.ring_model() };
+        let l = Loaded::patch_only(m, c.contact).unwrap();
+        let (tp, up) = (24.0, 64_000 / rate.min(64_000) + 2); // period, s; FFT samples per record sample
+        let n_fft = (rate as f64 * up as f64 * tp) as usize;
+        let ws: Vec<f64> = (0..=n_fft / 2).map(|k| TAU * k as f64 / tp).collect();
+        let h = l.green(&ws, &|_| {}).unwrap();
+        let fft = FftPlanner::new().plan_fft_inverse(n_fft);
+        let nb = ws.len();
+        let mut worst = 0.0f64;
+        for pair in 0..4 {
+            let hp = &h[pair * nb..(pair + 1) * nb];
+            let mut x = vec![C::new(0.0, 0.0); n_fft];
+            x[0] = C::new(hp[0].re, 0.0);
+            for k in 1..nb {
+                let v = if k == n_fft / 2 { C::new(hp[k].re, 0.0) } else { hp[k] };
+                x[k] = v;
+                if k != n_fft / 2 {
+                    x[n_fft - k] = v.conj();
+                }
+            }
+            fft.process(&mut x);
+            let series = &g[pair * ns..(pair + 1) * ns];
+            let peak = series.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            // Sample 0 is the jump at t = 0 (the inverse transform gives its
+            // mean); compare from sample 1.
+            for k in 1..ns {
+                let want = x[k * up].re / tp;
+                worst = worst.max((series[k] - want).abs() / peak);
+            }
+        }
+        println!("{model} at 100 km/h: impulse responses against the inverse FFT of the receptances: {worst:.2e} of the peak");
+        assert!(worst < 1e-3, "{model}: {worst:.2e} of the peak ({txt:.300})");
+    }
+}

@@ -41,7 +41,8 @@ pub(super) struct ContactArgs {
     grid: GridArgs,
     /// Also the impulse responses g_ij(t) between cells (displacement per
     /// unit impulse, m/(N s)), from the time-domain modes of `tiresweep
-    /// transient` (viscous equivalent damping; a finite truncation)
+    /// transient` (viscous equivalent damping; a finite truncation; at
+    /// speed the turning tire's ground-frame time modes)
     #[arg(long)]
     time: bool,
     /// With `--time`: record length, s (default 0.05)
@@ -101,12 +102,6 @@ pub(super) fn run(a: ContactArgs, dry: bool) -> Result<()> {
         &format!("--bins or {}", loaded.cell_keys()),
     )?;
     let record = if a.time {
-        if model.strategy() == crate::model::Strategy::Rolling {
-            anyhow::bail!(
-                "--time with a speed of {} km/h (--speed or rolling.speed_km_h): the time-domain modes are the tire's at rest (as in `tiresweep transient`); drop --time or the speed",
-                crate::error::num(c.rolling.speed_km_h)
-            );
-        }
         let duration = a.duration.unwrap_or(0.05);
         let rate = a.rate.unwrap_or(10.0 * c.sweep.fmax_hz);
         let rec = Record::new(0.0, duration, rate).map_err(super::transient::flagged)?;
@@ -251,9 +246,12 @@ fn impulse_responses(l: &Loaded, cells: &[Cell], rec: &Record) -> Result<(Vec<f6
     let mut memo: std::collections::HashMap<(i64, i64, i64), Vec<f64>> = Default::default();
     let mut out = vec![0.0; np * np * ns];
     let mut kept_words = String::new();
-    let (period, fold, ly) = match &l.model {
-        Model::Ring(_) => (2.0 * std::f64::consts::PI, true, 1.0),
-        Model::Plate(p) => (p.params.lx_m, true, p.params.ly_m),
+    // At rest a separation and its negative give the same response; at
+    // speed they do not (the transverse positions are symmetric at any).
+    let fold = l.model.rotation().omega_rad_s == 0.0;
+    let (period, ly) = match &l.model {
+        Model::Ring(_) => (2.0 * std::f64::consts::PI, 1.0),
+        Model::Plate(p) => (p.params.lx_m, p.params.ly_m),
     };
     let mut backend = CpuTime;
     for (i, ci) in cells.iter().enumerate() {
@@ -279,8 +277,13 @@ fn impulse_responses(l: &Loaded, cells: &[Cell], rec: &Record) -> Result<(Vec<f6
                     );
                 }
                 if kept_words.is_empty() {
+                    let damping = if fold {
+                        "viscous equivalent damping as in tiresweep transient"
+                    } else {
+                        crate::model::transient::ROLLING_DAMPING
+                    };
                     kept_words = format!(
-                        "modes up to {} Hz kept ({} of them), the rest as their static flexibility",
+                        "modes up to {} Hz kept ({} of them), the rest as their static flexibility; {damping}",
                         error::num(cutoff),
                         kept.n_kept()
                     );

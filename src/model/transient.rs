@@ -381,3 +381,93 @@ pub fn ring_modes(
         })
         .collect()
 }
+
+// ---------------------------------------------------------------------------
+// At speed: the ground-frame time modes of the turning tire
+
+/// The declared damping model of the turning tire's time modes, for
+/// output metadata.
+pub const ROLLING_DAMPING: &str = "ground-frame time modes of the turning tire (docs/model.md §9): per signed order the rotating-frame roots lambda (loss signed by the root), ground exponent s = i (lambda - n Omega), coefficient i x the residue of the order's receptance at the root (the plate: -1/(2 rho_h Re lambda), the viscous equivalent of §7; the ring: A_22/det' at the root); the conjugate partners of the opposite order are the 2 Re";
+
+/// The ground-frame time modes of the turning plate between `drive` and
+/// `resp` (`m = −m_max..=m_max`, `n = 1..=n_max`, full basis): each signed
+/// order's root of positive ground frequency, `s = i(λ − mΩ)`, with
+/// `a = −i shape / (2ρh Re λ)` (the viscous equivalent of §7 in the
+/// rotating frame) and `shape = (2 / l_x l_y) sin k_n y0 sin k_n y e^{ik_m(x − x0)}`;
+/// the conjugate partner of each is the opposite order's other root, so
+/// `x(t) = Σ 2 Re(a e^{st})` is the real response. An order with no such
+/// root (at or past a critical speed) is the error.
+pub fn rolling_plate_modes(
+    p: &super::plate::PlateParams,
+    m_max: usize,
+    n_max: usize,
+    drive: super::plate::PlatePoint,
+    resp: super::plate::PlatePoint,
+    rot: super::rolling::Rotation,
+) -> Result<Vec<TimeMode>> {
+    use std::f64::consts::PI;
+    let scale = 2.0 / (p.lx_m * p.ly_m);
+    let m_max = m_max as i64;
+    let mut out = Vec::with_capacity((2 * m_max as usize + 1) * n_max);
+    for n in 1..=n_max {
+        let kn = p.k_n(n);
+        let shape_y = (kn * resp.y_m).sin() * (kn * drive.y_m).sin();
+        if shape_y == 0.0 {
+            continue;
+        }
+        for m in -m_max..=m_max {
+            let mode = super::rolling::plate_mode(p, m, n, rot).ok_or_else(|| {
+                error::invalid(
+                    "rolling.speed_km_h",
+                    format!("Omega = {} rad/s", error::num(rot.omega_rad_s)),
+                    &format!("leaves the plate's order (m, n) = ({m}, {n}) no positive ground frequency: at or past the critical speed"),
+                )
+            })?;
+            let shape = C::from_polar(
+                scale * shape_y,
+                2.0 * PI * m as f64 * (resp.x_m - drive.x_m) / p.lx_m,
+            );
+            let g = mode.ground;
+            out.push(TimeMode {
+                s: C::new(-g.im, g.re),
+                a: C::new(0.0, -1.0) * shape / (2.0 * p.rho_h_kg_m2 * mode.rotating.re),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The ground-frame time modes of the turning ring between `points`
+/// (`n = −n_max..=n_max`): each signed order's rotating-frame roots `λ` of
+/// positive ground frequency (loss signed by the root), `s = i(λ − nΩ)`,
+/// with `a = i [A_22 / det'](λ) e^{in(φ − φ*)} / 2πab`, the residue of
+/// `[A_n⁻¹]_11` at the root; the conjugate partners are the opposite
+/// order's roots, so `x(t) = Σ 2 Re(a e^{st})`.
+pub fn rolling_ring_modes(
+    p: &RingParams,
+    form: PressureForm,
+    n_max: usize,
+    points: ring::RingPoints,
+    rot: super::rolling::Rotation,
+) -> Result<Vec<TimeMode>> {
+    use super::rolling;
+    use std::f64::consts::PI;
+    let psi = points.resp_rad - points.drive_rad;
+    let scale = 1.0 / (2.0 * PI * p.a_m * p.b_m);
+    let n_max = n_max as i64;
+    let mut out = Vec::new();
+    for n in -n_max..=n_max {
+        for mode in rolling::ring_modes(p, form, n, rot) {
+            let lam = mode.rotating;
+            let sign = if lam.re >= 0.0 { 1.0 } else { -1.0 };
+            let st = rolling::signed_terms(&rolling::ring_terms(p, form, n), sign);
+            let (_, ddet, a22) = rolling::ring_det_terms(&st, n, p.rho_h_kg_m2, rot, lam);
+            let g = mode.ground;
+            out.push(TimeMode {
+                s: C::new(-g.im, g.re),
+                a: C::new(0.0, 1.0) * a22 / ddet * C::from_polar(scale, n as f64 * psi),
+            });
+        }
+    }
+    Ok(out)
+}

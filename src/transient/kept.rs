@@ -221,6 +221,32 @@ pub fn time_modes(
     finite_model(model)?;
     error::positive("cutoff_hz", cutoff_hz)?;
     let mut kept = Kept::new(cutoff_hz);
+    if model.rotation().omega_rad_s != 0.0 {
+        model.check_budget(budget_bytes)?;
+        let modes = match model {
+            Model::Plate(p) => tm::rolling_plate_modes(
+                &p.params,
+                p.m_max.finite_or(0),
+                p.n_max,
+                p.drive,
+                p.resp,
+                p.rotation,
+            )?,
+            Model::Ring(r) => tm::rolling_ring_modes(
+                &r.params,
+                r.form,
+                r.n_max.finite_or(0),
+                r.points,
+                r.rotation,
+            )?,
+        };
+        for (j, m) in modes.into_iter().enumerate() {
+            kept.offer(m, nyquist_hz, || {
+                format!("{} time mode {} at speed", model.name(), j + 1)
+            })?;
+        }
+        return Ok(kept);
+    }
     match model {
         Model::Plate(_) => {
             let problem = Problem::new(*model, budget_bytes)?;

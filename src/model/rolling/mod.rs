@@ -248,14 +248,14 @@ impl RollingMode {
 /// The stiffness terms of the signed order n with the loss of `ω' > 0`:
 /// `[S_11, S_12, S_22, k]` (`S_12` odd in n, `k = K*/a²` the membrane
 /// term), N/m³. [`signed_terms`] gives them for any loss sign.
-pub(crate) fn ring_terms(p: &RingParams, form: PressureForm, n: i64) -> [C; 4] {
+pub fn ring_terms(p: &RingParams, form: PressureForm, n: i64) -> [C; 4] {
     let [s11, s12, s22] = ring::stiffness(p, form, n.unsigned_abs() as usize);
     let sign = if n < 0 { -1.0 } else { 1.0 };
     [s11, s12 * sign, s22, p.terms().1]
 }
 
 /// `terms` with their loss signed by `loss` ([`signed_loss`]).
-pub(crate) fn signed_terms(terms: &[C; 4], loss: f64) -> [C; 4] {
+pub fn signed_terms(terms: &[C; 4], loss: f64) -> [C; 4] {
     terms.map(|x| signed_loss(x, loss))
 }
 
@@ -267,7 +267,7 @@ pub(crate) fn signed_terms(terms: &[C; 4], loss: f64) -> [C; 4] {
 /// and `B = A'_22 + n² A'_11 − 2n A'_12`: no `k²` appears, and an
 /// extensible ring as stiff as `K = 10¹³` keeps its flexural root to full
 /// precision. Also returns `A_22`.
-pub(crate) fn ring_det_terms(st: &[C; 4], n: i64, rho: f64, rot: Rotation, lambda: C) -> (C, C, C) {
+pub fn ring_det_terms(st: &[C; 4], n: i64, rho: f64, rot: Rotation, lambda: C) -> (C, C, C) {
     let [s11, s12, s22, k] = *st;
     let nf = n as f64;
     let om = rot.omega_rad_s;
