@@ -1374,3 +1374,77 @@ fn contact_impulse_responses_at_speed_are_the_inverse_transform_of_the_receptanc
         assert!(worst < 1e-3, "{model}: {worst:.2e} of the peak ({txt:.300})");
     }
 }
+
+#[test]
+fn loaded_modes_by_windows_match_the_dense_coupling() {
+    // The reference plate on the default patch: listed to 4 kHz every
+    // family is coupled densely over its kept modes (free modes to 10 kHz);
+    // listed to 5.5 kHz the families are too large and are coupled by
+    // windows with the dynamic residual. Below 4 kHz the two must find the
+    // same loaded modes, the same zeros of the contact determinant.
+    let c = tiresweep::params::Config::from_toml("[contact]\nloaded = true\n").unwrap();
+    let l = Loaded::new(c.plate_model(), c.contact).unwrap();
+    let dense = modes::loaded_modes(&l, 4000.0, &|_, _| {}).unwrap();
+    let windows = modes::loaded_modes(&l, 5500.0, &|_, _| {}).unwrap();
+    let top = (TAU * 3900.0).powi(2);
+    let zeros = |m: &modes::LoadedModes| {
+        let mut z: Vec<C> = m
+            .loaded
+            .iter()
+            .map(|lm| lm.det_lambda.unwrap_or(lm.lambda))
+            .filter(|z| z.re <= top)
+            .collect();
+        z.sort_by(|a, b| a.re.total_cmp(&b.re));
+        z
+    };
+    let (a, b) = (zeros(&dense), zeros(&windows));
+    assert!(a.len() > 250, "{} loaded modes below 3.9 kHz", a.len());
+    assert_eq!(
+        a.len(),
+        b.len(),
+        "dense {} against windows {}",
+        a.len(),
+        b.len()
+    );
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).norm() / x.norm())
+        .fold(0.0, f64::max);
+    println!(
+        "loaded plate below 3.9 kHz: {} modes ({} and {} free modes kept), dense against windowed coupling {worst:.2e}",
+        a.len(),
+        dense.free.len(),
+        windows.free.len()
+    );
+    // Four families: a quarter of the kept modes each, below and above the
+    // dense limit (320).
+    assert!(dense.free.len() < 4 * 300 && windows.free.len() > 4 * 340);
+    assert!(worst < 1e-9, "{worst:.2e}");
+    // The labels agree where the shares are clear.
+    let mut same = 0;
+    for lm in windows
+        .loaded
+        .iter()
+        .filter(|m| m.det_lambda.is_some_and(|z| z.re <= top))
+    {
+        let z = lm.det_lambda.unwrap();
+        let d = dense
+            .loaded
+            .iter()
+            .find(|m| {
+                m.det_lambda
+                    .is_some_and(|y| (y - z).norm() <= 1e-9 * z.norm())
+            })
+            .unwrap();
+        if d.share > 0.6 {
+            let (fw, fd) = (&windows.free[lm.free], &dense.free[d.free]);
+            assert_eq!(
+                (fw.circ, fw.trans, fw.member),
+                (fd.circ, fd.trans, fd.member)
+            );
+            same += 1;
+        }
+    }
+    assert!(same > 100, "{same} clear labels compared");
+}

@@ -254,63 +254,226 @@ fn ring_bins(r: &RingProblem, seps: &[f64], ws: &[f64], weight: Weight) -> Resul
 }
 
 fn plate(pp: &PlateProblem, pairs: &[(Cell, Cell)], at: At, weight: Weight) -> Result<Vec<Vec<C>>> {
-    let p = &pp.params;
-    let rest = pp.rotation.omega_rad_s == 0.0;
-    let n_max = pp.n_max;
-    // Distinct (separation, y_p, y_q); (y_p, y_q) is symmetric at any
-    // speed (the transverse factor sin(k_n y_p) sin(k_n y_q) is), the
-    // separation's sign only at rest.
-    let combo = |(a, b): &(Cell, Cell)| {
-        let xi = reduce(b.circ - a.circ, p.lx_m, rest);
-        let (mut y0, mut y1) = (a.trans_m, b.trans_m);
-        if key(y1, p.ly_m) < key(y0, p.ly_m) {
-            std::mem::swap(&mut y0, &mut y1);
+    PlateLayout::new(pp, pairs).eval(pp, at, weight)
+}
+
+/// What the plate's receptances between a list of pairs share whatever the
+/// frequency: the distinct (separation, y_p, y_q), their separations, the
+/// transverse factors and the truncation's cosine table at rest.
+struct PlateLayout {
+    /// Each distinct combination's separation index.
+    sep_of: Vec<usize>,
+    /// Each pair's combination.
+    idx: Vec<usize>,
+    /// The distinct separations.
+    seps: Vec<f64>,
+    /// `sin(k_n y_p) sin(k_n y_q)` per combination and order.
+    shapes: Vec<Vec<f64>>,
+    /// `ε_m cos(k_m ξ)` per separation (the truncated plate at rest).
+    cos: Vec<Vec<f64>>,
+    /// `Λ_mn` per transverse order and `m = 0..=M` (the truncated plate at
+    /// rest), for evaluations at complex `λ`.
+    lambdas: Vec<Vec<C>>,
+}
+
+impl PlateLayout {
+    fn new(pp: &PlateProblem, pairs: &[(Cell, Cell)]) -> Self {
+        let p = &pp.params;
+        let rest = pp.rotation.omega_rad_s == 0.0;
+        // Distinct (separation, y_p, y_q); (y_p, y_q) is symmetric at any
+        // speed (the transverse factor sin(k_n y_p) sin(k_n y_q) is), the
+        // separation's sign only at rest.
+        let combo = |(a, b): &(Cell, Cell)| {
+            let xi = reduce(b.circ - a.circ, p.lx_m, rest);
+            let (mut y0, mut y1) = (a.trans_m, b.trans_m);
+            if key(y1, p.ly_m) < key(y0, p.ly_m) {
+                std::mem::swap(&mut y0, &mut y1);
+            }
+            let k = (key(xi, p.lx_m), key(y0, p.ly_m), key(y1, p.ly_m));
+            (k, (k.0, xi, y0, y1))
+        };
+        let (combos, idx) = distinct(pairs.iter().map(combo));
+        let (seps, sep_of) = distinct(combos.iter().map(|c| (c.0, c.1)));
+        let shapes = combos
+            .iter()
+            .map(|&(_, _, y0, y1)| {
+                (1..=pp.n_max)
+                    .map(|n| sin_pi(n as f64 * (y0 / p.ly_m)) * sin_pi(n as f64 * (y1 / p.ly_m)))
+                    .collect()
+            })
+            .collect();
+        let (cos, lambdas) = match pp.m_max {
+            Order::Finite(m_max) if rest => (
+                cos_table(p, m_max, &seps),
+                (1..=pp.n_max)
+                    .map(|n| (0..=m_max).map(|m| p.eigenvalue(m, n)).collect())
+                    .collect(),
+            ),
+            _ => (Vec::new(), Vec::new()),
+        };
+        Self {
+            sep_of,
+            idx,
+            seps,
+            shapes,
+            cos,
+            lambdas,
         }
-        let k = (key(xi, p.lx_m), key(y0, p.ly_m), key(y1, p.ly_m));
-        (k, (k.0, xi, y0, y1))
-    };
-    let (combos, idx) = distinct(pairs.iter().map(combo));
-    let (seps, sep_of) = distinct(combos.iter().map(|c| (c.0, c.1)));
-    // The transverse factors of each combination.
-    let shapes: Vec<Vec<f64>> = combos
-        .iter()
-        .map(|&(_, _, y0, y1)| {
-            (1..=n_max)
-                .map(|n| sin_pi(n as f64 * (y0 / p.ly_m)) * sin_pi(n as f64 * (y1 / p.ly_m)))
-                .collect()
-        })
-        .collect();
-    let bins = at.len();
-    // The truncation's ε_m cos(k_m ξ), shared by every order.
-    let cos = match pp.m_max {
-        Order::Finite(m_max) if rest => cos_table(p, m_max, &seps),
-        _ => Vec::new(),
-    };
-    // g[n − 1][sep][bin]
-    let mut g = Vec::with_capacity(n_max);
-    for n in 1..=n_max {
-        crate::cancel::check()?;
-        if shapes.iter().all(|s| s[n - 1] == 0.0) {
-            g.push(Vec::new());
-            continue;
-        }
-        g.push(plate_order(pp, n, &seps, &cos, at, weight)?);
     }
-    let mut per_combo = Vec::with_capacity(combos.len());
-    for (c, shape) in shapes.iter().enumerate() {
-        let k = sep_of[c];
-        let mut v = vec![ZERO; bins];
-        for (n, s) in shape.iter().enumerate() {
-            if *s == 0.0 || g[n].is_empty() {
+
+    /// One transverse order of the truncated plate at rest at a complex
+    /// `λ`, every separation: `Σ_m R ε_m cos(k_m ξ) / (Λ_mn − λ)` from the
+    /// layout's tables.
+    fn order_at(&self, pp: &PlateProblem, n: usize, lambda: C) -> Vec<Vec<C>> {
+        self.order_and_slope(pp, n, lambda, false)
+            .0
+            .into_iter()
+            .map(|v| vec![v])
+            .collect()
+    }
+
+    /// [`PlateLayout::order_at`] per separation and, with `slope`, its
+    /// derivative in `λ`, `Σ_m R ε_m cos(k_m ξ) / (Λ_mn − λ)²`.
+    fn order_and_slope(
+        &self,
+        pp: &PlateProblem,
+        n: usize,
+        lambda: C,
+        slope: bool,
+    ) -> (Vec<C>, Vec<C>) {
+        let resid = crate::model::plate::residue_scale(&pp.params);
+        let len = self.lambdas[n - 1].len();
+        let (mut re, mut im) = (Vec::with_capacity(len), Vec::with_capacity(len));
+        let (mut dre, mut dim) = (Vec::new(), Vec::new());
+        for l in &self.lambdas[n - 1] {
+            let inv = C::new(1.0, 0.0) / (l - lambda);
+            let t = inv * resid;
+            re.push(t.re);
+            im.push(t.im);
+            if slope {
+                let d = t * inv;
+                dre.push(d.re);
+                dim.push(d.im);
+            }
+        }
+        let value = self
+            .cos
+            .iter()
+            .map(|c| C::new(dot(&re, c), dot(&im, c)))
+            .collect();
+        let deriv = if slope {
+            self.cos
+                .iter()
+                .map(|c| C::new(dot(&dre, c), dot(&dim, c)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        (value, deriv)
+    }
+
+    /// Every pair's receptance and its derivative in `λ` at a complex `λ`
+    /// (the truncated plate at rest), one value per pair.
+    fn at_with_slope(&self, pp: &PlateProblem, lambda: C) -> Result<(Vec<C>, Vec<C>)> {
+        let ncombo = self.shapes.len();
+        let (mut v, mut d) = (vec![ZERO; ncombo], vec![ZERO; ncombo]);
+        for n in 1..=pp.n_max {
+            crate::cancel::check()?;
+            if self.shapes.iter().all(|s| s[n - 1] == 0.0) {
                 continue;
             }
-            for (o, x) in v.iter_mut().zip(&g[n][k]) {
-                *o += x * *s;
+            let (g, dg) = self.order_and_slope(pp, n, lambda, true);
+            for (c, shape) in self.shapes.iter().enumerate() {
+                let s = shape[n - 1];
+                if s != 0.0 {
+                    v[c] += g[self.sep_of[c]] * s;
+                    d[c] += dg[self.sep_of[c]] * s;
+                }
             }
         }
-        per_combo.push(v);
+        Ok((
+            self.idx.iter().map(|&c| v[c]).collect(),
+            self.idx.iter().map(|&c| d[c]).collect(),
+        ))
     }
-    Ok(idx.into_iter().map(|c| per_combo[c].clone()).collect())
+
+    fn eval(&self, pp: &PlateProblem, at: At, weight: Weight) -> Result<Vec<Vec<C>>> {
+        let bins = at.len();
+        // g[n − 1][sep][bin]
+        let mut g = Vec::with_capacity(pp.n_max);
+        for n in 1..=pp.n_max {
+            crate::cancel::check()?;
+            if self.shapes.iter().all(|s| s[n - 1] == 0.0) {
+                g.push(Vec::new());
+                continue;
+            }
+            match at {
+                At::Lambda(lambda) if !self.lambdas.is_empty() => {
+                    g.push(self.order_at(pp, n, lambda))
+                }
+                _ => g.push(plate_order(pp, n, &self.seps, &self.cos, at, weight)?),
+            }
+        }
+        let mut per_combo = Vec::with_capacity(self.shapes.len());
+        for (c, shape) in self.shapes.iter().enumerate() {
+            let k = self.sep_of[c];
+            let mut v = vec![ZERO; bins];
+            for (n, s) in shape.iter().enumerate() {
+                if *s == 0.0 || g[n].is_empty() {
+                    continue;
+                }
+                for (o, x) in v.iter_mut().zip(&g[n][k]) {
+                    *o += x * *s;
+                }
+            }
+            per_combo.push(v);
+        }
+        Ok(self.idx.iter().map(|&c| per_combo[c].clone()).collect())
+    }
+}
+
+/// The free receptances between one list of pairs, prepared once for many
+/// evaluations at complex `λ` (the loaded modes' refinement): the plate's
+/// layout kept, the ring's few terms recomputed.
+pub(crate) struct Prepared<'a> {
+    model: &'a Model,
+    pairs: &'a [(Cell, Cell)],
+    plate: Option<PlateLayout>,
+}
+
+impl<'a> Prepared<'a> {
+    /// The layout of `pairs` on `model`.
+    pub(crate) fn new(model: &'a Model, pairs: &'a [(Cell, Cell)]) -> Self {
+        let plate = match model {
+            Model::Plate(pp) => Some(PlateLayout::new(pp, pairs)),
+            Model::Ring(_) => None,
+        };
+        Self {
+            model,
+            pairs,
+            plate,
+        }
+    }
+
+    /// Every prepared pair's receptance and its derivative in `λ` at a
+    /// complex `λ`, where the model has them in closed form (the truncated
+    /// plate at rest; `None` otherwise: difference the values).
+    pub(crate) fn with_slope(&self, lambda: C) -> Option<Result<(Vec<C>, Vec<C>)>> {
+        match (self.model, &self.plate) {
+            (Model::Plate(pp), Some(layout)) if !layout.lambdas.is_empty() => {
+                Some(layout.at_with_slope(pp, lambda))
+            }
+            _ => None,
+        }
+    }
+
+    /// [`receptances`] of the prepared pairs.
+    pub(crate) fn eval(&self, at: At) -> Result<Vec<Vec<C>>> {
+        match (self.model, &self.plate) {
+            (Model::Plate(pp), Some(layout)) => layout.eval(pp, at, Weight::One),
+            _ => receptances(self.model, self.pairs, at),
+        }
+    }
 }
 
 /// `G_n(ξ)` of one transverse order at every separation and bin,

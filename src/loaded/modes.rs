@@ -15,7 +15,6 @@
 use super::kernel::{self, At};
 use super::Loaded;
 use crate::error::{self, Result};
-use crate::model::contact::Cell;
 use crate::model::{freq_and_loss, plate, ring, sin_pi};
 use crate::model::{Model, Order, Strategy};
 use nalgebra::{DMatrix, Schur};
@@ -242,9 +241,118 @@ fn centre_and_width(l: &Loaded) -> (f64, f64) {
     }
 }
 
+/// The families of modes the patch cannot couple: even or odd about the
+/// patch centre (the `single` order 0 with the even), and on the plate
+/// about the tread centre (odd transverse orders even, even orders odd);
+/// the patch, centred both ways, is symmetric under both reflections.
+fn family(fm: &FreeMode) -> (bool, bool) {
+    let odd_x = fm.member == Member::Odd;
+    let odd_y = fm.trans != 0 && fm.trans.is_multiple_of(2);
+    (odd_x, odd_y)
+}
+
+/// A vector of the cells' space in sparse form: `(cell, coefficient)`.
+type CellVector = Vec<(usize, f64)>;
+
+/// The symmetry-adapted basis of one family in the cells' space: each orbit
+/// of cells under the reflections about the patch centre (and on the plate
+/// about the tread centre) combined with the family's signs, normalised.
+/// The contact matrix is block diagonal in it, so a family's loaded modes
+/// are the zeros of its own block. `None` where a cell has no mirror (a
+/// patch not symmetric: refine over every cell).
+fn family_basis(l: &Loaded, fam: (bool, bool)) -> Option<Vec<CellVector>> {
+    let cells = l.patch().cells;
+    let (centre, ly) = centre_and_width(l);
+    let (period, plate) = match &l.model {
+        Model::Ring(_) => (2.0 * PI, false),
+        Model::Plate(p) => (p.params.lx_m, true),
+    };
+    let find = |circ: f64, trans: f64| {
+        cells.iter().position(|c| {
+            let d = (c.circ - circ).rem_euclid(period);
+            d.min(period - d) <= 1e-9 * period && (c.trans_m - trans).abs() <= 1e-9 * ly.max(1.0)
+        })
+    };
+    let mirror_x = |i: usize| find(2.0 * centre - cells[i].circ, cells[i].trans_m);
+    let mirror_y = |i: usize| {
+        if plate {
+            find(cells[i].circ, ly - cells[i].trans_m)
+        } else {
+            Some(i)
+        }
+    };
+    let (sx, sy) = (
+        if fam.0 { -1.0 } else { 1.0 },
+        if fam.1 { -1.0 } else { 1.0 },
+    );
+    let mut seen = vec![false; cells.len()];
+    let mut basis = Vec::new();
+    for i in 0..cells.len() {
+        if seen[i] {
+            continue;
+        }
+        let (x, y) = (mirror_x(i)?, mirror_y(i)?);
+        let xy = mirror_y(x)?;
+        let mut v: Vec<(usize, f64)> = Vec::new();
+        for (j, c) in [(i, 1.0), (x, sx), (y, sy), (xy, sx * sy)] {
+            seen[j] = true;
+            match v.iter_mut().find(|(k, _)| *k == j) {
+                Some(e) => e.1 += c,
+                None => v.push((j, c)),
+            }
+        }
+        v.retain(|(_, c)| *c != 0.0);
+        let norm = v.iter().map(|(_, c)| c * c).sum::<f64>().sqrt();
+        if norm > 0.0 {
+            basis.push(v.into_iter().map(|(j, c)| (j, c / norm)).collect());
+        }
+    }
+    Some(basis)
+}
+
+/// `Qᵀ M Q` of a cells' matrix `m` in the sparse basis `q`.
+fn project(m: &DMatrix<C>, q: &[CellVector]) -> DMatrix<C> {
+    DMatrix::from_fn(q.len(), q.len(), |a, b| {
+        let mut sum = C::new(0.0, 0.0);
+        for &(i, qi) in &q[a] {
+            for &(j, qj) in &q[b] {
+                sum += m[(i, j)] * (qi * qj);
+            }
+        }
+        sum
+    })
+}
+
+/// A family is coupled densely over all its kept modes up to this many
+/// (the complex Schur form costs its cube); a larger one by windows.
+const DENSE_MAX: usize = 320;
+/// Modes of a family per window (the loaded modes found in it).
+const WINDOW: usize = 48;
+/// Modes either side of a window coupled with it.
+const MARGIN: usize = 32;
+/// Modes either side of a window's own range whose loaded modes it offers
+/// too (the neighbours' ranges overlap, so none is missed; a mode found
+/// twice is kept once after its refinement).
+const OVERLAP: usize = 4;
+
+/// A loaded mode found by modal coupling, before its refinement:
+/// `(λ, coupled, labels, eigenvector over all kept modes)`.
+type Found = (C, bool, Labels, Vec<C>);
+
 /// The loaded modes with natural frequency up to `fmax_hz`: modal coupling
-/// of the free modes below [`KEEP_FACTOR`] `× fmax_hz` and the static
-/// residual of the rest, each refined on the determinant. At rest only.
+/// of the free modes below [`KEEP_FACTOR`] `× fmax_hz`, each refined on the
+/// determinant. At rest only.
+///
+/// The patch couples only modes of one family ([`family`]). A family of up
+/// to [`DENSE_MAX`] kept modes is coupled at once, the free modes above the
+/// cut-off as the static residual in series with the springs. A larger one
+/// is coupled by windows of [`WINDOW`] modes with [`MARGIN`] modes either
+/// side, every other mode (kept or not, below or above) in the residual
+/// `R(λ_c) = H(C, C; λ_c) − Σ_near φ φᵀ / (Λ − λ_c)` at the window's centre
+/// `λ_c` with the model's own receptances: exact at `λ_c`, and near it a
+/// start for the refinement that is close (the patch's low rank: each
+/// window's problem is its own modes plus a P × P residual, never the whole
+/// family's dense eigenproblem).
 ///
 /// `progress(n, total)`: `n` more of the `total` loaded modes refined.
 pub fn loaded_modes(
@@ -274,57 +382,49 @@ pub fn loaded_modes(
         let c = patch.cells[i];
         free[r].shape(c.circ, centre, c.trans_m, ly)
     });
-    // R_CC: the model's static receptance less the kept modes' share.
     let pairs = super::cell_pairs(&patch.cells);
-    let h0 = kernel::receptances(&l.model, &pairs, At::Bins(&[0.0]))?;
-    let mut k_eff = DMatrix::from_fn(np, np, |i, j| h0[i * np + j][0]);
-    for r in 0..nf {
-        if r % 256 == 0 {
-            crate::cancel::check()?;
-        }
-        let inv = C::new(1.0, 0.0) / free[r].lambda;
-        for i in 0..np {
-            for j in 0..np {
-                k_eff[(i, j)] -= phi[(i, r)] * phi[(j, r)] * inv;
-            }
-        }
-    }
-    // K' = (K_c⁻¹ + R_CC)⁻¹ = k (I + k R_CC)⁻¹ for the cells' one spring k:
-    // no K_c⁻¹ to overflow under a soft patch, none to vanish under a stiff
-    // one.
+    let prepared = kernel::Prepared::new(&l.model, &pairs);
     let k = patch.spring;
-    k_eff *= k;
-    for i in 0..np {
-        k_eff[(i, i)] += C::new(1.0, 0.0);
-    }
-    let k_eff = k_eff
-        .try_inverse()
-        .filter(|m| m.iter().all(|x| x.re.is_finite() && x.im.is_finite()))
-        .ok_or_else(|| {
-            error::invalid(
-                "contact",
-                "K_c^-1 + R_CC",
-                "is singular: the contact springs in series with the residual cannot be inverted",
-            )
-        })?
-        * k;
-    let coupling = coupling_matrix(&phi, &k_eff)?;
-    let blocks = components(&coupling)?;
-
     let w2_max = (2.0 * PI * fmax_hz).powi(2);
-    // Each block's eigenvalues, labelled by their dominant free modes and
-    // by rank with the block's free modes.
+    // The families, each by frequency; a mode with a node at every cell is
+    // its own block and keeps its pole.
+    let mut families: std::collections::BTreeMap<(bool, bool), Vec<usize>> = Default::default();
+    let mut found: Vec<Found> = Vec::new();
+    for r in 0..nf {
+        if phi.column(r).iter().all(|x| x.norm() == 0.0) {
+            if free[r].lambda.re <= w2_max {
+                let labels = Labels {
+                    dominant: (r, 1.0),
+                    second: None,
+                    continuation: (r, 1.0),
+                };
+                let mut v = vec![C::new(0.0, 0.0); nf];
+                v[r] = C::new(1.0, 0.0);
+                found.push((free[r].lambda, false, labels, v));
+            }
+        } else {
+            families.entry(family(&free[r])).or_default().push(r);
+        }
+    }
+    for modes in families.values_mut() {
+        modes.sort_by(|&a, &b| free[a].lambda.re.total_cmp(&free[b].lambda.re));
+    }
+    let dense: Vec<&Vec<usize>> = families.values().filter(|m| m.len() <= DENSE_MAX).collect();
+    if !dense.is_empty() {
+        let k_eff = static_springs(l, &prepared, &phi, &free, np, k)?;
+        for modes in dense {
+            found.extend(dense_family(&free, &phi, &k_eff, modes, w2_max)?);
+        }
+    }
+    let windowed: Vec<&Vec<usize>> = families.values().filter(|m| m.len() > DENSE_MAX).collect();
     use rayon::prelude::*;
-    let per_block = blocks
-        .par_iter()
-        .map(|block| {
-            crate::cancel::check()?;
-            block_modes(&free, &coupling, block, w2_max)
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let found: Vec<_> = per_block.into_iter().flatten().collect();
+    for modes in windowed {
+        found.extend(windowed_family(&free, &phi, &prepared, k, modes, w2_max)?);
+    }
+    let bases: std::collections::BTreeMap<(bool, bool), Option<Vec<CellVector>>> =
+        families.keys().map(|&f| (f, family_basis(l, f))).collect();
     let total = found.len() as u64;
-    let mut loaded = found
+    let refined = found
         .into_par_iter()
         .map(|(lambda, coupled, labels, vector)| {
             crate::cancel::check()?;
@@ -334,27 +434,53 @@ pub fn loaded_modes(
                     .map(|f| f.lambda)
                     .min_by(|a, b| (a - lambda).norm().total_cmp(&(b - lambda).norm()))
                     .unwrap_or(lambda);
-                Some(refine(l, &pairs, np, patch.spring, lambda, pole)?)
+                let basis = bases
+                    .get(&family(&free[labels.dominant.0]))
+                    .and_then(|b| b.as_deref());
+                Some(refine(l, &prepared, np, k, lambda, pole, basis)?)
             } else {
                 None
             };
             progress(1, total);
-            let Labels {
-                dominant,
-                second,
-                continuation,
-            } = labels;
-            Ok(LoadedMode {
-                lambda,
-                det_lambda,
-                free: dominant.0,
-                share: dominant.1,
-                second,
-                continuation,
-                vector,
-            })
+            Ok((lambda, det_lambda, labels, vector))
         })
         .collect::<Result<Vec<_>>>()?;
+    // A mode two windows both offered is one: kept once, from the window
+    // whose coupling came closer to the determinant's zero.
+    let mut refined = refined;
+    let fam = |x: &(C, Option<C>, Labels, Vec<C>)| family(&free[x.2.dominant.0]);
+    refined.sort_by(|a, b| {
+        let key = |x: &(C, Option<C>, Labels, Vec<C>)| x.1.unwrap_or(x.0).re;
+        fam(a).cmp(&fam(b)).then(key(a).total_cmp(&key(b)))
+    });
+    let mut kept: Vec<(C, Option<C>, Labels, Vec<C>)> = Vec::with_capacity(refined.len());
+    for m in refined {
+        if let (Some(d), Some(last)) = (m.1, kept.last_mut()) {
+            if let Some(e) = last.1 {
+                if (d - e).norm() <= 1e-8 * d.norm() && fam(&m) == fam(last) {
+                    if (m.0 - d).norm() < (last.0 - e).norm() {
+                        *last = m;
+                    }
+                    continue;
+                }
+            }
+        }
+        kept.push(m);
+    }
+    let mut loaded: Vec<LoadedMode> = kept
+        .into_iter()
+        .filter(|m| m.0.re <= w2_max)
+        .map(|(lambda, det_lambda, labels, vector)| LoadedMode {
+            lambda,
+            det_lambda,
+            free: labels.dominant.0,
+            share: labels.dominant.1,
+            second: labels.second,
+            continuation: labels.continuation,
+            vector,
+        })
+        .collect();
+    continuation_by_rank(&free, &mut loaded, &families);
     if let Some(bad) = loaded
         .iter()
         .find(|m| !(m.lambda.re.is_finite() && m.lambda.im.is_finite()))
@@ -374,24 +500,192 @@ pub fn loaded_modes(
     })
 }
 
-/// The blocks of modes the coupling joins (connected components of its
-/// non-negligible entries).
-/// `Φ_Cᵀ K' Φ_C`, as `(Φ_Cᵀ K') Φ_C`, by blocks of columns so that a
-/// request to stop is looked at between them.
-fn coupling_matrix(phi: &DMatrix<C>, k_eff: &DMatrix<C>) -> Result<DMatrix<C>> {
-    const COLUMNS: usize = 256;
-    let left = phi.transpose() * k_eff;
-    let nf = phi.ncols();
-    let mut out = DMatrix::<C>::zeros(nf, nf);
-    for start in (0..nf).step_by(COLUMNS) {
-        crate::cancel::check()?;
-        let w = COLUMNS.min(nf - start);
-        out.columns_mut(start, w)
-            .copy_from(&(&left * phi.columns(start, w)));
+/// `K' = (K_c⁻¹ + R_CC)⁻¹`, the springs in series with the static residual
+/// of the free modes not kept (`R_CC` the model's static receptance less
+/// the kept modes' share), as `k (I + k R_CC)⁻¹` for the cells' one spring
+/// `k`: no `K_c⁻¹` to overflow under a soft patch, none to vanish under a
+/// stiff one.
+fn static_springs(
+    l: &Loaded,
+    prepared: &kernel::Prepared,
+    phi: &DMatrix<C>,
+    free: &[FreeMode],
+    np: usize,
+    k: C,
+) -> Result<DMatrix<C>> {
+    let h0 = prepared.eval(At::Bins(&[0.0]))?;
+    let mut r = DMatrix::from_fn(np, np, |i, j| h0[i * np + j][0]);
+    for (q, fm) in free.iter().enumerate() {
+        if q % 256 == 0 {
+            crate::cancel::check()?;
+        }
+        let inv = C::new(1.0, 0.0) / fm.lambda;
+        for i in 0..np {
+            for j in 0..np {
+                r[(i, j)] -= phi[(i, q)] * phi[(j, q)] * inv;
+            }
+        }
+    }
+    series(r, k, l.model.name())
+}
+
+/// `k (I + k R)⁻¹`, the cells' springs in series with the receptance `R`.
+fn series(mut r: DMatrix<C>, k: C, model: &str) -> Result<DMatrix<C>> {
+    let np = r.nrows();
+    r *= k;
+    for i in 0..np {
+        r[(i, i)] += C::new(1.0, 0.0);
+    }
+    Ok(r.try_inverse()
+        .filter(|m| m.iter().all(|x| x.re.is_finite() && x.im.is_finite()))
+        .ok_or_else(|| {
+            error::invalid(
+                "contact",
+                "K_c^-1 + R_CC",
+                &format!("is singular on the {model}: the contact springs in series with the residual cannot be inverted"),
+            )
+        })?
+        * k)
+}
+
+/// `Φ_aᵀ K Φ_b` over the modes `a` and `b` (columns of `phi`).
+fn coupling_of(phi: &DMatrix<C>, k_eff: &DMatrix<C>, a: &[usize], b: &[usize]) -> DMatrix<C> {
+    let pa = phi.select_columns(a);
+    let pb = phi.select_columns(b);
+    pa.transpose() * k_eff * pb
+}
+
+/// One family coupled at once over all its kept modes: its blocks of
+/// coupled modes, each block's eigenpairs (the continuation by rank within
+/// the block).
+fn dense_family(
+    free: &[FreeMode],
+    phi: &DMatrix<C>,
+    k_eff: &DMatrix<C>,
+    modes: &[usize],
+    w2_max: f64,
+) -> Result<Vec<Found>> {
+    crate::cancel::check()?;
+    let local = coupling_of(phi, k_eff, modes, modes);
+    let blocks = components(&local)?;
+    let nf = free.len();
+    let mut out = Vec::new();
+    for block in blocks {
+        let global: Vec<usize> = block.iter().map(|&i| modes[i]).collect();
+        let sub = DMatrix::from_fn(block.len(), block.len(), |i, j| local[(block[i], block[j])]);
+        for (lambda, coupled, labels, v) in block_modes(free, &sub, &global, w2_max)? {
+            let mut vector = vec![C::new(0.0, 0.0); nf];
+            for (i, &g) in global.iter().enumerate() {
+                vector[g] = v[i];
+            }
+            out.push((lambda, coupled, labels, vector));
+        }
     }
     Ok(out)
 }
 
+/// One large family coupled by windows ([`loaded_modes`]): the loaded
+/// modes each window offers, the continuation left to
+/// [`continuation_by_rank`].
+fn windowed_family(
+    free: &[FreeMode],
+    phi: &DMatrix<C>,
+    prepared: &kernel::Prepared,
+    k: C,
+    modes: &[usize],
+    w2_max: f64,
+) -> Result<Vec<Found>> {
+    use rayon::prelude::*;
+    let nf = free.len();
+    let np = phi.nrows();
+    let re = |i: usize| free[modes[i]].lambda.re;
+    // Windows over the modes up to the listing's top and one window past.
+    let top = modes
+        .iter()
+        .filter(|&&r| free[r].lambda.re <= w2_max)
+        .count();
+    let last = (top + WINDOW).min(modes.len());
+    let starts: Vec<usize> = (0..last).step_by(WINDOW).collect();
+    let per_window = starts
+        .par_iter()
+        .map(|&a| {
+            crate::cancel::check()?;
+            let b = (a + WINDOW).min(modes.len());
+            let near: Vec<usize> =
+                modes[a.saturating_sub(MARGIN)..(b + MARGIN).min(modes.len())].to_vec();
+            // The range of Re λ this window offers.
+            let lo = if a == 0 {
+                f64::NEG_INFINITY
+            } else {
+                re(a.saturating_sub(OVERLAP))
+            };
+            let hi = if b >= modes.len() {
+                f64::INFINITY
+            } else {
+                re((b - 1 + OVERLAP).min(modes.len() - 1))
+            };
+            let centre = (a..b).map(|i| free[modes[i]].lambda).sum::<C>() / (b - a) as f64;
+            let h = prepared.eval(At::Lambda(centre))?;
+            let mut r = DMatrix::from_fn(np, np, |i, j| h[i * np + j][0]);
+            for &q in &near {
+                let inv = C::new(1.0, 0.0) / (free[q].lambda - centre);
+                for i in 0..np {
+                    for j in 0..np {
+                        r[(i, j)] -= phi[(i, q)] * phi[(j, q)] * inv;
+                    }
+                }
+            }
+            let k_eff = series(r, k, "model")?;
+            let sub = coupling_of(phi, &k_eff, &near, &near);
+            let mut out = Vec::new();
+            for (lambda, coupled, labels, v) in block_modes(free, &sub, &near, f64::INFINITY)? {
+                if !(lo..=hi).contains(&lambda.re) || lambda.re > w2_max * 1.2 {
+                    continue;
+                }
+                let mut vector = vec![C::new(0.0, 0.0); nf];
+                for (i, &g) in near.iter().enumerate() {
+                    vector[g] = v[i];
+                }
+                out.push((lambda, coupled, labels, vector));
+            }
+            Ok(out)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(per_window.into_iter().flatten().collect())
+}
+
+/// The continuation labels of the windowed families: within a family, the
+/// i-th loaded mode by frequency and the i-th free mode.
+fn continuation_by_rank(
+    free: &[FreeMode],
+    loaded: &mut [LoadedMode],
+    families: &std::collections::BTreeMap<(bool, bool), Vec<usize>>,
+) {
+    for modes in families.values().filter(|m| m.len() > DENSE_MAX) {
+        let fam = family(&free[modes[0]]);
+        let mut mine: Vec<usize> = (0..loaded.len())
+            .filter(|&i| loaded[i].det_lambda.is_some() && family(&free[loaded[i].free]) == fam)
+            .collect();
+        mine.sort_by(|&a, &b| {
+            let f = |m: &LoadedMode| m.det_lambda.unwrap_or(m.lambda).re;
+            f(&loaded[a]).total_cmp(&f(&loaded[b]))
+        });
+        for (rank, &i) in mine.iter().enumerate() {
+            if let Some(&r) = modes.get(rank) {
+                let total: f64 = loaded[i].vector.iter().map(|x| x.norm_sqr()).sum();
+                let share = if total > 0.0 {
+                    loaded[i].vector[r].norm_sqr() / total
+                } else {
+                    0.0
+                };
+                loaded[i].continuation = (r, share);
+            }
+        }
+    }
+}
+
+/// The blocks of modes the coupling joins (connected components of its
+/// non-negligible entries).
 fn components(c: &DMatrix<C>) -> Result<Vec<Vec<usize>>> {
     let n = c.nrows();
     let big = c.iter().map(|x| x.norm()).fold(0.0, f64::max);
@@ -457,7 +751,8 @@ fn labels(v: &[C], block: &[usize], rank_mode: usize) -> Labels {
 }
 
 /// One block's loaded modes below `w2_max`: `(λ, coupled, labels,
-/// eigenvector over all kept modes)`, each labelled by its dominant free
+/// eigenvector over the block)` from the block's coupling `coupling` (its
+/// rows and columns the modes `block`), each labelled by its dominant free
 /// mode and, in its own label, by rank with the block's free modes (the
 /// continuation from `k_c → 0`: the springs raise the spectrum, the i-th
 /// loaded mode of a family lies at or above its i-th free mode).
@@ -468,17 +763,15 @@ fn block_modes(
     w2_max: f64,
 ) -> Result<Vec<(C, bool, Labels, Vec<C>)>> {
     let nb = block.len();
-    let nf = free.len();
     let a = DMatrix::from_fn(nb, nb, |i, j| {
-        let (r, s) = (block[i], block[j]);
-        coupling[(r, s)]
-            + if r == s {
-                free[r].lambda
+        coupling[(i, j)]
+            + if i == j {
+                free[block[i]].lambda
             } else {
                 C::new(0.0, 0.0)
             }
     });
-    let coupled = nb > 1 || coupling[(block[0], block[0])].norm() > 0.0;
+    let coupled = nb > 1 || coupling[(0, 0)].norm() > 0.0;
     // A = Q T Qᴴ: the eigenvalues on T's diagonal, the eigenvectors Q y
     // with y from back substitution in T.
     let (q, t) = if nb == 1 {
@@ -506,12 +799,8 @@ fn block_modes(
         }
         let v = q.columns(0, k + 1) * triangular_eigenvector(&t, k);
         let v: Vec<C> = v.iter().copied().collect();
-        let labels = labels(&v, block, ranked[rank]);
-        let mut vector = vec![C::new(0.0, 0.0); nf];
-        for (i, &b) in block.iter().enumerate() {
-            vector[b] = v[i];
-        }
-        out.push((lambda, coupled, labels, vector));
+        let labels = labels(&v, block, ranked[rank.min(ranked.len() - 1)]);
+        out.push((lambda, coupled, labels, v));
     }
     Ok(out)
 }
@@ -543,13 +832,12 @@ fn triangular_eigenvector(t: &DMatrix<C>, k: usize) -> nalgebra::DVector<C> {
 /// zeros of `det(H(C, C; λ) + K_c⁻¹)`, scaled by the cells' one spring `k`
 /// so that neither a soft nor a stiff patch overflows.
 fn contact_matrix(
-    l: &Loaded,
-    pairs: &[(Cell, Cell)],
+    prepared: &kernel::Prepared,
     np: usize,
     spring: C,
     lambda: C,
 ) -> Result<DMatrix<C>> {
-    let h = kernel::receptances(&l.model, pairs, At::Lambda(lambda))?;
+    let h = prepared.eval(At::Lambda(lambda))?;
     Ok(DMatrix::from_fn(np, np, |i, j| {
         spring * h[i * np + j][0]
             + if i == j {
@@ -571,11 +859,12 @@ const ON_POLE: f64 = 1e-12;
 /// does not converge is an error naming the mode.
 fn refine(
     l: &Loaded,
-    pairs: &[(Cell, Cell)],
+    prepared: &kernel::Prepared,
     np: usize,
     spring: C,
     lambda: C,
     pole: C,
+    basis: Option<&[CellVector]>,
 ) -> Result<C> {
     let mut x = lambda;
     let mut converged = false;
@@ -584,11 +873,35 @@ fn refine(
         if gap <= ON_POLE * pole.norm() {
             return Ok(pole);
         }
-        let h = (1e-7 * x.norm()).min(1e-3 * gap);
-        let tp = contact_matrix(l, pairs, np, spring, x + h)?;
-        let tm = contact_matrix(l, pairs, np, spring, x - h)?;
-        let dt = (&tp - &tm) / C::new(2.0 * h, 0.0);
-        let t = (tp + tm) * C::new(0.5, 0.0);
+        let (t, dt) = match prepared.with_slope(x) {
+            Some(r) => {
+                let (h, dh) = r?;
+                let one = |i: usize, j: usize| {
+                    if i == j {
+                        C::new(1.0, 0.0)
+                    } else {
+                        C::new(0.0, 0.0)
+                    }
+                };
+                (
+                    DMatrix::from_fn(np, np, |i, j| spring * h[i * np + j] + one(i, j)),
+                    DMatrix::from_fn(np, np, |i, j| spring * dh[i * np + j]),
+                )
+            }
+            None => {
+                let h = (1e-7 * x.norm()).min(1e-3 * gap);
+                let tp = contact_matrix(prepared, np, spring, x + h)?;
+                let tm = contact_matrix(prepared, np, spring, x - h)?;
+                let dt = (&tp - &tm) / C::new(2.0 * h, 0.0);
+                ((tp + tm) * C::new(0.5, 0.0), dt)
+            }
+        };
+        // The family's own block of the contact matrix, where the patch is
+        // symmetric.
+        let (t, dt) = match basis {
+            Some(q) => (project(&t, q), project(&dt, q)),
+            None => (t, dt),
+        };
         let Some(sol) = t.lu().solve(&dt) else {
             break;
         };
@@ -604,7 +917,10 @@ fn refine(
             step
         };
         x -= step;
-        if step.norm() <= 1e-11 * x.norm() {
+        // Newton converges quadratically, the error after a step about
+        // `step² / gap` (the free pole bends the determinant): below
+        // 1e-13 of `λ`, the iteration is done.
+        if step.norm_sqr() <= 1e-13 * x.norm() * gap {
             converged = true;
             break;
         }
