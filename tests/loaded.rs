@@ -1448,3 +1448,89 @@ fn loaded_modes_by_windows_match_the_dense_coupling() {
     }
     assert!(same > 100, "{same} clear labels compared");
 }
+
+#[test]
+fn loaded_modes_at_speed_tend_to_the_loaded_modes_at_rest_and_sit_at_the_loaded_peaks() {
+    // `modes --loaded --speed`: modal coupling of the turning tire's
+    // ground-frame poles. Two independent checks: at a crawl (0.01 km/h)
+    // the loaded modes are those at rest (second-order modal coupling
+    // refined on the determinant, another formulation), and at 100 km/h
+    // with light loss the loaded transfer mobility at speed peaks at them.
+    use tiresweep::loaded::modes::speed;
+    for (model, toml) in [
+        ("ring", "[contact]\nloaded = true\n[truncation]\nring_n_max = 60\n"),
+        ("plate", "[contact]\nloaded = true\ncells_x = 6\ncells_y = 4\n[truncation]\nplate_m_max = 60\nplate_n_max = 3\n"),
+    ] {
+        let at = |v: f64, extra: &str| {
+            let c = tiresweep::params::Config::from_toml(&format!("{toml}[rolling]\nspeed_km_h = {v}\n{extra}")).unwrap();
+            let m = if model == "ring" { c.ring_model() } else { c.plate_model() };
+            Loaded::new(m, c.contact).unwrap()
+        };
+        let rest = modes::loaded_modes(&at(0.0, ""), 350.0, &|_, _| {}).unwrap();
+        let crawl = speed::loaded_modes_at_speed(&at(0.01, ""), 350.0).unwrap();
+        let mut worst = 0.0f64;
+        let mut n = 0;
+        for lm in &rest.loaded {
+            let z = lm.det_lambda.unwrap_or(lm.lambda);
+            let f = z.re.sqrt() / TAU;
+            if f > 300.0 {
+                continue;
+            }
+            let near = crawl
+                .loaded
+                .iter()
+                .map(|m| (speed::omega_freq_and_loss(m.omega).0 - f).abs() / f)
+                .fold(f64::INFINITY, f64::min);
+            worst = worst.max(near);
+            n += 1;
+        }
+        println!("{model}: {n} loaded modes at rest against the poles at 0.01 km/h: {worst:.2e}");
+        assert!(n >= 8 && worst < 2e-3, "{model}: {n} modes, {worst:.2e}");
+        assert_eq!(
+            crawl.loaded.iter().filter(|m| speed::omega_freq_and_loss(m.omega).0 <= 300.0).count(),
+            n,
+            "{model}: as many loaded modes below 300 Hz"
+        );
+    }
+    // At 100 km/h with light loss, the ring's loaded point mobility peaks
+    // at its loaded modes (the isolated ones).
+    let light = "[ring]\neta_d = 0.005\neta_k = 0.005\neta_kr = 0.005\neta_ktheta = 0.005\n";
+    let c = tiresweep::params::Config::from_toml(&format!(
+        "[contact]\nloaded = true\n[truncation]\nring_n_max = 60\n[rolling]\nspeed_km_h = 100.0\n{light}"
+    ))
+    .unwrap();
+    let l = Loaded::new(c.ring_model(), c.contact).unwrap();
+    let found = speed::loaded_modes_at_speed(&l, 350.0).unwrap();
+    let fs: Vec<f64> = found
+        .loaded
+        .iter()
+        .map(|m| speed::omega_freq_and_loss(m.omega).0)
+        .collect();
+    let ws: Vec<f64> = (0..=6000)
+        .map(|k| TAU * (100.0 + 0.04 * k as f64))
+        .collect();
+    let y = l.mobilities(&ws, &|_| {}).unwrap();
+    let mag: Vec<f64> = y.iter().map(|v| v.norm()).collect();
+    let mut matched = 0;
+    for k in 1..mag.len() - 1 {
+        if mag[k] > mag[k - 1] && mag[k] > mag[k + 1] {
+            let f = ws[k] / TAU;
+            let near = fs
+                .iter()
+                .map(|g| (g - f).abs())
+                .fold(f64::INFINITY, f64::min);
+            // Isolated peaks only (no other loaded mode within 8 Hz), within
+            // half the half-power bandwidth (η f, η = 0.005).
+            let crowded = fs.iter().filter(|g| (*g - f).abs() < 8.0).count() > 1;
+            if !crowded {
+                assert!(
+                    near < 0.5 * 0.005 * f,
+                    "peak at {f:.2} Hz, nearest loaded mode {near:.3} Hz off"
+                );
+                matched += 1;
+            }
+        }
+    }
+    println!("ring at 100 km/h: {matched} isolated peaks of the loaded FRF at its loaded modes");
+    assert!(matched >= 4, "{matched} isolated peaks matched");
+}

@@ -10,6 +10,7 @@ mod map;
 mod measured;
 mod modes;
 mod modes_loaded;
+mod modes_loaded_speed;
 mod out;
 pub mod reference;
 mod sweep;

@@ -18,12 +18,6 @@ pub(super) fn run(plan: &Plan, measured_modes: Option<&std::path::Path>) -> Resu
                 "--measured-modes with --loaded: the comparison with a measured modal table is made for the free tire; run it without --loaded"
             );
         }
-        if !r.is_rest() {
-            anyhow::bail!(
-                "--loaded with a speed of {} km/h (--speed or rolling.speed_km_h): the loaded modes are found at rest (sweep --loaded takes the speed); modal coupling of a turning tire is not built",
-                r.speed_km_h
-            );
-        }
         return super::modes_loaded::run(plan);
     }
     if !r.is_rest() {

@@ -38,6 +38,9 @@ struct Found {
 
 pub(super) fn run(plan: &Plan) -> Result<()> {
     let c = &plan.config;
+    if !c.rolling.is_rest() {
+        return super::modes_loaded_speed::run(plan);
+    }
     let fmax = c.sweep.fmax_hz;
     let mut found = Vec::new();
     for m in [c.ring_model(), c.plate_model()] {

@@ -65,7 +65,7 @@ pub(super) fn static_springs(
 }
 
 /// `k (I + k R)⁻¹`, the cells' springs in series with the receptance `R`.
-fn series(mut r: DMatrix<C>, k: C, model: &str) -> Result<DMatrix<C>> {
+pub(super) fn series(mut r: DMatrix<C>, k: C, model: &str) -> Result<DMatrix<C>> {
     let np = r.nrows();
     r *= k;
     for i in 0..np {
@@ -344,7 +344,7 @@ fn block_modes(
 /// entry, over its first `k + 1` rows (the rest are zero): `y_k = 1` and
 /// back substitution, a near-equal diagonal entry perturbed by the working
 /// precision.
-fn triangular_eigenvector(t: &DMatrix<C>, k: usize) -> nalgebra::DVector<C> {
+pub(super) fn triangular_eigenvector(t: &DMatrix<C>, k: usize) -> nalgebra::DVector<C> {
     let lambda = t[(k, k)];
     let tiny = f64::EPSILON * lambda.norm().max(f64::MIN_POSITIVE);
     let mut y = nalgebra::DVector::from_element(k + 1, C::new(0.0, 0.0));

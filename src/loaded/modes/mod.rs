@@ -14,6 +14,7 @@
 
 mod coupling;
 mod refine;
+pub mod speed;
 
 use super::kernel;
 use super::Loaded;
@@ -233,7 +234,7 @@ fn plate_count(p: &crate::model::PlateProblem, keep_hz: f64) -> u128 {
 /// Refuses a modal coupling of `nf` free modes over `np` cells that the
 /// memory budget cannot hold (the coupling matrix, a block and its Schur
 /// form, the shapes at the cells).
-fn check_budget(nf: u128, np: usize) -> Result<()> {
+pub(super) fn check_budget(nf: u128, np: usize) -> Result<()> {
     crate::budget::check(
         "the loaded modes' modal coupling",
         Some(nf * nf * 16 * 4 + nf * np as u128 * 16 * 2),
@@ -274,7 +275,7 @@ pub fn loaded_modes(
         return Err(error::invalid(
             "rolling.speed_km_h",
             error::num(l.model.speed_km_h()),
-            "the loaded modes are found at rest (the loaded FRFs take the speed): modal coupling of a turning tire is not built",
+            "is for loaded_modes_at_speed (speed::loaded_modes_at_speed, tiresweep modes --loaded --speed): this modal coupling of the free modes is the tire at rest",
         ));
     }
     let keep_hz = KEEP_FACTOR * fmax_hz;
