@@ -123,7 +123,7 @@ compare() {
         *)
             if ! diff -q <(mask "$a/$f") <(mask "$b/$f") >/dev/null; then
                 echo "golden: $f differs:"
-                diff <(mask "$a/$f") <(mask "$b/$f") | head -20
+                diff <(mask "$a/$f") <(mask "$b/$f") | head -20 || true
                 bad=1
             fi
             ;;
