@@ -321,15 +321,21 @@ impl PlateLayout {
         }
     }
 
-    /// One transverse order of the truncated plate at rest at a complex
-    /// `λ`, every separation: `Σ_m R ε_m cos(k_m ξ) / (Λ_mn − λ)` from the
+    /// One transverse order of the truncated plate at rest at each `λ` of
+    /// `lambdas` (complex, or `ω²` on the frequency axis), every
+    /// separation, `[sep][λ]`: `Σ_m R ε_m cos(k_m ξ) / (Λ_mn − λ)` from the
     /// layout's tables.
-    fn order_at(&self, pp: &PlateProblem, n: usize, lambda: C) -> Vec<Vec<C>> {
-        self.order_and_slope(pp, n, lambda, false)
-            .0
-            .into_iter()
-            .map(|v| vec![v])
-            .collect()
+    fn order_at(&self, pp: &PlateProblem, n: usize, lambdas: &[C]) -> Vec<Vec<C>> {
+        let mut out = vec![Vec::with_capacity(lambdas.len()); self.seps.len()];
+        for &lambda in lambdas {
+            for (o, v) in out
+                .iter_mut()
+                .zip(self.order_and_slope(pp, n, lambda, false).0)
+            {
+                o.push(v);
+            }
+        }
+        out
     }
 
     /// [`PlateLayout::order_at`] per separation and, with `slope`, its
@@ -407,12 +413,7 @@ impl PlateLayout {
                 g.push(Vec::new());
                 continue;
             }
-            match at {
-                At::Lambda(lambda) if !self.lambdas.is_empty() => {
-                    g.push(self.order_at(pp, n, lambda))
-                }
-                _ => g.push(plate_order(pp, n, &self.seps, &self.cos, at, weight)?),
-            }
+            g.push(plate_order(pp, n, self, at, weight)?);
         }
         let mut per_combo = Vec::with_capacity(self.shapes.len());
         for (c, shape) in self.shapes.iter().enumerate() {
@@ -481,27 +482,20 @@ impl<'a> Prepared<'a> {
 fn plate_order(
     pp: &PlateProblem,
     n: usize,
-    seps: &[f64],
-    cos: &[Vec<f64>],
+    layout: &PlateLayout,
     at: At,
     weight: Weight,
 ) -> Result<Vec<Vec<C>>> {
     let p = &pp.params;
     let rest = pp.rotation.omega_rad_s == 0.0;
+    let seps = &layout.seps[..];
     let ws = match at {
         At::Lambda(lambda) => {
             if !rest {
                 return Err(speed_refused());
             }
-            if let Order::Finite(m_max) = pp.m_max {
-                let resid = crate::model::plate::residue_scale(p);
-                let t: Vec<C> = (0..=m_max)
-                    .map(|m| C::new(resid, 0.0) / (p.eigenvalue(m, n) - lambda))
-                    .collect();
-                return Ok(cos
-                    .iter()
-                    .map(|c| vec![t.iter().zip(c).map(|(t, c)| t * *c).sum()])
-                    .collect());
+            if let Order::Finite(_) = pp.m_max {
+                return Ok(layout.order_at(pp, n, &[lambda]));
             }
             return seps
                 .iter()
@@ -515,20 +509,10 @@ fn plate_order(
         (Order::Exact, true) => per_bin(seps.len(), ws, |w| {
             exact::plate_order_receptances(p, n, seps, w)
         }),
-        (Order::Finite(m_max), true) => {
-            let lambdas: Vec<C> = (0..=m_max).map(|m| p.eigenvalue(m, n)).collect();
-            let resid = crate::model::plate::residue_scale(p);
-            let mut t = vec![ZERO; m_max + 1];
-            per_bin(seps.len(), ws, |w| {
-                let w2 = w * w;
-                for (tm, l) in t.iter_mut().zip(&lambdas) {
-                    *tm = C::new(resid, 0.0) / (l - w2);
-                }
-                Ok(cos
-                    .iter()
-                    .map(|c| t.iter().zip(c).map(|(t, c)| t * *c).sum())
-                    .collect())
-            })
+        // From the layout's tables at `λ = ω²`, as at a complex `λ`.
+        (Order::Finite(_), true) => {
+            let l2: Vec<C> = ws.iter().map(|&w| C::new(w * w, 0.0)).collect();
+            Ok(layout.order_at(pp, n, &l2))
         }
         (Order::Exact, false) => {
             let psis: Vec<f64> = seps.iter().map(|&s| 2.0 * PI * s / p.lx_m).collect();
