@@ -299,7 +299,8 @@ impl Loaded {
                         .ok_or_else(|| singular(self.model.name(), self.contact.kc_n_m3, w))?;
                     // H(q, p) − H(q, C) x, for each response row asked.
                     let row = |g: &[Vec<C>]| {
-                        g[pair][k] - (0..np).map(|j| g[nk + pair * np + j][k] * x[j]).sum::<C>()
+                        let h_qc: Vec<C> = (0..np).map(|j| g[nk + pair * np + j][k]).collect();
+                        contact::couple(g[pair][k], &h_qc, &x)
                     };
                     out[pair].push(row(&h));
                     if let Some(h1) = &h1 {

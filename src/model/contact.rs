@@ -359,13 +359,12 @@ fn wrap(d: f64, period: f64) -> f64 {
     (d + 0.5 * period).rem_euclid(period) - 0.5 * period
 }
 
-/// The loaded receptance at one bin, `H(a, b) − H(a, C) [H(C, C) + K_c⁻¹]⁻¹
-/// H(C, b)` (m/N): `h_cc[(i, j)]` the response at cell i to a force at
-/// cell j, `h_ac[j]` at `a` to a force at cell j, `h_cb[i]` at cell i to a
-/// force at `b`. `None` where the system is singular to working precision.
-pub fn couple(h_ab: C, h_ac: &[C], h_cb: &[C], h_cc: DMatrix<C>, spring: C) -> Option<C> {
-    let x = contact_solve(h_cc, spring, h_cb)?;
-    Some(h_ab - h_ac.iter().zip(x.iter()).map(|(a, x)| a * x).sum::<C>())
+/// The loaded receptance at one bin, `H(a, b) − H(a, C) x` (m/N), with `x
+/// = [H(C, C) + K_c⁻¹]⁻¹ H(C, b)` the contact forces of [`contact_solve`]
+/// (solved once for a force point, used for every response row): `h_ac[j]`
+/// the response at `a` to a force at cell j.
+pub fn couple(h_ab: C, h_ac: &[C], x: &[C]) -> C {
+    h_ab - h_ac.iter().zip(x).map(|(a, x)| a * x).sum::<C>()
 }
 
 /// `[H(C, C) + K_c⁻¹]⁻¹ h` by LU: the contact forces (per unit force at the
@@ -432,7 +431,8 @@ mod tests {
             C::new(0.7, -0.3),
         );
         let k = C::new(2.0, 0.5);
-        let got = couple(hab, &[hac], &[hcb], DMatrix::from_element(1, 1, hcc), k).unwrap();
+        let x = contact_solve(DMatrix::from_element(1, 1, hcc), k, &[hcb]).unwrap();
+        let got = couple(hab, &[hac], &x);
         let want = hab - hac * hcb / (hcc + C::new(1.0, 0.0) / k);
         assert!((got - want).norm() < 1e-15);
     }
