@@ -219,6 +219,45 @@ pub(super) fn continuation_by_rank(
     }
 }
 
+/// `A = Q T Qᴴ`, the complex Schur form: the eigenvalues on `T`'s
+/// diagonal, the eigenvectors `Q y` with `y` from back substitution in `T`
+/// ([`triangular_eigenvector`]). An iteration that does not converge is an
+/// error naming `what` and the number of `items`.
+pub(super) fn schur(a: DMatrix<C>, what: &str, items: &str) -> Result<(DMatrix<C>, DMatrix<C>)> {
+    let nb = a.nrows();
+    if nb == 1 {
+        return Ok((DMatrix::identity(1, 1), a));
+    }
+    Ok(Schur::try_new(a, f64::EPSILON, 1000 * nb)
+        .ok_or_else(|| {
+            error::invalid(
+                what,
+                format!("{nb} {items}"),
+                "the eigenvalue iteration did not converge",
+            )
+        })?
+        .unpack())
+}
+
+/// The first non-finite value of `values`, as the error naming `what` (the
+/// modal coupling of the contact springs failed).
+pub(super) fn check_finite(
+    what: &str,
+    symbol: &str,
+    values: impl Iterator<Item = C>,
+) -> Result<()> {
+    for v in values {
+        if !(v.re.is_finite() && v.im.is_finite()) {
+            return Err(error::invalid(
+                what,
+                format!("{symbol} = {v}"),
+                "is not finite: the modal coupling of the contact springs failed (check contact.kc_n_m3 and the cells)",
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The blocks of modes the coupling joins (connected components of its
 /// non-negligible entries).
 fn components(c: &DMatrix<C>) -> Result<Vec<Vec<usize>>> {
@@ -307,21 +346,7 @@ fn block_modes(
             }
     });
     let coupled = nb > 1 || coupling[(0, 0)].norm() > 0.0;
-    // A = Q T Qᴴ: the eigenvalues on T's diagonal, the eigenvectors Q y
-    // with y from back substitution in T.
-    let (q, t) = if nb == 1 {
-        (DMatrix::identity(1, 1), a)
-    } else {
-        Schur::try_new(a, f64::EPSILON, 1000 * nb)
-            .ok_or_else(|| {
-                error::invalid(
-                    "loaded modes",
-                    format!("{nb} coupled modes"),
-                    "the eigenvalue iteration did not converge",
-                )
-            })?
-            .unpack()
-    };
+    let (q, t) = schur(a, "loaded modes", "coupled modes")?;
     let mut order: Vec<usize> = (0..nb).collect();
     order.sort_by(|&x, &y| t[(x, x)].re.total_cmp(&t[(y, y)].re));
     let mut ranked = block.to_vec();

@@ -392,16 +392,11 @@ pub fn loaded_modes(
         })
         .collect();
     continuation_by_rank(&free, &mut loaded, &families);
-    if let Some(bad) = loaded
-        .iter()
-        .find(|m| !(m.lambda.re.is_finite() && m.lambda.im.is_finite()))
-    {
-        return Err(error::invalid(
-            &format!("loaded {} modes", l.model.name()),
-            format!("Lambda = {}", bad.lambda),
-            "is not finite: the modal coupling of the contact springs failed (check contact.kc_n_m3 and the cells)",
-        ));
-    }
+    coupling::check_finite(
+        &format!("loaded {} modes", l.model.name()),
+        "Lambda",
+        loaded.iter().map(|m| m.lambda),
+    )?;
     loaded.sort_by(|a, b| a.lambda.re.total_cmp(&b.lambda.re));
     Ok(LoadedModes {
         free,

@@ -31,7 +31,7 @@ use crate::loaded::kernel::{self, At};
 use crate::loaded::Loaded;
 use crate::model::rolling::{self, Direction};
 use crate::model::Model;
-use nalgebra::{DMatrix, Schur};
+use nalgebra::DMatrix;
 use num_complex::Complex64 as C;
 use std::f64::consts::PI;
 
@@ -217,7 +217,7 @@ pub fn loaded_modes_at_speed(l: &Loaded, fmax_hz: f64) -> Result<SpeedLoadedMode
         if q % 256 == 0 {
             crate::cancel::check()?;
         }
-        let inv = rk / (C::new(w_c, 0.0) - q_ground(&poles, q));
+        let inv = rk / (C::new(w_c, 0.0) - poles[q].0.ground);
         for i in 0..np {
             for j in 0..np {
                 r[(i, j)] -= phi[i] * psi[j] * inv;
@@ -243,16 +243,11 @@ pub fn loaded_modes_at_speed(l: &Loaded, fmax_hz: f64) -> Result<SpeedLoadedMode
         .map(|fam| family_modes(&poles, &fam, &k_eff, w_top))
         .collect::<Result<Vec<_>>>()?;
     let mut loaded: Vec<SpeedLoadedMode> = per_family.into_iter().flatten().collect();
-    if let Some(bad) = loaded
-        .iter()
-        .find(|m| !(m.omega.re.is_finite() && m.omega.im.is_finite()))
-    {
-        return Err(error::invalid(
-            &format!("loaded {} modes at speed", l.model.name()),
-            format!("omega = {}", bad.omega),
-            "is not finite: the modal coupling of the contact springs failed (check contact.kc_n_m3 and the cells)",
-        ));
-    }
+    super::coupling::check_finite(
+        &format!("loaded {} modes at speed", l.model.name()),
+        "omega",
+        loaded.iter().map(|m| m.omega),
+    )?;
     loaded.sort_by(|a, b| a.omega.re.total_cmp(&b.omega.re));
     poles.truncate(kept);
     Ok(SpeedLoadedModes {
@@ -261,10 +256,6 @@ pub fn loaded_modes_at_speed(l: &Loaded, fmax_hz: f64) -> Result<SpeedLoadedMode
         keep_hz,
         residual_hz: fmax_hz / 2.0,
     })
-}
-
-fn q_ground(poles: &[Pole], q: usize) -> C {
-    poles[q].0.ground
 }
 
 /// One family's loaded modes up to `w_top`: the eigenvalues of
@@ -288,19 +279,7 @@ fn family_modes(
         }
         w[(a, a)] += poles[fam[a]].0.ground;
     }
-    let (q, t) = if nb == 1 {
-        (DMatrix::identity(1, 1), w)
-    } else {
-        Schur::try_new(w, f64::EPSILON, 1000 * nb)
-            .ok_or_else(|| {
-                error::invalid(
-                    "loaded modes at speed",
-                    format!("{nb} coupled poles"),
-                    "the eigenvalue iteration did not converge",
-                )
-            })?
-            .unpack()
-    };
+    let (q, t) = super::coupling::schur(w, "loaded modes at speed", "coupled poles")?;
     let mut out = Vec::new();
     for k in 0..nb {
         let omega = t[(k, k)];
