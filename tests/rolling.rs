@@ -1373,29 +1373,27 @@ fn map_line_at_speed_draws_both_signs_of_the_wavenumber() {
 #[test]
 fn the_material_sensor_is_the_direct_sum_of_i_omega_plus_n_omega() {
     // `--sensor material`: i(ω + nΩ) per harmonic, against the direct sum
-    // over |n| ≤ 10⁴ written here (the plate: 10⁵, its point sum converges
-    // slower), at Ω = ±100 rad/s (the plate ±50), the ring and the
+    // written here, at Ω = ±100 rad/s (the plate ±50), the ring and the
     // plate, point and transfer, every order in closed form and a finite
     // truncation; `fixed` is iω times the same displacement sum.
+    //
+    // The direct sum's own tail sets how many orders it needs. The loss
+    // changes sign with ω' = ω + nΩ, so n (G_n − G_{−n}) falls only like
+    // n⁻³ and the material reading's S₁ = Σ n G_n truncated at |n| ≤ N is
+    // off by about N⁻²: on the ring's point at 3 Hz, 1.2e-6 at N = 10⁴,
+    // 1.2e-8 at 10⁵ (measured), so 10⁴ orders cannot check a closed form
+    // to 1e-9. Both direct sums here run to N = 10⁶ (tail near 1e-10); a
+    // finite truncation is its own direct sum to rounding.
     use tiresweep::problem::{Model, Order, PlateProblem, Problem, RingProblem};
     let ws: Vec<f64> = [3.0, 50.0, 142.0, 300.0, 820.0]
         .iter()
         .map(|f| TAU * f)
         .collect();
-    let big = 10_000i64;
-    // A finite truncation is its direct sum to rounding. Every order in
-    // closed form: the fixed reading agrees with the direct sum over 10⁴
-    // orders to 1e-9 (the direct sum's own tail); the material reading's
-    // order-weighted sum S₁ = Σ n G_n e^{inψ} loses digits to the
-    // cancellation between the roots' terms where the convective part
-    // dominates (measured: 1.2e-6 on the ring's point at 3 Hz, 2e-7 at
-    // 50 Hz, below 1e-7 from 142 Hz; transfer below 1e-8; the plate below
-    // 5e-9).
-    let tolerance = |order: Order, sensor: Sensor| match (order, sensor) {
-        (Order::Finite(_), _) => 1e-9,
-        (Order::Exact, Sensor::Fixed) => 1e-9,
-        (Order::Exact, Sensor::Material) => 2e-6,
-    };
+    let big = 1_000_000i64;
+    let tolerance = 1e-9;
+    // The same direct sum to 10⁴ orders misses the closed form by its
+    // tail, and by the N⁻² law: checked on the ring's point at 3 Hz below.
+    let mut short_tail = None;
     for om in [100.0, -100.0] {
         for sensor in [Sensor::Fixed, Sensor::Material] {
             let r = Rotation {
@@ -1436,7 +1434,27 @@ fn the_material_sensor_is_the_direct_sum_of_i_omega_plus_n_omega() {
                                 &|n| reading(n, w),
                             );
                         let e = rel(*v, want);
-                        let tol = tolerance(order, sensor);
+                        let tol = tolerance;
+                        if order == Order::Exact
+                            && sensor == Sensor::Material
+                            && d == q
+                            && w == ws[0]
+                            && om > 0.0
+                        {
+                            let short = Complex64::new(0.0, 1.0)
+                                * ring_direct_weighted(
+                                    &RingParams::reference(),
+                                    10_000,
+                                    0.0,
+                                    om,
+                                    1.0,
+                                    w,
+                                    1.0,
+                                    1.0,
+                                    &|n| reading(n, w),
+                                );
+                            short_tail = Some((rel(short, *v), rel(short, want)));
+                        }
                         assert!(
                             e < tol,
                             "ring {order:?}, {sensor:?}, Ω = {om}, {} Hz, ψ = {}: {e:.2e}",
@@ -1447,7 +1465,7 @@ fn the_material_sensor_is_the_direct_sum_of_i_omega_plus_n_omega() {
                 }
             }
             let p = PlateParams::reference();
-            for (order, m_sum) in [(Order::Exact, 10 * big), (Order::Finite(150), 150)] {
+            for (order, m_sum) in [(Order::Exact, big), (Order::Finite(150), 150)] {
                 for (x0, x1) in [(0.3, 0.3), (0.3, 1.2)] {
                     let (y0, y1) = (0.07, 0.12);
                     let plate = Model::Plate(PlateProblem {
@@ -1485,7 +1503,7 @@ fn the_material_sensor_is_the_direct_sum_of_i_omega_plus_n_omega() {
                                 },
                             );
                         let e = rel(*v, want);
-                        let tol = tolerance(order, sensor);
+                        let tol = tolerance;
                         assert!(
                             e < tol,
                             "plate {order:?}, {sensor:?}, Ω = {omp}, {} Hz, {x0} {x1}: {e:.2e}",
@@ -1496,6 +1514,13 @@ fn the_material_sensor_is_the_direct_sum_of_i_omega_plus_n_omega() {
             }
         }
     }
+    // The 10⁴-order sum misses both the closed form and the 10⁶-order sum
+    // by one and the same tail, of the size the N⁻² law gives.
+    let (to_closed, to_long) = short_tail.expect("the ring's point at 3 Hz was checked");
+    assert!(
+        (5e-7..3e-6).contains(&to_closed) && (to_closed - to_long).abs() < 1e-2 * to_closed,
+        "10⁴ orders: {to_closed:.3e} from the closed form, {to_long:.3e} from 10⁶ orders"
+    );
     // The two readings differ at speed (the figures: Ω = 100 rad/s,
     // point, 50 Hz, Re Y 7.05e-5 fixed against 2.98e-4 material).
     let q = RingParams::reference();
