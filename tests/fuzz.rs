@@ -182,7 +182,7 @@ fn uff_reader_keeps_its_promises_under_fuzzing() {
                 }
             }
         }
-        let r = measured::read_frf(input, name, Selection::Only, Convert { conjugate: false });
+        let r = measured::read_frf(input, name, Selection::Only, Convert::default());
         check_frf(&r, name, input);
     });
 }
@@ -199,7 +199,7 @@ fn frf_csv_reader_keeps_its_promises_under_fuzzing() {
     ];
     let name = "fuzz.csv";
     fuzz("frf csv", &seeds, 2, |input| {
-        let r = measured::read_frf(input, name, Selection::Only, Convert { conjugate: false });
+        let r = measured::read_frf(input, name, Selection::Only, Convert::default());
         check_frf(&r, name, input);
     });
 }

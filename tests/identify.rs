@@ -13,6 +13,17 @@ use tiresweep::model::plate::{Basis, PlateParams, PlatePoint};
 use tiresweep::model::ring::{PressureForm, RingParams, RingPoints};
 use tiresweep::problem::{Model, Order, PlateProblem, RingProblem};
 
+/// The label of a mode identified with angles.
+trait Labelled {
+    fn circ(&self) -> &identify::circ::Label;
+}
+
+impl Labelled for identify::Mode {
+    fn circ(&self) -> &identify::circ::Label {
+        self.circ.as_ref().expect("identified with angles")
+    }
+}
+
 fn same(s: &str) -> String {
     s.to_string()
 }
@@ -131,7 +142,7 @@ fn assert_found(
 ) {
     for n in orders {
         let (f, eta) = truth(n);
-        let of_n: Vec<&identify::Mode> = id.modes.iter().filter(|m| m.circ.order == n).collect();
+        let of_n: Vec<&identify::Mode> = id.modes.iter().filter(|m| m.circ().order == n).collect();
         assert_eq!(of_n.len(), 1, "order {n}: {} modes labelled n", of_n.len());
         let m = of_n[0];
         // The figures measured (`-- --nocapture`).
@@ -141,7 +152,7 @@ fn assert_found(
             100.0 * (m.freq_hz / f - 1.0),
             m.loss_factor,
             m.loss_factor - eta,
-            m.circ.share
+            m.circ().share
         );
         assert!(
             (m.freq_hz / f - 1.0).abs() < 2e-3,
@@ -153,7 +164,7 @@ fn assert_found(
             "order {n}: loss factor {} against {eta}",
             m.loss_factor
         );
-        assert!(m.circ.share > 0.9, "order {n}: share {}", m.circ.share);
+        assert!(m.circ().share > 0.9, "order {n}: share {}", m.circ().share);
     }
 }
 
@@ -169,11 +180,11 @@ fn identify_single_hysteretic_mode_loss_factor_exact() {
     // error, the pole is exact to rounding from order 10.
     for (order, refine, tol) in [(20, false, 1e-5), (10, true, 1e-12)] {
         let opts = Options {
-            max_model_order: order,
+            max_model_order: Some(order),
             refine,
             ..Options::default()
         };
-        let id = identify::identify(&frf, &ang, &opts, &same).unwrap();
+        let id = identify::identify(&frf, Some(&ang), &opts, &same).unwrap();
         assert_eq!(id.modes.len(), 1, "{:?}", id.modes);
         let m = &id.modes[0];
         eprintln!(
@@ -191,13 +202,25 @@ fn identify_single_hysteretic_mode_loss_factor_exact() {
             "order {order}: f {}",
             m.freq_hz
         );
-        // Λ = −s² exactly: the viscous figures are the same pole's.
-        let s = m.s;
-        assert!(((-(s * s)) - m.lambda).norm() < 1e-9 * m.lambda.norm());
-        assert!((m.damping_ratio - (-s.re / s.norm())).abs() < 1e-15);
+        // The viscous figures of the pole put in, from Λ = ω²(1 + iη) in
+        // closed form: |s| = ω (1 + η²)^¼ and ζ = sin(½ atan η).
+        let (f_v, zeta) = (
+            150.0 * (1.0 + 0.05f64.powi(2)).powf(0.25),
+            (0.5 * 0.05f64.atan()).sin(),
+        );
+        assert!(
+            (m.viscous_freq_hz / f_v - 1.0).abs() < tol,
+            "f_visc {} against {f_v}",
+            m.viscous_freq_hz
+        );
+        assert!(
+            (m.damping_ratio - zeta).abs() < tol,
+            "zeta {} against {zeta}",
+            m.damping_ratio
+        );
         // 1 + cos φ / 2: order 0 holds 8/9 of it.
-        assert_eq!(m.circ.order, 0);
-        assert!((m.circ.share - 8.0 / 9.0).abs() < 1e-9);
+        assert_eq!(m.circ().order, 0);
+        assert!((m.circ().share - 8.0 / 9.0).abs() < 1e-9);
     }
 }
 
@@ -216,7 +239,7 @@ fn identify_two_separated_modes_and_their_residues() {
             (lambda(320.0, 0.06), r2, &s3),
         ],
     );
-    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    let id = identify::identify(&frf, Some(&ang), &Options::default(), &same).unwrap();
     assert_eq!(id.modes.len(), 2);
     for (m, (f, eta, n, r, shape)) in id.modes.iter().zip([
         (150.0, 0.03, 2, r1, &c2 as &dyn Fn(f64) -> f64),
@@ -226,8 +249,8 @@ fn identify_two_separated_modes_and_their_residues() {
             (m.freq_hz / f - 1.0).abs() < 1e-9 && (m.loss_factor - eta).abs() < 1e-9,
             "{m:?}"
         );
-        assert_eq!(m.circ.order, n);
-        assert!((m.circ.share - 1.0).abs() < 1e-9);
+        assert_eq!(m.circ().order, n);
+        assert!((m.circ().share - 1.0).abs() < 1e-9);
         for (j, a) in ang.iter().enumerate() {
             let want = r * shape(a.to_radians());
             assert!(
@@ -246,21 +269,25 @@ fn identify_ring_flexural_orders_1_to_7_with_noise() {
     let ang = angles(24);
     let mut frf = model_frfs(ring_at(270.0), &freqs, &ang);
     add_noise(&mut frf.data, 0.01, &mut rng(19));
-    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    let id = identify::identify(&frf, Some(&ang), &Options::default(), &same).unwrap();
     let model = ring_at(270.0)(0.0);
     assert_found(&id, 1..=7, |n| model_mode(&model, n, 1));
     // One drive: each order's standing wave is cos n(θ − θ*).
-    for m in id.modes.iter().filter(|m| (1..=7).contains(&m.circ.order)) {
-        let period = 180.0 / m.circ.order as f64;
+    for m in id
+        .modes
+        .iter()
+        .filter(|m| (1..=7).contains(&m.circ().order))
+    {
+        let period = 180.0 / m.circ().order as f64;
         let want = 270f64.rem_euclid(period);
-        let d = (m.circ.orientation_deg - want).rem_euclid(period);
+        let d = (m.circ().orientation_deg - want).rem_euclid(period);
         assert!(
             d.min(period - d) < 0.5,
             "order {}: orientation {}",
-            m.circ.order,
-            m.circ.orientation_deg
+            m.circ().order,
+            m.circ().orientation_deg
         );
-        assert!(m.circ.ellipticity < 0.05);
+        assert!(m.circ().ellipticity < 0.05);
     }
 }
 
@@ -270,7 +297,7 @@ fn identify_plate_n1_family_with_noise() {
     let ang = angles(24);
     let mut frf = model_frfs(plate_at(0.0), &freqs, &ang);
     add_noise(&mut frf.data, 0.01, &mut rng(20));
-    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    let id = identify::identify(&frf, Some(&ang), &Options::default(), &same).unwrap();
     let model = plate_at(0.0)(0.0);
     assert_found(&id, 0..=7, |m| model_mode(&model, m, 1));
 }
@@ -301,18 +328,21 @@ fn doublet(split: f64) -> (FrfSet, Vec<f64>) {
 #[test]
 fn identify_doublet_split_by_3_percent_paired() {
     let (frf, ang) = doublet(0.03);
-    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    let id = identify::identify(&frf, Some(&ang), &Options::default(), &same).unwrap();
     assert_eq!(id.doublets.len(), 1, "{:?}", id.modes);
     let d = id.doublets[0];
     for m in [&id.modes[d.lower], &id.modes[d.upper]] {
         eprintln!(
             "doublet member: {:.4} Hz, loss factor {:.5}, order {}, orientation {:.2} deg",
-            m.freq_hz, m.loss_factor, m.circ.order, m.circ.orientation_deg
+            m.freq_hz,
+            m.loss_factor,
+            m.circ().order,
+            m.circ().orientation_deg
         );
     }
     eprintln!("split {:.5}, quadrature {:.4}", d.split, d.quadrature);
     let (lo, hi) = (&id.modes[d.lower], &id.modes[d.upper]);
-    assert_eq!((lo.circ.order, hi.circ.order), (3, 3));
+    assert_eq!((lo.circ().order, hi.circ().order), (3, 3));
     for (m, f) in [(lo, 180.0), (hi, 180.0 * 1.03)] {
         assert!(
             (m.freq_hz / f - 1.0).abs() < 2e-3,
@@ -325,18 +355,24 @@ fn identify_doublet_split_by_3_percent_paired() {
     // In quadrature: orientations 30° apart at n = 3.
     assert!(d.quadrature < 0.1, "{}", d.quadrature);
     assert!(
-        (lo.circ.orientation_deg - 10.0).abs() < 2.0,
+        (lo.circ().orientation_deg - 10.0).abs() < 2.0,
         "{}",
-        lo.circ.orientation_deg
+        lo.circ().orientation_deg
     );
     assert!(id.notes.iter().all(|n| !n.contains("modes 2, 3 ")));
 }
 
 #[test]
 fn identify_doublet_too_close_is_one_pole_and_said() {
+    // At 40 model orders one reference shows the 0.5 % doublet as one pole
+    // (the automatic choice, doubling the orders to 160, separates it).
     let (frf, ang) = doublet(0.005);
-    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
-    let of3: Vec<&identify::Mode> = id.modes.iter().filter(|m| m.circ.order == 3).collect();
+    let forty = Options {
+        max_model_order: Some(40),
+        ..Options::default()
+    };
+    let id = identify::identify(&frf, Some(&ang), &forty, &same).unwrap();
+    let of3: Vec<&identify::Mode> = id.modes.iter().filter(|m| m.circ().order == 3).collect();
     assert_eq!(of3.len(), 1, "{:?}", id.modes);
     assert!(id.doublets.is_empty());
     assert!(
@@ -353,7 +389,7 @@ fn identify_user_poles_pick_the_nearest() {
         poles_hz: Some(vec![141.0, 179.0, 186.0]),
         ..Options::default()
     };
-    let id = identify::identify(&frf, &ang, &opts, &same).unwrap();
+    let id = identify::identify(&frf, Some(&ang), &opts, &same).unwrap();
     let got: Vec<f64> = id.modes.iter().map(|m| m.freq_hz).collect();
     for (g, want) in got.iter().zip([140.0, 180.0, 185.4]) {
         assert!((g / want - 1.0).abs() < 2e-3, "{got:?}");
@@ -365,7 +401,7 @@ fn identify_user_poles_pick_the_nearest() {
         poles_hz: Some(vec![141.0]),
         ..Options::default()
     };
-    let id = identify::identify(&frf, &ang, &one, &same).unwrap();
+    let id = identify::identify(&frf, Some(&ang), &one, &same).unwrap();
     assert_eq!(id.modes.len(), 1);
     assert!(
         (id.modes[0].freq_hz / 140.0 - 1.0).abs() < 2e-3
@@ -378,7 +414,7 @@ fn identify_user_poles_pick_the_nearest() {
         poles_hz: Some(vec![250.0]),
         ..Options::default()
     };
-    let e = identify::identify(&frf, &ang, &far, &same)
+    let e = identify::identify(&frf, Some(&ang), &far, &same)
         .unwrap_err()
         .to_string();
     assert!(e.contains("no pole within 5 % of 250 Hz"), "{e}");
@@ -395,7 +431,7 @@ fn identify_refuses_what_it_cannot_identify() {
         &[(lambda(150.0, 0.05), Complex64::new(0.02, 0.0), &shape)],
     );
     let err = |frf: &FrfSet, ang: &[f64], o: &Options| {
-        identify::identify(frf, ang, o, &same)
+        identify::identify(frf, Some(ang), o, &same)
             .map(|_| ())
             .unwrap_err()
             .to_string()
@@ -419,7 +455,7 @@ fn identify_refuses_what_it_cannot_identify() {
         &ang,
         &Options {
             fmin_hz: Some(250.0),
-            max_model_order: 20,
+            max_model_order: Some(20),
             ..d.clone()
         },
     );
@@ -434,18 +470,19 @@ fn identify_refuses_what_it_cannot_identify() {
         &noise,
         &ang,
         &Options {
-            max_model_order: 20,
+            max_model_order: Some(20),
             ..d.clone()
         },
     );
     assert!(e.contains("no pole is stable"), "{e}");
-    // More orders than the data hold.
+    // More orders than the data hold (the automatic choice starts lower).
     let e = err(
         &frf,
         &ang,
         &Options {
             fmin_hz: Some(140.0),
             fmax_hz: Some(160.0),
+            max_model_order: Some(40),
             ..d.clone()
         },
     );
@@ -457,7 +494,7 @@ fn identify_refuses_what_it_cannot_identify() {
     for (o, key) in [
         (
             Options {
-                max_model_order: 1,
+                max_model_order: Some(1),
                 ..d.clone()
             },
             "max_model_order",
@@ -836,26 +873,29 @@ fn identify_two_references_resolve_a_doublet_one_cannot() {
     // references, whose participation vectors differ between the members,
     // resolve both, each within the tolerances, in quadrature.
     let (frf, ang) = doublet_two_references(0.005);
-    let id = identify::identify(&frf, &ang, &Options::default(), &same).unwrap();
+    let id = identify::identify(&frf, Some(&ang), &Options::default(), &same).unwrap();
     assert_eq!(
         id.doublets.len(),
         1,
         "{:?}",
         id.modes
             .iter()
-            .map(|m| (m.freq_hz, m.circ.order))
+            .map(|m| (m.freq_hz, m.circ().order))
             .collect::<Vec<_>>()
     );
     let d = id.doublets[0];
     for m in [&id.modes[d.lower], &id.modes[d.upper]] {
         eprintln!(
             "doublet member: {:.4} Hz, loss factor {:.5}, order {}, orientation {:.2} deg",
-            m.freq_hz, m.loss_factor, m.circ.order, m.circ.orientation_deg
+            m.freq_hz,
+            m.loss_factor,
+            m.circ().order,
+            m.circ().orientation_deg
         );
     }
     eprintln!("split {:.5}, quadrature {:.4}", d.split, d.quadrature);
     for (m, f) in [(&id.modes[d.lower], 180.0), (&id.modes[d.upper], 180.9)] {
-        assert_eq!(m.circ.order, 3);
+        assert_eq!(m.circ().order, 3);
         assert!(
             (m.freq_hz / f - 1.0).abs() < 2e-3,
             "{} against {f}",
@@ -864,7 +904,7 @@ fn identify_two_references_resolve_a_doublet_one_cannot() {
         assert!((m.loss_factor - 0.08).abs() < 3e-3, "{}", m.loss_factor);
     }
     assert!(d.quadrature < 0.1, "{}", d.quadrature);
-    let one = id.modes.iter().find(|m| m.circ.order == 1).unwrap();
+    let one = id.modes.iter().find(|m| m.circ().order == 1).unwrap();
     assert!((one.freq_hz / 140.0 - 1.0).abs() < 2e-3 && (one.loss_factor - 0.07).abs() < 3e-3);
     assert!(id.notes.iter().all(|n| !n.contains("one reference")));
 }

@@ -87,7 +87,10 @@ fn csv_with_re_im_or_mag_db_and_phase() {
         b"freq_hz,re,im,coherence\n1,1,2,0.25\n2,3,-4,1\n",
         "m.csv",
         Selection::Only,
-        Convert { conjugate: true },
+        Convert {
+            conjugate: true,
+            ..Convert::default()
+        },
     )
     .unwrap();
     assert_eq!(m.mobility, [C::new(1.0, -2.0), C::new(3.0, 4.0)]);

@@ -11,6 +11,7 @@ mod fit_profile;
 mod fuzz;
 mod gpu;
 mod identify;
+mod identify_layout;
 mod infinite;
 mod layering;
 mod loaded;

@@ -354,7 +354,15 @@ fn conjugate_reads_data_of_the_other_time_convention() {
         (frf_of(12, "m/s^2", &f, &a_minus), &y[1..]),
     ] {
         let back = read_one(&uff::write(&ds, Encoding::Binary).unwrap());
-        let m = uff::to_mobility(&back, "c.uff", Convert { conjugate: true }).unwrap();
+        let m = uff::to_mobility(
+            &back,
+            "c.uff",
+            Convert {
+                conjugate: true,
+                ..Convert::default()
+            },
+        )
+        .unwrap();
         assert_close(&m.y, want, 1e-14, "conjugated");
         let plain = uff::to_mobility(&back, "c.uff", Convert::default()).unwrap();
         assert!(plain
@@ -1252,7 +1260,14 @@ fn mangled_files_give_errors_not_panics() {
         }
         if let Ok(sets) = uff::read(&b, "m.uff") {
             for d in &sets {
-                let _ = uff::to_mobility(d, "m.uff", Convert { conjugate: true });
+                let _ = uff::to_mobility(
+                    d,
+                    "m.uff",
+                    Convert {
+                        conjugate: true,
+                        ..Convert::default()
+                    },
+                );
                 let _ = uff::time_response(d, "m.uff");
             }
             let _ = uff::select(&sets, Selection::Only, "m.uff");

@@ -56,7 +56,7 @@ pub(crate) fn read_modes(t: Target) -> PyResult<(Vec<measured::MeasuredMode>, St
 /// A measured FRF as mobility (the library's reader: CSV or UFF, a UFF
 /// selection after the path), and where it came from.
 pub(crate) fn read_frf(t: Target) -> PyResult<(measured::MeasuredFrf, String)> {
-    let convert = tiresweep::io::uff::Convert { conjugate: false };
+    let convert = tiresweep::io::uff::Convert::default();
     match t {
         Target::Path(arg) => {
             let arg = arg.to_string_lossy();

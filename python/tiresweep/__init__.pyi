@@ -384,11 +384,11 @@ def modal_to_ema(poles: _ArrayLike, residues: _ArrayLike) -> Tuple[_ComplexArray
 def identify(
     freq_hz: _ArrayLike,
     frf: _ArrayLike,
-    angles_deg: _ArrayLike,
+    angles_deg: Optional[_ArrayLike] = None,
     *,
     fmin_hz: Optional[float] = None,
     fmax_hz: Optional[float] = None,
-    max_model_order: int = 40,
+    max_model_order: Optional[int] = None,
     min_stable: Optional[int] = None,
     freq_tol: float = 0.01,
     damp_tol: float = 0.05,
@@ -397,6 +397,9 @@ def identify(
     max_circ_order: Optional[int] = None,
     doublet_window: float = 0.1,
     refine: bool = True,
+    drive_deg: Optional[float] = None,
+    fold_check: bool = True,
+    quantity: str = "mobility",
 ) -> Dict[str, Any]: ...
 def read_modal_table(path: _Path) -> Modes: ...
 def read_measured_frf(path: _Path) -> MeasuredFrf: ...

@@ -16,11 +16,11 @@ from ._docs import public
 def identify(
     freq_hz: Any,
     frf: Any,
-    angles_deg: Any,
+    angles_deg: Any = None,
     *,
     fmin_hz: Optional[float] = None,
     fmax_hz: Optional[float] = None,
-    max_model_order: int = 40,
+    max_model_order: Optional[int] = None,
     min_stable: Optional[int] = None,
     freq_tol: float = 0.01,
     damp_tol: float = 0.05,
@@ -29,6 +29,9 @@ def identify(
     max_circ_order: Optional[int] = None,
     doublet_window: float = 0.1,
     refine: bool = True,
+    drive_deg: Optional[float] = None,
+    fold_check: bool = True,
+    quantity: str = "mobility",
 ) -> Dict[str, Any]:
     """Modal identification from measured FRFs around the circumference.
 
@@ -126,7 +129,7 @@ def identify(
     if y.dtype.kind not in "iufc":
         raise TypeError(f"frf must be numbers (converted to complex128), not an array of dtype {y.dtype}")
     y = np.ascontiguousarray(y, dtype=np.complex128)
-    a = _real_array(angles_deg, "angles_deg")
+    a = None if angles_deg is None else _real_array(angles_deg, "angles_deg")
     p = None if poles_hz is None else _real_array(poles_hz, "poles_hz")
     return _native.identify(
         f,
@@ -143,4 +146,7 @@ def identify(
         _order(max_circ_order),
         doublet_window,
         refine,
+        drive_deg,
+        fold_check,
+        quantity,
     )

@@ -3,16 +3,16 @@
 //! --measured-modes` and `modes --measured-modes` read, with its quality
 //! figures, a report and three pictures.
 
+use super::identify_report as report;
 use super::out::print_stdout;
 use crate::identify::{self, Class, Criteria, Identification, Options};
 use crate::io::frfset::{self, Channel};
-use crate::io::uff::Convert;
+use crate::io::uff::{Convert, Quantity};
 use crate::io::Staged;
 use crate::plot;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use num_complex::Complex64;
-use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 /// `tiresweep identify`.
@@ -24,31 +24,46 @@ pub struct IdentifyArgs {
     /// `freq_hz,mag_db[,phase_deg]`, one response each), all on one
     /// frequency grid.
     #[arg(required = true, value_name = "FRF")]
-    frfs: Vec<PathBuf>,
+    pub(super) frfs: Vec<PathBuf>,
     /// Response angles around the circumference, degrees, in the order of
     /// the response channels (files as given, then datasets), measured as
     /// the ring's `ring_resp_deg`; or a CSV file with columns `node,angle_deg`
-    /// giving the angle of each UFF response node.
+    /// giving the angle of each UFF response node. Without it (any
+    /// structure) the poles, residues and synthesised FRFs are identified
+    /// with no circumferential order and no modal table.
     #[arg(long, value_name = "DEG,...|FILE", allow_hyphen_values = true)]
-    angles: String,
+    pub(super) angles: Option<String>,
+    /// The drive's angle, degrees (default: the parameter file's
+    /// `ring_drive_deg`, with --params). Where the angles cover too little of
+    /// the circle to tell cos nθ from sin nθ (12 angles over 0–165°), the
+    /// shapes are projected onto the standing wave even about the drive,
+    /// cos n(θ − θ_drive), which resolves orders up to one less than the
+    /// number of angles.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub(super) drive_deg: Option<f64>,
+    /// What the values of CSV files are: mobility (m/(N s), the default),
+    /// accelerance (m/(N s²), divided by iω, its 0 Hz bin dropped) or
+    /// receptance (m/N, times iω). A UFF file's numerator type says it for
+    /// itself (8 displacement, 11 velocity, 12 acceleration) and is used
+    /// and printed; --quantity applies to CSV files only.
+    #[arg(long, value_name = "QUANTITY", value_parser = ["mobility", "accelerance", "receptance"])]
+    pub(super) quantity: Option<String>,
     /// Lowest frequency of the band, Hz (default: the first bin above 0 Hz).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
-    fmin: Option<f64>,
+    pub(super) fmin: Option<f64>,
     /// Highest frequency of the band, Hz (default: the last bin).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
-    fmax: Option<f64>,
-    /// Model orders 1..N of the stabilisation diagram (2 to 400).
-    #[arg(
-        long,
-        value_name = "N",
-        default_value_t = 40,
-        allow_negative_numbers = true
-    )]
-    max_model_order: usize,
+    pub(super) fmax: Option<f64>,
+    /// Model orders 1..N of the stabilisation diagram (2 to 400). Default:
+    /// automatic, orders 1 to 40 doubled (to at most 160, and 480 poles
+    /// per order) until the modes chosen stop changing; the report says
+    /// whether they did.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub(super) max_model_order: Option<usize>,
     /// A pole stable at this many model orders or more is a mode (default: a
     /// quarter of --max-model-order, rounded up).
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
-    min_stable: Option<usize>,
+    pub(super) min_stable: Option<usize>,
     /// Stability: largest frequency change between successive orders, %.
     #[arg(
         long,
@@ -56,7 +71,7 @@ pub struct IdentifyArgs {
         default_value_t = 1.0,
         allow_negative_numbers = true
     )]
-    freq_tol: f64,
+    pub(super) freq_tol: f64,
     /// Stability: largest loss-factor change between successive orders, %
     /// of the loss factor.
     #[arg(
@@ -65,7 +80,7 @@ pub struct IdentifyArgs {
         default_value_t = 5.0,
         allow_negative_numbers = true
     )]
-    damp_tol: f64,
+    pub(super) damp_tol: f64,
     /// Stability: smallest MAC between successive orders of the
     /// participation vectors (several references) or the shapes (one).
     #[arg(
@@ -74,7 +89,7 @@ pub struct IdentifyArgs {
         default_value_t = 0.98,
         allow_negative_numbers = true
     )]
-    mac_min: f64,
+    pub(super) mac_min: f64,
     /// Approximate natural frequencies, Hz, comma separated: the poles
     /// nearest to them (within 5 %) instead of the automatic choice.
     #[arg(
@@ -83,28 +98,33 @@ pub struct IdentifyArgs {
         value_delimiter = ',',
         allow_negative_numbers = true
     )]
-    poles: Option<Vec<f64>>,
+    pub(super) poles: Option<Vec<f64>>,
     /// Highest circumferential order of the projection (default: all the
     /// angles resolve, (J − 1)/2 for J angles, at most 128).
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
-    max_circ_order: Option<usize>,
+    pub(super) max_circ_order: Option<usize>,
     /// Keep PolyMAX's poles as they are: no output-error refinement.
     #[arg(long)]
-    no_refine: bool,
+    pub(super) no_refine: bool,
+    /// Write to the modal table a mode whose labelled order falls with
+    /// frequency (a second family of modes), which is otherwise taken as an
+    /// order folded past what the angles resolve and kept out.
+    #[arg(long)]
+    pub(super) no_fold_check: bool,
     /// The measured files use the e^{-i omega t} convention: conjugate them.
     #[arg(long)]
-    conjugate: bool,
+    pub(super) conjugate: bool,
     /// A parameter file: the identified shapes are compared (MAC) with the
     /// ring's standing wave cos n(θ − θ*) at its force angle
-    /// `ring_drive_deg`.
+    /// `ring_drive_deg` (the drive angle unless --drive-deg gives one).
     #[arg(long, value_name = "FILE")]
-    params: Option<PathBuf>,
+    pub(super) params: Option<PathBuf>,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "tiresweep-out")]
-    out: PathBuf,
+    pub(super) out: PathBuf,
     /// No summary on stderr.
     #[arg(long, short)]
-    quiet: bool,
+    pub(super) quiet: bool,
 }
 
 /// How the command line spells the library's parameters.
@@ -214,7 +234,7 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
         damp_rel: percent("--damp-tol", a.damp_tol)?,
         mac_min: a.mac_min,
     };
-    let drive_deg = match &a.params {
+    let params_drive = match &a.params {
         Some(p) => {
             let c = crate::io::load_config(p)?;
             c.validate()
@@ -223,6 +243,7 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
         }
         None => None,
     };
+    let drive_deg = a.drive_deg.or(params_drive);
     for (i, p) in a.frfs.iter().enumerate() {
         let key = std::fs::canonicalize(p).unwrap_or_else(|_| p.clone());
         if let Some(j) = a.frfs[..i]
@@ -237,13 +258,23 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
             );
         }
     }
+    let quantity = a.quantity.as_deref().map_or(Quantity::Mobility, |q| {
+        Quantity::from_name(q).unwrap_or_default()
+    });
     let (frf, channels, refs) = frfset::load(
         &paths,
         Convert {
             conjugate: a.conjugate,
+            csv_quantity: quantity,
         },
     )?;
-    let ang = angles(&a.angles, &channels)?;
+    let ang = match &a.angles {
+        Some(s) => Some(angles(s, &channels)?),
+        None => None,
+    };
+    if ang.is_none() && a.drive_deg.is_some() {
+        bail!("--drive-deg names the drive's angle for --angles: give the response angles too");
+    }
     let opts = Options {
         fmin_hz: a.fmin,
         fmax_hz: a.fmax,
@@ -252,6 +283,8 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
         min_stable: a.min_stable,
         poles_hz: a.poles.clone(),
         max_circ_order: a.max_circ_order,
+        drive_deg,
+        fold_check: !a.no_fold_check,
         refine: !a.no_refine,
         ..Options::default()
     };
@@ -265,202 +298,61 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
         "identifying {} FRFs: PolyMAX at model orders 1 to {}, refinement, LSFD",
         frf.n_resp * frf.n_ref,
         a.max_model_order
+            .map_or("40 (doubled until the choice settles)".to_string(), |p| p
+                .to_string())
     ));
-    let id = identify::identify(&frf, &ang, &opts, &spell);
+    let id = identify::identify(&frf, ang.as_deref(), &opts, &spell);
     bar.finish_and_clear();
     let id = id?;
     let seconds = t0.elapsed().as_secs_f64();
-    let in_table = id.table_rows();
-    if in_table.iter().all(Option::is_some) {
-        bail!(
-            "identify: none of the {} modes found has a circumferential order its shape shows clearly (an order share of at least {}): no modal table; check --angles and the band",
-            id.modes.len(),
-            identify::TABLE_SHARE_MIN
-        );
-    }
     let mac_model: Vec<Option<f64>> = id
         .modes
         .iter()
         .map(|m| {
-            drive_deg.map(|d| {
-                let n = m.circ.order as f64;
-                let model: Vec<Complex64> = ang
-                    .iter()
-                    .map(|a| Complex64::new((n * (a - d).to_radians()).cos(), 0.0))
-                    .collect();
-                identify::stab::mac(&m.shape, &model)
-            })
+            let (d, ang, circ) = (drive_deg?, ang.as_ref()?, m.circ.as_ref()?);
+            let n = circ.order as f64;
+            let model: Vec<Complex64> = ang
+                .iter()
+                .map(|a| Complex64::new((n * (a - d).to_radians()).cos(), 0.0))
+                .collect();
+            Some(identify::stab::mac(&m.shape, &model))
         })
         .collect();
-
-    // The CSVs as the project writes them (`io::csv`): `# key: value`
-    // metadata, one header row, numbers in shortest round-trip form.
-    let meta = |what: &str, units: &str| -> String {
-        crate::io::csv::metadata(&[
-            ("tiresweep".into(), format!("{} identify, {what}", env!("CARGO_PKG_VERSION"))),
-            (
-                "frfs".into(),
-                format!(
-                    "{} responses x {} references, {} bins in {}-{} Hz",
-                    frf.n_resp,
-                    frf.n_ref,
-                    id.bins.1 - id.bins.0,
-                    id.band_hz.0,
-                    id.band_hz.1
-                ),
-            ),
-            ("units".into(), format!("freq_hz in Hz (sqrt(Re Lambda)/2pi, Lambda = -s^2); loss_factor = Im Lambda / Re Lambda, 1 (hysteretic, exact from the pole){units}")),
-            ("poles".into(), id.choice.clone()),
-        ])
+    let input = report::Input {
+        frf: &frf,
+        channels: &channels,
+        refs: &refs,
+        angles: ang.as_deref(),
+        quantity,
+        drive_deg,
+        args: &a,
+        seconds,
     };
-    let mut table = meta(
-        "modal table (read by fit --measured-modes and modes --measured-modes)",
-        "",
-    );
-    table.push_str("circ_order,freq_hz,loss_factor\n");
-    let mut quality = meta("quality of each identified mode", "; viscous_freq_hz = |s|/2pi, Hz; damping_ratio = -Re s/|s|, 1; order_share: share of the labelled circumferential order in the shape, 0 to 1; ellipticity: 0 standing wave, 1 travelling; orientation_deg: phi_0 of cos n(phi - phi_0), degrees; share_N: share of order N, 0 to 1");
-    let _ = write!(quality, "mode,freq_hz,loss_factor,viscous_freq_hz,damping_ratio,circ_order,order_share,ellipticity,orientation_deg,stable_orders,from_model_order,doublet_with,in_table,mac_model");
-    for n in 0..=id.circ_max {
-        let _ = write!(quality, ",share_{n}");
-    }
-    quality.push('\n');
-    for (r, m) in id.modes.iter().enumerate() {
-        if in_table[r].is_none() {
-            let _ = writeln!(table, "{},{},{}", m.circ.order, m.freq_hz, m.loss_factor);
+    let in_table = id.table_rows();
+    let table_written = ang.is_some() && in_table.iter().any(Option::is_none);
+    if ang.is_some() {
+        let (table, quality) = report::tables(&input, &id, &mac_model);
+        if table_written {
+            out.write("modes-identified.csv", table.as_bytes())?;
         }
-        let _ = write!(
-            quality,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            r + 1,
-            m.freq_hz,
-            m.loss_factor,
-            m.viscous_freq_hz,
-            m.damping_ratio,
-            m.circ.order,
-            m.circ.share,
-            m.circ.ellipticity,
-            m.circ.orientation_deg,
-            m.stable_orders,
-            m.from_order,
-            m.doublet.map_or(String::new(), |d| (d + 1).to_string()),
-            in_table[r].map_or("yes".to_string(), |why| format!("no: {why}")),
-            mac_model[r].map_or(String::new(), |v| v.to_string()),
-        );
-        for s in &m.circ.shares {
-            let _ = write!(quality, ",{s}");
-        }
-        quality.push('\n');
+        out.write("modes-identified-quality.csv", quality.as_bytes())?;
     }
-
-    let mut report = String::new();
-    let _ = writeln!(report, "tiresweep {} identify", env!("CARGO_PKG_VERSION"));
-    let _ = writeln!(
-        report,
-        "\nFRFs: {} response channel(s) x {} reference(s):",
-        frf.n_resp, frf.n_ref
-    );
-    for (c, a_deg) in channels.iter().zip(&ang) {
-        let _ = writeln!(report, "  {:>8.2} deg  {}", a_deg, c.label());
-    }
-    let refs_text: Vec<String> = refs
-        .iter()
-        .map(|r| r.map_or("(csv)".into(), |d| d.to_string()))
-        .collect();
-    let _ = writeln!(report, "references: {}", refs_text.join(", "));
-    let _ = writeln!(
-        report,
-        "band: {} to {} Hz, {} bins",
-        id.band_hz.0,
-        id.band_hz.1,
-        id.bins.1 - id.bins.0
-    );
-    let _ = writeln!(report, "method: PolyMAX (poly-reference least-squares complex frequency, real coefficients, z = exp(-i omega dt), dt = 1/(2 f_top)), model orders 1 to {}", a.max_model_order);
-    let _ = writeln!(report, "stability: frequency within {} %, loss factor within {} %, MAC > {} of the {} between successive orders", a.freq_tol, a.damp_tol, a.mac_min, if frf.n_ref > 1 { "participation vectors" } else { "shapes" });
-    let _ = writeln!(report, "poles: {}", id.choice);
-    let _ = writeln!(report, "residues: LSFD with lower and upper residual terms; circumferential orders 0 to {} from {} angles", id.circ_max, ang.len());
-    let _ = writeln!(report, "time: {seconds:.2} s\n");
-    let _ = writeln!(
-        report,
-        "{:>4} {:>11} {:>9} {:>11} {:>9} {:>5} {:>6} {:>6} {:>8} {:>6}  table",
-        "mode",
-        "freq (Hz)",
-        "eta",
-        "f_visc (Hz)",
-        "zeta",
-        "order",
-        "share",
-        "ellip",
-        "phi0 (deg)",
-        "stable"
-    );
-    for (r, m) in id.modes.iter().enumerate() {
-        let _ = writeln!(
-            report,
-            "{:>4} {:>11.3} {:>9.5} {:>11.3} {:>9.5} {:>5} {:>6.3} {:>6.3} {:>8.1} {:>6}  {}",
-            r + 1,
-            m.freq_hz,
-            m.loss_factor,
-            m.viscous_freq_hz,
-            m.damping_ratio,
-            m.circ.order,
-            m.circ.share,
-            m.circ.ellipticity,
-            m.circ.orientation_deg,
-            m.stable_orders,
-            in_table[r].unwrap_or("yes")
+    out.write(
+        "poles-identified.csv",
+        report::poles(&input, &id).as_bytes(),
+    )?;
+    let text = report::text(&input, &id, table_written);
+    out.write("identify.txt", text.as_bytes())?;
+    report::arrays(&mut out, &input, &id)?;
+    draw(&mut out, &id, &frf, ang.as_deref(), &a, &channels)?;
+    print_stdout(&text)?;
+    if ang.is_some() && !table_written && !a.quiet {
+        eprintln!(
+            "identify: none of the {} modes found has a circumferential order its shape shows clearly (an order share of at least {}, not folded): no modal table (modes-identified.csv); the poles, the quality table, the report and the pictures are written",
+            id.modes.len(),
+            identify::TABLE_SHARE_MIN
         );
     }
-    if !id.doublets.is_empty() {
-        let _ = writeln!(report, "\ndoublets:");
-        for d in &id.doublets {
-            let (lo, hi) = (&id.modes[d.lower], &id.modes[d.upper]);
-            let _ = writeln!(
-                report,
-                "  order {}: modes {} and {} ({:.3} and {:.3} Hz), split {:.2} %, |cos n(phi0_a - phi0_b)| = {:.3} (0: shapes in quadrature)",
-                lo.circ.order,
-                d.lower + 1,
-                d.upper + 1,
-                lo.freq_hz,
-                hi.freq_hz,
-                100.0 * d.split,
-                d.quadrature
-            );
-        }
-    }
-    if frf.n_ref == 1 {
-        let _ = writeln!(report, "\nwith one reference a doublet is told apart by its shapes alone: one split by much less than its loss factor (a fraction of the half-power bandwidth) shows as one pole; more references (or less noise) resolve it.");
-    }
-    for n in &id.notes {
-        let _ = writeln!(report, "note: {n}");
-    }
-    let errs = &id.fit.error;
-    let worst = errs.iter().cloned().fold(0.0, f64::max);
-    let mean = errs.iter().sum::<f64>() / errs.len() as f64;
-    let _ = writeln!(
-        report,
-        "\nLSFD fit error (relative rms over the band): mean {:.3} %, worst {:.3} %",
-        100.0 * mean,
-        100.0 * worst
-    );
-    for ((c, e), a_deg) in channels.iter().zip(errs.chunks(frf.n_ref)).zip(&ang) {
-        let es: Vec<String> = e.iter().map(|v| format!("{:.3} %", 100.0 * v)).collect();
-        let _ = writeln!(
-            report,
-            "  {:>8.2} deg  {}  {}",
-            a_deg,
-            es.join(", "),
-            c.label()
-        );
-    }
-    if let Some(d) = drive_deg {
-        let _ = writeln!(report, "\nMAC with the ring's standing wave cos n(theta - {d} deg) at each mode's order: see mac_model in modes-identified-quality.csv");
-    }
-
-    out.write("modes-identified.csv", table.as_bytes())?;
-    out.write("modes-identified-quality.csv", quality.as_bytes())?;
-    out.write("identify.txt", report.as_bytes())?;
-    draw(&mut out, &id, &frf, &ang, &a, &channels)?;
-    print_stdout(&report)?;
     super::commit(out, a.quiet)
 }
 
@@ -468,10 +360,12 @@ fn draw(
     out: &mut Staged,
     id: &Identification,
     frf: &identify::FrfSet,
-    ang: &[f64],
+    ang: Option<&[f64]>,
     a: &IdentifyArgs,
     channels: &[Channel],
 ) -> Result<()> {
+    let numbers: Vec<f64> = (1..=frf.n_resp).map(|k| k as f64).collect();
+    let at = ang.unwrap_or(&numbers);
     let (lo, hi) = id.bins;
     let freqs = &frf.freqs_hz[lo..hi];
     let sum: Vec<f64> = (lo..hi)
@@ -506,7 +400,7 @@ fn draw(
             sum: &sum,
             poles: &poles,
             chosen_hz: &chosen,
-            max_order: a.max_model_order,
+            max_order: id.orders.len(),
         },
     )?;
     let n = frf.n_resp;
@@ -518,7 +412,10 @@ fn draw(
     let curves: Vec<plot::IdFrf> = picks
         .iter()
         .map(|&o| plot::IdFrf {
-            label: format!("{:.1} deg", ang[o]),
+            label: match ang {
+                Some(ang) => format!("{:.1} deg", ang[o]),
+                None => format!("response {}", o + 1),
+            },
             measured: &frf.curve(o, 0)[lo..hi],
             synthesised: &id.fit.synthesised[o * frf.n_ref],
         })
@@ -545,18 +442,27 @@ fn draw(
             ),
             freqs_hz: freqs,
             curves,
-            angles_deg: ang,
+            angles_deg: at,
+            x_label: if ang.is_some() {
+                "response angle (degrees)"
+            } else {
+                "response"
+            },
             errors: &errors,
         },
     )?;
+    let Some(ang) = ang else {
+        return Ok(());
+    };
     let shapes: Vec<plot::IdShape> = id
         .modes
         .iter()
         .enumerate()
-        .map(|(r, m)| {
+        .filter_map(|(r, m)| m.circ.as_ref().map(|c| (r, m, c)))
+        .map(|(r, m, circ)| {
             let (values, rot) = real_shape(&m.shape);
-            let (ca, cb) = m.circ.coefficients;
-            let order = m.circ.order as f64;
+            let (ca, cb) = circ.coefficients;
+            let order = circ.order as f64;
             let harmonic: Box<dyn Fn(f64) -> f64> = Box::new(move |phi: f64| {
                 let h = if order == 0.0 {
                     ca
@@ -570,8 +476,8 @@ fn draw(
                     "{}: {:.1} Hz, n = {} ({:.0} %)",
                     r + 1,
                     m.freq_hz,
-                    m.circ.order,
-                    100.0 * m.circ.share
+                    circ.order,
+                    100.0 * circ.share
                 ),
                 angles_deg: ang.to_vec(),
                 values,

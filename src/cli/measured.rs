@@ -59,6 +59,7 @@ impl MeasuredFrfArgs {
             selection,
             Convert {
                 conjugate: self.conjugate,
+                ..Convert::default()
             },
         )?;
         if frf.freqs_hz.is_empty() {

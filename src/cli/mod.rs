@@ -6,6 +6,7 @@ mod backend;
 mod contact;
 mod fit;
 mod identify;
+mod identify_report;
 mod map;
 mod measured;
 mod modes;

@@ -14,6 +14,18 @@
 //! its axes' ratio (0 for a standing wave `cos n(φ − φ_0)`, 1 for a
 //! travelling wave) is the shape's ellipticity, and its major axis the
 //! standing wave's orientation `φ_0` (modulo 180°/n).
+//!
+//! Angles over part of the circle cannot tell `cos nφ` from `sin nφ` at
+//! many orders. With the drive angle `φ_d` known, a point-driven standing
+//! wave is even about the drive, and the projection is onto
+//! `cos n(φ − φ_d)` alone ([`Basis::Even`]): J angles then take orders up
+//! to J − 1 over a half circle.
+//!
+//! An order above those the angles resolve shows as a lower one (for J
+//! equally spaced angles, n as |n − Jk|, with the same share). The
+//! projector lists the higher orders that explain a shape as well as its
+//! label does ([`Projector::could_be`]); which of them it is, the data at
+//! these angles cannot say.
 
 use nalgebra::{DMatrix, Matrix2, SVD};
 use num_complex::Complex64;
@@ -37,55 +49,135 @@ pub struct Label {
     pub coefficients: (Complex64, Complex64),
 }
 
+/// Which harmonics a shape is projected onto.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Basis {
+    /// `1, cos nφ, sin nφ`: both members of every order (any standing or
+    /// travelling wave; needs angles round the circle).
+    Full,
+    /// `cos n(φ − φ_d)`: the standing wave even about a point drive at
+    /// `drive_rad` (a half circle suffices).
+    Even {
+        /// The drive angle, radians.
+        drive_rad: f64,
+    },
+}
+
+/// The largest spread of the basis' singular values taken.
+const CONDITION_MAX: f64 = 1e3;
+
 /// The least-squares projector onto orders `0..=n_max` at the given angles.
 #[derive(Debug, Clone)]
 pub struct Projector {
     /// Per order n = 0..=n_max: its columns (`1`, or `cos nφ`, `sin nφ`)
     /// and their pseudo-inverse, made once for every shape.
     orders: Vec<(DMatrix<f64>, DMatrix<f64>)>,
+    angles_rad: Vec<f64>,
+    basis: Basis,
+}
+
+/// The columns of order `n` at the angles: one at order 0 or in the even
+/// basis, two (`cos nφ`, `sin nφ`) otherwise.
+fn columns(angles_rad: &[f64], n: usize, basis: Basis) -> DMatrix<f64> {
+    let nf = n as f64;
+    match basis {
+        _ if n == 0 => DMatrix::from_element(angles_rad.len(), 1, 1.0),
+        Basis::Full => DMatrix::from_fn(angles_rad.len(), 2, |r, c| {
+            if c == 0 {
+                (nf * angles_rad[r]).cos()
+            } else {
+                (nf * angles_rad[r]).sin()
+            }
+        }),
+        Basis::Even { drive_rad } => DMatrix::from_fn(angles_rad.len(), 1, |r, _| {
+            (nf * (angles_rad[r] - drive_rad)).cos()
+        }),
+    }
 }
 
 impl Projector {
     /// A projector for angles (radians, distinct modulo 2π) and the highest
-    /// order `n_max` (`2 n_max + 1 ≤` the number of angles).
-    pub fn new(angles_rad: &[f64], n_max: usize) -> Option<Projector> {
+    /// order `n_max`, or `None` when the angles cannot tell the orders
+    /// apart (the basis' singular values spread by more than 1000).
+    pub fn new(angles_rad: &[f64], n_max: usize, basis: Basis) -> Option<Projector> {
         let j = angles_rad.len();
-        let basis = DMatrix::from_fn(j, 2 * n_max + 1, |r, c| {
-            let phi = angles_rad[r];
-            match c {
-                0 => 1.0,
-                _ => {
-                    let n = ((c + 1) / 2) as f64;
-                    if c % 2 == 1 {
-                        (n * phi).cos()
-                    } else {
-                        (n * phi).sin()
-                    }
-                }
-            }
-        });
-        let svd = SVD::try_new(basis.clone(), true, true, f64::EPSILON, 10_000)?;
-        let smax = svd.singular_values.max();
-        if svd.singular_values.min() < 1e-3 * smax {
+        let blocks: Vec<DMatrix<f64>> =
+            (0..=n_max).map(|n| columns(angles_rad, n, basis)).collect();
+        let width: usize = blocks.iter().map(|b| b.ncols()).sum();
+        if width > j {
             return None;
         }
-        let orders = (0..=n_max)
-            .map(|n| {
-                let cols: Vec<usize> = if n == 0 {
-                    vec![0]
-                } else {
-                    vec![2 * n - 1, 2 * n]
-                };
-                let b = DMatrix::from_fn(j, cols.len(), |r, c| basis[(r, cols[c])]);
+        let mut all = DMatrix::<f64>::zeros(j, width);
+        let mut at = 0;
+        for b in &blocks {
+            all.view_mut((0, at), (j, b.ncols())).copy_from(b);
+            at += b.ncols();
+        }
+        let svd = SVD::try_new(all, false, false, f64::EPSILON, 10_000)?;
+        let smax = svd.singular_values.max();
+        if !(svd.singular_values.min() * CONDITION_MAX >= smax) {
+            return None;
+        }
+        let orders = blocks
+            .into_iter()
+            .map(|b| {
                 let pinv = b.clone().pseudo_inverse(1e-12).ok()?;
                 Some((b, pinv))
             })
             .collect::<Option<Vec<_>>>()?;
-        Some(Projector { orders })
+        Some(Projector {
+            orders,
+            angles_rad: angles_rad.to_vec(),
+            basis,
+        })
+    }
+
+    /// The highest order `n ≤ cap` whose projector exists (0 always does).
+    pub fn largest(angles_rad: &[f64], cap: usize, basis: Basis) -> usize {
+        (1..=cap)
+            .rev()
+            .find(|&n| Projector::new(angles_rad, n, basis).is_some())
+            .unwrap_or(0)
+    }
+
+    /// The highest order of the projection.
+    pub fn n_max(&self) -> usize {
+        self.orders.len() - 1
+    }
+
+    /// The basis.
+    pub fn basis(&self) -> Basis {
+        self.basis
+    }
+
+    /// The orders above [`Projector::n_max`], up to [`ALIAS_REACH`] times
+    /// the number of angles, whose harmonic alone explains `shape` as well
+    /// as its label's does (share within [`ALIAS_SHARE`] of it), first
+    /// [`ALIAS_LIST`] of them: what a labelled mode could be instead.
+    pub fn could_be(&self, shape: &[Complex64], label: &Label) -> Vec<usize> {
+        let top = self.n_max();
+        let reach = ALIAS_REACH * self.angles_rad.len();
+        let mut out = Vec::new();
+        for n in top + 1..=reach.max(top + 1) {
+            let b = columns(&self.angles_rad, n, self.basis);
+            let Ok(pinv) = b.clone().pseudo_inverse(1e-12) else {
+                continue;
+            };
+            if share_of(&b, &pinv, shape) >= label.share - ALIAS_SHARE {
+                out.push(n);
+                if out.len() == ALIAS_LIST {
+                    break;
+                }
+            }
+        }
+        out
     }
 
     /// The label of a shape (one value per angle).
     pub fn label(&self, shape: &[Complex64]) -> Label {
+        if let Basis::Even { drive_rad } = self.basis {
+            return self.label_even(shape, drive_rad);
+        }
         let j = shape.len();
         // Scaled to magnitude 1 first: the sums of squares stay finite
         // whatever the data's units.
@@ -143,7 +235,80 @@ impl Projector {
             coefficients: (a, b),
         }
     }
+
+    /// The label in the even basis: the standing wave `c cos n(φ − φ_d)`,
+    /// so the ellipticity is 0 and the orientation the drive's.
+    fn label_even(&self, shape: &[Complex64], drive_rad: f64) -> Label {
+        let fits: Vec<(Complex64, f64)> = self
+            .orders
+            .iter()
+            .map(|(b, pinv)| {
+                let big = shape.iter().fold(0.0_f64, |a, v| a.max(v.norm()));
+                let share = share_of(b, pinv, shape);
+                let re = DMatrix::from_fn(shape.len(), 1, |r, _| shape[r].re);
+                let im = DMatrix::from_fn(shape.len(), 1, |r, _| shape[r].im);
+                let c = if big > 0.0 {
+                    Complex64::new((pinv * re)[(0, 0)], (pinv * im)[(0, 0)])
+                } else {
+                    Complex64::ZERO
+                };
+                (c, share)
+            })
+            .collect();
+        let shares: Vec<f64> = fits.iter().map(|f| f.1).collect();
+        let order = (0..shares.len())
+            .max_by(|&a, &b| shares[a].total_cmp(&shares[b]))
+            .unwrap_or(0);
+        let (c, share) = fits[order];
+        let n = order as f64;
+        // c cos n(φ − φ_d) = c cos nφ_d cos nφ + c sin nφ_d sin nφ.
+        let coefficients = if order == 0 {
+            (c, Complex64::ZERO)
+        } else {
+            (c * (n * drive_rad).cos(), c * (n * drive_rad).sin())
+        };
+        let orientation_deg = if order == 0 {
+            0.0
+        } else {
+            drive_rad.to_degrees().rem_euclid(180.0 / n)
+        };
+        Label {
+            order,
+            share,
+            shares,
+            ellipticity: 0.0,
+            orientation_deg,
+            coefficients,
+        }
+    }
 }
+
+/// The share `‖P ψ‖² / ‖ψ‖²` of the columns `b` (pseudo-inverse `pinv`).
+fn share_of(b: &DMatrix<f64>, pinv: &DMatrix<f64>, shape: &[Complex64]) -> f64 {
+    let big = shape.iter().fold(0.0_f64, |a, v| a.max(v.norm()));
+    if !(big > 0.0) {
+        return 0.0;
+    }
+    let rhs = DMatrix::from_fn(shape.len(), 2, |r, c| {
+        let v = shape[r] / big;
+        if c == 0 {
+            v.re
+        } else {
+            v.im
+        }
+    });
+    let total: f64 = rhs.iter().map(|v| v * v).sum();
+    let fitted = b * (pinv * &rhs);
+    (fitted.iter().map(|v| v * v).sum::<f64>() / total).min(1.0)
+}
+
+/// How far [`Projector::could_be`] looks: orders up to this many times the
+/// number of angles.
+pub const ALIAS_REACH: usize = 4;
+/// A higher order whose share is within this of the label's could be it.
+pub const ALIAS_SHARE: f64 = 0.05;
+/// The most candidates [`Projector::could_be`] lists.
+pub const ALIAS_LIST: usize = 3;
 
 /// Axis ratio and major axis `(u_a, u_b)` of the ellipse traced by
 /// `Re[(a, b) e^{iωt}]`.

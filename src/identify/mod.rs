@@ -8,14 +8,16 @@
 //! them (`fmin_hz`, `angles_deg`, …); a layer respells them with a
 //! [`Spell`].
 
+mod checks;
 pub mod circ;
 mod frf;
+pub mod layout;
 pub mod lsfd;
 pub mod plscf;
 pub mod refine;
 pub mod stab;
 
-use crate::error::{invalid, Error, Result, Spell};
+use crate::error::{Error, Result, Spell};
 pub use frf::{curve_problem, FrfSet};
 use num_complex::Complex64;
 pub use stab::{Class, Criteria};
@@ -27,8 +29,10 @@ pub struct Options {
     pub fmin_hz: Option<f64>,
     /// Highest frequency, Hz (default: the last bin).
     pub fmax_hz: Option<f64>,
-    /// Model orders `1..=max_model_order` (default 40).
-    pub max_model_order: usize,
+    /// Model orders `1..=max_model_order`; `None`: automatic, from
+    /// [`AUTO_START`] doubled until the modes chosen stop changing (at
+    /// most [`AUTO_MAX`], and [`AUTO_SIZE`] poles per order).
+    pub max_model_order: Option<usize>,
     /// Stability criteria.
     pub criteria: Criteria,
     /// Poles stable at this many orders or more are modes (default: a
@@ -40,6 +44,14 @@ pub struct Options {
     /// Highest circumferential order the projection uses (default: all
     /// the angles resolve).
     pub max_circ_order: Option<usize>,
+    /// The drive's angle, degrees: where the angles cover too little of the
+    /// circle for `cos nφ, sin nφ`, shapes are projected onto the standing
+    /// wave even about it, `cos n(φ − φ_d)`.
+    pub drive_deg: Option<f64>,
+    /// Keep out of the modal table a mode whose labelled order falls with
+    /// frequency, an order folded past what the angles resolve
+    /// ([`layout::mark_folds`]; default on).
+    pub fold_check: bool,
     /// Two modes of one order whose frequencies differ by less than this
     /// (relative) are a doublet (default 0.1).
     pub doublet_window: f64,
@@ -52,11 +64,13 @@ impl Default for Options {
         Options {
             fmin_hz: None,
             fmax_hz: None,
-            max_model_order: 40,
+            max_model_order: None,
             criteria: Criteria::default(),
             min_stable: None,
             poles_hz: None,
             max_circ_order: None,
+            drive_deg: None,
+            fold_check: true,
             doublet_window: 0.1,
             refine: true,
         }
@@ -65,6 +79,19 @@ impl Default for Options {
 
 /// The most model orders asked at once.
 pub const MAX_MODEL_ORDER: usize = 400;
+
+/// The automatic choice's first diagram: model orders 1 to this.
+pub const AUTO_START: usize = 40;
+/// The automatic choice doubles the orders up to this at most.
+pub const AUTO_MAX: usize = 160;
+/// ... and up to this many poles per order (model order times the smaller
+/// of responses and references), which bounds the companion's size.
+pub const AUTO_SIZE: usize = 480;
+
+/// The band is widened by this (relative) on each side, where the data
+/// reach, for the poles and the fit: a mode just outside it is fitted as
+/// background instead of bending the modes inside.
+pub const EDGE_MARGIN: f64 = 0.05;
 
 /// The largest FRF magnitude taken, in the data's units: far beyond any
 /// tire's mobility (about 1e-3 m/(N s)), far inside f64 once squared and
@@ -100,8 +127,15 @@ pub struct Mode {
     /// Shape over the responses: the residues (1/kg) of the best-driven
     /// reference direction.
     pub shape: Vec<Complex64>,
-    /// Circumferential order and its quality.
-    pub circ: circ::Label,
+    /// Circumferential order and its quality (`None` without angles).
+    pub circ: Option<circ::Label>,
+    /// Where its labelled order falls with frequency: the higher orders it
+    /// could be instead ([`layout::mark_folds`]); such a mode stays out of
+    /// the modal table.
+    pub folded: Option<Vec<usize>>,
+    /// The LSFD fit's modal phase collinearity of its shape, 0 to 1 (1: a
+    /// real, normal mode).
+    pub mpc: f64,
     /// Model orders at which the pole is stable.
     pub stable_orders: usize,
     /// Model order the pole was taken from.
@@ -128,8 +162,11 @@ pub struct Doublet {
 pub struct Identification {
     /// Bins used, `lo..hi` of the FRFs' grid.
     pub bins: (usize, usize),
-    /// The band, Hz.
+    /// The band, Hz (the user's; the poles and the fit take the bins
+    /// `bins`, the band widened by [`EDGE_MARGIN`] where the data reach).
     pub band_hz: (f64, f64),
+    /// The fitted band, Hz.
+    pub fit_hz: (f64, f64),
     /// Poles of every model order (index p − 1), the stabilisation diagram.
     pub orders: Vec<Vec<plscf::Pole>>,
     /// Their classes.
@@ -143,8 +180,13 @@ pub struct Identification {
     /// reported; `synthesised` and `error` are of the whole fit).
     pub fit: lsfd::Fit,
     /// Highest circumferential order the angles resolve (and the
-    /// projection used).
+    /// projection used); 0 without angles.
     pub circ_max: usize,
+    /// The projection, when there are angles.
+    pub basis: Option<circ::Basis>,
+    /// Model orders of the diagram (`orders.len()`), and whether the
+    /// automatic choice settled (`None`: orders as asked).
+    pub converged: Option<bool>,
     /// How the poles were chosen (for reports).
     pub choice: String,
     /// Findings the user should read: unresolved doublets, orders at the
@@ -166,21 +208,25 @@ impl Identification {
         let mut out: Vec<Option<&'static str>> = self
             .modes
             .iter()
-            .map(|m| (m.circ.share < TABLE_SHARE_MIN).then_some("order share below 0.5"))
+            .map(|m| match &m.circ {
+                None => Some("no angles"),
+                Some(_) if m.folded.is_some() => {
+                    Some("its order falls with frequency: folded past what the angles resolve")
+                }
+                Some(c) if c.share < TABLE_SHARE_MIN => Some("order share below 0.5"),
+                Some(_) => None,
+            })
             .collect();
-        let mut orders: Vec<usize> = self.modes.iter().map(|m| m.circ.order).collect();
+        let order = |r: usize| self.modes[r].circ.as_ref().map_or(0, |c| c.order);
+        let share = |r: usize| self.modes[r].circ.as_ref().map_or(0.0, |c| c.share);
+        let mut orders: Vec<usize> = (0..self.modes.len()).map(order).collect();
         orders.sort_unstable();
         orders.dedup();
         for n in orders {
             let mut idx: Vec<usize> = (0..self.modes.len())
-                .filter(|&r| self.modes[r].circ.order == n && out[r].is_none())
+                .filter(|&r| order(r) == n && out[r].is_none())
                 .collect();
-            idx.sort_by(|&a, &b| {
-                self.modes[b]
-                    .circ
-                    .share
-                    .total_cmp(&self.modes[a].circ.share)
-            });
+            idx.sort_by(|&a, &b| share(b).total_cmp(&share(a)));
             for &r in idx.iter().skip(2) {
                 out[r] = Some("a third mode of its order");
             }
@@ -189,9 +235,9 @@ impl Identification {
     }
 }
 
-/// Identifies the modes of `frf` with responses at `angles_deg` (degrees,
-/// one per response, distinct modulo 360). `spell` names parameters for
-/// messages.
+/// Identifies the modes of `frf`; with `angles_deg` (degrees, one per
+/// response, distinct modulo 360) each is labelled by its circumferential
+/// order. `spell` names parameters for messages.
 ///
 /// Data of any scale give the result they give at unit scale: FRFs whose
 /// largest magnitude lies outside `2^±200` (where sums of their squares
@@ -199,7 +245,7 @@ impl Identification {
 /// the residues and synthesised FRFs multiplied back (both exactly).
 pub fn identify(
     frf: &FrfSet,
-    angles_deg: &[f64],
+    angles_deg: Option<&[f64]>,
     opts: &Options,
     spell: Spell,
 ) -> Result<Identification> {
@@ -229,205 +275,107 @@ pub fn identify(
     Ok(id)
 }
 
+/// The stabilisation diagram and the automatic choice from it: orders as
+/// asked, or from [`AUTO_START`] doubled until the choice stops changing.
+struct Diagram {
+    orders: Vec<Vec<plscf::Pole>>,
+    classes: Vec<Vec<Class>>,
+    min_stable: usize,
+    auto: Vec<stab::Chosen>,
+    converged: Option<bool>,
+}
+
+fn diagram(
+    frf: &FrfSet,
+    band: plscf::Band,
+    checked: &checks::Checked,
+    opts: &Options,
+) -> Result<Diagram> {
+    let c = &opts.criteria;
+    let size = frf.n_resp.min(frf.n_ref);
+    let cap = match opts.max_model_order {
+        Some(p) => p,
+        None => AUTO_MAX
+            .min(checked.order_cap)
+            .min((AUTO_SIZE / size).max(checked.first_order)),
+    };
+    let fit = plscf::Plscf::new(frf, band, cap)?;
+    let f_of = |orders: &[Vec<plscf::Pole>], ch: &stab::Chosen| {
+        stab::freq_loss(orders[ch.order - 1][ch.index].s).0
+    };
+    let mut orders: Vec<Vec<plscf::Pole>> = Vec::new();
+    let mut p = checked.first_order;
+    let mut last: Option<Vec<f64>> = None;
+    loop {
+        while orders.len() < p {
+            orders.push(fit.order(orders.len() + 1)?);
+        }
+        let classes = stab::classify(&orders, c);
+        let min_stable = opts.min_stable.unwrap_or(p.div_ceil(4));
+        let auto = stab::select(&orders, &classes, c, min_stable);
+        let freqs: Vec<f64> = auto.iter().map(|ch| f_of(&orders, ch)).collect();
+        let settled = last.as_ref().map(|prev| {
+            prev.len() == freqs.len()
+                && prev
+                    .iter()
+                    .zip(&freqs)
+                    .all(|(a, b)| (a - b).abs() <= c.freq_rel * b)
+        });
+        let done = opts.max_model_order.is_some() || settled == Some(true) || p >= cap;
+        if done {
+            let converged = match opts.max_model_order {
+                Some(_) => None,
+                None => Some(settled == Some(true)),
+            };
+            return Ok(Diagram {
+                orders,
+                classes,
+                min_stable,
+                auto,
+                converged,
+            });
+        }
+        last = Some(freqs);
+        p = (2 * p).min(cap);
+    }
+}
+
 /// [`identify`] of FRFs of ordinary scale.
 fn identify_unit(
     frf: &FrfSet,
-    angles_deg: &[f64],
+    angles_deg: Option<&[f64]>,
     opts: &Options,
     spell: Spell,
 ) -> Result<Identification> {
-    let bad = |key: &str, v: &dyn std::fmt::Display, why: &str| invalid(&spell(key), v, why);
-    if frf.n_resp < 3 {
-        return Err(Error::Identification(format!(
-            "{} response FRF{}: the circumferential order needs responses at 3 or more angles",
-            frf.n_resp,
-            if frf.n_resp == 1 { "" } else { "s" }
-        )));
-    }
-    if angles_deg.len() != frf.n_resp {
-        return Err(bad(
-            "angles_deg",
-            &angles_deg.len(),
-            &format!("one angle per response: {} responses", frf.n_resp),
-        ));
-    }
-    if let Some(a) = angles_deg
-        .iter()
-        .find(|a| !(a.is_finite() && a.abs() <= MAX_ANGLE_DEG))
-    {
-        return Err(bad(
-            "angles_deg",
-            &format!("{a:e}"),
-            &format!(
-                "angles must be finite numbers of degrees, at most {MAX_ANGLE_DEG:e} in magnitude"
-            ),
-        ));
-    }
-    for i in 0..angles_deg.len() {
-        for j in 0..i {
-            let d = (angles_deg[i] - angles_deg[j]).rem_euclid(360.0);
-            if d.min(360.0 - d) < 1e-6 {
-                return Err(bad(
-                    "angles_deg",
-                    &angles_deg[i],
-                    &format!(
-                        "response {} repeats the angle of response {} ({}°): each response needs its own angle",
-                        i + 1,
-                        j + 1,
-                        angles_deg[j]
-                    ),
-                ));
-            }
-        }
-    }
+    let checked = checks::check(frf, angles_deg, opts, spell)?;
+    let layout = match angles_deg {
+        Some(a) => Some(layout::Layout::new(
+            a,
+            opts.max_circ_order,
+            opts.drive_deg,
+            spell,
+        )?),
+        None => None,
+    };
     let c = &opts.criteria;
-    let in_unit = |key: &str, v: f64| -> Result<()> {
-        if v > 0.0 && v < 1.0 {
-            Ok(())
-        } else {
-            Err(bad(key, &v, "must be above 0 and below 1"))
-        }
-    };
-    in_unit("freq_tol", c.freq_rel)?;
-    in_unit("damp_tol", c.damp_rel)?;
-    in_unit("mac_min", c.mac_min)?;
-    in_unit("doublet_window", opts.doublet_window)?;
-    if opts.max_model_order < 2 || opts.max_model_order > MAX_MODEL_ORDER {
-        return Err(bad(
-            "max_model_order",
-            &opts.max_model_order,
-            &format!("must be 2 to {MAX_MODEL_ORDER}"),
-        ));
-    }
-    let min_stable = opts.min_stable.unwrap_or(opts.max_model_order.div_ceil(4));
-    if min_stable == 0 || min_stable >= opts.max_model_order {
-        return Err(bad(
-            "min_stable",
-            &min_stable,
-            &format!(
-                "must be 1 to {} (below {} {})",
-                opts.max_model_order - 1,
-                spell("max_model_order"),
-                opts.max_model_order
-            ),
-        ));
-    }
     let freqs = &frf.freqs_hz;
-    let nf = freqs.len();
-    if freqs.iter().filter(|&&f| f > 0.0).count() < 2 {
-        return Err(Error::Identification(format!(
-            "the FRFs hold {} frequencies above 0 Hz: a band needs many",
-            freqs.iter().filter(|&&f| f > 0.0).count()
-        )));
-    }
-    let first = freqs.iter().copied().find(|&f| f > 0.0).unwrap_or(freqs[0]);
-    let fmin = opts.fmin_hz.unwrap_or(first);
-    let fmax = opts.fmax_hz.unwrap_or(freqs[nf - 1]);
-    if !(fmin > 0.0 && fmin.is_finite()) {
-        return Err(bad("fmin_hz", &fmin, "must be a frequency above 0 Hz"));
-    }
-    if opts.fmax_hz.is_none() && fmin > freqs[nf - 1] {
-        return Err(bad(
-            "fmin_hz",
-            &fmin,
-            &format!(
-                "lies above the FRFs' highest frequency, {} Hz",
-                freqs[nf - 1]
-            ),
-        ));
-    }
-    if !(fmax > fmin && fmax.is_finite()) {
-        return Err(bad(
-            "fmax_hz",
-            &fmax,
-            &format!("must be above fmin ({fmin} Hz)"),
-        ));
-    }
-    if fmin > freqs[nf - 1] || fmax < freqs[0] {
-        return Err(bad(
-            "fmin_hz",
-            &fmin,
-            &format!(
-                "the band {fmin}–{fmax} Hz lies outside the FRFs' {}–{} Hz",
-                freqs[0],
-                freqs[nf - 1]
-            ),
-        ));
-    }
-    let lo = freqs.partition_point(|&f| f < fmin);
-    let hi = freqs.partition_point(|&f| f <= fmax);
+    let (lo, hi) = (checked.fit_lo, checked.fit_hi);
     let nb = hi - lo;
-    let need = 2 * (opts.max_model_order + 1);
-    if nb < need {
-        return Err(bad(
-            "max_model_order",
-            &opts.max_model_order,
-            &format!(
-                "needs at least {need} bins in the band; {fmin}–{fmax} Hz holds {nb}: lower the order or widen the band"
-            ),
-        ));
-    }
-    let n_angles = angles_deg.len();
-    let circ_max = match opts.max_circ_order {
-        Some(n) if n > circ::resolvable(n_angles) || n == 0 => {
-            return Err(bad(
-                "max_circ_order",
-                &n,
-                &format!(
-                    "{n_angles} angles resolve orders 1 to {}",
-                    circ::resolvable(n_angles)
-                ),
-            ))
-        }
-        Some(n) if n > circ::MAX_CIRC_ORDER => {
-            return Err(bad(
-                "max_circ_order",
-                &n,
-                &format!(
-                    "must be at most {} (the projection's cost grows as the cube of the orders)",
-                    circ::MAX_CIRC_ORDER
-                ),
-            ))
-        }
-        Some(n) => n,
-        None => circ::resolvable(n_angles).min(circ::MAX_CIRC_ORDER),
-    };
-    let angles_rad: Vec<f64> = angles_deg.iter().map(|a| a.to_radians()).collect();
-    let projector = circ::Projector::new(&angles_rad, circ_max).ok_or_else(|| {
-        bad(
-            "angles_deg",
-            &format!("{n_angles} angles"),
-            &format!(
-                "cannot tell orders 0 to {circ_max} apart (angles too close together); lower {}",
-                spell("max_circ_order")
-            ),
-        )
-    })?;
-    if let Some(p) = &opts.poles_hz {
-        if p.is_empty() {
-            return Err(bad("poles_hz", &"[]", "give at least one frequency"));
-        }
-        if let Some(f) = p.iter().find(|f| !(**f >= fmin && **f <= fmax)) {
-            return Err(bad(
-                "poles_hz",
-                f,
-                &format!("must lie in the band {fmin}–{fmax} Hz"),
-            ));
-        }
-    }
 
     // What PolyMAX and LSFD allocate: the band's data (scaled copy), the
     // lag sums, the LSFD basis with its SVD (at most m·P/2 modes, real
     // coefficients giving poles in pairs).
+    let p_top = opts.max_model_order.unwrap_or(AUTO_MAX);
     let (nb_, l_, m_, p_) = (
         nb as u128,
         frf.n_resp as u128,
         frf.n_ref as u128,
-        opts.max_model_order as u128,
+        p_top as u128,
     );
-    let modes_max = m_ * p_ / 2 + 2;
+    let small = l_.min(m_);
+    let modes_max = small * p_ / 2 + 2;
     let bytes = 16 * l_ * m_ * nb_
-        + 8 * (2 * p_ + 1) * (1 + l_ * m_ + l_ * m_ * m_)
+        + 8 * (2 * p_ + 1) * (1 + l_ * m_ + l_ * m_ * small)
         + 16 * 4 * nb_ * modes_max
         + 16 * 2 * nb_ * l_ * m_;
     crate::budget::check(
@@ -442,26 +390,38 @@ fn identify_unit(
         f_lo: freqs[lo],
         f_hi: freqs[hi - 1],
     };
-    let orders = plscf::poles(frf, band, opts.max_model_order)?;
-    let classes = stab::classify(&orders, c);
+    let (u_lo, u_hi) = (freqs[checked.lo], freqs[checked.hi - 1]);
+    let in_band = |f: f64| f >= u_lo && f <= u_hi;
+    let Diagram {
+        orders,
+        classes,
+        min_stable,
+        auto,
+        converged,
+    } = diagram(frf, band, &checked, opts)?;
+    let p_used = orders.len();
+    let f_of = |c: &stab::Chosen| stab::freq_loss(orders[c.order - 1][c.index].s).0;
     let (chosen, choice) = match &opts.poles_hz {
         Some(p) => {
             let ch = stab::nearest(&orders, &classes, p, POLE_WINDOW, c).map_err(|f| {
                 Error::Identification(format!(
-                    "no pole within {} % of {f} Hz at any model order up to {}",
+                    "no pole within {} % of {f} Hz at any model order up to {p_used}",
                     POLE_WINDOW * 100.0,
-                    opts.max_model_order
                 ))
             })?;
             (ch, format!("the poles nearest to {} Hz", join(p)))
         }
         None => {
-            let ch = stab::select(&orders, &classes, c, min_stable);
+            let ch: Vec<stab::Chosen> = auto.iter().copied().filter(|c| in_band(f_of(c))).collect();
+            let auto_word = match converged {
+                Some(true) => format!("automatic (model orders 1 to {p_used}, doubled from {} until the modes chosen stopped changing)", checked.first_order),
+                Some(false) => format!("automatic (model orders 1 to {p_used}: the modes chosen still changed at the last doubling)"),
+                None => "automatic".to_string(),
+            };
             (
                 ch,
                 format!(
-                    "automatic: poles stable at {} or more of model orders 1 to {}",
-                    min_stable, opts.max_model_order
+                    "{auto_word}: poles stable at {min_stable} or more of model orders 1 to {p_used}",
                 ),
             )
         }
@@ -470,38 +430,38 @@ fn identify_unit(
         return Err(Error::Identification(format!(
             "no pole is stable at {} or more of model orders 1 to {} in {}–{} Hz: the FRFs show no resonance there the model can stand behind (noise, or no mode in the band); widen the band, raise {}, or give {}",
             min_stable,
-            opts.max_model_order,
-            band.f_lo,
-            band.f_hi,
+            p_used,
+            u_lo,
+            u_hi,
             spell("max_model_order"),
             spell("poles_hz")
         )));
     }
-    // With the user's poles, the automatic choice's other modes join the
-    // refinement and LSFD as background (so that the modes the user left
-    // out do not pull the ones asked for), and are not reported.
-    let f_of = |c: &stab::Chosen| stab::freq_loss(orders[c.order - 1][c.index].s).0;
+    // The automatic choice's other modes (with the user's poles, those
+    // left out; always, those in the margins beyond the band) join the
+    // refinement and LSFD as background, so that they do not pull the
+    // reported ones, and are not reported.
     let mut chosen: Vec<(stab::Chosen, bool)> = chosen.into_iter().map(|c| (c, true)).collect();
-    if opts.poles_hz.is_some() {
-        for b in stab::select(&orders, &classes, c, min_stable) {
-            let fb = f_of(&b);
-            if chosen
-                .iter()
-                .all(|(u, _)| (f_of(u) - fb).abs() > c.freq_rel * fb)
-            {
-                chosen.push((b, false));
-            }
+    for b in auto {
+        let fb = f_of(&b);
+        if chosen
+            .iter()
+            .all(|(u, _)| (f_of(u) - fb).abs() > c.freq_rel * fb)
+        {
+            chosen.push((b, false));
         }
     }
     chosen.sort_by(|a, b| f_of(&a.0).total_cmp(&f_of(&b.0)));
     chosen.dedup_by(|a, b| a.0.order == b.0.order && a.0.index == b.0.index);
     let reported: Vec<bool> = chosen.iter().map(|c| c.1).collect();
     let chosen: Vec<stab::Chosen> = chosen.into_iter().map(|c| c.0).collect();
-    let poles: Vec<&plscf::Pole> = chosen
+    let start: Vec<Complex64> = chosen
         .iter()
-        .map(|c| &orders[c.order - 1][c.index])
+        .map(|c| {
+            let s = orders[c.order - 1][c.index].s;
+            -(s * s)
+        })
         .collect();
-    let start: Vec<Complex64> = poles.iter().map(|p| -(p.s * p.s)).collect();
     if opts.refine {
         // The Jacobian: two columns per mode over every FRF's band.
         let jac = 8 * 2 * nb_ * l_ * m_ * 2 * start.len() as u128;
@@ -519,7 +479,7 @@ fn identify_unit(
     };
     let background = reported.iter().filter(|r| !**r).count();
     let choice = if background > 0 {
-        format!("{choice}, with {background} other stable mode(s) of the automatic choice fitted as background, not reported")
+        format!("{choice}, with {background} other stable mode(s) (left out, or in the margins of the band) fitted as background, not reported")
     } else {
         choice
     };
@@ -529,17 +489,17 @@ fn identify_unit(
         choice
     };
     let fit = lsfd::fit(frf, lo, hi, &lambdas)?;
-    let mut modes = Vec::with_capacity(poles.len());
+    let mut modes = Vec::with_capacity(chosen.len());
     for (r, ch) in chosen.iter().enumerate() {
-        if !reported[r] {
+        let lambda = lambdas[r];
+        let (freq_hz, loss_factor) = crate::model::freq_and_loss(lambda);
+        // A refined pole that left the band is background too.
+        if !reported[r] || (opts.poles_hz.is_none() && !in_band(freq_hz)) {
             continue;
         }
-        let lambda = lambdas[r];
         // s = i√Λ: the stable pole of positive frequency.
         let s = Complex64::I * lambda.sqrt();
-        let (freq_hz, loss_factor) = crate::model::freq_and_loss(lambda);
         let shape = dominant_shape(&fit.residues[r], frf.n_resp, frf.n_ref);
-        let label = projector.label(&shape);
         modes.push(Mode {
             s,
             lambda,
@@ -547,27 +507,39 @@ fn identify_unit(
             loss_factor,
             viscous_freq_hz: s.norm() / (2.0 * std::f64::consts::PI),
             damping_ratio: -s.re / s.norm(),
+            circ: layout.as_ref().map(|l| l.projector.label(&shape)),
+            folded: None,
+            mpc: mpc(&shape),
             shape,
-            circ: label,
             stable_orders: ch.stable_count,
             from_order: ch.order,
             doublet: None,
         });
     }
-    let mut notes = vec![format!(
-        "{n_angles} angles resolve circumferential orders 0 to {circ_max}{}: a mode of a higher order n shows as a lower one ({})",
-        if opts.max_circ_order.is_some() { " as asked" } else { "" },
-        if is_uniform(angles_deg) {
-            format!("equally spaced, order n looks like |n − {n_angles}k|, k the nearest whole number to n/{n_angles}")
-        } else {
-            "the angles are not equally spaced: how it aliases depends on them".to_string()
-        }
-    )];
+    let mut notes = Vec::new();
+    if let Some(l) = &layout {
+        notes.push(l.note.clone());
+    }
+    if converged == Some(false) {
+        notes.push(format!(
+            "the automatic choice of model orders had not settled at {p_used} (its limit here): the modes chosen changed at the last doubling; compare the stabilisation diagram, or give {} (and {})",
+            spell("max_model_order"),
+            spell("poles_hz")
+        ));
+    }
+    if let (Some(l), true) = (&layout, opts.fold_check) {
+        notes.extend(layout::mark_folds(
+            &mut modes,
+            &l.projector,
+            opts.doublet_window,
+        ));
+    }
     let doublets = pair_doublets(&mut modes, opts.doublet_window);
+    let labelled = |m: &Mode| m.circ.as_ref().is_some_and(|c| c.order > 0);
     let single: Vec<String> = modes
         .iter()
         .enumerate()
-        .filter(|(_, m)| m.doublet.is_none() && m.circ.order > 0)
+        .filter(|(_, m)| m.doublet.is_none() && labelled(m))
         .map(|(r, _)| (r + 1).to_string())
         .collect();
     if frf.n_ref == 1 && !single.is_empty() {
@@ -577,29 +549,32 @@ fn identify_unit(
         ));
     }
     for (r, m) in modes.iter().enumerate() {
-        if m.doublet.is_none() && m.circ.order > 0 && m.circ.ellipticity > UNRESOLVED_ELLIPTICITY {
+        let Some(circ) = m.circ.as_ref().filter(|c| c.order > 0) else {
+            continue;
+        };
+        if m.doublet.is_none() && circ.ellipticity > UNRESOLVED_ELLIPTICITY {
             notes.push(format!(
                 "mode {} ({:.2} Hz, order {}): its shape is a travelling mixture (ellipticity {:.2}), the mark of a doublet split too little to resolve here; more references or less noise would separate it",
                 r + 1,
                 m.freq_hz,
-                m.circ.order,
-                m.circ.ellipticity
+                circ.order,
+                circ.ellipticity
             ));
         }
     }
     for (r, m) in modes.iter().enumerate() {
-        let numbers = [
+        let mut numbers = vec![
             m.freq_hz,
             m.loss_factor,
             m.viscous_freq_hz,
             m.damping_ratio,
-            m.circ.share,
-            m.circ.ellipticity,
-            m.circ.orientation_deg,
+            m.mpc,
         ];
-        if !numbers.iter().chain(&m.circ.shares).all(|v| v.is_finite())
-            || !m.shape.iter().all(|v| v.is_finite())
-        {
+        if let Some(c) = &m.circ {
+            numbers.extend([c.share, c.ellipticity, c.orientation_deg]);
+            numbers.extend(&c.shares);
+        }
+        if !numbers.iter().all(|v| v.is_finite()) || !m.shape.iter().all(|v| v.is_finite()) {
             return Err(Error::Identification(format!(
                 "mode {} ({} Hz): a figure of it is not a finite number",
                 r + 1,
@@ -614,26 +589,34 @@ fn identify_unit(
     }
     Ok(Identification {
         bins: (lo, hi),
-        band_hz: (band.f_lo, band.f_hi),
+        band_hz: (u_lo, u_hi),
+        fit_hz: (band.f_lo, band.f_hi),
         orders,
         classes,
         modes,
         doublets,
         fit,
-        circ_max,
+        circ_max: layout.as_ref().map_or(0, |l| l.projector.n_max()),
+        basis: layout.as_ref().map(|l| l.projector.basis()),
+        converged,
         choice,
         notes,
     })
 }
 
-/// Whether the angles are equally spaced around the circle (to 1e-6°).
-fn is_uniform(angles_deg: &[f64]) -> bool {
-    let mut a: Vec<f64> = angles_deg.iter().map(|x| x.rem_euclid(360.0)).collect();
-    a.sort_by(f64::total_cmp);
-    let step = 360.0 / a.len() as f64;
-    a.iter()
-        .enumerate()
-        .all(|(k, x)| ((x - a[0]) - step * k as f64).abs() < 1e-6)
+/// Modal phase collinearity of a shape, 0 to 1: `((λ₁ − λ₂)/(λ₁ + λ₂))²`
+/// of the 2 × 2 covariance of its real and imaginary parts (1 when every
+/// entry shares one phase, a real mode).
+pub fn mpc(shape: &[Complex64]) -> f64 {
+    let (sxx, syy, sxy) = shape.iter().fold((0.0, 0.0, 0.0), |(a, b, c), v| {
+        (a + v.re * v.re, b + v.im * v.im, c + v.re * v.im)
+    });
+    let tr = sxx + syy;
+    if !(tr > 0.0) {
+        return 0.0;
+    }
+    let disc = ((sxx - syy).powi(2) + 4.0 * sxy * sxy).sqrt();
+    (disc / tr).powi(2)
 }
 
 fn join(v: &[f64]) -> String {
@@ -667,10 +650,16 @@ fn pair_doublets(modes: &mut [Mode], window: f64) -> Vec<Doublet> {
     let mut cands: Vec<(f64, usize, usize)> = Vec::new();
     for a in 0..modes.len() {
         for b in a + 1..modes.len() {
-            let (ma, mb) = (&modes[a], &modes[b]);
-            if ma.circ.order == 0 || ma.circ.order != mb.circ.order {
+            let (Some(ca), Some(cb)) = (&modes[a].circ, &modes[b].circ) else {
+                continue;
+            };
+            if modes[a].folded.is_some() || modes[b].folded.is_some() {
                 continue;
             }
+            if ca.order == 0 || ca.order != cb.order {
+                continue;
+            }
+            let (ma, mb) = (&modes[a], &modes[b]);
             let split = (mb.freq_hz - ma.freq_hz).abs() / ma.freq_hz.min(mb.freq_hz);
             if split <= window {
                 cands.push((split, a, b));
@@ -688,8 +677,11 @@ fn pair_doublets(modes: &mut [Mode], window: f64) -> Vec<Doublet> {
         } else {
             (b, a)
         };
-        let n = modes[a].circ.order as f64;
-        let d = (modes[a].circ.orientation_deg - modes[b].circ.orientation_deg).to_radians();
+        let (Some(ca), Some(cb)) = (&modes[a].circ, &modes[b].circ) else {
+            continue;
+        };
+        let n = ca.order as f64;
+        let d = (ca.orientation_deg - cb.orientation_deg).to_radians();
         modes[a].doublet = Some(b);
         modes[b].doublet = Some(a);
         out.push(Doublet {

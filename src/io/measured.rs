@@ -396,8 +396,13 @@ fn read_csv_frf(text: &str, name: &str, opts: Convert) -> Result<MeasuredFrf> {
                 ),
             ));
         }
+        let y = if opts.conjugate { y.conj() } else { y };
+        let Some(y) = opts.csv_quantity.to_mobility(f, y) else {
+            out.dropped_zero_hz = true;
+            continue;
+        };
         out.freqs_hz.push(f);
-        out.mobility.push(if opts.conjugate { y.conj() } else { y });
+        out.mobility.push(y);
         if let (Some(c), Some(list)) = (coh, out.coherence.as_mut()) {
             let g = num(c)?;
             if !(0.0..=1.0).contains(&g) {
@@ -416,9 +421,10 @@ fn read_csv_frf(text: &str, name: &str, opts: Convert) -> Result<MeasuredFrf> {
         Value::Polar(_, None) => vec!["freq_hz", "mag_db"],
     };
     out.source = format!(
-        "csv columns {}{}{}",
+        "csv columns {}{}, {}{}",
         used.join(", "),
         if coh.is_some() { ", coherence" } else { "" },
+        opts.csv_quantity.name(),
         if opts.conjugate { ", conjugated" } else { "" }
     );
     Ok(out)

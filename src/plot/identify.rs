@@ -118,8 +118,10 @@ pub struct IdentifiedFrfs<'a> {
     pub freqs_hz: &'a [f64],
     /// A few FRFs, measured and synthesised.
     pub curves: Vec<IdFrf<'a>>,
-    /// Angle of every response, degrees.
+    /// Angle of every response, degrees (or, without angles, its number).
     pub angles_deg: &'a [f64],
+    /// The lower panel's abscissa: `response angle (degrees)` or `response`.
+    pub x_label: &'a str,
     /// Relative rms fit error of every FRF, 1.
     pub errors: &'a [f64],
 }
@@ -170,7 +172,7 @@ pub fn identified_frfs(path: &Path, p: &IdentifiedFrfs) -> Result<()> {
         Axis::linear(a_lo.min(0.0), a_hi.max(a_lo + 1.0), 8),
         Axis::linear(0.0, e_hi, 5),
         None,
-        ("response angle (degrees)", "fit error (%)"),
+        (p.x_label, "fit error (%)"),
         true,
     )?;
     let e = pan.curve(

@@ -8,12 +8,61 @@ use crate::error::{self, Result};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// Options of [`to_mobility`].
+/// Options of [`to_mobility`] and of the CSV readers.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Convert {
     /// The data follows the `e^{-iωt}` convention: take complex conjugates
     /// (before any `iω` factor).
     pub conjugate: bool,
+    /// What a CSV file's values are (a UFF file's numerator type says it
+    /// for itself).
+    pub csv_quantity: Quantity,
+}
+
+/// The quantity of a frequency response per unit force.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Quantity {
+    /// Velocity, m/(N s).
+    #[default]
+    Mobility,
+    /// Acceleration, m/(N s²): divided by iω (its 0 Hz bin dropped).
+    Accelerance,
+    /// Displacement, m/N: times iω.
+    Receptance,
+}
+
+impl Quantity {
+    /// Its name, as the command line and files spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Mobility => "mobility",
+            Quantity::Accelerance => "accelerance",
+            Quantity::Receptance => "receptance",
+        }
+    }
+
+    /// The quantity named `s`, if any.
+    pub fn from_name(s: &str) -> Option<Quantity> {
+        [
+            Quantity::Mobility,
+            Quantity::Accelerance,
+            Quantity::Receptance,
+        ]
+        .into_iter()
+        .find(|q| q.name() == s)
+    }
+
+    /// The mobility of a value `h` at `f_hz`; `None` for an accelerance at
+    /// 0 Hz, which has none.
+    pub fn to_mobility(self, f_hz: f64, h: Complex64) -> Option<Complex64> {
+        let iw = Complex64::new(0.0, 2.0 * PI * f_hz);
+        match self {
+            Quantity::Mobility => Some(h),
+            Quantity::Accelerance if f_hz == 0.0 => None,
+            Quantity::Accelerance => Some(h / iw),
+            Quantity::Receptance => Some(h * iw),
+        }
+    }
 }
 
 /// A frequency response as mobility.
@@ -202,15 +251,14 @@ pub fn to_mobility(ds: &Dataset58, name: &str, opts: Convert) -> Result<Mobility
     };
     for (&f, &h) in freqs.iter().zip(&ds.y) {
         let h = if opts.conjugate { h.conj() } else { h } * scale;
-        let iw = Complex64::new(0.0, 2.0 * PI * f);
-        let y = match num {
-            data_type::ACCELERATION if f == 0.0 => {
-                out.dropped_zero_hz = true;
-                continue;
-            }
-            data_type::ACCELERATION => h / iw,
-            data_type::DISPLACEMENT => h * iw,
-            _ => h,
+        let quantity = match num {
+            data_type::ACCELERATION => Quantity::Accelerance,
+            data_type::DISPLACEMENT => Quantity::Receptance,
+            _ => Quantity::Mobility,
+        };
+        let Some(y) = quantity.to_mobility(f, h) else {
+            out.dropped_zero_hz = true;
+            continue;
         };
         out.freqs_hz.push(f);
         out.y.push(y);

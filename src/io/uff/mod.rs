@@ -87,7 +87,7 @@ mod records;
 mod select;
 mod write;
 
-pub use convert::{time_response, to_mobility, Convert, Mobility};
+pub use convert::{time_response, to_mobility, Convert, Mobility, Quantity};
 pub use read::read;
 pub use select::{parse_source, select, select_kind, with_dofs, Kind, Selection};
 pub use write::write;
