@@ -84,6 +84,18 @@ impl Layout {
             }
             (None, None) => {
                 let largest = Projector::largest(&rad, full_cap, Basis::Full);
+                if let Some(n) = max_circ_order.filter(|&n| n > largest) {
+                    return Err(invalid(
+                        &spell("max_circ_order"),
+                        n,
+                        &format!(
+                            "{j} angles (over {coverage:.1}° of the circle) resolve orders 0 to {largest} with cos nφ and sin nφ: lower {} to {largest} or less, or give {} to project onto cos n(φ − φ_d), which resolves orders up to {}",
+                            spell("max_circ_order"),
+                            spell("drive_deg"),
+                            drive_up_to(&rad)
+                        ),
+                    ));
+                }
                 let cause = if gap > 1.5 * 360.0 / j as f64 {
                     format!(
                         "the angles cover {coverage:.1}° of the circle (the largest gap between them is {gap:.1}°), too little to tell cos nφ from sin nφ"
