@@ -421,10 +421,13 @@ fn read_csv_frf(text: &str, name: &str, opts: Convert) -> Result<MeasuredFrf> {
         Value::Polar(_, None) => vec!["freq_hz", "mag_db"],
     };
     out.source = format!(
-        "csv columns {}{}, {}{}",
+        "csv columns {}{}{}{}",
         used.join(", "),
         if coh.is_some() { ", coherence" } else { "" },
-        opts.csv_quantity.name(),
+        match opts.csv_quantity {
+            uff::Quantity::Mobility => String::new(),
+            q => format!(", {} converted to mobility", q.name()),
+        },
         if opts.conjugate { ", conjugated" } else { "" }
     );
     Ok(out)
