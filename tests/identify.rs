@@ -24,7 +24,7 @@ impl Labelled for identify::Mode {
     }
 }
 
-fn same(s: &str) -> String {
+pub(crate) fn same(s: &str) -> String {
     s.to_string()
 }
 

@@ -7,15 +7,11 @@
 
 use crate::common::rng;
 use crate::fit::normal;
-use crate::identify::{add_noise, angles, model_frfs, ring_at};
+use crate::identify::{add_noise, angles, model_frfs, ring_at, same};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 use tiresweep::identify::plscf::{Band, Null, Plscf};
 use tiresweep::identify::{self, stab, FrfSet, Options};
-
-fn same(s: &str) -> String {
-    s.to_string()
-}
 
 fn grid(f0: f64, f1: f64, df: f64) -> Vec<f64> {
     let n = ((f1 - f0) / df).round() as usize;
@@ -44,7 +40,16 @@ fn a_mode_just_above_the_band_does_not_bend_the_modes_inside() {
         ..Options::default()
     };
     let id = identify::identify(&frf, Some(&ang), &opts, &same).unwrap();
-    for n in 1..=7 {
+    // Widened to 420 Hz, n = 8 lies 3 % inside the edge: found as well.
+    let wide = Options {
+        fmax_hz: Some(420.0),
+        ..opts.clone()
+    };
+    let id_wide = identify::identify(&frf, Some(&ang), &wide, &same).unwrap();
+    for (id, n) in (1..=7)
+        .map(|n| (&id, n))
+        .chain((1..=8).map(|n| (&id_wide, n)))
+    {
         let (f, eta) = ring_mode(n);
         let of_n: Vec<&identify::Mode> = id
             .modes
@@ -65,8 +70,11 @@ fn a_mode_just_above_the_band_does_not_bend_the_modes_inside() {
             "order {n}: {} Hz against {f}",
             m.freq_hz
         );
+        // n = 8 at 3 % inside the widened band has n = 9 (469 Hz) beyond
+        // the margin: its loss factor within 0.5 points (measured 0.38).
+        let tol = if n == 8 { 5e-3 } else { 3e-3 };
         assert!(
-            (m.loss_factor - eta).abs() < 3e-3,
+            (m.loss_factor - eta).abs() < tol,
             "order {n}: loss factor {} against {eta}",
             m.loss_factor
         );
@@ -201,7 +209,7 @@ fn folded_case(
 fn an_order_past_what_the_angles_resolve_is_not_written_as_another() {
     let uneven = [0.0, 40.0, 95.0, 130.0, 180.0, 220.0, 275.0, 320.0];
     let cases: Vec<(&str, Vec<f64>, usize)> = vec![
-        ("8 equally spaced", angles(8), 6),
+        ("8 equally spaced", angles(8), 8),
         ("24 equally spaced", angles(24), 14),
         ("8 uneven", uneven.to_vec(), 6),
     ];
@@ -268,6 +276,46 @@ fn half_a_circle_with_the_drive_known_labels_orders_two_to_five() {
             && e.contains("max_circ_order to 3 or less"),
         "{e}"
     );
+    // Angles within a degree: no order above 0, even with the drive.
+    let tiny = [0.0, 0.3, 0.7];
+    let three = FrfSet::new(freqs.clone(), 3, 1, frf.data[..3 * freqs.len()].to_vec()).unwrap();
+    let e = identify::identify(
+        &three,
+        Some(&tiny),
+        &Options {
+            drive_deg: Some(0.0),
+            ..Options::default()
+        },
+        &same,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("angles_deg") && e.contains("too little to tell any order above 0"),
+        "{e}"
+    );
+    // The options of the order need angles.
+    for (o, key) in [
+        (
+            Options {
+                drive_deg: Some(0.0),
+                ..Options::default()
+            },
+            "drive_deg",
+        ),
+        (
+            Options {
+                max_circ_order: Some(3),
+                ..Options::default()
+            },
+            "max_circ_order",
+        ),
+    ] {
+        let e = identify::identify(&frf, None, &o, &same)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(&format!("{key} applies")), "{e}");
+    }
     let opts = Options {
         drive_deg: Some(0.0),
         ..Options::default()
@@ -510,7 +558,7 @@ fn the_command_identifies_without_angles_over_half_a_circle_and_from_accelerance
         assert!((a / b - 1.0).abs() < 1e-6, "{a} against {b}");
     }
     let report = std::fs::read_to_string(std::path::Path::new(&out).join("identify.txt")).unwrap();
-    assert!(report.contains("csv files as accelerance"), "{report}");
+    assert!(report.contains("[csv, accelerance]"), "{report}");
     let (o, out) = run(&acc, &[], "acc-as-mobility");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let wrong = freqs_of(
@@ -524,6 +572,29 @@ fn the_command_identifies_without_angles_over_half_a_circle_and_from_accelerance
                 .any(|(a, b)| (a / b - 1.0).abs() > 1e-4),
         "an accelerance read as mobility gave the same poles"
     );
+    // Magnitudes without phase, and an accelerance holding 0 Hz alone,
+    // are refused naming the file; --quantity with UFF files only too.
+    let db = dir.path().join("db.csv");
+    std::fs::write(&db, "freq_hz,mag_db\n100,-40\n101,-41\n102,-42\n").unwrap();
+    let zero = dir.path().join("zero.csv");
+    std::fs::write(&zero, "freq_hz,re,im\n0,1,0.5\n").unwrap();
+    for (file, extra, want) in [
+        (&db, vec![], "without `phase_deg`"),
+        (
+            &zero,
+            vec!["--quantity", "accelerance"],
+            "holds no frequency bin",
+        ),
+    ] {
+        let f = file.display().to_string();
+        let (o, out) = run(&[f.clone(), f.clone() + "x"][..1], &extra, "bad");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && e.contains(&f) && e.contains(want),
+            "{e}"
+        );
+        assert!(!std::path::Path::new(&out).exists());
+    }
     // --help names both ways of declaring the quantity.
     let h = String::from_utf8_lossy(&tiresweep(&["identify", "--help"]).stdout).to_string();
     assert!(

@@ -118,3 +118,13 @@ def test_the_poles_agree_with_sdypy_ema(frfs: ComplexArray, ours: Dict[str, Any]
         f_s, z_s = [float(v.split()[0]) for v in line.split("sdypy ")[1].split(" Hz ")]
         assert abs(f_s / t["viscous_freq_hz"][r] - 1) < 2e-4, line
         assert abs(z_s / 100 - t["damping_ratio"][r]) < 2e-4, line
+
+
+def test_an_accelerance_declared_gives_the_mobility_poles(frfs: ComplexArray) -> None:
+    iw = 2j * np.pi * FREQS
+    a = tiresweep.identify(FREQS, frfs, max_model_order=40, refine=False)
+    b = tiresweep.identify(FREQS, frfs * iw, max_model_order=40, refine=False, quantity="accelerance")
+    fa, fb = a["table"]["freq_hz"], b["table"]["freq_hz"]
+    assert len(fa) == len(fb) and np.allclose(fa, fb, rtol=1e-9), (fa, fb)
+    with pytest.raises(ValueError, match="`quantity`"):
+        tiresweep.identify(FREQS, frfs, quantity="inertance")

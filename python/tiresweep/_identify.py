@@ -124,7 +124,8 @@ def identify(
           of its doublet partner, -1 if none) and `in_table` (bool: the mode
           goes into the modal table that `fit(measured_modes=...)` reads, an
           order share of 0.5 or more, not folded, and at most two modes per
-          order); without angles `circ_order` is -1 and the shares NaN;
+          order); without angles `circ_order` is -1 and `order_share`,
+          `ellipticity` and `orientation_deg` are NaN;
         * `shapes`: complex128 `(n_modes, n_resp)`, residues in 1/kg of the
           best-driven reference direction;
         * `shares`: `(n_modes, circ_max + 1)`, the share of every order
@@ -163,6 +164,14 @@ def identify(
         raise TypeError(f"frf must be numbers (converted to complex128), not an array of dtype {y.dtype}")
     y = np.ascontiguousarray(y, dtype=np.complex128)
     a = None if angles_deg is None else _real_array(angles_deg, "angles_deg")
+    if not isinstance(quantity, str):
+        raise TypeError(f'quantity must be "mobility", "accelerance" or "receptance", not {quantity!r}')
+    if not isinstance(fold_check, (bool, np.bool_)):
+        raise TypeError(f"fold_check must be True or False, not {fold_check!r}")
+    if drive_deg is not None and (
+        isinstance(drive_deg, (bool, np.bool_)) or not isinstance(drive_deg, (int, float, np.integer, np.floating))
+    ):
+        raise TypeError(f"drive_deg must be a number (degrees), not {drive_deg!r}")
     p = None if poles_hz is None else _real_array(poles_hz, "poles_hz")
     return _native.identify(
         f,
@@ -179,7 +188,7 @@ def identify(
         _order(max_circ_order),
         doublet_window,
         refine,
-        drive_deg,
-        fold_check,
+        None if drive_deg is None else float(drive_deg),
+        bool(fold_check),
         quantity,
     )

@@ -275,6 +275,12 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
     if ang.is_none() && a.drive_deg.is_some() {
         bail!("--drive-deg names the drive's angle for --angles: give the response angles too");
     }
+    if ang.is_none() && a.no_fold_check {
+        bail!("--no-fold-check applies to the circumferential orders of --angles: give the response angles too");
+    }
+    if a.quantity.is_some() && channels.iter().all(|c| c.response.is_some()) {
+        bail!("--quantity applies to CSV files: the UFF files given say what they hold (their numerator type)");
+    }
     let opts = Options {
         fmin_hz: a.fmin,
         fmax_hz: a.fmax,
@@ -323,7 +329,6 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
         channels: &channels,
         refs: &refs,
         angles: ang.as_deref(),
-        quantity,
         drive_deg,
         args: &a,
         seconds,

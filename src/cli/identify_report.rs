@@ -6,7 +6,7 @@ use super::identify::IdentifyArgs;
 use crate::identify::{self, FrfSet, Identification};
 use crate::io::frfset::Channel;
 use crate::io::npy::NpyOut;
-use crate::io::uff::{Dof, Quantity};
+use crate::io::uff::Dof;
 use crate::io::Staged;
 use anyhow::Result;
 use num_complex::Complex64;
@@ -18,7 +18,6 @@ pub struct Input<'a> {
     pub channels: &'a [Channel],
     pub refs: &'a [Option<Dof>],
     pub angles: Option<&'a [f64]>,
-    pub quantity: Quantity,
     pub drive_deg: Option<f64>,
     pub args: &'a IdentifyArgs,
     pub seconds: f64,
@@ -220,18 +219,17 @@ pub fn text(inp: &Input, id: &Identification, table_written: bool) -> String {
     let _ = writeln!(report, "tiresweep {} identify", env!("CARGO_PKG_VERSION"));
     let _ = writeln!(
         report,
-        "\nFRFs: {} response channel(s) x {} reference(s), read as mobility (m/(N s)); csv files as {}:",
+        "\nFRFs: {} response channel(s) x {} reference(s), read as mobility (m/(N s)) from what each held:",
         frf.n_resp,
         frf.n_ref,
-        inp.quantity.name()
     );
     for (k, c) in inp.channels.iter().enumerate() {
         match inp.angles {
             Some(ang) => {
-                let _ = writeln!(report, "  {:>8.2} deg  {}", ang[k], c.label());
+                let _ = writeln!(report, "  {:>8.2} deg  {}  [{}]", ang[k], c.label(), c.held);
             }
             None => {
-                let _ = writeln!(report, "  {:>4}  {}", k + 1, c.label());
+                let _ = writeln!(report, "  {:>4}  {}  [{}]", k + 1, c.label(), c.held);
             }
         }
     }

@@ -31,8 +31,22 @@ pub fn check(
     spell: Spell,
 ) -> Result<Checked> {
     let bad = |key: &str, v: &dyn std::fmt::Display, why: &str| invalid(&spell(key), v, why);
-    if let Some(angles_deg) = angles_deg {
-        check_angles(frf, angles_deg, opts, spell)?;
+    match angles_deg {
+        Some(angles_deg) => check_angles(frf, angles_deg, opts, spell)?,
+        None => {
+            for (key, given) in [
+                ("drive_deg", opts.drive_deg.is_some()),
+                ("max_circ_order", opts.max_circ_order.is_some()),
+            ] {
+                if given {
+                    return Err(Error::Identification(format!(
+                        "{} applies to the shapes' circumferential order: give {} too",
+                        spell(key),
+                        spell("angles_deg")
+                    )));
+                }
+            }
+        }
     }
     let c = &opts.criteria;
     let in_unit = |key: &str, v: f64| -> Result<()> {
@@ -106,6 +120,16 @@ pub fn check(
     let nb = fit_hi - fit_lo;
     let order_cap = (nb / 2).saturating_sub(1);
     let first_order = opts.max_model_order.unwrap_or(AUTO_START.min(order_cap));
+    if opts.max_model_order.is_none() && first_order < 2 {
+        return Err(bad(
+            "fmin_hz",
+            &fmin,
+            &format!(
+                "the band {fmin}–{fmax} Hz holds {} bins (with its margin, {nb}): identification needs at least 6 (model orders 1 to 2); widen the band",
+                hi - lo
+            ),
+        ));
+    }
     let need = 2 * (first_order + 1);
     if nb < need || first_order < 2 {
         return Err(bad(

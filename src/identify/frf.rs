@@ -101,6 +101,12 @@ impl FrfSet {
 /// frequency. The one check of a curve, for the library and for the
 /// readers of files, which name the file instead of the FRF's index.
 pub fn curve_problem(freqs_hz: &[f64], curve: &[Complex64]) -> Option<String> {
+    if curve.is_empty() {
+        return Some(
+            "holds no frequency bin (an accelerance's 0 Hz bin, which has no mobility, is dropped)"
+                .into(),
+        );
+    }
     if let Some(k) = curve.iter().position(|v| !(v.norm() <= MAX_FRF)) {
         return Some(format!(
             "the value at {} Hz is a magnitude of {}, above {MAX_FRF:e} or not a finite number",

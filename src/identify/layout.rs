@@ -63,6 +63,16 @@ impl Layout {
             (Some(p), _) => p,
             (None, Some(basis)) => {
                 let largest = Projector::largest(&rad, even_cap, basis);
+                if largest == 0 {
+                    return Err(invalid(
+                        &spell("angles_deg"),
+                        format!("{j} angles"),
+                        &format!(
+                            "the angles span {:.2}° of the circle: too little to tell any order above 0 apart, even about the drive",
+                            coverage
+                        ),
+                    ));
+                }
                 let n = max_circ_order.unwrap_or(largest);
                 match (n <= even_cap)
                     .then(|| Projector::new(&rad, n, basis))
@@ -108,15 +118,19 @@ impl Layout {
                 } else {
                     "no order above 0 can be told apart without it".into()
                 };
+                let even = drive_up_to(&rad);
+                let drive = if even >= 1 {
+                    format!(
+                        "give {} (a point-driven standing wave is even about the drive, and the projection onto cos n(φ − φ_d) then resolves orders up to {even}), or ",
+                        spell("drive_deg")
+                    )
+                } else {
+                    String::new()
+                };
                 return Err(invalid(
                     &spell("angles_deg"),
                     format!("{j} angles"),
-                    &format!(
-                        "cannot tell orders 0 to {full_n} apart: {cause}; give {} (a point-driven standing wave is even about the drive, and the projection onto cos n(φ − φ_d) then resolves orders up to {}), or {lower}",
-                        spell("drive_deg"),
-                        drive_up_to(&rad),
-                        lower = lower
-                    ),
+                    &format!("cannot tell orders 0 to {full_n} apart: {cause}; {drive}{lower}"),
                 ));
             }
         };
@@ -128,7 +142,12 @@ impl Layout {
         };
         let note = match projector.basis() {
             Basis::Full if equal && gap < 1.5 * 360.0 / j as f64 => format!(
-                "{j} angles, equally spaced round the circle, resolve circumferential orders 0 to {n}{asked}: a mode of order n above them shows as |n − {j}k| (k the nearest whole number to n/{j}) with the same share"
+                "{j} angles, equally spaced round the circle, resolve circumferential orders 0 to {n}{asked}: a mode of order n above them shows as |n − {j}k| (k the nearest whole number to n/{j}) with the same share{}",
+                if j % 2 == 0 {
+                    format!(", and one of order {} (or an odd multiple) with no share at all", j / 2)
+                } else {
+                    String::new()
+                }
             ),
             Basis::Full => format!(
                 "{j} angles ({}, over {coverage:.1}° of the circle) resolve circumferential orders 0 to {n}{asked}: a mode of a higher order shows as a lower one, in a way that depends on the angles",
@@ -136,7 +155,7 @@ impl Layout {
             ),
             Basis::Even { drive_rad } => format!(
                 "{j} angles over {coverage:.1}° of the circle, projected onto cos n(φ − {}°) (the standing wave even about the drive), resolve circumferential orders 0 to {n}{asked}: a doublet's member in quadrature to the drive is not seen, and a higher order shows as a lower one",
-                crate::error::num(drive_rad.to_degrees())
+                crate::error::num(drive_rad.to_degrees() + 0.0)
             ),
         };
         Ok(Layout { projector, note })
@@ -156,8 +175,9 @@ fn drive_up_to(rad: &[f64]) -> usize {
 /// circumferential order from n = 1 up; an order above those the angles
 /// resolve folds back onto a lower one. Taking the modes by frequency, a
 /// mode labelled (with share at least [`TABLE_SHARE_MIN`], order 1 or
-/// more) below the highest order already seen, or at that order but
-/// beyond a doublet's `window` of its modes, is such a fold when a higher
+/// more; or 0, a breathing mode or a fold of order J) below the highest
+/// order already seen, or at that order but beyond a doublet's `window` of
+/// its modes, is such a fold when a higher
 /// order explains its shape as well ([`Projector::could_be`]): its
 /// `folded` lists those orders. Returns the notes for the report.
 pub fn mark_folds(modes: &mut [Mode], projector: &Projector, window: f64) -> Vec<String> {
@@ -168,10 +188,13 @@ pub fn mark_folds(modes: &mut [Mode], projector: &Projector, window: f64) -> Vec
         let Some(label) = modes[r].circ.clone() else {
             continue;
         };
-        if label.share < TABLE_SHARE_MIN || label.order == 0 {
+        if label.share < TABLE_SHARE_MIN {
             continue;
         }
         let f = modes[r].freq_hz;
+        // An order-0 label above the orders seen is either a breathing
+        // mode or a fold of order J, 2J, …: it is taken as a fold when such
+        // an order explains it as well (--no-fold-check keeps it).
         let falls = match top {
             Some((n, _)) if label.order < n => true,
             Some((n, f_n)) if label.order == n => f > f_n * (1.0 + window),
@@ -182,19 +205,25 @@ pub fn mark_folds(modes: &mut [Mode], projector: &Projector, window: f64) -> Vec
             if !could.is_empty() {
                 let (n, f_n) = top.unwrap_or((0, 0.0));
                 notes.push(format!(
-                    "mode {} ({:.2} Hz) is labelled n = {} (share {:.2}) above a mode of order {n} at {f_n:.2} Hz: an order past what the angles resolve, folded onto n = {}; it could be {}. It is kept out of the modal table",
+                    "mode {} ({:.2} Hz) is labelled n = {} (share {:.2}) above a mode of order {n} at {f_n:.2} Hz: an order past what the angles resolve, folded onto n = {}; it could be {}{}. It is kept out of the modal table",
                     r + 1,
                     f,
                     label.order,
                     label.share,
                     label.order,
-                    list(&could)
+                    list(&could),
+                    if label.order == 0 {
+                        " (or a breathing mode, order 0 indeed: the fold check's option keeps it)"
+                    } else {
+                        ""
+                    }
                 ));
                 modes[r].folded = Some(could);
                 continue;
             }
         }
         match top {
+            _ if label.order == 0 => {}
             Some((n, _)) if label.order <= n => {}
             _ => top = Some((label.order, f)),
         }

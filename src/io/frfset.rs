@@ -22,6 +22,9 @@ pub struct Channel {
     pub file: String,
     /// Its response degree of freedom (UFF), `None` for a CSV file.
     pub response: Option<Dof>,
+    /// What it held before it was read as mobility: `mobility`,
+    /// `accelerance` or `receptance`, with the UFF numerator type.
+    pub held: String,
 }
 
 impl Channel {
@@ -54,10 +57,18 @@ pub fn load(paths: &[&Path], opts: Convert) -> Result<(FrfSet, Vec<Channel>, Vec
         match detect_format(&name, &bytes) {
             Format::Csv => {
                 let m = measured::read_frf(&bytes, &name, uff::Selection::Only, opts)?;
+                if !m.phase {
+                    return Err(error::file(
+                        &name,
+                        None,
+                        "holds magnitudes (`mag_db`) without `phase_deg`: identification needs the phase",
+                    ));
+                }
                 let r = index_of(&mut refs, None);
                 channels.push(Channel {
                     file: name.clone(),
                     response: None,
+                    held: format!("csv, {}", opts.csv_quantity.name()),
                 });
                 curves.push(Curve {
                     channel: channels.len() - 1,
@@ -86,6 +97,15 @@ pub fn load(paths: &[&Path], opts: Convert) -> Result<(FrfSet, Vec<Channel>, Vec
                             channels.push(Channel {
                                 file: name.clone(),
                                 response: Some(ds.response),
+                                held: format!(
+                                    "uff numerator type {} ({})",
+                                    m.numerator,
+                                    match m.numerator {
+                                        uff::data_type::ACCELERATION => "accelerance",
+                                        uff::data_type::DISPLACEMENT => "receptance",
+                                        _ => "mobility",
+                                    }
+                                ),
                             });
                             channels.len() - 1
                         }

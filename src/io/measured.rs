@@ -60,6 +60,9 @@ pub struct MeasuredFrf {
     pub coherence: Option<Vec<f64>>,
     /// A 0 Hz accelerance bin was dropped (no mobility there).
     pub dropped_zero_hz: bool,
+    /// The values carry their phase (false for a CSV of `mag_db` alone,
+    /// read as real and positive).
+    pub phase: bool,
     /// What was read, for metadata: the columns, or the dataset, its
     /// degrees of freedom and what it held.
     pub source: String,
@@ -166,6 +169,7 @@ fn read_uff_frf(
         mobility: m.y,
         coherence,
         dropped_zero_hz: m.dropped_zero_hz,
+        phase: true,
         source: format!(
             "uff dataset {index}: response {}, reference {}, {held}{}",
             frf.response,
@@ -344,6 +348,7 @@ fn read_csv_frf(text: &str, name: &str, opts: Convert) -> Result<MeasuredFrf> {
         mobility: Vec::with_capacity(t.rows.len()),
         coherence: coh.map(|_| Vec::with_capacity(t.rows.len())),
         dropped_zero_hz: false,
+        phase: !matches!(value, Value::Polar(_, None)),
         source: String::new(),
     };
     for (n, row) in &t.rows {
