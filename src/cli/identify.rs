@@ -307,7 +307,9 @@ pub fn run(a: IdentifyArgs, dry: bool) -> Result<()> {
             .map_or("40 (doubled until the choice settles)".to_string(), |p| p
                 .to_string())
     ));
-    let id = identify::identify(&frf, ang.as_deref(), &opts, &spell);
+    let id = identify::identify_watched(&frf, ang.as_deref(), &opts, &spell, &|stage| {
+        bar.set_message(format!("identifying: {stage}"))
+    });
     bar.finish_and_clear();
     let id = id?;
     let seconds = t0.elapsed().as_secs_f64();

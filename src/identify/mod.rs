@@ -249,10 +249,23 @@ pub fn identify(
     opts: &Options,
     spell: Spell,
 ) -> Result<Identification> {
+    identify_watched(frf, angles_deg, opts, spell, &|_| {})
+}
+
+/// [`identify`], telling `progress` what it is doing (a line for a
+/// terminal's spinner: the model order being solved, the refinement, the
+/// fit).
+pub fn identify_watched(
+    frf: &FrfSet,
+    angles_deg: Option<&[f64]>,
+    opts: &Options,
+    spell: Spell,
+    progress: &dyn Fn(&str),
+) -> Result<Identification> {
     use crate::modal::{scale_pow2, square_scale_exp};
     let k = square_scale_exp(frf.data.iter().fold(0.0, |a, v| a.max(v.norm())));
     if k == 0 {
-        return identify_unit(frf, angles_deg, opts, spell);
+        return identify_unit(frf, angles_deg, opts, spell, progress);
     }
     let unit = FrfSet {
         freqs_hz: frf.freqs_hz.clone(),
@@ -260,7 +273,7 @@ pub fn identify(
         n_ref: frf.n_ref,
         data: frf.data.iter().map(|&v| scale_pow2(v, k)).collect(),
     };
-    let mut id = identify_unit(&unit, angles_deg, opts, spell)?;
+    let mut id = identify_unit(&unit, angles_deg, opts, spell, progress)?;
     let back = |v: &mut Vec<Complex64>| v.iter_mut().for_each(|z| *z = scale_pow2(*z, -k));
     for m in &mut id.modes {
         back(&mut m.shape);
@@ -290,6 +303,7 @@ fn diagram(
     band: plscf::Band,
     checked: &checks::Checked,
     opts: &Options,
+    progress: &dyn Fn(&str),
 ) -> Result<Diagram> {
     let c = &opts.criteria;
     let size = frf.n_resp.min(frf.n_ref);
@@ -299,6 +313,11 @@ fn diagram(
             .min(checked.order_cap)
             .min((AUTO_SIZE / size).max(checked.first_order)),
     };
+    progress(&format!(
+        "PolyMAX: sums over {} bins of {} FRFs",
+        band.hi - band.lo,
+        frf.n_resp * frf.n_ref
+    ));
     let fit = plscf::Plscf::new(frf, band, cap)?;
     let f_of = |orders: &[Vec<plscf::Pole>], ch: &stab::Chosen| {
         stab::freq_loss(orders[ch.order - 1][ch.index].s).0
@@ -308,6 +327,15 @@ fn diagram(
     let mut last: Option<Vec<f64>> = None;
     loop {
         while orders.len() < p {
+            progress(&format!(
+                "PolyMAX: model order {} of {p}{}",
+                orders.len() + 1,
+                if opts.max_model_order.is_none() {
+                    " (doubled until the choice settles)"
+                } else {
+                    ""
+                }
+            ));
             orders.push(fit.order(orders.len() + 1)?);
         }
         let classes = stab::classify(&orders, c);
@@ -346,6 +374,7 @@ fn identify_unit(
     angles_deg: Option<&[f64]>,
     opts: &Options,
     spell: Spell,
+    progress: &dyn Fn(&str),
 ) -> Result<Identification> {
     let checked = checks::check(frf, angles_deg, opts, spell)?;
     let layout = match angles_deg {
@@ -398,7 +427,7 @@ fn identify_unit(
         min_stable,
         auto,
         converged,
-    } = diagram(frf, band, &checked, opts)?;
+    } = diagram(frf, band, &checked, opts, progress)?;
     let p_used = orders.len();
     let f_of = |c: &stab::Chosen| stab::freq_loss(orders[c.order - 1][c.index].s).0;
     let (chosen, choice) = match &opts.poles_hz {
@@ -473,6 +502,11 @@ fn identify_unit(
         .map_err(|e| e.respelled(spell))?;
     }
     let (lambdas, iterations) = if opts.refine {
+        progress(&format!(
+            "refining {} poles by output error over {} FRFs",
+            start.len(),
+            frf.n_resp * frf.n_ref
+        ));
         refine::refine(frf, lo, hi, &start)?
     } else {
         (start, 0)
@@ -488,6 +522,7 @@ fn identify_unit(
     } else {
         choice
     };
+    progress("residues by LSFD");
     let fit = lsfd::fit(frf, lo, hi, &lambdas)?;
     let mut modes = Vec::with_capacity(chosen.len());
     for (r, ch) in chosen.iter().enumerate() {
