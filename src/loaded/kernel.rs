@@ -274,6 +274,11 @@ struct PlateLayout {
     /// `Λ_mn` per transverse order and `m = 0..=M` (the truncated plate at
     /// rest), for evaluations at complex `λ`.
     lambdas: Vec<Vec<C>>,
+    /// The truncated plate at speed summed by tables: each separation's
+    /// folded table and the sign of its sine part, and per table
+    /// `cos mψ`, `sin mψ` for `m = 0..=M` ([`plate_order_rolling_tables`]).
+    folded: Vec<(usize, f64)>,
+    trig: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 impl PlateLayout {
@@ -311,6 +316,12 @@ impl PlateLayout {
             ),
             _ => (Vec::new(), Vec::new()),
         };
+        let (folded, trig) = match pp.m_max {
+            Order::Finite(m_max) if !rest && m_max <= TABLE_MAX_ORDER => {
+                rolling_trig(p, m_max, &seps)
+            }
+            _ => (Vec::new(), Vec::new()),
+        };
         Self {
             sep_of,
             idx,
@@ -318,6 +329,8 @@ impl PlateLayout {
             shapes,
             cos,
             lambdas,
+            folded,
+            trig,
         }
     }
 
@@ -524,7 +537,7 @@ fn plate_order(
             )
         }
         (Order::Finite(m_max), false) if m_max <= TABLE_MAX_ORDER => {
-            Ok(plate_order_rolling_tables(pp, n, m_max, seps, ws, weight))
+            Ok(plate_order_rolling_tables(pp, n, m_max, layout, ws, weight))
         }
         (Order::Finite(m_max), false) => {
             plate_order_rolling_truncated(pp, n, m_max, seps, ws, weight)
@@ -575,20 +588,16 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// sin mψ` and its mirror `ψ → −ψ` only flips the sine part: each
 /// separation and its negative from one pair of real tables, as the fold
 /// does at rest.
-fn plate_order_rolling_tables(
-    pp: &PlateProblem,
-    n: usize,
+/// Each separation's folded table and the sign of its sine part, and per
+/// distinct table `cos mψ`, `sin mψ` for `m = 0..=m_max`: what
+/// [`plate_order_rolling_tables`] takes from the layout, made once for
+/// every transverse order and bin.
+#[allow(clippy::type_complexity)]
+fn rolling_trig(
+    p: &PlateParams,
     m_max: usize,
     seps: &[f64],
-    ws: &[f64],
-    weight: Weight,
-) -> Vec<Vec<C>> {
-    let p = &pp.params;
-    let rot = pp.rotation;
-    let rho = p.rho_h_kg_m2;
-    let om = rot.omega_rad_s;
-    let scale = 2.0 / (p.lx_m * p.ly_m);
-    // Each separation as a folded one and the sign of its sine part.
+) -> (Vec<(usize, f64)>, Vec<(Vec<f64>, Vec<f64>)>) {
     let folded: Vec<(f64, f64)> = seps
         .iter()
         .map(|&s| {
@@ -601,7 +610,7 @@ fn plate_order_rolling_tables(
         })
         .collect();
     let (tables, which) = distinct(folded.iter().map(|&(f, _)| (key(f, p.lx_m), f)));
-    let trig: Vec<(Vec<f64>, Vec<f64>)> = tables
+    let trig = tables
         .iter()
         .map(|&f| {
             (0..=m_max)
@@ -612,6 +621,30 @@ fn plate_order_rolling_tables(
                 .unzip()
         })
         .collect();
+    (
+        which
+            .into_iter()
+            .zip(folded)
+            .map(|(k, (_, sign))| (k, sign))
+            .collect(),
+        trig,
+    )
+}
+
+fn plate_order_rolling_tables(
+    pp: &PlateProblem,
+    n: usize,
+    m_max: usize,
+    layout: &PlateLayout,
+    ws: &[f64],
+    weight: Weight,
+) -> Vec<Vec<C>> {
+    let p = &pp.params;
+    let rot = pp.rotation;
+    let rho = p.rho_h_kg_m2;
+    let om = rot.omega_rad_s;
+    let scale = 2.0 / (p.lx_m * p.ly_m);
+    let (folded, trig) = (&layout.folded, &layout.trig);
     let base: Vec<C> = (0..=m_max)
         .map(|m| rolling::plate_base(p, m as i64, n, rot))
         .collect();
@@ -622,18 +655,31 @@ fn plate_order_rolling_tables(
         vec![0.0; len],
         vec![0.0; len],
     );
-    let mut out = vec![Vec::with_capacity(ws.len()); seps.len()];
-    let mut per_table = vec![(C::new(0.0, 0.0), C::new(0.0, 0.0)); tables.len()];
+    let mut out = vec![Vec::with_capacity(ws.len()); folded.len()];
+    let mut per_table = vec![(C::new(0.0, 0.0), C::new(0.0, 0.0)); trig.len()];
+    let (base_re, base_im): (Vec<f64>, Vec<f64>) = base.iter().map(|b| (b.re, b.im)).unzip();
     for &w in ws {
-        for (m, b) in base.iter().enumerate() {
-            let mf = m as f64;
-            let term = |wr: f64| C::new(1.0, 0.0) / (rolling::signed_loss(*b, wr) - rho * wr * wr);
-            let tp = term(w + mf * om);
-            let tm = if m == 0 {
-                C::new(0.0, 0.0)
+        // `1 / (signed_loss(b, ω') − ρω'²)` with `ω' = ω ± mΩ`, written out
+        // (the same operations as the complex division, so the same
+        // numbers) in straight lines over m that the compiler vectorises.
+        let term = |re: f64, im: f64, wr: f64| {
+            let im = if wr > 0.0 {
+                im
+            } else if wr < 0.0 {
+                -im
             } else {
-                term(w - mf * om)
+                0.0
             };
+            let x = re - rho * wr * wr;
+            let n2 = x * x + im * im;
+            (x / n2, -im / n2)
+        };
+        for m in 0..len {
+            let mf = m as f64;
+            let (pr, pi) = term(base_re[m], base_im[m], w + mf * om);
+            let (qr, qi) = term(base_re[m], base_im[m], w - mf * om);
+            let (qr, qi) = if m == 0 { (0.0, 0.0) } else { (qr, qi) };
+            let (tp, tm) = (C::new(pr, pi), C::new(qr, qi));
             let (a, bb) = match weight {
                 Weight::One => (tp + tm, C::new(0.0, 1.0) * (tp - tm)),
                 Weight::Order => ((tp - tm) * mf, C::new(0.0, mf) * (tp + tm)),
@@ -643,13 +689,13 @@ fn plate_order_rolling_tables(
             br[m] = bb.re;
             bi[m] = bb.im;
         }
-        for (t, (c, sn)) in per_table.iter_mut().zip(&trig) {
+        for (t, (c, sn)) in per_table.iter_mut().zip(trig) {
             *t = (
                 C::new(dot(&ar, c), dot(&ai, c)),
                 C::new(dot(&br, sn), dot(&bi, sn)),
             );
         }
-        for ((o, &(_, sign)), &k) in out.iter_mut().zip(&folded).zip(&which) {
+        for (o, &(k, sign)) in out.iter_mut().zip(folded) {
             let (cos_part, sin_part) = per_table[k];
             o.push((cos_part + sin_part * sign) * scale);
         }
