@@ -361,18 +361,34 @@ impl PlateLayout {
         slope: bool,
     ) -> (Vec<C>, Vec<C>) {
         let resid = crate::model::plate::residue_scale(&pp.params);
-        let len = self.lambdas[n - 1].len();
-        let (mut re, mut im) = (Vec::with_capacity(len), Vec::with_capacity(len));
-        let (mut dre, mut dim) = (Vec::new(), Vec::new());
-        for l in &self.lambdas[n - 1] {
-            let inv = C::new(1.0, 0.0) / (l - lambda);
-            let t = inv * resid;
-            re.push(t.re);
-            im.push(t.im);
-            if slope {
-                let d = t * inv;
-                dre.push(d.re);
-                dim.push(d.im);
+        let ls = &self.lambdas[n - 1];
+        let len = ls.len();
+        let (mut re, mut im) = (vec![0.0; len], vec![0.0; len]);
+        let (mut dre, mut dim) = if slope {
+            (vec![0.0; len], vec![0.0; len])
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        // `1 / (Λ − λ)` and its square written out as the complex division
+        // and product do them (the same numbers), in straight lines.
+        let inv = |l: &C| {
+            let (x, y) = (l.re - lambda.re, l.im - lambda.im);
+            let n2 = x * x + y * y;
+            (
+                (1.0 * x + 0.0 * y) / n2,
+                (0.0 * x - 1.0 * y) / n2,
+            )
+        };
+        for (k, l) in ls.iter().enumerate() {
+            let (ir, ii) = inv(l);
+            re[k] = ir * resid;
+            im[k] = ii * resid;
+        }
+        if slope {
+            for (k, l) in ls.iter().enumerate() {
+                let (ir, ii) = inv(l);
+                dre[k] = re[k] * ir - im[k] * ii;
+                dim[k] = re[k] * ii + im[k] * ir;
             }
         }
         let value = self
