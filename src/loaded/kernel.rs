@@ -374,10 +374,7 @@ impl PlateLayout {
         let inv = |l: &C| {
             let (x, y) = (l.re - lambda.re, l.im - lambda.im);
             let n2 = x * x + y * y;
-            (
-                (1.0 * x + 0.0 * y) / n2,
-                (0.0 * x - 1.0 * y) / n2,
-            )
+            ((1.0 * x + 0.0 * y) / n2, (0.0 * x - 1.0 * y) / n2)
         };
         for (k, l) in ls.iter().enumerate() {
             let (ir, ii) = inv(l);
