@@ -210,14 +210,7 @@ fn result_dict<'py>(
         .collect();
     let residues: Vec<C> = modes
         .iter()
-        .flat_map(|m| {
-            id.fit
-                .residues
-                .iter()
-                .zip(&id.fit.lambdas)
-                .find(|(_, l)| **l == m.lambda)
-                .map_or_else(Vec::new, |(r, _)| r.clone())
-        })
+        .flat_map(|m| id.fit.residues[m.fit_row].iter().copied())
         .collect();
     let could_be: Vec<Option<Vec<usize>>> = modes.iter().map(|m| m.folded.clone()).collect();
     let (lo, hi) = id.bins;

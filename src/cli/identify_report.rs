@@ -141,7 +141,7 @@ pub fn arrays(out: &mut Staged, inp: &Input, id: &Identification) -> Result<()> 
         &[id.modes.len() as u64, l as u64, m as u64],
     )?;
     for mode in &id.modes {
-        res.push_all(&mode_residues(id, mode))?;
+        res.push_all(&id.fit.residues[mode.fit_row])?;
     }
     res.finish()?;
     let mut rows = crate::io::csv::metadata(&[
@@ -191,25 +191,6 @@ fn cell(s: &str) -> String {
     } else {
         s.to_string()
     }
-}
-
-/// A reported mode's residues over every FRF (`o * n_ref + i`): the LSFD
-/// row whose pole is the mode's.
-fn mode_residues(id: &Identification, mode: &identify::Mode) -> Vec<Complex64> {
-    id.fit
-        .residues
-        .iter()
-        .zip(&id.fit.lambdas)
-        .find(|(_, l)| **l == mode.lambda)
-        .map_or_else(
-            || {
-                vec![
-                    Complex64::new(f64::NAN, f64::NAN);
-                    id.fit.residues.first().map_or(0, Vec::len)
-                ]
-            },
-            |(r, _)| r.clone(),
-        )
 }
 
 /// `identify.txt`.

@@ -26,8 +26,6 @@ pub struct Fit {
     pub synthesised: Vec<Vec<Complex64>>,
     /// Relative rms error per FRF over the band, `‖Y_fit − Y‖ / ‖Y‖`.
     pub error: Vec<f64>,
-    /// The eigenvalues fitted, rad²/s² (one per row of `residues`).
-    pub lambdas: Vec<Complex64>,
 }
 
 /// Fits the FRFs over bins `lo..hi` (all above 0 Hz) with eigenvalues
@@ -78,7 +76,6 @@ pub fn fit(frf: &FrfSet, lo: usize, hi: usize, lambdas: &[Complex64]) -> Result<
         lower: Vec::with_capacity(nrhs),
         synthesised: Vec::with_capacity(nrhs),
         error: Vec::with_capacity(nrhs),
-        lambdas: lambdas.to_vec(),
     };
     for c in 0..nrhs {
         for r in 0..nm {

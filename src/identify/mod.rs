@@ -127,6 +127,8 @@ pub struct Mode {
     /// Shape over the responses: the residues (1/kg) of the best-driven
     /// reference direction.
     pub shape: Vec<Complex64>,
+    /// Its row of [`Identification::fit`]'s residues (every FRF's).
+    pub fit_row: usize,
     /// Circumferential order and its quality (`None` without angles).
     pub circ: Option<circ::Label>,
     /// Where its labelled order falls with frequency: the higher orders it
@@ -546,6 +548,7 @@ fn identify_unit(
             folded: None,
             mpc: mpc(&shape),
             shape,
+            fit_row: r,
             stable_orders: ch.stable_count,
             from_order: ch.order,
             doublet: None,

@@ -56,14 +56,6 @@ pub struct Band {
     pub f_hi: f64,
 }
 
-/// Poles of model orders `1..=max_order` in `band`, with the
-/// in-band, stable, underdamped ones kept (`0 < ζ < 1/√2`,
-/// `f_lo ≤ ω_d/2π ≤ f_hi`).
-pub fn poles(frf: &FrfSet, band: Band, max_order: usize) -> Result<Vec<Vec<Pole>>> {
-    let fit = Plscf::new(frf, band, max_order)?;
-    (1..=max_order).map(|p| fit.order(p)).collect()
-}
-
 /// Which null vector of `A(Ω_r)` a pole's participation vector is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Null {
@@ -188,7 +180,9 @@ impl Plscf {
         self.p_max
     }
 
-    /// The kept poles of model order `p` (`1..=max_order`), by frequency.
+    /// The poles of model order `p` (`1..=max_order`) that are stable,
+    /// underdamped and in the band (`0 < ζ < 1/√2`, `f_lo ≤ ω_d/2π ≤
+    /// f_hi`), by frequency.
     pub fn order(&self, p: usize) -> Result<Vec<Pole>> {
         crate::cancel::check()?;
         let (l, m, p_max, dt, band) = (self.l, self.m, self.p_max, self.dt, self.band);
